@@ -1,0 +1,154 @@
+/* evvt_mj._native: per-physics-step callbacks of the EVVT model, in C.
+ *
+ * MuJoCo callbacks are process-global function pointers.  These functions look up the
+ * mjData they are called with in a small registry, so several simulators (one
+ * mjData each) can share them; an mjData that is not registered is left untouched.
+ * No MuJoCo header is needed: Python registers raw pointers into the arrays of each
+ * mjData (stable for the mjData's lifetime) and the indices the callbacks use.
+ *
+ *   evvt_control  (mjcb_control): speed governor, eq. (35), realised through the
+ *                  dcmotor's on-board controller (see evvt_mj/governor.py).
+ *   evvt_passive  (mjcb_passive): cam torque load on the sun, Fig. 5 / eq. (8).
+ *
+ * The governor state lives in mjData.userdata (part of MuJoCo's physics state):
+ *   [0] speed command u [rad/s]   [1] integral of the speed error [rad]
+ *   [2] derivative filter state [rad/s]   [3] speed error at the last update [rad/s]
+ *   [4] time of the last update [s]   [5] anti-windup hold flag   [6] last cam torque [N m]
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <stddef.h>
+
+#define EVVT_MAX_SLOTS 64
+#define EVVT_MAX_LOBES 64
+
+typedef struct {
+  const void* volatile data;      /* mjData address; NULL = free slot */
+  double* qpos; double* qvel; double* qfrc; double* ctrl; double* udata; const double* time;
+  int sun_qpos, sun_dof, carrier_dof, ctrl_vel, ctrl_ff;
+  /* governor (35): V = kp e + ki I + kd s/(tau s + 1) e, in volts per rad/s */
+  int gov_on, anti_windup;
+  double kp, ki, kd, tau, vmax, vel_frac, ff_gain;
+  /* cam torque: friction + sum over lobes (sinusoid + preload steps) */
+  int cam_on, nlobe;
+  double friction, amplitude, preload, duration_deg, cam_offset_deg;
+  double lobe_centre_deg[EVVT_MAX_LOBES];  /* crank degrees of camshaft angle */
+} slot_t;
+
+static slot_t slots[EVVT_MAX_SLOTS];
+
+static slot_t* find(const void* d) {
+  for (int i = 0; i < EVVT_MAX_SLOTS; i++)
+    if (slots[i].data == d) return &slots[i];
+  return NULL;
+}
+
+/* Fig. 5 cam torque [N m] at a camshaft angle given in crank degrees. */
+double evvt_cam_torque(const slot_t* s, double cam_crank_deg) {
+  double T = s->friction, half = 0.5 * s->duration_deg;
+  for (int j = 0; j < s->nlobe; j++) {
+    double x = fmod(cam_crank_deg - s->lobe_centre_deg[j] + half, 720.0);
+    if (x < 0) x += 720.0;
+    if (x < s->duration_deg) {
+      double f = x / s->duration_deg;           /* 0..1 across the lobe */
+      double sn = sin(2.0 * M_PI * f);
+      T += s->amplitude * sn + (f < 0.5 ? s->preload : -s->preload);
+    }
+  }
+  return T;
+}
+
+void evvt_control(const void* m, void* d) {
+  (void)m;
+  slot_t* s = find(d);
+  if (!s || !s->gov_on) return;
+  double* ud = s->udata;
+  double t = *s->time, h = t - ud[4];
+  double u = ud[0], e = u - s->qvel[s->carrier_dof];
+  if (h > 0) {
+    /* advance the governor over the last physics step, error taken as the mean of
+       its end values (trapezoid); the filter is integrated exactly for that input */
+    double em = 0.5 * (ud[3] + e);
+    double a = exp(-h / s->tau);
+    ud[2] = em + (ud[2] - em) * a;
+    if (ud[5] == 0.0) ud[1] += h * em;
+    ud[4] = t;
+  } else if (h < 0) {
+    ud[4] = t;   /* time was reset: restart the clock, keep the state */
+  }
+  double kf = s->kd / s->tau;
+  double rest = s->ki * ud[1] - kf * ud[2];
+  double V = (s->kp + kf) * e + rest;          /* the voltage (35) asks for */
+  ud[5] = (s->anti_windup && fabs(V) > s->vmax && V * e > 0) ? 1.0 : 0.0;
+  ud[3] = e;
+  s->ctrl[s->ctrl_vel] = s->vel_frac * u;
+  s->ctrl[s->ctrl_ff] = s->ff_gain * rest;
+}
+
+void evvt_passive(const void* m, void* d) {
+  (void)m;
+  slot_t* s = find(d);
+  if (!s || !s->cam_on) return;
+  double cam = s->qpos[s->sun_qpos] * (360.0 / M_PI) + s->cam_offset_deg;
+  double T = evvt_cam_torque(s, cam);
+  s->udata[6] = T;
+  s->qfrc[s->sun_dof] -= T;                      /* a load on the sun, eq. (8) */
+}
+
+/* Register one mjData.  Returns the slot index, or -1 if the registry is full,
+   -2 if the mjData is already registered, -3 if there are too many lobes. */
+int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc, double* ctrl,
+                  double* udata, const double* time, const int* idx, const double* gov,
+                  int gov_on, int anti_windup, int cam_on, const double* cam,
+                  const double* lobes, int nlobe) {
+  if (find(data)) return -2;
+  if (nlobe < 0 || nlobe > EVVT_MAX_LOBES) return -3;
+  for (int i = 0; i < EVVT_MAX_SLOTS; i++) {
+    if (slots[i].data == NULL) {
+      slot_t* s = &slots[i];
+      s->qpos = qpos; s->qvel = qvel; s->qfrc = qfrc; s->ctrl = ctrl; s->udata = udata;
+      s->time = time;
+      s->sun_qpos = idx[0]; s->sun_dof = idx[1]; s->carrier_dof = idx[2];
+      s->ctrl_vel = idx[3]; s->ctrl_ff = idx[4];
+      s->kp = gov[0]; s->ki = gov[1]; s->kd = gov[2]; s->tau = gov[3]; s->vmax = gov[4];
+      s->vel_frac = gov[5]; s->ff_gain = gov[6];
+      s->gov_on = gov_on; s->anti_windup = anti_windup; s->cam_on = cam_on;
+      s->friction = cam[0]; s->amplitude = cam[1]; s->preload = cam[2];
+      s->duration_deg = cam[3]; s->cam_offset_deg = cam[4];
+      s->nlobe = nlobe;
+      for (int j = 0; j < nlobe; j++) s->lobe_centre_deg[j] = lobes[j];
+      s->data = data;                            /* publish last */
+      return i;
+    }
+  }
+  return -1;
+}
+
+int evvt_unregister(const void* data) {
+  slot_t* s = find(data);
+  if (!s) return 0;
+  s->data = NULL;
+  return 1;
+}
+
+int evvt_registered(void) {
+  int n = 0;
+  for (int i = 0; i < EVVT_MAX_SLOTS; i++) n += slots[i].data != NULL;
+  return n;
+}
+
+/* Evaluate the C cam torque for tests: same code path as the callback. */
+double evvt_cam_torque_eval(const double* cam, const double* lobes, int nlobe, double angle) {
+  slot_t s = {0};
+  s.friction = cam[0]; s.amplitude = cam[1]; s.preload = cam[2]; s.duration_deg = cam[3];
+  s.nlobe = nlobe > EVVT_MAX_LOBES ? EVVT_MAX_LOBES : nlobe;
+  for (int j = 0; j < s.nlobe; j++) s.lobe_centre_deg[j] = lobes[j];
+  return evvt_cam_torque(&s, angle);
+}
+
+/* A CPython module so that the library is built and installed like any extension;
+   its functions are called through ctypes (evvt_mj/native.py). */
+static struct PyModuleDef moddef = {PyModuleDef_HEAD_INIT, "_native",
+  "C callbacks of the EVVT model (loaded through ctypes by evvt_mj.native).", -1, NULL};
+PyMODINIT_FUNC PyInit__native(void) { return PyModule_Create(&moddef); }

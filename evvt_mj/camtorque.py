@@ -1,0 +1,68 @@
+# evvt_mj.camtorque: the cam torque load of Fig. 5 (friction + profile + preload).
+"""Cam torque on the sun (camshaft), Fig. 5 of the paper.
+
+Per valve event (lobe) of duration D crank degrees centred at c, with f = (x - c + D/2)/D
+in [0, 1) the position across the event:
+
+    T_lobe = A sin(2 pi f) + P (f < 1/2 ? +1 : -1)
+
+- the sinusoid stands for the cam profile working against the valve spring's rise in
+  force (resisting while the valve opens, assisting while it closes), and the steps for
+  the spring preload (resisting during opening, returned during closing); each lobe
+  has zero mean.  A constant friction torque is added once for the camshaft.  Cylinders
+  fire 720/N crank degrees apart; each has an intake and an exhaust event.  Angles are
+  the camshaft angle in crank degrees, so the events move with the cam phase (an
+  advance of phi makes every event happen phi crank degrees earlier).
+
+Default magnitudes (:class:`~evvt_mj.params.CamLoadParams`) are estimates derived
+from typical passenger-car valve-train data, not measurements: spring preload about
+250 N, lift 10 mm over a 120 cam-deg event, i.e. a mean lever dh/dtheta of about
+9.5 mm/rad while opening -> preload step P ~ 2.0-2.4 N m; spring rate about 30 N/mm ->
+profile amplitude A ~ 2.5 N m; camshaft bearing and follower friction about 1 N m.
+Valve-event timing: intake centre line 110 crank deg after gas-exchange TDC (470 deg
+after firing TDC), exhaust 110 deg before it (250 deg), 240 deg durations.
+
+The callback evaluates the same formula in C (evvt_mj/_native.c); the tests hold the
+two against each other.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .params import CamLoadParams
+
+__all__ = ["lobe_centres_deg", "cam_torque", "c_arguments"]
+
+
+def lobe_centres_deg(cam: CamLoadParams) -> np.ndarray:
+    """Centre lines [crank deg of camshaft angle, 0..720) of every valve event."""
+    out = []
+    for i in range(cam.n_cylinders):
+        off = 720.0 * i / cam.n_cylinders
+        out += [(cam.intake_centre_deg + off) % 720.0] * cam.valves_intake
+        out += [(cam.exhaust_centre_deg + off) % 720.0] * cam.valves_exhaust
+    return np.array(out, dtype=float)
+
+
+def cam_torque(cam_angle_deg, cam: CamLoadParams) -> np.ndarray:
+    """Cam torque [N m] (a load: it opposes positive sun rotation) at camshaft angles
+    given in crank degrees (any shape).  Zero everywhere if ``cam.enabled`` is False."""
+    x = np.asarray(cam_angle_deg, dtype=float)
+    if not cam.enabled:
+        return np.zeros_like(x)
+    tq = np.full_like(x, cam.friction_torque)
+    d = cam.lobe_duration_deg
+    for c in lobe_centres_deg(cam):
+        rel = np.mod(x - c + 0.5 * d, 720.0)
+        f = rel / d
+        inside = rel < d
+        tq += np.where(inside, cam.lobe_amplitude * np.sin(2 * np.pi * f)
+                       + np.where(f < 0.5, cam.preload_torque, -cam.preload_torque), 0.0)
+    return tq
+
+
+def c_arguments(cam: CamLoadParams, cam_offset_deg: float = 0.0):
+    """(cam, lobes) arrays for the C callback: [friction, amplitude, preload, duration,
+    offset] and the lobe centres."""
+    return (np.array([cam.friction_torque, cam.lobe_amplitude, cam.preload_torque,
+                      cam.lobe_duration_deg, cam_offset_deg]), lobe_centres_deg(cam))

@@ -1,0 +1,302 @@
+# evvt_mj.model: build the MuJoCo model from models/evvt.xml and a parameter set.
+"""Model building: ``models/evvt.xml`` edited through :class:`mujoco.MjSpec`.
+
+The XML is the nominal paper configuration and stays the readable artefact; this module
+re-sizes it for any :class:`~evvt_mj.params.EVVTParams`: gear radii from module and
+teeth (eq. (6)), planets re-created for any count, one equality per mesh, inertias from
+the gear geometry, motor, governor mapping, oil damping (Petroff) and solver settings,
+plus one visual tooth per gear tooth.
+
+Where is the XML?  A wheel or a regular install carries a copy at
+``evvt_mj/models/evvt.xml`` (setup.py copies it at build time); an editable install or
+a source checkout uses ``<repo>/models/evvt.xml``.  :func:`model_path` tries the package
+copy first, then the checkout, and says which paths it tried when neither exists.
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from .governor import motor_controller
+from .oil import gear_set_damping
+from .params import EVVTParams, paper
+
+__all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex"]
+
+
+def model_path() -> Path:
+    """Path of the nominal ``evvt.xml`` (package copy, else the source checkout)."""
+    here = Path(__file__).resolve().parent
+    candidates = [here / "models" / "evvt.xml", here.parent / "models" / "evvt.xml"]
+    for c in candidates:
+        if c.is_file():
+            return c
+    raise FileNotFoundError("models/evvt.xml not found; looked in: "
+                            + ", ".join(str(c) for c in candidates))
+
+
+def _delete_all(spec, items):
+    for it in list(items):
+        spec.delete(it)
+
+
+def _cam_rad(crank_deg: float) -> float:
+    """Crank degrees of phase -> cam radians (eq. (3): crank deg = 2 cam deg)."""
+    return math.radians(crank_deg) / 2.0
+
+
+def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.MjSpec:
+    """Edit ``models/evvt.xml`` for ``params`` and return the (uncompiled) spec.
+
+    Parameters
+    ----------
+    params : EVVTParams, optional
+        Parameter set; default :func:`evvt_mj.params.paper`.
+    teeth : bool
+        Add one visual box per gear tooth (group 3, visual only).
+    """
+    p = paper() if params is None else params
+    if not isinstance(p, EVVTParams):
+        raise TypeError(f"params = {p!r}: must be an EVVTParams")
+    g, mo, gov, eng, so = p.gears, p.motor, p.governor, p.engine, p.solver
+    spec = mujoco.MjSpec.from_file(str(model_path()))
+    spec.modelname = "evvt"
+    spec.delete(spec.key("home"))     # re-created for this parameter set at the end
+
+    # -- solver ---------------------------------------------------------------
+    dt = so.timestep
+    spec.option.timestep = dt
+    spec.option.iterations = so.iterations
+    mesh_tc = so.mesh_timeconst or 2.0 * dt
+    stop_tc = so.stop_timeconst or 2.0 * dt
+
+    rs, rp, rr, a = g.sun_radius, g.planet_radius, g.ring_radius, g.centre_distance
+    half_w = g.face_width / 2
+    oil = gear_set_damping(p.oil)
+
+    # -- ring, driven at half crank speed -------------------------------------
+    ring = spec.body("ring")
+    m_r, jz_r, jt_r = g.ring_mass_props
+    ring.mass, ring.inertia = m_r, [jt_r, jt_r, jz_r]
+    spec.joint("ring").armature = eng.ring_armature
+    spec.geom("ring_plate").size = [rr + 2.5 * g.module, 0.001, 0]
+    spec.geom("ring_plate").pos = [0, 0, -half_w - 0.004]
+    spec.geom("ring_marker").pos = [0, rr + 1.5 * g.module, 0]
+    spec.actuator("ring_drive").set_to_velocity(kv=eng.ring_servo_gain)
+
+    # -- carrier = motor shaft --------------------------------------------------
+    car = spec.body("carrier")
+    m_c, jz_c, jt_c = g.carrier_mass_props
+    car.mass, car.inertia = m_c, [jt_c, jt_c, jz_c]
+    cj = spec.joint("carrier")
+    cj.armature = mo.rotor_inertia
+    cj.damping = [mo.damping, 0.0, 0.0]
+    spec.geom("carrier_plate").size = [rs + 2 * rp, g.carrier_thickness / 2, 0]
+    spec.geom("carrier_plate").pos = [0, 0, -half_w - g.carrier_thickness / 2 - 0.0005]
+
+    # -- sun ----------------------------------------------------------------------
+    sun = spec.body("sun")
+    m_s, jz_s, jt_s = g.sun_mass_props
+    sun.mass, sun.inertia = m_s, [jt_s, jt_s, jz_s]
+    spec.geom("sun_disc").size = [rs - 0.6 * g.module, half_w, 0]
+    spec.geom("sun_marker").pos = [0, rs - 2.5 * g.module, 0]
+
+    # -- planets, meshes: rebuilt for any count -------------------------------
+    _delete_all(spec, [e for e in spec.equalities if e.name.startswith("mesh_")])
+    _delete_all(spec, [t for t in spec.tendons if t.name.startswith("mesh_")])
+    _delete_all(spec, [b for b in spec.bodies if b.name.startswith("planet")])
+    m_p, jz_p, jt_p = g.planet_mass_props
+    for i in range(g.n_planets):
+        ang = 2 * math.pi * i / g.n_planets
+        pl = car.add_body(name=f"planet_{i}", pos=[a * math.cos(ang), a * math.sin(ang), 0],
+                          childclass="planet")
+        pl.mass, pl.inertia, pl.explicitinertial = m_p, [jt_p, jt_p, jz_p], True
+        pl.ipos, pl.iquat = [0, 0, 0], [1, 0, 0, 0]     # centre of mass on the pin
+        pl.add_joint(name=f"planet_{i}", damping=[oil["pin"], 0.0, 0.0], type=mujoco.mjtJoint.mjJNT_HINGE,
+                     axis=[0, 0, 1])
+        pl.add_geom(name=f"planet_{i}_disc", default=spec.find_default("planet"), type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                    size=[rp - 0.6 * g.module, half_w, 0])
+        pl.add_geom(name=f"planet_{i}_marker", default=spec.find_default("marker"),
+                    type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.1 * rp, 0.25 * rp, half_w + 0.0005],
+                    pos=[0, 0.7 * rp, 0])
+    mesh = spec.find_default("mesh")
+    for i in range(g.n_planets):
+        # sun-planet (external), relative to the carrier: rs(th_s - th_c) + rp th_p = 0
+        t = spec.add_tendon(name=f"mesh_sun_planet_{i}")
+        t.wrap_joint("sun", rs)
+        t.wrap_joint("carrier", -rs)
+        t.wrap_joint(f"planet_{i}", rp)
+        # planet-ring (internal): rp th_p - rr (th_r - th_c) = 0
+        t = spec.add_tendon(name=f"mesh_planet_ring_{i}")
+        t.wrap_joint(f"planet_{i}", rp)
+        t.wrap_joint("ring", -rr)
+        t.wrap_joint("carrier", rr)
+    for i in range(g.n_planets):
+        for kind in ("sun_planet", "planet_ring"):
+            e = spec.add_equality(name=f"mesh_{kind}_{i}", default=mesh)
+            e.type = mujoco.mjtEq.mjEQ_TENDON
+            e.objtype = mujoco.mjtObj.mjOBJ_TENDON
+            e.name1 = f"mesh_{kind}_{i}"
+            e.solref = [mesh_tc, 1.0]
+            e.solimp = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
+
+    # -- phase tendon: end stops and the sun-ring oil film; carrier-ring film ---
+    ph = spec.tendon("phase")
+    ph.range = [0.0, _cam_rad(g.phasing_range_deg)]
+    ph.damping = [oil["sun_ring"], 0.0, 0.0]
+    ph.solref_limit = [stop_tc, 1.0]
+    spec.tendon("carrier_ring").damping = [oil["carrier_ring"], 0.0, 0.0]
+
+    # -- motor and governor (35) ----------------------------------------------------
+    mot = spec.actuator("motor")
+    ctrl = motor_controller(p)
+    mot.set_to_dcmotor(motorconst=[mo.torque_constant, mo.torque_constant],
+                       resistance=mo.resistance, inductance=[mo.inductance, 0.0],
+                       controller=ctrl.controller, ctrlspec=ctrl.ctrlspec)
+    if ctrl.ctrlspec == 8:      # raw voltage input: the limit is the ctrl range
+        mot.ctrlrange = [-mo.voltage_limit, mo.voltage_limit]
+        mot.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+
+    # -- visual teeth ---------------------------------------------------------------
+    if teeth:
+        _add_teeth(spec, p)
+
+    # -- home keyframe: held at the default engine speed, mid-range phase --------
+    _set_home(spec, p)
+    return spec
+
+
+def _add_teeth(spec, p):
+    g = p.gears
+    m, hw = g.module, g.face_width / 2
+    tooth = [1.1 * m, 0.38 * math.pi * m, hw]   # half sizes: radial, tangential, axial
+
+    def ring_of(body, n, r, cls, inward=False, prefix=""):
+        for j in range(n):
+            ang = 2 * math.pi * (j + 0.5) / n
+            c = r + (-0.0 if inward else 0.0)
+            body.add_geom(name=f"{prefix}tooth_{j}", default=spec.find_default(cls),
+                          type=mujoco.mjtGeom.mjGEOM_BOX, size=tooth, group=3,
+                          pos=[c * math.cos(ang), c * math.sin(ang), 0],
+                          quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)])
+
+    ring_of(spec.body("sun"), g.sun_teeth, g.sun_radius, "sun", prefix="sun_")
+    ring_of(spec.body("ring"), g.ring_teeth, g.ring_radius, "ring", inward=True, prefix="ring_")
+    for i in range(g.n_planets):
+        ring_of(spec.body(f"planet_{i}"), g.planet_teeth, g.planet_radius, "planet",
+                prefix=f"planet_{i}_")
+    # ring rim: a band of boxes outside the teeth
+    nseg = max(24, g.ring_teeth)
+    r_rim = g.ring_radius + 1.6 * m
+    for j in range(nseg):
+        ang = 2 * math.pi * j / nseg
+        spec.body("ring").add_geom(
+            name=f"ring_rim_{j}", default=spec.find_default("ring"),
+            type=mujoco.mjtGeom.mjGEOM_BOX, group=3,
+            size=[0.6 * m, r_rim * math.pi / nseg * 1.05, hw],
+            pos=[r_rim * math.cos(ang), r_rim * math.sin(ang), 0],
+            quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)])
+
+
+def home_state(p: EVVTParams, phase_deg: float, rpm: float):
+    """Joint positions and velocities of a held state (carrier at ring speed).
+
+    Returns (qpos by joint name [rad], qvel by joint name [rad/s])."""
+    g = p.gears
+    wr = rpm * 2 * math.pi / 60 / 2          # ring at half crank speed
+    th_c = _cam_rad(phase_deg) / g.k          # sun - ring = k (carrier - ring), eq. (7)
+    qpos = {"ring": 0.0, "carrier": th_c, "sun": g.k * th_c}
+    qvel = {"ring": wr, "carrier": wr, "sun": wr}
+    for i in range(g.n_planets):
+        qpos[f"planet_{i}"] = -(g.ring_teeth / g.planet_teeth) * th_c
+        qvel[f"planet_{i}"] = 0.0
+    return qpos, qvel
+
+
+def _set_home(spec, p):
+    qpos, qvel = home_state(p, p.gears.phasing_range_deg / 2, p.engine.rpm)
+    order = [j.name for j in spec.joints]   # spec order = compiled order (tree order)
+    spec.add_key(name="home", qpos=[qpos[n] for n in order], qvel=[qvel[n] for n in order])
+
+
+@dataclass(frozen=True)
+class ModelIndex:
+    """Addresses of the named elements in a compiled model (built once per model)."""
+
+    ring_qpos: int
+    carrier_qpos: int
+    sun_qpos: int
+    ring_dof: int
+    carrier_dof: int
+    sun_dof: int
+    planet_qpos: tuple
+    planet_dof: tuple
+    ring_ctrl: int
+    motor_ctrl: int          # first control of the motor (vel, or voltage)
+    motor_id: int
+    phase_tendon: int
+    mesh_eq: tuple           # equality ids: (sun_planet_i, planet_ring_i) per planet
+
+    @classmethod
+    def of(cls, m: mujoco.MjModel) -> "ModelIndex":
+        def jid(n):
+            return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
+
+        def aid(n):
+            return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
+
+        def eid(n):
+            return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n)
+
+        planets = sorted(m.joint(i).name for i in range(m.njnt)
+                         if m.joint(i).name.startswith("planet_"))
+        return cls(
+            ring_qpos=int(m.jnt_qposadr[jid("ring")]),
+            carrier_qpos=int(m.jnt_qposadr[jid("carrier")]),
+            sun_qpos=int(m.jnt_qposadr[jid("sun")]),
+            ring_dof=int(m.jnt_dofadr[jid("ring")]),
+            carrier_dof=int(m.jnt_dofadr[jid("carrier")]),
+            sun_dof=int(m.jnt_dofadr[jid("sun")]),
+            planet_qpos=tuple(int(m.jnt_qposadr[jid(n)]) for n in planets),
+            planet_dof=tuple(int(m.jnt_dofadr[jid(n)]) for n in planets),
+            ring_ctrl=int(m.actuator_ctrladr[aid("ring_drive")]),
+            motor_ctrl=int(m.actuator_ctrladr[aid("motor")]),
+            motor_id=aid("motor"),
+            phase_tendon=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, "phase"),
+            mesh_eq=tuple((eid(f"mesh_sun_planet_{i}"), eid(f"mesh_planet_ring_{i}"))
+                          for i in range(len(planets))),
+        )
+
+
+def build_model(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.MjModel:
+    """Compile the model for ``params`` (default: the paper preset)."""
+    return build_spec(params, teeth=teeth).compile()
+
+
+def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
+                 teeth: bool = True) -> Path:
+    """Write the parameterised MJCF to ``path`` (atomically: temp file, then rename).
+
+    The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it."""
+    path = Path(path)
+    spec = build_spec(params, teeth=teeth)
+    spec.compile()                    # fail before anything is written
+    xml = spec.to_xml()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(xml)
+        mujoco.MjModel.from_xml_path(tmp)   # the written file loads on its own
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path

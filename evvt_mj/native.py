@@ -1,0 +1,141 @@
+# evvt_mj.native: install and remove the C callbacks (governor, cam torque).
+"""The per-physics-step callbacks, compiled C in ``evvt_mj._native``.
+
+MuJoCo's callbacks are process-global.  The C functions look up the ``mjData`` they
+are called with in a registry, so any number of simulators can be installed at once
+(sequentially or from several threads) without touching each other's data.  A
+simulator is registered only while it steps (:class:`Installed`); the global
+callbacks are set while at least one simulator is registered and cleared after the
+last one leaves.  A foreign callback already installed by other code is never
+overwritten: installing raises :class:`CallbackConflict` instead.
+"""
+from __future__ import annotations
+
+import ctypes
+import threading
+
+import mujoco
+import numpy as np
+
+__all__ = ["CallbackConflict", "Installed", "lib", "registered_count", "cam_torque_c"]
+
+
+class CallbackConflict(RuntimeError):
+    """Another MuJoCo callback is installed in this process."""
+
+
+def _load():
+    try:
+        from . import _native
+    except ImportError as exc:  # pragma: no cover - broken install
+        raise ImportError("evvt_mj._native (the C callbacks) is not built: reinstall with "
+                          "'pip install -e .' on a machine with a C compiler") from exc
+    so = ctypes.CDLL(_native.__file__)
+    P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
+    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I]
+    so.evvt_register.restype = I
+    so.evvt_unregister.argtypes = [P]
+    so.evvt_unregister.restype = I
+    so.evvt_registered.restype = I
+    so.evvt_cam_torque_eval.argtypes = [P, P, I, D]
+    so.evvt_cam_torque_eval.restype = D
+    return so
+
+
+lib = _load()
+_lock = threading.Lock()
+_CB = ("control", "passive")
+_FN = {"control": lib.evvt_control, "passive": lib.evvt_passive}
+
+
+def _addr(fn):
+    return ctypes.cast(fn, ctypes.c_void_p).value
+
+
+def _current(kind):
+    cb = getattr(mujoco, f"get_mjcb_{kind}")()
+    if cb is None:
+        return None
+    try:
+        return ctypes.cast(cb, ctypes.c_void_p).value
+    except (TypeError, ctypes.ArgumentError):
+        return cb       # a Python callable
+
+
+def registered_count() -> int:
+    """Number of mjData currently registered with the C callbacks."""
+    return int(lib.evvt_registered())
+
+
+def _ptr(a: np.ndarray) -> int:
+    return a.ctypes.data
+
+
+class Installed:
+    """Context manager: register one simulator's mjData with the C callbacks.
+
+    Parameters
+    ----------
+    data : mujoco.MjData
+    clock_adr : int
+        sensordata address of the model's ``clock`` sensor: the governor reads the time
+        there (position-stage sensors are computed before mjcb_control).
+    idx : sequence of int
+        sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl.
+    gov : sequence of float
+        kp, ki, kd, tau, vmax, vel_frac, ff_gain.
+    gov_on, anti_windup, cam_on : bool
+    cam : sequence of float
+        friction, amplitude, preload, duration [crank deg], cam angle offset [crank deg].
+    lobes : sequence of float
+        Lobe centre lines [crank deg of camshaft angle].
+    """
+
+    def __init__(self, data, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam, lobes):
+        self._data = data
+        self._clock = int(clock_adr)
+        self._idx = np.ascontiguousarray(idx, dtype=np.intc)
+        self._gov = np.ascontiguousarray(gov, dtype=np.float64)
+        self._cam = np.ascontiguousarray(cam, dtype=np.float64)
+        self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
+        self._flags = (int(gov_on), int(anti_windup), int(cam_on))
+        self.active = False
+
+    def __enter__(self):
+        d = self._data
+        with _lock:
+            for kind in _CB:
+                cur = _current(kind)
+                if cur is not None and cur != _addr(_FN[kind]):
+                    raise CallbackConflict(
+                        f"mjcb_{kind} is already set to {cur!r} by other code in this process; "
+                        f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))")
+            rc = lib.evvt_register(
+                ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
+                _ptr(d.ctrl), _ptr(d.userdata), _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
+                _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
+                len(self._lobes))
+            if rc == -2:
+                raise RuntimeError("this MjData is already being stepped by another simulator")
+            if rc < 0:
+                raise RuntimeError(f"evvt_mj C callback registry refused the simulator (code {rc})")
+            for kind in _CB:
+                getattr(mujoco, f"set_mjcb_{kind}")(_FN[kind])
+            self.active = True
+        return self
+
+    def __exit__(self, *exc):
+        with _lock:
+            lib.evvt_unregister(ctypes.c_void_p(self._data._address))
+            self.active = False
+            if lib.evvt_registered() == 0:
+                for kind in _CB:
+                    getattr(mujoco, f"set_mjcb_{kind}")(None)
+        return False
+
+
+def cam_torque_c(cam, lobes, angle_deg: float) -> float:
+    """Evaluate the C cam torque (the callback's own code) at one camshaft angle."""
+    c = np.ascontiguousarray(cam, dtype=np.float64)
+    lb = np.ascontiguousarray(lobes, dtype=np.float64)
+    return float(lib.evvt_cam_torque_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg)))

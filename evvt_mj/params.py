@@ -1,0 +1,511 @@
+# evvt_mj.params: the typed, validated parameter object of the EVVT model.
+"""Parameters of the EVVT model, grouped by part, every field with its unit.
+
+All values are SI inside (metres, kilograms, seconds, radians, volts, ohms) unless a
+field's name says otherwise (``*_deg`` crank degrees, ``*_rpm``, ``*_c`` deg Celsius).
+Each group is a frozen dataclass that validates itself on construction and raises a
+:class:`ValueError` naming the field, the value and the rule; nothing is built from an
+invalid parameter set.  :func:`paper` returns the nominal configuration of Ren & Zhu
+(2014): Table 1 teeth and a motor whose inertia and damping are solved so that the
+model reproduces eqs. (33) and (34) exactly.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, fields, replace
+
+__all__ = [
+    "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
+    "OilParams", "SolverParams", "EVVTParams", "paper",
+    "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN",
+]
+
+#: (33): Ge = 45 / (0.2 s + 1) [rad/s per V]; (34): Gm = -5 / (0.2 s + 1) [rad/s per N m].
+PAPER_GE_GAIN = 45.0
+PAPER_GE_TAU = 0.2
+PAPER_GM_GAIN = -5.0
+
+STEEL_DENSITY = 7850.0  # kg/m^3
+
+
+def _fail(section: str, name: str, value, rule: str):
+    raise ValueError(f"{section}.{name} = {value!r}: {rule}")
+
+
+def _positive(section, obj, *names):
+    for n in names:
+        v = getattr(obj, n)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            _fail(section, n, v, "must be a finite number > 0")
+
+
+def _nonneg(section, obj, *names):
+    for n in names:
+        v = getattr(obj, n)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+            _fail(section, n, v, "must be a finite number >= 0")
+
+
+def _integer(section, obj, name, minimum):
+    v = getattr(obj, name)
+    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
+        _fail(section, name, v, f"must be an integer >= {minimum}")
+
+
+@dataclass(frozen=True)
+class GearParams:
+    """Planetary gear set (Sec. 2.1, Table 1, eq. (6)).
+
+    Parameters
+    ----------
+    sun_teeth, ring_teeth, planet_teeth : int
+        Teeth counts ns, nr, np [-].  Assembly needs nr = ns + 2 np (eq. (6) with a
+        common module); equal planet spacing needs (ns + nr) / n_planets integer.
+    n_planets : int
+        Number of planets N [-] (the paper's analysis uses one "without loss of
+        generality"; the nominal unit has three).
+    module : float
+        Gear module m [m]; pitch radius r = m n / 2.
+    face_width : float
+        Face width of every gear [m] (sets the disc masses).
+    density : float
+        Material density [kg/m^3] from which the gear inertias follow (solid discs;
+        the ring an annulus 2 m deep; the carrier a plate of radius rs + 2 rp).
+    carrier_thickness : float
+        Carrier plate thickness [m].
+    pressure_angle_deg : float
+        Pressure angle theta [deg] of eqs. (8)-(11); tooth normal force =
+        tangential force / cos(theta).
+    phasing_range_deg : float
+        Mechanical phasing range [crank deg] between the end stops (45 on the bench).
+    """
+
+    sun_teeth: int = 30
+    ring_teeth: int = 60
+    planet_teeth: int = 15
+    n_planets: int = 3
+    module: float = 1.5e-3
+    face_width: float = 8e-3
+    density: float = STEEL_DENSITY
+    carrier_thickness: float = 4e-3
+    pressure_angle_deg: float = 20.0
+    phasing_range_deg: float = 45.0
+
+    def __post_init__(self):
+        s = "gears"
+        _integer(s, self, "sun_teeth", 4)
+        _integer(s, self, "planet_teeth", 4)
+        _integer(s, self, "ring_teeth", 12)
+        _integer(s, self, "n_planets", 1)
+        _positive(s, self, "module", "face_width", "density", "carrier_thickness",
+                  "phasing_range_deg")
+        if self.ring_teeth != self.sun_teeth + 2 * self.planet_teeth:
+            _fail(s, "ring_teeth", self.ring_teeth,
+                  "assembly condition nr = ns + 2 np requires "
+                  f"{self.sun_teeth + 2 * self.planet_teeth}")
+        if (self.sun_teeth + self.ring_teeth) % self.n_planets:
+            _fail(s, "n_planets", self.n_planets,
+                  f"equal planet spacing needs (ns + nr) / N integer; ns + nr = "
+                  f"{self.sun_teeth + self.ring_teeth}")
+        if self.n_planets > 1:
+            # neighbouring planets must not overlap: 2 a sin(pi/N) > 2 (rp + m)
+            a = self.centre_distance
+            if 2 * a * math.sin(math.pi / self.n_planets) <= 2 * (self.planet_radius + self.module):
+                _fail(s, "n_planets", self.n_planets,
+                      "neighbouring planets would overlap (2 a sin(pi/N) <= 2 (rp + m))")
+        if not 0 < self.pressure_angle_deg < 45:
+            _fail(s, "pressure_angle_deg", self.pressure_angle_deg, "must be in (0, 45) deg")
+        if self.phasing_range_deg >= 180:
+            _fail(s, "phasing_range_deg", self.phasing_range_deg, "must be < 180 crank deg")
+
+    # -- geometry, eq. (6) --------------------------------------------------
+    @property
+    def sun_radius(self) -> float:
+        """Sun pitch radius rs [m]."""
+        return self.module * self.sun_teeth / 2
+
+    @property
+    def planet_radius(self) -> float:
+        """Planet pitch radius rp [m]."""
+        return self.module * self.planet_teeth / 2
+
+    @property
+    def ring_radius(self) -> float:
+        """Ring pitch radius rr [m] (= rs + 2 rp by the assembly condition)."""
+        return self.module * self.ring_teeth / 2
+
+    @property
+    def centre_distance(self) -> float:
+        """Sun-to-planet centre distance a = rs + rp [m]."""
+        return self.sun_radius + self.planet_radius
+
+    # -- mass properties -----------------------------------------------------
+    def _disc(self, r, w):
+        m = self.density * math.pi * r * r * w
+        return m, 0.5 * m * r * r, m * (3 * r * r + w * w) / 12
+
+    @property
+    def sun_mass_props(self):
+        """(mass [kg], axial inertia [kg m^2], transverse inertia [kg m^2]) of the sun."""
+        return self._disc(self.sun_radius, self.face_width)
+
+    @property
+    def planet_mass_props(self):
+        """(mass, axial, transverse inertia) of one planet (Jp of eq. (10))."""
+        return self._disc(self.planet_radius, self.face_width)
+
+    @property
+    def carrier_mass_props(self):
+        """(mass, axial, transverse inertia) of the carrier plate, pins excluded."""
+        return self._disc(self.sun_radius + 2 * self.planet_radius, self.carrier_thickness)
+
+    @property
+    def ring_mass_props(self):
+        """(mass, axial, transverse inertia) of the ring: annulus rr .. rr + 2 m."""
+        ri, ro, w = self.ring_radius, self.ring_radius + 2 * self.module, self.face_width
+        m = self.density * math.pi * (ro * ro - ri * ri) * w
+        return m, 0.5 * m * (ro * ro + ri * ri), m * (3 * (ro * ro + ri * ri) + w * w) / 12
+
+    @property
+    def k(self) -> float:
+        """Gear-ratio factor k = (nr + ns) / ns of eq. (14) [-]."""
+        return (self.ring_teeth + self.sun_teeth) / self.sun_teeth
+
+
+@dataclass(frozen=True)
+class MotorParams:
+    """EVVT DC motor driving the carrier (eqs. (15)-(20)).
+
+    Parameters
+    ----------
+    resistance : float
+        Armature resistance Rm [Ohm].
+    torque_constant : float
+        Torque constant Ks = back-EMF constant Km [N m/A = V s/rad].
+    inductance : float
+        Armature inductance Lm [H]; 0 gives the approximation of (19)-(20) used by (33).
+    rotor_inertia : float
+        Motor rotor inertia [kg m^2], the carrier joint's armature.
+    damping : float
+        Viscous damping of the motor bearings on the absolute carrier speed [N m s/rad].
+    voltage_limit : float
+        Supply voltage limit [V] of the drive (the governor's output saturates here).
+    """
+
+    resistance: float = 7.4074e-4
+    torque_constant: float = 0.02
+    inductance: float = 0.0
+    rotor_inertia: float = 0.1194
+    damping: float = 0.046
+    voltage_limit: float = 12.0
+
+    def __post_init__(self):
+        s = "motor"
+        _positive(s, self, "resistance", "torque_constant", "voltage_limit", "rotor_inertia")
+        _nonneg(s, self, "inductance", "damping")
+
+
+@dataclass(frozen=True)
+class GovernorParams:
+    """Local motor speed governor, eq. (35): Kmotor(s) = kp + ki/s + kd s / (tau s + 1).
+
+    It acts on the carrier speed error [rad/s] and outputs the motor voltage [V].
+
+    Parameters
+    ----------
+    enabled : bool
+        False: no governor; the motor is commanded by voltage directly (as in (18)).
+    kp : float
+        Proportional gain [V per rad/s].
+    ki : float
+        Integral gain [V per rad].
+    kd : float
+        Derivative gain [V per rad/s^2].
+    derivative_tau : float
+        Derivative filter time constant [s].
+    anti_windup : bool
+        Stop integrating while the voltage is saturated in the direction of the error
+        (not in the paper, which never saturates; matters for the oil study).
+    """
+
+    enabled: bool = True
+    kp: float = 1.0
+    ki: float = 0.1
+    kd: float = 0.05
+    derivative_tau: float = 0.01
+    anti_windup: bool = True
+
+    def __post_init__(self):
+        s = "governor"
+        _positive(s, self, "derivative_tau")
+        _nonneg(s, self, "kp", "ki", "kd")
+        if self.kp + self.kd / self.derivative_tau <= 0:
+            _fail(s, "kp", self.kp, "kp + kd/derivative_tau must be > 0")
+
+
+@dataclass(frozen=True)
+class EngineParams:
+    """Crank drive of the ring (Sec. 2.1): the ring turns at half crank speed.
+
+    Parameters
+    ----------
+    rpm : float
+        Default engine speed [rpm].
+    ring_servo_gain : float
+        Gain of the velocity servo that holds the ring speed [N m s/rad]; large, so the
+        ring's dynamics are negligible as in the paper.
+    ring_armature : float
+        Crank-train inertia reflected to the ring [kg m^2].
+    """
+
+    rpm: float = 1500.0
+    ring_servo_gain: float = 1e4
+    ring_armature: float = 1.0
+
+    def __post_init__(self):
+        s = "engine"
+        _positive(s, self, "rpm", "ring_servo_gain", "ring_armature")
+        if self.rpm > 20000:
+            _fail(s, "rpm", self.rpm, "must be <= 20000 rpm")
+
+
+@dataclass(frozen=True)
+class CamLoadParams:
+    """Cam torque load on the sun (Fig. 5): friction + cam-profile sinusoid + valve-spring
+    preload steps per valve event, N cylinders 720/N crank deg apart, intake and exhaust.
+
+    Defaults are engineering estimates for a passenger-car camshaft, derived in
+    ``evvt_mj/camtorque.py`` (valve-spring preload about 250 N, lift about 10 mm over a
+    120 cam-deg lobe, camshaft friction about 1 N m); not measured values.
+
+    Parameters
+    ----------
+    enabled : bool
+        Apply the cam load.
+    n_cylinders : int
+        Number of cylinders [-], firing 720/N crank deg apart.
+    friction_torque : float
+        Constant friction torque of the whole camshaft [N m].
+    lobe_amplitude : float
+        Amplitude of the sinusoid across one valve event [N m].
+    preload_torque : float
+        Valve-spring preload torque step [N m]: +P while the valve opens, -P while it
+        closes.
+    lobe_duration_deg : float
+        Valve-event duration [crank deg].
+    intake_centre_deg, exhaust_centre_deg : float
+        Lobe centre lines [crank deg after cylinder 1 firing TDC, camshaft at phase 0].
+    valves_intake, valves_exhaust : int
+        Valves per cylinder actuated by each lobe's event on this camshaft [-].
+    """
+
+    enabled: bool = True
+    n_cylinders: int = 4
+    friction_torque: float = 1.0
+    lobe_amplitude: float = 2.5
+    preload_torque: float = 2.0
+    lobe_duration_deg: float = 240.0
+    intake_centre_deg: float = 470.0
+    exhaust_centre_deg: float = 250.0
+    valves_intake: int = 1
+    valves_exhaust: int = 1
+
+    def __post_init__(self):
+        s = "cam"
+        _integer(s, self, "n_cylinders", 1)
+        _integer(s, self, "valves_intake", 0)
+        _integer(s, self, "valves_exhaust", 0)
+        _nonneg(s, self, "friction_torque", "lobe_amplitude", "preload_torque")
+        _positive(s, self, "lobe_duration_deg")
+        if self.lobe_duration_deg >= 720:
+            _fail(s, "lobe_duration_deg", self.lobe_duration_deg, "must be < 720 crank deg")
+        if 2 * self.n_cylinders * max(self.valves_intake, self.valves_exhaust) > 64:
+            _fail(s, "n_cylinders", self.n_cylinders, "at most 64 valve events per cycle")
+
+
+@dataclass(frozen=True)
+class OilParams:
+    """Engine oil in the gear set (SPEC.md Sec. 7.4; ``evvt_mj.oil``).
+
+    The viscosity follows from grade and temperature (ASTM D341); each oil film is a
+    journal bearing whose Petroff damping b = 2 pi mu r^3 L / c acts on the relative
+    motion across it: planet pins (planet vs carrier), camshaft nose in the ring hub
+    (sun vs ring), carrier bearing in the ring (carrier vs ring).
+
+    Parameters
+    ----------
+    enabled : bool
+        Apply the oil damping.
+    grade : str
+        Oil grade, a key of ``evvt_mj.oil.GRADES``.
+    temperature_c : float
+        Oil temperature [deg C].
+    pin_radius, pin_length, pin_clearance : float
+        Planet pin journal [m].
+    sun_radius, sun_length, sun_clearance : float
+        Camshaft-nose journal in the ring hub [m].
+    carrier_radius, carrier_length, carrier_clearance : float
+        Carrier journal in the ring [m].
+    drag_scale : float
+        Multiplier on every Petroff coefficient [-] (the bench calibration).
+    """
+
+    enabled: bool = True
+    grade: str = "5W-20"
+    temperature_c: float = 25.0
+    pin_radius: float = 4e-3
+    pin_length: float = 8e-3
+    pin_clearance: float = 10e-6
+    sun_radius: float = 20e-3
+    sun_length: float = 10e-3
+    sun_clearance: float = 30e-6
+    carrier_radius: float = 10e-3
+    carrier_length: float = 8e-3
+    carrier_clearance: float = 20e-6
+    drag_scale: float = 1.0
+
+    def __post_init__(self):
+        from .oil import GRADES
+        s = "oil"
+        if self.grade not in GRADES:
+            _fail(s, "grade", self.grade, f"must be one of {sorted(GRADES)}")
+        _positive(s, self, "pin_radius", "pin_length", "pin_clearance", "sun_radius",
+                  "sun_length", "sun_clearance", "carrier_radius", "carrier_length",
+                  "carrier_clearance")
+        _nonneg(s, self, "drag_scale")
+        if not -40 <= self.temperature_c <= 200:
+            _fail(s, "temperature_c", self.temperature_c,
+                  "must be within -40 .. 200 deg C (range of ASTM D341 use here)")
+
+
+@dataclass(frozen=True)
+class SolverParams:
+    """MuJoCo solver settings.
+
+    Parameters
+    ----------
+    timestep : float
+        Physics step dt [s]; 1e-4 from the convergence study.
+    mesh_timeconst : float
+        solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
+        refsafe floor).
+    mesh_impedance : float
+        solimp dmin = dmax of the mesh equalities [-], in (0, 1).
+    stop_timeconst : float
+        solref time constant of the end stops [s]; 0 means 2 dt.
+    iterations : int
+        Newton iterations per step.
+    """
+
+    timestep: float = 1e-4
+    mesh_timeconst: float = 0.0
+    mesh_impedance: float = 0.9999
+    stop_timeconst: float = 0.0
+    iterations: int = 50
+
+    def __post_init__(self):
+        s = "solver"
+        _positive(s, self, "timestep")
+        _nonneg(s, self, "mesh_timeconst", "stop_timeconst")
+        if self.timestep > 5e-3:
+            _fail(s, "timestep", self.timestep, "must be <= 5e-3 s (the 5 ms control period)")
+        if not 0 < self.mesh_impedance < 1:
+            _fail(s, "mesh_impedance", self.mesh_impedance, "must be in (0, 1)")
+        _integer(s, self, "iterations", 1)
+
+
+@dataclass(frozen=True)
+class EVVTParams:
+    """All parameters of one EVVT model; see :func:`paper` for the nominal preset."""
+
+    gears: GearParams = field(default_factory=GearParams)
+    motor: MotorParams = field(default_factory=MotorParams)
+    governor: GovernorParams = field(default_factory=GovernorParams)
+    engine: EngineParams = field(default_factory=EngineParams)
+    cam: CamLoadParams = field(default_factory=CamLoadParams)
+    oil: OilParams = field(default_factory=OilParams)
+    solver: SolverParams = field(default_factory=SolverParams)
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, _GROUPS[f.name]):
+                _fail("params", f.name, v, f"must be a {_GROUPS[f.name].__name__}")
+
+    def replace(self, **groups) -> "EVVTParams":
+        """Copy with whole groups, or fields as ``group__field=value``, replaced.
+
+        >>> p = paper().replace(gears__n_planets=1, oil__temperature_c=90.0)
+        """
+        plain = {k: v for k, v in groups.items() if "__" not in k}
+        nested: dict[str, dict] = {}
+        for k, v in groups.items():
+            if "__" in k:
+                g, f = k.split("__", 1)
+                nested.setdefault(g, {})[f] = v
+        for g, kw in nested.items():
+            if g not in _GROUPS:
+                raise ValueError(f"params.{g}: unknown parameter group; one of {sorted(_GROUPS)}")
+            base = plain.get(g, getattr(self, g))
+            names = {f.name for f in fields(base)}
+            for f in kw:
+                if f not in names:
+                    raise ValueError(f"{g}.{f}: unknown field; one of {sorted(names)}")
+            plain[g] = replace(base, **kw)
+        return dataclasses.replace(self, **plain)
+
+    def as_dict(self) -> dict:
+        """Nested plain dict of every field (for JSON reports)."""
+        return dataclasses.asdict(self)
+
+
+_GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
+           "engine": EngineParams, "cam": CamLoadParams, "oil": OilParams,
+           "solver": SolverParams}
+
+
+def paper(**overrides) -> EVVTParams:
+    """The paper's simulation-study preset (Sec. 3.2, Table 1, eqs. (33)-(35)).
+
+    Gears, motor constants, oil and solver take their defaults; the motor rotor inertia
+    and bearing damping are then solved so that, with the gears' reflected inertia and
+    the oil's reflected damping of this parameter set, the carrier sees
+
+    * J = Jc + Jgears = 0.12 kg m^2  (from tau = 0.2 s in (33)-(34)), and
+    * B + Ks Km / Rm = 0.6 N m s/rad (from the DC gains 45 and -5 with k = 3),
+
+    with Ks / Rm = 27 N m/V (45 x 0.6).  These are the values the paper's transfer
+    functions imply when speed is in rad/s and torque in N m; they are implausible for
+    a real EVVT (rotor inertia about 1000 times, motor resistance about 1/1000 of a
+    production unit's) but reproduce (33) and (34) exactly, as required.
+
+    Parameters
+    ----------
+    **overrides
+        ``group__field=value`` applied before the motor is solved (e.g.
+        ``gears__n_planets=1``).
+
+    Returns
+    -------
+    EVVTParams
+    """
+    from .analytic import reflected_damping, reflected_inertia
+
+    p = EVVTParams().replace(**overrides) if overrides else EVVTParams()
+    k = p.gears.k
+    # DC gains: Ge0 = (K/R) / Beff = 45, Gm0 = -k / Beff = -5  ->  Beff = k / 5
+    b_total = k / -PAPER_GM_GAIN
+    j_total = PAPER_GE_TAU * b_total
+    k_over_r = PAPER_GE_GAIN * b_total
+    K = p.motor.torque_constant
+    R = K / k_over_r
+    j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]
+    b_fixed = K * K / R + reflected_damping(p)
+    if j_total <= j_fixed or b_total <= b_fixed:
+        raise ValueError(
+            f"paper preset: motor.torque_constant = {K!r}: the gears and oil already exceed "
+            f"the inertia {j_total} kg m^2 or damping {b_total} N m s/rad implied by (33)-(34)")
+    motor = replace(p.motor, resistance=R, rotor_inertia=j_total - j_fixed,
+                    damping=b_total - b_fixed)
+    return dataclasses.replace(p, motor=motor)

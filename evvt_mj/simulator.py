@@ -1,0 +1,304 @@
+# evvt_mj.simulator: reset, advance and record the MuJoCo EVVT model.
+"""The simulator core.
+
+Units of the public API follow the paper: cam phase in crank degrees, engine speed in
+rpm, the carrier speed command in degrees per second (the unit in which (40) maps the
+command to crank-degree phase).  Shaft speeds are reported in rad/s, torques in N m.
+
+Per physics step nothing runs in Python: the governor (35) is MuJoCo's dcmotor plus the
+C control callback, the cam torque the C passive callback, the oil damping native joint
+and tendon damping, the ring drive a native velocity servo.  Python acts once per
+control period (``mj_step(m, d, nstep=k)`` between updates).
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+from .camtorque import c_arguments, cam_torque
+from .governor import hold_integral, motor_controller
+from .model import ModelIndex, build_model, home_state
+from .native import Installed
+from .params import EVVTParams, paper
+from .trajectory import COLUMNS, Trajectory
+
+__all__ = ["Simulator", "rpm_to_ring_speed"]
+
+# userdata layout shared with evvt_mj/_native.c
+UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM = range(7)
+
+
+def rpm_to_ring_speed(rpm: float) -> float:
+    """Ring speed [rad/s] at an engine speed [rpm]: half crank speed (Sec. 2.1)."""
+    return rpm * 2.0 * math.pi / 60.0 / 2.0
+
+
+class Simulator:
+    """One EVVT model and its state.
+
+    Parameters
+    ----------
+    params : EVVTParams, optional
+        Default :func:`evvt_mj.params.paper`.
+    teeth : bool
+        Build visual teeth (no effect on the physics).
+
+    Examples
+    --------
+    >>> sim = Simulator()
+    >>> sim.reset(phase_deg=10.0, rpm=1500.0)
+    >>> traj = sim.run(1.0, command_deg_s=sim.ring_speed_deg_s() + 5.0)
+    """
+
+    def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
+        self.params = paper() if params is None else params
+        self.model = build_model(self.params, teeth=teeth)
+        self.data = mujoco.MjData(self.model)
+        self.idx = ModelIndex.of(self.model)
+        m, p = self.model, self.params
+        self._ctl = motor_controller(p)
+        self._clock = int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "time")])
+        self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
+                      for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
+                                "motor_torque")}
+        g = p.governor
+        cam, lobes = c_arguments(p.cam)
+        self._install = Installed(
+            self.data, self._clock,
+            idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
+                 self.idx.motor_ctrl + 1],
+            gov=[g.kp, g.ki, g.kd, g.derivative_tau, p.motor.voltage_limit,
+                 self._ctl.vel_frac, self._ctl.ff_gain],
+            gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
+            cam=cam, lobes=lobes)
+        self.reset()
+
+    # -- state ------------------------------------------------------------------
+    def reset(self, phase_deg: float | None = None, rpm: float | None = None) -> None:
+        """Put the actuator in a held state.
+
+        Parameters
+        ----------
+        phase_deg : float, optional
+            Cam phase [crank deg], within the phasing range; default mid-range.
+        rpm : float, optional
+            Engine speed [rpm]; default ``params.engine.rpm``.  The ring turns at half
+            this speed and the carrier with it; the governor's integral is preloaded so
+            that it holds that speed against the mean cam torque.
+        """
+        p = self.params
+        rng = p.gears.phasing_range_deg
+        phase = rng / 2 if phase_deg is None else float(phase_deg)
+        rpm = p.engine.rpm if rpm is None else float(rpm)
+        if not 0.0 <= phase <= rng:
+            raise ValueError(f"phase_deg = {phase!r}: must be within the phasing range 0 .. {rng} crank deg")
+        if not 0.0 < rpm <= 20000:
+            raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        qpos, qvel = home_state(p, phase, rpm)
+        for name, q in qpos.items():
+            j = m.joint(name)
+            d.qpos[m.jnt_qposadr[j.id]] = q
+            d.qvel[m.jnt_dofadr[j.id]] = qvel[name]
+        wr = rpm_to_ring_speed(rpm)
+        d.ctrl[self.idx.ring_ctrl] = wr
+        self._rpm = rpm
+        ud = d.userdata
+        ud[:] = 0.0
+        mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
+        if p.governor.enabled:
+            ud[UD_CMD] = wr
+            ud[UD_INT] = hold_integral(p, wr, mean_load)
+        else:
+            K, R = p.motor.torque_constant, p.motor.resistance
+            d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (p.motor.damping * wr + p.gears.k * mean_load)
+        self.reference_deg = math.nan
+        self.forward()
+
+    def forward(self) -> None:
+        """mj_forward with the callbacks installed: every recorded quantity (governor
+        state, cam torque, forces) then refers to the current time."""
+        with self.installed():
+            mujoco.mj_forward(self.model, self.data)
+
+    @contextlib.contextmanager
+    def installed(self):
+        """Keep this simulator's C callbacks installed for a block of calls (nested use
+        is free); they are removed on exit, also on error."""
+        if self._install.active:
+            yield self
+            return
+        with self._install:
+            yield self
+
+    # -- inputs ------------------------------------------------------------------
+    def set_command(self, command_deg_s: float) -> None:
+        """Carrier speed command [deg/s] for the governor (35) (held until changed)."""
+        if not self.params.governor.enabled:
+            raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
+        self.data.userdata[UD_CMD] = math.radians(command_deg_s)
+
+    def set_voltage(self, volts: float) -> None:
+        """Motor terminal voltage [V] (only with the governor off; clamped to the limit)."""
+        if self.params.governor.enabled:
+            raise RuntimeError("governor.enabled is True: command the speed with set_command()")
+        self.data.ctrl[self.idx.motor_ctrl] = volts
+
+    def set_engine_speed(self, rpm: float) -> None:
+        """Engine speed [rpm]: the ring is driven at half this speed."""
+        if not 0.0 < rpm <= 20000:
+            raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+        self._rpm = float(rpm)
+        self.data.ctrl[self.idx.ring_ctrl] = rpm_to_ring_speed(rpm)
+
+    def set_cam_torque_extra(self, torque_nm: float) -> None:
+        """A constant extra torque [N m] loading the sun (test input for Gm, eq. (20));
+        applied as a native generalised force, outside the cam profile."""
+        self.data.qfrc_applied[self.idx.sun_dof] = -torque_nm
+
+    # -- stepping ---------------------------------------------------------------
+    def step(self, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
+        quantities (one mj_forward)."""
+        if nstep < 0:
+            raise ValueError(f"nstep = {nstep!r}: must be >= 0")
+        with self.installed():
+            if nstep:
+                mujoco.mj_step(self.model, self.data, nstep=int(nstep))
+            mujoco.mj_forward(self.model, self.data)
+
+    def advance(self, duration_s: float) -> None:
+        """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
+        self.step(self.steps_in(duration_s))
+
+    def steps_in(self, duration_s: float) -> int:
+        """Whole physics steps in ``duration_s`` [s]."""
+        if duration_s < 0:
+            raise ValueError(f"duration_s = {duration_s!r}: must be >= 0")
+        return int(round(duration_s / self.model.opt.timestep))
+
+    def run(self, duration_s: float, command_deg_s: float | Callable | None = None,
+            voltage_v: float | Callable | None = None, period_s: float = 5e-3,
+            reference_deg: Callable | None = None) -> Trajectory:
+        """Run for ``duration_s`` [s], updating the input every ``period_s`` [s] with a
+        zero-order hold, and record one sample per period (plus the initial state).
+
+        ``command_deg_s`` (governor on) or ``voltage_v`` (governor off) is a constant or
+        a function ``f(t_s, sim)``; ``reference_deg`` an optional function of time that
+        is recorded alongside.
+        """
+        k = self.steps_in(period_s)
+        if k < 1:
+            raise ValueError(f"period_s = {period_s!r}: shorter than the timestep")
+        n = self.steps_in(duration_s) // k
+        cols = {c: np.empty(n + 1) for c in COLUMNS}
+        with self.installed():
+            self._record(cols, 0, reference_deg)
+            for i in range(n):
+                t = self.data.time
+                if command_deg_s is not None:
+                    self.set_command(command_deg_s(t, self) if callable(command_deg_s) else command_deg_s)
+                if voltage_v is not None:
+                    self.set_voltage(voltage_v(t, self) if callable(voltage_v) else voltage_v)
+                mujoco.mj_step(self.model, self.data, nstep=k)
+                mujoco.mj_forward(self.model, self.data)
+                self._record(cols, i + 1, reference_deg)
+        return Trajectory(cols, meta={"params": self.params.as_dict(), "period_s": period_s,
+                                      "timestep_s": self.model.opt.timestep})
+
+    def _record(self, cols, i, reference):
+        cols["t_s"][i] = self.data.time
+        cols["crank_deg"][i] = self.crank_angle_deg()
+        cols["phase_deg"][i] = self.phase_deg()
+        cols["reference_deg"][i] = reference(self.data.time) if reference else math.nan
+        cols["ring_speed_rad_s"][i] = self.ring_speed()
+        cols["carrier_speed_rad_s"][i] = self.carrier_speed()
+        cols["sun_speed_rad_s"][i] = self.sun_speed()
+        cols["command_deg_s"][i] = (math.degrees(self.data.userdata[UD_CMD])
+                                    if self.params.governor.enabled else math.nan)
+        cols["motor_voltage_v"][i] = self.motor_voltage()
+        cols["motor_current_a"][i] = self.motor_current()
+        cols["cam_torque_nm"][i] = self.cam_torque()
+
+    # -- named accessors ------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulation time [s]."""
+        return float(self.data.time)
+
+    def _s(self, name):
+        return float(self.data.sensordata[self._sens[name]])
+
+    def phase_deg(self) -> float:
+        """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop."""
+        return math.degrees(self._s("phase")) * 2.0
+
+    def crank_angle_deg(self) -> float:
+        """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
+        return math.degrees(self._s("ring_angle")) * 2.0
+
+    def ring_speed(self) -> float:
+        """Ring speed [rad/s]."""
+        return self._s("ring_speed")
+
+    def carrier_speed(self) -> float:
+        """Carrier (motor shaft) speed [rad/s]."""
+        return self._s("carrier_speed")
+
+    def sun_speed(self) -> float:
+        """Sun (camshaft) speed [rad/s]."""
+        return self._s("sun_speed")
+
+    def ring_speed_deg_s(self) -> float:
+        """Ring speed [deg/s], the unit of the carrier speed command."""
+        return math.degrees(self.ring_speed())
+
+    def engine_rpm(self) -> float:
+        """Commanded engine speed [rpm]."""
+        return self._rpm
+
+    def motor_current(self) -> float:
+        """Motor current [A] = motor torque / K."""
+        return self._s("motor_torque") / self.params.motor.torque_constant
+
+    def motor_voltage(self) -> float:
+        """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
+        voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
+        voltage clamped (governor off)."""
+        p, d = self.params, self.data
+        K, R, vmax = p.motor.torque_constant, p.motor.resistance, p.motor.voltage_limit
+        c = d.ctrl[self.idx.motor_ctrl]
+        if not p.governor.enabled:
+            return float(np.clip(c, -vmax, vmax))
+        w = self.carrier_speed()
+        kdm = self._ctl.controller[2]
+        tau_c = kdm * (c - w) + d.ctrl[self.idx.motor_ctrl + 1]
+        return float(np.clip(R / K * tau_c + K * w, -vmax, vmax))
+
+    def cam_torque(self) -> float:
+        """Cam torque load on the sun [N m] at the current state (Fig. 5)."""
+        if not self.params.cam.enabled:
+            return 0.0
+        return float(self.data.userdata[UD_CAM])
+
+    def cam_torque_profile(self, cam_angle_deg):
+        """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""
+        return cam_torque(cam_angle_deg, self.params.cam)
+
+    def tooth_forces(self) -> np.ndarray:
+        """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):
+        (sun-planet, planet-ring).  The mesh tendons are pitch-arc lengths, so each
+        equality's constraint force is the tangential force; the normal tooth force of
+        eqs. (8)-(11) is this / cos(pressure angle)."""
+        d = self.data
+        out = np.zeros((len(self.idx.mesh_eq), 2))
+        ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
+               if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY}
+        for i, (a, b) in enumerate(self.idx.mesh_eq):
+            out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
+        return out
