@@ -25,8 +25,9 @@
 -->
 <mujoco model="evvt">
   <compiler angle="radian" autolimits="true"/>
-  <!-- dt = 1e-4 s: from the timestep convergence study (tests/test_convergence.py). -->
-  <option timestep="1e-4" integrator="implicitfast" solver="Newton" iterations="50"
+  <!-- dt = 2.5e-5 s: from the timestep convergence study (evvt validate): the governor
+       loop (35) has a pole near 1439 rad/s that dt = 1e-4 s resolves to only 2 %. -->
+  <option timestep="2.5e-5" integrator="implicitfast" solver="Newton" iterations="50"
           tolerance="1e-12" gravity="0 0 0"/>
   <!-- userdata: governor state written by evvt_mj's control callback
        [speed command rad/s, integral rad, derivative filter rad/s, last error rad/s,
@@ -57,10 +58,11 @@
       <geom type="box" rgba="0.95 0.1 0.1 1" group="2"/>
     </default>
     <!-- Gear meshes: near-rigid tooth contact.  solref timeconst = 2 dt (the refsafe
-         floor) and solimp 0.9999 keep the measured violation below 1e-6 rad under the
-         cam load (tests/test_model.py::test_mesh_violation_bound). -->
+         floor) and solimp 0.9999 (MuJoCo's maximum) keep the measured violation below 1e-7 m
+         of pitch arc under the
+         cam load (evvt validate, "mesh compliance"). -->
     <default class="mesh">
-      <equality solref="0.0002 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+      <equality solref="5e-5 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
     </default>
   </default>
 
@@ -71,7 +73,7 @@
     <!-- Ring gear, 60 internal teeth, pitch radius rr = m nr / 2 = 45 mm (eq. 6). -->
     <body name="ring" childclass="ring">
       <joint name="ring" armature="1" damping="0"/>
-      <inertial pos="0 0 0" mass="0.268" diaginertia="3.63e-4 3.63e-4 6.20e-4"/>
+      <inertial pos="0 0 0" mass="0.05504" diaginertia="5.987e-5 5.987e-5 1.1914e-4"/>
       <geom name="ring_plate" size="0.0525 0.002" pos="0 0 -0.009"/>
       <geom name="ring_marker" class="marker" size="0.003 0.0015 0.0045" pos="0 0.049 0"/>
     </body>
@@ -79,7 +81,7 @@
     <!-- Carrier = EVVT motor shaft; armature = motor rotor inertia (Sec. 4 of SPEC.md:
          (33)-(34) imply J = Jc + Jgears = 0.12 kg m^2, far above a real EVVT's). -->
     <body name="carrier" childclass="carrier">
-      <joint name="carrier" armature="0.11944" damping="0.0464"/>
+      <joint name="carrier" armature="0.119442" damping="0.04602"/>
       <inertial pos="0 0 0" mass="0.1998" diaginertia="1.01e-4 1.01e-4 2.02e-4"/>
       <geom name="carrier_plate" size="0.045 0.002" pos="0 0 -0.006"/>
       <!-- Planets at the pitch-circle distance a = rs + rp = 33.75 mm, 120 deg apart:
@@ -119,7 +121,7 @@
          is the 45 crank-deg mechanical phasing range (end stops); 0 = most retarded.
          Damping: oil film between the camshaft nose and the ring hub. -->
     <fixed name="phase" range="0 0.392699" damping="1.39e-3"
-           solreflimit="0.0002 1" solimplimit="0.99 0.9999 0.001 0.5 2">
+           solreflimit="5e-5 1" solimplimit="0.99 0.9999 0.001 0.5 2">
       <joint joint="sun" coef="1"/>
       <joint joint="ring" coef="-1"/>
     </fixed>
@@ -195,7 +197,11 @@
   </sensor>
 
   <keyframe>
-    <!-- Held at 1500 rpm crank (ring 78.54 rad/s), mid range phase. -->
-    <key name="home" qvel="78.5398 78.5398 0 0 0 78.5398" ctrl="78.5398 0 0"/>
+    <!-- Held at 1500 rpm crank (ring 78.54 rad/s), mid-range phase 22.5 crank deg:
+         sun - ring = 0.19635 cam rad = k (carrier - ring), planets -(nr/np) carrier.
+         ctrl: ring speed; motor vel = (6/6.02) x 78.54; motor ff = (K/R) x 1.8157 V, the
+         governor's hold voltage against the 1 N m mean cam friction. -->
+    <key name="home" qpos="0 0.06545 -0.2618 -0.2618 -0.2618 0.19635"
+         qvel="78.5398 78.5398 0 0 0 78.5398" ctrl="78.5398 78.2789 49.02"/>
   </keyframe>
 </mujoco>

@@ -1,0 +1,67 @@
+"""Model file and builder: loads on its own, the builder edits it faithfully, export."""
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from evvt_mj.model import build_model, export_model, model_path
+from evvt_mj.params import paper
+
+
+def test_xml_loads_on_its_own_and_steps_without_warnings():
+    m = mujoco.MjModel.from_xml_path(str(model_path()))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        d.ctrl[:] = m.key_ctrl[0] * (1 + 0.01 * rng.standard_normal(m.nu))
+        mujoco.mj_step(m, d, nstep=10)
+    assert not any(w.number for w in d.warning)
+    names = [m.body(i).name for i in range(m.nbody)]
+    assert {"ring", "carrier", "sun"} <= set(names)
+    assert sum(n.startswith("planet") for n in names) == 3
+    # keyframe is a consistent held state at 22.5 crank deg
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    assert 2 * math.degrees(d.sensor("phase").data[0]) == pytest.approx(22.5, abs=1e-3)
+
+
+def test_builder_matches_the_xml_for_the_paper_preset():
+    a = mujoco.MjModel.from_xml_path(str(model_path()))
+    b = build_model(paper(), teeth=False)
+    for attr in ("nbody", "njnt", "neq", "ntendon", "nu", "nsensor"):
+        assert getattr(a, attr) == getattr(b, attr), attr
+    for attr in ("body_mass", "dof_armature", "dof_damping", "tendon_damping", "eq_solref",
+                 "actuator_gainprm", "body_pos", "wrap_prm"):
+        np.testing.assert_allclose(getattr(a, attr), getattr(b, attr), rtol=5e-3, atol=1e-8,
+                                   err_msg=attr)
+    assert a.opt.timestep == b.opt.timestep
+
+
+@pytest.mark.parametrize("kw", [dict(), dict(gears__sun_teeth=24, gears__ring_teeth=72,
+                                             gears__planet_teeth=24),
+                                dict(gears__n_planets=1), dict(gears__n_planets=5)])
+def test_any_planet_count_and_teeth(kw):
+    p = paper(**kw)
+    m = build_model(p)
+    g = p.gears
+    assert m.neq == 2 * g.n_planets
+    teeth = [m.geom(i).name for i in range(m.ngeom) if "tooth" in m.geom(i).name]
+    assert len(teeth) == g.sun_teeth + g.ring_teeth + g.n_planets * g.planet_teeth
+    pl = m.body("planet_0")
+    assert np.linalg.norm(m.body_pos[pl.id]) == pytest.approx(g.centre_distance)
+
+
+def test_export_roundtrip(tmp_path):
+    out = export_model(tmp_path / "sub" / "evvt_24.xml",
+                       paper(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24))
+    m = mujoco.MjModel.from_xml_path(str(out))
+    assert m.neq == 6
+    assert not list(tmp_path.glob("sub/*.tmp"))
+
+
+def test_bad_params_build_nothing(tmp_path):
+    with pytest.raises(ValueError, match="gears.ring_teeth"):
+        export_model(tmp_path / "x.xml", paper(gears__ring_teeth=61))
+    assert not list(tmp_path.iterdir())

@@ -1,0 +1,36 @@
+"""Oil viscosity (ASTM D341) against the worked numbers of shared/notes/oil.md (1 %)."""
+import pytest
+
+from evvt_mj import oil
+
+
+@pytest.mark.parametrize("grade, temp, mpas", [
+    ("5W-20", 25.0, 82.8), ("5W-20", 90.0, 8.4), ("5W-20", -10.0, 864.0),
+    ("SAE 30", 25.0, 212.0), ("SAE 30", 90.0, 12.8), ("SAE 30", -10.0, 4326.0),
+])
+def test_worked_numbers(grade, temp, mpas):
+    assert oil.dynamic_viscosity(grade, temp) * 1e3 == pytest.approx(mpas, rel=0.01)
+
+
+def test_grade_table_points_are_reproduced():
+    for name, g in oil.GRADES.items():
+        assert oil.kinematic_viscosity(name, 40.0) == pytest.approx(g.kv40, rel=1e-9)
+        assert oil.kinematic_viscosity(name, 100.0) == pytest.approx(g.kv100, rel=1e-9)
+
+
+def test_ratio_at_25c():
+    r = oil.dynamic_viscosity("SAE 30", 25.0) / oil.dynamic_viscosity("5W-20", 25.0)
+    assert r == pytest.approx(2.56, rel=0.01)
+
+
+def test_petroff_units_and_scaling():
+    b = oil.petroff_damping(0.1, 0.01, 0.01, 1e-5)      # Pa s, m, m, m
+    assert b == pytest.approx(2 * 3.141592653589793 * 0.1 * 1e-6 * 0.01 / 1e-5)
+    assert oil.petroff_damping(0.2, 0.01, 0.01, 1e-5) == pytest.approx(2 * b)
+    with pytest.raises(ValueError, match="clearance"):
+        oil.petroff_damping(0.1, 0.01, 0.01, 0.0)
+
+
+def test_unknown_grade():
+    with pytest.raises(ValueError, match="unknown oil grade"):
+        oil.dynamic_viscosity("SAE 99", 25.0)

@@ -1,0 +1,70 @@
+"""Parameter validation: a bad value names the field, the value and the rule."""
+import math
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from evvt_mj import analytic
+from evvt_mj.params import (CamLoadParams, EVVTParams, GearParams, MotorParams, OilParams,
+                            SolverParams, paper)
+
+
+@pytest.mark.parametrize("kw, field, rule", [
+    (dict(ring_teeth=59), "gears.ring_teeth", "nr = ns + 2 np"),
+    (dict(n_planets=4), "gears.n_planets", "(ns + nr) / N integer"),
+    (dict(n_planets=9), "gears.n_planets", "overlap"),
+    (dict(module=-1.0), "gears.module", "> 0"),
+    (dict(sun_teeth=2.5), "gears.sun_teeth", "integer"),
+])
+def test_gear_errors(kw, field, rule):
+    with pytest.raises(ValueError) as e:
+        GearParams(**kw)
+    msg = str(e.value)
+    assert msg.startswith(field) and rule in msg and repr(list(kw.values())[0]) in msg
+
+
+@pytest.mark.parametrize("cls, kw, field", [
+    (MotorParams, dict(resistance=0.0), "motor.resistance"),
+    (MotorParams, dict(rotor_inertia=-1.0), "motor.rotor_inertia"),
+    (SolverParams, dict(timestep=0.0), "solver.timestep"),
+    (SolverParams, dict(timestep=math.nan), "solver.timestep"),
+    (OilParams, dict(grade="SAE 99"), "oil.grade"),
+    (CamLoadParams, dict(lobe_duration_deg=800.0), "cam.lobe_duration_deg"),
+])
+def test_other_errors(cls, kw, field):
+    with pytest.raises(ValueError, match=field.replace(".", r"\.")):
+        cls(**kw)
+
+
+def test_replace_names_unknown_fields():
+    with pytest.raises(ValueError, match=r"gears\.teeth: unknown field"):
+        paper().replace(gears__teeth=3)
+    with pytest.raises(ValueError, match=r"params\.gear: unknown parameter group"):
+        paper().replace(gear__sun_teeth=3)
+
+
+def test_paper_preset_implied_values():
+    """SPEC.md Sec. 4: J = 0.12 kg m^2, B + Ks Km / Rm = 0.6 N m s/rad, Ks/Rm = 27."""
+    p = paper()
+    K, R = p.motor.torque_constant, p.motor.resistance
+    assert analytic.total_inertia(p) == pytest.approx(0.12, rel=1e-12)
+    assert analytic.mechanical_damping(p) + K * K / R == pytest.approx(0.6, rel=1e-12)
+    assert K / R == pytest.approx(27.0, rel=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(ns=st.integers(8, 60), np_=st.integers(8, 40), n=st.integers(1, 6))
+def test_assembly_rules_hold_for_every_valid_gear_set(ns, np_, n):
+    nr = ns + 2 * np_
+    try:
+        g = GearParams(sun_teeth=ns, ring_teeth=nr, planet_teeth=np_, n_planets=n)
+    except ValueError as e:
+        assert "gears." in str(e)
+        return
+    assert (ns + nr) % n == 0
+    assert g.ring_radius == pytest.approx(g.sun_radius + 2 * g.planet_radius)
+
+
+def test_groups_are_type_checked():
+    with pytest.raises(ValueError, match=r"params\.gears"):
+        EVVTParams(gears=MotorParams())

@@ -1,0 +1,108 @@
+"""Simulator core: reset, hold, callbacks lifecycle, two simulators, records."""
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from evvt_mj import native
+from evvt_mj.params import paper
+from evvt_mj.simulator import Simulator
+from evvt_mj.trajectory import COLUMNS, Trajectory
+
+
+@pytest.fixture(scope="module")
+def sim():
+    return Simulator()
+
+
+def test_reset_holds_phase_without_cam(sim):
+    s = Simulator(paper(cam__enabled=False))
+    s.reset(phase_deg=12.0, rpm=2000.0)
+    tr = s.run(0.5, command_deg_s=s.ring_speed_deg_s())
+    assert np.max(np.abs(tr.phase_deg - 12.0)) < 1e-6
+    assert tr.ring_speed_rad_s[0] == pytest.approx(2000 * math.pi / 60)
+
+
+def test_reset_validates(sim):
+    with pytest.raises(ValueError, match="phase_deg = 50.0"):
+        sim.reset(phase_deg=50.0)
+    with pytest.raises(ValueError, match="rpm"):
+        sim.reset(rpm=-1.0)
+
+
+def test_end_stops_hold_the_range():
+    s = Simulator()
+    s.reset(phase_deg=40.0)
+    tr = s.run(0.5, command_deg_s=s.ring_speed_deg_s() + 60.0)
+    assert tr.phase_deg.max() < 45.05
+    s.reset(phase_deg=5.0)
+    tr = s.run(0.5, command_deg_s=s.ring_speed_deg_s() - 60.0)
+    assert tr.phase_deg.min() > -0.05
+
+
+def test_callbacks_removed_after_run_even_on_error(sim):
+    sim.reset()
+    sim.run(0.01, command_deg_s=sim.ring_speed_deg_s())
+    assert mujoco.get_mjcb_control() is None and mujoco.get_mjcb_passive() is None
+    assert native.registered_count() == 0
+    with pytest.raises(ZeroDivisionError):
+        sim.run(0.01, command_deg_s=lambda t, s: 1 / 0)
+    assert mujoco.get_mjcb_control() is None and native.registered_count() == 0
+
+
+def test_two_simulators_interleaved_do_not_interfere():
+    a, b = Simulator(), Simulator(paper(cam__enabled=False))
+    ref_a, ref_b = Simulator(), Simulator(paper(cam__enabled=False))
+    for s in (a, b, ref_a, ref_b):
+        s.reset(phase_deg=10.0)
+    ra = ref_a.run(0.2, command_deg_s=ref_a.ring_speed_deg_s() + 20)
+    rb = ref_b.run(0.2, command_deg_s=ref_b.ring_speed_deg_s() - 5)
+    with a.installed(), b.installed():
+        assert native.registered_count() == 2
+        a.set_command(a.ring_speed_deg_s() + 20)
+        b.set_command(b.ring_speed_deg_s() - 5)
+        for _ in range(40):
+            a.step(200)
+            b.step(200)
+    assert a.phase_deg() == pytest.approx(ra.phase_deg[-1], abs=1e-9)
+    assert b.phase_deg() == pytest.approx(rb.phase_deg[-1], abs=1e-9)
+
+
+def test_foreign_callback_is_refused(sim):
+    def mine(m, d):
+        pass
+    mujoco.set_mjcb_passive(mine)
+    try:
+        with pytest.raises(native.CallbackConflict, match="mjcb_passive"):
+            sim.run(0.01, command_deg_s=0.0)
+    finally:
+        mujoco.set_mjcb_passive(None)
+
+
+def test_cam_torque_recorded_matches_profile(sim):
+    sim.reset(phase_deg=10.0)
+    tr = sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
+    cam_angle = tr.crank_deg + tr.phase_deg      # camshaft angle in crank degrees
+    np.testing.assert_allclose(tr.cam_torque_nm, sim.cam_torque_profile(cam_angle), atol=1e-6)
+
+
+def test_trajectory_files(sim, tmp_path):
+    sim.reset()
+    tr = sim.run(0.05, command_deg_s=sim.ring_speed_deg_s())
+    assert set(COLUMNS) <= set(tr.data)
+    tr.to_csv(tmp_path / "a.csv")
+    tr.to_npz(tmp_path / "a.npz")
+    back = Trajectory.from_npz(tmp_path / "a.npz")
+    np.testing.assert_array_equal(back.phase_deg, tr.phase_deg)
+    rows = (tmp_path / "a.csv").read_text().splitlines()
+    assert rows[0].split(",")[:3] == ["t_s", "crank_deg", "phase_deg"]
+    assert len(rows) == len(tr) + 1
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+def test_governor_saturates_at_the_voltage_limit():
+    s = Simulator(paper(motor__voltage_limit=2.0, cam__enabled=False))
+    s.reset(phase_deg=5.0)
+    tr = s.run(0.05, command_deg_s=s.ring_speed_deg_s() + 3000.0)
+    assert tr.motor_voltage_v.max() == pytest.approx(2.0, abs=1e-9)

@@ -1,0 +1,48 @@
+"""Physics vs analytic: every row of `evvt validate` (each names its equation).
+
+The tolerances are the bar of issue 2 and live in evvt_mj.validate, which the CLI uses
+too; these tests fail when any row fails.
+"""
+import pytest
+
+from evvt_mj import validate as v
+
+
+def _ids(rows):
+    return [f"{r.check} | {r.quantity}" for r in rows]
+
+
+@pytest.mark.parametrize("check", v.ALL_CHECKS, ids=lambda c: c.__name__)
+def test_check_passes(check):
+    rows = check()
+    assert rows, "a check must produce rows"
+    bad = [f"{r.check} {r.quantity}: error {r.error:.3g} > tol {r.tolerance:.3g}"
+           for r in rows if not r.passed]
+    assert not bad, "\n".join(bad)
+
+
+def test_tolerances_are_the_issue_bar():
+    """The tolerances are the issue's, not loosened: spot-check the defaults."""
+    import inspect
+    sig = {c.__name__: inspect.signature(c).parameters for c in v.ALL_CHECKS}
+    assert sig["check_willis"]["tol"].default == 1e-4
+    assert sig["check_phase_integral"]["tol"].default == 0.01
+    assert sig["check_phase_integral"]["duration"].default == 10.0
+    assert sig["check_open_loop_steps"]["tol"].default == 0.01
+    assert sig["check_governor_loop"]["tol_speed"].default == 0.01
+    assert sig["check_governor_loop"]["tol_phase"].default == 0.05
+    assert sig["check_reflected_inertia"]["tol"].default == 0.005
+    assert sig["check_tooth_forces"]["tol"].default == 0.01
+    assert sig["check_timestep_convergence"]["tol"].default == 0.01
+
+
+def test_check_detects_a_wrong_model():
+    """A check that cannot fail is no check: a model with a wrong rotor inertia fails
+    the Ge comparison."""
+    from evvt_mj import analytic
+    from evvt_mj.params import paper
+    p = paper()
+    wrong = p.replace(motor__rotor_inertia=p.motor.rotor_inertia * 1.1)
+    assert analytic.Ge(wrong).poles()[0] != pytest.approx(analytic.Ge(p).poles()[0], rel=1e-3)
+    rows = v.check_paper_transfer_functions(wrong)
+    assert not all(r.passed for r in rows)
