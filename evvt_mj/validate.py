@@ -289,14 +289,15 @@ def check_tooth_forces(duration=0.3, tol=0.01) -> list[Row]:
             ref = jgears * acc[ix.carrier_dof] + g.k * tcam
             res["14"] = [max(res["14"][0], abs(tload - ref)), max(res["14"][1], abs(ref))]
     names = {"8": "eq. (8) sun", "10": "eq. (10) planet", "14": "eqs. (13)-(14) carrier load"}
-    return [Row(names[k], "max |residual| / max |reference| (analytic: max |ref| [N m]; "
-                "MuJoCo: max |residual|)", v[1], v[0], v[0] / v[1], tol, "N m")
+    # analytic column: max |reference| [N m]; MuJoCo column: max |residual| [N m]
+    return [Row(names[k], "max |residual| / max |reference|", v[1], v[0], v[0] / v[1], tol, "N m")
             for k, v in res.items()]
 
 
 # -- timestep convergence -------------------------------------------------------------------------
 def check_timestep_convergence(dt=None, duration=1.0, tol=0.01) -> list[Row]:
-    """Phase after a 1 s phasing run (cam load on, command ring + 10 deg/s) at dt and dt/2.
+    """Phase after a 1 s phasing run (cam load on, command ring + 4 deg/s, from 10 to about
+    33 crank deg, clear of the end stops) at dt and dt/2.
     Error: |difference| [crank deg]."""
     p = paper()
     dt = p.solver.timestep if dt is None else dt
@@ -304,7 +305,7 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=0.01) -> list[Row]:
     for h in (dt, dt / 2):
         sim = Simulator(p.replace(solver__timestep=h))
         sim.reset(phase_deg=10.0)
-        tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + 10.0)
+        tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + 4.0)
         out.append(tr.phase_deg[-1])
     return [Row("timestep convergence", f"phase after {duration:g} s, dt={dt:g} vs dt/2",
                 out[1], out[0], abs(out[0] - out[1]), tol, "deg")]
