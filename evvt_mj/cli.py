@@ -9,10 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
-import tempfile
-from pathlib import Path
 
 __all__ = ["main"]
 
@@ -66,12 +63,9 @@ def _cmd_validate(a) -> int:
     failed = [r for r in rows if not r.passed]
     print(f"\n{len(rows) - len(failed)} passed, {len(failed)} failed")
     if a.json:
-        path = Path(a.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "w") as f:
-            json.dump({"rows": [r.as_dict() for r in rows], "passed": not failed}, f, indent=2)
-        os.replace(tmp, path)
+        from .fileio import atomic_write
+        doc = {"rows": [r.as_dict() for r in rows], "passed": not failed}
+        path = atomic_write(a.json, lambda f: json.dump(doc, f, indent=2))
         print(f"wrote {path}")
     return 1 if failed else 0
 

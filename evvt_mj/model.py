@@ -16,13 +16,13 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
+from .fileio import atomic_write
 from .governor import motor_controller
 from .oil import gear_set_damping
 from .params import EVVTParams, paper
@@ -284,19 +284,8 @@ def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
     """Write the parameterised MJCF to ``path`` (atomically: temp file, then rename).
 
     The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it."""
-    path = Path(path)
     spec = build_spec(params, teeth=teeth)
     spec.compile()                    # fail before anything is written
     xml = spec.to_xml()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(xml)
-        mujoco.MjModel.from_xml_path(tmp)   # the written file loads on its own
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    # the written file must load on its own before it replaces anything
+    return atomic_write(path, lambda f: f.write(xml), check=mujoco.MjModel.from_xml_path)

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import csv
-import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from .fileio import atomic_write
 
 __all__ = ["Trajectory", "COLUMNS"]
 
@@ -56,7 +56,7 @@ class Trajectory:
     def to_npz(self, path) -> Path:
         """Write all columns (and ``meta`` as JSON) to an .npz, atomically."""
         import json
-        return _atomic(path, lambda f: np.savez(f, **self.data,
+        return atomic_write(path, lambda f: np.savez(f, **self.data,
                                                 _meta=np.array(json.dumps(self.meta))),
                        binary=True)
 
@@ -69,7 +69,7 @@ class Trajectory:
             w.writerow(cols)
             for row in zip(*(self.data[c] for c in cols)):
                 w.writerow([repr(float(x)) for x in row])
-        return _atomic(path, write, binary=False)
+        return atomic_write(path, write, binary=False)
 
     @classmethod
     def from_npz(cls, path) -> "Trajectory":
@@ -78,18 +78,3 @@ class Trajectory:
             data = {k: z[k] for k in z.files if k != "_meta"}
             meta = json.loads(str(z["_meta"])) if "_meta" in z.files else {}
         return cls(data, meta)
-
-
-def _atomic(path, write, binary):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb" if binary else "w", newline=None if binary else "") as f:
-            write(f)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path

@@ -144,7 +144,7 @@ def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01) -> list[Row]:
     d, ix = sim.data, sim.idx
     wr0 = sim.ring_speed_deg_s()
     rate = 0.0
-    gain = math.degrees(2.0 * (p.gears.sun_teeth + p.gears.ring_teeth) / p.gears.sun_teeth)
+    gain = float(kinematics.phase_rate_deg(0.0, 1.0, p.gears.sun_teeth, p.gears.ring_teeth))
     phase0 = sim.phase_deg()
     with sim.installed():
         k = 50
