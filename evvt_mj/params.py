@@ -387,8 +387,8 @@ class SolverParams:
     ----------
     timestep : float
         Physics step dt [s]; 2.5e-5 from the convergence study (the governor loop
-        T(s) check needs dt <= 4e-5: its fast pole near 1439 rad/s; 2.5e-5 leaves a
-        factor 2 margin on every check).
+        T(s) check needs dt <= 4e-5: its fast pole near 1439 rad/s; at 2.5e-5 the
+        tightest check, the dt-halving one, measures 0.0067 of 0.01 crank deg).
     mesh_timeconst : float
         solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
         refsafe floor).
