@@ -177,17 +177,18 @@ def _add_teeth(spec, p):
     m, hw = g.module, g.face_width / 2
     tooth = [1.1 * m, 0.38 * math.pi * m, hw]   # half sizes: radial, tangential, axial
 
-    def ring_of(body, n, r, cls, inward=False, prefix=""):
+    def ring_of(body, n, r, cls, prefix):
+        """One tooth per tooth count, centred on the pitch circle of radius r."""
         for j in range(n):
             ang = 2 * math.pi * (j + 0.5) / n
-            c = r + (-0.0 if inward else 0.0)
+            c = r
             body.add_geom(name=f"{prefix}tooth_{j}", default=spec.find_default(cls),
                           type=mujoco.mjtGeom.mjGEOM_BOX, size=tooth, group=3,
                           pos=[c * math.cos(ang), c * math.sin(ang), 0],
                           quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)])
 
     ring_of(spec.body("sun"), g.sun_teeth, g.sun_radius, "sun", prefix="sun_")
-    ring_of(spec.body("ring"), g.ring_teeth, g.ring_radius, "ring", inward=True, prefix="ring_")
+    ring_of(spec.body("ring"), g.ring_teeth, g.ring_radius, "ring", prefix="ring_")
     for i in range(g.n_planets):
         ring_of(spec.body(f"planet_{i}"), g.planet_teeth, g.planet_radius, "planet",
                 prefix=f"planet_{i}_")
