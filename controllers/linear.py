@@ -1,0 +1,328 @@
+# controllers.linear: linear feedback controllers sampled with python-control.
+"""Linear feedback on the phase error: :class:`DiscreteTF`, :class:`PD`, :class:`Proportional`.
+
+Every continuous-time law is discretised by python-control (``ct.sample_system``) at
+the control period with a chosen method and realised as a discrete state-space
+system; nothing here re-implements a discretisation rule.  Inputs are phase errors
+e = reference - measured [crank deg]; outputs are carrier speed command deviations
+[deg/s] (add :class:`controllers.RingSpeed` for the total command).
+"""
+from __future__ import annotations
+
+import functools
+import math
+import warnings
+
+import control as ct
+import numpy as np
+
+from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
+
+__all__ = ["DiscreteTF", "PD", "Proportional", "filtered_derivative"]
+
+#: |z - 1| below which a discrete pole counts as an integrator (see DiscreteTF.reset).
+INTEGRATOR_TOL = 1e-9
+
+_DERIVATIVE_ON = ("error", "measurement")
+
+
+@functools.lru_cache(maxsize=None)
+def _accepted_method(method: str) -> bool:
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            ct.sample_system(ct.tf([1.0], [1.0, 1.0]), 1.0, method=method)
+    except (ValueError, TypeError, NotImplementedError) as exc:
+        raise ValueError(
+            f"method = {method!r}: not a discretisation method python-control's "
+            f"sample_system accepts without further arguments ({exc})") from None
+    return True
+
+
+def check_method(method) -> str:
+    """Return ``method`` if ``ct.sample_system`` accepts it, else raise ValueError.
+
+    Accepted in python-control 0.10.x: ``"zoh"``, ``"foh"``, ``"tustin"``
+    (= ``"bilinear"``), ``"euler"``, ``"backward_diff"``, ``"impulse"`` (strictly
+    proper systems only), ``"matched"``; ``"gbt"`` needs an ``alpha`` and is refused.
+    """
+    if not isinstance(method, str):
+        raise ValueError(f"method = {method!r}: must be a string naming a discretisation method")
+    _accepted_method(method)
+    return method
+
+
+def filtered_derivative(tau_s: float, period_s: float) -> ct.TransferFunction:
+    """The derivative used by this package: s / (tau s + 1), or a backward difference.
+
+    Parameters
+    ----------
+    tau_s : float
+        Filter time constant [s], >= 0.  With ``tau_s > 0`` the continuous-time
+        s / (tau_s s + 1) of eq. (38) is returned, to be sampled by the caller.
+        With ``tau_s == 0`` (an improper pure derivative, which python-control cannot
+        sample) the discrete backward difference (z - 1) / (T z) with T = period_s is
+        returned.
+    period_s : float
+        Sample time T [s], > 0 (used only for ``tau_s == 0``).
+
+    Returns
+    -------
+    control.TransferFunction
+        Continuous (dt = 0) for ``tau_s > 0``, discrete (dt = period_s) for ``tau_s == 0``;
+        [1/s].
+
+    Notes
+    -----
+    With the Tustin method and ``tau_s = period_s / 2`` the sampled filter is exactly
+    the backward difference: its pole lands at z = 0.
+    """
+    tau = check_nonneg("tau_s", tau_s)
+    period = check_positive("period_s", period_s)
+    if tau > 0:
+        return ct.tf([1.0, 0.0], [tau, 1.0])
+    return ct.tf([1.0, -1.0], [period, 0.0], dt=period)
+
+
+def _is_static(sys) -> bool:
+    return ct.poles(sys).size == 0
+
+
+def _describe(sys) -> str:
+    if isinstance(sys, ct.TransferFunction):
+        return f"num {np.asarray(sys.num[0][0]).tolist()} / den {np.asarray(sys.den[0][0]).tolist()}"
+    return f"<{type(sys).__name__} with {sys.nstates} states>"
+
+
+class DiscreteTF(Controller):
+    """A SISO linear law from the error [deg] to a command [deg/s], sampled and stepped.
+
+    The continuous system is sampled with ``ct.sample_system(sys, period_s, method)``
+    and realised as ``ct.ss`` of the sampled system, then stepped as
+    y_k = C x_k + D u_k, x_{k+1} = A x_k + B u_k, output ``gain * y_k``.
+
+    Parameters
+    ----------
+    sys : control.TransferFunction or control.StateSpace
+        SISO and proper.  Continuous time (dt = 0): sampled here.  Already discrete:
+        used as is; its dt must equal ``period_s`` and ``method`` is then unused.
+        Input: error e [crank deg]; output: command [deg/s] (or in the unit of
+        ``sys``, converted by ``gain``).
+    period_s : float, optional
+        Sample time [s], > 0.
+    method : str, optional
+        Any method ``ct.sample_system`` accepts on its own (see :func:`check_method`).
+        Default Tustin.
+    gain : float, optional
+        Finite factor applied to the output (e.g. ``DEG_S_PER_KRPM`` for the bench
+        laws (59)-(60)); not included in :attr:`continuous` / :attr:`discrete`.
+    name : str, optional
+        Label used in ``repr``.
+
+    Attributes
+    ----------
+    continuous : control.LTI or None
+        The system as given (None if it was given in discrete time).
+    discrete : control.LTI
+        The sampled system (dt = period_s).
+    state_space : control.StateSpace
+        ``ct.ss(discrete)``, the realisation that is stepped.
+    integrating : bool
+        True if the realisation has a pole at z = 1 (|z - 1| < INTEGRATOR_TOL).
+
+    Notes
+    -----
+    A static gain (no poles) is sampled in state-space form: python-control 0.10.2
+    returns (k z - k)/(z - 1) for a sampled static transfer function, whose
+    uncancelled pole at z = 1 would be a spurious, unobservable integrator.
+    """
+
+    def __init__(self, sys, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
+                 gain: float = 1.0, name: str | None = None):
+        super().__init__(period_s)
+        self.method = check_method(method)
+        self.gain = check_finite("gain", gain)
+        self.name = name
+        if not isinstance(sys, (ct.TransferFunction, ct.StateSpace)):
+            raise ValueError(f"sys = {sys!r}: must be a control.TransferFunction or control.StateSpace")
+        if sys.ninputs != 1 or sys.noutputs != 1:
+            raise ValueError(f"sys = {sys.ninputs} inputs x {sys.noutputs} outputs: must be SISO")
+        if ct.isdtime(sys, strict=True):
+            if sys.dt is True or not math.isclose(sys.dt, self.period_s, rel_tol=1e-9):
+                raise ValueError(f"sys.dt = {sys.dt!r}: a discrete sys must have dt = "
+                                 f"period_s = {self.period_s!r}")
+            self.continuous = None
+            self.discrete = sys
+        else:
+            if isinstance(sys, ct.TransferFunction):
+                num = np.trim_zeros(np.asarray(sys.num[0][0], float), "f")
+                den = np.trim_zeros(np.asarray(sys.den[0][0], float), "f")
+                if num.size > den.size:
+                    raise ValueError(f"sys = {_describe(sys)}: improper (numerator degree > denominator "
+                                     "degree); python-control cannot sample it")
+            self.continuous = sys
+            self.discrete = self._sample(sys)
+        self.state_space = ct.ss(self.discrete)
+        A, B, C, D = (np.asarray(m, dtype=float) for m in
+                      (self.state_space.A, self.state_space.B, self.state_space.C, self.state_space.D))
+        if not all(np.all(np.isfinite(m)) for m in (A, B, C, D)):
+            raise ValueError(f"method = {self.method!r}: sampling sys = {_describe(sys)} gave non-finite "
+                             "coefficients")
+        self._A, self._b, self._c, self._d = A, B[:, 0], C[0, :], float(D[0, 0])
+        n = A.shape[0]
+        self.integrating = bool(n and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
+        self._x = np.zeros(n)
+
+    def _sample(self, sys):
+        src = ct.ss(sys) if _is_static(sys) else sys
+        try:
+            with warnings.catch_warnings(), np.errstate(all="ignore"):
+                warnings.simplefilter("ignore", RuntimeWarning)
+                out = ct.sample_system(src, self.period_s, method=self.method)
+        except ValueError as exc:
+            raise ValueError(f"method = {self.method!r}: python-control cannot sample "
+                             f"sys = {_describe(sys)} with it ({exc})") from None
+        return ct.tf(out) if src is not sys else out
+
+    @classmethod
+    def from_coefficients(cls, num, den, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
+                          gain: float = 1.0, name: str | None = None) -> "DiscreteTF":
+        """Build from continuous-time polynomial coefficients (highest power of s first).
+
+        Parameters
+        ----------
+        num, den : sequence of float
+            Numerator and denominator of K(s).
+        period_s, method, gain, name
+            As for :class:`DiscreteTF`.
+        """
+        return cls(ct.tf(list(num), list(den)), period_s=period_s, method=method, gain=gain, name=name)
+
+    @property
+    def state(self) -> np.ndarray:
+        """Copy of the current state vector x_k [-]."""
+        return self._x.copy()
+
+    def settle(self, u0: float) -> None:
+        """Set x to the steady state for an input held at ``u0`` for ever.
+
+        Solves (I - A) x = B u0.  If the realisation has a pole at z = 1 (an
+        integrator) there is no such state for u0 != 0 and x is set to 0: the first
+        output is then D u0 and the integral starts from zero.
+        """
+        u0 = float(u0)
+        n = self._A.shape[0]
+        if self.integrating or n == 0:
+            self._x = np.zeros(n)
+        else:
+            self._x = np.linalg.solve(np.eye(n) - self._A, self._b * u0)
+
+    def step(self, u: float) -> float:
+        """Output for input ``u`` at this sample, then advance the state; returns gain * y."""
+        u = float(u)
+        y = float(self._c @ self._x) + self._d * u
+        self._x = self._A @ self._x + self._b * u
+        return self.gain * y
+
+    def reset(self, reference_deg, measured_deg, ring_speed_deg_s):
+        """Steady state for the error held at reference - measured (see :meth:`settle`)."""
+        self.settle(error(reference_deg, measured_deg))
+
+    def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+        """Step with e = reference - measured; returns gain * y [deg/s]."""
+        return self.step(error(reference_deg, measured_deg))
+
+    def __repr__(self) -> str:
+        label = f"{self.name!r}, " if self.name else ""
+        return (f"DiscreteTF({label}{_describe(self.discrete)}, period_s={self.period_s!r}, "
+                f"method={self.method!r}, gain={self.gain!r})")
+
+
+class Proportional(Controller):
+    """Proportional feedback u = kp e.
+
+    Parameters
+    ----------
+    kp : float
+        Gain [deg/s per crank deg], finite.
+    period_s : float, optional
+        Sample time [s], > 0.
+    """
+
+    def __init__(self, kp: float, period_s: float = DEFAULT_PERIOD_S):
+        super().__init__(period_s)
+        self.kp = check_finite("kp", kp)
+
+    def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+        """Return kp (reference - measured) [deg/s]."""
+        return self.kp * float(error(reference_deg, measured_deg))
+
+    def __repr__(self) -> str:
+        return f"Proportional(kp={self.kp!r}, period_s={self.period_s!r})"
+
+
+class PD(Controller):
+    """PD feedback of eq. (39) with a proper (filtered or differenced) derivative.
+
+    u = kp e + kd D[v], with D the derivative of :func:`filtered_derivative`:
+    s / (tau_s s + 1) sampled with ``method`` for ``tau_s > 0``, the backward
+    difference (v_k - v_{k-1}) / period_s for ``tau_s == 0``.
+
+    Parameters
+    ----------
+    kp : float
+        Proportional gain [deg/s per crank deg], finite.
+    kd : float
+        Derivative gain [deg/s per (crank deg/s)] = [-], finite.
+    period_s : float, optional
+        Sample time T [s], > 0.
+    tau_s : float or None, optional
+        Derivative filter time constant [s], >= 0.  None (default) means T / 2: a
+        filter pole at 2/T rad/s (400 rad/s at 5 ms), for which the Tustin-sampled
+        filter is exactly the backward difference (discrete pole at z = 0).
+    method : str, optional
+        Discretisation method for ``tau_s > 0`` (see :func:`check_method`); unused for
+        ``tau_s == 0``.
+    on : {"error", "measurement"}, optional
+        Signal v that is differentiated: the error e ("error"; the whole
+        kp + kd s/(tau_s s + 1) is sampled as one system), or -measured
+        ("measurement": no derivative kick when the reference steps; the
+        proportional term still acts on e).
+
+    Attributes
+    ----------
+    discrete_tf : DiscreteTF
+        The whole PD (on="error") or the derivative term kd D only (on="measurement").
+    """
+
+    def __init__(self, kp: float, kd: float, period_s: float = DEFAULT_PERIOD_S,
+                 tau_s: float | None = None, method: str = "tustin", on: str = "error"):
+        super().__init__(period_s)
+        self.kp = check_finite("kp", kp)
+        self.kd = check_finite("kd", kd)
+        self.tau_s = self.period_s / 2 if tau_s is None else check_nonneg("tau_s", tau_s)
+        self.method = check_method(method)
+        if on not in _DERIVATIVE_ON:
+            raise ValueError(f"on = {on!r}: must be one of {list(_DERIVATIVE_ON)}")
+        self.on = on
+        deriv = filtered_derivative(self.tau_s, self.period_s)
+        law = self.kp + self.kd * deriv if on == "error" else self.kd * deriv
+        self.discrete_tf = DiscreteTF(law, self.period_s, self.method, name=f"PD on {on}")
+
+    def _v(self, reference_deg, measured_deg):
+        return error(reference_deg, measured_deg) if self.on == "error" else -measured_deg
+
+    def reset(self, reference_deg, measured_deg, ring_speed_deg_s):
+        """Steady state for the held inputs: no derivative kick on the first update."""
+        self.discrete_tf.settle(self._v(reference_deg, measured_deg))
+
+    def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+        """Return kp e + kd D[v] [deg/s]."""
+        out = self.discrete_tf.step(self._v(reference_deg, measured_deg))
+        if self.on == "measurement":
+            out += self.kp * float(error(reference_deg, measured_deg))
+        return out
+
+    def __repr__(self) -> str:
+        return (f"PD(kp={self.kp!r}, kd={self.kd!r}, period_s={self.period_s!r}, tau_s={self.tau_s!r}, "
+                f"method={self.method!r}, on={self.on!r})")

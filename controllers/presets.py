@@ -1,0 +1,206 @@
+# controllers.presets: the paper's controllers, ready to run, by name.
+"""The controllers of Ren & Zhu (2014), each built by a function with keyword overrides.
+
+Simulation study (plant (40), Table 2 columns): :func:`paper_pd`, :func:`paper_pd_ff`,
+:func:`paper_occ_ff`.  Bench (plant (56)): :func:`bench_p`, :func:`bench_occ`.
+No feedback: :func:`hold`.  Every preset includes the ring speed, so it returns the
+total carrier speed command [deg/s].  :data:`PRESETS` maps short names to the
+functions and :func:`make` builds one by name.
+"""
+from __future__ import annotations
+
+import inspect
+
+from .base import DEFAULT_PERIOD_S, Controller
+from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, RingSpeed
+from .linear import PD, DiscreteTF, Proportional
+from .units import DEG_S_PER_KRPM
+
+__all__ = [
+    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold", "PRESETS", "make",
+    "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
+    "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
+]
+
+#: Eq. (39), Table 2 column "PD" (tuned without feedforward): 7 + 0.03 s.
+PAPER_PD_KP, PAPER_PD_KD = 7.0, 0.03
+#: Eq. (39), Table 2 column "PD w/ ff" (tuned with feedforward): 1 + 0.005 s.
+PAPER_PD_FF_KP, PAPER_PD_FF_KD = 1.0, 0.005
+#: Eq. (42), OCC for plant (40) [deg/s per crank deg], coefficients in descending powers of s.
+PAPER_OCC_NUM = (113.6, 1.65e5, 2.6e6, 2.6e5)
+PAPER_OCC_DEN = (1.0, 1541.0, 1.5e5, 2.12e6, 2.11e5)
+#: Eq. (60), bench proportional gain [1000 rpm per crank deg].
+BENCH_P_KP = 0.08
+#: Eq. (59), bench OCC for plant (56) [1000 rpm per crank deg].
+BENCH_OCC_NUM = (60.0, 8.5e2, 1e4, 6.7e3)
+BENCH_OCC_DEN = (1.0, 148.0, 6937.0, 8.6e4, 8.2e4)
+
+
+def paper_pd(*, kp: float = PAPER_PD_KP, kd: float = PAPER_PD_KD, period_s: float = DEFAULT_PERIOD_S,
+             tau_s: float | None = None, method: str = "tustin", on: str = "error") -> Controller:
+    """Table 2 "PD": PD 7 + 0.03 s of eq. (39) (tuned without feedforward) + ring speed.
+
+    Parameters
+    ----------
+    kp, kd, period_s, tau_s, method, on
+        Overrides passed to :class:`controllers.PD` ([deg/s per deg], [-], [s], [s]).
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s].
+    """
+    return PD(kp, kd, period_s=period_s, tau_s=tau_s, method=method, on=on) + RingSpeed(period_s)
+
+
+def paper_pd_ff(*, kp: float = PAPER_PD_FF_KP, kd: float = PAPER_PD_FF_KD,
+                period_s: float = DEFAULT_PERIOD_S, tau_s: float | None = None, method: str = "tustin",
+                on: str = "error", ff_gain: float = PAPER_FF_GAIN, ff_tau_s: float = PAPER_FF_TAU_S,
+                ff_method: str = "tustin") -> Controller:
+    """Table 2 "PD w/ ff": PD 1 + 0.005 s of eq. (39) + the feedforward of eqs. (37)-(38).
+
+    Parameters
+    ----------
+    kp, kd, period_s, tau_s, method, on
+        Overrides passed to :class:`controllers.PD`.
+    ff_gain, ff_tau_s, ff_method
+        Overrides of :class:`controllers.Feedforward` (KFF [-], filter tau [s], method).
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s].
+    """
+    return (PD(kp, kd, period_s=period_s, tau_s=tau_s, method=method, on=on)
+            + Feedforward(gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method))
+
+
+def paper_occ_ff(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
+                 ff_gain: float = PAPER_FF_GAIN, ff_tau_s: float = PAPER_FF_TAU_S,
+                 ff_method: str = "tustin") -> Controller:
+    """Table 2 "OCC w/ ff": the OCC K(s) of eq. (42) + the feedforward of eqs. (37)-(38).
+
+    Parameters
+    ----------
+    period_s : float
+        Sample time [s].
+    method : str
+        Discretisation of eq. (42).
+    ff_gain, ff_tau_s, ff_method
+        Overrides of :class:`controllers.Feedforward`.
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s].
+    """
+    occ = DiscreteTF.from_coefficients(PAPER_OCC_NUM, PAPER_OCC_DEN, period_s=period_s, method=method,
+                                       name="eq. (42)")
+    return occ + Feedforward(gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method)
+
+
+def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S) -> Controller:
+    """Bench proportional law of eq. (60), 0.08 [1000 rpm/deg] * DEG_S_PER_KRPM, + ring speed.
+
+    Parameters
+    ----------
+    kp : float
+        Gain [1000 rpm per crank deg]; multiplied by DEG_S_PER_KRPM (0.08 -> 480 deg/s per deg).
+    period_s : float
+        Sample time [s].
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s].
+
+    Notes
+    -----
+    A bench law: it belongs to the bench plant (56), not to the simulation plant (40).
+    Converted to deg/s, (59) closes an unstable loop around (40) even in continuous time,
+    and (60) (480 deg/s per deg) does once sampled at 5 ms (python-control check:
+    plant (40) sampled zoh, law sampled Tustin).
+    """
+    return Proportional(kp * DEG_S_PER_KRPM, period_s=period_s) + RingSpeed(period_s)
+
+
+def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin") -> Controller:
+    """Bench OCC K(s) of eq. (59) [1000 rpm/deg], output * DEG_S_PER_KRPM, + ring speed.
+
+    Parameters
+    ----------
+    period_s : float
+        Sample time [s].
+    method : str
+        Discretisation of eq. (59).
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s].
+
+    Notes
+    -----
+    A bench law, for the bench plant (56): see :func:`bench_p` for why it does not fit
+    the simulation plant (40).
+    """
+    occ = DiscreteTF.from_coefficients(BENCH_OCC_NUM, BENCH_OCC_DEN, period_s=period_s, method=method,
+                                       gain=DEG_S_PER_KRPM, name="eq. (59)")
+    return occ + RingSpeed(period_s)
+
+
+def hold(*, period_s: float = DEFAULT_PERIOD_S) -> Controller:
+    """No feedback: the carrier follows the ring (eq. (55) feedforward only), phase held.
+
+    Parameters
+    ----------
+    period_s : float
+        Sample time [s].
+
+    Returns
+    -------
+    Controller
+        Total carrier speed command [deg/s] = ring speed.
+    """
+    return RingSpeed(period_s)
+
+
+#: Short name -> preset function.
+PRESETS = {
+    "pd": paper_pd,
+    "pdff": paper_pd_ff,
+    "occ": paper_occ_ff,
+    "p-bench": bench_p,
+    "occ-bench": bench_occ,
+    "none": hold,
+}
+
+
+def make(name: str, **overrides) -> Controller:
+    """Build the preset ``name`` with keyword ``overrides``.
+
+    Parameters
+    ----------
+    name : str
+        One of the keys of :data:`PRESETS`.
+    **overrides
+        Keyword arguments of that preset function (e.g. ``period_s``).
+
+    Returns
+    -------
+    Controller
+
+    Raises
+    ------
+    ValueError
+        Unknown name (the message lists the allowed ones) or an option the preset
+        does not take (the message lists its options).
+    """
+    if name not in PRESETS:
+        raise ValueError(f"name = {name!r}: unknown controller preset; one of {list(PRESETS)}")
+    fn = PRESETS[name]
+    options = list(inspect.signature(fn).parameters)
+    for key, value in overrides.items():
+        if key not in options:
+            raise ValueError(f"{key} = {value!r}: not an option of preset {name!r}; options: {options}")
+    return fn(**overrides)

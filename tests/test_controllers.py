@@ -1,0 +1,266 @@
+"""Tests of the controllers package: discretisation against python-control, steady-state
+reset, feedforward (37)-(38), composition, bench unit conversion, presets, validation, and
+independence from MuJoCo."""
+import subprocess
+import sys
+from pathlib import Path
+
+import control as ct
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import controllers as c
+
+T = 5e-3
+N = 200
+TIMES = np.arange(N) * T
+K42 = ct.tf(list(c.PAPER_OCC_NUM), list(c.PAPER_OCC_DEN))
+K59 = ct.tf(list(c.BENCH_OCC_NUM), list(c.BENCH_OCC_DEN))
+s = ct.tf("s")
+finite = st.floats(-1e3, 1e3, allow_nan=False)
+few = settings(max_examples=25, deadline=None)
+
+
+def run(ctrl, refs, meas=None, ring=0.0):
+    """Reset on the first sample, then update on every sample."""
+    meas = np.zeros(len(refs)) if meas is None else meas
+    ctrl.reset(refs[0], meas[0], ring)
+    return np.array([ctrl.update(r, m, ring) for r, m in zip(refs, meas)])
+
+
+def step(ctrl):
+    """Unit step of the error at k = 0 from rest (reset on a zero error)."""
+    ctrl.reset(0.0, 0.0, 0.0)
+    return np.array([ctrl.update(1.0, 0.0, 0.0) for _ in range(N)])
+
+
+# --- DiscreteTF / PD against python-control ------------------------------------------
+
+@pytest.mark.parametrize("method", ["tustin", "zoh"])
+def test_occ42_step_equals_python_control(method):
+    d = c.DiscreteTF(K42, period_s=T, method=method)
+    y = step(d)
+    sampled = ct.sample_system(K42, T, method)
+    ref_step = ct.step_response(sampled, timepts=TIMES).outputs
+    ref_forced = ct.forced_response(sampled, timepts=TIMES, inputs=np.ones(N)).outputs
+    np.testing.assert_allclose(y, ref_step, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(y, ref_forced, rtol=0, atol=1e-9)
+    assert d.continuous is K42 and d.discrete.dt == T
+
+
+@pytest.mark.parametrize("method", ["tustin", "zoh", "foh"])
+def test_filtered_pd_step_equals_python_control(method):
+    kp, kd, tau = 7.0, 0.03, 0.01
+    y = step(c.PD(kp, kd, period_s=T, tau_s=tau, method=method))
+    sampled = ct.sample_system(kp + kd * s / (tau * s + 1), T, method)
+    np.testing.assert_allclose(y, ct.step_response(sampled, timepts=TIMES).outputs, rtol=0, atol=1e-9)
+
+
+def test_pd_backward_difference_by_hand():
+    kp, kd, dt = 2.0, 0.1, 0.01
+    e = [0.5, 1.0, -1.0, 2.0, 2.0]
+    y = run(c.PD(kp, kd, period_s=dt, tau_s=0), np.array(e))
+    prev = [e[0]] + e[:-1]  # reset: e_{-1} = e_0, no kick
+    np.testing.assert_allclose(y, [kp * ek + kd * (ek - ep) / dt for ek, ep in zip(e, prev)], atol=1e-12)
+
+
+@few
+@given(st.lists(finite, min_size=2, max_size=20))
+def test_default_tau_tustin_is_backward_difference(errors):
+    e = np.array(errors)
+    np.testing.assert_allclose(run(c.PD(7, 0.03), e), run(c.PD(7, 0.03, tau_s=0), e), rtol=1e-9, atol=1e-6)
+
+
+def test_already_discrete_system_is_not_resampled():
+    sampled = ct.sample_system(K42, T, "zoh")
+    d = c.DiscreteTF(sampled, period_s=T)
+    assert d.discrete is sampled and d.continuous is None
+    np.testing.assert_allclose(step(d), ct.step_response(sampled, timepts=TIMES).outputs, atol=1e-9)
+
+
+def test_static_gain_has_no_spurious_integrator():
+    d = c.DiscreteTF(ct.tf(7, 1), period_s=T)
+    assert not d.integrating and d.state_space.nstates == 0
+    np.testing.assert_allclose(run(d, np.array([1.0, -2.0, 3.0])), [7.0, -14.0, 21.0])
+
+
+# --- reset: steady state ---------------------------------------------------------------
+
+OCC_TUSTIN = c.DiscreteTF(K42, period_s=T, method="tustin")
+OCC_ZOH = c.DiscreteTF(K42, period_s=T, method="zoh")
+
+
+@few
+@given(ref=finite, meas=finite)
+def test_reset_gives_constant_output_for_held_error(ref, meas):
+    e0 = ref - meas
+    for d in (OCC_TUSTIN, OCC_ZOH):
+        y = run(d, np.full(50, ref), np.full(50, meas))
+        np.testing.assert_allclose(y, ct.dcgain(K42) * e0, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(run(c.PD(7, 0.03, tau_s=0.01), np.full(5, ref), np.full(5, meas)), 7 * e0,
+                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(run(c.ReferenceSlope(), np.full(5, ref)), 0.0, atol=1e-9)
+
+
+def test_integrator_resets_to_zero_state():
+    d = c.DiscreteTF(1 / s, period_s=T)
+    assert d.integrating
+    d.reset(2.0, 0.0, 0.0)
+    assert np.all(d.state == 0)
+    assert d.update(2.0, 0.0, 0.0) == pytest.approx(T / 2 * 2.0)  # Tustin: first output D e0, D = T/2
+
+
+# --- feedforward (37)-(38) -------------------------------------------------------------
+
+@pytest.mark.parametrize("r0", [0.0, 12.5])
+def test_reference_slope_on_ramp(r0):
+    slope = 100.0  # deg/s
+    refs = r0 + slope * TIMES
+    y = run(c.ReferenceSlope(), refs)
+    filt = ct.sample_system(s / (0.05 * s + 1), T, "tustin")
+    expected = ct.forced_response(filt, timepts=TIMES, inputs=refs - r0).outputs / 6
+    np.testing.assert_allclose(y, expected, rtol=0, atol=1e-9)
+    assert y[-1] == pytest.approx(slope / 6, abs=1e-6)
+
+
+def test_feedforward_adds_ring_speed():
+    refs = 3.0 * np.sin(TIMES * 20)
+    ring = 4500.0
+    y_ff = run(c.Feedforward(), refs, ring=ring)
+    y_slope = run(c.ReferenceSlope(), refs, ring=ring)
+    np.testing.assert_allclose(y_ff, y_slope + ring, rtol=0, atol=1e-9)
+    assert c.RingSpeed().update(1.0, 2.0, ring) == ring
+    assert c.engine_rpm_to_ring_deg_s(1500) == 4500.0
+
+
+# --- composition ---------------------------------------------------------------------
+
+def test_sum_adds_and_flattens():
+    total = c.Proportional(2.0) + c.Proportional(3.0) + c.RingSpeed()
+    assert isinstance(total, c.Sum) and len(total.parts) == 3
+    total.reset(1.0, 0.0, 10.0)
+    assert total.update(1.0, 0.5, 10.0) == pytest.approx(5 * 0.5 + 10)
+    assert sum([c.Proportional(2.0), c.RingSpeed()]).update(1.0, 0.0, 10.0) == 12.0
+
+
+def test_sum_checks_periods_and_types():
+    with pytest.raises(ValueError, match=r"parts\[1\]\.period_s = 0\.01"):
+        c.Proportional(1.0) + c.RingSpeed(period_s=0.01)
+    with pytest.raises(ValueError, match="parts"):
+        c.Sum()
+    with pytest.raises(TypeError):
+        c.RingSpeed() + 1.0
+
+
+def test_user_controller():
+    class Bang(c.Controller):
+        def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+            return ring_speed_deg_s + 30.0 * np.sign(reference_deg - measured_deg)
+
+    b = Bang()
+    assert b.period_s == c.DEFAULT_PERIOD_S
+    assert (b + c.Proportional(1.0)).update(2.0, 0.0, 100.0) == 132.0
+
+
+# --- bench units -----------------------------------------------------------------------
+
+def test_bench_p_in_deg_s():
+    assert c.DEG_S_PER_KRPM == 6000.0
+    assert c.bench_p().update(1.0, 0.0, 0.0) == pytest.approx(0.08 * 6000) == 480.0
+
+
+def test_bench_occ_output_times_6000():
+    e = np.sin(TIMES * 7)
+    y = run(c.bench_occ(), e, ring=0.0)
+    np.testing.assert_allclose(y, 6000 * run(c.DiscreteTF(K59, period_s=T), e), rtol=1e-12, atol=1e-9)
+
+
+@few
+@given(finite)
+def test_krpm_round_trip(x):
+    assert c.deg_s_to_krpm(c.krpm_to_deg_s(x)) == pytest.approx(x, rel=1e-12, abs=1e-12)
+    assert c.krpm_to_deg_s(x) == pytest.approx(6000 * x)
+
+
+# --- presets ---------------------------------------------------------------------------
+
+def test_presets_build_and_return_total_command():
+    for name in c.PRESETS:
+        ctrl = c.make(name, period_s=T)
+        ctrl.reset(0.0, 0.0, 4500.0)
+        assert ctrl.update(0.0, 0.0, 4500.0) == pytest.approx(4500.0)  # zero error -> ring speed
+    assert c.make("pd", period_s=0.01).period_s == 0.01
+    pd = c.paper_pd().parts[0]
+    assert (pd.kp, pd.kd) == (7.0, 0.03)
+    pdff = c.paper_pd_ff(ff_tau_s=0.02)
+    assert (pdff.parts[0].kp, pdff.parts[0].kd, pdff.parts[1].slope.tau_s) == (1.0, 0.005, 0.02)
+
+
+def test_make_errors_name_allowed_keys():
+    with pytest.raises(ValueError, match="name = 'pid'") as info:
+        c.make("pid")
+    for key in ["pd", "pdff", "occ", "p-bench", "occ-bench", "none"]:
+        assert repr(key) in str(info.value)
+    with pytest.raises(ValueError, match="method = 'zoh': not an option of preset 'none'"):
+        c.make("none", method="zoh")
+
+
+# --- derivative on measurement -------------------------------------------------------
+
+def test_derivative_on_measurement_has_no_kick():
+    refs = np.r_[np.zeros(3), np.ones(5)]
+    y_meas = run(c.PD(7, 0.03, on="measurement"), refs)
+    np.testing.assert_allclose(y_meas, 7 * refs, atol=1e-12)
+    y_err = run(c.PD(7, 0.03, on="error"), refs)
+    assert y_err[3] == pytest.approx(7 + 0.03 / T)  # the kick that "measurement" avoids
+    meas = np.r_[np.zeros(3), np.ones(5)]
+    y_m = run(c.PD(7, 0.03, on="measurement"), np.zeros(8), meas)
+    np.testing.assert_allclose(y_m, run(c.PD(7, 0.03), np.zeros(8), meas), atol=1e-12)
+
+
+# --- validation ----------------------------------------------------------------------
+
+@pytest.mark.parametrize("bad", [0.0, -1e-3, float("nan"), float("inf"), "5ms", True])
+@pytest.mark.parametrize("make_ctrl", [
+    lambda p: c.PD(1, 0.1, period_s=p), lambda p: c.DiscreteTF(K42, period_s=p),
+    lambda p: c.RingSpeed(period_s=p), lambda p: c.ReferenceSlope(period_s=p),
+    lambda p: c.Proportional(1.0, period_s=p), lambda p: c.make("occ", period_s=p),
+])
+def test_bad_period(make_ctrl, bad):
+    with pytest.raises(ValueError, match="period_s = "):
+        make_ctrl(bad)
+
+
+@pytest.mark.parametrize("build, field", [
+    (lambda: c.PD(1, 0.1, tau_s=-0.01), "tau_s = -0.01"),
+    (lambda: c.ReferenceSlope(tau_s=-1), "tau_s = -1"),
+    (lambda: c.PD(1, 0.1, method="bogus"), "method = 'bogus'"),
+    (lambda: c.DiscreteTF(K42, method="gbt"), "method = 'gbt'"),
+    (lambda: c.Feedforward(method=3), "method = 3"),
+    (lambda: c.PD(1, 0.1, on="bogus"), "on = 'bogus'"),
+    (lambda: c.PD(float("nan"), 0.1), "kp = nan"),
+    (lambda: c.DiscreteTF(K42, gain=float("inf")), "gain = inf"),
+    (lambda: c.DiscreteTF(ct.tf([0.03, 7], [1])), "sys = .*improper"),
+    (lambda: c.DiscreteTF([1, 2]), "sys = "),
+    (lambda: c.DiscreteTF(ct.sample_system(K42, 0.01)), "sys.dt = 0.01"),
+    (lambda: c.PD(1, 0.1, tau_s=0.01, method="matched", on="measurement"), "method = 'matched'"),
+    (lambda: c.PD(1, 0.1, tau_s=0.01, method="impulse"), "method = 'impulse'"),
+])
+def test_bad_inputs_name_the_field(build, field):
+    with pytest.raises(ValueError, match=field):
+        build()
+
+
+# --- independence from MuJoCo ----------------------------------------------------------
+
+def test_import_without_mujoco_or_evvt_mj():
+    code = ("import sys; sys.modules['mujoco'] = None; sys.modules['evvt_mj'] = None\n"
+            "import controllers\n"
+            "k = controllers.make('occ'); k.reset(0, 0, 0); k.update(1, 0, 0)\n"
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj') and sys.modules[m]]\n"
+            "assert not bad, bad\n")
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
