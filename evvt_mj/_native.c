@@ -14,6 +14,14 @@
  *   [0] speed command u [rad/s]   [1] integral of the speed error [rad]
  *   [2] derivative filter state [rad/s]   [3] speed error at the last update [rad/s]
  *   [4] time of the last update [s]   [5] anti-windup hold flag   [6] last cam torque [N m]
+ *   [7] camshaft angle of sensor slot 0 [crank deg] (set by Python at reset)
+ * and the cam position sensor's (an N-slot disc on the camshaft; an event when a slot
+ * passes, i.e. when the camshaft angle in crank degrees crosses offset + j 720/N):
+ *   [8] time at the previous call [s]   [9] camshaft angle then [crank deg]
+ *   [10] cam phase then [crank deg]     [11] 1 once [8]-[10] are valid (0 after a reset)
+ *   [12] number of events so far        [13 + 2 (n mod 64)] event time [s], [+1] its phase
+ * The event is located inside the physics step by linear interpolation of the camshaft
+ * angle between the step's end points; the phase at the event is interpolated alike.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -22,11 +30,16 @@
 
 #define EVVT_MAX_SLOTS 64
 #define EVVT_MAX_LOBES 64
+#define EVVT_EVENT_RING 64
+enum { UD_ST = 8, UD_SCAM, UD_SPH, UD_SOK, UD_SN, UD_SBUF };
 
 typedef struct {
   const void* volatile data;      /* mjData address; NULL = free slot */
   double* qpos; double* qvel; double* qfrc; double* ctrl; double* udata; const double* time;
-  int sun_qpos, sun_dof, carrier_dof, ctrl_vel, ctrl_ff;
+  int sun_qpos, sun_dof, carrier_dof, ctrl_vel, ctrl_ff, ring_qpos;
+  /* cam position sensor: slot pitch [crank deg of camshaft angle]; slot 0 in udata[7] */
+  int sensor_on;
+  double pitch_deg;
   /* governor (35): V = kp e + ki I + kd s/(tau s + 1) e, in volts per rad/s */
   int gov_on, anti_windup;
   double kp, ki, kd, tau, vmax, vel_frac, ff_gain;
@@ -59,10 +72,35 @@ double evvt_cam_torque(const slot_t* s, double cam_crank_deg) {
   return T;
 }
 
+/* Cam position sensor: record every slot passage since the previous call. */
+static void sense(slot_t* s) {
+  double* ud = s->udata;
+  double t = *s->time;
+  double cam = s->qpos[s->sun_qpos] * (360.0 / M_PI);
+  double ph = (s->qpos[s->sun_qpos] - s->qpos[s->ring_qpos]) * (360.0 / M_PI);
+  if (ud[UD_SOK] != 0.0 && t > ud[UD_ST]) {
+    double c0 = ud[UD_SCAM];
+    double k0 = floor((c0 - ud[7]) / s->pitch_deg);
+    double k1 = floor((cam - ud[7]) / s->pitch_deg);
+    for (double k = k0 + 1.0; k <= k1; k += 1.0) {      /* forward rotation only */
+      double a = (ud[7] + k * s->pitch_deg - c0) / (cam - c0);
+      int n = (int)ud[UD_SN] % EVVT_EVENT_RING;
+      ud[UD_SBUF + 2 * n] = ud[UD_ST] + a * (t - ud[UD_ST]);
+      ud[UD_SBUF + 2 * n + 1] = ud[UD_SPH] + a * (ph - ud[UD_SPH]);
+      ud[UD_SN] += 1.0;
+    }
+  } else if (ud[UD_SOK] != 0.0 && t == ud[UD_ST]) {
+    return;                                  /* a repeated call at the same time */
+  }
+  ud[UD_ST] = t; ud[UD_SCAM] = cam; ud[UD_SPH] = ph; ud[UD_SOK] = 1.0;
+}
+
 void evvt_control(const void* m, void* d) {
   (void)m;
   slot_t* s = find(d);
-  if (!s || !s->gov_on) return;
+  if (!s) return;
+  if (s->sensor_on) sense(s);
+  if (!s->gov_on) return;
   double* ud = s->udata;
   double t = *s->time, h = t - ud[4];
   double u = ud[0], e = u - s->qvel[s->carrier_dof];
@@ -101,7 +139,7 @@ void evvt_passive(const void* m, void* d) {
 int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc, double* ctrl,
                   double* udata, const double* time, const int* idx, const double* gov,
                   int gov_on, int anti_windup, int cam_on, const double* cam,
-                  const double* lobes, int nlobe) {
+                  const double* lobes, int nlobe, const double* sensor) {
   if (find(data)) return -2;
   if (nlobe < 0 || nlobe > EVVT_MAX_LOBES) return -3;
   for (int i = 0; i < EVVT_MAX_SLOTS; i++) {
@@ -110,7 +148,8 @@ int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc, do
       s->qpos = qpos; s->qvel = qvel; s->qfrc = qfrc; s->ctrl = ctrl; s->udata = udata;
       s->time = time;
       s->sun_qpos = idx[0]; s->sun_dof = idx[1]; s->carrier_dof = idx[2];
-      s->ctrl_vel = idx[3]; s->ctrl_ff = idx[4];
+      s->ctrl_vel = idx[3]; s->ctrl_ff = idx[4]; s->ring_qpos = idx[5];
+      s->pitch_deg = sensor[0]; s->sensor_on = sensor[0] > 0.0;
       s->kp = gov[0]; s->ki = gov[1]; s->kd = gov[2]; s->tau = gov[3]; s->vmax = gov[4];
       s->vel_frac = gov[5]; s->ff_gain = gov[6];
       s->gov_on = gov_on; s->anti_windup = anti_windup; s->cam_on = cam_on;

@@ -32,7 +32,7 @@ def _load():
                           "'pip install -e .' on a machine with a C compiler") from exc
     so = ctypes.CDLL(_native.__file__)
     P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
-    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I]
+    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I, P]
     so.evvt_register.restype = I
     so.evvt_unregister.argtypes = [P]
     so.evvt_unregister.restype = I
@@ -81,7 +81,7 @@ class Installed:
         sensordata address of the model's ``clock`` sensor: the governor reads the time
         there (position-stage sensors are computed before mjcb_control).
     idx : sequence of int
-        sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl.
+        sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl, ring qpos.
     gov : sequence of float
         kp, ki, kd, tau, vmax, vel_frac, ff_gain.
     gov_on, anti_windup, cam_on : bool
@@ -89,15 +89,20 @@ class Installed:
         friction, amplitude, preload, duration [crank deg], cam angle offset [crank deg].
     lobes : sequence of float
         Lobe centre lines [crank deg of camshaft angle].
+    sensor_pitch_deg : float
+        Cam position sensor slot pitch [crank deg of camshaft angle] = 720 / slots;
+        0 disables the event detection.  The angle of slot 0 is state, in userdata[7].
     """
 
-    def __init__(self, data, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam, lobes):
+    def __init__(self, data, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam, lobes,
+                 sensor_pitch_deg: float = 0.0):
         self._data = data
         self._clock = int(clock_adr)
         self._idx = np.ascontiguousarray(idx, dtype=np.intc)
         self._gov = np.ascontiguousarray(gov, dtype=np.float64)
         self._cam = np.ascontiguousarray(cam, dtype=np.float64)
         self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
+        self._sensor = np.array([float(sensor_pitch_deg)], dtype=np.float64)
         self._flags = (int(gov_on), int(anti_windup), int(cam_on))
         self.active = False
 
@@ -114,7 +119,7 @@ class Installed:
                 ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
                 _ptr(d.ctrl), _ptr(d.userdata), _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
                 _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
-                len(self._lobes))
+                len(self._lobes), _ptr(self._sensor))
             if rc == -2:
                 raise RuntimeError("this MjData is already being stepped by another simulator")
             if rc < 0:

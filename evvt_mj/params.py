@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, fields, replace
 
 __all__ = [
     "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
-    "OilParams", "SolverParams", "EVVTParams", "paper",
+    "OilParams", "SolverParams", "SensorParams", "EVVTParams", "paper",
     "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN",
 ]
 
@@ -418,6 +418,55 @@ class SolverParams:
 
 
 @dataclass(frozen=True)
+class SensorParams:
+    """Cam position sensor (Sec. 5 and 4): a hall sensor reading an N-slot disc on the
+    camshaft.  A measurement is taken when a slot passes (an event in camshaft angle,
+    located inside the physics step), so the feedback rate is N per engine cycle at any
+    speed; its value is the cam phase at that instant, quantised by the crank encoder.
+
+    Parameters
+    ----------
+    slots : int
+        Slots on the disc = measurements per engine cycle [-] (the paper: 4; Table 3:
+        8 and 16).
+    resolution_deg : float
+        Quantisation step [crank deg] (the bench: 1/64); 0 disables quantisation.
+    offset_deg : float
+        Alignment of the first measurement: the crank angle [crank deg] after the start
+        of a run at which slot 0 passes if the phase stays at its initial value; later
+        slots follow every 720/slots crank deg of camshaft angle.  The start of a run is
+        crank angle 0, and the references of :mod:`evvt_mj.references` begin on whole
+        engine cycles, so this is also the alignment relative to a transition.
+    noise_deg : float
+        Standard deviation of Gaussian measurement noise [crank deg] added before
+        quantisation; 0 = none.
+    seed : int
+        Seed of the noise generator (numpy's default_rng), reset with every run.
+    """
+
+    slots: int = 4
+    resolution_deg: float = 1.0 / 64.0
+    offset_deg: float = 0.0
+    noise_deg: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        s = "sensor"
+        _integer(s, self, "slots", 1)
+        if self.slots > 64:
+            _fail(s, "slots", self.slots, "must be <= 64 (the C event ring holds 64 events)")
+        _nonneg(s, self, "resolution_deg", "noise_deg")
+        if not (isinstance(self.offset_deg, (int, float)) and math.isfinite(self.offset_deg)):
+            _fail(s, "offset_deg", self.offset_deg, "must be a finite number")
+        _integer(s, self, "seed", 0)
+
+    @property
+    def pitch_deg(self) -> float:
+        """Camshaft angle between slots [crank deg] = 720 / slots."""
+        return 720.0 / self.slots
+
+
+@dataclass(frozen=True)
 class EVVTParams:
     """All parameters of one EVVT model; see :func:`paper` for the nominal preset."""
 
@@ -428,6 +477,7 @@ class EVVTParams:
     cam: CamLoadParams = field(default_factory=CamLoadParams)
     oil: OilParams = field(default_factory=OilParams)
     solver: SolverParams = field(default_factory=SolverParams)
+    sensor: SensorParams = field(default_factory=SensorParams)
 
     def __post_init__(self):
         for f in fields(self):
@@ -464,7 +514,7 @@ class EVVTParams:
 
 _GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
            "engine": EngineParams, "cam": CamLoadParams, "oil": OilParams,
-           "solver": SolverParams}
+           "solver": SolverParams, "sensor": SensorParams}
 
 
 def paper(**overrides) -> EVVTParams:

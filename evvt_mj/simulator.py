@@ -29,7 +29,9 @@ from .trajectory import COLUMNS, Trajectory
 __all__ = ["Simulator", "rpm_to_ring_speed"]
 
 # userdata layout shared with evvt_mj/_native.c
-UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM = range(7)
+UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
+UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
+EVENT_RING = 64
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
@@ -70,11 +72,12 @@ class Simulator:
         self._install = Installed(
             self.data, self._clock,
             idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
-                 self.idx.motor_ctrl + 1],
+                 self.idx.motor_ctrl + 1, self.idx.ring_qpos],
             gov=[g.kp, g.ki, g.kd, g.derivative_tau, p.motor.voltage_limit,
                  self._ctl.vel_frac, self._ctl.ff_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
-            cam=cam, lobes=lobes)
+            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg)
+        self._events_read = 0
         self.reset()
 
     # -- state ------------------------------------------------------------------
@@ -117,6 +120,10 @@ class Simulator:
         else:
             K, R = p.motor.torque_constant, p.motor.resistance
             d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (p.motor.damping * wr + p.gears.k * mean_load)
+        # cam position sensor: slot 0 passes sensor.offset_deg crank deg after the start
+        # at the held phase (camshaft angle = crank angle + phase, crank 0 at reset)
+        ud[UD_SLOT0] = phase + p.sensor.offset_deg
+        self._events_read = 0
         self.reference_deg = math.nan
         self.forward()
 
@@ -224,6 +231,33 @@ class Simulator:
         cols["motor_voltage_v"][i] = self.motor_voltage()
         cols["motor_current_a"][i] = self.motor_current()
         cols["cam_torque_nm"][i] = self.cam_torque()
+
+    def sensor_events(self) -> list[tuple[float, float]]:
+        """Cam-sensor slot events since the last call (or the reset), oldest first.
+
+        Each is ``(time [s], true cam phase [crank deg])`` at the instant a slot of the
+        ``params.sensor.slots``-slot disc passed, located inside its physics step by the
+        control callback (evvt_mj/_native.c); quantisation and noise are applied by
+        :class:`evvt_mj.sensor.CamSensor`.  Raises RuntimeError if more than 64 events
+        were left unread (the C ring would have overwritten some).
+        """
+        ud = self.data.userdata
+        n = int(ud[UD_SN])
+        new = n - self._events_read
+        if new > EVENT_RING:
+            raise RuntimeError(f"sensor: {new} slot events since the last read exceed the "
+                               f"ring of {EVENT_RING}; read sensor_events() more often")
+        out = []
+        for j in range(self._events_read, n):
+            k = UD_SBUF + 2 * (j % EVENT_RING)
+            out.append((float(ud[k]), float(ud[k + 1])))
+        self._events_read = n
+        return out
+
+    def cam_angle_deg(self) -> float:
+        """Camshaft angle [crank deg] = crank angle + cam phase: the angle the sensor
+        slots and the cam lobes are placed in."""
+        return self.crank_angle_deg() + self.phase_deg()
 
     # -- named accessors ------------------------------------------------------------
     @property

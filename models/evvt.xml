@@ -29,10 +29,12 @@
        loop (35) has a pole near 1439 rad/s that dt = 1e-4 s resolves to only 2 %. -->
   <option timestep="2.5e-5" integrator="implicitfast" solver="Newton" iterations="50"
           tolerance="1e-12" gravity="0 0 0"/>
-  <!-- userdata: governor state written by evvt_mj's control callback
-       [speed command rad/s, integral rad, derivative filter rad/s, last error rad/s,
-        last update time s, windup flag, last cam torque N m, spare]. -->
-  <size nuserdata="8"/>
+  <!-- userdata: state written by evvt_mj's control callback (layout in _native.c):
+       [0-6] governor (35): speed command rad/s, integral rad, derivative filter rad/s,
+       last error rad/s, last update time s, windup flag, last cam torque N m;
+       [7-140] cam position sensor: slot-0 angle, previous sample, event count and a
+       ring of the last 64 slot events (time s, phase crank deg). -->
+  <size nuserdata="141"/>
   <visual>
     <quality shadowsize="1024"/>
     <global offwidth="640" offheight="480"/>
