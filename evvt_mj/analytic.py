@@ -14,7 +14,8 @@ from .oil import gear_set_damping
 from .params import EVVTParams
 
 __all__ = ["reflected_inertia", "reflected_damping", "total_inertia", "mechanical_damping",
-           "Ge", "Gm", "governor", "governor_loop", "plant", "plant_ss"]
+           "Ge", "Gm", "governor", "governor_loop", "disturbance_loop", "plant", "plant_ss",
+           "phase_plant_ss"]
 
 
 def reflected_inertia(p: EVVTParams) -> float:
@@ -90,6 +91,38 @@ def governor_loop(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> carrier speed with the governor closed, T(s) [-]
     (SPEC.md Sec. 4: (1350 s^2 + 22522.5 s + 2250) / (s^3 + 1455 s^2 + ...))."""
     return _normal(ct.feedback(governor(p) * Ge(p), 1))
+
+
+def disturbance_loop(p: EVVTParams) -> ct.TransferFunction:
+    """Cam torque -> carrier speed with the governor closed [rad/s per N m]:
+    Gm / (1 + Ge Kmotor), eqs. (18)-(20) with (35)."""
+    return _normal(Gm(p) * ct.feedback(ct.tf([1], [1]), governor(p) * Ge(p)))
+
+
+def phase_plant_ss(p: EVVTParams) -> ct.StateSpace:
+    """The closed-loop-ready plant of the analytic twin, continuous time.
+
+    Inputs: carrier speed command minus ring speed [deg/s] (eq. (40)'s u) and cam torque
+    minus its mean [N m] (the Gm path, eq. (20), through the governor loop).
+    Outputs: cam phase change [crank deg] and carrier speed minus ring speed [deg/s].
+    Phase = (2 k / s) (Wc - Wr), eq. (5); Wc - Wr = T(s) U + (180/pi) S(s) Tcam with T
+    :func:`governor_loop` and S :func:`disturbance_loop`.
+    """
+    su = ct.ss(governor_loop(p))
+    sd = ct.ss(disturbance_loop(p) * (180.0 / np.pi))
+    n1, n2 = su.nstates, sd.nstates
+    n = n1 + n2 + 1
+    A = np.zeros((n, n))
+    B = np.zeros((n, 2))
+    A[:n1, :n1], B[:n1, :1] = su.A, su.B
+    A[n1:n1 + n2, n1:n1 + n2], B[n1:n1 + n2, 1:] = sd.A, sd.B
+    cw = np.hstack([su.C, sd.C, np.zeros((1, 1))])
+    dw = np.hstack([su.D, sd.D])
+    A[-1, :] = 2.0 * p.gears.k * cw                 # phase' = 2 k (wc - wr)
+    B[-1, :] = 2.0 * p.gears.k * dw
+    C = np.vstack([np.eye(n)[-1:], cw])
+    D = np.vstack([np.zeros((1, 2)), dw])
+    return ct.ss(A, B, C, D)
 
 
 def plant(p: EVVTParams) -> ct.TransferFunction:

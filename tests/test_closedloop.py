@@ -1,0 +1,107 @@
+"""The multi-rate closed loop on both plants, and the simulation study (Sec. 4)."""
+import json
+
+import numpy as np
+import pytest
+
+import controllers as C
+from evvt_mj import paper
+from evvt_mj.closedloop import run_closed_loop
+from evvt_mj.references import transition
+from evvt_mj.simstudy import CELLS, CONTROLLERS, DEFAULT, make_controller, reproduce
+
+
+@pytest.mark.parametrize("rpm", [1500.0, 2000.0])
+@pytest.mark.parametrize("slots", [4, 8, 16])
+def test_mujoco_matches_the_analytic_loop_without_cam_load(rpm, slots):
+    # Issue 3 item 4: (40) + the same controller, sensor and schedule; 0.05 crank deg at
+    # every controller sample over the transition, PD, PD+FF and OCC+FF
+    p = paper(cam__enabled=False, sensor__slots=slots)
+    for name in CONTROLLERS:
+        runs = [run_closed_loop(make_controller(name, DEFAULT), transition(), p, rpm=rpm,
+                                plant=plant) for plant in ("mujoco", "analytic")]
+        a, b = (r.trajectory.phase_deg for r in runs)
+        assert len(a) == len(b) > 40
+        assert np.max(np.abs(a - b)) < 0.05, (name, np.max(np.abs(a - b)))
+        assert np.max(np.abs(runs[0].cycle_end_error_deg - runs[1].cycle_end_error_deg)) < 0.05
+
+
+def test_cycle_end_error_sign_and_times():
+    # a controller that only holds the ring speed never moves: the error at the end of
+    # cycle k is phase - reference = 42.5 - reference(end k) > 0 (lagging the retard)
+    p = paper(cam__enabled=False)
+    run = run_closed_loop(C.presets.hold(), transition(), p, rpm=1500.0, plant="analytic")
+    assert np.allclose(run.cycle_ends[:, 0], 0.08 * np.arange(2, 6))
+    assert np.allclose(run.cycle_end_error_deg, [20.0, 20 + 40 / 3, 40.0, 40.0], atol=1e-9)
+
+
+def test_user_controller_in_a_few_lines():
+    class Bang(C.Controller):
+        def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+            return ring_speed_deg_s + 30.0 * np.sign(reference_deg - measured_deg)
+
+    run = run_closed_loop(Bang(), transition(), paper(), rpm=1500.0, plant="analytic")
+    assert run.trajectory.phase_deg[-1] < 42.5 - 5.0          # it retards
+
+
+def test_loop_rejects_bad_inputs():
+    class NoPeriod:
+        period_s = 0.0
+    with pytest.raises(ValueError, match="controller.period_s"):
+        run_closed_loop(NoPeriod(), transition(), plant="analytic")
+    with pytest.raises(ValueError, match="plant"):
+        run_closed_loop(C.presets.hold(), transition(), plant="simulink")
+    with pytest.raises(ValueError, match="rpm"):
+        run_closed_loop(C.presets.hold(), transition(), rpm=-5.0, plant="analytic")
+
+
+# Our own Table 2 and 3 numbers (MuJoCo plant, default reading), pinned: a change that
+# moves any of them by more than 0.01 crank deg shows up here.  Regenerate from
+# `evvt reproduce sim-study` results.json when a change is intended, and say why.
+PINNED = {
+    (1500, 4, 'pd'): (3.49, 2.71, 1.48, 0.02),
+    (1500, 4, 'pdff'): (0.62, -0.34, -0.83, -1.0),
+    (1500, 4, 'occ'): (0.54, -0.75, -1.13, -1.1),
+    (2000, 4, 'pd'): (5.22, 3.84, 2.04, 0.02),
+    (2000, 4, 'pdff'): (1.35, 0.21, -0.6, -1.12),
+    (2000, 4, 'occ'): (1.42, -0.2, -1.03, -1.39),
+    (2000, 8, 'pd'): (6.73, 5.15, 2.32, 0.1),
+    (2000, 8, 'pdff'): (1.81, 0.84, -0.05, -0.7),
+    (2000, 8, 'occ'): (1.81, 0.64, -0.33, -0.91),
+    (2000, 16, 'pd'): (7.19, 5.37, 2.68, 0.21),
+    (2000, 16, 'pdff'): (2.01, 1.1, 0.24, -0.48),
+    (2000, 16, 'occ'): (2.02, 0.93, -0.0, -0.67),
+}
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sim-study")
+    res = reproduce(out, log=lambda *a: None)
+    return out, res
+
+
+def test_sim_study_writes_report_results_and_figures(study):
+    out, res = study
+    for f in ("report.md", "results.json", "fig6.png", "fig7.png"):
+        assert (out / f).stat().st_size > 1000
+    doc = json.loads((out / "results.json").read_text())
+    assert len(doc["cells"]) == 48
+    report = (out / "report.md").read_text()
+    # every cell of Tables 2 and 3 beside ours
+    rows = [ln for ln in report.splitlines() if ln.startswith("| 1500 |") or ln.startswith("| 2000 |")]
+    assert len(rows) == 16
+    for claim in ("lowest overall", "grows from 1500 to 2000", "8 samples", "enough for OCC"):
+        assert claim in report
+    assert "Assumed (the default reading)" in report
+
+
+def test_sim_study_numbers_are_pinned(study):
+    _, res = study
+    got = {}
+    for c in res["cells"]:
+        got.setdefault((c["rpm"], c["samples_per_cycle"], c["controller"]), []).append(c["ours_deg"])
+    assert set(got) == set(PINNED)
+    for k, v in PINNED.items():
+        assert np.allclose(got[k], v, atol=0.011), (k, got[k], v)
+    assert set(CELLS) == {(1500, 4), (2000, 4), (2000, 8), (2000, 16)}
