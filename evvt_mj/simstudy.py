@@ -62,6 +62,8 @@ class Reading:
         start at which the first slot passes [-].
     pd_on : {'error', 'measurement'}
         What the PD's derivative acts on.
+    pd_gain : float
+        Factor on both PD gains of the "PD" column (a diagnosis, not a reading: 1 = (39)).
     note : str
         One line for the report.
     """
@@ -71,6 +73,7 @@ class Reading:
     cam_load: bool = True
     sensor_offset: float = 0.0
     pd_on: str = "error"
+    pd_gain: float = 1.0
     note: str = ""
 
     def params(self, slots: int, base: EVVTParams | None = None) -> EVVTParams:
@@ -93,6 +96,8 @@ READINGS = (
             note="first slot half a slot pitch after the transition start"),
     replace(DEFAULT, name="default, PD derivative on measurement", pd_on="measurement",
             note="derivative of -measurement instead of the error"),
+    replace(DEFAULT, name="diagnosis: PD column gain x 2", pd_gain=2.0,
+            note="both PD gains of the 'PD' column doubled (not adopted: contradicts (39))"),
 )
 
 
@@ -100,7 +105,8 @@ def make_controller(name: str, reading: Reading = DEFAULT):
     """The Table 2 column ``name`` ('pd', 'pdff', 'occ') under ``reading``."""
     from controllers import presets
     if name == "pd":
-        return presets.paper_pd(on=reading.pd_on)
+        return presets.paper_pd(kp=presets.PAPER_PD_KP * reading.pd_gain,
+                                kd=presets.PAPER_PD_KD * reading.pd_gain, on=reading.pd_on)
     if name == "pdff":
         return presets.paper_pd_ff(on=reading.pd_on, ff_tau_s=reading.ff_tau_s)
     if name == "occ":
@@ -176,8 +182,10 @@ def _paper_result():
 
 def reproduce(out_dir, plant: str = "mujoco", evidence_plant: str = "analytic",
               log=print) -> dict:
-    """Run the study and write ``report.md``, ``results.json``, ``fig6.png``, ``fig7.png``
-    and ``fig_readings.png`` into ``out_dir``.  Returns the results dict."""
+    """Run the study and write ``report.md``, ``results.json``, ``fig6.png`` and
+    ``fig7.png`` into ``out_dir``: the tables on ``plant`` with :data:`DEFAULT`, the
+    evidence for every reading of :data:`READINGS` on ``evidence_plant``.  Returns the
+    results dict (also written as results.json)."""
     t_start = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -302,6 +310,7 @@ def _findings(ours, evidence) -> str:
     spread = max(abs(e["rms"]["all"] - dflt["rms"]["all"]) for n, e in ev.items()
                  if n in ("default, no cam load", "default, sensor at half pitch"))
     pd15, pd20, pd16 = (float(ours[k][0]) for k in ((1500, 4, "pd"), (2000, 4, "pd"), (2000, 16, "pd")))
+    x2 = ev["diagnosis: PD column gain x 2"]["rms"]["pd"]
     return f"""### What the evidence says
 
 - **The feedforward filter (38) decides the two feedforward columns.**  Taken as printed,
@@ -321,9 +330,9 @@ def _findings(ours, evidence) -> str:
   continuous-time slope/(6 x 7) = 5.95 deg: we get {pd15:+.2f} deg at 1500 rpm against the
   paper's +2.6.  But the same mechanism makes our PD error grow with the slope and with
   the sampling rate ({pd20:+.2f} deg at 2000 rpm, {pd16:+.2f} deg with 16 samples per cycle),
-  while the paper's PD stays at +2.2 to +2.6 everywhere.  Errors that flat need a PD
-  loop velocity constant of roughly 100-150 /s instead of 6 x 7 = 42 /s, i.e. a loop
-  gain about 3 times the printed (39)-(40) (the factor (nr + ns)/ns = 3 counted twice
-  would do it).  We do not adopt such a change, since it contradicts (39)-(40) as
-  printed; the PD column remains the largest difference.
+  while the paper's PD stays at +2.2 to +2.6 everywhere.  Errors that flat need a
+  higher PD loop velocity constant than 6 x 7 = 42 /s: as a diagnosis only, doubling
+  both PD gains brings the PD column's RMS difference from {dflt['rms']['pd']:.2f} to
+  {x2:.2f} deg (last row of the evidence table).  Nothing printed supports
+  such a gain, so it is not adopted; the PD column remains the largest difference.
 """
