@@ -26,6 +26,7 @@ import scipy.linalg
 from .analytic import phase_plant_ss
 from .camtorque import cam_torque
 from .params import EVVTParams, paper
+from .references import crank_rate_deg_s
 from .sensor import crossings
 
 __all__ = ["MujocoPlant", "AnalyticPlant", "make_plant", "PLANTS"]
@@ -126,7 +127,7 @@ class AnalyticPlant:
         self._phase0 = float(phase_deg)
         self._t = 0.0
         self._rpm = float(rpm)
-        self._wr = 3.0 * float(rpm)                 # ring [deg/s] = half crank speed
+        self._wr = 0.5 * crank_rate_deg_s(rpm)      # ring [deg/s] = half crank speed
         self._u = self._wr
         self._slot0 = self._phase0 + self.params.sensor.offset_deg
         self._events = []
@@ -166,7 +167,7 @@ class AnalyticPlant:
         return self._phase0 + float(self._x[-1])
 
     def crank_deg(self) -> float:
-        return 6.0 * self._rpm * self._t
+        return crank_rate_deg_s(self._rpm) * self._t
 
     def ring_speed_deg_s(self) -> float:
         return self._wr
