@@ -20,7 +20,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
-import numpy as np
 
 from .fileio import atomic_write
 from .governor import motor_controller
@@ -64,7 +63,7 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     p = paper() if params is None else params
     if not isinstance(p, EVVTParams):
         raise TypeError(f"params = {p!r}: must be an EVVTParams")
-    g, mo, gov, eng, so = p.gears, p.motor, p.governor, p.engine, p.solver
+    g, mo, eng, so = p.gears, p.motor, p.engine, p.solver
     spec = mujoco.MjSpec.from_file(str(model_path()))
     spec.modelname = "evvt"
     spec.delete(spec.key("home"))     # re-created for this parameter set at the end

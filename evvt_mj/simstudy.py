@@ -13,7 +13,6 @@ printed value literally.
 from __future__ import annotations
 
 import json
-import math
 import time
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
@@ -229,10 +228,6 @@ def reproduce(out_dir, plant: str = "mujoco", evidence_plant: str = "analytic",
     atomic_write(out / "report.md", lambda f: f.write(_report(results, ours, evidence)))
     log(f"sim-study: wrote {out / 'report.md'} ({results['elapsed_s']} s)")
     return results
-
-
-def _fmt(x):
-    return f"{x:+.1f}" if abs(x) >= 0.05 else "+0.0" if x >= 0 or abs(x) < 0.05 else f"{x:+.1f}"
 
 
 def _table_md(ours, cells):
