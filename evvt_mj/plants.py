@@ -25,8 +25,9 @@ import scipy.linalg
 
 from .analytic import phase_plant_ss
 from .camtorque import cam_torque
+from .hold import cam_ripple, periodic_orbit
 from .params import EVVTParams, paper
-from .references import crank_rate_deg_s
+from .references import CYCLE_DEG, crank_rate_deg_s
 from .sensor import crossings
 
 __all__ = ["MujocoPlant", "AnalyticPlant", "make_plant", "PLANTS"]
@@ -124,6 +125,12 @@ class AnalyticPlant:
         if not 0.0 < rpm <= 20000:
             raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
         self._x = np.zeros(self._A.shape[0])
+        if self.params.cam.enabled:
+            # start on the cam ripple's periodic orbit (evvt_mj.hold); the phase state
+            # (last) is an integrator outside the loop and starts at 0
+            period = CYCLE_DEG / crank_rate_deg_s(rpm)
+            self._x[:-1] = periodic_orbit(self._A[:-1, :-1], self._B[:-1, 1],
+                                          cam_ripple(self.params, float(phase_deg)), period)
         self._phase0 = float(phase_deg)
         self._t = 0.0
         self._rpm = float(rpm)

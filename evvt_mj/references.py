@@ -25,10 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Reference", "Ramps", "Step", "Square", "Sine", "transition", "bench_transition",
+__all__ = ["Reference", "Ramps", "Step", "Square", "Sine", "Samples", "transition", "bench_transition",
            "CYCLE_DEG", "cycle_seconds", "crank_rate_deg_s"]
 
 CYCLE_DEG = 720.0           # one four-stroke engine cycle [crank deg]
+START_TOL_DEG = 1e-6        # a reference starts this far after its start angle [crank deg]
 
 
 def crank_rate_deg_s(rpm: float) -> float:
@@ -74,7 +75,11 @@ class Reference:
         """Phase reference [crank deg] at crank angles ``crank_deg`` [crank deg since
         the start of the run] (scalar or array) and engine speed ``rpm``."""
         x = np.asarray(crank_deg, dtype=float) - self.start_crank_deg
-        out = self.initial_deg + np.where(x > 0, self._shape(np.maximum(x, 0.0), rpm), 0.0)
+        # the start is taken as reached only START_TOL_DEG after it: a plant's crank
+        # angle carries round-off (MuJoCo's ring angle ~1e-10 deg), and a step that
+        # starts on a control instant must not fall on either side by chance
+        x = np.where(x > START_TOL_DEG, x, 0.0)
+        out = self.initial_deg + np.where(x > 0, self._shape(x, rpm), 0.0)
         return float(out) if out.ndim == 0 else out
 
     def _shape(self, x, rpm):          # change from initial_deg, x >= 0 crank deg
@@ -205,3 +210,42 @@ class Sine(Reference):
 
     def _shape(self, x, rpm):
         return self.amplitude_deg * np.sin(2 * np.pi * x / _period_crank(self, rpm))
+
+
+@dataclass(frozen=True, eq=False)
+class Samples(Reference):
+    """A sampled sequence: ``initial_deg + values[k]`` over [k, k + 1) ``sample_s`` after
+    the start, then ``initial_deg`` again (e.g. the inverse PRBS of Table 5).
+
+    ``values`` [crank deg] are deviations from ``initial_deg``; ``sample_s`` [s] is in
+    time, so the sequence is the same at any engine speed.
+    """
+
+    values: tuple = ()
+    sample_s: float = 0.005
+    name: str = "samples"
+
+    def __post_init__(self):
+        super().__post_init__()
+        v = np.asarray(self.values, dtype=float).reshape(-1)
+        if v.size == 0 or not np.all(np.isfinite(v)):
+            raise ValueError(f"reference.values: must be a non-empty sequence of finite numbers "
+                             f"(got {v.size} values)")
+        object.__setattr__(self, "values", tuple(v.tolist()))
+        object.__setattr__(self, "_v", np.append(v, 0.0))
+        _positive("reference.sample_s", self.sample_s)
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the sequence [s]."""
+        return len(self.values) * self.sample_s
+
+    def _shape(self, x, rpm):
+        k = np.floor(x / crank_rate_deg_s(rpm) / self.sample_s + 1e-9).astype(int)
+        return self._v[np.clip(k, 0, len(self.values))]
+
+    def describe(self) -> dict:
+        v = np.asarray(self.values)
+        return {"type": "Samples", "name": self.name, "initial_deg": self.initial_deg,
+                "start_cycle": self.start_cycle, "sample_s": self.sample_s, "n": int(v.size),
+                "min_deg": float(v.min()), "max_deg": float(v.max())}

@@ -21,6 +21,7 @@ import numpy as np
 
 from .camtorque import c_arguments, cam_torque
 from .governor import hold_integral, motor_controller
+from .hold import governor_hold_state
 from .model import ModelIndex, build_model, home_state
 from .native import Installed
 from .params import EVVTParams, paper
@@ -104,6 +105,12 @@ class Simulator:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         qpos, qvel = home_state(p, phase, rpm)
+        orbit = governor_hold_state(p, phase, rpm)        # on the cam ripple's orbit
+        dc = orbit["delta_rad_s"]
+        qvel["carrier"] += dc
+        qvel["sun"] += p.gears.k * dc
+        for i in range(p.gears.n_planets):
+            qvel[f"planet_{i}"] -= (p.gears.ring_teeth / p.gears.planet_teeth) * dc
         for name, q in qpos.items():
             j = m.joint(name)
             d.qpos[m.jnt_qposadr[j.id]] = q
@@ -116,7 +123,9 @@ class Simulator:
         mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
         if p.governor.enabled:
             ud[UD_CMD] = wr
-            ud[UD_INT] = hold_integral(p, wr, mean_load)
+            ud[UD_INT] = hold_integral(p, wr, mean_load) + orbit["integral_rad"]
+            ud[UD_FILT] = orbit["filter_rad_s"]
+            ud[UD_ERR] = -dc
         else:
             K, R = p.motor.torque_constant, p.motor.resistance
             d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (p.motor.damping * wr + p.gears.k * mean_load)
