@@ -9,8 +9,8 @@ Units contract
 * Every command and speed (carrier speed command, ring speed) in degrees per second
   of carrier/ring rotation.  The paper's plant (40) and OCC (42) therefore apply as
   printed: (40) maps a carrier speed command in deg/s to crank-degree phase with
-  gain 6/s (eq. (36)).  The bench laws (59)-(60) are in 1000 rpm per deg and are
-  converted with :data:`DEG_S_PER_KRPM` (see :mod:`controllers.units`).
+  gain 6/s (eq. (36)).  The bench laws (59)-(60) are in bench command units per deg
+  and are converted with :data:`DEG_S_PER_BENCH_UNIT` (see :mod:`controllers.units`).
 * e = reference - measured; positive error -> faster carrier -> phase advances.
 
 A :class:`Controller` is called every ``period_s`` seconds (default 5 ms):
@@ -37,13 +37,13 @@ from .presets import (
     PAPER_PD_FF_KP, PAPER_PD_KD, PAPER_PD_KP, PRESETS, bench_occ, bench_p, hold, make,
     paper_occ_ff, paper_pd, paper_pd_ff,
 )
-from .units import DEG_S_PER_KRPM, deg_s_to_krpm, engine_rpm_to_ring_deg_s, krpm_to_deg_s
+from .units import DEG_S_PER_BENCH_UNIT, DEG_S_PER_KRPM, deg_s_to_krpm, engine_rpm_to_ring_deg_s, krpm_to_deg_s
 
 __all__ = [
     "Controller", "Sum", "error", "DEFAULT_PERIOD_S",
     "RingSpeed", "ReferenceSlope", "Feedforward", "PAPER_FF_GAIN", "PAPER_FF_TAU_S",
     "DiscreteTF", "PD", "Proportional", "check_method", "filtered_derivative",
-    "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_krpm", "engine_rpm_to_ring_deg_s",
+    "DEG_S_PER_BENCH_UNIT", "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_krpm", "engine_rpm_to_ring_deg_s",
     "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold", "PRESETS", "make",
     "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
     "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",

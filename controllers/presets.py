@@ -14,12 +14,12 @@ import inspect
 from .base import DEFAULT_PERIOD_S, Controller
 from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, RingSpeed
 from .linear import PD, DiscreteTF, Proportional
-from .units import DEG_S_PER_KRPM
+from .units import DEG_S_PER_BENCH_UNIT
 
 __all__ = [
     "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold", "PRESETS", "make",
     "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
-    "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
+    "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_ID_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
 ]
 
 #: Eq. (39), Table 2 column "PD" (tuned without feedforward): 7 + 0.03 s.
@@ -29,9 +29,11 @@ PAPER_PD_FF_KP, PAPER_PD_FF_KD = 1.0, 0.005
 #: Eq. (42), OCC for plant (40) [deg/s per crank deg], coefficients in descending powers of s.
 PAPER_OCC_NUM = (113.6, 1.65e5, 2.6e6, 2.6e5)
 PAPER_OCC_DEN = (1.0, 1541.0, 1.5e5, 2.12e6, 2.11e5)
-#: Eq. (60), bench proportional gain [1000 rpm per crank deg].
+#: Eq. (60), bench proportional gain [bench unit per crank deg].
 BENCH_P_KP = 0.08
-#: Eq. (59), bench OCC for plant (56) [1000 rpm per crank deg].
+#: Gain of the identification experiment (Sec. 6-7.1, Table 5) [bench unit per crank deg].
+BENCH_ID_KP = 0.07
+#: Eq. (59), bench OCC for plant (56) [bench unit per crank deg].
 BENCH_OCC_NUM = (60.0, 8.5e2, 1e4, 6.7e3)
 BENCH_OCC_DEN = (1.0, 148.0, 6937.0, 8.6e4, 8.2e4)
 
@@ -99,15 +101,18 @@ def paper_occ_ff(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
     return occ + Feedforward(gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method)
 
 
-def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S) -> Controller:
-    """Bench proportional law of eq. (60), 0.08 [1000 rpm/deg] * DEG_S_PER_KRPM, + ring speed.
+def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S,
+            unit_deg_s: float = DEG_S_PER_BENCH_UNIT) -> Controller:
+    """Bench proportional law of eq. (60), 0.08 [bench unit/deg], + ring speed (eq. (55)).
 
     Parameters
     ----------
     kp : float
-        Gain [1000 rpm per crank deg]; multiplied by DEG_S_PER_KRPM (0.08 -> 480 deg/s per deg).
+        Gain [bench unit per crank deg] (0.08; the identification uses 0.07).
     period_s : float
         Sample time [s].
+    unit_deg_s : float
+        Carrier speed of one bench unit [deg/s] (:data:`controllers.units.DEG_S_PER_BENCH_UNIT`).
 
     Returns
     -------
@@ -116,16 +121,17 @@ def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S) -> Co
 
     Notes
     -----
-    A bench law: it belongs to the bench plant (56), not to the simulation plant (40).
-    Converted to deg/s, (59) closes an unstable loop around (40) even in continuous time,
-    and (60) (480 deg/s per deg) does once sampled at 5 ms (python-control check:
-    plant (40) sampled zoh, law sampled Tustin).
+    A bench law, for the bench preset (``evvt_mj.params.bench``).  On the simulation
+    plant (40) the literal unit reading (1000 rpm = 6000 deg/s) gives 480 deg/s per
+    deg, which is unstable once sampled at 5 ms.
     """
-    return Proportional(kp * DEG_S_PER_KRPM, period_s=period_s) + RingSpeed(period_s)
+    return Proportional(kp * unit_deg_s, period_s=period_s) + RingSpeed(period_s)
 
 
-def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin") -> Controller:
-    """Bench OCC K(s) of eq. (59) [1000 rpm/deg], output * DEG_S_PER_KRPM, + ring speed.
+def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
+              unit_deg_s: float = DEG_S_PER_BENCH_UNIT, num=BENCH_OCC_NUM,
+              den=BENCH_OCC_DEN) -> Controller:
+    """Bench OCC K(s) of eq. (59) [bench unit/deg] + ring speed (eq. (55)).
 
     Parameters
     ----------
@@ -133,6 +139,11 @@ def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin") -> 
         Sample time [s].
     method : str
         Discretisation of eq. (59).
+    unit_deg_s : float
+        Carrier speed of one bench unit [deg/s].
+    num, den : sequence of float
+        Another continuous K(s) in the same units (e.g. an OCC designed here from the
+        identified model), descending powers of s.
 
     Returns
     -------
@@ -141,11 +152,11 @@ def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin") -> 
 
     Notes
     -----
-    A bench law, for the bench plant (56): see :func:`bench_p` for why it does not fit
-    the simulation plant (40).
+    A bench law, for the bench preset: see :func:`bench_p`.
     """
-    occ = DiscreteTF.from_coefficients(BENCH_OCC_NUM, BENCH_OCC_DEN, period_s=period_s, method=method,
-                                       gain=DEG_S_PER_KRPM, name="eq. (59)")
+    name = "eq. (59)" if (tuple(num), tuple(den)) == (BENCH_OCC_NUM, BENCH_OCC_DEN) else "OCC"
+    occ = DiscreteTF.from_coefficients(num, den, period_s=period_s, method=method,
+                                       gain=unit_deg_s, name=name)
     return occ + RingSpeed(period_s)
 
 

@@ -168,13 +168,16 @@ def test_user_controller():
 
 def test_bench_p_in_deg_s():
     assert c.DEG_S_PER_KRPM == 6000.0
-    assert c.bench_p().update(1.0, 0.0, 0.0) == pytest.approx(0.08 * 6000) == 480.0
+    u = c.DEG_S_PER_BENCH_UNIT
+    assert c.bench_p().update(1.0, 0.0, 0.0) == pytest.approx(0.08 * u)
+    assert c.bench_p(unit_deg_s=6000.0).update(1.0, 0.0, 0.0) == pytest.approx(480.0)
 
 
-def test_bench_occ_output_times_6000():
+def test_bench_occ_output_times_the_bench_unit():
     e = np.sin(TIMES * 7)
     y = run(c.bench_occ(), e, ring=0.0)
-    np.testing.assert_allclose(y, 6000 * run(c.DiscreteTF(K59, period_s=T), e), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(y, c.DEG_S_PER_BENCH_UNIT * run(c.DiscreteTF(K59, period_s=T), e),
+                               rtol=1e-12, atol=1e-9)
 
 
 @few
