@@ -1,16 +1,26 @@
 # evvt_mj.cli: the `evvt` command line.
-"""``evvt``: build, export and validate the EVVT model.
+"""``evvt``: build, export, validate, simulate, identify and control the EVVT model.
 
 Subcommands:
-  model      write the parameterised MJCF (loadable on its own)
-  validate   run the physics-vs-analytic checks; exit status 1 if any fails
-  simulate   one closed-loop run (controller, reference, sensor, plant) to JSON/CSV/PNG
-  reproduce  the paper's studies (sim-study: Sec. 4, Tables 2-3, Figs. 6-7)
+  model       write the parameterised MJCF (loadable on its own; paper or bench preset)
+  validate    run the physics-vs-analytic checks; exit status 1 if any fails
+  simulate    one closed-loop run (controller, reference, sensor, plant, paper or bench
+              preset) to JSON/CSV/PNG
+  identify    the closed-loop identification experiment of Table 5 (Sec. 6-7.1) and the
+              identified plant G(s) of eq. (44) beside the preset's own and eq. (56)
+  design-occ  an OCC controller by controllers.occ for plant (40) with weights (41), plant
+              (56) with weights (58), or the identified plant; compared with (42) / (59)
+  reproduce   the paper's studies (sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench:
+              Sec. 5-7 on the bench preset, evvt_mj.benchreport)
+
+Bad option values exit with status 2 and a one-line message; ``validate`` and
+``design-occ`` exit with status 1 when a check fails or the design does not converge.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 __all__ = ["main"]
@@ -31,8 +41,11 @@ def _gear_args(p: argparse.ArgumentParser):
     p.add_argument("--no-teeth", action="store_true", help="omit the visual teeth")
 
 
-def _params(a):
-    from .params import paper
+def _params(a, preset: str | None = None):
+    """The preset ``preset`` (default ``a.preset``, else paper) with the gear, oil and
+    solver options of ``a`` as ``group__field`` overrides."""
+    from .params import PRESETS
+    name = preset or getattr(a, "preset", None) or "paper"
     kw = {}
     for opt, key in (("sun_teeth", "gears__sun_teeth"), ("ring_teeth", "gears__ring_teeth"),
                      ("planet_teeth", "gears__planet_teeth"), ("planets", "gears__n_planets"),
@@ -41,7 +54,7 @@ def _params(a):
         v = getattr(a, opt, None)
         if v is not None:
             kw[key] = v
-    return paper(**kw)
+    return PRESETS[name](**kw)
 
 
 def _cmd_model(a) -> int:
@@ -73,6 +86,8 @@ def _cmd_validate(a) -> int:
 
 
 REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
+#: Controller presets in bench command units, designed for the bench plant (56).
+BENCH_LAWS = ("p-bench", "occ-bench")
 
 
 def _reference(a):
@@ -104,16 +119,18 @@ def _controller(a):
 def _cmd_simulate(a) -> int:
     from .closedloop import run_closed_loop
     from .fileio import atomic_write
-    p = _params(a)
+    bench_law = a.controller in BENCH_LAWS
+    preset = getattr(a, "preset", None) or ("bench" if bench_law else "paper")
+    p = _params(a, preset)
     p = p.replace(cam__enabled=not a.no_cam_load, sensor__slots=a.samples_per_cycle,
                   sensor__offset_deg=a.sensor_offset, sensor__noise_deg=a.noise,
                   sensor__seed=a.seed)
     ref = _reference(a)
     ctl = _controller(a)
-    if a.controller in ("p-bench", "occ-bench"):
+    if bench_law and preset == "paper":
         print("evvt simulate: warning: (59)/(60) were designed for the bench plant (56), not for "
-              "the simulation plant (40) of this preset; they may not be stable on it",
-              file=sys.stderr)
+              "the simulation plant (40) of the paper preset; they may not be stable on it "
+              "(--preset bench is their plant)", file=sys.stderr)
     try:
         run = run_closed_loop(ctl, ref, p, rpm=a.rpm, plant=a.plant, duration_s=a.duration)
     except FloatingPointError as e:
@@ -121,6 +138,7 @@ def _cmd_simulate(a) -> int:
         return 1
     doc = run.to_dict()
     doc["controller_name"] = a.controller
+    doc["preset"] = preset
     doc["samples_per_cycle"] = a.samples_per_cycle
     doc["units"] = {"t": "s", "reference_deg": "crank deg", "phase_deg": "crank deg",
                     "measured_deg": "crank deg", "command": "deg/s carrier speed",
@@ -131,28 +149,356 @@ def _cmd_simulate(a) -> int:
         print(f"wrote {run.trajectory.to_csv(a.csv)}")
     if a.plot:
         from . import figures
-        print(f"wrote {figures.phase_tracking({a.controller: run}, f'{a.controller}, {a.reference}, {a.rpm:g} rpm, {a.samples_per_cycle} samples/cycle ({a.plant})', a.plot, show_measured=True)}")
+        print(f"wrote {figures.phase_tracking({a.controller: run}, f'{a.controller}, {a.reference}, {a.rpm:g} rpm, {a.samples_per_cycle} samples/cycle ({preset} preset, {a.plant})', a.plot, show_measured=True)}")
     errs = ", ".join(f"{e:+.2f}" for e in run.cycle_end_error_deg)
     print(f"cycle-end errors [crank deg, phase - reference]: {errs}")
     return 0
 
 
 def _cmd_reproduce(a) -> int:
+    log = (lambda *x, **k: None) if a.quiet else (lambda m: print(m, flush=True))
     if a.study == "sim-study":
         from .simstudy import reproduce
-        log = (lambda *x, **k: None) if a.quiet else (lambda m: print(m, flush=True))
-        res = reproduce(a.out, plant=a.plant, log=log)
+        res = reproduce(a.out, plant=a.plant or "mujoco", log=log)
         r = res["rms_difference_deg"]
         print(f"RMS difference to the paper: Table 2 {r['table2']:.2f} deg, Table 3 {r['table3']:.2f} deg")
         return 0
-    raise ValueError(f"study = {a.study!r}: must be sim-study")
+    if a.study == "bench":
+        if a.plant is not None:
+            raise ValueError(f"--plant {a.plant}: only for sim-study (the bench study chooses "
+                             "its plants itself)")
+        from .benchreport import reproduce
+        res = reproduce(a.out, log=log)
+        for name, value in res["summary"].items():
+            print(f"{name}: {value:.6g}" if isinstance(value, float) else f"{name}: {value}")
+        return 0
+    raise ValueError(f"study = {a.study!r}: must be one of {list(STUDIES)}")
+
+
+# --- identification (Sec. 6-7.1, Table 5) and OCC design (Sec. 3.3, 7.2) -----------
+
+def _finite(x):
+    """``x`` with numpy scalars/arrays as lists and non-finite floats as None (strict JSON)."""
+    import numpy as np
+    if isinstance(x, dict):
+        return {str(k): _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _finite(x.tolist())
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        v = float(x)
+        return v if v == v and abs(v) != float("inf") else None
+    if isinstance(x, complex):
+        return [_finite(x.real), _finite(x.imag)]
+    return x
+
+
+def _write_json(path, doc) -> None:
+    from .fileio import atomic_write
+    out = atomic_write(path, lambda f: json.dump(_finite(doc), f, indent=2, allow_nan=False))
+    print(f"wrote {out}")
+
+
+def _fmt_root(re_im) -> str:
+    re, im = re_im
+    if abs(im) <= 1e-12 * max(1.0, abs(re)):
+        return f"{re + 0.0:.4g}"
+    return f"{re:.4g} {'+' if im >= 0 else '-'} {abs(im):.4g}j"
+
+
+def _clean_tf(sys):
+    """``sys`` as a transfer function without the round-off leading numerator terms of a
+    state-space conversion (|c| < 1e-9 max |num|), which would show as zeros near infinity."""
+    import control as ct
+    import numpy as np
+    tf = ct.tf(sys)
+    num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
+    den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
+    if np.any(num):
+        small = np.abs(num) < 1e-9 * np.max(np.abs(num))
+        k = int(np.argmin(small))          # first significant coefficient
+        num = num[k:]
+    return ct.tf(num, den)
+
+
+def _response(sys, omega):
+    import control as ct
+    import numpy as np
+    return np.asarray(ct.tf(sys).horner(1j * np.asarray(omega, dtype=float)), dtype=complex)[0, 0]
+
+
+def _bode_plot(systems: dict, omega, title: str, path, mag_unit: str) -> None:
+    """Bode magnitude [dB] and unwrapped phase [deg] of ``systems`` (label -> LTI); each
+    phase after the first is shifted by the multiple of 360 deg closest to the first's."""
+    import numpy as np
+    from . import figures
+    plt = figures.plt
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.0, 5.6), sharex=True)
+    first = None
+    for (label, model), style in zip(systems.items(), ("-", "--", ":", "-.")):
+        h = _response(model, omega)
+        with np.errstate(divide="ignore"):
+            ax.semilogx(omega, 20 * np.log10(np.abs(h)), style, lw=1.4, label=label)
+        ph = np.degrees(np.unwrap(np.angle(h)))
+        if first is None:
+            first = ph
+        else:
+            ph = ph - 360.0 * np.round(np.mean(ph - first) / 360.0)
+        bx.semilogx(omega, ph, style, lw=1.4, label=label)
+    ax.set_ylabel("magnitude [dB]")
+    bx.set_ylabel("phase [deg] (mod 360)")
+    bx.set_xlabel("frequency [rad/s]")
+    ax.set_title(f"{title}\n[dB re 1 {mag_unit}]", fontsize=10)
+    for x in (ax, bx):
+        x.grid(True, which="both", color="0.9")
+    ax.legend(fontsize=8)
+    print(f"wrote {figures.save(fig, path)}")
+
+
+def _markov_output(requested, prbs_order: int, rpm: float, slots: int):
+    """Markov parameters at the output rate for a run, and whether the default was lowered.
+
+    The inverse PRBS lasts 2 (2^n - 1) x 5 ms and the 4-slot sensor gives one output
+    per 120 / (rpm slots) s; the least squares needs at least one output row per
+    fast-rate parameter (output-rate count x output/input period).  Default: Table 5's
+    100, lowered for short PRBS to the largest count with two rows per parameter."""
+    from .identification import SAMPLE_S
+    out_s = 120.0 / (rpm * slots)
+    rows = int(2 * (2 ** prbs_order - 1) * SAMPLE_S / out_s)
+    ratio = max(1, int(round(out_s / SAMPLE_S)))
+    if requested is None:
+        if rows >= 2 * 100 * ratio:
+            return 100, False
+        return max(2, rows // (2 * ratio)), True
+    if requested * ratio > rows - 1:
+        raise ValueError(
+            f"--markov {requested}: the order-{prbs_order} PRBS at {rpm:g} rpm gives about {rows} "
+            f"output samples, fewer than the {requested * ratio} Markov parameters at 5 ms "
+            f"({requested} x {ratio}); use --markov <= {max(2, (rows - 1) // ratio)} or a "
+            "higher --prbs-order")
+    return int(requested), False
+
+
+def _identify(preset: str, plant: str, rpm: float, order: int, markov, prbs_order: int,
+              quiet: bool):
+    """Run the Table 5 experiment on ``preset``/``plant`` and identify G (eq. (44)).
+
+    Returns (Identified, settings dict)."""
+    import time
+    from .identification import (ID_AMPLITUDE_DEG, ID_CENTRE_DEG, ID_KP, SAMPLE_S,
+                                 identify_experiment, run_experiment)
+    from .params import PRESETS
+    cycles = 120.0 / rpm / SAMPLE_S           # the PRBS starts one engine cycle in
+    if abs(cycles - round(cycles)) > 1e-9:
+        raise ValueError(f"--rpm {rpm:g}: one engine cycle ({120.0 / rpm:.6g} s) must be a whole "
+                         f"number of {SAMPLE_S * 1e3:g} ms samples (24000 / rpm an integer, e.g. "
+                         "1000, 1500, 2000)")
+    p = PRESETS[preset]()
+    nmo, lowered = _markov_output(markov, prbs_order, rpm, p.sensor.slots)
+    prbs_s = 2 * (2 ** prbs_order - 1) * SAMPLE_S
+    if not quiet:
+        note = f", {nmo} Markov parameters (lowered from 100 for the short PRBS)" if lowered else ""
+        print(f"running the {prbs_s:.1f} s experiment at {rpm:g} rpm (Table 5: inverse PRBS "
+              f"order {prbs_order}, K = {ID_KP} bench unit/deg, {preset} preset, {plant}{note}) ...",
+              flush=True)
+    t0 = time.perf_counter()
+    exp = run_experiment(p, rpm, order=prbs_order, plant=plant)
+    ident = identify_experiment(exp, order=order, n_markov_output=nmo)
+    wall = time.perf_counter() - t0
+    if not quiet:
+        print(f"done in {wall:.0f} s", flush=True)
+    settings = {"preset": preset, "plant": plant, "rpm": rpm, "order": order,
+                "markov_output": nmo, "markov_default_lowered": lowered,
+                "n_markov_fast": ident.n_markov, "prbs_order": prbs_order, "prbs_length_s": prbs_s,
+                "kp": exp.kp, "unit_deg_s": exp.unit_deg_s, "amplitude_deg": ID_AMPLITUDE_DEG,
+                "centre_deg": ID_CENTRE_DEG, "input_sample_s": SAMPLE_S,
+                "output_sample_s": exp.output_sample_s, "n_outputs": int(len(exp.y)),
+                "wall_s": wall}
+    return ident, settings
+
+
+def _cmd_identify(a) -> int:
+    import numpy as np
+    from controllers.units import DEG_S_PER_BENCH_UNIT
+    from . import analytic
+    from .benchdata import gevvt_56
+    from .identification import d2c_tustin, describe_tf
+    from .params import PRESETS
+    try:
+        ident, settings = _identify(a.preset, a.plant, a.rpm, a.order, a.markov, a.prbs_order,
+                                    a.quiet)
+    except FloatingPointError as e:
+        print(f"evvt identify: {e}", file=sys.stderr)
+        return 1
+    own = analytic.plant(PRESETS[a.preset]()) * DEG_S_PER_BENCH_UNIT
+    models = {"identified": describe_tf(ident.plant), f"preset {a.preset}": describe_tf(own),
+              "eq. (56)": describe_tf(gevvt_56())}
+    print(f"plant G(s) [crank deg per bench unit, 1 unit = {DEG_S_PER_BENCH_UNIT:g} deg/s "
+          f"carrier speed]: identified by eq. (44) at order {a.order}; the preset's analytic "
+          "plant (the form of (40)) in bench units; the bench's (56)")
+    cols = list(models)
+    print("poles [rad/s]  " + "".join(f"{c:>24s}" for c in cols))
+    rows = max(len(m["poles"]) for m in models.values())
+    for i in range(rows):
+        cells = [(_fmt_root(models[c]["poles"][i]) if i < len(models[c]["poles"]) else "")
+                 for c in cols]
+        print(" " * 15 + "".join(f"{x:>24s}" for x in cells))
+    sv = np.asarray(ident.singular_values, dtype=float)
+    print(f"auto order (largest gap of the singular values; Table 5 uses 4): {ident.auto_order}")
+    print("singular values: " + ", ".join(f"{v:.4g}" for v in sv[:8]) + (" ..." if len(sv) > 8 else ""))
+    print(f"residual ratio ||y - H u|| / ||y||: {ident.residual_ratio:.4g}")
+    print(f"Markov parameters: {settings['markov_output']} at the output rate "
+          f"({ident.n_markov} at 5 ms); {settings['n_outputs']} output samples")
+    if a.json:
+        doc = {"command": "identify", "settings": settings,
+               "identified": models["identified"], "preset_plant": models[f"preset {a.preset}"],
+               "eq56": models["eq. (56)"],
+               "closed_loop": describe_tf(d2c_tustin(ident.closed_loop)),
+               "auto_order": ident.auto_order, "singular_values": sv,
+               "residual_ratio": ident.residual_ratio, "n_markov": ident.n_markov,
+               "units": {"identified, preset_plant, eq56": "crank deg per bench unit "
+                         f"(1 unit = {DEG_S_PER_BENCH_UNIT} deg/s carrier speed), continuous "
+                         "time, coefficients in descending powers of s",
+                         "closed_loop": "H, reference -> measured phase [crank deg / crank deg], "
+                         "continuous by the inverse bilinear map",
+                         "poles, zeros": "[real, imag] rad/s",
+                         "dc_gain": "null = infinite (integrator)",
+                         "rpm": "engine rpm", "kp": "bench unit per crank deg",
+                         "amplitude_deg, centre_deg": "crank deg",
+                         "*_s": "s", "unit_deg_s": "deg/s per bench unit",
+                         "singular_values": "of the Markov-parameter Hankel matrix [-]"}}
+        _write_json(a.json, doc)
+    if a.plot:
+        omega = np.logspace(-1.0, 2.0, 300)
+        _bode_plot({"identified (44)": ident.plant, f"{a.preset} preset (analytic)": own,
+                    "eq. (56)": gevvt_56()}, omega,
+                   f"plant G(s), Table 5 identification at {a.rpm:g} rpm ({a.preset}, {a.plant})",
+                   a.plot, "crank deg per bench unit")
+    return 0
+
+
+def _cmd_design_occ(a) -> int:
+    import numpy as np
+    from controllers.occ import occ_design
+    from . import occstudy as S
+    from .identification import describe_tf
+    for opt, val in (("--rpm", a.rpm), ("--prbs-order", a.prbs_order)):
+        if val is not None and a.plant != "identified":
+            raise ValueError(f"{opt} {val:g}: only with --plant identified")
+    weights = dict(S.PAPER_WEIGHTS if a.plant == "paper" else S.BENCH_WEIGHTS)
+    for key, val in (("Wp", a.wp), ("V", a.v), ("R", a.r)):
+        if val is not None:
+            weights[key] = val
+    ident_doc = None
+    if a.plant == "paper":
+        plant, target, target_name = S.paper_plant_40(), S.paper_target_tf(), "(42)"
+        fit = S.paper_occ_fit if a.ybar is None else None
+    else:
+        target, target_name = S.bench_target_tf(), "(59)"
+        fit = S.bench_occ_fit if a.ybar is None else None
+        if a.plant == "bench":
+            plant = S.bench_plant_56()
+        else:
+            rpm = 1500.0 if a.rpm is None else a.rpm
+            order = 13 if a.prbs_order is None else a.prbs_order
+            try:
+                ident, settings = _identify("bench", "mujoco", rpm, 4, None, order, a.quiet)
+            except FloatingPointError as e:
+                print(f"evvt design-occ: {e}", file=sys.stderr)
+                return 1
+            from .identification import SAMPLE_S, design_plant
+            plant, dropped, d_drop = design_plant(ident.plant, math.pi / SAMPLE_S)
+            print(f"identified plant: the feedthrough D = {d_drop:.4g} crank deg per bench unit "
+                  "of the continuous (Tustin) model"
+                  + (f" and its mode(s) beyond the {math.pi / SAMPLE_S:.0f} rad/s Nyquist "
+                     f"frequency ({', '.join(_fmt_root((p.real, p.imag)) for p in dropped)} rad/s)" if dropped else "")
+                  + (" are" if dropped else " is") + " dropped: occ_design needs a strictly "
+                  "proper plant")
+            ident_doc = {"settings": settings, "plant": describe_tf(ident.plant),
+                         "feedthrough_dropped": d_drop, "modes_dropped": dropped,
+                         "auto_order": ident.auto_order, "residual_ratio": ident.residual_ratio}
+    ybar, ybar_source = a.ybar, "--ybar"
+    if ybar is None:
+        ybar = fit().ybar
+        ybar_source = f"the bound whose design best reproduces {target_name} (evvt_mj.occstudy)"
+    res = occ_design(plant, ybar, weights["Wp"], weights["V"], weights["R"],
+                     exponent=OCC_EXPONENT, tol=OCC_TOL)
+    unit_in = "deg/s" if a.plant == "paper" else "bench unit"
+    K = describe_tf(_clean_tf(res.controller_tf))
+    print(f"OCC design on {PLANT_LABELS[a.plant]}: Wp = {weights['Wp']:g}, V = {weights['V']:g}, "
+          f"R = {weights['R']:g}, ybar = {ybar:.6g} crank deg^2 ({ybar_source})")
+    print(f"status: {res.status} ({res.message})")
+    print(f"iterations: {res.iterations}, q = {float(res.q[0]):.6g}")
+    print(f"Y = {float(res.Y[0]):.6g} crank deg^2 (ybar {ybar:.6g}), "
+          f"U = {float(np.asarray(res.U)[0, 0]):.6g} ({unit_in})^2")
+    head = f"K(s) [{unit_in} per crank deg]: "
+    print(f"{head}num = [{', '.join(f'{c:.6g}' for c in K['num'])}]")
+    print(f"{'':{len(head)}s}den = [{', '.join(f'{c:.6g}' for c in K['den'])}]")
+    doc = {"command": "design-occ", "plant": a.plant, "plant_label": PLANT_LABELS[a.plant],
+           "plant_tf": describe_tf(_clean_tf(plant)), "weights": weights, "ybar": ybar,
+           "ybar_source": ybar_source, "status": res.status, "converged": res.converged,
+           "message": res.message, "iterations": res.iterations, "q": res.q, "Y": res.Y,
+           "U": res.U, "J": res.J, "exponent": OCC_EXPONENT, "tol": OCC_TOL,
+           "controller": K,
+           "controller_ss": {"A": np.asarray(res.controller_ss.A), "B": np.asarray(res.controller_ss.B),
+                             "C": np.asarray(res.controller_ss.C), "D": np.asarray(res.controller_ss.D)},
+           "target": target_name, "max_mag_db": None, "max_phase_deg": None,
+           "units": {"plant_tf": f"crank deg per {unit_in}", "controller": f"{unit_in} per crank deg "
+                     "(error r - y -> command), descending powers of s",
+                     "Wp": f"({unit_in})^2 s", "V": "crank deg^2 s", "R": "-",
+                     "ybar, Y": "crank deg^2", "U": f"({unit_in})^2",
+                     "max_mag_db": f"dB, over {S.FIT_OMEGA[0]:g}-{S.FIT_OMEGA[-1]:g} rad/s",
+                     "max_phase_deg": "deg"}}
+    if ident_doc is not None:
+        doc["identification"] = ident_doc
+    if res.converged and np.any(np.asarray(K["num"]) != 0):
+        db, deg = S.bode_difference(res.controller_tf, target)
+        doc["max_mag_db"], doc["max_phase_deg"] = db, deg
+        print(f"largest difference to {target_name} over {S.FIT_OMEGA[0]:g}-{S.FIT_OMEGA[-1]:g} "
+              f"rad/s: {db:.3g} dB, {deg:.3g} deg")
+    _write_json(a.json, doc)
+    if not res.converged:
+        print(f"evvt design-occ: {res.status}: {res.message}", file=sys.stderr)
+        return 1
+    if a.plot:
+        _bode_plot({"designed": res.controller_tf, f"printed {target_name}": target}, S.FIT_OMEGA,
+                   f"OCC K(s) on {PLANT_LABELS[a.plant]} vs {target_name}", a.plot,
+                   f"{unit_in} per crank deg")
+    return 0
+
+
+#: OCC update exponent and tolerance (evvt_mj.occstudy's settings: 4-9 iterations on both
+#: studies).
+OCC_EXPONENT = 2.0
+OCC_TOL = 1e-6
+PLANT_LABELS = {"paper": "plant (40), weights (41)", "bench": "plant (56), weights (58)",
+                "identified": "the identified plant (44), weights (58)"}
+STUDIES = ("sim-study", "bench")
 
 
 def _positive_float(x):
     v = float(x)
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"{x!r}: must be > 0")
+    if not (v > 0 and v != float("inf")):
+        raise argparse.ArgumentTypeError(f"{x!r}: must be a finite number > 0")
     return v
+
+
+def _int_range(lo: int, hi: int):
+    def parse(x):
+        try:
+            v = int(x)
+        except ValueError:
+            v = None
+        if v is None or not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{x!r}: must be an integer in {lo}..{hi}")
+        return v
+    parse.__name__ = f"integer {lo}..{hi}"
+    return parse
 
 
 def _positive_int(x):
@@ -172,6 +518,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
     m = sub.add_parser("model", help="write the parameterised MJCF (loadable on its own)")
     _gear_args(m)
+    m.add_argument("--preset", choices=("paper", "bench"), default="paper",
+                   help="parameter set: paper (Sec. 3.2, (33)-(35)) or bench (Sec. 5-7); the "
+                        "gear, oil and solver options override it (default paper)")
     m.add_argument("--export", required=True, metavar="PATH", help="output .xml path")
     m.set_defaults(func=_cmd_model)
     v = sub.add_parser("validate", help="physics-vs-analytic checks; exit 1 if any fails")
@@ -179,12 +528,18 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=_cmd_validate)
 
     from controllers.presets import PRESETS
+    from controllers.units import DEG_S_PER_BENCH_UNIT
     s = sub.add_parser("simulate", help="one closed-loop run to JSON (and CSV, PNG)",
                        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     s.add_argument("--controller", choices=sorted(PRESETS), default="occ",
                    help="pd = 7+0.03s (39); pdff = 1+0.005s + ff (37); occ = (42) + ff; "
-                        "p-bench (60) / occ-bench (59) [bench units x 6000 deg/s per 1000 rpm]; "
+                        "p-bench (60) / occ-bench (59) [bench command units, 1 unit = "
+                        f"{DEG_S_PER_BENCH_UNIT:g} deg/s carrier speed (the paper's '1000 rpm' "
+                        "label read literally, 6000 deg/s, is wrong: see controllers.units)]; "
                         "none = ring speed only")
+    s.add_argument("--preset", choices=("paper", "bench"), default=argparse.SUPPRESS,
+                   help="parameter set: paper (Sec. 3.2, plant (40)) or bench (Sec. 5-7, fitted "
+                        "to (56) and Table 6) (default: bench for p-bench/occ-bench, else paper)")
     s.add_argument("--rpm", type=_positive_float, default=1500.0, help="engine speed [rpm]")
     s.add_argument("--samples-per-cycle", type=_positive_int, default=4,
                    help="cam sensor slots = phase measurements per engine cycle")
@@ -214,10 +569,71 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--plot", metavar="PATH", help="also draw phase vs reference (PNG/SVG/PDF)")
     s.set_defaults(func=_cmd_simulate)
 
+    i = sub.add_parser("identify", help="Table 5 closed-loop identification and G(s) of (44)",
+                       description="Run the closed-loop identification experiment of Table 5 "
+                       "(Sec. 6-7.1: K = 0.07 bench unit/deg, inverse PRBS (45)-(51) of 10 crank "
+                       "deg about 20 deg, 5 ms input samples, 4-slot sensor) and identify the "
+                       "plant by q-Markov COVER and eq. (44); compare its poles with the preset's "
+                       "analytic plant and with eq. (56).")
+    i.add_argument("--rpm", type=_positive_float, required=True,
+                   help="engine speed [rpm]; one engine cycle must be a whole number of 5 ms "
+                        "samples (Table 5: 1000, 1500)")
+    i.add_argument("--preset", choices=("bench", "paper"), default="bench",
+                   help="parameter set (default bench, Sec. 5-7)")
+    i.add_argument("--plant", choices=("mujoco", "analytic"), default="mujoco",
+                   help="MuJoCo model or the analytic twin (default mujoco)")
+    i.add_argument("--order", type=_positive_int, default=4,
+                   help="model order of H and G [-] (default 4, Table 5)")
+    i.add_argument("--markov", type=_int_range(2, 100000), metavar="N",
+                   help="Markov parameters counted at the output rate [-] (default 100 = Table 5; "
+                        "lowered for PRBS orders too short for 100)")
+    i.add_argument("--prbs-order", type=_int_range(6, 13), default=13, metavar="N",
+                   help="inverse PRBS order, 6-13 [-] (default 13 = Table 5, 81.9 s; 9 = 5.1 s)")
+    i.add_argument("--json", metavar="PATH", help="write models, singular values and settings")
+    i.add_argument("--plot", metavar="PATH",
+                   help="Bode of identified vs preset vs (56), 0.1-100 rad/s (PNG/SVG/PDF)")
+    i.add_argument("--quiet", action="store_true", help="no progress lines")
+    i.set_defaults(func=_cmd_identify)
+
+    d = sub.add_parser("design-occ", help="OCC design for (40), (56) or the identified plant",
+                       description="Design an output covariance constraint controller "
+                       "(controllers.occ.occ_design; process noise at the plant input) and "
+                       "compare it with the paper's (42) (plant (40), weights (41)) or (59) "
+                       "(plant (56), weights (58)).  Exit status 1 if the design does not "
+                       "converge (the JSON is still written).")
+    d.add_argument("--plant", choices=("paper", "bench", "identified"), default="paper",
+                   help="paper = (40) [deg/s -> crank deg]; bench = (56) [bench unit -> crank "
+                        "deg]; identified = G(s) of (44) from the Table 5 experiment on the bench "
+                        "preset, MuJoCo (default paper)")
+    d.add_argument("--wp", type=_positive_float,
+                   help="process noise intensity Wp [(input unit)^2 s] (default 2 (41) for "
+                        "paper, 1 (58) otherwise)")
+    d.add_argument("--v", type=_positive_float,
+                   help="measurement noise intensity V [crank deg^2 s] (default 0.01, (41)/(58))")
+    d.add_argument("--r", type=_positive_float,
+                   help="control weight R [(input unit)^-2] (default 1, (41)/(58))")
+    d.add_argument("--ybar", type=_positive_float,
+                   help="output variance bound [crank deg^2] (default: the bound whose design "
+                        "best reproduces (42) for paper, (59) for bench/identified; about 5.03 "
+                        "and 306)")
+    d.add_argument("--rpm", type=_positive_float,
+                   help="identified only: engine speed of the experiment [rpm] (default 1500)")
+    d.add_argument("--prbs-order", type=_int_range(6, 13), metavar="N",
+                   help="identified only: inverse PRBS order, 6-13 [-] (default 13 = Table 5)")
+    d.add_argument("--json", required=True, metavar="PATH",
+                   help="write the design (status, q, Y, U, K(s), state space)")
+    d.add_argument("--plot", metavar="PATH",
+                   help="Bode of the designed vs the printed controller, 0.1-1000 rad/s")
+    d.add_argument("--quiet", action="store_true", help="no progress lines (identified)")
+    d.set_defaults(func=_cmd_design_occ)
+
     r = sub.add_parser("reproduce", help="reproduce a study of the paper into a folder")
-    r.add_argument("study", choices=("sim-study",), help="sim-study: Sec. 4, Tables 2-3, Figs. 6-7")
+    r.add_argument("study", choices=STUDIES,
+                   help="sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench: Sec. 5-7 (Table 5 "
+                        "identification, (56)-(60), Table 6, Sec. 7.4) on the bench preset")
     r.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    r.add_argument("--plant", choices=("mujoco", "analytic"), default="mujoco")
+    r.add_argument("--plant", choices=("mujoco", "analytic"),
+                   help="sim-study only: MuJoCo model or the analytic twin (default mujoco)")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     r.set_defaults(func=_cmd_reproduce)
     return p

@@ -44,7 +44,7 @@ from .references import Samples, crank_rate_deg_s
 
 __all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S",
            "Experiment", "Identified", "prbs_reference", "run_experiment",
-           "identify_experiment", "d2c_tustin", "describe_tf"]
+           "identify_experiment", "d2c_tustin", "design_plant", "describe_tf"]
 
 #: Table 5 / Sec. 7.1: proportional gain [bench unit per crank deg].
 ID_KP = 0.07
@@ -176,6 +176,36 @@ def d2c_tustin(sys) -> ct.TransferFunction:
     nc, dc = sub(num), sub(den)
     nc = np.trim_zeros(np.where(np.abs(nc) < 1e-14 * np.max(np.abs(nc)), 0.0, nc), "f")
     return ct.tf(nc / dc[0], dc / dc[0])
+
+
+def design_plant(sys, omega_max: float = math.pi / SAMPLE_S):
+    """The identified plant made ready for a design: its strictly proper part of the
+    modes with |pole| <= ``omega_max`` [rad/s] (default the 5 ms Nyquist frequency).
+
+    The continuous model of an identified G has a small feedthrough (the Tustin map) and,
+    at times, a far pole (a discrete pole near z = -1, the sampled loop's, not the
+    actuator's); :func:`controllers.occ.occ_design` needs a strictly proper plant and a
+    stabilisable one.  The slow block of an ordered real Schur form is decoupled by a
+    Sylvester equation and kept; the fast modes and D are dropped.
+
+    Returns
+    -------
+    (control.StateSpace, list of complex, float)
+        The plant, the dropped poles [rad/s] and the dropped D.
+    """
+    from scipy.linalg import schur, solve_sylvester
+
+    full = ct.ss(sys)
+    A, B, C = (np.asarray(m, dtype=float) for m in (full.A, full.B, full.C))
+    d = float(np.asarray(full.D)[0, 0])
+    T, Z, k = schur(A, output="real", sort=lambda re, im: abs(complex(re, im)) <= omega_max)
+    if k == A.shape[0]:
+        return ct.ss(A, B, C, np.zeros((1, 1))), [], d
+    fast = [complex(v) for v in np.linalg.eigvals(T[k:, k:])]
+    X = solve_sylvester(T[:k, :k], -T[k:, k:], -T[:k, k:])   # As X - X Af + A12 = 0
+    Bt, Ct = Z.T @ B, C @ Z
+    Bs = Bt[:k] - X @ Bt[k:]
+    return ct.ss(T[:k, :k], Bs, Ct[:, :k], np.zeros((1, 1))), fast, d
 
 
 def describe_tf(sys) -> dict:
