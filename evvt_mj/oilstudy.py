@@ -63,7 +63,8 @@ class StepResult:
     Attributes
     ----------
     rise_s : float
-        10-90 % rise time [s] (NaN if the step does not reach 90 %).
+        10-90 % rise time [s] of the measured phase (the 4-slot sensor's samples,
+        interpolated linearly); NaN if the step does not reach 90 %.
     saturation_speed_rad_s : float
         Peak of the carrier (motor) minus ring speed [rad/s] averaged over one engine
         cycle (the cam torque ripple removed) after the step: the speed the motor
@@ -121,7 +122,11 @@ def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=
                           initial_phase_deg=initial_deg)
     tr = run.trajectory
     t0 = CYCLE_DEG / crank_rate_deg_s(rpm)
-    rise = rise_time(tr.t_s, tr.phase_deg, initial_deg, initial_deg + amplitude_deg, t0)
+    # measured as on the bench, from the cam sensor's samples: they are taken at fixed
+    # camshaft angles, so the cam torque ripple of the phase does not enter (the true
+    # phase's ripple would move the 90 % crossing on the slow final approach)
+    ev = run.events
+    rise = rise_time(ev[:, 0], ev[:, 2], initial_deg, initial_deg + amplitude_deg, t0)
     d = tr.carrier_speed_rad_s - tr.ring_speed_rad_s
     v = np.abs(tr.motor_voltage_v)
     at_limit = (tr.t_s >= t0) & (v >= p.motor.voltage_limit * (1 - 1e-4))

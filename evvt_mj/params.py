@@ -569,12 +569,12 @@ def paper(**overrides) -> EVVTParams:
 #: [kg m^2], fitted to Table 6 and (56) (kp ends at the fit's lower bound 1e-5: the fit
 #: wants an integral-only governor).
 BENCH_GOVERNOR_KP = 1e-05
-BENCH_GOVERNOR_KI = 0.686183
-BENCH_ROTOR_INERTIA = 0.118605
+BENCH_GOVERNOR_KI = 0.690061
+BENCH_ROTOR_INERTIA = 0.119278
 #: Oil drag calibration (Sec. 7.4): Petroff multiplier [-] and drive voltage limit [V],
 #: fitted so that the 20 deg advance step at 1500 rpm, 25 C, OCC (59) rises (10-90 %)
 #: in 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.
-BENCH_DRAG_SCALE = 57.2128
+BENCH_DRAG_SCALE = 57.7732
 BENCH_VOLTAGE_LIMIT = 1.82712
 
 

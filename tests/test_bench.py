@@ -3,7 +3,7 @@ import control as ct
 import numpy as np
 import pytest
 
-from controllers import DEG_S_PER_BENCH_UNIT, bench_occ, bench_p
+from controllers import DEG_S_PER_BENCH_UNIT, bench_p
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 from evvt_mj import analytic
 from evvt_mj.benchdata import DEN_56, RISE_TIMES_S, gevvt_56
