@@ -19,7 +19,8 @@ Identification (:func:`identify_experiment`):
    parameters on the 5 ms grid;
 2. the q-Markov COVER realisation of H, order 4 (Table 5), discrete time, 5 ms;
 3. the plant by eq. (44), G = H / ((1 - H) K), reduced to order 4 by balanced
-   truncation of its stable part (its integrator, at z = 1, is kept);
+   truncation of its stable part (its slow pole near z = 1, the phaser's integrator
+   as identified, is kept out of the truncation);
 4. G converted to continuous time (inverse bilinear map, :func:`d2c_tustin`) for the
    comparison with (56) and with the preset's own transfer function.
 

@@ -597,14 +597,15 @@ def bench(**overrides) -> EVVTParams:
       zeta 0.49).
     * Oil: Petroff drag multiplied by :data:`BENCH_DRAG_SCALE`, and the voltage limit
       :data:`BENCH_VOLTAGE_LIMIT`, fitted together to the rise times of Sec. 7.4.  The
-      limit lies within about 0.5 % of the voltage that holds the phase at 1500 rpm:
-      the paper's explanation (the motor's peak speed is capped and oil drag lowers
-      the cap) needs a motor running that close to its limit.
+      limit lies 0.6 % above the voltage that holds the phase at 1500 rpm: the
+      paper's explanation (the motor's peak speed is capped and oil drag lowers the
+      cap) needs a motor running that close to its limit.
 
     Parameters
     ----------
     **overrides
-        ``group__field=value`` applied last (e.g. ``oil__grade="SAE 30"``).
+        ``group__field=value`` applied last (e.g. ``oil__grade="SAE 30"``); unlike
+        :func:`paper`, gear overrides do not re-solve the motor.
 
     Returns
     -------
