@@ -5,7 +5,11 @@ multibody model, its analytic twin, and a simulator.
 Data flows one way: :mod:`evvt_mj.params` -> :mod:`evvt_mj.model` ->
 :mod:`evvt_mj.simulator` -> :class:`evvt_mj.trajectory.Trajectory` -> analysis.
 """
-from .params import EVVTParams, paper
+from . import _gl
+
+_gl.select()                # MUJOCO_GL for headless machines, before mujoco is imported
+
+from .params import EVVTParams, paper  # noqa: E402
 
 __all__ = ["EVVTParams", "paper"]
 __version__ = "0.1.0"
