@@ -13,7 +13,7 @@ deg: about 1000 times more than (56)'s own gain, whose mid-band value, about 36 
 crank deg/s per unit, is the kinematics of (5), 6 deg/s of phase per deg/s of
 carrier, for a unit of 6 to 8 deg/s.  The bench controllers therefore use
 :data:`DEG_S_PER_BENCH_UNIT`, the carrier speed [deg/s] of one bench command unit,
-fitted with the bench preset (``evvt_mj.params.bench``; scripts/fit_bench_preset.py)
+fitted with the bench preset (``evvt_mj.params.bench``; tools/fit_bench_preset.py)
 to Table 6 and to (56).
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ __all__ = ["DEG_S_PER_BENCH_UNIT", "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_
 DEG_S_PER_KRPM = 1000.0 * 360.0 / 60.0
 
 #: Carrier speed of one bench command unit [deg/s per unit] (the unit of (56), (59)
-#: and (60)); fitted with the bench preset by scripts/fit_bench_preset.py.
+#: and (60)); fitted with the bench preset by tools/fit_bench_preset.py.
 DEG_S_PER_BENCH_UNIT = 8.0904
 
 

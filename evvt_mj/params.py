@@ -564,7 +564,7 @@ def paper(**overrides) -> EVVTParams:
     return dataclasses.replace(p, motor=motor)
 
 
-#: Fitted values of the bench preset (scripts/fit_bench_preset.py prints them again).
+#: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).
 #: Governor: PI on the carrier speed [V per rad/s, V per rad] and the motor rotor inertia
 #: [kg m^2], fitted to Table 6 and (56) (kp ends at the fit's lower bound 1e-5: the fit
 #: wants an integral-only governor).

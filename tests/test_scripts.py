@@ -17,3 +17,32 @@ def test_benchmark_runs(monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["benchmark_step.py", "0.02"])
     runpy.run_path(str(SCRIPTS / "benchmark_step.py"), run_name="__main__")
     assert "ratio" in capsys.readouterr().out
+
+
+def _run(monkeypatch, name, *args):
+    monkeypatch.setattr(sys, "argv", [name, *map(str, args)])
+    runpy.run_path(str(SCRIPTS / name), run_name="__main__")
+
+
+def test_closed_loop(tmp_path, monkeypatch, capsys):
+    _run(monkeypatch, "closed_loop.py", tmp_path / "cl.png")
+    assert (tmp_path / "cl.png").stat().st_size > 0
+    assert "cycle-end errors" in capsys.readouterr().out
+
+
+def test_identify_bench(monkeypatch, capsys):
+    _run(monkeypatch, "identify_bench.py", 10)
+    out = capsys.readouterr().out
+    assert "identified poles" in out and "preset's own poles" in out
+
+
+def test_design_occ(monkeypatch, capsys):
+    _run(monkeypatch, "design_occ.py")
+    out = capsys.readouterr().out
+    assert out.startswith("converged") and "to (42)" in out
+
+
+def test_animate_run(tmp_path, monkeypatch, capsys):
+    _run(monkeypatch, "animate_run.py", tmp_path / "a.gif")
+    assert (tmp_path / "a.gif").stat().st_size > 0
+    assert "frames" in capsys.readouterr().out

@@ -14,7 +14,8 @@ Two stages, repeated until the values settle (issue 4, item 0 and item 6):
    advance step at 1500 rpm, 25 C, OCC (59) rises in 0.30 s (5W-20) and 0.48 s (SAE 30)
    (evvt_mj.oilstudy.calibrate).
 
-Run:  python scripts/fit_bench_preset.py   (about two minutes)
+Run:  python tools/fit_bench_preset.py   (about two minutes; a maintainer tool, not an
+example: the examples in scripts/ are short and run by tests)
 Copy the printed values into evvt_mj/params.py and controllers/units.py.
 """
 from __future__ import annotations
