@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _gl
+from .fileio import publish
 from .params import EVVTParams, paper
 
 __all__ = ["FRAMES", "AnimationResult", "joint_angles", "Animator", "animate"]
@@ -273,7 +274,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
                     progress(k + 1, n)
         finally:
             w.close()
-        os.replace(tmp, out)
+        publish(tmp, out)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -63,7 +63,8 @@ def _bode_diff(a, b, w):
 
 
 def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 13,
-              sweep_temperatures=SWEEP_TEMPERATURES_C, sweep_grades=SWEEP_GRADES) -> dict:
+              sweep_temperatures=SWEEP_TEMPERATURES_C, sweep_grades=SWEEP_GRADES,
+              formats=("png",)) -> dict:
     """Run the bench study and write report.md, results.json and the figures.
 
     Parameters
@@ -78,6 +79,9 @@ def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 
         Identification PRBS order (Table 5: 13; smaller only for quick checks).
     sweep_temperatures, sweep_grades
         The oil prediction grid [deg C] and grades.
+    formats : sequence of str
+        Figure formats, each figure written once per format ("png", "svg", "pdf");
+        ``results["figures"]`` names the files of the first.
 
     Returns
     -------
@@ -87,9 +91,11 @@ def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 
     from controllers import DEG_S_PER_BENCH_UNIT
     from controllers.occ import occ_design
 
+    from .figures import check_formats
     from .identification import design_plant
     from .occstudy import BENCH_WEIGHTS, bench_occ_fit, paper_occ_fit
 
+    formats = check_formats(formats)          # before the runs, not after
     t_start = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -172,7 +178,8 @@ def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 
                          for r in traj_res],
     }
     results["summary"] = _summary(results)
-    figs = _figures(out, results, t6_res, traj_res, oil_steps, fit42, fit59, ids, unit)
+    figs = _figures(out, results, t6_res, traj_res, oil_steps, fit42, fit59, ids, unit,
+                    formats)
     results["figures"] = figs
     results["wall_s"] = time.perf_counter() - t_start
     atomic_write(out / "results.json", lambda f: json.dump(results, f, indent=1))
@@ -290,141 +297,73 @@ def _summary(r):
 
 
 # ------------------------------------------------------------------------- figures
-def _figures(out, r, t6_res, traj_res, oil_steps, fit42, fit59, ids, unit):
-    from . import figures
-    import matplotlib.pyplot as plt
+def _figures(out, r, t6_res, traj_res, oil_steps, fit42, fit59, ids, unit, formats=("png",)):
+    """Draw the seven figures with :mod:`evvt_mj.figures`; returns figure key -> file name
+    (of the first format)."""
+    from . import figures as F
 
-    names = {}
-    # Table 6
-    fig, axs = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
-    for j, rpm in enumerate((1000, 1500)):
-        for c, col in (("P", "C0"), ("OCC", "C1"), ("OCC-ID", "C2")):
-            e = r["table6"].get(f"{rpm} {c}")
-            if not e:
-                continue
-            axs[0, j].semilogx(e["hz"], e["mag"], "-o", color=col, ms=4, label=f"ours {c}")
-            axs[1, j].semilogx(e["hz"], e["lag_deg"], "-o", color=col, ms=4, label=f"ours {c}")
-            if c != "OCC-ID":
-                axs[0, j].semilogx(e["hz"], e["paper_mag"], "--s", color=col, mfc="none", ms=5,
-                                   label=f"paper {c}")
-                axs[1, j].semilogx(e["hz"], e["paper_lag_deg"], "--s", color=col, mfc="none",
-                                   ms=5, label=f"paper {c}")
-        axs[0, j].set_title(f"Table 6, {rpm} rpm: 10 deg sinusoids", fontsize=10)
-        axs[0, j].set_ylabel("magnitude [-]")
-        axs[1, j].set_ylabel("phase lag [deg]")
-        axs[1, j].set_xlabel("frequency [Hz]")
-        axs[0, j].grid(True, which="both", alpha=0.3)
-        axs[1, j].grid(True, which="both", alpha=0.3)
-    axs[0, 0].legend(fontsize=7)
-    names["table6"] = figures.save(fig, out / "table6.png").name
+    def paths(stem):
+        return [out / f"{stem}.{ext}" for ext in formats]
+
+    names = {"table6": F.table6(r["table6"], paths("table6")).name}
 
     # identified vs (56) and the preset
-    fig, (a, b) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     w = BODE_W
-    g56 = gevvt_56()(1j * w)
     own = (analytic.plant(bench()) * unit)(1j * w)
-    a.semilogx(w, 20 * np.log10(np.abs(g56)), "k--", label="(56) (paper, bench)")
-    ph56 = np.degrees(np.unwrap(np.angle(g56)))
-    ph_own = np.degrees(np.unwrap(np.angle(own)))
-    ph56 -= 360.0 * np.round((ph56[-1] - ph_own[-1]) / 360.0)   # same branch at 100 rad/s
-    b.semilogx(w, ph56, "k--")
-    a.semilogx(w, 20 * np.log10(np.abs(own)), "k-", lw=2, alpha=0.4, label="bench preset, (40) structure")
-    b.semilogx(w, np.degrees(np.unwrap(np.angle(own))), "k-", lw=2, alpha=0.4)
-    for e, col in zip(ids[:2], ("C0", "C1")):
+    c_own = F.bode_curve("bench preset, (40) structure", w, own, role="preset")
+    c56 = F.bode_curve("(56), paper (bench)", w, gevvt_56()(1j * w), role="paper")
+    c56["phase_deg"] -= 360.0 * np.round((c56["phase_deg"][-1] - c_own["phase_deg"][-1]) / 360.0)
+    curves = [c56, c_own]                     # (56) on the preset's branch at 100 rad/s
+    for e, col in zip(ids[:2], F.SERIES_COLORS):
         for f, ls in zip(e["fits"], ("-", ":", "-.")):
-            G = _tf_from(f["plant"])(1j * w)
-            a.semilogx(w, 20 * np.log10(np.abs(G)), ls, color=col,
-                       label=f"identified {int(e['rpm'])} rpm, {f['n_markov']} Markov (5 ms)")
-            b.semilogx(w, np.degrees(np.unwrap(np.angle(G))), ls, color=col)
-    a.set_ylabel("magnitude [dB, crank deg per bench unit]")
-    b.set_ylabel("phase [deg]")
-    b.set_xlabel("frequency [rad/s]")
-    a.set_title("Identified 4th-order plants (Table 5, eq. (44)) vs (56)")
-    a.legend(fontsize=6)
-    a.grid(True, which="both", alpha=0.3)
-    b.grid(True, which="both", alpha=0.3)
-    names["identified"] = figures.save(fig, out / "identified_vs_56.png").name
+            curves.append(F.bode_curve(f"identified, {int(e['rpm'])} rpm, {f['n_markov']} "
+                                       f"Markov (5 ms)", w, _tf_from(f["plant"])(1j * w),
+                                       color=col, ls=ls))
+    names["identified"] = F.bode_comparison(
+        [{"curves": curves}], "Eqs. (44), (56): identified 4th-order plants (Table 5 "
+        "experiment, bench preset) vs (56) and the preset's own model", paths("identified_vs_56"),
+        mag_label="magnitude [dB re 1\ncrank deg per bench unit]", legend="below",
+        size=(F.DOUBLE_COLUMN, 4.6)).name
 
     # OCC designs vs (42), (59)
-    fig, axs = plt.subplots(2, 2, figsize=(10, 6), sharex="col")
-    for j, (fit, lab) in enumerate(((fit42, "(42)"), (fit59, "(59)"))):
-        ww = fit.omega
-        for m, ph, ls, name in ((fit.target_mag_db, fit.target_phase_deg, "k--", f"printed {lab}"),
-                                (fit.mag_db, fit.phase_deg, "C0-", f"designed, ybar {fit.ybar:.4g}")):
-            axs[0, j].semilogx(ww, m, ls, label=name)
-            axs[1, j].semilogx(ww, ph, ls)
-        axs[0, j].set_title(f"OCC {lab}: max diff {fit.max_mag_db:.2f} dB, {fit.max_phase_deg:.2f} deg")
-        axs[0, j].legend(fontsize=7)
-        axs[0, j].set_ylabel("magnitude [dB]")
-        axs[1, j].set_ylabel("phase [deg]")
-        axs[1, j].set_xlabel("frequency [rad/s]")
-    names["occ"] = figures.save(fig, out / "occ_vs_42_59.png").name
+    panels = []
+    for fit, lab, what in ((fit42, "(42)", "plant (40), weights (41)"),
+                           (fit59, "(59)", "plant (56), weights (58)")):
+        panels.append({"title": f"{lab}, {what}: max diff {fit.max_mag_db:.2f} dB, "
+                                f"{fit.max_phase_deg:.2f} deg",
+                       "curves": [{"label": f"printed {lab}", "w": fit.omega,
+                                   "mag_db": fit.target_mag_db,
+                                   "phase_deg": fit.target_phase_deg, "role": "paper"},
+                                  {"label": f"designed here, ybar {fit.ybar:.4g}",
+                                   "w": fit.omega, "mag_db": fit.mag_db,
+                                   "phase_deg": fit.phase_deg, "controller": "OCC"}]})
+    names["occ"] = F.bode_comparison(
+        panels, "Eqs. (42), (59): OCC K(s) designed by controllers.occ vs printed "
+        "((42) in deg/s per crank deg, (59) in bench units per crank deg)", paths("occ_vs_42_59"),
+        mag_label="magnitude of K [dB]").name
 
     # Figs. 11-13
-    for kind, fname, title in (("square", "fig11.png", "Fig. 11: 0.5 Hz square wave, 10 deg about 20 deg"),
-                               ("trajectory", "fig12.png", "Fig. 12: 20 deg advance in three cycles")):
-        fig, axs = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
-        for j, rpm in enumerate((1000, 1500)):
-            first = True
-            for x in traj_res:
-                if x["kind"] != kind or x["rpm"] != rpm:
-                    continue
-                if first:
-                    axs[j].plot(x["t_s"], x["reference_deg"], "k--", lw=1, label="reference")
-                    first = False
-                axs[j].plot(x["t_s"], x["phase_deg"], label=f"{x['controller']} "
-                            f"(RMS err {x['rms_error_deg']:.2f})")
-            axs[j].set_title(f"{title}, {rpm} rpm")
-            axs[j].set_xlabel("time [s]")
-            axs[j].grid(True, alpha=0.3)
-        axs[0].set_ylabel("cam phase [crank deg]")
-        axs[0].legend(fontsize=7)
-        names[kind] = figures.save(fig, out / fname).name
-    fig, axs = plt.subplots(2, 2, figsize=(11, 6))
-    for i, rpm in enumerate((1000, 1500)):
-        for j, f in enumerate((0.2, 1.0)):
-            first = True
-            for x in t6_res:
-                if x["rpm"] != rpm or x["freq_hz"] != f or "trace" not in x:
-                    continue
-                tr = x["trace"]
-                t = np.array(tr["t_s"]) - tr["t_s"][0]
-                if first:
-                    axs[i, j].plot(t, tr["reference_deg"], "k--", lw=1, label="reference")
-                    first = False
-                axs[i, j].plot(t, tr["phase_deg"], label=x["controller"])
-            axs[i, j].set_title(f"Fig. 13: {f:g} Hz, {rpm} rpm (last period)")
-            axs[i, j].set_xlabel("time [s]")
-            axs[i, j].set_ylabel("cam phase [crank deg]")
-            axs[i, j].grid(True, alpha=0.3)
-    axs[0, 0].legend(fontsize=7)
-    names["sine"] = figures.save(fig, out / "fig13.png").name
+    for kind, stem, title in (("square", "fig11", "Fig. 11: 0.5 Hz square wave, 10 deg about "
+                               "20 deg (bench preset)"),
+                              ("trajectory", "fig12", "Fig. 12: 20 deg advance in three engine "
+                               "cycles (bench preset)")):
+        panels = []
+        for rpm in (1000, 1500):
+            runs = [x for x in traj_res if x["kind"] == kind and x["rpm"] == rpm]
+            rms = ", ".join(f"{x['controller']} {x['rms_error_deg']:.2f}" for x in runs)
+            panels.append({"title": f"{rpm} rpm\nRMS error [deg]: {rms}", "runs": runs})
+        names[kind] = F.tracking_grid(panels, title, paths(stem)).name
+    panels = [{"title": f"{f:g} Hz, {rpm} rpm",
+               "runs": [{"controller": x["controller"], **x["trace"]} for x in t6_res
+                        if x["rpm"] == rpm and x["freq_hz"] == f and "trace" in x]}
+              for rpm in (1000, 1500) for f in (0.2, 1.0)]
+    names["sine"] = F.tracking_grid(panels, "Fig. 13: sinusoidal responses, 10 deg about "
+                                    "20 deg, last period (bench preset)", paths("fig13"),
+                                    relative_time=True, panel_height=2.0).name
 
     # oil: steps at 25 C and the sweep
-    fig, axs = plt.subplots(1, 3, figsize=(15, 3.8), gridspec_kw={"wspace": 0.3})
-    for s in oil_steps:
-        tr = s["trace"]
-        axs[0].plot(tr["t_s"], tr["phase_deg"], label=f"{s['grade']}: rise {s['rise_s']:.3f} s")
-        axs[1].plot(tr["t_s"], np.array(tr["speed_diff_rad_s"]) * 30 / np.pi, lw=0.6,
-                    label=s["grade"])
-    axs[0].set_title("Fig. 15: 20 deg step, 1500 rpm, 25 C, OCC (59)", fontsize=10)
-    axs[0].set_xlabel("time [s]")
-    axs[0].set_ylabel("cam phase [crank deg]")
-    axs[0].legend(fontsize=7)
-    axs[1].set_title("motor (carrier) minus ring speed", fontsize=10)
-    axs[1].set_xlabel("time [s]")
-    axs[1].set_ylabel("speed difference [rpm]")
-    axs[1].legend(fontsize=7)
-    for g, rows in r["oil"]["sweep"].items():
-        axs[2].plot([x["temperature_c"] for x in rows], [x["rise_s"] for x in rows], "-o", ms=3,
-                    label=g)
-    axs[2].set_title("predicted rise time vs oil temperature", fontsize=10)
-    axs[2].set_xlabel("oil temperature [deg C]")
-    axs[2].set_ylabel("10-90 % rise time [s]")
-    axs[2].set_yscale("log")
-    axs[2].legend(fontsize=7)
-    axs[2].grid(True, which="both", alpha=0.3)
-    names["oil"] = figures.save(fig, out / "oil.png").name
+    names["oil"] = F.oil_study(oil_steps, r["oil"]["sweep"], paths("oil"),
+                               paper_rise_s=RISE_TIMES_S).name
     return names
 
 
@@ -487,7 +426,7 @@ def _report(r) -> str:
              f"ki = {P['governor_ki']:.6g} V/rad; rotor inertia {P['rotor_inertia']:.6g} kg m^2; "
              f"command unit {P['unit_deg_s']:.5g} carrier deg/s | Table 6 (closed loops of (60) "
              "and (59), 1000 and 1500 rpm) and (56) over 1-10 rad/s "
-             "(`scripts/fit_bench_preset.py`) |")
+             "(`tools/fit_bench_preset.py`) |")
     L.append(f"| oil drag x {P['drag_scale']:.6g} (Petroff films), voltage limit "
              f"{P['voltage_limit']:.6g} V | the rise times 0.30 s (5W-20) and 0.48 s (SAE 30) "
              "of Sec. 7.4 |")

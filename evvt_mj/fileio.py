@@ -8,7 +8,21 @@ import tempfile
 from pathlib import Path
 from typing import Callable, IO
 
-__all__ = ["atomic_write"]
+__all__ = ["atomic_write", "publish"]
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def publish(tmp, path) -> Path:
+    """Rename the finished temporary file ``tmp`` to ``path`` with the permissions a
+    plain ``open()`` would give (mkstemp creates 0600 files)."""
+    os.chmod(tmp, 0o666 & ~_umask())
+    os.replace(tmp, path)
+    return Path(path)
 
 
 def atomic_write(path, write: Callable[[IO], None], binary: bool = False,
@@ -24,7 +38,7 @@ def atomic_write(path, write: Callable[[IO], None], binary: bool = False,
             write(f)
         if check is not None:
             check(tmp)
-        os.replace(tmp, path)
+        publish(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)

@@ -180,11 +180,15 @@ def _paper_result():
 
 
 def reproduce(out_dir, plant: str = "mujoco", evidence_plant: str = "analytic",
-              log=print) -> dict:
+              log=print, formats=("png",)) -> dict:
     """Run the study and write ``report.md``, ``results.json``, ``fig6.png`` and
     ``fig7.png`` into ``out_dir``: the tables on ``plant`` with :data:`DEFAULT`, the
-    evidence for every reading of :data:`READINGS` on ``evidence_plant``.  Returns the
-    results dict (also written as results.json)."""
+    evidence for every reading of :data:`READINGS` on ``evidence_plant``.  ``formats``:
+    the figures' formats ("png", "svg", "pdf"; ``results["figures"]`` names the files of
+    the first).  Returns the results dict (also written as results.json)."""
+    from . import figures
+
+    formats = figures.check_formats(formats)
     t_start = time.perf_counter()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -199,13 +203,13 @@ def reproduce(out_dir, plant: str = "mujoco", evidence_plant: str = "analytic",
                                  "table2": rms_difference(res, cells=tuple(TABLE2)),
                                  "table3": rms_difference(res, cells=tuple(TABLE3)),
                                  **{c: rms_difference(res, controllers=(c,)) for c in CONTROLLERS}}})
-    from . import figures
     figs = {}
-    for rpm, fig in ((1500, "fig6.png"), (2000, "fig7.png")):
+    for rpm, fig in ((1500, "fig6"), (2000, "fig7")):
         figs[fig] = figures.phase_tracking(
             {LABELS[c]: runs[(rpm, 4, c)] for c in CONTROLLERS},
             f"Fig. {6 if rpm == 1500 else 7}: 40 deg retard in 3 cycles, {rpm} rpm, "
-            f"4 samples/cycle ({plant}, default reading)", out / fig).name
+            f"4 samples/cycle ({plant} plant, default reading)",
+            [out / f"{fig}.{ext}" for ext in formats]).name
     ours_claims, paper_claims = claims(ours), claims(_paper_result())
     results = {
         "plant": plant, "evidence_plant": evidence_plant,
@@ -293,7 +297,8 @@ def _report(res, ours, evidence) -> str:
     L.append("")
     L.append(_findings(ours, evidence))
     L.append("## Figures\n")
-    L.append("![Fig. 6](fig6.png)\n\n![Fig. 7](fig7.png)\n")
+    f6, f7 = res["figures"]
+    L.append(f"![Fig. 6]({f6})\n\n![Fig. 7]({f7})\n")
     return "\n".join(L) + "\n"
 
 
