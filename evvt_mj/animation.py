@@ -236,8 +236,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
             raise ValueError(f"trajectory: column {c!r} missing")
     if params is None:
         meta = getattr(trajectory, "meta", {}) or {}
-        params = EVVTParams.from_dict(meta["params"]) if "params" in meta and hasattr(
-            EVVTParams, "from_dict") else paper()
+        params = EVVTParams.from_dict(meta["params"]) if "params" in meta else paper()
     t_all = np.asarray(trajectory.t_s, dtype=float)
     video_s = (t_all[-1] - t_all[0]) * slowmo
     n = max(1, int(math.floor(video_s * fps + 1e-9)) + 1)

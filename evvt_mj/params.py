@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 
 __all__ = [
@@ -511,6 +512,70 @@ class EVVTParams:
     def as_dict(self) -> dict:
         """Nested plain dict of every field (for JSON reports)."""
         return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, d) -> "EVVTParams":
+        """The inverse of :meth:`as_dict`: ``{group: {field: value}}`` -> EVVTParams.
+
+        Groups and fields left out take the dataclass defaults (not a preset's: use
+        ``preset.as_dict()`` updated with the changes, or :meth:`replace`, for that).
+        Each value must have its field's type (an integer is accepted for a float field
+        and converted); the groups then validate themselves as usual.
+
+        Parameters
+        ----------
+        d : mapping
+            Nested mapping as written by :meth:`as_dict` (e.g. a run's JSON
+            ``params``, or ``Trajectory.meta["params"]``).
+
+        Returns
+        -------
+        EVVTParams
+
+        Raises
+        ------
+        ValueError
+            An unknown group (``params.group: unknown parameter group; one of [...]``) or
+            field (``group.field: unknown field; one of [...]``), a value of the wrong
+            type, or a value its group rejects.
+
+        Examples
+        --------
+        >>> EVVTParams.from_dict(bench().as_dict()) == bench()
+        True
+        """
+        if not isinstance(d, Mapping):
+            raise ValueError(f"params = {d!r}: must be a mapping of groups")
+        groups = {}
+        for g, values in d.items():
+            if g not in _GROUPS:
+                raise ValueError(f"params.{g}: unknown parameter group; one of {sorted(_GROUPS)}")
+            if not isinstance(values, Mapping):
+                raise ValueError(f"params.{g} = {values!r}: must be a mapping of fields")
+            known = {f.name: f for f in fields(_GROUPS[g])}
+            kw = {}
+            for name, v in values.items():
+                if name not in known:
+                    raise ValueError(f"{g}.{name}: unknown field; one of {sorted(known)}")
+                kw[name] = _typed(g, known[name], v)
+            groups[g] = _GROUPS[g](**kw)
+        return cls(**groups)
+
+
+def _typed(group: str, f, v):
+    """``v`` checked against the annotation of field ``f`` (int -> float for floats)."""
+    t = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
+    if t == "float":
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            _fail(group, f.name, v, "must be a number")
+        return float(v)
+    if t == "int" and (isinstance(v, bool) or not isinstance(v, int)):
+        _fail(group, f.name, v, "must be an integer")
+    if t == "bool" and not isinstance(v, bool):
+        _fail(group, f.name, v, "must be true or false")
+    if t == "str" and not isinstance(v, str):
+        _fail(group, f.name, v, "must be a string")
+    return v
 
 
 _GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,

@@ -1,5 +1,7 @@
 """CLI: model export, validate rows/JSON, simulate presets, identify, design-occ, error paths."""
+import argparse
 import json
+import re
 import subprocess
 import sys
 
@@ -212,3 +214,289 @@ def test_simulate_help_names_the_bench_unit(capsys):
         main(["simulate", "--help"])
     out = " ".join(capsys.readouterr().out.split())
     assert f"{DEG_S_PER_BENCH_UNIT:g} deg/s" in out and "--preset" in out
+
+
+# --- one CLI: help, params files, progress, reproduce all, animate, view (issue 5) --------
+
+COMMANDS = ("model", "validate", "simulate", "identify", "design-occ", "reproduce", "params",
+            "animate", "view")
+
+
+def test_help_lists_every_subcommand_with_its_purpose(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--help"])
+    assert e.value.code == 0
+    out = capsys.readouterr().out
+    for name in COMMANDS:
+        assert re.search(rf"^\s+{re.escape(name)}\s+\S", out, re.M), name   # name + purpose
+
+
+@pytest.mark.parametrize("cmd", COMMANDS)
+def test_every_subcommand_help_exits_0_and_documents_every_option(cmd, capsys):
+    from evvt_mj.cli import build_parser
+    with pytest.raises(SystemExit) as e:
+        main([cmd, "--help"])
+    assert e.value.code == 0
+    assert f"usage: evvt {cmd}" in capsys.readouterr().out
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for action in sub.choices[cmd]._actions:
+        assert action.help, f"{cmd} {action.option_strings}: no help text"
+
+
+def test_defaults_are_shown_where_not_written_out(capsys):
+    with pytest.raises(SystemExit):
+        main(["animate", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "(default: 640)" in out and "(default: ring)" in out and "default: None" not in out
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["simulate"], "--json"),
+    (["animate", "--width", "0", "--out", "a.mp4"], "--width"),
+    (["animate", "--frame", "side", "--out", "a.mp4"], "--frame"),
+    (["view", "--slowmo", "-2"], "--slowmo"),
+    (["params", "--preset", "race", "--dump"], "--preset"),
+    (["reproduce", "all"], "--out"),
+    (["frobnicate"], "frobnicate"),
+])
+def test_bad_arguments_one_line_exit_2(args, needle, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(args)
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_bad_arguments_exit_2_in_a_subprocess():
+    r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "animate", "--fps", "x", "--out",
+                        "a.gif"], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_params_dump_stdout_and_file(tmp_path, capsys):
+    from evvt_mj.paramfile import load_toml
+    from evvt_mj.params import bench
+    assert main(["params", "--dump"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("# EVVT model parameters: the paper preset") and "[motor]" in out
+    f = tmp_path / "b.toml"
+    assert main(["params", "--dump", str(f), "--preset", "bench"]) == 0
+    assert f"wrote {f}" in capsys.readouterr().out
+    assert load_toml(f) == bench()
+    # a partial file, resolved into the full set it gives
+    part, full = tmp_path / "part.toml", tmp_path / "full.toml"
+    part.write_text('preset = "bench"\n[oil]\ntemperature_c = 90\n')
+    assert main(["params", "--params", str(part), "--dump", str(full)]) == 0
+    assert load_toml(full) == bench(oil__temperature_c=90.0)
+
+
+def test_simulate_params_file_applied_and_options_override(tmp_path):
+    part = tmp_path / "part.toml"
+    part.write_text('preset = "bench"\n[engine]\nrpm = 2000\n[sensor]\nslots = 8\n'
+                    '[cam]\nfriction_torque = 1.5\n')
+    js = tmp_path / "s.json"
+    assert main(["simulate", "--params", str(part), "--controller", "p-bench", "--plant",
+                 "analytic", "--duration", "0.2", "--json", str(js)]) == 0
+    doc = json.loads(js.read_text())
+    assert doc["preset"] == "bench" and doc["params_file"] == str(part)
+    assert doc["params"]["cam"]["friction_torque"] == 1.5
+    assert doc["params"]["engine"]["rpm"] == 2000.0 and doc["rpm"] == 2000.0   # file's rpm runs
+    assert doc["params"]["sensor"]["slots"] == 8 and doc["samples_per_cycle"] == 8
+    # explicit options override the file, the rest of the file stays
+    assert main(["simulate", "--params", str(part), "--controller", "p-bench", "--plant",
+                 "analytic", "--duration", "0.2", "--rpm", "1000", "--samples-per-cycle", "16",
+                 "--json", str(js)]) == 0
+    doc = json.loads(js.read_text())
+    assert doc["rpm"] == 1000.0 and doc["params"]["engine"]["rpm"] == 1000.0
+    assert doc["params"]["sensor"]["slots"] == 16 and doc["params"]["cam"]["friction_torque"] == 1.5
+
+
+def test_model_params_file_and_preset_base(tmp_path):
+    f = tmp_path / "g.toml"
+    f.write_text("[gears]\nsun_teeth = 24\nring_teeth = 72\nplanet_teeth = 24\n")
+    out = tmp_path / "m.xml"
+    assert main(["model", "--params", str(f), "--planets", "1", "--export", str(out)]) == 0
+    assert mujoco.MjModel.from_xml_path(str(out)).neq == 2            # 1 planet x 2 meshes
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("[motor]\nresistance = -1.0\n", "motor.resistance = -1.0: must be a finite number > 0"),
+    ("[motr]\nx = 1\n", "motr: unknown key"),
+    ("[motor\n", "not valid TOML"),
+])
+@pytest.mark.parametrize("cmd", [["simulate", "--json", "x.json"], ["model", "--export", "x.xml"],
+                                 ["identify", "--rpm", "1500", "--json", "x.json"]])
+def test_bad_params_file_is_one_line_exit_2(cmd, text, needle, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "params.toml").write_text(text)
+    assert main([*cmd, "--params", "params.toml"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"evvt {cmd[0]}: error: params.toml: ")
+    assert needle in err[0]
+    assert not (tmp_path / "x.json").exists() and not (tmp_path / "x.xml").exists()
+
+
+def test_design_occ_params_only_with_identified(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["design-occ", "--params", "p.toml", "--json", "x.json"]) == 2
+    assert "--params p.toml: only with --plant identified" in capsys.readouterr().err
+
+
+def test_reproduce_lines_when_not_a_tty(tmp_path, monkeypatch, capsys):
+    from evvt_mj import simstudy
+
+    def fake(out, plant="mujoco", log=print):
+        log("sim-study: 4 runs")
+        log("  [1/4] run: 1.0 s")
+        return {"rms_difference_deg": {"table2": 0.5, "table3": 0.7}}
+    monkeypatch.setattr(simstudy, "reproduce", fake)
+    assert main(["reproduce", "sim-study", "--out", str(tmp_path)]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.splitlines() == ["sim-study: 4 runs", "  [1/4] run: 1.0 s",
+                                    "RMS difference to the paper: Table 2 0.50 deg, Table 3 0.70 deg"]
+    assert cap.err == ""                                  # no bar off a terminal
+    assert main(["reproduce", "sim-study", "--out", str(tmp_path), "--quiet"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "RMS difference to the paper: Table 2 0.50 deg, Table 3 0.70 deg"]
+
+
+def _fake_animation(monkeypatch, fail=None):
+    import types
+    from pathlib import Path
+    mod = types.ModuleType("evvt_mj.animation")
+    mod.calls = []
+
+    def animate(trajectory, out, params=None, progress=None, **kw):
+        mod.calls.append(dict(trajectory=trajectory, out=out, params=params, **kw))
+        if fail:
+            raise fail
+        for k in range(4):
+            if progress:
+                progress(k + 1, 4)
+        Path(out).write_bytes(b"video")
+        return types.SimpleNamespace(path=Path(out), frames=4, render_ms_per_frame=1.5,
+                                     total_s=0.25)
+    mod.animate = animate
+    monkeypatch.setitem(sys.modules, "evvt_mj.animation", mod)
+    return mod
+
+
+def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys):
+    from pathlib import Path
+    from evvt_mj import benchreport, reproduce_all, simstudy
+
+    def study(files, result):
+        def run(out, log=print, **kw):
+            Path(out).mkdir(parents=True)
+            for f in files:
+                (Path(out) / f).write_text("x")
+            log("  [1/1] run: 1.0 s")
+            return result
+        return run
+    monkeypatch.setattr(simstudy, "reproduce", study(
+        ("report.md", "results.json", "fig6.png", "fig7.png"),
+        {"rms_difference_deg": {"table2": 0.123, "table3": 0.456}}))
+    monkeypatch.setattr(benchreport, "reproduce", study(
+        ("report.md", "results.json", "table6.png"),
+        {"summary": {"rise_ratio": 1.6}, "figures": {"table6": "table6.png"}}))
+    monkeypatch.setattr(reproduce_all, "showcase_run", lambda: ("trajectory", "params"))
+    _fake_animation(monkeypatch)
+    assert main(["reproduce", "all", "--out", str(tmp_path), "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "Table 2 0.12 deg, Table 3 0.46 deg" in out and "rise_ratio: 1.6" in out
+    assert f"wrote {tmp_path / 'index.md'}" in out
+    text = (tmp_path / "index.md").read_text()
+    for link in ("(sim-study/report.md)", "(bench/report.md)", "(sim-study/fig6.png)",
+                 "(bench/table6.png)", "(animation.mp4)"):
+        assert link in text, link
+
+
+def test_reproduce_all_rejects_plant(tmp_path, capsys):
+    assert main(["reproduce", "all", "--plant", "analytic", "--out", str(tmp_path / "x")]) == 2
+    assert "--plant analytic: only for sim-study" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
+
+
+def test_animate_simulates_and_renders_with_the_options(tmp_path, monkeypatch, capsys):
+    mod = _fake_animation(monkeypatch)
+    out = tmp_path / "a.mp4"
+    assert main(["animate", "--controller", "pd", "--plant", "analytic", "--duration", "0.1",
+                 "--out", str(out), "--width", "320", "--height", "240", "--fps", "12",
+                 "--slowmo", "4", "--frame", "world", "--no-plot"]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.strip().splitlines()[-1] == (
+        f"wrote {out}: 4 frames, 1.5 ms per frame (render), 0.2 s in total")
+    assert cap.err == ""                                  # no progress bar off a terminal
+    (call,) = mod.calls
+    assert (call["width"], call["height"], call["fps"], call["slowmo"], call["frame"],
+            call["plot"]) == (320, 240, 12.0, 4.0, "world", False)
+    assert call["params"].sensor.slots == 4 and len(call["trajectory"]) == 21
+
+
+def test_simulate_npz_then_animate_from(tmp_path, monkeypatch, capsys):
+    from evvt_mj.params import EVVTParams, bench
+    js, npz = tmp_path / "s.json", tmp_path / "s.npz"
+    assert main(["simulate", "--controller", "p-bench", "--plant", "analytic", "--duration", "0.1",
+                 "--samples-per-cycle", "8", "--json", str(js), "--npz", str(npz)]) == 0
+    mod = _fake_animation(monkeypatch)
+    assert main(["animate", "--from", str(npz), "--out", str(tmp_path / "a.gif")]) == 0
+    (call,) = mod.calls
+    assert call["params"] == bench(sensor__slots=8)
+    assert call["trajectory"].meta["controller_name"] == "p-bench"
+    assert EVVTParams.from_dict(call["trajectory"].meta["params"]) == call["params"]
+    assert (call["width"], call["height"], call["fps"], call["frame"], call["plot"]) == (
+        640, 480, 30.0, "ring", True)
+    capsys.readouterr()
+    # run options do not apply to a saved run; a missing file is a one-line error
+    assert main(["animate", "--from", str(npz), "--rpm", "1000", "--out", "a.gif"]) == 2
+    assert "--rpm cannot be combined" in capsys.readouterr().err
+    assert main(["animate", "--from", str(tmp_path / "no.npz"), "--out", "a.gif"]) == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_animate_bad_extension_exit_2(tmp_path, monkeypatch, capsys):
+    _fake_animation(monkeypatch)
+    assert main(["animate", "--out", str(tmp_path / "a.avi")]) == 2
+    assert "must end in .mp4 or .gif" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("fail", ["runtime", "import"])
+def test_animate_without_renderer_exit_1_one_line(fail, tmp_path, monkeypatch, capsys):
+    if fail == "runtime":
+        _fake_animation(monkeypatch, fail=RuntimeError("no OpenGL backend (MUJOCO_GL=egl):\n"
+                                                       "install libegl1"))
+    else:
+        monkeypatch.setitem(sys.modules, "evvt_mj.animation", None)
+    assert main(["animate", "--plant", "analytic", "--duration", "0.05", "--out",
+                 str(tmp_path / "a.mp4")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("evvt animate: ")
+    if fail == "runtime":
+        assert err[0] == "evvt animate: no OpenGL backend (MUJOCO_GL=egl): install libegl1"
+
+
+def test_view_headless_exit_1(monkeypatch, capsys):
+    from evvt_mj.viewer import NO_DISPLAY
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view", "--controller", "pd", "--rpm", "2000"]) == 1
+    cap = capsys.readouterr()
+    assert cap.err == NO_DISPLAY + "\n" and cap.out == ""
+    assert NO_DISPLAY.startswith("evvt view: no display (DISPLAY/WAYLAND_DISPLAY unset)")
+
+
+def test_view_with_a_display_steps_the_loop(monkeypatch, capsys, tmp_path):
+    import contextlib
+    import types
+    import mujoco.viewer
+    v = types.SimpleNamespace(syncs=0, lock=contextlib.nullcontext)
+    v.is_running = lambda: v.syncs < 3
+    v.sync = lambda: setattr(v, "syncs", v.syncs + 1)
+    monkeypatch.setenv("DISPLAY", ":99")
+    monkeypatch.setattr(mujoco.viewer, "launch_passive",
+                        lambda m, d, **kw: contextlib.nullcontext(v))
+    f = tmp_path / "p.toml"
+    f.write_text('preset = "bench"\n')
+    assert main(["view", "--controller", "occ-bench", "--params", str(f), "--slowmo", "0.01"]) == 0
+    assert v.syncs == 3 and "bench preset" in capsys.readouterr().out
