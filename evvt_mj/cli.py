@@ -474,31 +474,22 @@ def _response(sys, omega):
 
 
 def _bode_plot(systems: dict, omega, title: str, path, mag_unit: str) -> None:
-    """Bode magnitude [dB] and unwrapped phase [deg] of ``systems`` (label -> LTI); each
-    phase after the first is shifted by the multiple of 360 deg closest to the first's."""
+    """Bode magnitude [dB] and unwrapped phase [deg] of ``systems`` (label -> LTI) through
+    :func:`evvt_mj.figures.bode_comparison`; each phase after the first is shifted by the
+    multiple of 360 deg closest to the first's."""
     import numpy as np
     from . import figures
-    plt = figures.plt
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.0, 5.6), sharex=True)
-    first = None
-    for (label, model), style in zip(systems.items(), ("-", "--", ":", "-.")):
-        h = _response(model, omega)
-        with np.errstate(divide="ignore"):
-            ax.semilogx(omega, 20 * np.log10(np.abs(h)), style, lw=1.4, label=label)
-        ph = np.degrees(np.unwrap(np.angle(h)))
+    curves, first = [], None
+    for i, (label, model) in enumerate(systems.items()):
+        c = figures.bode_curve(label, omega, _response(model, omega),
+                               role="ours" if i == 0 else ("paper" if "(5" in label or "printed" in label
+                                                           else "preset"))
         if first is None:
-            first = ph
+            first = c["phase_deg"]
         else:
-            ph = ph - 360.0 * np.round(np.mean(ph - first) / 360.0)
-        bx.semilogx(omega, ph, style, lw=1.4, label=label)
-    ax.set_ylabel("magnitude [dB]")
-    bx.set_ylabel("phase [deg] (mod 360)")
-    bx.set_xlabel("frequency [rad/s]")
-    ax.set_title(f"{title}\n[dB re 1 {mag_unit}]", fontsize=10)
-    for x in (ax, bx):
-        x.grid(True, which="both", color="0.9")
-    ax.legend(fontsize=8)
-    print(f"wrote {figures.save(fig, path)}")
+            c["phase_deg"] = c["phase_deg"] - 360.0 * np.round(np.mean(c["phase_deg"] - first) / 360.0)
+        curves.append(c)
+    print(f"wrote {figures.bode_comparison([{'curves': curves}], title, path, mag_label=f'magnitude [dB re 1 {mag_unit}]', phase_label='phase [deg] (mod 360)', size=(figures.SINGLE_COLUMN * 1.6, 4.6))}")
 
 
 def _markov_output(requested, prbs_order: int, rpm: float, slots: int):
