@@ -257,6 +257,10 @@ def _run_setup(a, cmd: str):
         print(f"evvt {cmd}: warning: (59)/(60) were designed for the bench plant (56), not for "
               "the simulation plant (40) of the paper preset; they may not be stable on it "
               "(--preset bench is their plant)", file=sys.stderr)
+    elif not bench_law and a.controller != "none" and preset == "bench":
+        print(f"evvt {cmd}: warning: {a.controller} ((39)/(42) with (37)) was designed for the "
+              "simulation plant (40), not for the bench preset's slower loop; expect large "
+              "errors (--preset paper is its plant)", file=sys.stderr)
     return SimpleNamespace(controller=_controller(a), reference=_reference(a), params=p,
                            preset=preset, rpm=p.engine.rpm, plant=a.plant)
 

@@ -500,3 +500,11 @@ def test_view_with_a_display_steps_the_loop(monkeypatch, capsys, tmp_path):
     f.write_text('preset = "bench"\n')
     assert main(["view", "--controller", "occ-bench", "--params", str(f), "--slowmo", "0.01"]) == 0
     assert v.syncs == 3 and "bench preset" in capsys.readouterr().out
+
+
+def test_paper_law_on_the_bench_preset_warns(tmp_path, capsys):
+    from evvt_mj.cli import main
+    rc = main(["simulate", "--controller", "occ", "--preset", "bench", "--duration", "0.1",
+               "--json", str(tmp_path / "r.json")])
+    assert rc == 0
+    assert "designed for the simulation plant (40)" in capsys.readouterr().err
