@@ -125,7 +125,8 @@ def unwrap_lags(lags_deg) -> np.ndarray:
 
 
 def _trajectory(controller, rpm, kind, preset="bench", num=None, den=None, plant="mujoco"):
-    """Fig. 11 (square wave) and Fig. 12 (20 deg in three cycles, then back) traces."""
+    """Fig. 11 (step responses: a 0.5 Hz square wave of 10 deg about 20 deg) and Fig. 12
+    (a 20 deg advance in three cycles, 10, 6.67 and 3.33 deg, then held) traces."""
     p = PRESETS[preset]()
     if kind == "square":
         ref = Square(initial_deg=CENTRE_DEG, start_cycle=1.0, amplitude_deg=AMPLITUDE_DEG,
