@@ -18,8 +18,10 @@ from .fileio import atomic_write
 __all__ = ["reproduce_all", "index_markdown", "showcase_run", "ANIMATION"]
 
 #: The animation of ``DIR/animation.mp4``: ``evvt simulate``'s default run (OCC (42) +
-#: feedforward, the Sec. 4 transition, 1500 rpm, paper preset, MuJoCo), rendered in the
-#: ring's frame beside its phase plot, 5 times slower than real time.
+#: feedforward, the Sec. 4 transition, 1500 rpm, paper preset, MuJoCo) continued to
+#: 1 s so the held phase after the transition shows, rendered in the ring's frame beside
+#: its phase plot, 5 times slower than real time.
+SHOWCASE_S = 1.0
 ANIMATION = {"width": 640, "height": 480, "fps": 30.0, "slowmo": 5.0, "frame": "ring",
              "plot": True}
 
@@ -32,7 +34,8 @@ def showcase_run():
     from .params import paper
     from .references import transition
     p = paper()
-    run = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0)
+    run = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,
+                          duration_s=SHOWCASE_S)
     return run.trajectory, p
 
 
@@ -160,7 +163,8 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
             extra = (f": {anim['frames']} frames, {anim['render_ms_per_frame']:.1f} ms per "
                      f"frame to render")
         L.append(f"{_link(out, anim['path'])}{extra}.  The default `evvt simulate` run (OCC (42) "
-                 "with feedforward, the Sec. 4 40 deg retard at 1500 rpm, paper preset, MuJoCo) "
+                 "with feedforward, the Sec. 4 40 deg retard at 1500 rpm, paper preset, MuJoCo), "
+                 f"{_num(SHOWCASE_S)} s of it, "
                  f"in the ring's frame, {_num(ANIMATION['slowmo'])} times slower than real time.")
     else:
         L.append(f"Skipped: {anim.get('skipped', 'not rendered')}.  Render it where OpenGL "
