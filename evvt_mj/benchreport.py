@@ -267,9 +267,9 @@ def _oil(steps, sweep, grades, temps):
     warm = {g: next((x for x in grid.get(g, []) if x["temperature_c"] == 90.0), None)
             for g in (g1, g2)}
     warm_ratio = (warm[g2]["rise_s"] / warm[g1]["rise_s"]) if all(warm.values()) else math.nan
-    from .oilstudy import _hold_voltage
+    from .oilstudy import hold_voltage
     return {"at_25c": at25, "ratio": ratio, "paper_rise_s": RISE_TIMES_S,
-            "hold_voltage": _hold_voltage(bench()),
+            "hold_voltage": hold_voltage(bench()),
             "paper_ratio": RISE_TIMES_S[g2] / RISE_TIMES_S[g1],
             "paper_saturation_units": SATURATION_UNITS, "sweep": grid,
             "warm_90c_ratio": warm_ratio}

@@ -26,7 +26,7 @@ from .closedloop import run_closed_loop
 from .params import EVVTParams, bench
 from .references import CYCLE_DEG, Step, crank_rate_deg_s
 
-__all__ = ["StepResult", "rise_time", "step_test", "calibrate",
+__all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
 
 #: Grades and temperatures [deg C] of the prediction (issue 4, item 6).
@@ -207,7 +207,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
                      f"{grade}: rise {r:.4f} s")
         return r
 
-    hold = _hold_voltage(p0)
+    hold = hold_voltage(p0)
     vb = (hold, 1.05 * hold) if voltage_bracket is None else tuple(voltage_bracket)
 
     def voltage_for(drag):
@@ -252,7 +252,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
             "rise_s": {g1: r1, g2: r2}, "evaluations": count[0]}
 
 
-def _hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
+def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
     """Drive voltage [V] that holds the phase at ``rpm`` against the mean cam torque."""
     from .governor import hold_integral
     from .simulator import rpm_to_ring_speed
