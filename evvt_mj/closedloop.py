@@ -31,7 +31,35 @@ from .references import CYCLE_DEG, Reference, crank_rate_deg_s
 from .sensor import CamSensor
 from .trajectory import COLUMNS, Trajectory
 
-__all__ = ["ClosedLoopRun", "run_closed_loop"]
+__all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant", "check_diverged"]
+
+
+def control_instant(controller, reference, plant, sensor, measured_deg: float, rpm: float,
+                    events: list | None = None):
+    """One control instant: measure the sensor events since the last one, then ask the
+    controller for its command (reference at the plant's crank angle, the latest
+    measurement) and hold it on the plant.
+
+    Returns (measured_deg, reference_deg, command_deg_s); appends (t, true phase,
+    measurement) of each event to ``events`` if given.
+    """
+    for te, ph in plant.sensor_events():
+        measured_deg = sensor.measure(ph)
+        if events is not None:
+            events.append((te, ph, measured_deg))
+    r = float(reference(plant.crank_deg(), rpm))
+    u = float(controller.update(r, measured_deg, plant.ring_speed_deg_s()))
+    if not math.isfinite(u):
+        raise FloatingPointError(f"controller returned {u!r} at t = {plant.time:.6g} s")
+    plant.set_command(u)
+    return measured_deg, r, u
+
+
+def check_diverged(plant) -> None:
+    """FloatingPointError if the phase has run away (|phase| > 1e4 crank deg)."""
+    if abs(plant.phase_deg()) > 1e4:
+        raise FloatingPointError(f"the loop diverged: phase {plant.phase_deg():.3g} deg "
+                                 f"at t = {plant.time:.4g} s (unstable controller?)")
 
 
 @dataclass
@@ -132,14 +160,7 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
     with pl.running():
         controller.reset(float(reference(pl.crank_deg(), rpm)), meas, pl.ring_speed_deg_s())
         for k in range(n + 1):
-            for te, ph in pl.sensor_events():
-                meas = sensor.measure(ph)
-                events.append((te, ph, meas))
-            r = float(reference(pl.crank_deg(), rpm))
-            u = float(controller.update(r, meas, pl.ring_speed_deg_s()))
-            if not math.isfinite(u):
-                raise FloatingPointError(f"controller returned {u!r} at t = {pl.time:.6g} s")
-            pl.set_command(u)
+            meas, r, u = control_instant(controller, reference, pl, sensor, meas, rpm, events)
             _record(rows, k, pl, r, u, meas)
             if k == n:
                 break
@@ -151,9 +172,7 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
                 ends.append((te, ref_e, pl.phase_deg(), pl.phase_deg() - ref_e))
                 je += 1
             pl.advance_to(t_next)
-            if abs(pl.phase_deg()) > 1e4:
-                raise FloatingPointError(f"the loop diverged: phase {pl.phase_deg():.3g} deg "
-                                         f"at t = {pl.time:.4g} s (unstable controller?)")
+            check_diverged(pl)
     # events after the last controller instant (up to the end) are still recorded
     for te, ph in pl.sensor_events():
         events.append((te, ph, sensor.measure(ph)))

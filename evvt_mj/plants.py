@@ -38,10 +38,10 @@ class MujocoPlant:
 
     name = "mujoco"
 
-    def __init__(self, params: EVVTParams | None = None):
+    def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         from .simulator import Simulator
         self.params = paper() if params is None else params
-        self.sim = Simulator(self.params)
+        self.sim = Simulator(self.params, teeth=teeth)
         self._dt = float(self.sim.model.opt.timestep)
         self._steps = 0
 

@@ -60,8 +60,8 @@ class ControlLoop:
 
     def __init__(self, controller, reference, params, rpm: float = 1500.0,
                  teeth: bool = True, initial_phase_deg: float | None = None):
+        from .plants import MujocoPlant
         from .sensor import CamSensor
-        from .simulator import Simulator
         period = float(getattr(controller, "period_s", 0.0) or 0.0)
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")
@@ -70,8 +70,8 @@ class ControlLoop:
         self.controller, self.reference, self.params = controller, reference, params
         self.rpm = float(rpm)
         self.period_s = period
-        self.sim = Simulator(params, teeth=teeth)
-        self._dt = float(self.sim.model.opt.timestep)
+        self.plant = MujocoPlant(params, teeth=teeth)
+        self.sim = self.plant.sim
         self.sensor = CamSensor(params.sensor)
         self.initial_phase_deg = (float(reference(0.0, rpm)) if initial_phase_deg is None
                                   else float(initial_phase_deg))
@@ -79,8 +79,7 @@ class ControlLoop:
 
     def reset(self) -> None:
         """Back to the held start (time 0, the initial phase, the controller reset)."""
-        self.sim.reset(phase_deg=self.initial_phase_deg, rpm=self.rpm)
-        self._steps = 0
+        self.plant.reset(self.initial_phase_deg, self.rpm)
         self.k = 0
         self.measured_deg = self.sensor.reset(self.initial_phase_deg)
         self.reference_deg = float(self.reference(self.sim.crank_angle_deg(), self.rpm))
@@ -90,7 +89,7 @@ class ControlLoop:
     @property
     def time(self) -> float:
         """Simulated time [s] (whole physics steps since the reset)."""
-        return self._steps * self._dt
+        return self.plant.time
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg]."""
@@ -102,25 +101,15 @@ class ControlLoop:
 
     def step(self) -> None:
         """One control period: measure, command, advance to the next control instant."""
-        sim = self.sim
-        with sim.installed():
-            for _, ph in sim.sensor_events():
-                self.measured_deg = self.sensor.measure(ph)
-            self.reference_deg = float(self.reference(sim.crank_angle_deg(), self.rpm))
-            u = float(self.controller.update(self.reference_deg, self.measured_deg,
-                                             sim.ring_speed_deg_s()))
-            if not math.isfinite(u):
-                raise FloatingPointError(f"controller returned {u!r} at t = {self.time:.6g} s")
-            sim.set_command(u)
-            self.command_deg_s = u
+        from .closedloop import check_diverged, control_instant
+
+        with self.plant.running():
+            self.measured_deg, self.reference_deg, self.command_deg_s = control_instant(
+                self.controller, self.reference, self.plant, self.sensor, self.measured_deg,
+                self.rpm)
             self.k += 1
-            n = int(round(self.k * self.period_s / self._dt)) - self._steps
-            if n > 0:
-                sim.step(n)
-                self._steps += n
-            if abs(sim.phase_deg()) > 1e4:
-                raise FloatingPointError(f"the loop diverged: phase {sim.phase_deg():.3g} deg "
-                                         f"at t = {self.time:.4g} s (unstable controller?)")
+            self.plant.advance_to(self.k * self.period_s)
+            check_diverged(self.plant)
 
     def status(self) -> str:
         """One line: time, reference, phase, measurement and command."""
