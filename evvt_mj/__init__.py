@@ -9,7 +9,8 @@ from . import _gl
 
 _gl.select()                # MUJOCO_GL for headless machines, before mujoco is imported
 
-from .params import EVVTParams, paper  # noqa: E402
+from .params import EVVTParams  # noqa: E402
+from .presets import paper
 
 __all__ = ["EVVTParams", "paper"]
 __version__ = "0.1.0"

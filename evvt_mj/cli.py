@@ -12,7 +12,7 @@ Subcommands:
   design-occ  an OCC controller by controllers.occ for plant (40) with weights (41), plant
               (56) with weights (58), or the identified plant; compared with (42) / (59)
   reproduce   the paper's studies (sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench:
-              Sec. 5-7 on the bench preset, evvt_mj.benchreport; all: both, an animation
+              Sec. 5-7 on the bench preset, evvt_mj.studies.benchreport; all: both, an animation
               and an index.md)
   params      write a preset's parameters as commented TOML (for --params FILE)
   animate     render a closed-loop run, or a saved .npz, offscreen to MP4/GIF
@@ -72,7 +72,7 @@ def _params(a, preset: str | None = None, **extra):
     ``a`` and ``extra`` are ``group__field`` overrides of the preset function (the paper
     preset re-solves its motor for them); with one, the file is read on top of the
     preset and they replace its values as they are."""
-    from .params import PRESETS
+    from .presets import PRESETS
     file = getattr(a, "params", None)
     name = getattr(a, "preset", None)
     if file:
@@ -300,7 +300,7 @@ def _cmd_simulate(a) -> int:
     if a.npz:
         print(f"wrote {run.trajectory.to_npz(a.npz)}")
     if a.plot:
-        from . import figures
+        from .render import figures
         title = (f"{a.controller}, {a.reference}, {s.rpm:g} rpm, {s.params.sensor.slots} "
                  f"samples/cycle ({s.preset} preset, {s.plant})")
         print(f"wrote {figures.phase_tracking({a.controller: run}, title, a.plot, show_measured=True)}")
@@ -346,7 +346,7 @@ def _cmd_animate(a) -> int:
                              "it (a saved run is animated as recorded)")
         traj, params = _load_npz(a.from_npz)
     try:
-        animation = importlib.import_module("evvt_mj.animation")
+        animation = importlib.import_module("evvt_mj.render.animation")
     except ImportError as e:
         print(f"evvt animate: rendering unavailable: {_one_line(e)}", file=sys.stderr)
         return 1
@@ -372,7 +372,7 @@ def _cmd_animate(a) -> int:
 
 
 def _cmd_view(a) -> int:
-    from . import viewer
+    from .render import viewer
     if not viewer.display_available():
         print(viewer.NO_DISPLAY, file=sys.stderr)
         return 1
@@ -397,13 +397,13 @@ def _cmd_reproduce(a) -> int:
         raise ValueError(f"study = {a.study!r}: must be one of {list(STUDIES)}")
     with LogBar(f"reproduce {a.study}", quiet=a.quiet) as log:
         if a.study == "sim-study":
-            from .simstudy import reproduce
+            from .studies.simstudy import reproduce
             res = reproduce(a.out, plant=a.plant or "mujoco", log=log)
         elif a.study == "bench":
-            from .benchreport import reproduce
+            from .studies.benchreport import reproduce
             res = reproduce(a.out, log=log)
         else:
-            from .reproduce_all import reproduce_all
+            from .studies.reproduce_all import reproduce_all
 
             def frames(done, total):
                 log.bar.update(done, total, note="animation frames")
@@ -479,10 +479,10 @@ def _response(sys, omega):
 
 def _bode_plot(systems: dict, omega, title: str, path, mag_unit: str) -> None:
     """Bode magnitude [dB] and unwrapped phase [deg] of ``systems`` (label -> LTI) through
-    :func:`evvt_mj.figures.bode_comparison`; each phase after the first is shifted by the
+    :func:`evvt_mj.render.figures.bode_comparison`; each phase after the first is shifted by the
     multiple of 360 deg closest to the first's."""
     import numpy as np
-    from . import figures
+    from .render import figures
     curves, first = [], None
     for i, (label, model) in enumerate(systems.items()):
         c = figures.bode_curve(label, omega, _response(model, omega),
@@ -503,7 +503,7 @@ def _markov_output(requested, prbs_order: int, rpm: float, slots: int):
     per 120 / (rpm slots) s; the least squares needs at least one output row per
     fast-rate parameter (output-rate count x output/input period).  Default: Table 5's
     100, lowered for short PRBS to the largest count with two rows per parameter."""
-    from .identification import SAMPLE_S
+    from .ident.experiment import SAMPLE_S
     out_s = 120.0 / (rpm * slots)
     rows = int(2 * (2 ** prbs_order - 1) * SAMPLE_S / out_s)
     ratio = max(1, int(round(out_s / SAMPLE_S)))
@@ -527,9 +527,9 @@ def _identify(preset: str, plant: str, rpm: float, order: int, markov, prbs_orde
 
     Returns (Identified, settings dict)."""
     import time
-    from .identification import (ID_AMPLITUDE_DEG, ID_CENTRE_DEG, ID_KP, SAMPLE_S,
+    from .ident.experiment import (ID_AMPLITUDE_DEG, ID_CENTRE_DEG, ID_KP, SAMPLE_S,
                                  identify_experiment, run_experiment)
-    from .params import PRESETS
+    from .presets import PRESETS
     from .progress import Bar
     cycles = 120.0 / rpm / SAMPLE_S           # the PRBS starts one engine cycle in
     if abs(cycles - round(cycles)) > 1e-9:
@@ -565,8 +565,8 @@ def _cmd_identify(a) -> int:
     import numpy as np
     from controllers.units import DEG_S_PER_BENCH_UNIT
     from . import analytic
-    from .benchdata import gevvt_56
-    from .identification import d2c_tustin, describe_tf
+    from .studies.benchdata import gevvt_56
+    from .ident.experiment import d2c_tustin, describe_tf
     p, preset = _params(a, "bench")
     try:
         ident, settings = _identify(preset, a.plant, a.rpm, a.order, a.markov, a.prbs_order,
@@ -627,8 +627,8 @@ def _cmd_identify(a) -> int:
 def _cmd_design_occ(a) -> int:
     import numpy as np
     from controllers.occ import occ_design
-    from . import occstudy as S
-    from .identification import describe_tf
+    from .studies import occstudy as S
+    from .ident.experiment import describe_tf
     for opt, val in (("--rpm", a.rpm), ("--prbs-order", a.prbs_order), ("--params", a.params)):
         if val is not None and a.plant != "identified":
             raise ValueError(f"{opt} {val if isinstance(val, str) else format(val, 'g')}: only "
@@ -656,7 +656,7 @@ def _cmd_design_occ(a) -> int:
             except FloatingPointError as e:
                 print(f"evvt design-occ: {e}", file=sys.stderr)
                 return 1
-            from .identification import SAMPLE_S, design_plant
+            from .ident.experiment import SAMPLE_S, design_plant
             plant, dropped, d_drop = design_plant(ident.plant, math.pi / SAMPLE_S)
             print(f"identified plant: the feedthrough D = {d_drop:.4g} crank deg per bench unit "
                   "of the continuous (Tustin) model"
@@ -672,7 +672,7 @@ def _cmd_design_occ(a) -> int:
     ybar, ybar_source = a.ybar, "--ybar"
     if ybar is None:
         ybar = fit().ybar
-        ybar_source = f"the bound whose design best reproduces {target_name} (evvt_mj.occstudy)"
+        ybar_source = f"the bound whose design best reproduces {target_name} (evvt_mj.studies.occstudy)"
     res = occ_design(plant, ybar, weights["Wp"], weights["V"], weights["R"],
                      exponent=OCC_EXPONENT, tol=OCC_TOL)
     unit_in = "deg/s" if a.plant == "paper" else "bench unit"
@@ -719,9 +719,9 @@ def _cmd_design_occ(a) -> int:
     return 0
 
 
-#: OCC update exponent and tolerance (evvt_mj.occstudy's settings: 4-9 iterations on both
+#: OCC update exponent and tolerance (evvt_mj.studies.occstudy's settings: 4-9 iterations on both
 #: studies).
-#: OCC update exponent and tolerance (evvt_mj.occstudy's settings: 4-9 iterations on both
+#: OCC update exponent and tolerance (evvt_mj.studies.occstudy's settings: 4-9 iterations on both
 #: studies).
 OCC_EXPONENT = 2.0
 OCC_TOL = 1e-6
@@ -918,7 +918,7 @@ def build_parser() -> argparse.ArgumentParser:
     an = add("animate", "render a run (or a saved .npz) offscreen to MP4/GIF",
              description="Simulate a run as `evvt simulate` does (same options and defaults) "
                          "or load one saved by `evvt simulate --npz`, and render it offscreen "
-                         "(evvt_mj.animation) to MP4 or GIF.  Exit status 1 if nothing can "
+                         "(evvt_mj.render.animation) to MP4 or GIF.  Exit status 1 if nothing can "
                          "render (no OpenGL backend).")
     _run_args(an)
     an.add_argument("--from", dest="from_npz", metavar="PATH.npz",

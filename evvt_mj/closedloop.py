@@ -25,7 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .params import EVVTParams, paper
+from .params import EVVTParams
+from .presets import paper
 from .plants import make_plant
 from .references import CYCLE_DEG, Reference, crank_rate_deg_s
 from .sensor import CamSensor

@@ -24,7 +24,8 @@ import mujoco
 from .fileio import atomic_write
 from .governor import motor_controller
 from .oil import gear_set_damping
-from .params import EVVTParams, paper
+from .params import EVVTParams
+from .presets import paper
 
 __all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex"]
 
@@ -56,7 +57,7 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     Parameters
     ----------
     params : EVVTParams, optional
-        Parameter set; default :func:`evvt_mj.params.paper`.
+        Parameter set; default :func:`evvt_mj.presets.paper`.
     teeth : bool
         Add one visual box per gear tooth (group 3, visual only).
     """

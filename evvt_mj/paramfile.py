@@ -23,7 +23,8 @@ import tomllib
 from dataclasses import fields
 from pathlib import Path
 
-from .params import _GROUPS, PRESETS, EVVTParams
+from .params import _GROUPS, EVVTParams
+from .presets import PRESETS
 
 __all__ = ["dump_toml", "load_toml", "toml_preset", "field_docs"]
 
@@ -123,7 +124,7 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
     if preset_name is None:
         what = "a parameter set of its own (no preset)"
     else:
-        what = f"the {preset_name} preset (evvt_mj.params.{preset_name}())"
+        what = f"the {preset_name} preset (evvt_mj.presets.{preset_name}())"
         changed = _changes(PRESETS[preset_name](), params)
         if changed:
             what += f" with {len(changed)} change{'s' if len(changed) > 1 else ''}: " + ", ".join(changed)
@@ -135,7 +136,7 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
         "Any field or table may be deleted: missing ones come from the preset named by "
         "`preset` below (\"paper\" or \"bench\"; default paper).  Values are used as "
         "written: changing gears or oil here does not re-solve the paper preset's motor "
-        "(evvt_mj.params.paper() does that for its own overrides).",
+        "(evvt_mj.presets.paper() does that for its own overrides).",
         "Units: SI unless a name says otherwise (*_deg crank degrees, *_rpm rpm, *_c deg C).",
     ]
     lines = []
@@ -210,7 +211,7 @@ def load_toml(path, base: EVVTParams | None = None) -> EVVTParams:
         tables of ``field = value``.
     base : EVVTParams, optional
         Where the fields the file leaves out come from; default the preset the file
-        names, else :func:`~evvt_mj.params.paper`.
+        names, else :func:`~evvt_mj.presets.paper`.
 
     Returns
     -------

@@ -5,9 +5,9 @@ All values are SI inside (metres, kilograms, seconds, radians, volts, ohms) unle
 field's name says otherwise (``*_deg`` crank degrees, ``*_rpm``, ``*_c`` deg Celsius).
 Each group is a frozen dataclass that validates itself on construction and raises a
 :class:`ValueError` naming the field, the value and the rule; nothing is built from an
-invalid parameter set.  :func:`paper` returns the nominal configuration of Ren & Zhu
-(2014): Table 1 teeth and a motor whose inertia and damping are solved so that the
-model reproduces eqs. (33) and (34) exactly.
+invalid parameter set.  The presets built from these groups (:func:`evvt_mj.presets.paper`,
+:func:`evvt_mj.presets.bench`) live in :mod:`evvt_mj.presets`: they are solved from
+the analytic twin, which itself reads these groups.
 """
 from __future__ import annotations
 
@@ -18,15 +18,8 @@ from dataclasses import dataclass, field, fields, replace
 
 __all__ = [
     "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
-    "OilParams", "SolverParams", "SensorParams", "EVVTParams", "paper", "bench", "PRESETS",
-    "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN", "BENCH_GOVERNOR_KP", "BENCH_GOVERNOR_KI",
-    "BENCH_ROTOR_INERTIA", "BENCH_DRAG_SCALE", "BENCH_VOLTAGE_LIMIT",
+    "OilParams", "SolverParams", "SensorParams", "EVVTParams",
 ]
-
-#: (33): Ge = 45 / (0.2 s + 1) [rad/s per V]; (34): Gm = -5 / (0.2 s + 1) [rad/s per N m].
-PAPER_GE_GAIN = 45.0
-PAPER_GE_TAU = 0.2
-PAPER_GM_GAIN = -5.0
 
 STEEL_DENSITY = 7850.0  # kg/m^3
 
@@ -470,7 +463,7 @@ class SensorParams:
 
 @dataclass(frozen=True)
 class EVVTParams:
-    """All parameters of one EVVT model; see :func:`paper` for the nominal preset."""
+    """All parameters of one EVVT model; see :func:`evvt_mj.presets.paper` for the nominal preset."""
 
     gears: GearParams = field(default_factory=GearParams)
     motor: MotorParams = field(default_factory=MotorParams)
@@ -581,108 +574,3 @@ def _typed(group: str, f, v):
 _GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
            "engine": EngineParams, "cam": CamLoadParams, "oil": OilParams,
            "solver": SolverParams, "sensor": SensorParams}
-
-
-def paper(**overrides) -> EVVTParams:
-    """The paper's simulation-study preset (Sec. 3.2, Table 1, eqs. (33)-(35)).
-
-    Gears, motor constants, oil and solver take their defaults; the motor rotor inertia
-    and bearing damping are then solved so that, with the gears' reflected inertia and
-    the oil's reflected damping of this parameter set, the carrier sees
-
-    * J = Jc + Jgears = 0.12 kg m^2  (from tau = 0.2 s in (33)-(34)), and
-    * B + Ks Km / Rm = 0.6 N m s/rad (from the DC gains 45 and -5 with k = 3),
-
-    with Ks / Rm = 27 N m/V (45 x 0.6).  These are the values the paper's transfer
-    functions imply when speed is in rad/s and torque in N m; they are implausible for
-    a real EVVT (rotor inertia about 1000 times, motor resistance about 1/1000 of a
-    production unit's) but reproduce (33) and (34) exactly, as required.
-
-    Parameters
-    ----------
-    **overrides
-        ``group__field=value`` applied before the motor is solved (e.g.
-        ``gears__n_planets=1``).
-
-    Returns
-    -------
-    EVVTParams
-    """
-    from .analytic import reflected_damping, reflected_inertia
-
-    p = EVVTParams().replace(**overrides) if overrides else EVVTParams()
-    k = p.gears.k
-    # DC gains: Ge0 = (K/R) / Beff = 45, Gm0 = -k / Beff = -5  ->  Beff = k / 5
-    b_total = k / -PAPER_GM_GAIN
-    j_total = PAPER_GE_TAU * b_total
-    k_over_r = PAPER_GE_GAIN * b_total
-    K = p.motor.torque_constant
-    R = K / k_over_r
-    j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]
-    b_fixed = K * K / R + reflected_damping(p)
-    if j_total <= j_fixed or b_total <= b_fixed:
-        raise ValueError(
-            f"paper preset: motor.torque_constant = {K!r}: the gears and oil already exceed "
-            f"the inertia {j_total} kg m^2 or damping {b_total} N m s/rad implied by (33)-(34)")
-    motor = replace(p.motor, resistance=R, rotor_inertia=j_total - j_fixed,
-                    damping=b_total - b_fixed)
-    return dataclasses.replace(p, motor=motor)
-
-
-#: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).
-#: Governor: PI on the carrier speed [V per rad/s, V per rad] and the motor rotor inertia
-#: [kg m^2], fitted to Table 6 and (56) (kp ends at the fit's lower bound 1e-5: the fit
-#: wants an integral-only governor).
-BENCH_GOVERNOR_KP = 1e-05
-BENCH_GOVERNOR_KI = 0.690061
-BENCH_ROTOR_INERTIA = 0.119278
-#: Oil drag calibration (Sec. 7.4): Petroff multiplier [-] and drive voltage limit [V],
-#: fitted so that the 20 deg advance step at 1500 rpm, 25 C, OCC (59) rises (10-90 %)
-#: in 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.
-BENCH_DRAG_SCALE = 57.7732
-BENCH_VOLTAGE_LIMIT = 1.82712
-
-
-def bench(**overrides) -> EVVTParams:
-    """The bench preset (Sec. 5-7): the same MJCF and physics as :func:`paper`, with the
-    bench's speed governor, oil drag and voltage limit, fitted to the bench data.
-
-    * Motor: the paper preset's constants (:func:`paper`, solved at the default oil),
-      i.e. the motor of (33)-(34) seen at the carrier (a geared motor reflected to the
-      carrier is the same dynamics, so no reduction is modelled).
-    * Governor: the bench's AC drive has "its own PID speed governor" whose gains are
-      unknown (Sec. 5).  A PI law (kd = 0), :data:`BENCH_GOVERNOR_KP` and
-      :data:`BENCH_GOVERNOR_KI`, fitted with the command scale
-      ``controllers.units.DEG_S_PER_BENCH_UNIT`` so that the closed loops of (60) and (59)
-      resemble Table 6 at 1000 and 1500 rpm and the u -> phase response resembles (56)
-      over 1-10 rad/s; with them the rotor inertia :data:`BENCH_ROTOR_INERTIA` (the
-      linear fit fixes only the ratios of gain, damping and inertia; the oil
-      calibration below fixes the scale).  The soft speed loop (poles near
-      -5.8 +- 11.0j rad/s) stands in for (56)'s lightly damped pair (12.8 rad/s,
-      zeta 0.49).
-    * Oil: Petroff drag multiplied by :data:`BENCH_DRAG_SCALE`, and the voltage limit
-      :data:`BENCH_VOLTAGE_LIMIT`, fitted together to the rise times of Sec. 7.4.  The
-      limit lies 0.6 % above the voltage that holds the phase at 1500 rpm: the
-      paper's explanation (the motor's peak speed is capped and oil drag lowers the
-      cap) needs a motor running that close to its limit.
-
-    Parameters
-    ----------
-    **overrides
-        ``group__field=value`` applied last (e.g. ``oil__grade="SAE 30"``); unlike
-        :func:`paper`, gear overrides do not re-solve the motor.
-
-    Returns
-    -------
-    EVVTParams
-    """
-    p = paper()
-    p = p.replace(governor__kp=BENCH_GOVERNOR_KP, governor__ki=BENCH_GOVERNOR_KI,
-                  governor__kd=0.0, motor__rotor_inertia=BENCH_ROTOR_INERTIA,
-                  oil__drag_scale=BENCH_DRAG_SCALE,
-                  motor__voltage_limit=BENCH_VOLTAGE_LIMIT)
-    return p.replace(**overrides) if overrides else p
-
-
-#: Presets by name.
-PRESETS = {"paper": paper, "bench": bench}

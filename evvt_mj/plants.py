@@ -26,7 +26,8 @@ import scipy.linalg
 from .analytic import phase_plant_ss
 from .camtorque import cam_torque
 from .hold import cam_ripple, periodic_orbit
-from .params import EVVTParams, paper
+from .params import EVVTParams
+from .presets import paper
 from .references import CYCLE_DEG, crank_rate_deg_s
 from .sensor import crossings
 

@@ -6,8 +6,8 @@
 (a background thread keeps it turning through one long call).  It draws only when its
 stream is a terminal and the command is not ``--quiet``; otherwise every method is a
 no-op, so logs and pipes see nothing of it.  :class:`LogBar` adapts the ``log(line)``
-callables of the studies (:func:`evvt_mj.simstudy.reproduce`,
-:func:`evvt_mj.benchreport.reproduce`): on a terminal, lines carrying ``[i/n]`` move
+callables of the studies (:func:`evvt_mj.studies.simstudy.reproduce`,
+:func:`evvt_mj.studies.benchreport.reproduce`): on a terminal, lines carrying ``[i/n]`` move
 the bar and the others are printed above it; elsewhere every line is printed as is.
 """
 from __future__ import annotations
@@ -211,7 +211,7 @@ class LogBar:
     Notes
     -----
     A line containing ``[i/n]`` (the per-run lines of
-    :func:`evvt_mj.benchstudy.run_tasks`) sets the bar to i of n with the rest of the
+    :func:`evvt_mj.studies.benchstudy.run_tasks`) sets the bar to i of n with the rest of the
     line as its note; any other line is printed above the bar, which then shows a
     spinner with the elapsed time until the next count.
     """

@@ -24,7 +24,8 @@ from .governor import hold_integral, motor_controller
 from .hold import governor_hold_state
 from .model import ModelIndex, build_model, home_state
 from .native import Installed
-from .params import EVVTParams, paper
+from .params import EVVTParams
+from .presets import paper
 from .trajectory import COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
@@ -46,7 +47,7 @@ class Simulator:
     Parameters
     ----------
     params : EVVTParams, optional
-        Default :func:`evvt_mj.params.paper`.
+        Default :func:`evvt_mj.presets.paper`.
     teeth : bool
         Build visual teeth (no effect on the physics).
 

@@ -15,7 +15,8 @@ import mujoco
 import numpy as np
 
 from . import analytic, kinematics
-from .params import EVVTParams, paper
+from .params import EVVTParams
+from .presets import paper
 from .simulator import Simulator
 
 __all__ = ["Row", "ALL_CHECKS", "run_all", "check_paper_transfer_functions", "check_willis",

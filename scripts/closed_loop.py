@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 from controllers import paper_occ_ff
-from evvt_mj import figures
+from evvt_mj.render import figures
 from evvt_mj.closedloop import run_closed_loop
 from evvt_mj.references import transition
 

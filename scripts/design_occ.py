@@ -5,7 +5,7 @@ import sys
 import numpy as np
 
 from controllers.occ import occ_design
-from evvt_mj.occstudy import PAPER_WEIGHTS, bode_difference, paper_plant_40, paper_target_tf
+from evvt_mj.studies.occstudy import PAPER_WEIGHTS, bode_difference, paper_plant_40, paper_target_tf
 
 
 def main(ybar="5.027"):

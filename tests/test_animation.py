@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.animation import Animator, animate, joint_angles
-from evvt_mj.params import paper
+from evvt_mj.render.animation import Animator, animate, joint_angles
+from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
 
 

@@ -6,11 +6,11 @@ import pytest
 from controllers import DEG_S_PER_BENCH_UNIT, bench_p
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 from evvt_mj import analytic
-from evvt_mj.benchdata import DEN_56, RISE_TIMES_S, gevvt_56
+from evvt_mj.studies.benchdata import DEN_56, RISE_TIMES_S, gevvt_56
 from evvt_mj.closedloop import run_closed_loop
 from evvt_mj.hold import governor_hold_state
-from evvt_mj.oilstudy import rise_time, step_test
-from evvt_mj.params import bench, paper
+from evvt_mj.studies.oilstudy import rise_time, step_test
+from evvt_mj.presets import bench, paper
 from evvt_mj.plants import make_plant
 from evvt_mj.references import Samples, Step
 

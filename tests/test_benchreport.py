@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from evvt_mj.benchdata import TABLE6, TABLE6_HZ
-from evvt_mj.benchreport import _table6
+from evvt_mj.studies.benchdata import TABLE6, TABLE6_HZ
+from evvt_mj.studies.benchreport import _table6
 
 
 def _rows(shift_mag=0.0, shift_lag=0.0):

@@ -276,7 +276,7 @@ def test_bad_arguments_exit_2_in_a_subprocess():
 
 def test_params_dump_stdout_and_file(tmp_path, capsys):
     from evvt_mj.paramfile import load_toml
-    from evvt_mj.params import bench
+    from evvt_mj.presets import bench
     assert main(["params", "--dump"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("# EVVT model parameters: the paper preset") and "[motor]" in out
@@ -344,7 +344,7 @@ def test_design_occ_params_only_with_identified(tmp_path, monkeypatch, capsys):
 
 
 def test_reproduce_lines_when_not_a_tty(tmp_path, monkeypatch, capsys):
-    from evvt_mj import simstudy
+    from evvt_mj.studies import simstudy
 
     def fake(out, plant="mujoco", log=print):
         log("sim-study: 4 runs")
@@ -364,7 +364,7 @@ def test_reproduce_lines_when_not_a_tty(tmp_path, monkeypatch, capsys):
 def _fake_animation(monkeypatch, fail=None):
     import types
     from pathlib import Path
-    mod = types.ModuleType("evvt_mj.animation")
+    mod = types.ModuleType("evvt_mj.render.animation")
     mod.calls = []
 
     def animate(trajectory, out, params=None, progress=None, **kw):
@@ -378,13 +378,13 @@ def _fake_animation(monkeypatch, fail=None):
         return types.SimpleNamespace(path=Path(out), frames=4, render_ms_per_frame=1.5,
                                      total_s=0.25)
     mod.animate = animate
-    monkeypatch.setitem(sys.modules, "evvt_mj.animation", mod)
+    monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", mod)
     return mod
 
 
 def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys):
     from pathlib import Path
-    from evvt_mj import benchreport, reproduce_all, simstudy
+    from evvt_mj.studies import benchreport, reproduce_all, simstudy
 
     def study(files, result):
         def run(out, log=print, **kw):
@@ -435,7 +435,8 @@ def test_animate_simulates_and_renders_with_the_options(tmp_path, monkeypatch, c
 
 
 def test_simulate_npz_then_animate_from(tmp_path, monkeypatch, capsys):
-    from evvt_mj.params import EVVTParams, bench
+    from evvt_mj.params import EVVTParams
+    from evvt_mj.presets import bench
     js, npz = tmp_path / "s.json", tmp_path / "s.npz"
     assert main(["simulate", "--controller", "p-bench", "--plant", "analytic", "--duration", "0.1",
                  "--samples-per-cycle", "8", "--json", str(js), "--npz", str(npz)]) == 0
@@ -467,7 +468,7 @@ def test_animate_without_renderer_exit_1_one_line(fail, tmp_path, monkeypatch, c
         _fake_animation(monkeypatch, fail=RuntimeError("no OpenGL backend (MUJOCO_GL=egl):\n"
                                                        "install libegl1"))
     else:
-        monkeypatch.setitem(sys.modules, "evvt_mj.animation", None)
+        monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", None)
     assert main(["animate", "--plant", "analytic", "--duration", "0.05", "--out",
                  str(tmp_path / "a.mp4")]) == 1
     err = capsys.readouterr().err.strip().splitlines()
@@ -477,7 +478,7 @@ def test_animate_without_renderer_exit_1_one_line(fail, tmp_path, monkeypatch, c
 
 
 def test_view_headless_exit_1(monkeypatch, capsys):
-    from evvt_mj.viewer import NO_DISPLAY
+    from evvt_mj.render.viewer import NO_DISPLAY
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
     assert main(["view", "--controller", "pd", "--rpm", "2000"]) == 1

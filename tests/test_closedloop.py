@@ -8,7 +8,7 @@ import controllers as C
 from evvt_mj import paper
 from evvt_mj.closedloop import run_closed_loop
 from evvt_mj.references import transition
-from evvt_mj.simstudy import CELLS, CONTROLLERS, DEFAULT, make_controller, reproduce
+from evvt_mj.studies.simstudy import CELLS, CONTROLLERS, DEFAULT, make_controller, reproduce
 
 
 @pytest.mark.parametrize("rpm", [1500.0, 2000.0])

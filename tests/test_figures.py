@@ -1,9 +1,9 @@
-"""evvt_mj.figures: every figure function writes PNG, SVG and PDF from small synthetic
+"""evvt_mj.render.figures: every figure function writes PNG, SVG and PDF from small synthetic
 inputs with the paper's number in its title; save() is atomic and checks the extension."""
 import numpy as np
 import pytest
 
-from evvt_mj import figures as F
+from evvt_mj.render import figures as F
 
 FORMATS = ("png", "svg", "pdf")
 

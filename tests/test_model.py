@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from evvt_mj.model import build_model, export_model, model_path
-from evvt_mj.params import paper
+from evvt_mj.presets import paper
 
 
 def test_xml_loads_on_its_own_and_steps_without_warnings():

@@ -1,4 +1,4 @@
-"""Tests of controllers.occ (OCC synthesis by LQG iteration) and evvt_mj.occstudy.
+"""Tests of controllers.occ (OCC synthesis by LQG iteration) and evvt_mj.studies.occstudy.
 
 Closed-form LQG cases (scalar plants in continuous and discrete time, the double
 integrator), covariance against an independent Kronecker-product solve, the LQG cost
@@ -16,7 +16,7 @@ import pytest
 from scipy.optimize import brentq
 
 from controllers.occ import (DEFAULT_EXPONENT, OCCError, closed_loop_covariance, lqg, occ_design)
-from evvt_mj import occstudy
+from evvt_mj.studies import occstudy
 
 ROOT = Path(__file__).resolve().parents[1]
 SQ2 = math.sqrt(2.0)

@@ -5,7 +5,8 @@ from dataclasses import fields
 import pytest
 
 from evvt_mj.paramfile import dump_toml, field_docs, load_toml, toml_preset
-from evvt_mj.params import _GROUPS, PRESETS, EVVTParams, bench, paper
+from evvt_mj.params import _GROUPS, EVVTParams
+from evvt_mj.presets import PRESETS, bench, paper
 
 
 # --- EVVTParams.from_dict ------------------------------------------------------------
@@ -121,6 +122,6 @@ def test_missing_file_is_a_value_error(tmp_path):
 def test_dump_header_lists_changes_from_the_preset():
     text = dump_toml(bench(oil__temperature_c=90.0, sensor__slots=8), "bench")
     head = " ".join(line[2:] for line in text.splitlines()[:3])
-    assert "the bench preset (evvt_mj.params.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
+    assert "the bench preset (evvt_mj.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
     with pytest.raises(ValueError, match="preset_name"):
         dump_toml(paper(), "race")

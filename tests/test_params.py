@@ -6,7 +6,8 @@ from hypothesis import given, settings, strategies as st
 
 from evvt_mj import analytic
 from evvt_mj.params import (CamLoadParams, EVVTParams, GearParams, MotorParams, OilParams,
-                            SolverParams, paper)
+                            SolverParams)
+from evvt_mj.presets import paper
 
 
 @pytest.mark.parametrize("kw, field, rule", [

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from evvt_mj.prbs import TAPS, circular_autocorrelation, inverse_prbs, m_sequence
+from evvt_mj.ident.prbs import TAPS, circular_autocorrelation, inverse_prbs, m_sequence
 
 
 @pytest.mark.parametrize("order", sorted(TAPS))
@@ -38,7 +38,7 @@ def test_inverse_prbs_properties_eq52(order):
 def test_a_non_maximal_tap_set_would_be_caught():
     # the taps 9,11,12,13 found in one public table give period 930, not 8191: the
     # two-level autocorrelation test above is what rejects such a set
-    import evvt_mj.prbs as P
+    import evvt_mj.ident.prbs as P
     saved = P.TAPS[13]
     try:
         P.TAPS[13] = (9, 11, 12, 13)

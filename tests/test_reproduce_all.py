@@ -1,4 +1,4 @@
-"""evvt_mj.reproduce_all: both studies, the animation (or a note) and index.md, with the
+"""evvt_mj.studies.reproduce_all: both studies, the animation (or a note) and index.md, with the
 studies and the renderer replaced by fakes (the real ones take minutes / need OpenGL)."""
 import re
 import sys
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from evvt_mj import benchreport, reproduce_all, simstudy
+from evvt_mj.studies import benchreport, reproduce_all, simstudy
 
 
 def fake_studies(monkeypatch):
@@ -36,7 +36,7 @@ def fake_studies(monkeypatch):
 
 
 def fake_animation(monkeypatch, fail=None):
-    mod = types.ModuleType("evvt_mj.animation")
+    mod = types.ModuleType("evvt_mj.render.animation")
 
     def animate(trajectory, out, params=None, progress=None, **kw):
         if fail:
@@ -48,7 +48,7 @@ def fake_animation(monkeypatch, fail=None):
         return types.SimpleNamespace(path=Path(out), frames=3, render_ms_per_frame=2.5,
                                      total_s=0.2)
     mod.animate = animate
-    monkeypatch.setitem(sys.modules, "evvt_mj.animation", mod)
+    monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", mod)
     return mod
 
 
@@ -91,7 +91,7 @@ def test_reproduce_all_notes_a_missing_renderer_and_goes_on(tmp_path, monkeypatc
 
 def test_reproduce_all_without_the_animation_module(tmp_path, monkeypatch):
     fake_studies(monkeypatch)
-    monkeypatch.setitem(sys.modules, "evvt_mj.animation", None)     # import fails
+    monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", None)     # import fails
     res = reproduce_all.reproduce_all(tmp_path, log=lambda m: None)
     assert "ModuleNotFoundError" in res["animation"]["skipped"]
     assert (tmp_path / "index.md").exists()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from evvt_mj import native
-from evvt_mj.params import paper
+from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
 from evvt_mj.trajectory import COLUMNS, Trajectory
 

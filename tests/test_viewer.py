@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from controllers import presets
-from evvt_mj import viewer
+from evvt_mj.render import viewer
 from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.params import paper
+from evvt_mj.presets import paper
 from evvt_mj.references import transition
 
 

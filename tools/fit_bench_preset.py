@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Fit the bench preset (evvt_mj.params.bench) to the paper's bench data; print the values.
+"""Fit the bench preset (evvt_mj.presets.bench) to the paper's bench data; print the values.
 
 Two stages, repeated until the values settle (issue 4, item 0 and item 6):
 
@@ -12,7 +12,7 @@ Two stages, repeated until the values settle (issue 4, item 0 and item 6):
    The motor is the paper preset's (solved with the default oil).
 2. MuJoCo: the oil drag multiplier and the voltage limit are fitted so that the 20 deg
    advance step at 1500 rpm, 25 C, OCC (59) rises in 0.30 s (5W-20) and 0.48 s (SAE 30)
-   (evvt_mj.oilstudy.calibrate).
+   (evvt_mj.studies.oilstudy.calibrate).
 
 Run:  python tools/fit_bench_preset.py   (about two minutes; a maintainer tool, not an
 example: the examples in scripts/ are short and run by tests)
@@ -28,9 +28,9 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from evvt_mj import analytic
-from evvt_mj.benchdata import TABLE6_HZ, gevvt_56, table6_columns
-from evvt_mj.oilstudy import calibrate
-from evvt_mj.params import bench
+from evvt_mj.studies.benchdata import TABLE6_HZ, gevvt_56, table6_columns
+from evvt_mj.studies.oilstudy import calibrate
+from evvt_mj.presets import bench
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 
 W6 = 2 * np.pi * np.array(TABLE6_HZ)

@@ -1,4 +1,4 @@
-# evvt_mj.animation: offscreen animations of a run, from its trajectory (no re-simulation).
+# evvt_mj.render.animation: offscreen animations of a run, from its trajectory (no re-simulation).
 """Offscreen animation of an EVVT run with ``mujoco.Renderer`` (MP4 or GIF).
 
 An EVVT turns at hundreds of rpm while its phase moves by a few degrees, so a video
@@ -28,9 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _gl
-from .fileio import publish
-from .params import EVVTParams, paper
+from .. import _gl
+from ..fileio import publish
+from ..params import EVVTParams
+from ..presets import paper
 
 __all__ = ["FRAMES", "AnimationResult", "joint_angles", "Animator", "animate"]
 
@@ -74,7 +75,7 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
     turn by -(nr/np) (carrier - ring) on their pins (eq. (9)).  In the ring frame the
     ring's angle is subtracted from every absolute joint.
     """
-    from .model import home_state
+    from ..model import home_state
 
     if frame not in FRAMES:
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
@@ -100,7 +101,7 @@ class Animator:
         _gl.require()
         import mujoco
 
-        from .model import build_model
+        from ..model import build_model
 
         self.params = paper() if params is None else params
         for name, v in (("width", width), ("height", height)):

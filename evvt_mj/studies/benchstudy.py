@@ -1,4 +1,4 @@
-# evvt_mj.benchstudy: the bench experiments of Sec. 7 on the bench preset.
+# evvt_mj.studies.benchstudy: the bench experiments of Sec. 7 on the bench preset.
 """The bench experiments (Sec. 7.2-7.3, Figs. 11-13, Table 6), run on the bench preset.
 
 Controllers, each with the engine-speed feedforward (55):
@@ -6,7 +6,7 @@ Controllers, each with the engine-speed feedforward (55):
 * ``"P"``: the proportional law (60), 0.08 bench units per crank deg;
 * ``"OCC"``: the paper's OCC (59);
 * ``"OCC-ID"``: an OCC designed here (``controllers.occ``) from the model identified on
-  the bench preset (``evvt_mj.identification``), with the weights (58) and the output
+  the bench preset (``evvt_mj.ident.experiment``), with the weights (58) and the output
   bound that makes (56) give (59).
 
 Table 6 is measured from simulated sinusoid responses (:func:`sine_response`): the
@@ -28,9 +28,9 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from .benchdata import TABLE6_HZ
-from .closedloop import run_closed_loop
-from .params import PRESETS
-from .references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
+from ..closedloop import run_closed_loop
+from ..presets import PRESETS
+from ..references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
 
 __all__ = ["CONTROLLERS", "AMPLITUDE_DEG", "CENTRE_DEG", "make_controller", "sine_response",
            "fit_sinusoid", "run_task", "run_tasks", "table6_tasks", "unwrap_lags"]
@@ -150,7 +150,7 @@ def _trajectory(controller, rpm, kind, preset="bench", num=None, den=None, plant
 
 def _identify(preset, rpm, prbs_order=13, markov_output=(100,), plant="mujoco"):
     """The Table 5 experiment and its identification (several Markov counts)."""
-    from .identification import describe_tf, identify_experiment, run_experiment
+    from ..ident.experiment import describe_tf, identify_experiment, run_experiment
 
     exp = run_experiment(PRESETS[preset](), rpm, order=prbs_order, plant=plant)
     out = {"preset": preset, "rpm": float(rpm), "prbs_order": prbs_order,

@@ -1,4 +1,4 @@
-# evvt_mj.reproduce_all: every study of the paper into one folder, with an index.
+# evvt_mj.studies.reproduce_all: every study of the paper into one folder, with an index.
 """``evvt reproduce all``: the simulation study (Sec. 4) into ``DIR/sim-study``, the
 bench study (Sec. 5-7) into ``DIR/bench``, an animation of the default closed-loop run
 into ``DIR/animation.mp4`` (skipped with a note where nothing can render offscreen), and
@@ -13,7 +13,7 @@ import os
 from pathlib import Path
 from urllib.parse import quote
 
-from .fileio import atomic_write
+from ..fileio import atomic_write
 
 __all__ = ["reproduce_all", "index_markdown", "showcase_run", "ANIMATION"]
 
@@ -30,9 +30,9 @@ def showcase_run():
     """(trajectory, params) of the animated run (see :data:`ANIMATION`)."""
     from controllers import presets
 
-    from .closedloop import run_closed_loop
-    from .params import paper
-    from .references import transition
+    from ..closedloop import run_closed_loop
+    from ..presets import paper
+    from ..references import transition
     p = paper()
     run = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,
                           duration_s=SHOWCASE_S)
@@ -42,7 +42,7 @@ def showcase_run():
 def _animate(path: Path, log, progress) -> dict:
     """Render :func:`showcase_run` to ``path``; on failure, a note instead of raising."""
     try:
-        animation = importlib.import_module("evvt_mj.animation")
+        animation = importlib.import_module("evvt_mj.render.animation")
         traj, p = showcase_run()
         res = animation.animate(traj, path, params=p, progress=progress, **ANIMATION)
     except Exception as e:          # rendering unavailable must not sink the studies
@@ -112,11 +112,11 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
         The folder that holds ``sim-study/``, ``bench/`` and the animation (links are
         relative to it).
     sim : dict
-        :func:`evvt_mj.simstudy.reproduce`'s results: ``rms_difference_deg`` with
+        :func:`evvt_mj.studies.simstudy.reproduce`'s results: ``rms_difference_deg`` with
         ``table2`` and ``table3`` [crank deg], ``figures`` (file names; default
         fig6.png, fig7.png).
     bench : dict
-        :func:`evvt_mj.benchreport.reproduce`'s results: ``summary`` (name -> number)
+        :func:`evvt_mj.studies.benchreport.reproduce`'s results: ``summary`` (name -> number)
         and ``figures`` (name -> file name).
     anim : dict
         ``path`` (or None) and ``frames`` ..., or ``skipped`` with the reason.

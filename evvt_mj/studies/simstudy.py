@@ -1,4 +1,4 @@
-# evvt_mj.simstudy: the paper's simulation study (Sec. 4, Tables 2-3, Figs. 6-7).
+# evvt_mj.studies.simstudy: the paper's simulation study (Sec. 4, Tables 2-3, Figs. 6-7).
 """Reproduce Sec. 4: the 40 crank-deg retard in three engine cycles, tracked by the three
 controllers of Table 2 (PD 7 + 0.03 s; PD 1 + 0.005 s with feedforward (37)-(38); OCC (42)
 with feedforward) at 1500 and 2000 rpm with 4 cam-phase samples per cycle, and at
@@ -19,10 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .closedloop import run_closed_loop
-from .fileio import atomic_write
-from .params import EVVTParams, paper
-from .references import transition
+from ..closedloop import run_closed_loop
+from ..fileio import atomic_write
+from ..params import EVVTParams
+from ..presets import paper
+from ..references import transition
 
 __all__ = ["TABLE2", "TABLE3", "CELLS", "CONTROLLERS", "Reading", "DEFAULT", "AS_PRINTED",
            "READINGS", "make_controller", "run_cells", "rms_difference", "claims", "reproduce"]
@@ -186,7 +187,7 @@ def reproduce(out_dir, plant: str = "mujoco", evidence_plant: str = "analytic",
     evidence for every reading of :data:`READINGS` on ``evidence_plant``.  ``formats``:
     the figures' formats ("png", "svg", "pdf"; ``results["figures"]`` names the files of
     the first).  Returns the results dict (also written as results.json)."""
-    from . import figures
+    from ..render import figures
 
     formats = figures.check_formats(formats)
     t_start = time.perf_counter()

@@ -1,4 +1,4 @@
-# evvt_mj.occstudy: re-derive the paper's OCC controllers (42) and (59) with controllers.occ.
+# evvt_mj.studies.occstudy: re-derive the paper's OCC controllers (42) and (59) with controllers.occ.
 """Which output variance bound reproduces the paper's OCC controllers?
 
 The paper gives the plant and the weights of its OCC designs but not the bound Ybar:
@@ -31,9 +31,9 @@ from scipy.optimize import minimize_scalar
 from controllers.occ import OCCResult, closed_loop_covariance, lqg, occ_design
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, PAPER_OCC_DEN, PAPER_OCC_NUM
 
-from .analytic import plant_ss
+from ..analytic import plant_ss
 from .benchdata import CP_57, DEN_56, NUM_56
-from .params import paper
+from ..presets import paper
 
 __all__ = ["PAPER_WEIGHTS", "BENCH_WEIGHTS", "BENCH_NUM_56", "BENCH_DEN_56", "BENCH_CP_57",
            "PLANT_40_PRINTED", "FIT_OMEGA", "OCCFit", "paper_plant_40", "bench_plant_56",
@@ -45,7 +45,7 @@ PAPER_WEIGHTS = {"Wp": 2.0, "V": 0.01, "R": 1.0}
 #: Eq. (58): the bench's weights, in the bench's units (1000 rpm, crank deg).
 BENCH_WEIGHTS = {"Wp": 1.0, "V": 0.01, "R": 1.0}
 #: Eq. (56) numerator and denominator [crank deg per bench unit] and eq. (57)'s printed
-#: output row, from evvt_mj.benchdata (one copy of the paper's numbers).
+#: output row, from evvt_mj.studies.benchdata (one copy of the paper's numbers).
 BENCH_NUM_56, BENCH_DEN_56, BENCH_CP_57 = NUM_56, DEN_56, CP_57
 #: Eq. (40) as printed (A, B, C), controllable canonical form.
 PLANT_40_PRINTED = (((-1455.0, -23023.0, -2250.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0),

@@ -1,4 +1,4 @@
-# evvt_mj.identification: the closed-loop identification experiment of Sec. 6-7.1, Table 5.
+# evvt_mj.ident.experiment: the closed-loop identification experiment of Sec. 6-7.1, Table 5.
 """Closed-loop identification of the EVVT, as on the bench (Sec. 6-7.1, Table 5).
 
 Experiment (:func:`run_experiment`): the proportional controller K = 0.07 [bench unit
@@ -13,7 +13,7 @@ real-time controller is not synchronised with the camshaft either).
 Identification (:func:`identify_experiment`):
 
 1. the fast-rate Markov parameters of the closed loop H (reference -> measured phase)
-   by least squares on the slow output samples (``evvt_mj.qmarkov``, the project's
+   by least squares on the slow output samples (``evvt_mj.ident.qmarkov``, the project's
    treatment of the multirate case); Table 5's 100 Markov parameters are read at the
    output rate, i.e. 3 s (1000 rpm) or 2 s (1500 rpm) of impulse response, 600 or 400
    parameters on the 5 ms grid;
@@ -36,14 +36,13 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
-from .benchdata import TABLE5
-from .closedloop import run_closed_loop
-from .params import EVVTParams
+from ..closedloop import run_closed_loop
+from ..params import EVVTParams
 from .prbs import inverse_prbs
 from .qmarkov import identify, indirect_closed_loop
-from .references import Samples, crank_rate_deg_s
+from ..references import Samples, crank_rate_deg_s
 
-__all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S",
+__all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
            "Experiment", "Identified", "prbs_reference", "run_experiment",
            "identify_experiment", "d2c_tustin", "design_plant", "describe_tf"]
 
@@ -56,6 +55,8 @@ ID_CENTRE_DEG = 20.0
 ID_ORDER = 13
 #: Input sample = control period [s] (Table 5).
 SAMPLE_S = 0.005
+#: Markov parameters counted at the output rate (Table 5: 100 at 1000 and 1500 rpm).
+ID_MARKOV_OUTPUT = 100
 
 
 def prbs_reference(order: int = ID_ORDER, amplitude_deg: float = ID_AMPLITUDE_DEG,
@@ -274,9 +275,7 @@ def identify_experiment(exp: Experiment, order: int = 4, n_markov_output: int | 
         Markov parameters counted at the output rate (Table 5: 100); the fast-rate
         number is this times output / input sample period.
     """
-    key = int(round(exp.rpm))
-    nmo = (TABLE5[key]["markov"] if key in TABLE5 else 100) if n_markov_output is None \
-        else int(n_markov_output)
+    nmo = ID_MARKOV_OUTPUT if n_markov_output is None else int(n_markov_output)
     ratio = max(1, int(round(exp.output_sample_s / SAMPLE_S)))
     n_markov = nmo * ratio
     auto = identify(exp.u, exp.y, SAMPLE_S, n_markov=n_markov, y_index=exp.y_index)

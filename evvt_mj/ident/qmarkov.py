@@ -1,4 +1,4 @@
-# evvt_mj.qmarkov: q-Markov COVER identification, eqs. (43)-(44), (53)-(54), Table 5.
+# evvt_mj.ident.qmarkov: q-Markov COVER identification, eqs. (43)-(44), (53)-(54), Table 5.
 """Identification of discrete-time linear models by q-Markov COVER (Sec. 6, Table 5).
 
 Pipeline (all discrete time, sample period ``dt`` [s], the fast input grid):
@@ -271,8 +271,8 @@ def markov_from_periodic(u_period, y, n_markov):
     Parameters
     ----------
     u_period : array_like, shape (P,)
-        One period of the input (e.g. :func:`evvt_mj.prbs.m_sequence` or
-        :func:`evvt_mj.prbs.inverse_prbs`).
+        One period of the input (e.g. :func:`evvt_mj.ident.prbs.m_sequence` or
+        :func:`evvt_mj.ident.prbs.inverse_prbs`).
     y : array_like, shape (L * P,)
         Output over L >= 1 whole periods, in periodic steady state (discard the start-up
         periods first); the periods are averaged, which reduces noise by sqrt(L).

@@ -1,4 +1,4 @@
-# evvt_mj.viewer: the closed loop live in MuJoCo's interactive viewer.
+# evvt_mj.render.viewer: the closed loop live in MuJoCo's interactive viewer.
 """``evvt view``: a controller running the EVVT model in real time in
 ``mujoco.viewer.launch_passive``.
 
@@ -60,8 +60,8 @@ class ControlLoop:
 
     def __init__(self, controller, reference, params, rpm: float = 1500.0,
                  teeth: bool = True, initial_phase_deg: float | None = None):
-        from .plants import MujocoPlant
-        from .sensor import CamSensor
+        from ..plants import MujocoPlant
+        from ..sensor import CamSensor
         period = float(getattr(controller, "period_s", 0.0) or 0.0)
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")
@@ -101,7 +101,7 @@ class ControlLoop:
 
     def step(self) -> None:
         """One control period: measure, command, advance to the next control instant."""
-        from .closedloop import check_diverged, control_instant
+        from ..closedloop import check_diverged, control_instant
 
         with self.plant.running():
             self.measured_deg, self.reference_deg, self.command_deg_s = control_instant(

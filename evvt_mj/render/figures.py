@@ -1,4 +1,4 @@
-# evvt_mj.figures: the project's matplotlib figures (headless, Agg).
+# evvt_mj.render.figures: the project's matplotlib figures (headless, Agg).
 """Every study's figures, drawn one way.
 
 * One style (:data:`STYLE`, applied by :func:`style` around every figure function):
@@ -31,7 +31,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .fileio import atomic_write  # noqa: E402
+from ..fileio import atomic_write  # noqa: E402
 
 __all__ = ["FORMATS", "DPI", "SINGLE_COLUMN", "DOUBLE_COLUMN", "STYLE", "CONTROLLER_COLORS",
            "SERIES_COLORS", "style", "controller_color", "check_formats", "save",

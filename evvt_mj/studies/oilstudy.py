@@ -1,4 +1,4 @@
-# evvt_mj.oilstudy: the oil viscosity study of Sec. 7.4 on the bench preset.
+# evvt_mj.studies.oilstudy: the oil viscosity study of Sec. 7.4 on the bench preset.
 """Oil viscosity and the speed of the phaser (Sec. 7.4).
 
 The bench test: 1500 rpm, 25 C, the OCC (59), a 20 crank-deg advance step; 10-90 %
@@ -9,8 +9,8 @@ and the Petroff films of the gear set; the motor's voltage limit caps its speed.
 * :func:`step_test` runs one step and measures it (rise time, the motor-minus-ring
   speed while the drive is at its voltage limit).
 * :func:`calibrate` fits the oil drag multiplier and the voltage limit to the two rise
-  times (the bench preset's :data:`evvt_mj.params.BENCH_DRAG_SCALE` and
-  :data:`~evvt_mj.params.BENCH_VOLTAGE_LIMIT` come from it).
+  times (the bench preset's :data:`evvt_mj.presets.BENCH_DRAG_SCALE` and
+  :data:`~evvt_mj.presets.BENCH_VOLTAGE_LIMIT` come from it).
 * :func:`temperature_sweep` predicts, without re-calibrating, the rise time against
   oil temperature for several grades.
 """
@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .benchdata import RISE_TIMES_S
-from .closedloop import run_closed_loop
-from .params import EVVTParams, bench
-from .references import CYCLE_DEG, Step, crank_rate_deg_s
+from ..closedloop import run_closed_loop
+from ..params import EVVTParams
+from ..presets import bench
+from ..references import CYCLE_DEG, Step, crank_rate_deg_s
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
@@ -254,8 +255,8 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
 
 def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
     """Drive voltage [V] that holds the phase at ``rpm`` against the mean cam torque."""
-    from .governor import hold_integral
-    from .simulator import rpm_to_ring_speed
+    from ..governor import hold_integral
+    from ..simulator import rpm_to_ring_speed
 
     wr = rpm_to_ring_speed(rpm)
     load = p.cam.friction_torque if p.cam.enabled else 0.0
@@ -273,7 +274,7 @@ def temperature_sweep(params: EVVTParams | None = None, grades=SWEEP_GRADES,
         ``temperatures_c`` and, per grade, a list of results (``rise_s``,
         ``saturation_speed_rpm``, ``viscosity_mpa_s``) in temperature order.
     """
-    from .oil import dynamic_viscosity
+    from ..oil import dynamic_viscosity
 
     p0 = bench() if params is None else params
     out = {"temperatures_c": [float(t) for t in temperatures_c], "grades": {}}

@@ -1,4 +1,4 @@
-# evvt_mj.benchdata: the paper's bench numbers (Sec. 5-7, Tables 5-6, eqs. (56)-(60)).
+# evvt_mj.studies.benchdata: the paper's bench numbers (Sec. 5-7, Tables 5-6, eqs. (56)-(60)).
 """The bench's published numbers, restated once (SPEC.md Sec. 7).
 
 The fit of the bench preset, the tests and the bench report all read them from here.

@@ -1,4 +1,4 @@
-# evvt_mj.prbs: m-sequences and the inverse PRBS of eqs. (45)-(52).
+# evvt_mj.ident.prbs: m-sequences and the inverse PRBS of eqs. (45)-(52).
 """Pseudo-random binary excitation for identification (Sec. 6).
 
 * :func:`m_sequence` - a maximal-length sequence of order n (period m = 2^n - 1) from a
