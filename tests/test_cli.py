@@ -157,12 +157,16 @@ def test_identify_short_prbs_on_mujoco(tmp_path, capsys):
 
 
 def test_markov_default_is_table5_at_order_13():
-    from evvt_mj.cli import _markov_output
-    assert _markov_output(None, 13, 1500.0, 4) == (100, False)
-    assert _markov_output(None, 13, 1000.0, 4) == (100, False)
-    n, lowered = _markov_output(None, 9, 1500.0, 4)
+    from evvt_mj.ident.experiment import markov_output_count
+    from evvt_mj.studies.benchdata import TABLE5
+    for rpm in (1000, 1500):
+        assert markov_output_count(None, TABLE5[rpm]["prbs_order"], float(rpm), 4) == \
+            (TABLE5[rpm]["markov"], False)
+    n, lowered = markov_output_count(None, 9, 1500.0, 4)
     assert lowered and 2 <= n < 100
-    assert _markov_output(25, 9, 1500.0, 4) == (25, False)
+    assert markov_output_count(25, 9, 1500.0, 4) == (25, False)
+    with pytest.raises(ValueError, match=r"^n_markov_output = 100: .*use at most"):
+        markov_output_count(100, 9, 1500.0, 4)
 
 
 def test_simulate_bench_preset_occ_bench(tmp_path, capsys):

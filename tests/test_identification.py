@@ -61,3 +61,18 @@ def test_prbs_reference_levels():
     r = prbs_reference(order=6, amplitude_deg=10.0, centre_deg=20.0)
     assert len(r.values) == 126 and set(np.unique(r.values)) == {-10.0, 10.0}
     assert r.initial_deg == 20.0 and r.sample_s == 0.005
+
+
+def test_experiment_defaults_are_table5():
+    """The library's experiment defaults (evvt_mj.ident) restate Table 5, which the studies
+    hold as the paper's data (evvt_mj.studies.benchdata): the two must agree."""
+    from evvt_mj.ident import experiment as E
+    from evvt_mj.studies.benchdata import TABLE5
+    for row in TABLE5.values():
+        assert row["input_sample_s"] == E.SAMPLE_S
+        assert row["prbs_order"] == E.ID_ORDER
+        assert row["markov"] == E.ID_MARKOV_OUTPUT
+        assert row["order"] == 4
+    assert E.prbs_length_s() == pytest.approx(81.91)        # Table 5 prints 81.88 s
+    with pytest.raises(ValueError, match=r"^rpm = 1234: one engine cycle"):
+        E.check_rpm(1234.0)

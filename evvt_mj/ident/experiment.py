@@ -40,11 +40,13 @@ from ..closedloop import run_closed_loop
 from ..params import EVVTParams
 from .prbs import inverse_prbs
 from .qmarkov import identify, indirect_closed_loop
+from ..lti import d2c_tustin, describe_tf
 from ..references import Samples, crank_rate_deg_s
 
 __all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
            "Experiment", "Identified", "prbs_reference", "run_experiment",
-           "identify_experiment", "d2c_tustin", "design_plant", "describe_tf"]
+           "identify_experiment", "d2c_tustin", "design_plant", "describe_tf", "prbs_length_s",
+           "check_rpm", "markov_output_count", "identify_at"]
 
 #: Table 5 / Sec. 7.1: proportional gain [bench unit per crank deg].
 ID_KP = 0.07
@@ -104,6 +106,110 @@ class Experiment:
         return len(self.u) * SAMPLE_S
 
 
+def prbs_length_s(order: int = ID_ORDER) -> float:
+    """Length of one period of the inverse PRBS of ``order`` [s]: 2 (2^n - 1) samples of
+    :data:`SAMPLE_S` (order 13: 81.91 s; Table 5 prints 81.88 s)."""
+    return 2 * (2 ** order - 1) * SAMPLE_S
+
+
+def check_rpm(rpm: float) -> None:
+    """Raise ``ValueError`` unless one engine cycle at ``rpm`` [rpm] is a whole number of
+    5 ms samples (the PRBS starts one engine cycle into the run, on a sample)."""
+    cycle_s = 120.0 / rpm
+    cycles = cycle_s / SAMPLE_S
+    if abs(cycles - round(cycles)) > 1e-9:
+        raise ValueError(f"rpm = {rpm:g}: one engine cycle ({cycle_s:.6g} s) must be a whole "
+                         f"number of {SAMPLE_S * 1e3:g} ms samples (24000 / rpm an integer, e.g. "
+                         "1000, 1500, 2000)")
+
+
+def markov_output_count(requested: int | None, prbs_order: int, rpm: float,
+                        slots: int) -> tuple[int, bool]:
+    """Markov parameters at the output rate for one experiment, and whether the default
+    was lowered.
+
+    The inverse PRBS lasts :func:`prbs_length_s` and the sensor gives one output per
+    120 / (rpm slots) s; the least squares needs at least one output row per fast-rate
+    parameter (output-rate count x output/input period).  Default (``requested`` None):
+    Table 5's :data:`ID_MARKOV_OUTPUT`, lowered for a short PRBS to the largest count
+    with two rows per parameter.
+
+    Parameters
+    ----------
+    requested : int or None
+        The count asked for [-], or None for the default.
+    prbs_order : int
+        Inverse PRBS order [-].
+    rpm : float
+        Engine speed [rpm].
+    slots : int
+        Sensor slots = outputs per engine cycle [-].
+
+    Returns
+    -------
+    (int, bool)
+
+    Raises
+    ------
+    ValueError
+        ``requested`` needs more output samples than the experiment gives.
+    """
+    out_s = 120.0 / (rpm * slots)
+    rows = int(prbs_length_s(prbs_order) / out_s)
+    ratio = max(1, int(round(out_s / SAMPLE_S)))
+    if requested is None:
+        if rows >= 2 * ID_MARKOV_OUTPUT * ratio:
+            return ID_MARKOV_OUTPUT, False
+        return max(2, rows // (2 * ratio)), True
+    if requested * ratio > rows - 1:
+        raise ValueError(
+            f"n_markov_output = {requested}: the order-{prbs_order} PRBS at {rpm:g} rpm gives "
+            f"about {rows} output samples, fewer than the {requested * ratio} Markov parameters "
+            f"at 5 ms ({requested} x {ratio}); use at most {max(2, (rows - 1) // ratio)} or a "
+            "higher PRBS order")
+    return int(requested), False
+
+
+def identify_at(params: EVVTParams, rpm: float, *, plant: str = "mujoco", order: int = 4,
+                n_markov_output: int | None = None, prbs_order: int = ID_ORDER,
+                preset: str | None = None):
+    """Run the Table 5 experiment at ``rpm`` [rpm] on ``params`` and identify G (eq. (44)).
+
+    Parameters
+    ----------
+    params : EVVTParams
+    rpm : float
+        Engine speed [rpm]; see :func:`check_rpm`.
+    plant : {'mujoco', 'analytic'}
+    order : int
+        Model order of H and G [-] (Table 5: 4).
+    n_markov_output : int, optional
+        Markov parameters at the output rate; see :func:`markov_output_count`.
+    prbs_order : int
+        Inverse PRBS order [-] (Table 5: 13).
+    preset : str, optional
+        Name recorded in the settings.
+
+    Returns
+    -------
+    (Identified, dict)
+        The identification and its settings (units in the keys: ``*_s`` seconds,
+        ``*_deg`` crank degrees, ``kp`` bench unit per crank deg).
+    """
+    check_rpm(rpm)
+    nmo, lowered = markov_output_count(n_markov_output, prbs_order, rpm, params.sensor.slots)
+    exp = run_experiment(params, rpm, order=prbs_order, plant=plant)
+    ident = identify_experiment(exp, order=order, n_markov_output=nmo)
+    settings = {"preset": preset, "plant": plant, "rpm": rpm, "order": order,
+                "markov_output": nmo, "markov_default_lowered": lowered,
+                "n_markov_fast": ident.n_markov, "prbs_order": prbs_order,
+                "prbs_length_s": prbs_length_s(prbs_order), "kp": exp.kp,
+                "unit_deg_s": exp.unit_deg_s, "amplitude_deg": ID_AMPLITUDE_DEG,
+                "centre_deg": ID_CENTRE_DEG, "input_sample_s": SAMPLE_S,
+                "output_sample_s": exp.output_sample_s, "n_outputs": int(len(exp.y))}
+    return ident, settings
+
+
 def run_experiment(params: EVVTParams, rpm: float, kp: float = ID_KP,
                    unit_deg_s: float | None = None, order: int = ID_ORDER,
                    amplitude_deg: float = ID_AMPLITUDE_DEG, centre_deg: float = ID_CENTRE_DEG,
@@ -129,10 +235,8 @@ def run_experiment(params: EVVTParams, rpm: float, kp: float = ID_KP,
 
     unit = DEG_S_PER_BENCH_UNIT if unit_deg_s is None else float(unit_deg_s)
     ref = prbs_reference(order, amplitude_deg, centre_deg)
+    check_rpm(rpm)
     t0 = ref.start_crank_deg / crank_rate_deg_s(rpm)
-    if abs(t0 / SAMPLE_S - round(t0 / SAMPLE_S)) > 1e-9:
-        raise ValueError(f"rpm = {rpm!r}: one engine cycle ({t0:.6g} s) must be a whole "
-                         f"number of {SAMPLE_S} s samples so the PRBS starts on a sample")
     n = len(ref.values)
     # the sensor's slots pass half a control period after the control instants (at the
     # held phase): events exactly on the 5 ms grid would fall on either side of a control
@@ -150,34 +254,6 @@ def run_experiment(params: EVVTParams, rpm: float, kp: float = ID_KP,
     y = meas - np.mean(meas)
     return Experiment(float(rpm), u - np.mean(u), y, idx, float(np.mean(np.diff(te))), kp, unit,
                       params, run)
-
-
-def d2c_tustin(sys) -> ct.TransferFunction:
-    """Continuous-time equivalent of a discrete SISO system by the inverse bilinear map
-    z = (1 + s T/2) / (1 - s T/2) [same units].
-
-    Unlike the zero-order-hold inverse it exists for poles on the negative real axis
-    (the sampled loop's fast modes); for the slow poles of interest (|s| T << 1) the two
-    agree to (|s| T)^2 / 12 (0.03 % at 11 rad/s and 5 ms)."""
-    tf = ct.tf(sys)
-    T = float(tf.dt)
-    num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
-    den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
-    n = max(len(num), len(den)) - 1
-    P = np.polynomial.polynomial
-    plus, minus = np.array([1.0, T / 2]), np.array([1.0, -T / 2])   # ascending powers of s
-
-    def sub(c):                    # c: descending powers of z, degree <= n
-        c = np.concatenate([np.zeros(n + 1 - len(c)), c])[::-1]     # ascending, length n+1
-        out = np.zeros(n + 1)
-        for k, ck in enumerate(c):
-            term = P.polymul(P.polypow(plus, k), P.polypow(minus, n - k))
-            out[:len(term)] += ck * term
-        return out[::-1]           # descending powers of s
-
-    nc, dc = sub(num), sub(den)
-    nc = np.trim_zeros(np.where(np.abs(nc) < 1e-14 * np.max(np.abs(nc)), 0.0, nc), "f")
-    return ct.tf(nc / dc[0], dc / dc[0])
 
 
 def design_plant(sys, omega_max: float = math.pi / SAMPLE_S):
@@ -208,26 +284,6 @@ def design_plant(sys, omega_max: float = math.pi / SAMPLE_S):
     Bt, Ct = Z.T @ B, C @ Z
     Bs = Bt[:k] - X @ Bt[k:]
     return ct.ss(T[:k, :k], Bs, Ct[:, :k], np.zeros((1, 1))), fast, d
-
-
-def describe_tf(sys) -> dict:
-    """Poles, zeros, gains and coefficients of a SISO continuous system, for reports.
-
-    ``dc_gain`` is the value at s = 0 (inf with an integrator); ``velocity_gain`` is
-    lim s G(s) for a system with one integrator (else NaN)."""
-    tf = ct.tf(sys)
-    num = np.atleast_1d(np.squeeze(tf.num[0][0])).astype(float)
-    den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
-    num = num / den[0]
-    den = den / den[0]
-    poles, zeros = np.roots(den), np.roots(num) if len(num) > 1 else np.array([])
-    dc = num[-1] / den[-1] if den[-1] != 0 else math.inf
-    vel = num[-1] / den[-2] if abs(den[-1]) < 1e-9 * np.max(np.abs(den)) else math.nan
-    srt = lambda z: sorted((complex(v) for v in z), key=lambda c: (abs(c), c.imag))  # noqa: E731
-    return {"num": num.tolist(), "den": den.tolist(),
-            "poles": [[c.real, c.imag] for c in srt(poles)],
-            "zeros": [[c.real, c.imag] for c in srt(zeros)],
-            "dc_gain": float(dc), "velocity_gain": float(vel)}
 
 
 @dataclass

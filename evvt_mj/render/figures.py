@@ -35,7 +35,7 @@ from ..fileio import atomic_write  # noqa: E402
 
 __all__ = ["FORMATS", "DPI", "SINGLE_COLUMN", "DOUBLE_COLUMN", "STYLE", "CONTROLLER_COLORS",
            "SERIES_COLORS", "style", "controller_color", "check_formats", "save",
-           "bode_curve", "phase_tracking", "table6", "bode_comparison", "tracking_grid",
+           "bode_curve", "phase_tracking", "table6", "bode_comparison", "bode_models", "tracking_grid",
            "oil_study"]
 
 #: File formats :func:`save` writes (by the path's extension).
@@ -342,6 +342,29 @@ def bode_comparison(panels: list, title: str, path, mag_label: str = "magnitude 
         fig.legend(h, lab, loc="outside lower center", ncol=2)
     _suptitle(fig, title, size[0])
     return save(fig, path)
+
+
+def bode_models(systems: dict, omega, title: str, path, mag_unit: str) -> Path:
+    """Bode magnitude [dB] and unwrapped phase [deg] of SISO continuous models through
+    :func:`bode_comparison`, one panel.
+
+    ``systems``: label -> LTI model; the first is drawn as "ours", a label naming a
+    paper equation ("(5..." or "printed") as "paper", the others as "preset".  Each
+    phase after the first is shifted by the multiple of 360 deg closest to the first's.
+    ``mag_unit`` names the model's unit in the magnitude label."""
+    from ..lti import frequency_response
+    curves, first = [], None
+    for i, (label, model) in enumerate(systems.items()):
+        role = "ours" if i == 0 else ("paper" if "(5" in label or "printed" in label else "preset")
+        c = bode_curve(label, omega, frequency_response(model, omega), role=role)
+        if first is None:
+            first = c["phase_deg"]
+        else:
+            c["phase_deg"] = c["phase_deg"] - 360.0 * np.round(np.mean(c["phase_deg"] - first) / 360.0)
+        curves.append(c)
+    return bode_comparison([{"curves": curves}], title, path,
+                           mag_label=f"magnitude [dB re 1 {mag_unit}]",
+                           phase_label="phase [deg] (mod 360)", size=(SINGLE_COLUMN * 1.6, 4.6))
 
 
 @_styled

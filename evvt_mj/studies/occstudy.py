@@ -31,12 +31,13 @@ from scipy.optimize import minimize_scalar
 from controllers.occ import OCCResult, closed_loop_covariance, lqg, occ_design
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, PAPER_OCC_DEN, PAPER_OCC_NUM
 
+from .. import lti
 from ..analytic import plant_ss
 from .benchdata import CP_57, DEN_56, NUM_56
 from ..presets import paper
 
 __all__ = ["PAPER_WEIGHTS", "BENCH_WEIGHTS", "BENCH_NUM_56", "BENCH_DEN_56", "BENCH_CP_57",
-           "PLANT_40_PRINTED", "FIT_OMEGA", "OCCFit", "paper_plant_40", "bench_plant_56",
+           "PLANT_40_PRINTED", "FIT_OMEGA", "OCC_EXPONENT", "OCC_TOL", "OCCFit", "paper_plant_40", "bench_plant_56",
            "paper_target_tf", "bench_target_tf", "bode_difference", "fit_ybar", "paper_occ_fit",
            "bench_occ_fit", "noise_input_readings"]
 
@@ -54,6 +55,10 @@ PLANT_40_PRINTED = (((-1455.0, -23023.0, -2250.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0
                     ((0.0, 8100.0, 135130.0, 13500.0),))
 #: Frequencies of the fit criterion [rad/s]: 0.1-1000, 400 log-spaced points.
 FIT_OMEGA = np.logspace(-1.0, 3.0, 400)
+#: OCC update exponent and tolerance of every design here (4-9 iterations on both studies;
+#: see controllers.occ.DEFAULT_EXPONENT for the measured iteration counts).
+OCC_EXPONENT = 2.0
+OCC_TOL = 1e-6
 #: Search brackets on ybar [crank deg^2] used by the two studies.
 PAPER_BRACKET = (1.0, 1e3)
 BENCH_BRACKET = (10.0, 1e4)
@@ -172,35 +177,14 @@ def bench_target_tf() -> ct.TransferFunction:
     return ct.tf(list(BENCH_OCC_NUM), list(BENCH_OCC_DEN))
 
 
-def _response(sys, omega: np.ndarray) -> np.ndarray:
-    return np.asarray(sys.horner(1j * omega), dtype=complex)[0, 0]
-
-
 def bode_difference(sys, target, omega=None):
-    """Largest Bode differences of SISO ``sys`` against ``target``.
-
-    Parameters
-    ----------
-    sys, target : control.LTI
-        Continuous-time SISO systems.
-    omega : array, optional
-        Frequencies [rad/s]; default :data:`FIT_OMEGA`.
-
-    Returns
-    -------
-    max_mag_db : float
-        max |20 log10 |sys| - 20 log10 |target|| [dB].
-    max_phase_deg : float
-        max |angle(sys / target)| [deg], wrapped to +-180.
-    """
-    omega = FIT_OMEGA if omega is None else np.asarray(omega, dtype=float)
-    ratio = _response(sys, omega) / _response(target, omega)
-    return (float(np.max(np.abs(20.0 * np.log10(np.abs(ratio))))),
-            float(np.max(np.abs(np.degrees(np.angle(ratio))))))
+    """:func:`evvt_mj.lti.bode_difference` (max dB, max deg) over ``omega`` [rad/s],
+    default :data:`FIT_OMEGA`."""
+    return lti.bode_difference(sys, target, FIT_OMEGA if omega is None else omega)
 
 
 def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None, n_grid: int = 9,
-             exponent: float = 2.0, tol: float = 1e-6, name: str = "") -> OCCFit:
+             exponent: float = OCC_EXPONENT, tol: float = OCC_TOL, name: str = "") -> OCCFit:
     """Find the ybar whose OCC controller is closest to ``target`` (max Bode dB difference).
 
     A grid of ``n_grid`` log-spaced bounds over ``bracket`` locates the best one, then a
@@ -242,7 +226,7 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
     if not isinstance(n_grid, int) or n_grid < 3:
         raise ValueError(f"n_grid = {n_grid!r}: must be an integer >= 3")
     omega = FIT_OMEGA if omega is None else np.asarray(omega, dtype=float)
-    ref = _response(target, omega)
+    ref = lti.frequency_response(target, omega)
 
     warm = {}                          # log10 ybar -> converged q (warm start of the next design)
 
@@ -257,7 +241,7 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
         res = design(log_ybar)
         if not res.converged:
             return math.inf
-        return float(np.max(np.abs(20.0 * np.log10(np.abs(_response(res.controller_tf, omega) / ref)))))
+        return float(np.max(np.abs(20.0 * np.log10(np.abs(lti.frequency_response(res.controller_tf, omega) / ref)))))
 
     grid = np.linspace(math.log10(lo), math.log10(hi), n_grid)
     values = np.array([criterion(g) for g in grid])
@@ -270,7 +254,7 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
     if opt.fun < best_f:
         best_x, best_f = float(opt.x), float(opt.fun)
     res = occ_design(plant, 10.0 ** best_x, Wp, V, R, D=D, exponent=exponent, tol=tol)   # cold start
-    h = _response(res.controller_tf, omega)
+    h = lti.frequency_response(res.controller_tf, omega)
     max_db, max_deg = bode_difference(res.controller_tf, target, omega)
     loop = ct.feedback(ct.series(res.controller_ss, ct.ss(plant)), 1)
     poles = np.asarray(ct.poles(loop))
@@ -350,12 +334,12 @@ def noise_input_readings(study: str = "paper", log_q=(-8.0, 8.0), n_grid: int = 
         plant, target, w = bench_plant_56(), bench_target_tf(), BENCH_WEIGHTS
     else:
         raise ValueError(f"study = {study!r}: must be 'paper' or 'bench'")
-    ref = _response(target, FIT_OMEGA)
+    ref = lti.frequency_response(target, FIT_OMEGA)
     out = {}
     for reading, D in (("input", np.asarray(plant.B, dtype=float)), ("states", np.eye(plant.nstates))):
         def criterion(x, D=D):
             des = lqg(plant, 10.0 ** x, w["R"], w["Wp"], w["V"], D=D)
-            return float(np.max(np.abs(20.0 * np.log10(np.abs(_response(des.controller_ss, FIT_OMEGA) / ref)))))
+            return float(np.max(np.abs(20.0 * np.log10(np.abs(lti.frequency_response(des.controller_ss, FIT_OMEGA) / ref)))))
         grid = np.linspace(log_q[0], log_q[1], n_grid)
         values = [criterion(x) for x in grid]
         i = int(np.argmin(values))

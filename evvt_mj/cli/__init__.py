@@ -1,0 +1,69 @@
+# evvt_mj.cli: the `evvt` command line, one module per command.
+"""``evvt``: build, export, validate, simulate, identify, control, animate and view the
+EVVT model.
+
+Subcommands:
+  model       write the parameterised MJCF (loadable on its own; paper or bench preset)
+  validate    run the physics-vs-analytic checks; exit status 1 if any fails
+  simulate    one closed-loop run (controller, reference, sensor, plant, paper or bench
+              preset) to JSON/CSV/NPZ/PNG
+  identify    the closed-loop identification experiment of Table 5 (Sec. 6-7.1) and the
+              identified plant G(s) of eq. (44) beside the preset's own and eq. (56)
+  design-occ  an OCC controller by controllers.occ for plant (40) with weights (41), plant
+              (56) with weights (58), or the identified plant; compared with (42) / (59)
+  reproduce   the paper's studies (sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench:
+              Sec. 5-7 on the bench preset, evvt_mj.studies.benchreport; all: both, an animation
+              and an index.md)
+  params      write a preset's parameters as commented TOML (for --params FILE)
+  animate     render a closed-loop run, or a saved .npz, offscreen to MP4/GIF
+  view        the closed loop live in MuJoCo's viewer (needs a display)
+
+Every command that builds a model takes ``--params FILE`` (evvt_mj.paramfile): the file
+is applied on top of ``--preset`` and explicit options override it.  Bad option values
+exit with status 2 and a one-line message; ``validate`` and ``design-occ`` exit with
+status 1 when a check fails or the design does not converge, ``animate`` and ``view``
+when nothing can be rendered or displayed.
+
+Each command is a module of this package (``evvt_mj.cli.simulate`` for ``evvt simulate``)
+with ``add_parser(add)`` and ``run(args) -> exit status``: a thin adapter that parses,
+calls a library or study function, prints and writes.  The options shared by several
+commands are in :mod:`evvt_mj.cli._common` and :mod:`evvt_mj.cli._run`.
+"""
+from __future__ import annotations
+
+import sys
+
+from . import (animate, design_occ, identify, model, params, reproduce, simulate, validate,
+               view)
+from ._common import Help, Parser, TopHelp, one_line
+
+__all__ = ["main", "build_parser", "COMMANDS"]
+
+#: The command modules, in the order of ``evvt --help``.
+COMMANDS = (model, validate, simulate, identify, design_occ, reproduce, params, animate, view)
+
+
+def build_parser() -> Parser:
+    p = Parser(prog="evvt", formatter_class=TopHelp,
+               description="EVVT actuator on MuJoCo (Ren & Zhu, JDSMC 2014): build, validate, "
+                           "simulate, identify, control, animate and view the model.",
+               epilog="`evvt COMMAND --help` lists a command's options with their units and "
+                      "defaults.  Exit status: 0 done, 1 a check failed / the design did not "
+                      "converge / nothing to render or display, 2 bad arguments.")
+    sub = p.add_subparsers(dest="cmd", required=True, parser_class=Parser, metavar="COMMAND")
+
+    def add(name, help, **kw):
+        return sub.add_parser(name, help=help, formatter_class=Help, **kw)
+
+    for command in COMMANDS:
+        command.add_parser(add)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    a = build_parser().parse_args(argv)
+    try:
+        return a.func(a)
+    except ValueError as e:              # bad parameter values: one line, status 2
+        print(f"evvt {a.cmd}: error: {one_line(e)}", file=sys.stderr)
+        return 2

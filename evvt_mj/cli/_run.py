@@ -1,0 +1,165 @@
+# evvt_mj.cli._run: the options of one closed-loop run, shared by simulate, animate and view.
+"""Options of one closed-loop run (controller, reference, parameters) and their
+translation into the objects of :func:`evvt_mj.closedloop.run_closed_loop`."""
+from __future__ import annotations
+
+import argparse
+import sys
+from types import SimpleNamespace
+
+from ._common import PARAMS_HELP, params_from_args, positive_float, positive_int
+
+__all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
+           "given_run_options", "reference_from_args", "controller_from_args", "run_setup",
+           "simulate_run"]
+
+REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
+#: Controller presets in bench command units, designed for the bench plant (56).
+BENCH_LAWS = ("p-bench", "occ-bench")
+#: Defaults of the run options that are not parameters (filled in by run_setup).
+RUN_DEFAULTS = {"controller": "occ", "reference": "transition", "plant": "mujoco",
+                "ff_tau": 0.0}
+#: Run options (dest, flag) in the order of the help; animate --from takes none of them.
+RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params", "--params"),
+               ("rpm", "--rpm"), ("samples_per_cycle", "--samples-per-cycle"),
+               ("reference", "--reference"), ("amplitude", "--amplitude"),
+               ("centre", "--centre"), ("frequency", "--frequency"), ("plant", "--plant"),
+               ("no_cam_load", "--no-cam-load"), ("ff_tau", "--ff-tau"),
+               ("sensor_offset", "--sensor-offset"), ("noise", "--noise"), ("seed", "--seed"),
+               ("oil", "--oil"), ("oil_temp", "--oil-temp"), ("duration", "--duration"))
+#: Run option -> ``group__field`` it overrides (only when given).
+RUN_PARAMS = (("rpm", "engine__rpm"), ("samples_per_cycle", "sensor__slots"),
+              ("sensor_offset", "sensor__offset_deg"), ("noise", "sensor__noise_deg"),
+              ("seed", "sensor__seed"))
+
+
+def run_args(p: argparse.ArgumentParser, *, plant: bool = True,
+             duration_help: str = "run length [s] (default: 1 cycle hold + 4 cycles)"):
+    """The options of one closed-loop run (simulate, animate, view).  Every default is
+    None here and filled in by :func:`run_setup`, so that explicit options can be told
+    apart (``--params`` files, ``animate --from``)."""
+    from controllers.presets import PRESETS
+    from controllers.units import DEG_S_PER_BENCH_UNIT
+    g = p.add_argument_group("run (controller, reference, parameters)")
+    g.add_argument("--controller", choices=sorted(PRESETS),
+                   help="pd = 7+0.03s (39); pdff = 1+0.005s + ff (37); occ = (42) + ff; "
+                        "p-bench (60) / occ-bench (59) [bench command units, 1 unit = "
+                        f"{DEG_S_PER_BENCH_UNIT:g} deg/s carrier speed (the paper's '1000 rpm' "
+                        "label read literally, 6000 deg/s, is wrong: see controllers.units)]; "
+                        "none = ring speed only (default occ)")
+    g.add_argument("--preset", choices=("paper", "bench"),
+                   help="parameter set: paper (Sec. 3.2, plant (40)) or bench (Sec. 5-7, fitted "
+                        "to (56) and Table 6) (default: the --params file's preset, else bench "
+                        "for p-bench/occ-bench, else paper)")
+    g.add_argument("--params", metavar="FILE", help=PARAMS_HELP)
+    g.add_argument("--rpm", type=positive_float, metavar="RPM",
+                   help="engine speed [rpm] (default: engine.rpm of the parameters, 1500)")
+    g.add_argument("--samples-per-cycle", type=positive_int, metavar="N",
+                   help="cam sensor slots = phase measurements per engine cycle [-] (default: "
+                        "sensor.slots of the parameters, 4)")
+    g.add_argument("--reference", choices=REFERENCES,
+                   help="phase reference, defined in crank angle and engine cycles (default "
+                        "transition)")
+    g.add_argument("--amplitude", type=float, metavar="DEG", help="reference change / step / half-swing "
+                   "[crank deg] (default -40 transition, +20 bench-transition and step, 10 "
+                   "square/sine)")
+    g.add_argument("--centre", type=float, metavar="DEG",
+                   help="reference initial or centre phase [crank deg] (default 42.5 transition, "
+                        "5 bench-transition, 10 step, 20 square/sine)")
+    g.add_argument("--frequency", type=positive_float, metavar="HZ",
+                   help="square/sine frequency [Hz] (default: sine 1 Hz, square 25 cycles)")
+    if plant:
+        g.add_argument("--plant", choices=("mujoco", "analytic"),
+                       help="MuJoCo model or the analytic twin (40) + Gm path (default mujoco)")
+    g.add_argument("--no-cam-load", action="store_true", help="turn the cam torque off")
+    g.add_argument("--ff-tau", type=float, metavar="S",
+                   help="feedforward derivative filter (38) time constant [s]; the paper prints "
+                        "0.05, the sim-study default reading is 0 (see its report) (default 0)")
+    g.add_argument("--sensor-offset", type=float, metavar="DEG",
+                   help="crank deg after the start at which the first slot passes [crank deg] "
+                        "(default: sensor.offset_deg of the parameters, 0)")
+    g.add_argument("--noise", type=float, metavar="DEG",
+                   help="sensor noise std [crank deg] (default: sensor.noise_deg, 0)")
+    g.add_argument("--seed", type=int, metavar="N", help="sensor noise seed [-] (default: sensor.seed, 0)")
+    g.add_argument("--oil", metavar="GRADE", help="oil grade (default: oil.grade of the parameters, 5W-20)")
+    g.add_argument("--oil-temp", type=float, metavar="DEG_C",
+                   help="oil temperature [deg C] (default: oil.temperature_c, 25)")
+    g.add_argument("--duration", type=positive_float, metavar="S", help=duration_help)
+
+
+def given_run_options(a) -> list[str]:
+    """The run options given explicitly (not None / not False)."""
+    return [flag for dest, flag in RUN_OPTIONS if getattr(a, dest, None) not in (None, False)]
+
+
+def reference_from_args(a):
+    """The reference object of ``--reference`` with its amplitude, centre and frequency."""
+    from .. import references as R
+    amp, centre = a.amplitude, a.centre
+    if a.reference == "transition":
+        return R.transition(initial_deg=42.5 if centre is None else centre,
+                            change_deg=-40.0 if amp is None else amp)
+    if a.reference == "bench-transition":
+        return R.bench_transition(initial_deg=5.0 if centre is None else centre,
+                                  change_deg=20.0 if amp is None else amp)
+    if a.reference == "step":
+        return R.Step(initial_deg=10.0 if centre is None else centre,
+                      amplitude_deg=20.0 if amp is None else amp)
+    kw = {"frequency_hz": a.frequency, "period_cycles": None} if a.frequency else {}
+    cls = R.Square if a.reference == "square" else R.Sine
+    return cls(initial_deg=20.0 if centre is None else centre,
+               amplitude_deg=10.0 if amp is None else amp, **kw)
+
+
+def controller_from_args(a):
+    """The controller preset of ``--controller`` (with ``--ff-tau`` where it applies)."""
+    from controllers import presets
+    kw = {}
+    if a.controller in ("pdff", "occ"):
+        kw["ff_tau_s"] = a.ff_tau
+    return presets.make(a.controller, **kw)
+
+
+def run_setup(a, cmd: str):
+    """Controller, reference, parameters, preset, rpm and plant of the run options ``a``
+    (their defaults filled into ``a``); warns on stderr for a bench law on the paper
+    preset."""
+    for dest, v in RUN_DEFAULTS.items():
+        if getattr(a, dest, None) is None:
+            setattr(a, dest, v)
+    if not hasattr(a, "plant"):
+        a.plant = "mujoco"
+    bench_law = a.controller in BENCH_LAWS
+    extra = {key: getattr(a, opt) for opt, key in RUN_PARAMS if getattr(a, opt, None) is not None}
+    if a.no_cam_load:
+        extra["cam__enabled"] = False
+    p, preset = params_from_args(a, "bench" if bench_law else "paper", **extra)
+    if bench_law and preset == "paper":
+        print(f"evvt {cmd}: warning: (59)/(60) were designed for the bench plant (56), not for "
+              "the simulation plant (40) of the paper preset; they may not be stable on it "
+              "(--preset bench is their plant)", file=sys.stderr)
+    elif not bench_law and a.controller != "none" and preset == "bench":
+        print(f"evvt {cmd}: warning: {a.controller} ((39)/(42) with (37)) was designed for the "
+              "simulation plant (40), not for the bench preset's slower loop; expect large "
+              "errors (--preset paper is its plant)", file=sys.stderr)
+    return SimpleNamespace(controller=controller_from_args(a), reference=reference_from_args(a),
+                           params=p, preset=preset, rpm=p.engine.rpm, plant=a.plant)
+
+
+def simulate_run(a, cmd: str):
+    """(setup, run) of the run options, or (setup, None) after printing a divergence."""
+    from ..closedloop import run_closed_loop
+    s = run_setup(a, cmd)
+    try:
+        run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
+                              duration_s=a.duration)
+    except FloatingPointError as e:
+        print(f"evvt {cmd}: {e}", file=sys.stderr)
+        return s, None
+    extra = {"controller_name": a.controller, "preset": s.preset,
+             "samples_per_cycle": s.params.sensor.slots}
+    if getattr(a, "params", None):
+        extra["params_file"] = str(a.params)
+    run.meta.update(extra)                      # the JSON (run.to_dict())
+    run.trajectory.meta.update(extra)           # the .npz
+    return s, run

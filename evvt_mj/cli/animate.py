@@ -1,0 +1,96 @@
+# evvt_mj.cli.animate: `evvt animate`, a run (or a saved .npz) rendered offscreen to MP4/GIF.
+"""``evvt animate``: simulate a run as ``evvt simulate`` does, or load one saved by
+``evvt simulate --npz``, and render it with :mod:`evvt_mj.render.animation`."""
+from __future__ import annotations
+
+import sys
+
+from ._common import one_line, positive_float, positive_int
+from ._run import given_run_options, run_args, simulate_run
+
+__all__ = ["ANIMATION_FORMATS", "add_parser", "run", "load_npz"]
+
+ANIMATION_FORMATS = (".mp4", ".gif")
+
+
+def add_parser(add) -> None:
+    an = add("animate", "render a run (or a saved .npz) offscreen to MP4/GIF",
+             description="Simulate a run as `evvt simulate` does (same options and defaults) "
+                         "or load one saved by `evvt simulate --npz`, and render it offscreen "
+                         "(evvt_mj.render.animation) to MP4 or GIF.  Exit status 1 if nothing can "
+                         "render (no OpenGL backend).")
+    run_args(an)
+    an.add_argument("--from", dest="from_npz", metavar="PATH.npz",
+                    help="animate this saved trajectory (`evvt simulate --npz`) instead of "
+                         "simulating; the run options do not apply")
+    v3 = an.add_argument_group("video")
+    v3.add_argument("--out", required=True, metavar="PATH", help="output .mp4 or .gif")
+    v3.add_argument("--width", type=positive_int, default=640, metavar="PX",
+                    help="frame width [pixels], 3-D view and plot together")
+    v3.add_argument("--height", type=positive_int, default=480, metavar="PX", help="frame height [pixels]")
+    v3.add_argument("--fps", type=positive_float, default=30.0, metavar="FPS",
+                    help="video frames per second [1/s]")
+    v3.add_argument("--slowmo", type=positive_float, default=1.0, metavar="SLOWMO",
+                    help="slow-motion factor [-]: the video lasts SLOWMO times the run")
+    v3.add_argument("--frame", choices=("ring", "world"), default="ring",
+                    help="view frame: ring = turning with the ring (the phase shows as the "
+                         "sun's angle), world = fixed")
+    v3.add_argument("--no-plot", action="store_true",
+                    help="only the 3-D view, no phase plot beside it")
+    v3.add_argument("--quiet", action="store_true", help="no progress bar")
+    an.set_defaults(func=run)
+
+
+def load_npz(path):
+    """(trajectory, params) of a saved run (``evvt simulate --npz``)."""
+    from ..params import EVVTParams
+    from ..trajectory import Trajectory
+    try:
+        tr = Trajectory.from_npz(path)
+    except (OSError, ValueError, KeyError) as e:
+        raise ValueError(f"--from {path}: cannot read the trajectory: {e}") from None
+    if "params" not in tr.meta:
+        raise ValueError(f"--from {path}: its meta holds no params (write it with "
+                         "`evvt simulate --npz`)")
+    try:
+        return tr, EVVTParams.from_dict(tr.meta["params"])
+    except ValueError as e:
+        raise ValueError(f"--from {path}: params: {e}") from None
+
+
+def run(a) -> int:
+    import importlib
+    from pathlib import Path
+    from ..progress import Bar
+    if Path(a.out).suffix.lower() not in ANIMATION_FORMATS:
+        raise ValueError(f"--out {a.out}: must end in {' or '.join(ANIMATION_FORMATS)}")
+    if a.from_npz:
+        given = given_run_options(a)
+        if given:
+            raise ValueError(f"--from {a.from_npz}: {', '.join(given)} cannot be combined with "
+                             "it (a saved run is animated as recorded)")
+        traj, params = load_npz(a.from_npz)
+    try:
+        animation = importlib.import_module("evvt_mj.render.animation")
+    except ImportError as e:
+        print(f"evvt animate: rendering unavailable: {one_line(e)}", file=sys.stderr)
+        return 1
+    if not a.from_npz:
+        s, result = simulate_run(a, "animate")
+        if result is None:
+            return 1
+        traj, params = result.trajectory, s.params
+    bar = Bar("animate: frames", quiet=a.quiet)
+    try:
+        res = animation.animate(traj, a.out, params=params, width=a.width, height=a.height,
+                                fps=a.fps, slowmo=a.slowmo, frame=a.frame, plot=not a.no_plot,
+                                progress=bar)
+    except RuntimeError as e:            # no OpenGL backend, no video writer
+        bar.close()
+        print(f"evvt animate: {one_line(e)}", file=sys.stderr)
+        return 1
+    finally:
+        bar.close()                      # idempotent
+    print(f"wrote {res.path}: {res.frames} frames, {res.render_ms_per_frame:.1f} ms per frame "
+          f"(render), {res.total_s:.1f} s in total")
+    return 0

@@ -1,0 +1,57 @@
+# evvt_mj.cli.reproduce: `evvt reproduce sim-study | bench | all`, the paper's studies.
+"""``evvt reproduce STUDY --out DIR``: :mod:`evvt_mj.studies` into a folder, with a
+progress bar on a terminal and progress lines otherwise."""
+from __future__ import annotations
+
+__all__ = ["STUDIES", "add_parser", "run"]
+
+STUDIES = ("sim-study", "bench", "all")
+
+
+def add_parser(add) -> None:
+    r = add("reproduce", "the paper's studies into a folder: sim-study, bench or all")
+    r.add_argument("study", choices=STUDIES,
+                   help="sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench: Sec. 5-7 (Table 5 "
+                        "identification, (56)-(60), Table 6, Sec. 7.4) on the bench preset; "
+                        "all: both (into DIR/sim-study, DIR/bench), an animation "
+                        "(DIR/animation.mp4, skipped with a note if nothing renders) and "
+                        "DIR/index.md linking them")
+    r.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    r.add_argument("--plant", choices=("mujoco", "analytic"),
+                   help="sim-study only: MuJoCo model or the analytic twin (default mujoco)")
+    r.add_argument("--quiet", action="store_true",
+                   help="no progress (a bar on a terminal, progress lines otherwise)")
+    r.set_defaults(func=run)
+
+
+def run(a) -> int:
+    from ..progress import LogBar
+    if a.plant is not None and a.study != "sim-study":
+        raise ValueError(f"--plant {a.plant}: only for sim-study (the {a.study} study chooses "
+                         "its plants itself)")
+    if a.study not in STUDIES:
+        raise ValueError(f"study = {a.study!r}: must be one of {list(STUDIES)}")
+    with LogBar(f"reproduce {a.study}", quiet=a.quiet) as log:
+        if a.study == "sim-study":
+            from ..studies.simstudy import reproduce
+            res = reproduce(a.out, plant=a.plant or "mujoco", log=log)
+        elif a.study == "bench":
+            from ..studies.benchreport import reproduce
+            res = reproduce(a.out, log=log)
+        else:
+            from ..studies.reproduce_all import reproduce_all
+
+            def frames(done, total):
+                log.bar.update(done, total, note="animation frames")
+            res = reproduce_all(a.out, log=log, progress=frames)
+    if a.study in ("sim-study", "all"):
+        r = (res["sim_study"] if a.study == "all" else res)["rms_difference_deg"]
+        print(f"RMS difference to the paper: Table 2 {r['table2']:.2f} deg, Table 3 {r['table3']:.2f} deg")
+    if a.study in ("bench", "all"):
+        for name, value in (res["bench"] if a.study == "all" else res)["summary"].items():
+            print(f"{name}: {value:.6g}" if isinstance(value, float) else f"{name}: {value}")
+    if a.study == "all":
+        an = res["animation"]
+        print(f"animation: {an['path']}" if an.get("path") else f"animation: skipped ({an['skipped']})")
+        print(f"wrote {res['index']}")
+    return 0
