@@ -221,7 +221,17 @@ def home_state(p: EVVTParams, phase_deg: float, rpm: float):
 
 
 def _set_home(spec, p):
+    """The ``home`` keyframe (held at the default engine speed, mid-range phase) and
+    qpos0 at the same angles, so the model opened on its own starts clear of the stops.
+
+    Each hinge's ``ref`` is its home angle and its body frame is turned about z by the
+    same angle: MuJoCo rotates a body by qpos - ref from its frame, so a joint value
+    means the same pose as with ref 0, and the mesh equalities (pinned at qpos0) hold
+    with the same zero offset as :func:`home_state`."""
     qpos, qvel = home_state(p, p.gears.phasing_range_deg / 2, p.engine.rpm)
+    for name, q in qpos.items():
+        spec.joint(name).ref = q
+        spec.body(name).quat = [math.cos(q / 2), 0.0, 0.0, math.sin(q / 2)]
     order = [j.name for j in spec.joints]   # spec order = compiled order (tree order)
     spec.add_key(name="home", qpos=[qpos[n] for n in order], qvel=[qvel[n] for n in order])
 

@@ -17,6 +17,8 @@
     sun      bolted to the camshaft; carries the cam torque (applied by evvt_mj's
              passive callback, eq. 8).
 
+  The initial configuration (qpos0) is the "home" keyframe: mid-range phase, 22.5 crank
+  deg, every mesh at zero offset.
   This file is loadable on its own (python -m mujoco.viewer --mjcf models/evvt.xml):
   without evvt_mj's callbacks the governor (35) and the cam load are inactive and the
   motor's "vel" and "ff" inputs act as a plain torque-space velocity servo.
@@ -82,27 +84,27 @@
 
     <!-- Carrier = EVVT motor shaft; armature = motor rotor inertia (Sec. 4 of SPEC.md:
          (33)-(34) imply J = Jc + Jgears = 0.12 kg m^2, far above a real EVVT's). -->
-    <body name="carrier" childclass="carrier">
-      <joint name="carrier" armature="0.119442" damping="0.04602"/>
+    <body name="carrier" childclass="carrier" quat="0.999464587 0 0 0.0327190828">
+      <joint name="carrier" ref="0.0654498469" armature="0.119442" damping="0.04602"/>
       <inertial pos="0 0 0" mass="0.1998" diaginertia="1.01e-4 1.01e-4 2.02e-4"/>
       <geom name="carrier_plate" size="0.045 0.002" pos="0 0 -0.006"/>
       <!-- Planets at the pitch-circle distance a = rs + rp = 33.75 mm, 120 deg apart:
            (ns + nr) / N = 90 / 3 is an integer (equal spacing). -->
-      <body name="planet_0" pos="0.03375 0 0" childclass="planet">
+      <body name="planet_0" pos="0.03375 0 0" quat="0.991444861 0 0 -0.130526192" childclass="planet">
         <!-- Pin damping: oil film of the planet pin journal (Petroff, evvt_mj.oil). -->
-        <joint name="planet_0" damping="2.66e-5"/>
+        <joint name="planet_0" ref="-0.261799388" damping="2.66e-5"/>
         <inertial pos="0 0 0" mass="0.02497" diaginertia="9.2e-7 9.2e-7 1.58e-6"/>
         <geom name="planet_0_disc" size="0.01125 0.004"/>
         <geom name="planet_0_marker" class="marker" size="0.0015 0.003 0.0045" pos="0 0.0085 0"/>
       </body>
-      <body name="planet_1" pos="-0.016875 0.029228 0" childclass="planet">
-        <joint name="planet_1" damping="2.66e-5"/>
+      <body name="planet_1" pos="-0.016875 0.029228 0" quat="0.991444861 0 0 -0.130526192" childclass="planet">
+        <joint name="planet_1" ref="-0.261799388" damping="2.66e-5"/>
         <inertial pos="0 0 0" mass="0.02497" diaginertia="9.2e-7 9.2e-7 1.58e-6"/>
         <geom name="planet_1_disc" size="0.01125 0.004"/>
         <geom name="planet_1_marker" class="marker" size="0.0015 0.003 0.0045" pos="0 0.0085 0"/>
       </body>
-      <body name="planet_2" pos="-0.016875 -0.029228 0" childclass="planet">
-        <joint name="planet_2" damping="2.66e-5"/>
+      <body name="planet_2" pos="-0.016875 -0.029228 0" quat="0.991444861 0 0 -0.130526192" childclass="planet">
+        <joint name="planet_2" ref="-0.261799388" damping="2.66e-5"/>
         <inertial pos="0 0 0" mass="0.02497" diaginertia="9.2e-7 9.2e-7 1.58e-6"/>
         <geom name="planet_2_disc" size="0.01125 0.004"/>
         <geom name="planet_2_marker" class="marker" size="0.0015 0.003 0.0045" pos="0 0.0085 0"/>
@@ -110,8 +112,8 @@
     </body>
 
     <!-- Sun gear, 30 teeth, pitch radius rs = 22.5 mm, on the camshaft. -->
-    <body name="sun" childclass="sun">
-      <joint name="sun"/>
+    <body name="sun" childclass="sun" quat="0.995184727 0 0 0.0980171403">
+      <joint name="sun" ref="0.196349541"/>
       <inertial pos="0 0 0" mass="0.09988" diaginertia="1.32e-5 1.32e-5 2.528e-5"/>
       <geom name="sun_disc" size="0.0225 0.004"/>
       <geom name="sun_marker" class="marker" size="0.0015 0.003 0.0045" pos="0 0.019 0"/>
@@ -199,11 +201,14 @@
   </sensor>
 
   <keyframe>
-    <!-- Held at 1500 rpm crank (ring 78.54 rad/s), mid-range phase 22.5 crank deg:
+    <!-- qpos0 is this keyframe's qpos: each hinge's ref is its home angle and its body
+         frame is turned by the same angle (MuJoCo turns a body by qpos - ref), so the
+         file opened on its own starts at mid-range phase, clear of the end stops.
+         Held at 1500 rpm crank (ring 78.54 rad/s), mid-range phase 22.5 crank deg:
          sun - ring = 0.19635 cam rad = k (carrier - ring), planets -(nr/np) carrier.
          ctrl: ring speed; motor vel = (6/6.02) x 78.54; motor ff = (K/R) x 1.8157 V, the
          governor's hold voltage against the 1 N m mean cam friction. -->
-    <key name="home" qpos="0 0.06545 -0.2618 -0.2618 -0.2618 0.19635"
+    <key name="home" qpos="0 0.0654498469 -0.261799388 -0.261799388 -0.261799388 0.196349541"
          qvel="78.5398 78.5398 0 0 0 78.5398" ctrl="78.5398 78.2789 49.02"/>
   </keyframe>
 </mujoco>

@@ -5,7 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj.model import build_model, export_model, model_path
+from evvt_mj.model import build_model, build_spec, export_model, model_path
 from evvt_mj.presets import paper
 
 
@@ -33,10 +33,41 @@ def test_builder_matches_the_xml_for_the_paper_preset():
     for attr in ("nbody", "njnt", "neq", "ntendon", "nu", "nsensor"):
         assert getattr(a, attr) == getattr(b, attr), attr
     for attr in ("body_mass", "dof_armature", "dof_damping", "tendon_damping", "eq_solref",
-                 "actuator_gainprm", "body_pos", "wrap_prm"):
+                 "actuator_gainprm", "body_pos", "body_quat", "qpos0", "key_qpos",
+                 "wrap_prm"):
         np.testing.assert_allclose(getattr(a, attr), getattr(b, attr), rtol=5e-3, atol=1e-8,
                                    err_msg=attr)
     assert a.opt.timestep == b.opt.timestep
+
+
+@pytest.mark.parametrize("kw", [dict(), dict(gears__sun_teeth=24, gears__ring_teeth=72,
+                                             gears__planet_teeth=24),
+                                dict(gears__n_planets=1), dict(gears__n_planets=5)])
+def test_initial_configuration_is_home_clear_of_the_stops(kw):
+    """qpos0 = the home keyframe at mid-range phase, with every mesh at zero offset; the
+    joint refs and turned body frames leave the pose of a joint value unchanged."""
+    p = paper(**kw)
+    m = build_model(p, teeth=False)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(m.qpos0, m.key_qpos[0], atol=1e-12)
+    assert 2 * math.degrees(d.sensor("phase").data[0]) == pytest.approx(
+        p.gears.phasing_range_deg / 2, abs=1e-9)
+    np.testing.assert_allclose(d.ten_length[[m.tendon(f"mesh_sun_planet_{i}").id
+                                             for i in range(p.gears.n_planets)]], 0, atol=1e-12)
+    # the same joint values give the same world poses as a model without refs
+    spec = build_spec(p, teeth=False)
+    for j in spec.joints:
+        j.ref = 0.0
+        spec.body(j.name).quat = [1.0, 0.0, 0.0, 0.0]
+    plain = spec.compile()
+    dp = mujoco.MjData(plain)
+    q = np.random.default_rng(1).uniform(-3, 3, m.nq)
+    d.qpos[:], dp.qpos[:] = q, q
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_kinematics(plain, dp)
+    np.testing.assert_allclose(d.xpos, dp.xpos, atol=1e-12)
+    np.testing.assert_allclose(d.xmat, dp.xmat, atol=1e-12)
 
 
 @pytest.mark.parametrize("kw", [dict(), dict(gears__sun_teeth=24, gears__ring_teeth=72,
