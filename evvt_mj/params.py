@@ -16,6 +16,9 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 
+from ._validation import fail as _fail, integer as _integer, nonneg as _nonneg
+from ._validation import positive as _positive, typed as _typed
+
 __all__ = [
     "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
     "OilParams", "SolverParams", "SensorParams", "EVVTParams",
@@ -23,29 +26,6 @@ __all__ = [
 
 STEEL_DENSITY = 7850.0  # kg/m^3
 
-
-def _fail(section: str, name: str, value, rule: str):
-    raise ValueError(f"{section}.{name} = {value!r}: {rule}")
-
-
-def _positive(section, obj, *names):
-    for n in names:
-        v = getattr(obj, n)
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            _fail(section, n, v, "must be a finite number > 0")
-
-
-def _nonneg(section, obj, *names):
-    for n in names:
-        v = getattr(obj, n)
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-            _fail(section, n, v, "must be a finite number >= 0")
-
-
-def _integer(section, obj, name, minimum):
-    v = getattr(obj, name)
-    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-        _fail(section, name, v, f"must be an integer >= {minimum}")
 
 
 @dataclass(frozen=True)
@@ -553,22 +533,6 @@ class EVVTParams:
                 kw[name] = _typed(g, known[name], v)
             groups[g] = _GROUPS[g](**kw)
         return cls(**groups)
-
-
-def _typed(group: str, f, v):
-    """``v`` checked against the annotation of field ``f`` (int -> float for floats)."""
-    t = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
-    if t == "float":
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            _fail(group, f.name, v, "must be a number")
-        return float(v)
-    if t == "int" and (isinstance(v, bool) or not isinstance(v, int)):
-        _fail(group, f.name, v, "must be an integer")
-    if t == "bool" and not isinstance(v, bool):
-        _fail(group, f.name, v, "must be true or false")
-    if t == "str" and not isinstance(v, str):
-        _fail(group, f.name, v, "must be a string")
-    return v
 
 
 _GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
