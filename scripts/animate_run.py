@@ -2,9 +2,8 @@
 MP4), in the ring's frame so the phase is visible as the sun marker's angle."""
 import sys
 
-from evvt_mj import paper
+from evvt_mj import Simulator, paper
 from evvt_mj.render.animation import animate
-from evvt_mj.simulator import Simulator
 
 
 def main(out="out/advance.gif"):

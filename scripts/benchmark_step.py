@@ -10,7 +10,7 @@ import time
 
 import mujoco
 
-from evvt_mj.simulator import Simulator
+from evvt_mj import Simulator
 
 
 def best_of(fn, repeats=5):

@@ -5,9 +5,8 @@ import sys
 from pathlib import Path
 
 from controllers import paper_occ_ff
+from evvt_mj import run_closed_loop, transition
 from evvt_mj.render import figures
-from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.references import transition
 
 
 def main(out="out/closed_loop.png"):

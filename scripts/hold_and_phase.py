@@ -3,8 +3,7 @@ faster than the ring for one second; print the phase and save the trajectory."""
 import sys
 from pathlib import Path
 
-from evvt_mj import paper
-from evvt_mj.simulator import Simulator
+from evvt_mj import Simulator, paper
 
 
 def main(out="out/hold_and_phase.csv"):

@@ -6,9 +6,8 @@ import sys
 import numpy as np
 
 from controllers import DEG_S_PER_BENCH_UNIT
-from evvt_mj import analytic
+from evvt_mj import analytic, bench
 from evvt_mj.ident.experiment import identify_experiment, run_experiment
-from evvt_mj.presets import bench
 
 
 def main(prbs_order="11", rpm="1500"):

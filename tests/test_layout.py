@@ -2,7 +2,8 @@
 imported at run time:
 
 * the core library (``evvt_mj`` outside its subpackages) imports none of
-  ``evvt_mj.ident``, ``evvt_mj.render``, ``evvt_mj.studies``, ``evvt_mj.cli``;
+  ``evvt_mj.ident``, ``evvt_mj.render``, ``evvt_mj.studies``, ``evvt_mj.cli``, nor
+  ``controllers`` (the closed loop takes any object with the controller interface);
 * ``evvt_mj.ident`` imports none of render, studies, cli;
 * ``evvt_mj.render`` imports neither studies nor cli;
 * ``evvt_mj.studies`` does not import the cli;
@@ -23,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("evvt_mj", "controllers")
 #: layer -> layers (or top-level packages) it must not import
 FORBIDDEN = {
-    "core": {"ident", "render", "studies", "cli"},
+    "core": {"ident", "render", "studies", "cli", "controllers"},
     "ident": {"render", "studies", "cli"},
     "render": {"studies", "cli"},
     "studies": {"cli"},
@@ -168,6 +169,8 @@ def _tree(tmp_path, files: dict[str, str]) -> Path:
 
 
 @pytest.mark.parametrize("files, expected", [
+    ({"evvt_mj/closedloop.py": "def f():\n    import controllers\n"},
+     "evvt_mj.closedloop (core) imports controllers (controllers)"),
     ({"evvt_mj/model.py": "from .studies import simstudy\n",
       "evvt_mj/studies/__init__.py": "", "evvt_mj/studies/simstudy.py": ""},
      "evvt_mj.model (core) imports evvt_mj.studies.simstudy (studies)"),
