@@ -9,10 +9,10 @@ import scipy.linalg as sla
 from hypothesis import given, settings, strategies as st
 
 from evvt_mj.ident.prbs import inverse_prbs, m_sequence
-from evvt_mj.ident.qmarkov import (balanced_truncation, covariance_parameters, identify,
-                             indirect_closed_loop, markov_from_data, markov_from_periodic,
-                             markov_parameters, output_covariance, qmarkov_cover,
-                             select_order)
+from evvt_mj.ident import (balanced_truncation, covariance_parameters, identify,
+                           indirect_closed_loop, markov_from_data, markov_from_periodic,
+                           markov_parameters, output_covariance, qmarkov_cover,
+                           select_order)
 
 DT = 0.005                                   # the paper's 5 ms input sample
 

@@ -1,4 +1,4 @@
-# evvt_mj.ident.qmarkov: q-Markov COVER identification, eqs. (43)-(44), (53)-(54), Table 5.
+# evvt_mj.ident.cover: q-Markov COVER identification, eqs. (43)-(44), (53)-(54), Table 5.
 """Identification of discrete-time linear models by q-Markov COVER (Sec. 6, Table 5).
 
 Pipeline (all discrete time, sample period ``dt`` [s], the fast input grid):
