@@ -39,7 +39,8 @@ import numpy as np
 from ..closedloop import run_closed_loop
 from ..params import EVVTParams
 from .prbs import inverse_prbs
-from .cover import identify, indirect_closed_loop
+from .cover import identify
+from .reduction import indirect_closed_loop
 from ..references import Samples, crank_rate_deg_s
 
 __all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
