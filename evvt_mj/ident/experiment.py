@@ -13,7 +13,7 @@ real-time controller is not synchronised with the camshaft either).
 Identification (:func:`identify_experiment`):
 
 1. the fast-rate Markov parameters of the closed loop H (reference -> measured phase)
-   by least squares on the slow output samples (``evvt_mj.ident.qmarkov``, the project's
+   by least squares on the slow output samples (``evvt_mj.ident.markov``, the project's
    treatment of the multirate case); Table 5's 100 Markov parameters are read at the
    output rate, i.e. 3 s (1000 rpm) or 2 s (1500 rpm) of impulse response, 600 or 400
    parameters on the 5 ms grid;
@@ -39,8 +39,9 @@ import numpy as np
 from ..closedloop import run_closed_loop
 from ..params import EVVTParams
 from .prbs import inverse_prbs
-from .qmarkov import identify, indirect_closed_loop
 from ..lti import d2c_tustin, describe_tf
+from .cover import identify
+from .reduction import indirect_closed_loop
 from ..references import Samples, crank_rate_deg_s
 
 __all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
