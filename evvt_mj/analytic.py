@@ -89,7 +89,7 @@ def governor(p: EVVTParams) -> ct.TransferFunction:
 
 def governor_loop(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> carrier speed with the governor closed, T(s) [-]
-    (SPEC.md Sec. 4: (1350 s^2 + 22522.5 s + 2250) / (s^3 + 1455 s^2 + ...))."""
+    (Sec. 3.2, from (33) and (35): (1350 s^2 + 22522.5 s + 2250) / (s^3 + 1455 s^2 + ...))."""
     return _normal(ct.feedback(governor(p) * Ge(p), 1))
 
 

@@ -301,7 +301,7 @@ class CamLoadParams:
 
 @dataclass(frozen=True)
 class OilParams:
-    """Engine oil in the gear set (SPEC.md Sec. 7.4; ``evvt_mj.oil``).
+    """Engine oil in the gear set (Sec. 7.4; ``evvt_mj.oil``).
 
     The viscosity follows from grade and temperature (ASTM D341); each oil film is a
     journal bearing whose Petroff damping b = 2 pi mu r^3 L / c acts on the relative

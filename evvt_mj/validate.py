@@ -1,4 +1,4 @@
-# evvt_mj.validate: physics-vs-analytic checks of the MuJoCo model (one per equation).
+# evvt_mj.validate: physics-vs-analytic checks of the MuJoCo model, each naming its equation.
 """The checks behind ``evvt validate`` and the test suite (both call these functions).
 
 Each check returns :class:`Row` objects: quantity, analytic value, MuJoCo value, error,
@@ -253,7 +253,7 @@ def check_reflected_inertia(tol=0.005) -> list[Row]:
     return rows
 
 
-# -- eqs. (8)-(14): tooth forces ----------------------------------------------------------------
+# -- eqs. (8), (10), (13)-(14): tooth forces ----------------------------------------------------------------
 def check_tooth_forces(duration=0.3, tol=0.01) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and

@@ -1,14 +1,14 @@
 <!--
   Electric variable valve timing (EVVT) actuator: a planetary gear set after
   Ren & Zhu, "Modeling and Control of an Electric Variable Valve Timing System",
-  ASME JDSMC 136(2):021015, 2014 (SPEC.md gives the equations by number).
+  ASME JDSMC 136(2):021015, 2014 (equation numbers below are the paper's).
 
   Nominal configuration: Table 1 teeth (sun 30, ring 60, planet 15), module 1.5 mm,
   three equally spaced planets, steel gears 8 mm wide.  Every length is in metres,
   every angle in radians (cam angle), every inertia in kg m^2.
 
   Shafts (all hinges about z, the gear axis):
-    ring     VVT pulley, belt-driven at half crank speed (eq. 3); its dynamics are
+    ring     VVT pulley, belt-driven at half crank speed (Sec. 2.1); its dynamics are
              ignored as in the paper: a stiff velocity servo plus the crank train's
              inertia hold it at the commanded speed.
     carrier  EVVT motor shaft (motor shaft = carrier, Sec. 2.1); the rotor inertia is
@@ -82,7 +82,7 @@
       <geom name="ring_marker" class="marker" size="0.003 0.0015 0.0045" pos="0 0.049 0"/>
     </body>
 
-    <!-- Carrier = EVVT motor shaft; armature = motor rotor inertia (Sec. 4 of SPEC.md:
+    <!-- Carrier = EVVT motor shaft; armature = motor rotor inertia (Sec. 3.2:
          (33)-(34) imply J = Jc + Jgears = 0.12 kg m^2, far above a real EVVT's). -->
     <body name="carrier" childclass="carrier" quat="0.999464587 0 0 0.0327190828">
       <joint name="carrier" ref="0.0654498469" armature="0.119442" damping="0.04602"/>

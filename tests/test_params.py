@@ -45,7 +45,7 @@ def test_replace_names_unknown_fields():
 
 
 def test_paper_preset_implied_values():
-    """SPEC.md Sec. 4: J = 0.12 kg m^2, B + Ks Km / Rm = 0.6 N m s/rad, Ks/Rm = 27."""
+    """Sec. 3.2, (33)-(34): J = 0.12 kg m^2, B + Ks Km / Rm = 0.6 N m s/rad, Ks/Rm = 27."""
     p = paper()
     K, R = p.motor.torque_constant, p.motor.resistance
     assert analytic.total_inertia(p) == pytest.approx(0.12, rel=1e-12)

@@ -1,5 +1,5 @@
 # evvt_mj.studies.benchdata: the paper's bench numbers (Sec. 5-7, Tables 5-6, eqs. (56)-(60)).
-"""The bench's published numbers, restated once (SPEC.md Sec. 7).
+"""The bench's published numbers, restated once (Sec. 5-7).
 
 The fit of the bench preset, the tests and the bench report all read them from here.
 Units are the paper's: crank degrees for phase, rpm for engine speed, and the bench's

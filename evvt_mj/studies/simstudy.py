@@ -5,7 +5,7 @@ with feedforward) at 1500 and 2000 rpm with 4 cam-phase samples per cycle, and a
 2000 rpm with 8 and 16 (Table 3); error = phase - reference at the end of each engine
 cycle after the transition starts.
 
-The paper leaves some of its simulation unstated (SPEC.md sec. 6).  A :class:`Reading`
+The paper leaves some of its simulation unstated (Sec. 4).  A :class:`Reading`
 fixes those choices; :data:`DEFAULT` is the best-supported one (see :data:`READINGS` and
 the report's "Which reading" section for the evidence), :data:`AS_PRINTED` takes every
 printed value literally.
