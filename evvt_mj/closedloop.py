@@ -17,6 +17,12 @@ Besides the per-period samples the loop records the true phase exactly at the en
 every engine cycle after the reference starts (the plant is advanced to that instant):
 ``cycle_end_error_deg`` = phase - reference there, the sign of Tables 2-3 (positive =
 the phase lags a retard).
+
+A run that goes wrong raises :class:`evvt_mj.health.SimulationError` (the plants' guards,
+and a controller command that is not finite or beyond
+:data:`evvt_mj.health.COMMAND_LIMIT_DEG_S`); a run that completes carries its health
+(:attr:`ClosedLoopRun.health`: time at the end stops and the voltage limit, peak current,
+mesh violation, the reference's extent).
 """
 from __future__ import annotations
 
@@ -25,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .health import SimulationError, check_command
 from .params import EVVTParams
 from .presets import paper
 from .plants import make_plant
@@ -32,7 +39,7 @@ from .references import CYCLE_DEG, Reference, crank_rate_deg_s
 from .sensor import CamSensor
 from .trajectory import COLUMNS, Trajectory
 
-__all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant", "check_diverged"]
+__all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant"]
 
 
 def control_instant(controller, reference, plant, sensor, measured_deg: float, rpm: float,
@@ -49,18 +56,15 @@ def control_instant(controller, reference, plant, sensor, measured_deg: float, r
         if events is not None:
             events.append((te, ph, measured_deg))
     r = float(reference(plant.crank_deg(), rpm))
-    u = float(controller.update(r, measured_deg, plant.ring_speed_deg_s()))
-    if not math.isfinite(u):
-        raise FloatingPointError(f"controller returned {u!r} at t = {plant.time:.6g} s")
+    u = controller.update(r, measured_deg, plant.ring_speed_deg_s())
+    try:
+        u = check_command("the controller's command", u)
+    except ValueError as e:
+        raise SimulationError("controller fault", plant.time, {"phase_deg": plant.phase_deg(),
+                              "reference_deg": r, "measured_deg": measured_deg},
+                              detail=str(e)) from None
     plant.set_command(u)
     return measured_deg, r, u
-
-
-def check_diverged(plant) -> None:
-    """FloatingPointError if the phase has run away (|phase| > 1e4 crank deg)."""
-    if abs(plant.phase_deg()) > 1e4:
-        raise FloatingPointError(f"the loop diverged: phase {plant.phase_deg():.3g} deg "
-                                 f"at t = {plant.time:.4g} s (unstable controller?)")
 
 
 @dataclass
@@ -79,7 +83,9 @@ class ClosedLoopRun:
         At the end of each engine cycle after the reference starts: time [s],
         reference [crank deg], phase [crank deg], error = phase - reference [crank deg].
     meta : dict
-        Plant, rpm, controller and reference descriptions, parameters.
+        Plant, rpm, controller and reference descriptions, parameters, ``health``
+        (:meth:`evvt_mj.health.Health.summary`) and ``reference_range_deg`` (the least
+        and largest reference of the run [crank deg]).
     """
 
     trajectory: Trajectory
@@ -90,6 +96,18 @@ class ClosedLoopRun:
     @property
     def cycle_end_error_deg(self) -> np.ndarray:
         return self.cycle_ends[:, 3]
+
+    @property
+    def health(self) -> dict:
+        """The run's health summary (:meth:`evvt_mj.health.Health.summary`)."""
+        return self.meta["health"]
+
+    def health_warnings(self) -> list[str]:
+        """One-line warnings (:func:`evvt_mj.health.health_warnings`): time at an end stop
+        or at the voltage limit, a reference outside the phasing range."""
+        from .health import health_warnings
+        return health_warnings(self.meta["health"], tuple(self.meta["reference_range_deg"]),
+                               self.meta["params"]["gears"]["phasing_range_deg"])
 
     def to_dict(self) -> dict:
         """Plain-JSON form (lists), the keys of ``evvt simulate --json``."""
@@ -134,6 +152,12 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
         Run length [s]; default to the end of ``cycles`` cycles after the start.
     initial_phase_deg : float, optional
         Held phase at the start [crank deg]; default the reference's initial value.
+
+    Raises
+    ------
+    SimulationError
+        The plant's guards (MuJoCo warnings, time, end stops, ring speed; for the
+        analytic twin a phase far outside the range) or a faulty controller command.
     """
     p = paper() if params is None else params
     if not 0.0 < rpm <= 20000:
@@ -173,13 +197,15 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
                 ends.append((te, ref_e, pl.phase_deg(), pl.phase_deg() - ref_e))
                 je += 1
             pl.advance_to(t_next)
-            check_diverged(pl)
     # events after the last controller instant (up to the end) are still recorded
     for te, ph in pl.sensor_events():
         events.append((te, ph, sensor.measure(ph)))
+    refs = rows["reference_deg"][np.isfinite(rows["reference_deg"])]
     meta = {"plant": plant, "rpm": float(rpm), "period_s": period,
             "reference": reference.describe(), "controller": _describe(controller),
-            "initial_phase_deg": phase0, "params": p.as_dict()}
+            "initial_phase_deg": phase0, "params": p.as_dict(),
+            "health": pl.health.summary(),
+            "reference_range_deg": [float(refs.min()), float(refs.max())] if len(refs) else [phase0, phase0]}
     return ClosedLoopRun(Trajectory(rows, meta=meta), np.array(events, dtype=float).reshape(-1, 3),
                          np.array(ends, dtype=float).reshape(-1, 4), meta)
 

@@ -25,6 +25,7 @@ import scipy.linalg
 
 from .analytic import mechanical_damping, total_inertia
 from .camtorque import cam_torque
+from .health import SimulationError
 from .params import EVVTParams
 from .references import CYCLE_DEG, crank_rate_deg_s
 
@@ -107,6 +108,7 @@ def governor_hold_state(p: EVVTParams, phase_deg: float, rpm: float, n: int = 72
     period = CYCLE_DEG / crank_rate_deg_s(rpm)
     x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
     if not np.all(np.isfinite(x)):
-        raise FloatingPointError("governor_hold_state: no periodic orbit (unstable governor?)")
+        raise SimulationError("governor_hold_state: no periodic orbit of the governor (35) loop", 0.0,
+                              detail="unstable governor?")
     return {"delta_rad_s": float(x[0]), "integral_rad": float(x[1]), "filter_rad_s": float(x[2])}
 

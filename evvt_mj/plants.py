@@ -14,6 +14,12 @@
   sub-steps of ``substep_s``; the cam torque of Fig. 5 is evaluated at each sub-step's
   start (camshaft angle = crank + phase) and held; slot events by
   :func:`evvt_mj.sensor.crossings` within each sub-step.
+
+Each plant has ``health`` (:class:`evvt_mj.health.Health`) and raises
+:class:`evvt_mj.health.SimulationError` when its run can no longer be trusted: the
+MuJoCo plant through the simulator's guards; the analytic twin, which has no end stops
+and no voltage limit, when its state is not finite or its phase leaves the phasing range
+by more than a whole range (the actuator cannot be there: the loop is unstable).
 """
 from __future__ import annotations
 
@@ -25,6 +31,7 @@ import scipy.linalg
 
 from .analytic import phase_plant_ss
 from .camtorque import cam_torque
+from .health import Health, SimulationError, check_command
 from .hold import cam_ripple, periodic_orbit
 from .params import EVVTParams
 from .presets import paper
@@ -66,6 +73,10 @@ class MujocoPlant:
 
     def running(self):
         return self.sim.installed()
+
+    @property
+    def health(self) -> Health:
+        return self.sim.health
 
     def phase_deg(self) -> float:
         return self.sim.phase_deg()
@@ -140,13 +151,14 @@ class AnalyticPlant:
         self._slot0 = self._phase0 + self.params.sensor.offset_deg
         self._events = []
         self._tcam = self._cam_dev()
+        self.health = Health(self.params.gears.phasing_range_deg, None)
 
     @property
     def time(self) -> float:
         return self._t
 
     def set_command(self, command_deg_s: float) -> None:
-        self._u = float(command_deg_s)
+        self._u = check_command("command_deg_s", command_deg_s)
 
     def _cam_dev(self):
         cam = self.params.cam
@@ -155,7 +167,11 @@ class AnalyticPlant:
         return float(cam_torque(self.crank_deg() + self.phase_deg(), cam)) - cam.friction_torque
 
     def advance_to(self, t_s: float) -> None:
-        """Integrate to ``t_s`` [s] in sub-steps of at most ``substep_s``."""
+        """Integrate to ``t_s`` [s] in sub-steps of at most ``substep_s``.
+
+        Raises SimulationError if the state is not finite or the phase is more than a
+        whole phasing range outside it."""
+        t_start = self._t
         while self._t < t_s - 1e-12:
             h = min(self._h, t_s - self._t)
             Ad, Bd = self._discrete(h)
@@ -167,6 +183,19 @@ class AnalyticPlant:
             ph1 = self.phase_deg()
             for _, a in crossings(cam0, self.crank_deg() + ph1, self._slot0, self._pitch):
                 self._events.append((t0 + a * h, ph0 + a * (ph1 - ph0)))
+        if self._t > t_start:
+            self._check(self._t - t_start)
+
+    def _check(self, dt_s: float) -> None:
+        ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
+        if not np.all(np.isfinite(self._x)):
+            raise SimulationError("the analytic twin's state is not finite", self._t,
+                                  {"phase_deg": ph})
+        if not -rng <= ph <= 2.0 * rng:
+            raise SimulationError("the analytic twin's phase left the phasing range by more "
+                                  "than a whole range (the loop is unstable)", self._t,
+                                  {"phase_deg": ph}, detail=f"range 0 .. {rng:g} crank deg")
+        self.health.add(dt_s, ph)
 
     def running(self):
         return contextlib.nullcontext(self)

@@ -9,6 +9,12 @@ Per physics step nothing runs in Python: the governor (35) is MuJoCo's dcmotor p
 C control callback, the cam torque the C passive callback, the oil damping native joint
 and tendon damping, the ring drive a native velocity servo.  Python acts once per
 control period (``mj_step(m, d, nstep=k)`` between updates).
+
+After every batch of steps the guards of :mod:`evvt_mj.health` run: a MuJoCo warning,
+time that did not advance by the steps taken, a phase past an end stop or a ring that
+lost its speed raises :class:`~evvt_mj.health.SimulationError`; and the run's
+:class:`~evvt_mj.health.Health` (time at the stops and the voltage limit, peak current,
+mesh violation) is accumulated (``Simulator.health``, ``Trajectory.meta["health"]``).
 """
 from __future__ import annotations
 
@@ -21,6 +27,9 @@ import numpy as np
 
 from .camtorque import c_arguments, cam_torque
 from .governor import hold_integral, motor_controller
+from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
+                     check_command, mujoco_warning_count, mujoco_warnings_since,
+                     route_mujoco_warnings)
 from .hold import governor_hold_state
 from .model import ModelIndex, build_model, home_state
 from .native import Installed
@@ -34,6 +43,11 @@ __all__ = ["Simulator", "rpm_to_ring_speed"]
 UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
 UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
 EVENT_RING = 64
+#: Every MuJoCo warning: after any of them the state is no longer trusted.
+MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
+                        for n in sorted(dir(mujoco.mjtWarning)) if n.startswith("mjWARN_"))
+
+route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
@@ -69,6 +83,12 @@ class Simulator:
         self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
                       for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
                                 "motor_torque")}
+        self._mesh_tendons = np.array([int(m.eq_obj1id[e]) for pair in self.idx.mesh_eq
+                                       for e in pair], dtype=int)
+        # the ring servo's time constant [s]: after a speed change, its error decays so
+        self._ring_tau = float(m.dof_armature[m.jnt_dofadr[m.joint("ring").id]]) / p.engine.ring_servo_gain
+        self._ring_settled_at = 0.0
+        self.health = Health(p.gears.phasing_range_deg, p.motor.voltage_limit)
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
@@ -135,6 +155,8 @@ class Simulator:
         ud[UD_SLOT0] = phase + p.sensor.offset_deg
         self._events_read = 0
         self.reference_deg = math.nan
+        self._ring_settled_at = 0.0
+        self.health = Health(p.gears.phasing_range_deg, p.motor.voltage_limit)
         self.forward()
 
     def forward(self) -> None:
@@ -155,16 +177,25 @@ class Simulator:
 
     # -- inputs ------------------------------------------------------------------
     def set_command(self, command_deg_s: float) -> None:
-        """Carrier speed command [deg/s] for the governor (35) (held until changed)."""
+        """Carrier speed command [deg/s] for the governor (35) (held until changed).
+
+        Raises ValueError if it is not finite or beyond
+        :data:`evvt_mj.health.COMMAND_LIMIT_DEG_S` (1e6 deg/s)."""
         if not self.params.governor.enabled:
             raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
-        self.data.userdata[UD_CMD] = math.radians(command_deg_s)
+        u = check_command("command_deg_s", command_deg_s)
+        self.data.userdata[UD_CMD] = math.radians(u)
 
     def set_voltage(self, volts: float) -> None:
-        """Motor terminal voltage [V] (only with the governor off; clamped to the limit)."""
+        """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
+
+        Raises ValueError if it is not finite."""
         if self.params.governor.enabled:
             raise RuntimeError("governor.enabled is True: command the speed with set_command()")
-        self.data.ctrl[self.idx.motor_ctrl] = volts
+        v = float(volts)
+        if not math.isfinite(v):
+            raise ValueError(f"volts = {volts!r}: must be a finite number")
+        self.data.ctrl[self.idx.motor_ctrl] = v
 
     def set_engine_speed(self, rpm: float) -> None:
         """Engine speed [rpm]: the ring is driven at half this speed."""
@@ -172,6 +203,7 @@ class Simulator:
             raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
         self._rpm = float(rpm)
         self.data.ctrl[self.idx.ring_ctrl] = rpm_to_ring_speed(rpm)
+        self._ring_settled_at = self.data.time + 10.0 * self._ring_tau
 
     def set_cam_torque_extra(self, torque_nm: float) -> None:
         """A constant extra torque [N m] loading the sun (test input for Gm, eq. (20));
@@ -181,13 +213,71 @@ class Simulator:
     # -- stepping ---------------------------------------------------------------
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
-        quantities (one mj_forward)."""
+        quantities (one mj_forward) and run the guards (:meth:`check`).
+
+        Raises
+        ------
+        SimulationError
+            The run can no longer be trusted (see :mod:`evvt_mj.health`).
+        """
         if nstep < 0:
             raise ValueError(f"nstep = {nstep!r}: must be >= 0")
         with self.installed():
+            t0, mark = float(self.data.time), mujoco_warning_count()
             if nstep:
                 mujoco.mj_step(self.model, self.data, nstep=int(nstep))
             mujoco.mj_forward(self.model, self.data)
+            if nstep:
+                self.check(t0, int(nstep), mark)
+
+    def state(self) -> dict:
+        """The state in a few numbers (for error messages): phase [crank deg], ring,
+        carrier and sun speeds [rad/s], motor voltage [V] and current [A]."""
+        return {"phase_deg": self.phase_deg(), "ring_rad_s": self.ring_speed(),
+                "carrier_rad_s": self.carrier_speed(), "sun_rad_s": self.sun_speed(),
+                "motor_v": self.motor_voltage(), "motor_a": self.motor_current()}
+
+    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
+        """The guards after ``nstep`` steps from time ``t0`` [s], and the health account
+        (``warnings_before``: :func:`evvt_mj.health.mujoco_warning_count` before the
+        steps, to quote MuJoCo's messages).
+
+        SimulationError when MuJoCo has warned (any of :data:`MUJOCO_WARNINGS`; it then
+        zeroed the controls or reset the state), when time is not ``t0 + nstep dt``,
+        when the phase is more than :data:`evvt_mj.health.STOP_BREACH_DEG` past an end
+        stop, or when the ring speed is off its command by more than
+        :data:`evvt_mj.health.RING_SPEED_TOLERANCE` (once the ring servo has settled
+        after a speed change)."""
+        d, dt = self.data, float(self.model.opt.timestep)
+        warned = [name for i, name in MUJOCO_WARNINGS if d.warning[i].number]
+        if warned:
+            said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
+            raise SimulationError(
+                f"MuJoCo warning {', '.join(warned)}", t0, self.state(),
+                when=f"in the {nstep} steps from t = {t0:.6g} s", detail=" / ".join(said) + " (the state below is after MuJoCo's "
+                "reaction: controls zeroed or mjData reset)" if said else
+                "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
+        expected = t0 + nstep * dt
+        if not abs(d.time - expected) <= 0.5 * dt:
+            raise SimulationError("simulated time did not advance by the steps taken", d.time,
+                                  self.state(), detail=f"expected {expected:.9g} s after "
+                                  f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
+        ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
+        if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
+            raise SimulationError("the cam phase passed an end stop", d.time, self.state(),
+                                  detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
+                                  f"(+-{STOP_BREACH_DEG:g} allowed)")
+        wr_cmd = float(d.ctrl[self.idx.ring_ctrl])
+        ring_err = (self.ring_speed() - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
+        if d.time >= self._ring_settled_at and abs(ring_err) > RING_SPEED_TOLERANCE:
+            raise SimulationError("the ring lost its commanded speed", d.time, self.state(),
+                                  detail=f"ring {self.ring_speed():.6g} rad/s against "
+                                  f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
+        mesh = (float(np.max(np.abs(d.ten_length[self._mesh_tendons]
+                                    - self.model.tendon_length0[self._mesh_tendons])))
+                if len(self._mesh_tendons) else 0.0)
+        self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
+                        ring_err if d.time >= self._ring_settled_at else None)
 
     def advance(self, duration_s: float) -> None:
         """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
@@ -207,7 +297,15 @@ class Simulator:
 
         ``command_deg_s`` (governor on) or ``voltage_v`` (governor off) is a constant or
         a function ``f(t_s, sim)``; ``reference_deg`` an optional function of time that
-        is recorded alongside.
+        is recorded alongside.  ``meta["health"]`` of the trajectory is
+        :meth:`evvt_mj.health.Health.summary` since the last :meth:`reset`.
+
+        Raises
+        ------
+        SimulationError
+            From :meth:`check`, after any batch of steps.
+        ValueError
+            A non-finite or out-of-bound command (:meth:`set_command`).
         """
         k = self.steps_in(period_s)
         if k < 1:
@@ -222,11 +320,11 @@ class Simulator:
                     self.set_command(command_deg_s(t, self) if callable(command_deg_s) else command_deg_s)
                 if voltage_v is not None:
                     self.set_voltage(voltage_v(t, self) if callable(voltage_v) else voltage_v)
-                mujoco.mj_step(self.model, self.data, nstep=k)
-                mujoco.mj_forward(self.model, self.data)
+                self.step(k)
                 self._record(cols, i + 1, reference_deg)
         return Trajectory(cols, meta={"params": self.params.as_dict(), "period_s": period_s,
-                                      "timestep_s": self.model.opt.timestep})
+                                      "timestep_s": self.model.opt.timestep,
+                                      "health": self.health.summary()})
 
     def _record(self, cols, i, reference):
         cols["t_s"][i] = self.data.time

@@ -513,3 +513,24 @@ def test_paper_law_on_the_bench_preset_warns(tmp_path, capsys):
                "--json", str(tmp_path / "r.json")])
     assert rc == 0
     assert "designed for the simulation plant (40)" in capsys.readouterr().err
+
+
+def test_simulate_warns_on_stderr_when_the_run_sits_on_a_stop(tmp_path, capsys):
+    js = tmp_path / "s.json"
+    assert main(["simulate", "--reference", "step", "--centre", "30", "--amplitude", "30",
+                 "--duration", "1", "--json", str(js)]) == 0
+    captured = capsys.readouterr()
+    warn = [x for x in captured.err.splitlines() if "warning" in x]
+    assert any("advance end stop" in x for x in warn) and any("phasing range" in x for x in warn)
+    assert "health: at the retard stop" in captured.out
+    assert json.loads(js.read_text())["health"]["at_advance_stop_share"] > 0.5
+
+
+def test_simulate_run_that_fails_is_exit_1_one_line_and_writes_nothing(tmp_path, capsys):
+    pf = tmp_path / "p.toml"
+    pf.write_text("preset = \"paper\"\n[governor]\nki = 1e9\n[motor]\nvoltage_limit = 1e9\n")
+    js = tmp_path / "s.json"
+    assert main(["simulate", "--params", str(pf), "--json", str(js)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("evvt simulate: the run failed: MuJoCo warning")
+    assert "mjWARN_BADQACC" in err[0] and not js.exists()

@@ -31,6 +31,7 @@ commands are in :mod:`evvt_mj.cli._common` and :mod:`evvt_mj.cli._run`.
 """
 from __future__ import annotations
 
+import logging
 import sys
 
 from . import (animate, design_occ, identify, model, params, reproduce, simulate, validate,
@@ -61,6 +62,10 @@ def build_parser() -> Parser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
+    log = logging.getLogger("evvt_mj.mujoco")
+    if not any(isinstance(h, logging.NullHandler) for h in log.handlers):
+        log.addHandler(logging.NullHandler())
     a = build_parser().parse_args(argv)
     try:
         return a.func(a)

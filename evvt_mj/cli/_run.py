@@ -7,11 +7,11 @@ import argparse
 import sys
 from types import SimpleNamespace
 
-from ._common import PARAMS_HELP, params_from_args, positive_float, positive_int
+from ._common import PARAMS_HELP, one_line, params_from_args, positive_float, positive_int
 
 __all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
            "given_run_options", "reference_from_args", "controller_from_args", "run_setup",
-           "simulate_run"]
+           "simulate_run", "health_line"]
 
 REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
 #: Controller presets in bench command units, designed for the bench plant (56).
@@ -149,13 +149,16 @@ def run_setup(a, cmd: str):
 def simulate_run(a, cmd: str):
     """(setup, run) of the run options, or (setup, None) after printing a divergence."""
     from ..closedloop import run_closed_loop
+    from ..health import SimulationError
     s = run_setup(a, cmd)
     try:
         run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
                               duration_s=a.duration)
-    except FloatingPointError as e:
-        print(f"evvt {cmd}: {e}", file=sys.stderr)
+    except (SimulationError, FloatingPointError) as e:
+        print(f"evvt {cmd}: the run failed: {one_line(e)}", file=sys.stderr)
         return s, None
+    for w in run.health_warnings():
+        print(f"evvt {cmd}: warning: {w}", file=sys.stderr)
     extra = {"controller_name": a.controller, "preset": s.preset,
              "samples_per_cycle": s.params.sensor.slots}
     if getattr(a, "params", None):
@@ -163,3 +166,17 @@ def simulate_run(a, cmd: str):
     run.meta.update(extra)                      # the JSON (run.to_dict())
     run.trajectory.meta.update(extra)           # the .npz
     return s, run
+
+
+def health_line(health: dict) -> str:
+    """The run's health (:meth:`evvt_mj.health.Health.summary`) on one line."""
+    def pct(v):
+        return "n/a" if v is None else f"{100 * v:.1f} %"
+    cur = health.get("peak_motor_current_a")
+    mesh = health.get("max_mesh_violation_m")
+    return (f"health: at the retard stop {pct(health['at_retard_stop_share'])}, at the advance "
+            f"stop {pct(health['at_advance_stop_share'])}, at the voltage limit "
+            f"{pct(health['at_voltage_limit_share'])}, peak motor current "
+            f"{'n/a' if cur is None else f'{cur:.4g} A'}, largest mesh violation "
+            f"{'n/a' if mesh is None else f'{mesh:.2g} m'}, ring speed off its command by at "
+            f"most {100 * health['max_ring_speed_error']:.2g} %")

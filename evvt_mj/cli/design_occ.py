@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import sys
 
+from ..health import SimulationError
 from ._common import (PARAMS_HELP, fmt_root, int_range, params_from_args, positive_float,
                       write_json)
 
@@ -66,7 +67,7 @@ def _identified_plant(a):
     try:
         ident, settings = identify_with_progress(p, preset, "mujoco", rpm, 4, None, order,
                                                  a.quiet)
-    except FloatingPointError as e:
+    except (SimulationError, FloatingPointError) as e:
         print(f"evvt design-occ: {e}", file=sys.stderr)
         return None, None
     plant, dropped, d_drop = design_plant(ident.plant, math.pi / SAMPLE_S)

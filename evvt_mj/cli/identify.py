@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import sys
 
+from ..health import SimulationError
 from ._common import (PARAMS_HELP, as_option, fmt_root, int_range, params_from_args,
                       positive_float, positive_int, write_json)
 
@@ -86,7 +87,7 @@ def run(a) -> int:
     try:
         ident, settings = identify_with_progress(p, preset, a.plant, a.rpm, a.order, a.markov,
                                                  a.prbs_order, a.quiet)
-    except FloatingPointError as e:
+    except (SimulationError, FloatingPointError) as e:
         print(f"evvt identify: {e}", file=sys.stderr)
         return 1
     if a.params:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 
-from ._run import run_args, simulate_run
+from ._run import health_line, run_args, simulate_run
 
 __all__ = ["add_parser", "run"]
 
@@ -45,4 +45,5 @@ def run(a) -> int:
         print(f"wrote {figures.phase_tracking({a.controller: result}, title, a.plot, show_measured=True)}")
     errs = ", ".join(f"{e:+.2f}" for e in result.cycle_end_error_deg)
     print(f"cycle-end errors [crank deg, phase - reference]: {errs}")
+    print(health_line(result.health))
     return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import sys
 
+from ..health import SimulationError
 from ._common import positive_float
 from ._run import run_args, run_setup
 
@@ -39,6 +40,6 @@ def run(a) -> int:
         return viewer.view(lambda: viewer.ControlLoop(s.controller, s.reference, s.params, s.rpm,
                                                       teeth=not a.no_teeth),
                            slowmo=a.slowmo, duration_s=a.duration)
-    except FloatingPointError as e:
+    except (SimulationError, FloatingPointError) as e:
         print(f"evvt view: {e}", file=sys.stderr)
         return 1

@@ -101,15 +101,14 @@ class ControlLoop:
 
     def step(self) -> None:
         """One control period: measure, command, advance to the next control instant."""
-        from ..closedloop import check_diverged, control_instant
+        from ..closedloop import control_instant
 
         with self.plant.running():
             self.measured_deg, self.reference_deg, self.command_deg_s = control_instant(
                 self.controller, self.reference, self.plant, self.sensor, self.measured_deg,
                 self.rpm)
             self.k += 1
-            self.plant.advance_to(self.k * self.period_s)
-            check_diverged(self.plant)
+            self.plant.advance_to(self.k * self.period_s)     # guarded by the simulator
 
     def status(self) -> str:
         """One line: time, reference, phase, measurement and command."""
