@@ -79,6 +79,7 @@ class Simulator:
         self.idx = ModelIndex.of(self.model)
         m, p = self.model, self.params
         self._ctl = motor_controller(p)
+        self._dt = float(m.opt.timestep)
         self._clock = int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "time")])
         self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
                       for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
@@ -89,6 +90,10 @@ class Simulator:
         self._ring_tau = float(m.dof_armature[m.jnt_dofadr[m.joint("ring").id]]) / p.engine.ring_servo_gain
         self._ring_settled_at = 0.0
         self.health = Health(p.gears.phasing_range_deg, p.motor.voltage_limit)
+        # views into mjData kept for the guards (stable for the mjData's lifetime; the
+        # warning stats are live views, each d.warning access would build them anew)
+        self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
+        self._length0 = m.tendon_length0[self._mesh_tendons].copy()
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
@@ -248,8 +253,8 @@ class Simulator:
         stop, or when the ring speed is off its command by more than
         :data:`evvt_mj.health.RING_SPEED_TOLERANCE` (once the ring servo has settled
         after a speed change)."""
-        d, dt = self.data, float(self.model.opt.timestep)
-        warned = [name for i, name in MUJOCO_WARNINGS if d.warning[i].number]
+        d, dt = self.data, self._dt
+        warned = [name for w, name in self._warning_views if w.number]
         if warned:
             said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
             raise SimulationError(
@@ -273,9 +278,9 @@ class Simulator:
             raise SimulationError("the ring lost its commanded speed", d.time, self.state(),
                                   detail=f"ring {self.ring_speed():.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
-        mesh = (float(np.max(np.abs(d.ten_length[self._mesh_tendons]
-                                    - self.model.tendon_length0[self._mesh_tendons])))
-                if len(self._mesh_tendons) else 0.0)
+        lengths = d.ten_length
+        mesh = max((abs(lengths[j] - l0) for j, l0 in zip(self._mesh_tendons, self._length0)),
+                   default=0.0)
         self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
                         ring_err if d.time >= self._ring_settled_at else None)
 
@@ -414,13 +419,13 @@ class Simulator:
         voltage clamped (governor off)."""
         p, d = self.params, self.data
         K, R, vmax = p.motor.torque_constant, p.motor.resistance, p.motor.voltage_limit
-        c = d.ctrl[self.idx.motor_ctrl]
+        c = float(d.ctrl[self.idx.motor_ctrl])
         if not p.governor.enabled:
-            return float(np.clip(c, -vmax, vmax))
+            return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
         kdm = self._ctl.controller[2]
-        tau_c = kdm * (c - w) + d.ctrl[self.idx.motor_ctrl + 1]
-        return float(np.clip(R / K * tau_c + K * w, -vmax, vmax))
+        tau_c = kdm * (c - w) + float(d.ctrl[self.idx.motor_ctrl + 1])
+        return min(max(R / K * tau_c + K * w, -vmax), vmax)
 
     def cam_torque(self) -> float:
         """Cam torque load on the sun [N m] at the current state (Fig. 5)."""
