@@ -6,7 +6,7 @@ a file, or any subset of it, on top of a preset.
 
 A file may start with ``preset = "paper"`` or ``"bench"`` (the base for the fields it
 leaves out; default paper).  Values are used as written: unlike ``paper(**overrides)``,
-changed gears or oil in a file do not re-solve the paper preset's motor.  Written by
+changed gears in a file do not re-solve the paper preset's motor.  Written by
 ``evvt params --dump [PATH]``, read by ``--params FILE`` of ``evvt model``, ``simulate``,
 ``identify``, ``design-occ --plant identified``, ``animate`` and ``view``.
 
@@ -135,8 +135,9 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
         "the preset's values, and explicit command-line options override the file.",
         "Any field or table may be deleted: missing ones come from the preset named by "
         "`preset` below (\"paper\" or \"bench\"; default paper).  Values are used as "
-        "written: changing gears or oil here does not re-solve the paper preset's motor "
-        "(evvt_mj.presets.paper() does that for its own overrides).",
+        "written: changing gears here does not re-solve the paper preset's motor "
+        "(evvt_mj.presets.paper() does that for its own gear overrides; oil is applied on "
+        "top in both).",
         "Units: SI unless a name says otherwise (*_deg crank degrees, *_rpm rpm, *_c deg C).",
     ]
     lines = []

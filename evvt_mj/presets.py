@@ -29,7 +29,8 @@ def paper(**overrides) -> EVVTParams:
 
     Gears, motor constants, oil and solver take their defaults; the motor rotor inertia
     and bearing damping are then solved so that, with the gears' reflected inertia and
-    the oil's reflected damping of this parameter set, the carrier sees
+    the reflected damping of the reference oil (the default, 5W-20 at 25 C), the carrier
+    sees
 
     * J = Jc + Jgears = 0.12 kg m^2  (from tau = 0.2 s in (33)-(34)), and
     * B + Ks Km / Rm = 0.6 N m s/rad (from the DC gains 45 and -5 with k = 3),
@@ -39,17 +40,34 @@ def paper(**overrides) -> EVVTParams:
     a real EVVT (rotor inertia about 1000 times, motor resistance about 1/1000 of a
     production unit's) but reproduce (33) and (34) exactly, as required.
 
+    Oil is not part of the paper's model.  Its reflected damping is 2.3 % of B at the
+    reference oil and is counted in the 0.6; oil overrides (``oil__grade``,
+    ``oil__temperature_c``, any ``oil__*``) are applied after the solve, so they act as
+    they do from a parameter file: colder or thicker oil adds damping on top of (33)-(34)
+    (5W-20: +60 % of B at -20 C, -2.2 % at 110 C; SAE 30 at -20 C: +4.1 x B), and (33)-(34)
+    then no longer hold exactly.  The bench preset (:func:`bench`) is the one whose oil
+    drag is calibrated (Sec. 7.4).
+
     Parameters
     ----------
     **overrides
-        ``group__field=value`` applied before the motor is solved (e.g.
-        ``gears__n_planets=1``).
+        ``group__field=value``.  Oil overrides are applied after the motor is solved; all
+        others (e.g. ``gears__n_planets=1``, ``motor__torque_constant``) before it, so
+        (33)-(34) hold for the changed gear set.
 
     Returns
     -------
     EVVTParams
+
+    Raises
+    ------
+    ValueError
+        The overrides leave nothing for the motor: the gears' reflected inertia alone
+        exceeds J = 0.12 kg m^2, or the oil's damping and Ks Km / Rm exceed B = 0.6.
     """
-    p = EVVTParams().replace(**overrides) if overrides else EVVTParams()
+    oil_kw = {k: v for k, v in overrides.items() if k == "oil" or k.startswith("oil__")}
+    solve_kw = {k: v for k, v in overrides.items() if k not in oil_kw}
+    p = EVVTParams().replace(**solve_kw) if solve_kw else EVVTParams()
     k = p.gears.k
     # DC gains: Ge0 = (K/R) / Beff = 45, Gm0 = -k / Beff = -5  ->  Beff = k / 5
     b_total = k / -PAPER_GM_GAIN
@@ -58,14 +76,20 @@ def paper(**overrides) -> EVVTParams:
     K = p.motor.torque_constant
     R = K / k_over_r
     j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]
-    b_fixed = K * K / R + reflected_damping(p)
-    if j_total <= j_fixed or b_total <= b_fixed:
+    b_oil = reflected_damping(p)
+    if j_total <= j_fixed:
         raise ValueError(
-            f"paper preset: motor.torque_constant = {K!r}: the gears and oil already exceed "
-            f"the inertia {j_total} kg m^2 or damping {b_total} N m s/rad implied by (33)-(34)")
+            f"paper preset: gears: the gears' reflected inertia and the carrier plate, "
+            f"{j_fixed:.4g} kg m^2, exceed the J = {j_total:.4g} kg m^2 implied by (33)-(34); "
+            "choose smaller gears (module, face width, density)")
+    if b_total <= K * K / R + b_oil:
+        raise ValueError(
+            f"paper preset: Ks Km / Rm = {K * K / R:.4g} plus the reference oil's damping "
+            f"{b_oil:.4g} N m s/rad exceed the B = {b_total:.4g} N m s/rad implied by (33)-(34)")
     motor = replace(p.motor, resistance=R, rotor_inertia=j_total - j_fixed,
-                    damping=b_total - b_fixed)
-    return dataclasses.replace(p, motor=motor)
+                    damping=b_total - K * K / R - b_oil)
+    p = dataclasses.replace(p, motor=motor)
+    return p.replace(**oil_kw) if oil_kw else p
 
 
 #: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).

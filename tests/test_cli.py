@@ -534,3 +534,17 @@ def test_simulate_run_that_fails_is_exit_1_one_line_and_writes_nothing(tmp_path,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("evvt simulate: the run failed: MuJoCo warning")
     assert "mjWARN_BADQACC" in err[0] and not js.exists()
+
+
+def test_paper_preset_cold_oil_same_from_options_and_from_a_file(tmp_path):
+    """--oil-temp on the paper preset acts as the same value in a --params file does."""
+    pf = tmp_path / "cold.toml"
+    pf.write_text('preset = "paper"\n[oil]\ntemperature_c = -20.0\n')
+    docs = []
+    for extra in (["--oil-temp", "-20"], ["--params", str(pf)]):
+        js = tmp_path / f"{len(docs)}.json"
+        assert main(["simulate", "--duration", "0.1", "--json", str(js)] + extra) == 0
+        docs.append(json.loads(js.read_text()))
+    assert docs[0]["params"] == docs[1]["params"]
+    assert docs[0]["phase_deg"] == docs[1]["phase_deg"]
+    assert docs[0]["params"]["oil"]["temperature_c"] == -20.0

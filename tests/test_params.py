@@ -69,3 +69,25 @@ def test_assembly_rules_hold_for_every_valid_gear_set(ns, np_, n):
 def test_groups_are_type_checked():
     with pytest.raises(ValueError, match=r"params\.gears"):
         EVVTParams(gears=MotorParams())
+
+
+@pytest.mark.parametrize("grade, temp", [("5W-20", -20.0), ("5W-20", 110.0), ("SAE 30", -20.0)])
+def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
+    """Oil overrides act on the paper preset (they used to be cancelled by the motor
+    solve, and cold oil failed it): the same parameters as the preset with the oil
+    replaced, which is what a parameter file gives."""
+    from evvt_mj.analytic import mechanical_damping, reflected_damping
+    p = paper(oil__grade=grade, oil__temperature_c=temp)
+    assert p == paper().replace(oil__grade=grade, oil__temperature_c=temp)
+    assert p.motor == paper().motor
+    ref = paper()
+    K, R = ref.motor.torque_constant, ref.motor.resistance
+    assert mechanical_damping(ref) + K * K / R == pytest.approx(0.6, rel=1e-12)   # (33)-(34)
+    extra = reflected_damping(p) - reflected_damping(ref)
+    assert mechanical_damping(p) + K * K / R == pytest.approx(0.6 + extra, rel=1e-12)
+    assert (extra > 0) == (temp < 25.0)
+
+
+def test_paper_preset_error_names_what_exceeds():
+    with pytest.raises(ValueError, match=r"^paper preset: gears: .* exceed the J = 0.12"):
+        paper(gears__density=7850.0 * 500)

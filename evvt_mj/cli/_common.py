@@ -16,7 +16,8 @@ __all__ = ["PARAMS_HELP", "Parser", "Help", "TopHelp", "positive_float", "int_ra
 PARAMS_HELP = ("parameter file (TOML, as written by `evvt params --dump`; any subset of its "
                "tables and fields): applied on top of --preset (default: the file's own "
                "`preset` key), explicit options override it; values are used as written "
-               "(gear or oil changes do not re-solve the paper preset's motor)")
+               "(gear changes do not re-solve the paper preset's motor; oil acts on top of "
+               "it either way)")
 
 
 class Parser(argparse.ArgumentParser):
@@ -106,7 +107,8 @@ def params_from_args(a, preset: str | None = None, **extra):
     The preset is ``--preset`` if given, else the ``--params`` file's ``preset`` key,
     else ``preset``, else paper.  Without a file the gear, oil and solver options of
     ``a`` and ``extra`` are ``group__field`` overrides of the preset function (the paper
-    preset re-solves its motor for them); with one, the file is read on top of the
+    preset re-solves its motor for gear changes, and applies oil on top of the solve);
+    with one, the file is read on top of the
     preset and they replace its values as they are."""
     from ..presets import PRESETS
     file = getattr(a, "params", None)
