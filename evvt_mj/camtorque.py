@@ -22,8 +22,14 @@ profile amplitude A ~ 2.5 N m; camshaft bearing and follower friction about 1 N 
 Valve-event timing: intake centre line 110 crank deg after gas-exchange TDC (470 deg
 after firing TDC), exhaust 110 deg before it (250 deg), 240 deg durations.
 
-The callback evaluates the same formula in C (evvt_mj/_native.c); the tests hold the
-two against each other.
+Per physics step the callback (evvt_mj/_native.c) applies the profile's exact mean over
+the camshaft-angle interval the step sweeps, :func:`cam_torque_mean`: the integral of
+the sinusoid in closed form and the preload steps split at their event angles (both in
+one antiderivative per lobe, 720-periodic since each lobe has zero mean).  The interval
+is the start-of-step angle plus sun speed x dt, so the impulse is exact when the
+camshaft speed is constant over the step; sampling the point value once per step
+instead aliases the steps with rpm and dt.  The tests hold the C and Python formulas
+(point and mean) against each other.
 """
 from __future__ import annotations
 
@@ -31,7 +37,7 @@ import numpy as np
 
 from .params import CamLoadParams
 
-__all__ = ["lobe_centres_deg", "cam_torque", "c_arguments"]
+__all__ = ["lobe_centres_deg", "cam_torque", "cam_torque_mean", "c_arguments"]
 
 
 def lobe_centres_deg(cam: CamLoadParams) -> np.ndarray:
@@ -59,6 +65,36 @@ def cam_torque(cam_angle_deg, cam: CamLoadParams) -> np.ndarray:
         tq += np.where(inside, cam.lobe_amplitude * np.sin(2 * np.pi * f)
                        + np.where(f < 0.5, cam.preload_torque, -cam.preload_torque), 0.0)
     return tq
+
+
+def _lobe_integral(x, cam: CamLoadParams):
+    """Antiderivative [N m crank deg] of one lobe at lobe-local angles x in [0, 720)
+    (x = 0 where the event opens); 0 outside the event."""
+    d = cam.lobe_duration_deg
+    f = x / d
+    g = (cam.lobe_amplitude * d * (1.0 - np.cos(2 * np.pi * f)) / (2 * np.pi)
+         + cam.preload_torque * np.where(f < 0.5, x, d - x))
+    return np.where(x < d, g, 0.0)
+
+
+def cam_torque_mean(cam_angle_deg, sweep_deg, cam: CamLoadParams) -> np.ndarray:
+    """Mean cam torque [N m] over the camshaft angles ``cam_angle_deg`` ..
+    ``cam_angle_deg + sweep_deg`` [crank deg] (arrays broadcast; sweep of either sign):
+    the exact impulse of a physics step divided by the step at constant camshaft speed.
+    Where |sweep| < 1e-9 crank deg, the point value :func:`cam_torque`."""
+    x = np.asarray(cam_angle_deg, dtype=float)
+    s = np.asarray(sweep_deg, dtype=float)
+    x, s = np.broadcast_arrays(x, s)
+    if not cam.enabled:
+        return np.zeros_like(x)
+    tiny = np.abs(s) < 1e-9
+    safe = np.where(tiny, 1.0, s)
+    tot = np.zeros_like(x)
+    d = cam.lobe_duration_deg
+    for c in lobe_centres_deg(cam):
+        x0 = np.mod(x - c + 0.5 * d, 720.0)
+        tot += _lobe_integral(np.mod(x0 + s, 720.0), cam) - _lobe_integral(x0, cam)
+    return np.where(tiny, cam_torque(x, cam), cam.friction_torque + tot / safe)
 
 
 def c_arguments(cam: CamLoadParams, cam_offset_deg: float = 0.0):

@@ -15,18 +15,43 @@ voltage v = (R/K) tau_c + K wc, clamped to +-Vmax.  Choosing
     kdm = (K/R)(kpv + K),   u_vel = kpv u / (kpv + K),   ff = (K/R) rest
 
 gives tau_c = (K/R)(V - K wc), hence v = V exactly: the same voltage, and the same
-saturation, as the paper's drive.  The stiff part of the loop (kpv, about 6 V per
-rad/s for (35)) is then a velocity-dependent actuator force that MuJoCo's implicitfast
-integrator treats implicitly; only I and F (time constants >= 10 ms) are advanced by
-the C control callback, once per physics step (evvt_mj/_native.c).
+saturation, as the paper's drive.
+
+Time stepping.  The stiff part of the loop is the velocity gain kdm (kpv is about 6 V
+per rad/s for (35): the carrier's fast pole lam = (kdm + B)/J near 1355 rad/s).  Left
+to MuJoCo's implicitfast integrator alone it is implicit Euler, whose step factor
+1/(1 + lam dt) differs from the exact exp(-lam dt) at first order in dt: that was what
+limited the governor-loop check T(s) (0.55 % of the step at dt = 2.5e-5, 2.1 % at 1e-4;
+the error of the I and F updates below was a tenth of it).  The gain is therefore
+split, kdm = kdm_i + kdm_e: kdm_i stays in the dcmotor (implicit), kdm_e (u_vel - wc)
+is added to ff by the C callback with wc at the start of the step (explicit).  For the
+scalar mode J w' = -c w + f (c = kdm + B, B the mechanical damping, which MuJoCo also
+treats implicitly) one step gives w1 = ((1 - x_e) w0 + dt f/J) / (1 + x_i) with
+x_i = (kdm_i + B) dt/J, x_e = kdm_e dt/J; choosing
+
+    x_i = (x - 1 + exp(-x)) / (1 - exp(-x)),   x = c dt / J,   x_e = x - x_i
+
+makes it exactly the zero-order-hold solution w1 = exp(-x) w0 + (1 - exp(-x)) f/c (both
+the decay and the response to a force held over the step; x_i -> x/2 as dt -> 0).  J and
+B are the analytic carrier inertia and damping of eq. (16) (:mod:`evvt_mj.analytic`), so
+the split is exact for the rigid gear train and close for the model's compliant meshes.
+If B alone exceeds the implicit share (cold oil on a soft governor), kdm_i = 0.
+
+I and F (time constants >= 10 ms) are advanced by the C control callback once per
+physics step (trapezoidal error, the filter exactly for it), and the ff input held over
+the coming step uses their values predicted at the step's midpoint, a second-order
+hold instead of the first-order lag of their start values (evvt_mj/_native.c).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
+from .analytic import mechanical_damping, total_inertia
 from .params import EVVTParams
 
-__all__ = ["MotorController", "motor_controller", "hold_integral"]
+__all__ = ["MotorController", "motor_controller", "implicit_share", "hold_integral"]
 
 CTRL_VEL_FF = 2 | 4     # dcmotor input signature bits: pos 1, vel 2, ff 4, voltage 8
 CTRL_VOLTAGE = 8
@@ -36,23 +61,37 @@ CTRL_VOLTAGE = 8
 class MotorController:
     """dcmotor settings and callback gains realising (35) for one parameter set."""
 
-    controller: tuple     # dcmotor "kp ki kd slewmax Imax Vmax" (torque space)
+    controller: tuple     # dcmotor "kp ki kd slewmax Imax Vmax" (torque space); kd = kdm_i
     ctrlspec: int         # input signature bits
     kpv: float            # kp + kd/tau [V per rad/s]
     vel_frac: float       # u_vel / u
     ff_gain: float        # K/R [N m per V]
+    explicit_gain: float = 0.0   # kdm_e [N m s/rad], applied by the callback through ff
+
+
+def implicit_share(x: float) -> float:
+    """x_i of the module docstring: the implicit share of a damping whose step number is
+    x = c dt / J, so that implicit x_i plus explicit x - x_i is the exact step."""
+    if x < 1e-3:
+        return x / 2.0 + x * x / 12.0 - x ** 4 / 720.0   # series; the closed form cancels
+    ex = math.exp(-x)
+    return (x - 1.0 + ex) / (1.0 - ex)
 
 
 def motor_controller(p: EVVTParams) -> MotorController:
-    """The dcmotor configuration for ``p`` (see the module docstring for the proof)."""
+    """The dcmotor configuration for ``p`` (see the module docstring for the proof and
+    for the implicit / explicit split of the velocity gain at ``p.solver.timestep``)."""
     K, R = p.motor.torque_constant, p.motor.resistance
     g = p.governor
     if not g.enabled:
         return MotorController((0.0,) * 6, CTRL_VOLTAGE, 0.0, 0.0, K / R)
     kpv = g.kp + g.kd / g.derivative_tau
     kdm = K / R * (kpv + K)
-    return MotorController((0.0, 0.0, kdm, 0.0, 0.0, p.motor.voltage_limit), CTRL_VEL_FF,
-                           kpv, kpv / (kpv + K), K / R)
+    J, B, dt = total_inertia(p), mechanical_damping(p), p.solver.timestep
+    c = kdm + B
+    kdm_i = min(kdm, max(0.0, implicit_share(c * dt / J) * J / dt - B))
+    return MotorController((0.0, 0.0, kdm_i, 0.0, 0.0, p.motor.voltage_limit), CTRL_VEL_FF,
+                           kpv, kpv / (kpv + K), K / R, kdm - kdm_i)
 
 
 def hold_integral(p: EVVTParams, carrier_speed: float, load_torque: float) -> float:

@@ -17,7 +17,8 @@ import threading
 import mujoco
 import numpy as np
 
-__all__ = ["CallbackConflict", "Installed", "lib", "registered_count", "cam_torque_c"]
+__all__ = ["CallbackConflict", "Installed", "lib", "registered_count", "cam_torque_c",
+           "cam_torque_mean_c"]
 
 
 class CallbackConflict(RuntimeError):
@@ -32,13 +33,15 @@ def _load():
                           "'pip install -e .' on a machine with a C compiler") from exc
     so = ctypes.CDLL(_native.__file__)
     P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
-    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I, P]
+    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I, P, D]
     so.evvt_register.restype = I
     so.evvt_unregister.argtypes = [P]
     so.evvt_unregister.restype = I
     so.evvt_registered.restype = I
     so.evvt_cam_torque_eval.argtypes = [P, P, I, D]
     so.evvt_cam_torque_eval.restype = D
+    so.evvt_cam_torque_mean_eval.argtypes = [P, P, I, D, D]
+    so.evvt_cam_torque_mean_eval.restype = D
     return so
 
 
@@ -77,13 +80,17 @@ class Installed:
     Parameters
     ----------
     data : mujoco.MjData
+    model : mujoco.MjModel
+        Its ``opt.timestep`` is read at every registration (the cam torque's step mean
+        and the governor's midpoint hold use it).
     clock_adr : int
         sensordata address of the model's ``clock`` sensor: the governor reads the time
         there (position-stage sensors are computed before mjcb_control).
     idx : sequence of int
         sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl, ring qpos.
     gov : sequence of float
-        kp, ki, kd, tau, vmax, vel_frac, ff_gain.
+        kp, ki, kd, tau, vmax, vel_frac, ff_gain, explicit_gain
+        (:class:`evvt_mj.governor.MotorController`).
     gov_on, anti_windup, cam_on : bool
     cam : sequence of float
         friction, amplitude, preload, duration [crank deg], cam angle offset [crank deg].
@@ -94,9 +101,10 @@ class Installed:
         0 disables the event detection.  The angle of slot 0 is state, in userdata[7].
     """
 
-    def __init__(self, data, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam, lobes,
-                 sensor_pitch_deg: float = 0.0):
+    def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
+                 lobes, sensor_pitch_deg: float = 0.0):
         self._data = data
+        self._model = model
         self._clock = int(clock_adr)
         self._idx = np.ascontiguousarray(idx, dtype=np.intc)
         self._gov = np.ascontiguousarray(gov, dtype=np.float64)
@@ -119,7 +127,7 @@ class Installed:
                 ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
                 _ptr(d.ctrl), _ptr(d.userdata), _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
                 _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
-                len(self._lobes), _ptr(self._sensor))
+                len(self._lobes), _ptr(self._sensor), float(self._model.opt.timestep))
             if rc == -2:
                 raise RuntimeError("this MjData is already being stepped by another simulator")
             if rc < 0:
@@ -140,7 +148,16 @@ class Installed:
 
 
 def cam_torque_c(cam, lobes, angle_deg: float) -> float:
-    """Evaluate the C cam torque (the callback's own code) at one camshaft angle."""
+    """Evaluate the C cam torque (the point formula of Fig. 5) at one camshaft angle."""
     c = np.ascontiguousarray(cam, dtype=np.float64)
     lb = np.ascontiguousarray(lobes, dtype=np.float64)
     return float(lib.evvt_cam_torque_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg)))
+
+
+def cam_torque_mean_c(cam, lobes, angle_deg: float, sweep_deg: float) -> float:
+    """The C callback's step mean: the cam torque's mean over camshaft angles
+    ``angle_deg`` .. ``angle_deg + sweep_deg`` [crank deg]."""
+    c = np.ascontiguousarray(cam, dtype=np.float64)
+    lb = np.ascontiguousarray(lobes, dtype=np.float64)
+    return float(lib.evvt_cam_torque_mean_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg),
+                                               float(sweep_deg)))

@@ -72,11 +72,11 @@ class Simulator:
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
-            self.data, self._clock,
+            self.data, self.model, self._clock,
             idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
                  self.idx.motor_ctrl + 1, self.idx.ring_qpos],
             gov=[g.kp, g.ki, g.kd, g.derivative_tau, p.motor.voltage_limit,
-                 self._ctl.vel_frac, self._ctl.ff_gain],
+                 self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
             cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg)
         self._events_read = 0
@@ -320,12 +320,14 @@ class Simulator:
         if not p.governor.enabled:
             return float(np.clip(c, -vmax, vmax))
         w = self.carrier_speed()
-        kdm = self._ctl.controller[2]
+        kdm = self._ctl.controller[2]      # the implicit share; ff holds the rest
         tau_c = kdm * (c - w) + d.ctrl[self.idx.motor_ctrl + 1]
         return float(np.clip(R / K * tau_c + K * w, -vmax, vmax))
 
     def cam_torque(self) -> float:
-        """Cam torque load on the sun [N m] at the current state (Fig. 5)."""
+        """Cam torque load on the sun [N m] applied from the current state: the mean of
+        Fig. 5's profile over the camshaft angles the coming physics step sweeps (at the
+        current sun speed), i.e. the force MuJoCo applies over that step."""
         if not self.params.cam.enabled:
             return 0.0
         return float(self.data.userdata[UD_CAM])

@@ -31,7 +31,8 @@
           tolerance="1e-12" gravity="0 0 0"/>
   <!-- userdata: state written by evvt_mj's control callback (layout in _native.c):
        [0-6] governor (35): speed command rad/s, integral rad, derivative filter rad/s,
-       last error rad/s, last update time s, windup flag, last cam torque N m;
+       last error rad/s, last update time s, windup flag, cam torque applied over the
+       coming step (the profile's step mean) N m;
        [7-140] cam position sensor: slot-0 angle, previous sample, event count and a
        ring of the last 64 slot events (time s, phase crank deg). -->
   <size nuserdata="141"/>
@@ -177,11 +178,15 @@
     <velocity name="ring_drive" joint="ring" kv="1e4"/>
     <!-- EVVT DC motor on the carrier: R [Ohm], K [N m/A, = V s/rad].  Its on-board
          controller with inputs "vel ff" realises the paper's VOLTAGE-mode governor (35):
-         kd = (K/R)(kp + kd35/tau + K), Vmax = voltage limit; evvt_mj's control callback
-         writes vel = (kp + kd35/tau) u / (kp + kd35/tau + K) and ff = (K/R)(ki I - kd35/tau F)
-         each physics step (see evvt_mj/governor.py for the proof of the mapping). -->
+         the velocity gain kdm = (K/R)(kp + kd35/tau + K) = 162.54 is split into the
+         implicit share kd = kdm_i given here (for this file's dt) and an explicit share
+         kdm - kdm_i that evvt_mj's control callback adds to ff, which makes the fast
+         governor pole exact per step; Vmax = voltage limit.  The callback writes
+         vel = (kp + kd35/tau) u / (kp + kd35/tau + K) and
+         ff = (K/R)(ki I - kd35/tau F) + (kdm - kdm_i)(vel - w) each physics step (see
+         evvt_mj/governor.py for the proof of the mapping and the split). -->
     <dcmotor name="motor" joint="carrier" resistance="7.4074e-4" motorconst="0.02 0.02"
-             input="vel ff" controller="0 0 162.54 0 0 12"/>
+             input="vel ff" controller="0 0 81.699 0 0 12"/>
   </actuator>
 
   <sensor>

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from evvt_mj.camtorque import c_arguments, cam_torque, lobe_centres_deg
-from evvt_mj.native import cam_torque_c
+from evvt_mj.camtorque import c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg
+from evvt_mj.native import cam_torque_c, cam_torque_mean_c
 from evvt_mj.params import CamLoadParams
 
 
@@ -43,3 +43,67 @@ def test_preload_steps_and_profile():
 
 def test_disabled_is_zero():
     assert not np.any(cam_torque(np.arange(720.0), CamLoadParams(enabled=False)))
+
+
+# -- the step mean (what the passive callback applies per physics step) ---------------------
+def _brute_mean(a0, sweep, cam, n=400_000):
+    """Midpoint-rule mean of the point profile over a0 .. a0 + sweep."""
+    x = a0 + sweep * (np.arange(n) + 0.5) / n
+    return float(cam_torque(x, cam).mean())
+
+
+@settings(max_examples=200, deadline=None)
+@given(angle=st.floats(-2000, 2000), sweep=st.floats(-800, 800), ncyl=st.integers(1, 8),
+       amp=st.floats(0, 10), pre=st.floats(0, 5), dur=st.floats(10, 700))
+def test_mean_c_equals_python(angle, sweep, ncyl, amp, pre, dur):
+    cam = CamLoadParams(n_cylinders=ncyl, lobe_amplitude=amp, preload_torque=pre,
+                        lobe_duration_deg=dur)
+    c, lobes = c_arguments(cam)
+    py = float(cam_torque_mean(angle, sweep, cam))
+    assert cam_torque_mean_c(c, lobes, angle, sweep) == pytest.approx(py, abs=1e-9)
+
+
+@pytest.mark.parametrize("a0,sweep", [(0.0, 0.36), (109.7, 0.6), (110.0, 3.0), (-10.0, 50.0),
+                                      (347.3, -2.5), (229.99, 0.02), (5.0, 720.0),
+                                      (100.0, 1000.0), (1e5 + 0.3, 1.8)])
+def test_mean_equals_brute_force(a0, sweep):
+    cam = CamLoadParams()
+    # midpoint rule: error <= (jumps x 2P + slope) x |sweep| / n, far below the 1e-4 bar
+    assert float(cam_torque_mean(a0, sweep, cam)) == pytest.approx(
+        _brute_mean(a0, sweep, cam), abs=1e-4)
+
+
+def test_mean_across_a_preload_step():
+    """A step straddling a lobe's middle (the +P -> -P event) gets the split mean."""
+    cam = CamLoadParams(n_cylinders=1, friction_torque=0.0, valves_exhaust=0,
+                        lobe_amplitude=0.0)
+    c = cam.intake_centre_deg
+    assert float(cam_torque_mean(c - 0.25, 1.0, cam)) == pytest.approx(
+        -0.5 * cam.preload_torque, abs=1e-12)
+    assert float(cam_torque_mean(c + 0.5, -1.0, cam)) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_mean_tends_to_point_value_and_zero_sweep():
+    cam = CamLoadParams()
+    c, lobes = c_arguments(cam)
+    for a in (13.0, 200.0, 471.0):
+        assert cam_torque_mean_c(c, lobes, a, 0.0) == cam_torque_c(c, lobes, a)
+        assert float(cam_torque_mean(a, 1e-6, cam)) == pytest.approx(
+            float(cam_torque(a, cam)), abs=1e-5)
+    # a whole cycle (or many) averages to the friction torque
+    assert float(cam_torque_mean(37.0, 720.0, cam)) == pytest.approx(cam.friction_torque,
+                                                                      abs=1e-12)
+    assert not np.any(cam_torque_mean(np.arange(5.0), 0.5, CamLoadParams(enabled=False)))
+
+
+def test_simulator_applies_the_step_mean():
+    """The stored cam torque (userdata[6]) is the mean over the step the sun speed sweeps,
+    and it is the force on the sun."""
+    from evvt_mj.simulator import Simulator
+    sim = Simulator()
+    sim.reset(phase_deg=20.0, rpm=3000.0)
+    sim.step(37)
+    dt = sim.model.opt.timestep
+    sweep = np.degrees(sim.sun_speed()) * 2.0 * dt
+    want = float(cam_torque_mean(sim.cam_angle_deg(), sweep, sim.params.cam))
+    assert sim.cam_torque() == pytest.approx(want, abs=1e-9)

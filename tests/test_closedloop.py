@@ -58,19 +58,21 @@ def test_loop_rejects_bad_inputs():
 # Our own Table 2 and 3 numbers (MuJoCo plant, default reading), pinned: a change that
 # moves any of them by more than 0.01 crank deg shows up here.  Regenerate from
 # `evvt reproduce sim-study` results.json when a change is intended, and say why.
+# Re-pinned (issue 11): the cam torque became its exact mean over each physics step and
+# the governor's fast pole is integrated exactly; the cells moved by <= 0.021 deg.
 PINNED = {
-    (1500, 4, 'pd'): (3.5, 2.71, 1.49, 0.01),
-    (1500, 4, 'pdff'): (0.63, -0.33, -0.82, -1.0),
-    (1500, 4, 'occ'): (0.55, -0.74, -1.13, -1.1),
-    (2000, 4, 'pd'): (5.22, 3.84, 2.05, 0.02),
-    (2000, 4, 'pdff'): (1.37, 0.22, -0.59, -1.11),
-    (2000, 4, 'occ'): (1.43, -0.18, -1.02, -1.38),
-    (2000, 8, 'pd'): (6.73, 5.16, 2.32, 0.1),
-    (2000, 8, 'pdff'): (1.82, 0.85, -0.04, -0.69),
-    (2000, 8, 'occ'): (1.82, 0.65, -0.32, -0.91),
-    (2000, 16, 'pd'): (7.2, 5.37, 2.68, 0.21),
-    (2000, 16, 'pdff'): (2.02, 1.11, 0.25, -0.47),
-    (2000, 16, 'occ'): (2.04, 0.94, 0.01, -0.67),
+    (1500, 4, 'pd'): (3.49, 2.72, 1.49, 0.02),
+    (1500, 4, 'pdff'): (0.62, -0.34, -0.83, -1.0),
+    (1500, 4, 'occ'): (0.54, -0.75, -1.12, -1.09),
+    (2000, 4, 'pd'): (5.21, 3.84, 2.05, 0.02),
+    (2000, 4, 'pdff'): (1.35, 0.21, -0.6, -1.11),
+    (2000, 4, 'occ'): (1.41, -0.19, -1.02, -1.38),
+    (2000, 8, 'pd'): (6.73, 5.16, 2.32, 0.11),
+    (2000, 8, 'pdff'): (1.8, 0.83, -0.04, -0.68),
+    (2000, 8, 'occ'): (1.8, 0.64, -0.32, -0.9),
+    (2000, 16, 'pd'): (7.19, 5.37, 2.68, 0.21),
+    (2000, 16, 'pdff'): (2.0, 1.1, 0.25, -0.47),
+    (2000, 16, 'occ'): (2.02, 0.93, 0.0, -0.66),
 }
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from evvt_mj import native
+from evvt_mj.camtorque import cam_torque_mean
 from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
 from evvt_mj.trajectory import COLUMNS, Trajectory
@@ -81,10 +82,14 @@ def test_foreign_callback_is_refused(sim):
 
 
 def test_cam_torque_recorded_matches_profile(sim):
+    """The recorded cam torque is the profile's mean over the step the sun speed sweeps
+    from each sample (what the next physics step applies)."""
     sim.reset(phase_deg=10.0)
     tr = sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
     cam_angle = tr.crank_deg + tr.phase_deg      # camshaft angle in crank degrees
-    np.testing.assert_allclose(tr.cam_torque_nm, sim.cam_torque_profile(cam_angle), atol=1e-6)
+    sweep = np.degrees(tr.sun_speed_rad_s) * 2.0 * sim.model.opt.timestep
+    np.testing.assert_allclose(tr.cam_torque_nm, cam_torque_mean(cam_angle, sweep, sim.params.cam),
+                               atol=1e-6)
 
 
 def test_trajectory_files(sim, tmp_path):
