@@ -381,9 +381,16 @@ class SolverParams:
     Parameters
     ----------
     timestep : float
-        Physics step dt [s]; 2.5e-5 from the convergence study (the governor loop
-        T(s) check needs dt <= 4e-5: its fast pole near 1439 rad/s; at 2.5e-5 the
-        tightest check, the dt-halving one, measures 0.0067 of 0.01 crank deg).
+        Physics step dt [s]; 5e-5 from the convergence study
+        (scripts/timestep_envelope.py: halving dt moves the phase after 1 s by at most
+        0.002 crank deg at every point of the paper preset's envelope, 600-6000 rpm,
+        oil -20/25/110 C, open and closed loop; the bench preset's open loop at 25 and
+        110 C, 600-1500 rpm, still moves 0.014-0.041 deg, the first-order time shift of
+        its large cam-ripple phase swing).  The tightest `evvt validate` row at 5e-5 is
+        eq. (1) Willis with the cam load at 600 rpm (4.9e-5 of 1e-4; it fails at 1e-4:
+        the soft meshes, solref 2 dt, answer the preload steps too slowly).  The
+        governor loop T(s) no longer limits dt (2.4e-5 of 0.01 at 5e-5, 3.9e-4 at 2e-4:
+        its fast pole is integrated exactly, :mod:`evvt_mj.governor`).
     mesh_timeconst : float
         solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
         refsafe floor).
@@ -395,7 +402,7 @@ class SolverParams:
         Newton iterations per step.
     """
 
-    timestep: float = 2.5e-5
+    timestep: float = 5e-5
     mesh_timeconst: float = 0.0
     mesh_impedance: float = 0.9999
     stop_timeconst: float = 0.0

@@ -298,7 +298,9 @@ def check_tooth_forces(duration=0.3, tol=0.01) -> list[Row]:
 # -- timestep convergence -------------------------------------------------------------------------
 def check_timestep_convergence(dt=None, duration=1.0, tol=0.01) -> list[Row]:
     """Phase after a 1 s phasing run (cam load on, command ring + 4 deg/s, from 10 to about
-    33 crank deg, clear of the end stops) at dt and dt/2.
+    33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
+    preset's SolverParams.timestep (the default step, chosen by
+    scripts/timestep_envelope.py over the whole operating envelope).
     Error: |difference| [crank deg]."""
     p = paper()
     dt = p.solver.timestep if dt is None else dt

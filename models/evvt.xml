@@ -25,9 +25,9 @@
 -->
 <mujoco model="evvt">
   <compiler angle="radian" autolimits="true"/>
-  <!-- dt = 2.5e-5 s: from the timestep convergence study (evvt validate): the governor
-       loop (35) has a pole near 1439 rad/s that dt = 1e-4 s resolves to only 2 %. -->
-  <option timestep="2.5e-5" integrator="implicitfast" solver="Newton" iterations="50"
+  <!-- dt = 5e-5 s: from the timestep convergence study (scripts/timestep_envelope.py,
+       evvt validate); see SolverParams.timestep in evvt_mj/params.py. -->
+  <option timestep="5e-5" integrator="implicitfast" solver="Newton" iterations="50"
           tolerance="1e-12" gravity="0 0 0"/>
   <!-- userdata: state written by evvt_mj's control callback (layout in _native.c):
        [0-6] governor (35): speed command rad/s, integral rad, derivative filter rad/s,
@@ -65,7 +65,7 @@
          of pitch arc under the
          cam load (evvt validate, "mesh compliance"). -->
     <default class="mesh">
-      <equality solref="5e-5 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+      <equality solref="1e-4 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
     </default>
   </default>
 
@@ -124,7 +124,7 @@
          is the 45 crank-deg mechanical phasing range (end stops); 0 = most retarded.
          Damping: oil film between the camshaft nose and the ring hub. -->
     <fixed name="phase" range="0 0.392699" damping="1.39e-3"
-           solreflimit="5e-5 1" solimplimit="0.99 0.9999 0.001 0.5 2">
+           solreflimit="1e-4 1" solimplimit="0.99 0.9999 0.001 0.5 2">
       <joint joint="sun" coef="1"/>
       <joint joint="ring" coef="-1"/>
     </fixed>
@@ -186,7 +186,7 @@
          ff = (K/R)(ki I - kd35/tau F) + (kdm - kdm_i)(vel - w) each physics step (see
          evvt_mj/governor.py for the proof of the mapping and the split). -->
     <dcmotor name="motor" joint="carrier" resistance="7.4074e-4" motorconst="0.02 0.02"
-             input="vel ff" controller="0 0 81.699 0 0 12"/>
+             input="vel ff" controller="0 0 82.158 0 0 12"/>
   </actuator>
 
   <sensor>

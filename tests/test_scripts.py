@@ -46,3 +46,13 @@ def test_animate_run(tmp_path, monkeypatch, capsys):
     _run(monkeypatch, "animate_run.py", tmp_path / "a.gif")
     assert (tmp_path / "a.gif").stat().st_size > 0
     assert "frames" in capsys.readouterr().out
+
+
+def test_timestep_envelope(capsys):
+    mod = runpy.run_path(str(SCRIPTS / "timestep_envelope.py"), run_name="envelope")
+    rc = mod["main"](["--presets", "paper", "--temps", "25", "--rpms", "1500", "--loops", "open",
+                      "--jobs", "1", "--duration", "0.05"])
+    out = capsys.readouterr().out
+    assert "phase@dt/2" in out and "1 points:" in out
+    row = [ln for ln in out.splitlines() if ln.startswith("paper  open")]
+    assert len(row) == 1 and row[0].endswith("pass") and rc == 0

@@ -63,9 +63,10 @@ def test_two_simulators_interleaved_do_not_interfere():
         assert native.registered_count() == 2
         a.set_command(a.ring_speed_deg_s() + 20)
         b.set_command(b.ring_speed_deg_s() - 5)
+        k = a.steps_in(0.005)            # 40 x 5 ms = the reference runs' 0.2 s
         for _ in range(40):
-            a.step(200)
-            b.step(200)
+            a.step(k)
+            b.step(k)
     assert a.phase_deg() == pytest.approx(ra.phase_deg[-1], abs=1e-9)
     assert b.phase_deg() == pytest.approx(rb.phase_deg[-1], abs=1e-9)
 
