@@ -8,6 +8,8 @@ import argparse
 import math
 import re
 
+from ..params import SolverParams
+
 __all__ = ["PARAMS_HELP", "Parser", "Help", "TopHelp", "positive_float", "int_range",
            "positive_int", "gear_args", "PARAM_OPTIONS", "params_from_args", "one_line",
            "write_json", "fmt_root", "as_option"]
@@ -90,7 +92,8 @@ def gear_args(p: argparse.ArgumentParser):
     o.add_argument("--oil-temp", type=float, metavar="DEG_C",
                    help="oil temperature [deg C] (default 25)")
     s = p.add_argument_group("solver")
-    s.add_argument("--dt", type=float, metavar="S", help="physics timestep [s] (default 2.5e-5)")
+    s.add_argument("--dt", type=float, metavar="S",
+                   help=f"physics timestep [s] (default {SolverParams().timestep:g})")
     p.add_argument("--no-teeth", action="store_true", help="omit the visual teeth")
 
 
