@@ -90,7 +90,8 @@ def motor_controller(p: EVVTParams) -> MotorController:
     J, B, dt = total_inertia(p), mechanical_damping(p), p.solver.timestep
     c = kdm + B
     kdm_i = min(kdm, max(0.0, implicit_share(c * dt / J) * J / dt - B))
-    return MotorController((0.0, 0.0, kdm_i, 0.0, 0.0, p.motor.voltage_limit), CTRL_VEL_FF,
+    vmax = p.motor.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)   # at engine.rpm
+    return MotorController((0.0, 0.0, kdm_i, 0.0, 0.0, vmax), CTRL_VEL_FF,
                            kpv, kpv / (kpv + K), K / R, kdm - kdm_i)
 
 

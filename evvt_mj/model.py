@@ -160,7 +160,8 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
                        resistance=mo.resistance, inductance=[mo.inductance, 0.0],
                        controller=ctrl.controller, ctrlspec=ctrl.ctrlspec)
     if ctrl.ctrlspec == 8:      # raw voltage input: the limit is the ctrl range
-        mot.ctrlrange = [-mo.voltage_limit, mo.voltage_limit]
+        vmax = mo.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)   # at engine.rpm
+        mot.ctrlrange = [-vmax, vmax]
         mot.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
     # -- visual teeth ---------------------------------------------------------------

@@ -9,6 +9,7 @@ this module sits above both of them.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import replace
 
 from .analytic import reflected_damping, reflected_inertia
@@ -16,7 +17,8 @@ from .params import EVVTParams
 
 __all__ = ["paper", "bench", "PRESETS", "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN",
            "BENCH_GOVERNOR_KP", "BENCH_GOVERNOR_KI", "BENCH_ROTOR_INERTIA", "BENCH_DRAG_SCALE",
-           "BENCH_VOLTAGE_LIMIT"]
+           "BENCH_VOLTAGE_LIMIT", "BENCH_VOLTAGE_RPM", "bench_voltage_slope",
+           "with_bench_voltage_limit", "ENVELOPES", "ENVELOPE_GRADES", "in_envelope"]
 
 #: (33): Ge = 45 / (0.2 s + 1) [rad/s per V]; (34): Gm = -5 / (0.2 s + 1) [rad/s per N m].
 PAPER_GE_GAIN = 45.0
@@ -104,6 +106,25 @@ BENCH_ROTOR_INERTIA = 0.119278
 #: in 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.
 BENCH_DRAG_SCALE = 57.7732
 BENCH_VOLTAGE_LIMIT = 1.82712
+#: Engine speed [rpm] at which :data:`BENCH_VOLTAGE_LIMIT` is the drive's limit (Sec. 7.4).
+BENCH_VOLTAGE_RPM = 1500.0
+
+
+def bench_voltage_slope(p: EVVTParams) -> float:
+    """The bench drive's limit slope [V per rad/s of ring speed]: the slope of the voltage
+    that holds the phase, K + (R/K) b (back-EMF and bearing drag at the carrier speed,
+    which is the ring speed at hold), so the headroom above the hold voltage is the same at
+    every engine speed."""
+    m = p.motor
+    return m.torque_constant + m.resistance / m.torque_constant * m.damping
+
+
+def with_bench_voltage_limit(p: EVVTParams, volts: float, rpm: float = BENCH_VOLTAGE_RPM) -> EVVTParams:
+    """``p`` with the drive's limit ``volts`` [V] at ``rpm`` [rpm], on the slope of
+    :func:`bench_voltage_slope` (the form in which the oil calibration searches it)."""
+    slope = bench_voltage_slope(p)
+    wr = rpm * math.pi / 60.0
+    return p.replace(motor__voltage_limit=volts - slope * wr, motor__voltage_limit_slope=slope)
 
 
 def bench(**overrides) -> EVVTParams:
@@ -124,10 +145,19 @@ def bench(**overrides) -> EVVTParams:
       -5.8 +- 11.0j rad/s) stands in for (56)'s lightly damped pair (12.8 rad/s,
       zeta 0.49).
     * Oil: Petroff drag multiplied by :data:`BENCH_DRAG_SCALE`, and the voltage limit
-      :data:`BENCH_VOLTAGE_LIMIT`, fitted together to the rise times of Sec. 7.4.  The
-      limit lies 0.6 % above the voltage that holds the phase at 1500 rpm: the
-      paper's explanation (the motor's peak speed is capped and oil drag lowers the
-      cap) needs a motor running that close to its limit.
+      :data:`BENCH_VOLTAGE_LIMIT` at 1500 rpm, fitted together to the rise times of
+      Sec. 7.4.  The limit lies 0.6 % above the voltage that holds the phase at 1500
+      rpm: the paper's explanation (the motor's peak speed is capped and oil drag lowers
+      the cap) needs a motor running that close to its limit.
+    * Drive limit across engine speeds: the motor turns with the camshaft, so the voltage
+      that holds the phase rises with engine speed (back-EMF and bearing drag; oil films
+      see no relative motion at hold).  A fixed 1.827 V supply held nothing above
+      1500 rpm: at 2000 rpm and above the motor sat at its limit from t = 0 and the phase
+      slid to the retard stop.  The bench's AC drive follows its commanded speed, so the
+      limit here rises with the ring speed on the hold voltage's own slope
+      (:func:`bench_voltage_slope`, ``motor.voltage_limit_slope``): the same 11 mV of
+      headroom at every engine speed, and exactly :data:`BENCH_VOLTAGE_LIMIT` at 1500 rpm,
+      where the Sec. 7.4 calibration was made.
 
     Parameters
     ----------
@@ -142,10 +172,36 @@ def bench(**overrides) -> EVVTParams:
     p = paper()
     p = p.replace(governor__kp=BENCH_GOVERNOR_KP, governor__ki=BENCH_GOVERNOR_KI,
                   governor__kd=0.0, motor__rotor_inertia=BENCH_ROTOR_INERTIA,
-                  oil__drag_scale=BENCH_DRAG_SCALE,
-                  motor__voltage_limit=BENCH_VOLTAGE_LIMIT)
+                  oil__drag_scale=BENCH_DRAG_SCALE)
+    p = with_bench_voltage_limit(p, BENCH_VOLTAGE_LIMIT)
     return p.replace(**overrides) if overrides else p
 
 
 #: Presets by name.
 PRESETS = {"paper": paper, "bench": bench}
+
+#: Where each preset holds a phase: regions of engine speed [rpm] and oil temperature
+#: [deg C] (oil 5W-20) in which a phase held at 20 crank deg with the preset's own
+#: controller (``occ`` on paper, ``occ-bench`` on bench), cam load on, stays within 1 crank
+#: deg for 2 s (tests/test_envelope.py checks every point of the grid inside).
+#: Measured worst deviations: paper 0.98 deg at 600 rpm, 0.02 at 6000; bench 0.99 at 1500
+#: rpm and 25 C, 0.74 at 2000 rpm and -20 C.  Outside, the bench preset's integral-only
+#: governor (the Table 6 / (56) fit) lets the cam torque ripple move the true phase by
+#: 1.4 deg at 1500 rpm and -20 C, 2.7 at 1000 rpm and 9 at 600 rpm (the 4-slot sensor,
+#: sampling at fixed camshaft angles, sees 0.6 and 3.3).
+ENVELOPES = {
+    "paper": ({"rpm": (600.0, 6000.0), "temperature_c": (-20.0, 110.0)},),
+    "bench": ({"rpm": (2000.0, 6000.0), "temperature_c": (-20.0, 110.0)},
+              {"rpm": (1500.0, 2000.0), "temperature_c": (25.0, 110.0)}),
+}
+ENVELOPE_GRADES = ("5W-20",)
+
+
+def in_envelope(preset: str, rpm: float, temperature_c: float, grade: str = "5W-20") -> bool:
+    """Whether (``rpm`` [rpm], oil ``grade`` at ``temperature_c`` [deg C]) lies in the
+    envelope where :data:`ENVELOPES` says ``preset`` holds a phase."""
+    if preset not in ENVELOPES:
+        raise ValueError(f"preset = {preset!r}: must be one of {sorted(ENVELOPES)}")
+    return grade in ENVELOPE_GRADES and any(
+        r["rpm"][0] <= rpm <= r["rpm"][1] and r["temperature_c"][0] <= temperature_c <= r["temperature_c"][1]
+        for r in ENVELOPES[preset])

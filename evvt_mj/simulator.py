@@ -89,7 +89,8 @@ class Simulator:
         # the ring servo's time constant [s]: after a speed change, its error decays so
         self._ring_tau = float(m.dof_armature[m.jnt_dofadr[m.joint("ring").id]]) / p.engine.ring_servo_gain
         self._ring_settled_at = 0.0
-        self.health = Health(p.gears.phasing_range_deg, p.motor.voltage_limit)
+        self._vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm))
+        self.health = Health(p.gears.phasing_range_deg, self._vmax)
         # views into mjData kept for the guards (stable for the mjData's lifetime; the
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
@@ -100,7 +101,7 @@ class Simulator:
             self.data, self.model, self._clock,
             idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
                  self.idx.motor_ctrl + 1, self.idx.ring_qpos],
-            gov=[g.kp, g.ki, g.kd, g.derivative_tau, p.motor.voltage_limit,
+            gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
             cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg)
@@ -161,7 +162,8 @@ class Simulator:
         self._events_read = 0
         self.reference_deg = math.nan
         self._ring_settled_at = 0.0
-        self.health = Health(p.gears.phasing_range_deg, p.motor.voltage_limit)
+        self._set_voltage_limit(rpm)
+        self.health = Health(p.gears.phasing_range_deg, self._vmax)
         self.forward()
 
     def forward(self) -> None:
@@ -209,6 +211,27 @@ class Simulator:
         self._rpm = float(rpm)
         self.data.ctrl[self.idx.ring_ctrl] = rpm_to_ring_speed(rpm)
         self._ring_settled_at = self.data.time + 10.0 * self._ring_tau
+        self._set_voltage_limit(rpm)
+
+    def _set_voltage_limit(self, rpm: float) -> None:
+        """The drive's voltage limit at ``rpm`` (``motor.voltage_limit_slope``): into the
+        dcmotor (its Vmax, or the ctrl range in voltage mode), the callback's anti-windup
+        and the health account.  Nothing changes with a fixed supply (slope 0)."""
+        mo = self.params.motor
+        if mo.voltage_limit_slope == 0.0:
+            return
+        v = mo.drive_voltage_limit(rpm_to_ring_speed(rpm))
+        m, mid = self.model, self.idx.motor_id
+        if self.params.governor.enabled:
+            m.actuator_gainprm[mid, 7] = v            # dcmotor controller Vmax
+        else:
+            m.actuator_ctrlrange[mid] = (-v, v)
+        self._vmax = v
+        self.health.voltage_limit = v
+        self._install._gov[4] = v                     # the callback's anti-windup bound
+        if self._install.active:                      # re-register to pass it to C
+            self._install.__exit__(None, None, None)
+            self._install.__enter__()
 
     def set_cam_torque_extra(self, torque_nm: float) -> None:
         """A constant extra torque [N m] loading the sun (test input for Gm, eq. (20));
@@ -418,7 +441,7 @@ class Simulator:
         voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
         voltage clamped (governor off)."""
         p, d = self.params, self.data
-        K, R, vmax = p.motor.torque_constant, p.motor.resistance, p.motor.voltage_limit
+        K, R, vmax = p.motor.torque_constant, p.motor.resistance, self._vmax
         c = float(d.ctrl[self.idx.motor_ctrl])
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)

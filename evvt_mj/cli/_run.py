@@ -142,6 +142,14 @@ def run_setup(a, cmd: str):
         print(f"evvt {cmd}: warning: {a.controller} ((39)/(42) with (37)) was designed for the "
               "simulation plant (40), not for the bench preset's slower loop; expect large "
               "errors (--preset paper is its plant)", file=sys.stderr)
+    from ..presets import ENVELOPES, in_envelope
+    if not in_envelope(preset, p.engine.rpm, p.oil.temperature_c, p.oil.grade):
+        regions = "; ".join(f"{r['rpm'][0]:g}-{r['rpm'][1]:g} rpm at {r['temperature_c'][0]:g} to "
+                            f"{r['temperature_c'][1]:g} C" for r in ENVELOPES[preset])
+        print(f"evvt {cmd}: warning: {p.engine.rpm:g} rpm with {p.oil.grade} at "
+              f"{p.oil.temperature_c:g} C is outside the {preset} preset's envelope ({regions}, "
+              "5W-20), where it holds a phase within 1 deg (evvt_mj.presets.ENVELOPES)",
+              file=sys.stderr)
     return SimpleNamespace(controller=controller_from_args(a), reference=reference_from_args(a),
                            params=p, preset=preset, rpm=p.engine.rpm, plant=a.plant)
 

@@ -24,7 +24,7 @@ import numpy as np
 from .benchdata import RISE_TIMES_S
 from ..closedloop import run_closed_loop
 from ..params import EVVTParams
-from ..presets import bench
+from ..presets import BENCH_VOLTAGE_RPM, bench, with_bench_voltage_limit
 from ..references import CYCLE_DEG, Step, crank_rate_deg_s
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
@@ -130,7 +130,9 @@ def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=
     rise = rise_time(ev[:, 0], ev[:, 2], initial_deg, initial_deg + amplitude_deg, t0)
     d = tr.carrier_speed_rad_s - tr.ring_speed_rad_s
     v = np.abs(tr.motor_voltage_v)
-    at_limit = (tr.t_s >= t0) & (v >= p.motor.voltage_limit * (1 - 1e-4))
+    from ..simulator import rpm_to_ring_speed
+    vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(rpm))
+    at_limit = (tr.t_s >= t0) & (v >= vmax * (1 - 1e-4))
     dt = float(tr.t_s[1] - tr.t_s[0])
     win = max(1, int(round(t0 / dt)))
     dm = np.convolve(d, np.ones(win) / win, mode="valid")        # one-cycle running mean
@@ -166,8 +168,9 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
     drag_bracket : (float, float)
         Search interval of ``oil.drag_scale`` [-].
     voltage_bracket : (float, float), optional
-        Search interval of ``motor.voltage_limit`` [V]; default from the hold voltage
-        to 1.05 times it.
+        Search interval of the drive's voltage limit at 1500 rpm [V] (set on the slope of
+        :func:`evvt_mj.presets.bench_voltage_slope`); default from the hold voltage to
+        1.05 times it.
     tol_s : float
         Rise-time tolerance [s].
     unit_deg_s : float, optional
@@ -179,7 +182,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
     Returns
     -------
     dict
-        ``drag_scale``, ``voltage_limit`` [V], ``hold_voltage`` [V], ``rise_s`` per
+        ``drag_scale``, ``voltage_limit`` [V, at 1500 rpm], ``hold_voltage`` [V], ``rise_s`` per
         grade, ``evaluations``.
 
     Raises
@@ -204,7 +207,8 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         count[0] += 1
         r = step_test(_with_oil(p, grade), controller=bench_occ(unit_deg_s=unit)).rise_s
         if progress:
-            progress(f"  drag {p.oil.drag_scale:.4g}, limit {p.motor.voltage_limit:.6g} V, "
+            progress(f"  drag {p.oil.drag_scale:.4g}, limit "
+                     f"{p.motor.drive_voltage_limit(BENCH_VOLTAGE_RPM * math.pi / 60.0):.6g} V, "
                      f"{grade}: rise {r:.4f} s")
         return r
 
@@ -214,12 +218,12 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
     def voltage_for(drag):
         lo, hi = vb                       # lo: too slow (or stalls), hi: too fast
         p = p0.replace(oil__drag_scale=drag)
-        r_hi = rise(p.replace(motor__voltage_limit=hi), g1)
+        r_hi = rise(with_bench_voltage_limit(p, hi), g1)
         if not r_hi <= t1:
             return None                   # too much drag: slower than the target unlimited
         for _ in range(max_iter):
             mid = 0.5 * (lo + hi)
-            r = rise(p.replace(motor__voltage_limit=mid), g1)
+            r = rise(with_bench_voltage_limit(p, mid), g1)
             if abs(r - t1) <= tol_s:
                 return mid
             if math.isnan(r) or r > t1:
@@ -236,7 +240,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         if v is None:
             hi = mid
             continue
-        r2 = rise(p0.replace(oil__drag_scale=mid, motor__voltage_limit=v), g2)
+        r2 = rise(with_bench_voltage_limit(p0.replace(oil__drag_scale=mid), v), g2)
         result = (mid, v, r2)
         if abs(r2 - t2) <= tol_s:
             break
@@ -248,7 +252,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         raise ValueError(f"calibrate: drag_bracket = {drag_bracket!r}: the {g1} step is slower "
                          f"than {t1} s at every drag in it, even with voltage_bracket = {vb!r}")
     drag, v, r2 = result
-    r1 = rise(p0.replace(oil__drag_scale=drag, motor__voltage_limit=v), g1)
+    r1 = rise(with_bench_voltage_limit(p0.replace(oil__drag_scale=drag), v), g1)
     return {"drag_scale": drag, "voltage_limit": v, "hold_voltage": hold,
             "rise_s": {g1: r1, g2: r2}, "evaluations": count[0]}
 
