@@ -22,7 +22,8 @@ from .simulator import Simulator
 __all__ = ["Row", "ALL_CHECKS", "run_all", "check_paper_transfer_functions", "check_willis",
            "check_phase_integral", "check_open_loop_steps", "check_governor_loop",
            "check_reflected_inertia", "check_tooth_forces", "check_timestep_convergence",
-           "check_mesh_violation", "reflected_inertia_from_model"]
+           "check_mesh_violation", "reflected_inertia_from_model", "ENVELOPE_GEARS",
+           "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]
 
 
 @dataclass
@@ -36,6 +37,7 @@ class Row:
     error: float
     tolerance: float
     unit: str = ""
+    point: str = ""          # the operating point (preset, gears, rpm) of an envelope row
 
     @property
     def passed(self) -> bool:
@@ -54,6 +56,13 @@ class Row:
 #: Tolerance of the 4-significant-digit comparisons: after rounding, two numbers are either
 #: equal (error 0, or float round-off below 1e-12) or differ by at least 1e-4 relative.
 SIG_TOL = 1e-12
+
+
+def _phasing(p: EVVTParams, deg_s: float) -> float:
+    """A carrier speed offset [deg/s] that phases as fast as ``deg_s`` does on Table 1's
+    gears (k = 3): the same phase rate, 2 k x offset crank deg/s (eq. (5)), for any gear
+    set, so every check's run stays clear of the end stops."""
+    return deg_s * 3.0 / p.gears.k
 
 
 def _sig(x: float, n: int = 4) -> float:
@@ -100,18 +109,20 @@ def _body_wz(sim, name):
 
 
 def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
-                 tol=1e-4) -> list[Row]:
+                 tol=1e-4, base: EVVTParams | None = None) -> list[Row]:
     """Eq. (1) Willis and eq. (9) planet relations evaluated on the bodies' angular
     velocities (mjData.cvel, world z) while phasing (command = ring speed + 20 deg/s).
-    Error: largest |residual| over the run divided by the ring speed."""
+    Error: largest |residual| over the run divided by the ring speed.  ``base``: the
+    parameters (default the paper preset)."""
     rows = []
+    base = paper() if base is None else base
     for c in cam:
-        p = paper(cam__enabled=c)
+        p = base.replace(cam__enabled=c)
         sim = Simulator(p)
         g = p.gears
         for rpm in rpms:
             sim.reset(phase_deg=10.0, rpm=rpm)
-            sim.set_command(sim.ring_speed_deg_s() + 20.0)
+            sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
             w1 = w9 = 0.0
             n = sim.steps_in(duration)
             with sim.installed():
@@ -131,13 +142,14 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
 
 
 # -- eqs. (3), (5): phase from the bodies vs phase integrated from shaft speeds ------------
-def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01) -> list[Row]:
+def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01,
+                         base: EVVTParams | None = None) -> list[Row]:
     """Cam phase of the model (sun - ring, eq. (3)) against eq. (5) integrated from the
     carrier and ring speeds, with the cam load on, command = ring speed + 2 sin(pi t)
     deg/s.  The speeds are summed as MuJoCo integrates positions (semi-implicit Euler:
     q += dt v_new), so the difference is the gear meshes' compliance.  Error: |difference|
     after ``duration`` [crank deg]."""
-    p = paper()
+    p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
     dt = sim.model.opt.timestep
@@ -168,11 +180,12 @@ def _step_dev(t, y, sys, amp):
 
 
 # -- eqs. (19), (20): open-loop steps with the governor off ---------------------------------
-def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01) -> list[Row]:
+def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
+                          base: EVVTParams | None = None) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
     against Gm (20).  Error: max |carrier speed deviation - analytic| over the run,
     divided by the analytic final value."""
-    p = paper(governor__enabled=False, cam__enabled=False)
+    p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):
         sim = Simulator(p)
@@ -195,11 +208,11 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01) -> list[Row]:
 
 # -- governor loop T(s) and plant (40) --------------------------------------------------------
 def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=0.01,
-                        tol_phase=0.05) -> list[Row]:
+                        tol_phase=0.05, base: EVVTParams | None = None) -> list[Row]:
     """Governor (35) closed, cam off: a speed-command step of ``amp_deg_s`` against T(s)
     (error: max |deviation| / final) and the phase against (40) (error: max |deviation|
     over the run [crank deg])."""
-    p = paper(cam__enabled=False)
+    p = (paper() if base is None else base).replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
     w0 = sim.carrier_speed()
@@ -254,15 +267,16 @@ def check_reflected_inertia(tol=0.005) -> list[Row]:
 
 
 # -- eqs. (8), (10), (13)-(14): tooth forces ----------------------------------------------------------------
-def check_tooth_forces(duration=0.3, tol=0.01) -> list[Row]:
+def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
+                       base: EVVTParams | None = None) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and
     the reduced carrier load (13)-(14).  Error: largest |residual| over the samples
     divided by the largest |reference| of that equation."""
-    p = paper(oil__enabled=False)
+    p = (paper() if base is None else base).replace(oil__enabled=False)
     sim = Simulator(p)
-    sim.reset(phase_deg=10.0)
-    sim.set_command(sim.ring_speed_deg_s() + 20.0)
+    sim.reset(phase_deg=10.0, rpm=rpm)
+    sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
     g = p.gears
     rs, rp, rr = g.sun_radius, g.planet_radius, g.ring_radius
     js = g.sun_mass_props[1]
@@ -296,30 +310,33 @@ def check_tooth_forces(duration=0.3, tol=0.01) -> list[Row]:
 
 
 # -- timestep convergence -------------------------------------------------------------------------
-def check_timestep_convergence(dt=None, duration=1.0, tol=0.01) -> list[Row]:
+def check_timestep_convergence(dt=None, duration=1.0, tol=0.01, rpm: float | None = None,
+                               base: EVVTParams | None = None) -> list[Row]:
     """Phase after a 1 s phasing run (cam load on, command ring + 4 deg/s, from 10 to about
     33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
     preset's SolverParams.timestep (the default step, chosen by
     scripts/timestep_envelope.py over the whole operating envelope).
     Error: |difference| [crank deg]."""
-    p = paper()
+    p = paper() if base is None else base
     dt = p.solver.timestep if dt is None else dt
     out = []
     for h in (dt, dt / 2):
         sim = Simulator(p.replace(solver__timestep=h))
-        sim.reset(phase_deg=10.0)
-        tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + 4.0)
+        sim.reset(phase_deg=10.0, rpm=rpm)
+        tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + _phasing(p, 4.0))
         out.append(tr.phase_deg[-1])
     return [Row("timestep convergence", f"phase after {duration:g} s, dt={dt:g} vs dt/2",
                 out[1], out[0], abs(out[0] - out[1]), tol, "deg")]
 
 
-def check_mesh_violation(duration=0.5, tol=1e-6) -> list[Row]:
+def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
+                         base: EVVTParams | None = None) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
     phasing: the measured bound behind the mesh solref/solimp choice."""
-    sim = Simulator(paper())
-    sim.reset(phase_deg=10.0)
-    sim.set_command(sim.ring_speed_deg_s() + 20.0)
+    p = paper() if base is None else base
+    sim = Simulator(p)
+    sim.reset(phase_deg=10.0, rpm=rpm)
+    sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
     d = sim.data
     worst = 0.0
     with sim.installed():
@@ -340,4 +357,57 @@ def run_all() -> list[Row]:
     rows: list[Row] = []
     for c in ALL_CHECKS:
         rows += c()
+    return rows
+
+
+# -- the checks across the operating envelope -------------------------------------------------
+#: Gear sets of ``evvt validate --envelope``: Table 1's and one with k = 4.
+ENVELOPE_GEARS = {"30/60/15 x3": {}, "24/72/24 x3": dict(gears__sun_teeth=24, gears__ring_teeth=72,
+                                                           gears__planet_teeth=24,
+                                                           gears__n_planets=3)}
+#: Engine speeds [rpm] of ``evvt validate --envelope``.
+ENVELOPE_RPMS = (600.0, 1500.0, 6000.0)
+
+
+def envelope_points():
+    """The operating points of ``evvt validate --envelope``: (label, parameters, rpm) for
+    both presets x :data:`ENVELOPE_GEARS` x :data:`ENVELOPE_RPMS`."""
+    from .presets import PRESETS
+    for preset in ("paper", "bench"):
+        for glabel, gkw in ENVELOPE_GEARS.items():
+            p = PRESETS[preset](**gkw)
+            for rpm in ENVELOPE_RPMS:
+                yield f"{preset} {glabel} {rpm:g} rpm", p, rpm
+
+
+def envelope_checks(progress=None) -> list[Row]:
+    """The checks that hold at any operating point, at every point of
+    :func:`envelope_points`, each row tagged with its point: Willis and planet (1), (9)
+    with the cam load on, the phase integral (5) over 2 s, the open-loop steps (19)-(20),
+    the governor loop T(s) and (40) against the preset's own analytic twin, the tooth
+    forces (8), (10), (13)-(14), timestep convergence and mesh compliance; per gear set
+    the reflected inertia (14).  (33)-(34) are the paper preset's fit targets and are
+    checked by plain ``evvt validate``.  ``progress(label)`` is called before each point."""
+    rows: list[Row] = []
+    seen = set()
+    for label, p, rpm in envelope_points():
+        if progress:
+            progress(label)
+        out = (check_willis(rpms=(rpm,), cam=(True,), base=p)
+               + check_phase_integral(duration=2.0, rpm=rpm, base=p)
+               + check_open_loop_steps(rpm=rpm, base=p)
+               + check_governor_loop(rpm=rpm, base=p)
+               + check_tooth_forces(rpm=rpm, base=p)
+               + check_timestep_convergence(rpm=rpm, base=p)
+               + check_mesh_violation(rpm=rpm, base=p))
+        gears = label.rsplit(" ", 2)[0]
+        if gears not in seen:
+            seen.add(gears)
+            sim = Simulator(p)
+            jm, ja = reflected_inertia_from_model(sim), analytic.reflected_inertia(p)
+            out.append(Row("eq. (14) Jgears", "mass matrix vs formula", ja, jm,
+                           abs(jm - ja) / ja, 0.005, "kg m^2"))
+        for r in out:
+            r.point = label
+        rows += out
     return rows

@@ -548,3 +548,17 @@ def test_paper_preset_cold_oil_same_from_options_and_from_a_file(tmp_path):
     assert docs[0]["params"] == docs[1]["params"]
     assert docs[0]["phase_deg"] == docs[1]["phase_deg"]
     assert docs[0]["params"]["oil"]["temperature_c"] == -20.0
+
+
+def test_validate_envelope_prints_the_operating_point(monkeypatch, capsys, tmp_path):
+    from evvt_mj import validate
+    from evvt_mj.presets import paper
+    monkeypatch.setattr(validate, "envelope_points",
+                        lambda: iter([("paper 30/60/15 x3 1500 rpm", paper(), 1500.0)]))
+    js = tmp_path / "v.json"
+    code = main(["validate", "--envelope", "--json", str(js)])
+    out = capsys.readouterr().out
+    assert "operating point" in out and "paper 30/60/15 x3 1500 rpm" in out
+    doc = json.loads(js.read_text())
+    assert doc["envelope"] and all(r["point"] == "paper 30/60/15 x3 1500 rpm" for r in doc["rows"])
+    assert code == (0 if doc["passed"] else 1)

@@ -46,3 +46,28 @@ def test_check_detects_a_wrong_model():
     assert analytic.Ge(wrong).poles()[0] != pytest.approx(analytic.Ge(p).poles()[0], rel=1e-3)
     rows = v.check_paper_transfer_functions(wrong)
     assert not all(r.passed for r in rows)
+
+
+def test_envelope_rows_carry_their_operating_point(monkeypatch):
+    """`evvt validate --envelope` on one point (the grid itself takes a minute): every row
+    names its point, and the checks run on that point's preset, gears and rpm."""
+    from evvt_mj import validate as V
+    from evvt_mj.presets import bench
+    p = bench(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24)
+    monkeypatch.setattr(V, "envelope_points", lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
+    rows = V.envelope_checks()
+    assert rows and all(r.point == "bench 24/72/24 x3 6000 rpm" for r in rows)
+    assert any("6000 rpm" in r.quantity for r in rows if r.check == "eq. (1) Willis")
+    jg = [r for r in rows if r.check == "eq. (14) Jgears"]
+    from evvt_mj import analytic
+    assert len(jg) == 1 and jg[0].analytic == analytic.reflected_inertia(p)
+
+
+def test_envelope_grid_is_the_issues():
+    from evvt_mj import validate as V
+    pts = list(V.envelope_points())
+    assert len(pts) == 2 * 2 * 3
+    labels = [x[0] for x in pts]
+    assert "paper 30/60/15 x3 600 rpm" in labels and "bench 24/72/24 x3 6000 rpm" in labels
+    k = {x[1].gears.k for x in pts}
+    assert k == {3.0, 4.0}
