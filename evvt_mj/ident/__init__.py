@@ -14,6 +14,10 @@ Pipeline (all discrete time, sample period ``dt`` [s], the fast input grid):
    identified closed loop H of eq. (43), reduced by :func:`balanced_truncation`
    (:mod:`evvt_mj.ident.reduction`).
 
+Apart from the pipeline, :func:`linearize` takes u -> phase from the MuJoCo model itself
+by finite differences of its step map and :func:`compare_with_plant` holds it against
+eq. (40) (:mod:`evvt_mj.ident.linearize`).
+
 The excitation is :mod:`evvt_mj.ident.prbs` (m-sequences, the inverse PRBS of eqs.
 (45)-(52)); the Table 5 experiment on the MuJoCo model is :mod:`evvt_mj.ident.experiment`.
 
@@ -26,6 +30,9 @@ from .experiment import (ID_AMPLITUDE_DEG, ID_CENTRE_DEG, ID_KP, ID_MARKOV_OUTPU
                          SAMPLE_S, Experiment, Identified, check_rpm, d2c_tustin, describe_tf,
                          design_plant, identify_at, identify_experiment, markov_output_count,
                          prbs_length_s, prbs_reference, run_experiment)
+from .linearize import (BAR_DB, BAR_DEG, FD_STEPS, Comparison, LinearModel, analytic_discrete,
+                        compare_with_plant, comparison_omega, continuous_poles,
+                        discrete_response, integrator_gain, linearize)
 from .markov import (TRANSIENTS, covariance_parameters, markov_from_data, markov_from_periodic,
                      markov_parameters, output_covariance)
 from .prbs import TAPS, circular_autocorrelation, inverse_prbs, m_sequence
@@ -46,4 +53,8 @@ __all__ = [
     "Experiment", "Identified", "prbs_reference", "run_experiment",
     "identify_experiment", "d2c_tustin", "design_plant", "describe_tf", "prbs_length_s",
     "check_rpm", "markov_output_count", "identify_at",
+    # linearize: the MuJoCo model's own u -> phase linearisation against eq. (40)
+    "linearize", "LinearModel", "Comparison", "compare_with_plant", "analytic_discrete",
+    "comparison_omega", "discrete_response", "continuous_poles", "integrator_gain",
+    "FD_STEPS", "BAR_DB", "BAR_DEG",
 ]
