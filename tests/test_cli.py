@@ -222,7 +222,7 @@ def test_simulate_help_names_the_bench_unit(capsys):
 
 # --- one CLI: help, params files, progress, reproduce all, animate, view (issue 5) --------
 
-COMMANDS = ("model", "validate", "simulate", "identify", "design-occ", "reproduce", "params",
+COMMANDS = ("model", "validate", "simulate", "identify", "linearize", "design-occ", "reproduce", "params",
             "animate", "view")
 
 

@@ -9,6 +9,8 @@ Subcommands:
               preset) to JSON/CSV/NPZ/PNG
   identify    the closed-loop identification experiment of Table 5 (Sec. 6-7.1) and the
               identified plant G(s) of eq. (44) beside the preset's own and eq. (56)
+  linearize   the MuJoCo model's own linearisation u [deg/s] -> phase [crank deg] by finite
+              differences of its step map, against eq. (40) discretised the same way
   design-occ  an OCC controller by controllers.occ for plant (40) with weights (41), plant
               (56) with weights (58), or the identified plant; compared with (42) / (59)
   reproduce   the paper's studies (sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench:
@@ -21,7 +23,8 @@ Subcommands:
 Every command that builds a model takes ``--params FILE`` (evvt_mj.paramfile): the file
 is applied on top of ``--preset`` and explicit options override it.  Bad option values
 exit with status 2 and a one-line message; ``validate`` and ``design-occ`` exit with
-status 1 when a check fails or the design does not converge, ``animate`` and ``view``
+status 1 when a check fails or the design does not converge (``linearize`` when it misses
+(40) by more than its bar), ``animate`` and ``view``
 when nothing can be rendered or displayed.
 
 Each command is a module of this package (``evvt_mj.cli.simulate`` for ``evvt simulate``)
@@ -34,14 +37,15 @@ from __future__ import annotations
 import logging
 import sys
 
-from . import (animate, design_occ, identify, model, params, reproduce, simulate, validate,
-               view)
+from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
+               validate, view)
 from ._common import Help, Parser, TopHelp, one_line
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order of ``evvt --help``.
-COMMANDS = (model, validate, simulate, identify, design_occ, reproduce, params, animate, view)
+COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, animate,
+            view)
 
 
 def build_parser() -> Parser:
