@@ -31,9 +31,11 @@ Method (:func:`linearize`).
 * FD steps (:data:`FD_STEPS`): 1e-4 rad for angles, 1e-2 rad/s for speeds, 1e-4 rad for
   the integral, 1e-2 rad/s for the filter and the error, 1 deg/s for the command.  The
   map is linear over these amplitudes as long as the drive voltage stays inside its
-  limit (checked: the anti-windup flag must stay clear), so large steps only reduce
-  round-off; steps 100 times smaller give poles and responses within round-off of these
-  (the phase is a difference of angles of about 1e2 rad), 10 times larger the same.
+  limit (checked: the anti-windup flag must stay clear) and the phase clear of the end
+  stops, so large steps only reduce round-off.  Measured: steps 10 times larger give the
+  same model; 100 times smaller the same responses to 4 digits but round-off of about
+  2e-7 in A (a spurious second z = 1 pole, 1.00000018, that the staircase at tol 1e-7
+  then keeps); 1e4 times smaller miss (40) by 1.1 deg.
 
 The full model keeps the gear-mesh constraint modes (they decay within a physics step:
 poles at z ~ 0) and the absolute-angle mode (a rotation of all shafts: z = 1,
