@@ -165,13 +165,16 @@ class MotorParams:
     damping : float
         Viscous damping of the motor bearings on the absolute carrier speed [N m s/rad].
     voltage_limit : float
-        Supply voltage limit [V] of the drive (the governor's output saturates here), at
-        standstill if ``voltage_limit_slope`` is not 0.
+        Supply voltage limit [V] of the drive (the governor's output saturates here); up
+        to ``voltage_limit_rpm`` if ``voltage_limit_slope`` is not 0.
     voltage_limit_slope : float
-        Rise of the drive's voltage limit with the ring speed [V per rad/s]: at ring speed
-        wr the limit is voltage_limit + voltage_limit_slope |wr|.  0 (the default) is a
-        fixed supply; a drive whose output voltage follows its speed (an AC drive's V/f
-        line) rises with it (the bench preset).
+        Rise of the drive's voltage limit with the ring speed above ``voltage_limit_rpm``
+        [V per rad/s]: at ring speed wr the limit is voltage_limit + voltage_limit_slope
+        max(0, |wr| - wr_ref), wr_ref the ring speed at ``voltage_limit_rpm``.  0 (the
+        default) is a fixed supply (the bench preset uses it to keep its headroom over the
+        hold voltage at high engine speed).
+    voltage_limit_rpm : float
+        Engine speed [rpm] above which the limit rises (see ``voltage_limit_slope``).
     """
 
     resistance: float = 7.4074e-4
@@ -181,15 +184,17 @@ class MotorParams:
     damping: float = 0.046
     voltage_limit: float = 12.0
     voltage_limit_slope: float = 0.0
+    voltage_limit_rpm: float = 0.0
 
     def __post_init__(self):
         s = "motor"
         _positive(s, self, "resistance", "torque_constant", "voltage_limit", "rotor_inertia")
-        _nonneg(s, self, "inductance", "damping", "voltage_limit_slope")
+        _nonneg(s, self, "inductance", "damping", "voltage_limit_slope", "voltage_limit_rpm")
 
     def drive_voltage_limit(self, ring_speed_rad_s: float) -> float:
-        """The drive's voltage limit [V] at a ring speed [rad/s]."""
-        return self.voltage_limit + self.voltage_limit_slope * abs(ring_speed_rad_s)
+        """The drive's voltage limit [V] at a ring speed [rad/s] (half crank speed)."""
+        above = abs(ring_speed_rad_s) - self.voltage_limit_rpm * math.pi / 60.0
+        return self.voltage_limit + self.voltage_limit_slope * max(0.0, above)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,6 @@ this module sits above both of them.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import replace
 
 from .analytic import reflected_damping, reflected_inertia
@@ -17,8 +16,8 @@ from .params import EVVTParams
 
 __all__ = ["paper", "bench", "PRESETS", "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN",
            "BENCH_GOVERNOR_KP", "BENCH_GOVERNOR_KI", "BENCH_ROTOR_INERTIA", "BENCH_DRAG_SCALE",
-           "BENCH_VOLTAGE_LIMIT", "BENCH_VOLTAGE_RPM", "bench_voltage_slope",
-           "with_bench_voltage_limit", "ENVELOPES", "ENVELOPE_GRADES", "in_envelope"]
+           "BENCH_VOLTAGE_LIMIT", "BENCH_VOLTAGE_RPM", "bench_voltage_slope", "ENVELOPES",
+           "ENVELOPE_GRADES", "in_envelope"]
 
 #: (33): Ge = 45 / (0.2 s + 1) [rad/s per V]; (34): Gm = -5 / (0.2 s + 1) [rad/s per N m].
 PAPER_GE_GAIN = 45.0
@@ -106,25 +105,18 @@ BENCH_ROTOR_INERTIA = 0.119278
 #: in 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.
 BENCH_DRAG_SCALE = 57.7732
 BENCH_VOLTAGE_LIMIT = 1.82712
-#: Engine speed [rpm] at which :data:`BENCH_VOLTAGE_LIMIT` is the drive's limit (Sec. 7.4).
+#: Engine speed [rpm] of the Sec. 7.4 calibration; above it the bench drive's limit rises.
 BENCH_VOLTAGE_RPM = 1500.0
 
 
 def bench_voltage_slope(p: EVVTParams) -> float:
     """The bench drive's limit slope [V per rad/s of ring speed]: the slope of the voltage
     that holds the phase, K + (R/K) b (back-EMF and bearing drag at the carrier speed,
-    which is the ring speed at hold), so the headroom above the hold voltage is the same at
-    every engine speed."""
+    which is the ring speed at hold), so the headroom above the hold voltage stays what it
+    is at the calibration speed."""
     m = p.motor
     return m.torque_constant + m.resistance / m.torque_constant * m.damping
 
-
-def with_bench_voltage_limit(p: EVVTParams, volts: float, rpm: float = BENCH_VOLTAGE_RPM) -> EVVTParams:
-    """``p`` with the drive's limit ``volts`` [V] at ``rpm`` [rpm], on the slope of
-    :func:`bench_voltage_slope` (the form in which the oil calibration searches it)."""
-    slope = bench_voltage_slope(p)
-    wr = rpm * math.pi / 60.0
-    return p.replace(motor__voltage_limit=volts - slope * wr, motor__voltage_limit_slope=slope)
 
 
 def bench(**overrides) -> EVVTParams:
@@ -153,11 +145,14 @@ def bench(**overrides) -> EVVTParams:
       that holds the phase rises with engine speed (back-EMF and bearing drag; oil films
       see no relative motion at hold).  A fixed 1.827 V supply held nothing above
       1500 rpm: at 2000 rpm and above the motor sat at its limit from t = 0 and the phase
-      slid to the retard stop.  The bench's AC drive follows its commanded speed, so the
-      limit here rises with the ring speed on the hold voltage's own slope
-      (:func:`bench_voltage_slope`, ``motor.voltage_limit_slope``): the same 11 mV of
-      headroom at every engine speed, and exactly :data:`BENCH_VOLTAGE_LIMIT` at 1500 rpm,
-      where the Sec. 7.4 calibration was made.
+      slid to the retard stop.  Above 1500 rpm the limit here rises with the ring speed on
+      the hold voltage's own slope (:func:`bench_voltage_slope`,
+      ``motor.voltage_limit_slope`` from ``motor.voltage_limit_rpm``), keeping the 11 mV of
+      headroom of the calibration point.  Up to 1500 rpm it stays the fitted 1.827 V: a limit
+      tracking the hold voltage there too would leave 11 mV at 1000 rpm (instead of 0.57 V)
+      and cap Table 6's 1.5-2 Hz sinusoids (P at 1.5 Hz: 0.58 instead of 0.88, the paper
+      1.05; RMS magnitude difference at 1000 rpm 0.28 instead of 0.21).  This is a fitted
+      drive, not a model of one: the paper gives no drive data.
 
     Parameters
     ----------
@@ -173,7 +168,9 @@ def bench(**overrides) -> EVVTParams:
     p = p.replace(governor__kp=BENCH_GOVERNOR_KP, governor__ki=BENCH_GOVERNOR_KI,
                   governor__kd=0.0, motor__rotor_inertia=BENCH_ROTOR_INERTIA,
                   oil__drag_scale=BENCH_DRAG_SCALE)
-    p = with_bench_voltage_limit(p, BENCH_VOLTAGE_LIMIT)
+    p = p.replace(motor__voltage_limit=BENCH_VOLTAGE_LIMIT,
+                  motor__voltage_limit_slope=bench_voltage_slope(p),
+                  motor__voltage_limit_rpm=BENCH_VOLTAGE_RPM)
     return p.replace(**overrides) if overrides else p
 
 
@@ -187,8 +184,8 @@ PRESETS = {"paper": paper, "bench": bench}
 #: Measured worst deviations: paper 0.98 deg at 600 rpm, 0.02 at 6000; bench 0.99 at 1500
 #: rpm and 25 C, 0.74 at 2000 rpm and -20 C.  Outside, the bench preset's integral-only
 #: governor (the Table 6 / (56) fit) lets the cam torque ripple move the true phase by
-#: 1.4 deg at 1500 rpm and -20 C, 2.7 at 1000 rpm and 9 at 600 rpm (the 4-slot sensor,
-#: sampling at fixed camshaft angles, sees 0.6 and 3.3).
+#: 1.4 deg at 1500 rpm and -20 C, 2.7 at 1000 rpm and 8.6 at 600 rpm (the 4-slot sensor,
+#: sampling at fixed camshaft angles, sees 0.6 and 2.9).
 ENVELOPES = {
     "paper": ({"rpm": (600.0, 6000.0), "temperature_c": (-20.0, 110.0)},),
     "bench": ({"rpm": (2000.0, 6000.0), "temperature_c": (-20.0, 110.0)},

@@ -31,7 +31,6 @@ from evvt_mj import analytic
 from evvt_mj.studies.benchdata import TABLE6_HZ, gevvt_56, table6_columns
 from evvt_mj.studies.oilstudy import calibrate
 from evvt_mj.presets import bench
-from evvt_mj.presets import with_bench_voltage_limit
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 
 W6 = 2 * np.pi * np.array(TABLE6_HZ)
@@ -87,8 +86,7 @@ def main():
               f"scale = {scale:.5g} deg/s per unit (misfit {cost:.2f}; "
               f"drag {p.oil.drag_scale:.4g})", flush=True)
         cal = calibrate(p, unit_deg_s=float(scale), progress=lambda s: print(s, flush=True))
-        p = with_bench_voltage_limit(p.replace(oil__drag_scale=cal["drag_scale"]),
-                                     cal["voltage_limit"])
+        p = p.replace(oil__drag_scale=cal["drag_scale"], motor__voltage_limit=cal["voltage_limit"])
         print(f"[{it}] oil: drag_scale = {cal['drag_scale']:.6g}, voltage_limit = "
               f"{cal['voltage_limit']:.7g} V (hold {cal['hold_voltage']:.7g} V), rise "
               f"{cal['rise_s']}", flush=True)

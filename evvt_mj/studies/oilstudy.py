@@ -24,7 +24,7 @@ import numpy as np
 from .benchdata import RISE_TIMES_S
 from ..closedloop import run_closed_loop
 from ..params import EVVTParams
-from ..presets import BENCH_VOLTAGE_RPM, bench, with_bench_voltage_limit
+from ..presets import bench
 from ..references import CYCLE_DEG, Step, crank_rate_deg_s
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
@@ -168,9 +168,8 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
     drag_bracket : (float, float)
         Search interval of ``oil.drag_scale`` [-].
     voltage_bracket : (float, float), optional
-        Search interval of the drive's voltage limit at 1500 rpm [V] (set on the slope of
-        :func:`evvt_mj.presets.bench_voltage_slope`); default from the hold voltage to
-        1.05 times it.
+        Search interval of ``motor.voltage_limit`` [V] (the limit at 1500 rpm); default
+        from the hold voltage to 1.05 times it.
     tol_s : float
         Rise-time tolerance [s].
     unit_deg_s : float, optional
@@ -207,8 +206,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         count[0] += 1
         r = step_test(_with_oil(p, grade), controller=bench_occ(unit_deg_s=unit)).rise_s
         if progress:
-            progress(f"  drag {p.oil.drag_scale:.4g}, limit "
-                     f"{p.motor.drive_voltage_limit(BENCH_VOLTAGE_RPM * math.pi / 60.0):.6g} V, "
+            progress(f"  drag {p.oil.drag_scale:.4g}, limit {p.motor.voltage_limit:.6g} V, "
                      f"{grade}: rise {r:.4f} s")
         return r
 
@@ -218,12 +216,12 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
     def voltage_for(drag):
         lo, hi = vb                       # lo: too slow (or stalls), hi: too fast
         p = p0.replace(oil__drag_scale=drag)
-        r_hi = rise(with_bench_voltage_limit(p, hi), g1)
+        r_hi = rise(p.replace(motor__voltage_limit=hi), g1)
         if not r_hi <= t1:
             return None                   # too much drag: slower than the target unlimited
         for _ in range(max_iter):
             mid = 0.5 * (lo + hi)
-            r = rise(with_bench_voltage_limit(p, mid), g1)
+            r = rise(p.replace(motor__voltage_limit=mid), g1)
             if abs(r - t1) <= tol_s:
                 return mid
             if math.isnan(r) or r > t1:
@@ -240,7 +238,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         if v is None:
             hi = mid
             continue
-        r2 = rise(with_bench_voltage_limit(p0.replace(oil__drag_scale=mid), v), g2)
+        r2 = rise(p0.replace(oil__drag_scale=mid, motor__voltage_limit=v), g2)
         result = (mid, v, r2)
         if abs(r2 - t2) <= tol_s:
             break
@@ -252,7 +250,7 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         raise ValueError(f"calibrate: drag_bracket = {drag_bracket!r}: the {g1} step is slower "
                          f"than {t1} s at every drag in it, even with voltage_bracket = {vb!r}")
     drag, v, r2 = result
-    r1 = rise(with_bench_voltage_limit(p0.replace(oil__drag_scale=drag), v), g1)
+    r1 = rise(p0.replace(oil__drag_scale=drag, motor__voltage_limit=v), g1)
     return {"drag_scale": drag, "voltage_limit": v, "hold_voltage": hold,
             "rise_s": {g1: r1, g2: r2}, "evaluations": count[0]}
 
