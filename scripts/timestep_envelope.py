@@ -65,7 +65,7 @@ def phase_after(preset, temp, rpm, loop, dt, duration):
     v = np.asarray(tr.motor_voltage_v)
     v = v[np.isfinite(v)]
     return (float(ph[-1]), float(ph.min()), float(ph.max()),
-            float(np.max(np.abs(v))) / p.motor.voltage_limit)
+            float(np.max(np.abs(v))) / p.motor.drive_voltage_limit(rpm * np.pi / 60.0))
 
 
 def point(args):
