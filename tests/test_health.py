@@ -150,7 +150,7 @@ def test_health_of_a_normal_run():
 
 def test_the_sec4_transition_touches_the_retard_stop():
     """Sec. 4's retard ends 2.5 crank deg above the stop; the OCC loop's undershoot reaches
-    it (measured: 5 % of the 0.4 s run at dt 2.5e-5), which the health shows."""
+    it (measured: 5 % of the 0.4 s run, phase min -0.0075 deg, at dt 5e-5), which the health shows."""
     run = run_closed_loop(controllers.make("occ"), transition(), paper(), rpm=1500.0)
     assert 0.0 < run.health["at_retard_stop_share"] < 0.1
     assert run.health["phase_min_deg"] < 0.05
