@@ -14,7 +14,8 @@ import math
 import control as ct
 import numpy as np
 
-__all__ = ["frequency_response", "bode_difference", "describe_tf", "d2c_tustin", "clean_tf"]
+__all__ = ["frequency_response", "response_difference", "bode_difference", "describe_tf",
+           "d2c_tustin", "clean_tf"]
 
 
 def frequency_response(sys, omega) -> np.ndarray:
@@ -22,6 +23,13 @@ def frequency_response(sys, omega) -> np.ndarray:
     space) at ``omega`` [rad/s]."""
     w = np.asarray(omega, dtype=float)
     return np.asarray(sys.horner(1j * w), dtype=complex)[0, 0]
+
+
+def response_difference(h, h_ref):
+    """Bode differences of the complex response ``h`` against ``h_ref`` at each frequency:
+    (|20 log10 |h / h_ref|| [dB], |angle(h / h_ref)| [deg], wrapped to +-180) as arrays."""
+    r = np.asarray(h, dtype=complex) / np.asarray(h_ref, dtype=complex)
+    return np.abs(20.0 * np.log10(np.abs(r))), np.abs(np.degrees(np.angle(r)))
 
 
 def bode_difference(sys, target, omega):
@@ -41,9 +49,9 @@ def bode_difference(sys, target, omega):
     max_phase_deg : float
         max |angle(sys / target)| [deg], wrapped to +-180.
     """
-    ratio = frequency_response(sys, omega) / frequency_response(target, omega)
-    return (float(np.max(np.abs(20.0 * np.log10(np.abs(ratio))))),
-            float(np.max(np.abs(np.degrees(np.angle(ratio))))))
+    db, deg = response_difference(frequency_response(sys, omega),
+                                  frequency_response(target, omega))
+    return float(np.max(db)), float(np.max(deg))
 
 
 def d2c_tustin(sys) -> ct.TransferFunction:

@@ -61,6 +61,7 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
+from ..lti import response_difference
 from .reduction import balanced_truncation
 
 __all__ = ["FD_STEPS", "Z_NEAR_ZERO", "STOP_CLEARANCE_DEG", "BAR_DB", "BAR_DEG", "LinearModel", "Comparison",
@@ -198,13 +199,6 @@ def analytic_discrete(params, period_s: float = 5e-3) -> ct.StateSpace:
     return ct.c2d(ct.ss(analytic.plant(params)), period_s, "zoh")
 
 
-def _diff(h, h_ref):
-    r = h / h_ref
-    db = np.abs(20.0 * np.log10(np.abs(r)))
-    deg = np.abs(np.degrees(np.angle(r)))
-    return db, deg
-
-
 def compare_with_plant(lin: LinearModel, params=None, omega=None) -> Comparison:
     """Compare ``lin`` with eq. (40) for ``params`` (default the ones it was taken from,
     ``lin.notes['params']``), discretised like it, over ``omega`` [rad/s] (default
@@ -214,8 +208,8 @@ def compare_with_plant(lin: LinearModel, params=None, omega=None) -> Comparison:
     ref = analytic_discrete(p, lin.period_s)
     h_ref = discrete_response(ref, w)
     h = lin.response(w)
-    db, deg = _diff(h, h_ref)
-    rdb, rdeg = _diff(lin.response(w, reduced=True), h_ref)
+    db, deg = response_difference(h, h_ref)
+    rdb, rdeg = response_difference(lin.response(w, reduced=True), h_ref)
     zr = np.linalg.eigvals(np.asarray(ref.A))
     zr = zr[np.argsort(-np.abs(zr))]
     return Comparison(w, h, h_ref, float(db.max()), float(deg.max()), float(w[db.argmax()]),

@@ -27,7 +27,7 @@ from pathlib import Path
 import control as ct
 import numpy as np
 
-from .. import analytic
+from .. import analytic, lti
 from .benchdata import (DEN_56, RISE_TIMES_S, SATURATION_UNITS, TABLE6, TABLE6_HZ,
                         gevvt_56)
 from .benchfigures import figures
@@ -60,8 +60,7 @@ def _tf_from(desc):
 
 
 def _bode_diff(a, b, w):
-    r = a(1j * w) / b(1j * w)
-    return np.abs(20 * np.log10(np.abs(r))), np.abs(np.degrees(np.angle(r)))
+    return lti.response_difference(lti.frequency_response(a, w), lti.frequency_response(b, w))
 
 
 def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 13,
