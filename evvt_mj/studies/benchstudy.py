@@ -31,6 +31,7 @@ from .benchdata import TABLE6_HZ
 from ..closedloop import run_closed_loop
 from ..presets import PRESETS
 from ..references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
+from ..response import fit_sinusoid
 
 __all__ = ["CONTROLLERS", "AMPLITUDE_DEG", "CENTRE_DEG", "make_controller", "sine_response",
            "fit_sinusoid", "run_task", "run_tasks", "table6_tasks", "unwrap_lags"]
@@ -55,15 +56,6 @@ def make_controller(name: str, num=None, den=None):
             raise ValueError("controller 'OCC-ID': needs num and den of the designed K(s)")
         return bench_occ(num=num, den=den)
     raise ValueError(f"controller = {name!r}: must be one of {CONTROLLERS}")
-
-
-def fit_sinusoid(t, y, freq_hz: float):
-    """Least-squares a sin(w t) + b cos(w t) + c; returns (amplitude, phase [rad], c)
-    with y ~ amplitude sin(w t + phase) + c."""
-    w = 2 * np.pi * freq_hz
-    X = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
-    (a, b, c), *_ = np.linalg.lstsq(X, y, rcond=None)
-    return float(np.hypot(a, b)), float(np.arctan2(b, a)), float(c)
 
 
 def _periods(freq_hz: float) -> float:

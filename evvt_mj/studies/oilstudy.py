@@ -26,6 +26,7 @@ from ..closedloop import run_closed_loop
 from ..params import EVVTParams
 from ..presets import bench
 from ..references import CYCLE_DEG, Step, crank_rate_deg_s
+from ..response import rise_time
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
@@ -33,28 +34,6 @@ __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
 #: Grades and temperatures [deg C] of the prediction (issue 4, item 6).
 SWEEP_GRADES = ("0W-20", "5W-20", "5W-30", "SAE 30")
 SWEEP_TEMPERATURES_C = tuple(float(t) for t in range(-10, 111, 10))
-
-
-def rise_time(t, y, y0: float, y1: float, t_step: float = 0.0, low: float = 0.1,
-              high: float = 0.9) -> float:
-    """10-90 % rise time [s] of a step from ``y0`` to ``y1`` applied at ``t_step`` [s].
-
-    The crossings of y0 + low (y1 - y0) and y0 + high (y1 - y0) after ``t_step`` are
-    located by linear interpolation between samples.  NaN if either is not reached.
-    """
-    t = np.asarray(t, dtype=float)
-    y = (np.asarray(y, dtype=float) - y0) / (y1 - y0)
-    m = t >= t_step
-    t, y = t[m], y[m]
-
-    def cross(level):
-        i = np.flatnonzero((y[:-1] < level) & (y[1:] >= level))
-        if len(i) == 0:
-            return math.nan
-        i = i[0]
-        return t[i] + (level - y[i]) / (y[i + 1] - y[i]) * (t[i + 1] - t[i])
-
-    return cross(high) - cross(low)
 
 
 @dataclass
