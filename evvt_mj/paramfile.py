@@ -26,7 +26,7 @@ from pathlib import Path
 from .params import _GROUPS, EVVTParams
 from .presets import PRESETS
 
-__all__ = ["dump_toml", "load_toml", "toml_preset", "field_docs"]
+__all__ = ["dump_toml", "load_toml", "apply_table", "toml_preset", "field_docs"]
 
 #: Comment width [characters].
 WIDTH = 88
@@ -228,16 +228,43 @@ def load_toml(path, base: EVVTParams | None = None) -> EVVTParams:
     name = _preset_key(doc, path)
     if base is None:
         base = PRESETS[name or "paper"]()
+    return apply_table(doc, base, path)
+
+
+def apply_table(doc, base: EVVTParams, source="params") -> EVVTParams:
+    """The values of a parameter table on top of ``base``, used as written (what
+    :func:`load_toml` does with a file's contents).
+
+    Parameters
+    ----------
+    doc : mapping
+        ``{group: {field: value}}`` (a top-level ``preset`` key is ignored: the caller
+        chose ``base``).
+    base : EVVTParams
+        Where the fields ``doc`` leaves out come from.
+    source : str or path
+        Named at the start of an error message (the file, or e.g. a sweep spec).
+
+    Returns
+    -------
+    EVVTParams
+
+    Raises
+    ------
+    ValueError
+        ``source: key: unknown key; ...``, a group that is not a table, or a value its
+        group rejects (``source: motor.resistance = -1.0: must be ...``).
+    """
     d = base.as_dict()
     for key, table in doc.items():
         if key == "preset":
             continue
         if key not in d:
-            raise ValueError(f"{path}: {key}: unknown key; one of {['preset', *d]}")
+            raise ValueError(f"{source}: {key}: unknown key; one of {['preset', *d]}")
         if not isinstance(table, dict):
-            raise ValueError(f"{path}: {key} = {table!r}: must be a table ([{key}])")
+            raise ValueError(f"{source}: {key} = {table!r}: must be a table ([{key}])")
         d[key].update(table)
     try:
         return EVVTParams.from_dict(d)
     except ValueError as e:
-        raise ValueError(f"{path}: {e}") from None
+        raise ValueError(f"{source}: {e}") from None
