@@ -2,11 +2,14 @@
 imported at run time:
 
 * the core library (``evvt_mj`` outside its subpackages) imports none of
-  ``evvt_mj.ident``, ``evvt_mj.render``, ``evvt_mj.studies``, ``evvt_mj.cli``, nor
-  ``controllers`` (the closed loop takes any object with the controller interface);
-* ``evvt_mj.ident`` imports none of render, studies, cli;
-* ``evvt_mj.render`` imports neither studies nor cli;
-* ``evvt_mj.studies`` does not import the cli;
+  ``evvt_mj.ident``, ``evvt_mj.render``, ``evvt_mj.studies``, ``evvt_mj.sweep``,
+  ``evvt_mj.cli``, nor ``controllers`` (the closed loop takes any object with the
+  controller interface);
+* ``evvt_mj.ident`` imports none of render, studies, sweep, cli;
+* ``evvt_mj.render`` imports none of studies, sweep, cli;
+* ``evvt_mj.studies`` imports neither the sweep nor the cli;
+* ``evvt_mj.sweep`` (above core, ``controllers`` and render; beside studies) imports
+  neither studies nor the cli (the cli builds its runs from it);
 * ``controllers`` imports neither ``evvt_mj`` nor ``mujoco``;
 * no import cycle, counting imports inside functions too.
 
@@ -24,14 +27,15 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("evvt_mj", "controllers")
 #: layer -> layers (or top-level packages) it must not import
 FORBIDDEN = {
-    "core": {"ident", "render", "studies", "cli", "controllers"},
-    "ident": {"render", "studies", "cli"},
-    "render": {"studies", "cli"},
-    "studies": {"cli"},
+    "core": {"ident", "render", "studies", "sweep", "cli", "controllers"},
+    "ident": {"render", "studies", "sweep", "cli"},
+    "render": {"studies", "sweep", "cli"},
+    "studies": {"sweep", "cli"},
+    "sweep": {"studies", "cli"},
     "cli": set(),
     "controllers": {"evvt_mj", "mujoco"},
 }
-SUBPACKAGES = ("ident", "render", "studies", "cli")
+SUBPACKAGES = ("ident", "render", "studies", "sweep", "cli")
 
 
 def module_name(root: Path, path: Path) -> str:
@@ -148,10 +152,12 @@ def test_every_layer_is_present():
     imports between them (lazy ones included)."""
     g = graph(ROOT)
     layers = {layer(m) for m in g}
-    assert layers == {"core", "ident", "render", "studies", "cli", "controllers"}
+    assert layers == {"core", "ident", "render", "studies", "sweep", "cli", "controllers"}
     assert "evvt_mj.render.animation" in g["evvt_mj.cli.animate"]        # import_module("...")
     assert "evvt_mj.studies.simstudy" in g["evvt_mj.cli.reproduce"]      # inside run()
     assert "evvt_mj.analytic" in g["evvt_mj.presets"]
+    assert "evvt_mj.sweep.runs" in g["evvt_mj.cli._run"]                 # runs built once
+    assert "evvt_mj.render.sweepfigures" in g["evvt_mj.sweep.report"]
     assert "evvt_mj.presets" not in g["evvt_mj.analytic"]
 
 
@@ -183,6 +189,16 @@ def _tree(tmp_path, files: dict[str, str]) -> Path:
     ({"evvt_mj/ident/__init__.py": "", "evvt_mj/ident/e.py": "import evvt_mj.render.a\n",
       "evvt_mj/render/__init__.py": "", "evvt_mj/render/a.py": ""},
      "evvt_mj.ident.e (ident) imports evvt_mj.render.a (render)"),
+    ({"evvt_mj/studies/__init__.py": "", "evvt_mj/sweep/__init__.py": "",
+      "evvt_mj/studies/x.py": "from ..sweep import run_sweep\n"},
+     "evvt_mj.studies.x (studies) imports evvt_mj.sweep (sweep)"),
+    ({"evvt_mj/sweep/__init__.py": "", "evvt_mj/sweep/s.py": "from ..studies import simstudy\n",
+      "evvt_mj/studies/__init__.py": "", "evvt_mj/studies/simstudy.py": ""},
+     "evvt_mj.sweep.s (sweep) imports evvt_mj.studies.simstudy (studies)"),
+    ({"evvt_mj/render/__init__.py": "", "evvt_mj/sweep/__init__.py": "",
+      "evvt_mj/render/r.py": "def f():\n    import evvt_mj.sweep.spec\n",
+      "evvt_mj/sweep/spec.py": ""},
+     "evvt_mj.render.r (render) imports evvt_mj.sweep.spec (sweep)"),
     ({"controllers/pd.py": "import mujoco\n"}, "controllers.pd (controllers) imports mujoco (mujoco)"),
     ({"controllers/pd.py": "from evvt_mj.params import EVVTParams\n"},
      "controllers.pd (controllers) imports evvt_mj.params (core)"),
@@ -198,7 +214,11 @@ def test_checker_allows_the_permitted_directions(tmp_path):
     root = _tree(tmp_path, {
         "evvt_mj/params.py": "", "evvt_mj/studies/__init__.py": "",
         "evvt_mj/studies/s.py": "from ..params import X\nfrom controllers import pd\n",
-        "evvt_mj/cli/__init__.py": "from ..studies import s\n", "controllers/pd.py": "import numpy\n"})
+        "evvt_mj/render/__init__.py": "", "evvt_mj/render/f.py": "",
+        "evvt_mj/sweep/__init__.py": "",
+        "evvt_mj/sweep/w.py": "from ..params import X\nfrom ..render import f\nfrom controllers import pd\n",
+        "evvt_mj/cli/__init__.py": "from ..studies import s\nfrom ..sweep import w\n",
+        "controllers/pd.py": "import numpy\n"})
     assert violations(graph(root)) == []
 
 

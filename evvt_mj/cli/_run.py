@@ -7,18 +7,13 @@ import argparse
 import sys
 from types import SimpleNamespace
 
-from ._common import PARAMS_HELP, one_line, params_from_args, positive_float, positive_int
+from ..sweep.runs import BENCH_LAWS, REFERENCES, RUN_DEFAULTS, RUN_PARAMS
+from ._common import PARAMS_HELP, one_line, positive_float, positive_int
 
 __all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
            "given_run_options", "reference_from_args", "controller_from_args", "run_setup",
            "simulate_run", "health_line"]
 
-REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
-#: Controller presets in bench command units, designed for the bench plant (56).
-BENCH_LAWS = ("p-bench", "occ-bench")
-#: Defaults of the run options that are not parameters (filled in by run_setup).
-RUN_DEFAULTS = {"controller": "occ", "reference": "transition", "plant": "mujoco",
-                "ff_tau": 0.0}
 #: Run options (dest, flag) in the order of the help; animate --from takes none of them.
 RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params", "--params"),
                ("rpm", "--rpm"), ("samples_per_cycle", "--samples-per-cycle"),
@@ -27,11 +22,6 @@ RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params"
                ("no_cam_load", "--no-cam-load"), ("ff_tau", "--ff-tau"),
                ("sensor_offset", "--sensor-offset"), ("noise", "--noise"), ("seed", "--seed"),
                ("oil", "--oil"), ("oil_temp", "--oil-temp"), ("duration", "--duration"))
-#: Run option -> ``group__field`` it overrides (only when given).
-RUN_PARAMS = (("rpm", "engine__rpm"), ("samples_per_cycle", "sensor__slots"),
-              ("sensor_offset", "sensor__offset_deg"), ("noise", "sensor__noise_deg"),
-              ("seed", "sensor__seed"))
-
 
 def run_args(p: argparse.ArgumentParser, *, plant: bool = True,
              duration_help: str = "run length [s] (default: 1 cycle hold + 4 cycles)"):
@@ -94,64 +84,31 @@ def given_run_options(a) -> list[str]:
 
 def reference_from_args(a):
     """The reference object of ``--reference`` with its amplitude, centre and frequency."""
-    from .. import references as R
-    amp, centre = a.amplitude, a.centre
-    if a.reference == "transition":
-        return R.transition(initial_deg=42.5 if centre is None else centre,
-                            change_deg=-40.0 if amp is None else amp)
-    if a.reference == "bench-transition":
-        return R.bench_transition(initial_deg=5.0 if centre is None else centre,
-                                  change_deg=20.0 if amp is None else amp)
-    if a.reference == "step":
-        return R.Step(initial_deg=10.0 if centre is None else centre,
-                      amplitude_deg=20.0 if amp is None else amp)
-    kw = {"frequency_hz": a.frequency, "period_cycles": None} if a.frequency else {}
-    cls = R.Square if a.reference == "square" else R.Sine
-    return cls(initial_deg=20.0 if centre is None else centre,
-               amplitude_deg=10.0 if amp is None else amp, **kw)
+    from ..sweep.runs import make_reference
+    return make_reference(a.reference, a.amplitude, a.centre, a.frequency)
 
 
 def controller_from_args(a):
     """The controller preset of ``--controller`` (with ``--ff-tau`` where it applies)."""
-    from controllers import presets
-    kw = {}
-    if a.controller in ("pdff", "occ"):
-        kw["ff_tau_s"] = a.ff_tau
-    return presets.make(a.controller, **kw)
+    from ..sweep.runs import make_controller
+    return make_controller(a.controller, a.ff_tau)
 
 
 def run_setup(a, cmd: str):
     """Controller, reference, parameters, preset, rpm and plant of the run options ``a``
-    (their defaults filled into ``a``); warns on stderr for a bench law on the paper
-    preset."""
-    for dest, v in RUN_DEFAULTS.items():
-        if getattr(a, dest, None) is None:
-            setattr(a, dest, v)
-    if not hasattr(a, "plant"):
-        a.plant = "mujoco"
-    bench_law = a.controller in BENCH_LAWS
-    extra = {key: getattr(a, opt) for opt, key in RUN_PARAMS if getattr(a, opt, None) is not None}
-    if a.no_cam_load:
-        extra["cam__enabled"] = False
-    p, preset = params_from_args(a, "bench" if bench_law else "paper", **extra)
-    if bench_law and preset == "paper":
-        print(f"evvt {cmd}: warning: (59)/(60) were designed for the bench plant (56), not for "
-              "the simulation plant (40) of the paper preset; they may not be stable on it "
-              "(--preset bench is their plant)", file=sys.stderr)
-    elif not bench_law and a.controller != "none" and preset == "bench":
-        print(f"evvt {cmd}: warning: {a.controller} ((39)/(42) with (37)) was designed for the "
-              "simulation plant (40), not for the bench preset's slower loop; expect large "
-              "errors (--preset paper is its plant)", file=sys.stderr)
-    from ..presets import ENVELOPES, in_envelope
-    if not in_envelope(preset, p.engine.rpm, p.oil.temperature_c, p.oil.grade):
-        regions = "; ".join(f"{r['rpm'][0]:g}-{r['rpm'][1]:g} rpm at {r['temperature_c'][0]:g} to "
-                            f"{r['temperature_c'][1]:g} C" for r in ENVELOPES[preset])
-        print(f"evvt {cmd}: warning: {p.engine.rpm:g} rpm with {p.oil.grade} at "
-              f"{p.oil.temperature_c:g} C is outside the {preset} preset's envelope ({regions}, "
-              "5W-20), where it holds a phase within 1 deg (evvt_mj.presets.ENVELOPES)",
-              file=sys.stderr)
-    return SimpleNamespace(controller=controller_from_args(a), reference=reference_from_args(a),
-                           params=p, preset=preset, rpm=p.engine.rpm, plant=a.plant)
+    (:func:`evvt_mj.sweep.runs.setup_run`; their defaults filled into ``a``); prints its
+    warnings (a law on the other preset's plant, a point outside the preset's envelope)
+    on stderr."""
+    from ..sweep.runs import setup_run
+    options = {dest: getattr(a, dest, None) for dest, _ in RUN_OPTIONS}
+    s = setup_run({k: v for k, v in options.items() if k not in ("preset", "params")},
+                  preset=getattr(a, "preset", None), params_file=getattr(a, "params", None))
+    for dest in RUN_DEFAULTS:
+        setattr(a, dest, s.options[dest])
+    for w in s.warnings:
+        print(f"evvt {cmd}: warning: {w}", file=sys.stderr)
+    return SimpleNamespace(controller=s.controller, reference=s.reference, params=s.params,
+                           preset=s.preset, rpm=s.rpm, plant=s.plant)
 
 
 def simulate_run(a, cmd: str):
