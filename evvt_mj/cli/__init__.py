@@ -17,6 +17,8 @@ Subcommands:
               Sec. 5-7 on the bench preset, evvt_mj.studies.benchreport; all: both, an animation
               and an index.md)
   params      write a preset's parameters as commented TOML (for --params FILE)
+  sweep       a grid and/or Monte Carlo of closed-loop runs from a TOML spec into a folder
+              (resumable; local processes or dask)
   animate     render a closed-loop run, or a saved .npz, offscreen to MP4/GIF
   view        the closed loop live in MuJoCo's viewer (needs a display)
 
@@ -24,8 +26,8 @@ Every command that builds a model takes ``--params FILE`` (evvt_mj.paramfile): t
 is applied on top of ``--preset`` and explicit options override it.  Bad option values
 exit with status 2 and a one-line message; ``validate`` and ``design-occ`` exit with
 status 1 when a check fails or the design does not converge (``linearize`` when it misses
-(40) by more than its bar), ``animate`` and ``view``
-when nothing can be rendered or displayed.
+(40) by more than its bar, ``sweep`` when a run of the sweep failed), ``animate`` and
+``view`` when nothing can be rendered or displayed.
 
 Each command is a module of this package (``evvt_mj.cli.simulate`` for ``evvt simulate``)
 with ``add_parser(add)`` and ``run(args) -> exit status``: a thin adapter that parses,
@@ -38,14 +40,14 @@ import logging
 import sys
 
 from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
-               validate, view)
+               sweep, validate, view)
 from ._common import Help, Parser, TopHelp, one_line
 
 __all__ = ["main", "build_parser", "COMMANDS"]
 
 #: The command modules, in the order of ``evvt --help``.
-COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, animate,
-            view)
+COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, sweep,
+            animate, view)
 
 
 def build_parser() -> Parser:
@@ -54,7 +56,8 @@ def build_parser() -> Parser:
                            "simulate, identify, control, animate and view the model.",
                epilog="`evvt COMMAND --help` lists a command's options with their units and "
                       "defaults.  Exit status: 0 done, 1 a check failed / the design did not "
-                      "converge / nothing to render or display, 2 bad arguments.")
+                      "converge / a sweep's run failed / nothing to render or display, 2 bad "
+                      "arguments.")
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=Parser, metavar="COMMAND")
 
     def add(name, help, **kw):

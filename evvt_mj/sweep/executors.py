@@ -1,0 +1,181 @@
+# evvt_mj.sweep.executors: where a sweep's runs execute (serial, local processes, dask).
+"""Executors: each maps :func:`evvt_mj.sweep.runs.run_one` over the runs' tasks and
+yields the records as runs finish (in any order; the driver orders them).
+
+* :class:`Serial`: one after another in this process (BLAS at one thread for the
+  sweep's duration).
+* :class:`LocalProcesses`: a pool of ``workers`` processes (default: the cores this
+  process may use), started with ``spawn`` and :data:`~evvt_mj.sweep.blas.BLAS_ENV`, so
+  each loads numpy with a one-thread BLAS; at most two tasks per worker are in flight,
+  so a sweep of any size holds few futures.
+* :class:`Dask`: a ``dask.distributed`` cluster: an existing scheduler's ``address``
+  (``tcp://host:8786``), or a ``LocalCluster`` of ``local_workers`` worker processes of
+  one thread each (their nannies start them with BLAS_ENV).  Needs the ``cluster``
+  extra (``pip install evvt-mj[cluster]``).  The workers of a remote cluster must have
+  this package installed.
+
+Every executor runs the same pure function on the same task dicts, so they give the
+same records (bit for bit; the ``seconds`` of each run aside).
+"""
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+
+from .blas import BLAS_ENV, blas_env, one_thread, pin_blas_threads
+from .runs import run_one
+
+__all__ = ["Serial", "LocalProcesses", "Dask", "default_workers", "make_executor"]
+
+
+def default_workers() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:                      # not on Linux
+        return os.cpu_count() or 1
+
+
+class Serial:
+    """Every run in this process, one after another."""
+
+    name = "serial"
+    workers = 1
+
+    def describe(self) -> str:
+        return "serial (this process)"
+
+    def map(self, tasks):
+        with one_thread():
+            for t in tasks:
+                yield run_one(t)
+
+
+def _init_worker():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)     # the driver handles Ctrl-C
+    pin_blas_threads()
+
+
+class LocalProcesses:
+    """A pool of ``workers`` local processes (``spawn``, one BLAS thread each)."""
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None):
+        w = default_workers() if workers is None else workers
+        if isinstance(w, bool) or not isinstance(w, int) or w < 1:
+            raise ValueError(f"workers = {workers!r}: must be an integer >= 1")
+        self.workers = w
+
+    def describe(self) -> str:
+        return f"{self.workers} local worker processes"
+
+    def map(self, tasks):
+        import multiprocessing
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from concurrent.futures.process import BrokenProcessPool
+        it = iter(tasks)
+        with blas_env():                    # the workers inherit it, before numpy loads
+            ex = ProcessPoolExecutor(max_workers=self.workers,
+                                     mp_context=multiprocessing.get_context("spawn"),
+                                     initializer=_init_worker)
+            try:
+                pending = {ex.submit(run_one, t) for t in itertools.islice(it, 2 * self.workers)}
+                while pending:
+                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for f in done:
+                        try:
+                            rec = f.result()
+                        except BrokenProcessPool:
+                            raise RuntimeError("a worker process died (the runs finished so far "
+                                               "are saved: rerun to resume)") from None
+                        nxt = next(it, None)
+                        if nxt is not None:
+                            pending.add(ex.submit(run_one, nxt))
+                        yield rec
+            finally:
+                ex.shutdown(wait=True, cancel_futures=True)
+
+
+def _dask_task(task: dict) -> dict:
+    pin_blas_threads()
+    return run_one(task)
+
+
+class Dask:
+    """A dask.distributed cluster: ``address`` of a running scheduler, or a
+    ``LocalCluster`` of ``local_workers`` processes."""
+
+    name = "dask"
+
+    def __init__(self, address: str | None = None, local_workers: int | None = None):
+        if (address is None) == (local_workers is None):
+            raise ValueError("Dask: give exactly one of address and local_workers")
+        if local_workers is not None and (isinstance(local_workers, bool) or
+                                          not isinstance(local_workers, int) or local_workers < 1):
+            raise ValueError(f"local_workers = {local_workers!r}: must be an integer >= 1")
+        try:
+            import distributed  # noqa: F401
+        except ImportError:
+            raise ValueError("dask.distributed is not installed: pip install "
+                             "'evvt-mj[cluster]' (or dask[distributed])") from None
+        self.address, self.local_workers = address, local_workers
+        self.workers = local_workers
+
+    def describe(self) -> str:
+        if self.address:
+            return f"dask scheduler {self.address} ({self.workers} worker threads)"
+        return f"dask LocalCluster of {self.local_workers} worker processes"
+
+    def map(self, tasks):
+        from distributed import Client, LocalCluster, as_completed
+        cluster = None
+        if self.address is None:
+            cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1,
+                                   processes=True, dashboard_address=None,
+                                   env=dict(BLAS_ENV))
+            client = Client(cluster)
+        else:
+            try:
+                client = Client(self.address, timeout="20s")
+            except OSError as e:
+                raise ValueError(f"--scheduler {self.address}: cannot connect: {e}") from None
+        try:
+            nthreads = sum(client.nthreads().values()) or 1
+            self.workers = nthreads
+            it = iter(tasks)
+
+            def submit(t):
+                return client.submit(_dask_task, t, key=f"evvt-run-{t['run_id']}", pure=False)
+
+            ac = as_completed([submit(t) for t in itertools.islice(it, 2 * nthreads)])
+            for f in ac:
+                rec = f.result()
+                f.release()
+                nxt = next(it, None)
+                if nxt is not None:
+                    ac.add(submit(nxt))
+                yield rec
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def make_executor(workers: int | None = None, scheduler: str | None = None,
+                  dask_local: int | None = None):
+    """The executor of the command line's choice: ``scheduler`` (a dask scheduler's
+    address), ``dask_local`` (a dask LocalCluster of that many processes), else
+    ``workers`` local processes (default: the cores; 1 runs serially in this process)."""
+    given = [x is not None for x in (workers, scheduler, dask_local)]
+    if sum(given) > 1:
+        raise ValueError("give at most one of workers, scheduler and dask_local")
+    if scheduler is not None:
+        return Dask(address=scheduler)
+    if dask_local is not None:
+        return Dask(local_workers=dask_local)
+    w = default_workers() if workers is None else workers
+    if w == 1:
+        return Serial()
+    return LocalProcesses(w)
