@@ -223,7 +223,7 @@ def test_simulate_help_names_the_bench_unit(capsys):
 # --- one CLI: help, params files, progress, reproduce all, animate, view (issue 5) --------
 
 COMMANDS = ("model", "validate", "simulate", "identify", "linearize", "design-occ", "reproduce", "params",
-            "animate", "view")
+            "sweep", "animate", "view")
 
 
 def test_help_lists_every_subcommand_with_its_purpose(capsys):

@@ -61,7 +61,7 @@ def run(a) -> int:
     ex = make_executor(a.workers, a.scheduler, a.dask_local)
     n = len(spec)
     if not a.quiet:
-        print(f"evvt sweep: {n} runs ({spec.n_points} grid points"
+        print(f"evvt sweep: {n} runs ({spec.n_points} grid point{'s' if spec.n_points != 1 else ''}"
               + (f" x {spec.samples} samples" if spec.samples else "") + f") on {ex.describe()}")
     bar = Bar("sweep", total=n, quiet=a.quiet)
     last = [-1]

@@ -94,21 +94,23 @@ def lines(panels: list, x_name: str, metric: str, title: str, path,
     nrow = int(math.ceil(n / ncol))
     fig, axs = plt.subplots(nrow, ncol, figsize=(DOUBLE_COLUMN, 0.4 + 2.3 * nrow),
                             squeeze=False, sharey=True)
-    for ax, (name, series) in zip(axs.ravel(), panels):
+    for j, (ax, (name, series)) in enumerate(zip(axs.ravel(), panels)):
+        colors = (SERIES_COLORS if len(series) <= len(SERIES_COLORS) else
+                  [plt.cm.viridis(x) for x in np.linspace(0.0, 0.92, len(series))])
         for k, (label, (x, y)) in enumerate(series.items()):
             xs = list(x)
             numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xs)
             xx = np.asarray(xs, dtype=float) if numeric else np.arange(len(xs))
-            ax.plot(xx, np.asarray(y, dtype=float), "-o", color=SERIES_COLORS[k % len(SERIES_COLORS)],
-                    label=str(label))
+            ax.plot(xx, np.asarray(y, dtype=float), "-o", color=colors[k], label=str(label))
             if not numeric:
                 ax.set_xticks(xx, [_tick(v) for v in xs])
         if limit is not None:
             ax.axhline(limit, **_LIMIT, label=f"limit {limit:g}")
         ax.set_xlabel(x_name)
         ax.set_title(name)
-        if len(series) > 1 or limit is not None:
-            ax.legend(loc="best", title=series_name, title_fontsize=6, fontsize=6)
+        if (len(series) > 1 or limit is not None) and (j == n - 1 or j % ncol == ncol - 1):
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), title=series_name,
+                      title_fontsize=6, fontsize=6)
     for ax in axs[:, 0]:
         ax.set_ylabel(metric)
     for ax in axs.ravel()[n:]:
@@ -121,7 +123,7 @@ def lines(panels: list, x_name: str, metric: str, title: str, path,
 def histograms(series: dict, metric: str, title: str, path, limit: float | None = None,
                bins: int = 30) -> object:
     """``series``: label -> values (NaN dropped), on common bins; ``limit``: a dashed
-    vertical line.  The legend gives each series' count, median and 95th percentile."""
+    vertical line.  The legend gives each series' count, median and 5-95 % range."""
     fig, ax = plt.subplots(figsize=(DOUBLE_COLUMN * 0.62, 2.6))
     vals = {k: np.asarray(v, dtype=float) for k, v in series.items()}
     vals = {k: v[np.isfinite(v)] for k, v in vals.items()}
@@ -138,7 +140,8 @@ def histograms(series: dict, metric: str, title: str, path, limit: float | None 
                     alpha=0.6 if len(vals) == 1 else 1.0, lw=1.1,
                     color=SERIES_COLORS[k % len(SERIES_COLORS)],
                     label=f"{label}: n {len(v)}, median {_fmt(float(np.median(v)))}, "
-                          f"95 % {_fmt(float(np.percentile(v, 95)))}")
+                          f"5-95 % {_fmt(float(np.percentile(v, 5)))} .. "
+                          f"{_fmt(float(np.percentile(v, 95)))}")
     if limit is not None:
         ax.axvline(limit, **_LIMIT, label=f"limit {limit:g}")
     ax.set_xlabel(metric)

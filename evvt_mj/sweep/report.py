@@ -100,6 +100,34 @@ def _grid_panels(spec, runs, records, m):
     return xk, yk, panels
 
 
+def _sensitivity(spec, runs, records, m, names):
+    """(slopes per unit relative deviation, correlations, R^2) of metric ``m`` on the
+    sampled parameters ``names``; None with too few finite values."""
+    import numpy as np
+    X, y = [], []
+    for r in runs:
+        v = _value(records.get(r.run_id), m)
+        if not math.isfinite(v):
+            continue
+        row = []
+        for n in names:
+            d, x = spec.distributions[n], r.sampled[n]
+            mid = 0.5 * (d["low"] + d["high"]) if "low" in d else 1.0
+            row.append(x - 1.0 if "rel" in d else (x - mid) / mid)
+        X.append(row)
+        y.append(v)
+    X, y = np.asarray(X, dtype=float), np.asarray(y, dtype=float)
+    if len(y) < len(names) + 2 or np.ptp(y) == 0:
+        return None
+    A = np.column_stack([np.ones(len(y)), X])
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    res = y - A @ coef
+    r2 = 1.0 - float(res @ res) / float(((y - y.mean()) ** 2).sum())
+    corr = [float(np.corrcoef(X[:, j], y)[0, 1]) if np.ptp(X[:, j]) else math.nan
+            for j in range(len(names))]
+    return coef[1:], corr, r2
+
+
 def _figures(fig_dir: Path, spec, runs, records, metrics, title) -> list[Path]:
     from ..render import sweepfigures as F
     limits = spec.report.get("limits", {})
@@ -189,6 +217,22 @@ def write_report(out, spec, runs, records: dict, executor: str = "", seconds: fl
                     L.append(f"| {_tick(y)} | " + " | ".join(
                         (_g(x) + ("*" if math.isfinite(x) and x <= lim else "")) if math.isfinite(x)
                         else "-" for x in row) + " |")
+    if spec.samples and len(spec.distributions):
+        names = sorted(spec.distributions)
+        L += ["", "## Sensitivity to the sampled parameters", "",
+              "Least-squares fit of each metric on the parameters' relative deviations from "
+              "their nominal (the value for `rel`, the middle of `low`/`high`), all grid "
+              "points pooled: the metric's change per +1 % of each parameter, and in brackets "
+              "the correlation coefficient.", "",
+              "| metric | " + " | ".join(f"`{n}`" for n in names) + " | R^2 |",
+              "|---" * (len(names) + 2) + "|"]
+        for m in metrics:
+            fit = _sensitivity(spec, runs, records, m, names)
+            if fit is None:
+                continue
+            slopes, corr, r2 = fit
+            L.append(f"| {m} | " + " | ".join(f"{_g(a / 100)} ({c:+.2f})" for a, c in zip(slopes, corr))
+                     + f" | {r2:.3f} |")
     bad = [(r, records.get(r.run_id)) for r in runs
            if (records.get(r.run_id) or {}).get("status") not in ("ok", None)]
     if bad:

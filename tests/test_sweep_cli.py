@@ -1,0 +1,184 @@
+"""`evvt sweep`: exit statuses, resuming after a kill, and the two example sweeps on a
+reduced size."""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from evvt_mj.cli import main
+from evvt_mj.sweep.driver import run_sweep
+from evvt_mj.sweep.executors import Serial
+from evvt_mj.sweep.spec import load_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples" / "sweeps"
+
+
+def write(tmp_path, text, name="s.toml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+QUICK = '''[base]
+preset = "paper"
+[run]
+controller = "occ"
+duration = 0.05
+[axes]
+rpm = [1500, 3000]
+'''
+
+
+def test_bad_spec_and_bad_options_exit_2_in_one_line(tmp_path, capsys):
+    spec = write(tmp_path, QUICK.replace("rpm = [1500, 3000]", "rmp = [1500]"))
+    assert main(["sweep", spec, "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "axes.rmp: unknown run option" in err
+    with pytest.raises(SystemExit) as e:
+        main(["sweep", spec, "--out", "o", "--workers", "2", "--dask-local", "2"])
+    assert e.value.code == 2
+    with pytest.raises(SystemExit) as e:
+        main(["sweep", spec, "--out", "o", "--workers", "0"])
+    assert e.value.code == 2
+
+
+def test_a_failed_run_is_exit_1_in_one_line_and_recorded(tmp_path, capsys):
+    spec = write(tmp_path, QUICK + '"motor.voltage_limit" = [12.0, -1.0]\n')
+    out = tmp_path / "o"
+    assert main(["sweep", spec, "--out", str(out), "--workers", "1", "--no-figures"]) == 1
+    cap = capsys.readouterr()
+    assert cap.err.strip().count("\n") == 0 and "2 of 4 runs did not finish ok (2 invalid" in cap.err
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert [r["status"] for r in rows] == ["ok", "invalid", "ok", "invalid"]
+    assert "motor.voltage_limit = -1.0: must be a finite number > 0" in rows[1]["error"]
+    assert "[4/4]" in cap.out and (out / "summary.md").exists()
+
+
+def test_a_changed_spec_is_refused_and_fresh_starts_over(tmp_path, capsys):
+    out = str(tmp_path / "o")
+    assert main(["sweep", write(tmp_path, QUICK), "--out", out, "--workers", "1", "--no-figures",
+                 "--quiet"]) == 0
+    changed = write(tmp_path, QUICK.replace("3000", "4000"), "c.toml")
+    assert main(["sweep", changed, "--out", out, "--workers", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "another spec" in err and "--fresh" in err
+    assert main(["sweep", changed, "--out", out, "--workers", "1", "--fresh", "--no-figures",
+                 "--quiet"]) == 0
+    assert [r["rpm"] for r in csv.DictReader(open(Path(out) / "results.csv"))] == ["1500.0", "4000.0"]
+
+
+def test_the_command_line_stays_light():
+    code = ("import sys, argparse\nfrom evvt_mj.cli import sweep\n"
+            "p = argparse.ArgumentParser(); sub = p.add_subparsers()\n"
+            "sweep.add_parser(lambda name, help, **kw: sub.add_parser(name, help=help, **kw))\n"
+            "print(sorted(m for m in ('numpy', 'matplotlib', 'dask', 'distributed', 'mujoco') "
+            "if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert r.stdout.strip() == "[]"
+
+
+def test_kill_mid_sweep_then_resume_gives_every_run_once(tmp_path, capsys):
+    spec = write(tmp_path, '''[base]
+preset = "bench"
+[run]
+controller = "occ-bench"
+reference = "step"
+duration = 0.4
+[axes]
+rpm = [1500, 2000, 3000, 4000, 5000]
+"oil.temperature_c" = [25, 80]
+''')
+    out = tmp_path / "o"
+    log = open(tmp_path / "log.txt", "w")
+    p = subprocess.Popen([sys.executable, "-m", "evvt_mj.cli", "sweep", spec, "--out", str(out),
+                          "--workers", "1", "--no-figures"], stdout=log, stderr=subprocess.STDOUT,
+                         start_new_session=True)
+    runs = out / "runs.jsonl"
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline and p.poll() is None:
+            if runs.exists() and runs.read_text().count("\n") >= 3:
+                break
+            time.sleep(0.02)
+        assert p.poll() is None, "the sweep ended before it could be killed"
+    finally:
+        os.killpg(p.pid, signal.SIGKILL)          # the sweep (its own process group)
+        p.wait()
+        log.close()
+    landed = runs.read_text().count("\n")
+    assert 3 <= landed < 10 and not (out / "results.csv").exists()
+    with open(runs, "a") as f:                    # a line torn by the kill
+        f.write('{"run_id": "' + runs.read_text().splitlines()[0][11:20])
+    assert main(["sweep", spec, "--out", str(out), "--workers", "1", "--no-figures"]) == 0
+    assert f"resumed: {landed} runs were already done, ran {10 - landed}" in capsys.readouterr().out
+    ids = [x.run_id for x in load_spec(spec).runs()]
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert [row["run_id"] for row in rows] == ids and all(row["status"] == "ok" for row in rows)
+    lines = [json.loads(x) for x in runs.read_text().splitlines()]
+    assert sorted(x["run_id"] for x in lines) == sorted(ids)
+
+
+# -- the two example sweeps, reduced ------------------------------------------------------------
+
+def _example(name):
+    return tomllib.loads((EXAMPLES / name).read_text())
+
+
+def test_calibration_map_example_reduced(tmp_path):
+    from evvt_mj.studies.benchdata import RISE_TIMES_S
+    doc = _example("calibration_map.toml")
+    full = load_spec(doc)
+    assert len(full) == 9 * 9 * 2 and full.run["controller"] == "occ-bench"
+    doc["axes"] = {"rpm": [1500, 6000], "oil.temperature_c": [25, 110],
+                   "oil.grade": ["5W-20", "SAE 30"]}
+    doc["run"]["duration"] = 1.2
+    doc["report"]["metrics"] = ["rise_s", "overshoot_pct"]
+    res = run_sweep(doc, tmp_path, executor=Serial())
+    assert res.status == {"ok": 8}
+    rows = {(float(r["rpm"]), float(r["oil.temperature_c"]), r["oil.grade"]): r
+            for r in csv.DictReader(open(tmp_path / "results.csv"))}
+    rise = {k: float(v["rise_s"]) for k, v in rows.items()}
+    # Sec. 7.4's calibration point: 0.30 s with 5W-20, 0.48 s with SAE 30 (as test_bench)
+    assert rise[(1500, 25, "5W-20")] == pytest.approx(RISE_TIMES_S["5W-20"], abs=0.01)
+    assert rise[(1500, 25, "SAE 30")] == pytest.approx(RISE_TIMES_S["SAE 30"], abs=0.02)
+    assert rise[(6000, 110, "SAE 30")] < rise[(6000, 25, "SAE 30")]     # hot oil is thinner
+    summary = (tmp_path / "summary.md").read_text()
+    assert "## Where rise_s <= 0.305" in summary and "6 of 8 runs" in summary
+    figs = sorted(p.name for p in (tmp_path / "figures").iterdir())
+    assert "heatmap_rise_s.png" in figs and "lines_rise_s.png" in figs and len(figs) == 4
+
+
+def test_tolerance_monte_carlo_example_reduced(tmp_path):
+    from evvt_mj.presets import paper
+    doc = _example("tolerance_mc.toml")
+    full = load_spec(doc)
+    assert len(full) == 200 and sorted(full.distributions) == [
+        "gears.density", "motor.resistance", "motor.rotor_inertia", "motor.torque_constant",
+        "oil.drag_scale"]
+    doc["monte_carlo"]["samples"] = 4
+    nominal = run_sweep({k: v for k, v in doc.items() if k != "monte_carlo"}, tmp_path / "nominal",
+                        executor=Serial(), figures=False)
+    worst0 = next(iter(nominal.records.values()))["metrics"]["cycle_end_error_worst_deg"]
+    res = run_sweep(doc, tmp_path / "mc", executor=Serial())
+    assert res.status == {"ok": 4}
+    rows = list(csv.DictReader(open(tmp_path / "mc" / "results.csv")))
+    p = paper()
+    for r in rows:
+        for name in full.distributions:
+            g, f = name.split(".")
+            assert abs(float(r[name]) / getattr(getattr(p, g), f) - 1) <= 0.05 + 1e-12
+        worst = float(r["cycle_end_error_worst_deg"])
+        assert worst != worst0 and abs(worst - worst0) < 0.1     # +-5 % moves it, a little
+    assert len({r["cycle_end_error_worst_deg"] for r in rows}) == 4
+    assert sorted(x.name for x in (tmp_path / "mc" / "figures").iterdir())[0].startswith("hist_")
+    assert "## Sensitivity to the sampled parameters" in (tmp_path / "mc" / "summary.md").read_text()
