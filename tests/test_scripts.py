@@ -56,3 +56,13 @@ def test_timestep_envelope(capsys):
     assert "phase@dt/2" in out and "1 points:" in out
     row = [ln for ln in out.splitlines() if ln.startswith("paper  open")]
     assert len(row) == 1 and row[0].endswith("pass") and rc == 0
+
+
+def test_benchmark_sweep_runs(tmp_path, capsys):
+    spec = tmp_path / "s.toml"
+    spec.write_text('[run]\ncontroller = "occ"\nduration = 0.05\n[axes]\nrpm = [1500, 3000]\n')
+    mod = runpy.run_path(str(SCRIPTS / "benchmark_sweep.py"), run_name="bench")
+    assert mod["main"](["--spec", str(spec), "--no-dask"]) == 0
+    out = capsys.readouterr().out
+    assert "ratio 2 local processes" in out and "results.csv identical     : yes" in out
+    assert "us per physics step" in out and "64-worker dask cluster" in out

@@ -1,0 +1,106 @@
+"""Speed of a sweep on each executor: ``evvt sweep`` of one spec serially (``--workers
+1``), on N local worker processes and on a dask LocalCluster of N workers, each as a
+fresh command (imports, worker start-up and writing included, figures left out), then
+the ratios to serial and whether the three results.csv are the same byte for byte.
+
+Also prints the cost model of a sweep: time per physics step (from the serial runs'
+own times) x steps per run x runs / workers, for 100,000 runs on this machine's N
+workers and on a 64-worker cluster at the parallel efficiency measured here.
+
+Usage: python scripts/benchmark_sweep.py [--spec SPEC] [--workers N] [--no-dask]
+(default spec: examples/sweeps/calibration_map.toml, 162 runs; on 2 cores about 5
+minutes).  Not a timed test: the numbers depend on what else the machine runs.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def sweep(spec, out, *args):
+    """Wall time [s] of one `evvt sweep` command (exit 0, or 1 when runs failed)."""
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "sweep", str(spec), "--out", str(out),
+                        "--no-figures", "--quiet", *args], capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    if r.returncode not in (0, 1):
+        raise SystemExit(f"evvt sweep {' '.join(args)} failed ({r.returncode}): {r.stderr.strip()}")
+    return dt
+
+
+def steps_and_seconds(spec, out):
+    """(physics steps, run seconds, runs) summed over the ok runs of a finished sweep."""
+    from evvt_mj.params import SolverParams
+    from evvt_mj.sweep.spec import load_spec
+    s = load_spec(spec)
+    by_id = {r.run_id: r for r in s.runs()}
+    dt = SolverParams().timestep
+    steps = secs = 0.0
+    ok = 0
+    for line in (Path(out) / "runs.jsonl").read_text().splitlines():
+        rec = json.loads(line)
+        if rec["status"] != "ok":
+            continue
+        run = by_id[rec["run_id"]].resolved
+        p = run["params"]
+        dur = run["run"].get("duration")
+        if dur is None:                                 # the references' default: 1 + 4 cycles
+            rpm = run["run"].get("rpm", p.get("engine.rpm", 1500.0))
+            dur = 5 * 720.0 / (6.0 * rpm)
+        steps += round(dur / dt)
+        secs += rec["seconds"]
+        ok += 1
+    return steps, secs, ok
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--spec", default=str(ROOT / "examples" / "sweeps" / "calibration_map.toml"))
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--no-dask", action="store_true", help="skip the dask LocalCluster")
+    a = ap.parse_args(argv)
+    from evvt_mj.sweep.spec import load_spec
+    n = len(load_spec(a.spec))
+    tmp = Path(tempfile.mkdtemp(prefix="evvt-bench-sweep-"))
+    try:
+        print(f"spec {a.spec}: {n} runs; load average {os.getloadavg()[0]:.2f} at the start")
+        modes = [("serial", ["--workers", "1"]), (f"{a.workers} local processes", ["--workers", str(a.workers)])]
+        if not a.no_dask:
+            modes.append((f"dask LocalCluster of {a.workers}", ["--dask-local", str(a.workers)]))
+        times = {}
+        for name, args in modes:
+            times[name] = sweep(a.spec, tmp / name.replace(" ", "_"), *args)
+            print(f"{name:28s}: {times[name]:7.1f} s  ({n / times[name]:.2f} runs/s; load "
+                  f"average {os.getloadavg()[0]:.2f} at its end)")
+        t_serial = times["serial"]
+        csvs = {name: (tmp / name.replace(" ", "_") / "results.csv").read_bytes() for name in times}
+        same = all(c == csvs["serial"] for c in csvs.values())
+        for name in list(times)[1:]:
+            print(f"ratio {name:22s}: {t_serial / times[name]:.2f}x serial")
+        print(f"results.csv identical     : {'yes' if same else 'NO'} ({', '.join(times)})")
+        steps, secs, ok = steps_and_seconds(a.spec, tmp / "serial")
+        if ok:
+            us, mean_steps = 1e6 * secs / steps, steps / ok
+            print(f"cost model: {us:.2f} us per physics step (the serial runs' own time, closed "
+                  f"loop) x {mean_steps:.0f} steps per run x runs / workers")
+            names = list(times)
+            for label, workers, name in ((f"this machine's {a.workers} local workers", a.workers, names[1]),
+                                         ("a 64-worker dask cluster", 64, names[-1])):
+                eff = t_serial / times[name] / a.workers
+                t = us * 1e-6 * mean_steps * 100_000 / (workers * eff)
+                print(f"  100,000 such runs on {label}: {t / 3600:.2f} h (parallel efficiency "
+                      f"{100 * eff:.0f} %, as measured for {name})")
+        return 0 if same else 1
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
