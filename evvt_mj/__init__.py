@@ -12,6 +12,8 @@ The package is layered (a test on the import graph keeps it so):
 * :mod:`evvt_mj.ident`: PRBS, q-Markov COVER and the closed-loop identification experiment;
 * :mod:`evvt_mj.render`: figures, offscreen animation, the interactive viewer;
 * :mod:`evvt_mj.studies`: the reproduction of the paper's studies (its tables as data);
+* :mod:`evvt_mj.sweep`: calibration maps and Monte Carlo over closed-loop runs, on local
+  processes or a dask cluster (``evvt sweep``);
 * :mod:`evvt_mj.cli`: the ``evvt`` command, one module per command.
 
 The names below are imported on first use, so ``import evvt_mj`` stays cheap (MuJoCo,
