@@ -1,7 +1,10 @@
 """Speed of a sweep on each executor: ``evvt sweep`` of one spec serially (``--workers
 1``), on N local worker processes and on a dask LocalCluster of N workers, each as a
 fresh command (imports, worker start-up and writing included, figures left out), then
-the ratios to serial and whether the three results.csv are the same byte for byte.
+the ratios to serial and whether the three results.csv are the same byte for byte.  Each
+line also gives the CPU time the command's processes used: "cores busy" well below 1
+(serial) or N (parallel) means other work took the cores, and the ratio is not this
+code's.
 
 Also prints the cost model of a sweep: time per physics step (from the serial runs'
 own times) x steps per run x runs / workers, for 100,000 runs on this machine's N
@@ -14,6 +17,7 @@ minutes).  Not a timed test: the numbers depend on what else the machine runs.
 import argparse
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -24,15 +28,21 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def _cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def sweep(spec, out, *args):
-    """Wall time [s] of one `evvt sweep` command (exit 0, or 1 when runs failed)."""
-    t0 = time.perf_counter()
+    """(wall time [s], CPU time of the command and its processes [s]) of one `evvt sweep`
+    (exit 0, or 1 when runs failed)."""
+    t0, c0 = time.perf_counter(), _cpu()
     r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "sweep", str(spec), "--out", str(out),
                         "--no-figures", "--quiet", *args], capture_output=True, text=True)
-    dt = time.perf_counter() - t0
+    dt, cpu = time.perf_counter() - t0, _cpu() - c0
     if r.returncode not in (0, 1):
         raise SystemExit(f"evvt sweep {' '.join(args)} failed ({r.returncode}): {r.stderr.strip()}")
-    return dt
+    return dt, cpu
 
 
 def steps_and_seconds(spec, out):
@@ -76,9 +86,10 @@ def main(argv=None):
             modes.append((f"dask LocalCluster of {a.workers}", ["--dask-local", str(a.workers)]))
         times = {}
         for name, args in modes:
-            times[name] = sweep(a.spec, tmp / name.replace(" ", "_"), *args)
-            print(f"{name:28s}: {times[name]:7.1f} s  ({n / times[name]:.2f} runs/s; load "
-                  f"average {os.getloadavg()[0]:.2f} at its end)")
+            times[name], cpu = sweep(a.spec, tmp / name.replace(" ", "_"), *args)
+            print(f"{name:28s}: {times[name]:7.1f} s  ({n / times[name]:.2f} runs/s; CPU "
+                  f"{cpu:.0f} s = {cpu / times[name]:.2f} cores busy; load average "
+                  f"{os.getloadavg()[0]:.2f} at its end)")
         t_serial = times["serial"]
         csvs = {name: (tmp / name.replace(" ", "_") / "results.csv").read_bytes() for name in times}
         same = all(c == csvs["serial"] for c in csvs.values())
