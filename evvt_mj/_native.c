@@ -8,9 +8,10 @@
  *
  *   evvt_control  (mjcb_control): speed governor, eq. (35), realised through the
  *                  dcmotor's on-board controller (see evvt_mj/governor.py).
- *   evvt_passive  (mjcb_passive): cam torque load on the sun, Fig. 5 / eq. (8), applied
- *                  as its exact mean over the camshaft-angle interval the coming physics
- *                  step sweeps (evvt_cam_torque_mean).
+ *   evvt_passive  (mjcb_passive): the model's dampers (see dampers()), and the cam
+ *                  torque load on the sun, Fig. 5 / eq. (8), applied
+ *                  as its exact mean over the camshaft-angle interval of one physics
+ *                  step centred on the current angle (evvt_cam_torque_mean).
  *
  * The governor state lives in mjData.userdata (part of MuJoCo's physics state):
  *   [0] speed command u [rad/s]   [1] integral of the speed error [rad]
@@ -24,6 +25,11 @@
  *   [8] time at the previous call [s]   [9] camshaft angle then [crank deg]
  *   [10] cam phase then [crank deg]     [11] 1 once [8]-[10] are valid (0 after a reset)
  *   [12] number of events so far        [13 + 2 (n mod 64)] event time [s], [+1] its phase
+ *   [141] the speed command held over the last physics step [rad/s] (the governor's
+ *       speed error over that step uses it)
+ *   [142] time of the dampers' last step [s]   [143] 1 once [144...] hold a history
+ *   [144 .. 144+nv) the speeds of the step before [rad/s], [144+nv .. 144+2nv) this step's
+ *       (the dampers' extrapolation, see dampers())
  * The event is located inside the physics step by linear interpolation of the camshaft
  * angle between the step's end points; the phase at the event is interpolated alike.
  */
@@ -36,10 +42,19 @@
 #define EVVT_MAX_LOBES 64
 #define EVVT_EVENT_RING 64
 enum { UD_ST = 8, UD_SCAM, UD_SPH, UD_SOK, UD_SN, UD_SBUF };
+/* the speed command held over the last physics step [rad/s], after the event ring */
+enum { UD_UHELD = UD_SBUF + 2 * EVVT_EVENT_RING,
+       UD_VT,        /* time of the dampers' last new step [s] */
+       UD_VOK,       /* 1 once UD_VPREV is valid (0 after a reset) */
+       UD_VPREV };   /* nv speeds of the step before, then nv of this step [rad/s] */
+#define EVVT_MAX_NV 32
 
 typedef struct {
   const void* volatile data;      /* mjData address; NULL = free slot */
   double* qpos; double* qvel; double* qfrc; double* ctrl; double* udata; const double* time;
+  int nv;                          /* degrees of freedom */
+  double damp[EVVT_MAX_NV * EVVT_MAX_NV];  /* damping matrix [N m s/rad], nv x nv row-major */
+  int damp_on;
   int sun_qpos, sun_dof, carrier_dof, ctrl_vel, ctrl_ff, ring_qpos;
   double dt;                      /* physics step [s] (the model's timestep at registration) */
   /* cam position sensor: slot pitch [crank deg of camshaft angle]; slot 0 in udata[7] */
@@ -49,7 +64,7 @@ typedef struct {
   int gov_on, anti_windup;
   double kp, ki, kd, tau, vmax, vel_frac, ff_gain;
   double explicit_gain;           /* part of the velocity gain applied explicitly [N m s/rad] */
-  double decay_dt, decay_half;    /* exp(-dt/tau), exp(-dt/(2 tau)) */
+  double decay_dt;                /* exp(-dt/tau) */
   /* cam torque: friction + sum over lobes (sinusoid + preload steps) */
   int cam_on, nlobe;
   double friction, amplitude, preload, duration_deg, cam_offset_deg;
@@ -145,9 +160,13 @@ void evvt_control(const void* m, void* d) {
   double w = s->qvel[s->carrier_dof];
   double u = ud[0], e = u - w;
   if (h > 0) {
-    /* advance the governor over the last physics step, error taken as the mean of
-       its end values (trapezoid); the filter is integrated exactly for that input */
-    double em = 0.5 * (ud[3] + e);
+    /* advance the governor over the last physics step.  MuJoCo's semi-implicit Euler is
+       the leapfrog scheme (positions at the step instants, velocities at the half steps
+       between them: the speed w read now is the mean speed of the step just taken), so
+       the speed error over that step is e = u_held - w, with the command that was held
+       over it (UD_UHELD: a command set since acts from now on).  The integral is then
+       advanced like a position (midpoint rule) and the filter exactly for that input. */
+    double em = ud[UD_UHELD] - w;
     double a = fabs(h - s->dt) <= 1e-12 * s->dt ? s->decay_dt : exp(-h / s->tau);
     ud[2] = em + (ud[2] - em) * a;
     if (ud[5] == 0.0) ud[1] += h * em;
@@ -160,49 +179,109 @@ void evvt_control(const void* m, void* d) {
   int hold = s->anti_windup && fabs(V) > s->vmax && V * e > 0;
   ud[5] = hold ? 1.0 : 0.0;
   ud[3] = e;
-  /* The ff input is held over the coming step: take the integral and the filter state at
-     the step's midpoint (error held at e), which makes their contribution second-order
-     accurate in dt instead of first (a zero-order hold of the start values lags by dt/2). */
-  double Im = ud[1] + (hold ? 0.0 : 0.5 * s->dt * e);
-  double Fm = e + (ud[2] - e) * s->decay_half;
+  /* A command that changed at this instant (u differs from the one held over the step
+     before) is a step in the force at the kick's instant: the kick, which stands for the
+     half steps either side, takes the mean of the two (else the change acts half a step
+     early: a lead of dt/2 in every speed-step response and closed loop). */
+  double ukick = 0.5 * (u + ud[UD_UHELD]);
+  ud[UD_UHELD] = u;
+  /* The ff input is this step's kick: the integral and the filter state at the step's
+     instant (leapfrog: forces at the positions' instants). */
+  double Im = ud[1], Fm = ud[2];
   double rest = s->ki * Im - kf * Fm;
-  double uv = s->vel_frac * u;
+  double uv = s->vel_frac * ukick;
   s->ctrl[s->ctrl_vel] = uv;
-  /* the explicitly applied share of the stiff velocity gain, on the start-of-step speed
-     (the split that makes the carrier's fast governor pole exact: evvt_mj/governor.py) */
-  s->ctrl[s->ctrl_ff] = s->ff_gain * rest + s->explicit_gain * (uv - w);
+  /* the velocity gain, explicitly, on the carrier speed at the step's instant extrapolated
+     from the last two half-step speeds (the dampers' history, updated by the passive
+     callback earlier in this mj_forward): see dampers() and evvt_mj/governor.py */
+  double wk = 1.5 * w - 0.5 * ud[UD_VPREV + s->carrier_dof];
+  s->ctrl[s->ctrl_ff] = s->ff_gain * rest + s->explicit_gain * (uv - wk);
+}
+
+/* The model's dampers (oil films, bearings; joint and fixed-tendon damping), taken out of
+   the compiled model by Python and applied here as one matrix D: qfrc -= D v(t_k), with the
+   speed at the step's instant extrapolated from the two half-step speeds before it,
+   v(t_k) = 1.5 v_k - 0.5 v_(k-1) (second order).  MuJoCo's own implicit damping acts on
+   the speed after the step (first order), and its implicit correction is applied after
+   the constraint solve, so on a light body tied by gear constraints (the sun, 2.5e-5
+   kg m^2, under the sun-ring oil film) it scatters the gear train's speeds within each
+   step.  Explicit here: stable for every damping mode with D dt / J < 1 (J the gear
+   train's inertia on that mode; the bench preset at -20 C: 0.018 at dt = 1e-4).
+   history() keeps the speeds of the last two steps in userdata (state, reset with it). */
+static void history(slot_t* s) {
+  double* ud = s->udata;
+  const double* v = s->qvel;
+  int nv = s->nv;
+  double t = *s->time;
+  if (ud[UD_VOK] == 0.0 || t < ud[UD_VT]) {          /* a fresh start: no history */
+    for (int i = 0; i < nv; i++) ud[UD_VPREV + i] = v[i];
+    ud[UD_VOK] = 1.0; ud[UD_VT] = t;
+  } else if (t > ud[UD_VT]) {                         /* a new step: shift the history */
+    for (int i = 0; i < nv; i++) ud[UD_VPREV + i] = ud[UD_VPREV + nv + i];
+    ud[UD_VT] = t;
+  }
+  /* the speeds seen at this instant, kept for the next step's history */
+  for (int i = 0; i < nv; i++) ud[UD_VPREV + nv + i] = v[i];
+}
+
+static void dampers(slot_t* s) {
+  const double* ud = s->udata;
+  const double* v = s->qvel;
+  int nv = s->nv;
+  for (int i = 0; i < nv; i++) {
+    double f = 0.0;
+    const double* row = s->damp + i * nv;
+    for (int j = 0; j < nv; j++) f += row[j] * (1.5 * v[j] - 0.5 * ud[UD_VPREV + j]);
+    s->qfrc[i] -= f;
+  }
 }
 
 void evvt_passive(const void* m, void* d) {
   (void)m;
   slot_t* s = find(d);
-  if (!s || !s->cam_on) return;
-  /* Camshaft angle in crank degrees (2 x the sun angle) at the start of the step and the
-     angle the step sweeps, estimated as sun speed x dt: the applied torque is the profile's
-     exact mean over that interval, i.e. the exact impulse of the step when the camshaft
-     speed is constant over it (MuJoCo's semi-implicit Euler then moves the sun by dt times
-     the step's end speed).  No aliasing of the preload steps with rpm and dt. */
+  if (!s) return;
+  history(s);
+  if (s->damp_on) dampers(s);
+  if (!s->cam_on) return;
+  /* Camshaft angle in crank degrees (2 x the sun angle) at the step's instant and the
+     angle a step sweeps, estimated as sun speed x dt.  In the leapfrog scheme the kick
+     applied at the positions q_k stands for the impulse over the half steps either side
+     of t_k, so the applied torque is the profile's exact mean over the interval centred
+     on the current angle, cam - sweep/2 .. cam + sweep/2.  The forward interval
+     cam .. cam + sweep leads the positions by half a step and left a first-order error in
+     the mean torque the ripple rectifies (bench preset, 600 rpm, open loop: 0.041 crank
+     deg between dt = 5e-5 and 2.5e-5 after 1 s; centred, 0.004).  No aliasing of the
+     preload steps with rpm and dt. */
   double cam = s->qpos[s->sun_qpos] * (360.0 / M_PI) + s->cam_offset_deg;
   double sweep = s->qvel[s->sun_dof] * (360.0 / M_PI) * s->dt;
-  double T = evvt_cam_torque_mean(s, cam, sweep);
+  double T = evvt_cam_torque_mean(s, cam - 0.5 * sweep, sweep);
   s->udata[6] = T;
   s->qfrc[s->sun_dof] -= T;                      /* a load on the sun, eq. (8) */
 }
 
 /* Register one mjData.  Returns the slot index, or -1 if the registry is full,
-   -2 if the mjData is already registered, -3 if there are too many lobes, -4 if dt <= 0.
-   gov = kp, ki, kd, tau, vmax, vel_frac, ff_gain, explicit_gain; dt the physics step [s]. */
-int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc, double* ctrl,
+   -2 if the mjData is already registered, -3 if there are too many lobes, -4 if dt <= 0,
+   -5 if nv > EVVT_MAX_NV.  gov = kp, ki, kd, tau, vmax, vel_frac, ff_gain, explicit_gain;
+   damp the nv x nv damping matrix (row-major) the passive callback applies; dt the
+   physics step [s]. */
+int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc,
+                  const double* damp, int nv, double* ctrl,
                   double* udata, const double* time, const int* idx, const double* gov,
                   int gov_on, int anti_windup, int cam_on, const double* cam,
                   const double* lobes, int nlobe, const double* sensor, double dt) {
   if (find(data)) return -2;
   if (nlobe < 0 || nlobe > EVVT_MAX_LOBES) return -3;
   if (!(dt > 0.0)) return -4;
+  if (nv < 0 || nv > EVVT_MAX_NV) return -5;
   for (int i = 0; i < EVVT_MAX_SLOTS; i++) {
     if (slots[i].data == NULL) {
       slot_t* s = &slots[i];
       s->qpos = qpos; s->qvel = qvel; s->qfrc = qfrc; s->ctrl = ctrl; s->udata = udata;
+      s->nv = nv; s->damp_on = 0;
+      for (int j = 0; j < nv * nv; j++) {
+        s->damp[j] = damp[j];
+        if (damp[j] != 0.0) s->damp_on = 1;
+      }
       s->time = time;
       s->sun_qpos = idx[0]; s->sun_dof = idx[1]; s->carrier_dof = idx[2];
       s->ctrl_vel = idx[3]; s->ctrl_ff = idx[4]; s->ring_qpos = idx[5];
@@ -211,7 +290,6 @@ int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc, do
       s->vel_frac = gov[5]; s->ff_gain = gov[6]; s->explicit_gain = gov[7];
       s->dt = dt;
       s->decay_dt = gov[3] > 0 ? exp(-dt / gov[3]) : 0.0;
-      s->decay_half = gov[3] > 0 ? exp(-0.5 * dt / gov[3]) : 0.0;
       s->gov_on = gov_on; s->anti_windup = anti_windup; s->cam_on = cam_on;
       s->friction = cam[0]; s->amplitude = cam[1]; s->preload = cam[2];
       s->duration_deg = cam[3]; s->cam_offset_deg = cam[4];

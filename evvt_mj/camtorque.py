@@ -23,12 +23,15 @@ Valve-event timing: intake centre line 110 crank deg after gas-exchange TDC (470
 after firing TDC), exhaust 110 deg before it (250 deg), 240 deg durations.
 
 Per physics step the callback (evvt_mj/_native.c) applies the profile's exact mean over
-the camshaft-angle interval the step sweeps, :func:`cam_torque_mean`: the integral of
-the sinusoid in closed form and the preload steps split at their event angles (both in
-one antiderivative per lobe, 720-periodic since each lobe has zero mean).  The interval
-is the start-of-step angle plus sun speed x dt, so the impulse is exact when the
-camshaft speed is constant over the step; sampling the point value once per step
-instead aliases the steps with rpm and dt.  The tests hold the C and Python formulas
+one step's camshaft-angle interval, :func:`cam_torque_mean`: the integral of the
+sinusoid in closed form and the preload steps split at their event angles (both in one
+antiderivative per lobe, 720-periodic since each lobe has zero mean).  The interval is
+centred on the current angle, width sun speed x dt (:func:`step_interval`): MuJoCo's
+semi-implicit Euler is the leapfrog scheme, whose kick at the positions of t_k stands for
+the impulse over the half steps either side of t_k.  Sampling the point value once per
+step instead aliases the steps with rpm and dt; the forward interval (start angle ..
+start + sweep) leads by half a step and leaves a first-order error in the mean torque
+that the ripple rectifies.  The tests hold the C and Python formulas
 (point and mean) against each other.
 """
 from __future__ import annotations
@@ -37,7 +40,7 @@ import numpy as np
 
 from .params import CamLoadParams
 
-__all__ = ["lobe_centres_deg", "cam_torque", "cam_torque_mean", "c_arguments"]
+__all__ = ["lobe_centres_deg", "cam_torque", "cam_torque_mean", "step_interval", "c_arguments"]
 
 
 def lobe_centres_deg(cam: CamLoadParams) -> np.ndarray:
@@ -95,6 +98,16 @@ def cam_torque_mean(cam_angle_deg, sweep_deg, cam: CamLoadParams) -> np.ndarray:
         x0 = np.mod(x - c + 0.5 * d, 720.0)
         tot += _lobe_integral(np.mod(x0 + s, 720.0), cam) - _lobe_integral(x0, cam)
     return np.where(tiny, cam_torque(x, cam), cam.friction_torque + tot / safe)
+
+
+def step_interval(cam_angle_deg, sun_speed_rad_s, dt_s):
+    """The camshaft-angle interval whose mean torque one physics step applies (the C
+    passive callback's choice): centred on ``cam_angle_deg`` [crank deg], width the sun
+    speed ``sun_speed_rad_s`` [rad/s] x ``dt_s`` [s] in crank degrees (2 x the camshaft
+    angle).  The callback uses the sun's ``qvel``, the speed of the half step before.  Returns (start [crank deg], sweep [crank deg]) for :func:`cam_torque_mean`;
+    arrays broadcast."""
+    sweep = np.degrees(np.asarray(sun_speed_rad_s, dtype=float)) * 2.0 * dt_s
+    return np.asarray(cam_angle_deg, dtype=float) - 0.5 * sweep, sweep
 
 
 def c_arguments(cam: CamLoadParams, cam_offset_deg: float = 0.0):

@@ -15,32 +15,42 @@ voltage v = (R/K) tau_c + K wc, clamped to +-Vmax.  Choosing
     kdm = (K/R)(kpv + K),   u_vel = kpv u / (kpv + K),   ff = (K/R) rest
 
 gives tau_c = (K/R)(V - K wc), hence v = V exactly: the same voltage, and the same
-saturation, as the paper's drive.
+saturation, as the paper's drive.  (The dcmotor's own kd is 0: the C callback puts
+kdm (u_vel - wc) into ff as well, see below.)
 
-Time stepping.  The stiff part of the loop is the velocity gain kdm (kpv is about 6 V
-per rad/s for (35): the carrier's fast pole lam = (kdm + B)/J near 1355 rad/s).  Left
-to MuJoCo's implicitfast integrator alone it is implicit Euler, whose step factor
-1/(1 + lam dt) differs from the exact exp(-lam dt) at first order in dt: that was what
-limited the governor-loop check T(s) (0.55 % of the step at dt = 2.5e-5, 2.1 % at 1e-4;
-the error of the I and F updates below was a tenth of it).  The gain is therefore
-split, kdm = kdm_i + kdm_e: kdm_i stays in the dcmotor (implicit), kdm_e (u_vel - wc)
-is added to ff by the C callback with wc at the start of the step (explicit).  For the
-scalar mode J w' = -c w + f (c = kdm + B, B the mechanical damping, which MuJoCo also
-treats implicitly) one step gives w1 = ((1 - x_e) w0 + dt f/J) / (1 + x_i) with
-x_i = (kdm_i + B) dt/J, x_e = kdm_e dt/J; choosing
+Time stepping.  MuJoCo's semi-implicit Euler (implicitfast) is the leapfrog scheme: the
+positions belong to the step instants t_k and the velocities to the half steps between
+them (the speed after a step is that step's mean speed); each step's kick stands for the
+impulse over the half steps either side of t_k.  It is second-order accurate in the
+positions - the phase - when every force is the force at t_k:
 
-    x_i = (x - 1 + exp(-x)) / (1 - exp(-x)),   x = c dt / J,   x_e = x - x_i
+* velocity-dependent forces act on the speed at t_k, extrapolated from the last two
+  half-step speeds, 1.5 v_k - 0.5 v_(k-1) (the C callbacks keep that history in
+  userdata).  So the dcmotor keeps no velocity gain of its own (kd = 0): the callback
+  applies all of kdm (u_vel - wc) through ff, and the model's dampers are taken out of
+  the compiled model and applied by the passive callback (evvt_mj/_native.c dampers()).
+  Left to MuJoCo, either would be implicit Euler on the speed after the step (first
+  order), and MuJoCo applies that implicit correction after the constraint solve, so on
+  the light gears tied by constraints it scatters the gear train's speeds every step.
+  Explicit, they are stable for lam dt < 1, lam = (kdm + B)/J (the carrier's fast pole,
+  near 1355 rad/s for (35)); :func:`max_timestep` keeps lam dt <= 0.5;
+* a speed command that changes at t_k enters that step's kick as the mean of the old and
+  the new command (the force has a step at the kick's instant); it is held from then on;
+* the integral I and the filter F are advanced by the control callback once per step
+  with the speed error of the step just taken (the midpoint rule, as MuJoCo advances the
+  positions), and the ff input of the coming step uses their values at t_k;
+* the cam torque is its exact mean over the step's camshaft angles centred on t_k
+  (:mod:`evvt_mj.camtorque`), and a run starts from the speeds of t = -dt/2
+  (:meth:`evvt_mj.simulator.Simulator.reset`).
 
-makes it exactly the zero-order-hold solution w1 = exp(-x) w0 + (1 - exp(-x)) f/c (both
-the decay and the response to a force held over the step; x_i -> x/2 as dt -> 0).  J and
-B are the analytic carrier inertia and damping of eq. (16) (:mod:`evvt_mj.analytic`), so
-the split is exact for the rigid gear train and close for the model's compliant meshes.
-If B alone exceeds the implicit share (cold oil on a soft governor), kdm_i = 0.
-
-I and F (time constants >= 10 ms) are advanced by the C control callback once per
-physics step (trapezoidal error, the filter exactly for it), and the ff input held over
-the coming step uses their values predicted at the step's midpoint, a second-order
-hold instead of the first-order lag of their start values (evvt_mj/_native.c).
+Measured (scripts/timestep_envelope.py, both presets, 600-6000 rpm, oil -20/25/110 C,
+open and closed loop, phase after 1 s at dt against dt/2): at most 1.3e-3 crank deg at
+dt = 5e-5 s apart from one closed-loop point where the 1/64 deg sensor quantiser flips
+(4.2e-3).  An earlier form of this scheme read the speeds as values at the step instants
+(a zero-order-hold step exact for the fast pole alone, the integral by the trapezoid, ff
+at the step's midpoint): with the cam torque (a force of position) it left first-order
+errors of 0.01-0.04 crank deg on the bench preset, and a command change acted half a
+step early (the (40) row: 1.7e-3 crank deg, now 6e-6).
 """
 from __future__ import annotations
 
@@ -51,7 +61,7 @@ import math
 from .analytic import mechanical_damping, total_inertia
 from .params import EVVTParams
 
-__all__ = ["MotorController", "motor_controller", "implicit_share", "hold_integral"]
+__all__ = ["MotorController", "motor_controller", "hold_integral", "max_timestep"]
 
 CTRL_VEL_FF = 2 | 4     # dcmotor input signature bits: pos 1, vel 2, ff 4, voltage 8
 CTRL_VOLTAGE = 8
@@ -66,33 +76,35 @@ class MotorController:
     kpv: float            # kp + kd/tau [V per rad/s]
     vel_frac: float       # u_vel / u
     ff_gain: float        # K/R [N m per V]
-    explicit_gain: float = 0.0   # kdm_e [N m s/rad], applied by the callback through ff
-
-
-def implicit_share(x: float) -> float:
-    """x_i of the module docstring: the implicit share of a damping whose step number is
-    x = c dt / J, so that implicit x_i plus explicit x - x_i is the exact step."""
-    if x < 1e-3:
-        return x / 2.0 + x * x / 12.0 - x ** 4 / 720.0   # series; the closed form cancels
-    ex = math.exp(-x)
-    return (x - 1.0 + ex) / (1.0 - ex)
+    explicit_gain: float = 0.0   # kdm - kdm_i [N m s/rad], applied by the callback through ff
 
 
 def motor_controller(p: EVVTParams) -> MotorController:
     """The dcmotor configuration for ``p`` (see the module docstring for the proof and
-    for the implicit / explicit split of the velocity gain at ``p.solver.timestep``)."""
+    for the implicit / explicit halves of the velocity gain)."""
     K, R = p.motor.torque_constant, p.motor.resistance
     g = p.governor
     if not g.enabled:
         return MotorController((0.0,) * 6, CTRL_VOLTAGE, 0.0, 0.0, K / R)
     kpv = g.kp + g.kd / g.derivative_tau
     kdm = K / R * (kpv + K)
-    J, B, dt = total_inertia(p), mechanical_damping(p), p.solver.timestep
-    c = kdm + B
-    kdm_i = min(kdm, max(0.0, implicit_share(c * dt / J) * J / dt - B))
+    kdm_i = 0.0                # all of it applied by the C callback (explicit, extrapolated)
     vmax = p.motor.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)   # at engine.rpm
     return MotorController((0.0, 0.0, kdm_i, 0.0, 0.0, vmax), CTRL_VEL_FF,
                            kpv, kpv / (kpv + K), K / R, kdm - kdm_i)
+
+
+def max_timestep(p: EVVTParams) -> float:
+    """Largest physics step [s] the explicit parts of the scheme allow for ``p``.
+
+    The governor's velocity gain kdm and the dampers (eq. (16)'s B) are applied explicitly
+    on speeds extrapolated to the step's instant (module docstring), which is stable for
+    lam dt < 1 with lam = (kdm + B) / J the carrier's fast pole (J, B of eq. (16)); the
+    bound keeps lam dt <= 0.5.  The paper preset: 3.7e-4 s (lam = 1355 rad/s)."""
+    c = mechanical_damping(p)
+    if p.governor.enabled:
+        c += motor_controller(p).explicit_gain
+    return math.inf if c <= 0 else 0.5 * total_inertia(p) / c
 
 
 def hold_integral(p: EVVTParams, carrier_speed: float, load_torque: float) -> float:

@@ -23,6 +23,7 @@ import mujoco
 
 from .fileio import atomic_write
 from .governor import motor_controller
+from .native import userdata_size
 from .oil import gear_set_damping
 from .params import EVVTParams
 from .presets import paper
@@ -67,6 +68,7 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     g, mo, eng, so = p.gears, p.motor, p.engine, p.solver
     spec = mujoco.MjSpec.from_file(str(model_path()))
     spec.modelname = "evvt"
+    spec.nuserdata = userdata_size(3 + g.n_planets)    # dofs: ring, carrier, sun, planets
     spec.delete(spec.key("home"))     # re-created for this parameter set at the end
 
     # -- solver ---------------------------------------------------------------
@@ -295,7 +297,11 @@ def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
                  teeth: bool = True) -> Path:
     """Write the parameterised MJCF to ``path`` (atomically: temp file, then rename).
 
-    The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it."""
+    The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it.  It is
+    the model :class:`evvt_mj.simulator.Simulator` steps, whose C callbacks add the cam
+    torque and the governor (35); its dcmotor ``kd`` is half the governor's velocity
+    gain (the callback applies the other half, evvt_mj/governor.py) and its dampers
+    carry the physical coefficients (the simulator moves them into its callback)."""
     spec = build_spec(params, teeth=teeth)
     spec.compile()                    # fail before anything is written
     xml = spec.to_xml()

@@ -33,7 +33,7 @@ def _load():
                           "'pip install -e .' on a machine with a C compiler") from exc
     so = ctypes.CDLL(_native.__file__)
     P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
-    so.evvt_register.argtypes = [P] * 7 + [P, P, I, I, I, P, P, I, P, D]
+    so.evvt_register.argtypes = [P] * 5 + [I] + [P] * 3 + [P, P, I, I, I, P, P, I, P, D]
     so.evvt_register.restype = I
     so.evvt_unregister.argtypes = [P]
     so.evvt_unregister.restype = I
@@ -74,6 +74,20 @@ def _ptr(a: np.ndarray) -> int:
     return a.ctypes.data
 
 
+#: mjData.userdata entries the C callbacks use before the dampers' speed history
+#: (layout in evvt_mj/_native.c).
+USERDATA_BASE = 144
+#: Largest number of degrees of freedom the C dampers take (EVVT_MAX_NV in _native.c).
+MAX_NV = 32
+
+
+def userdata_size(nv: int) -> int:
+    """mjData.userdata entries the C callbacks need for a model with ``nv`` degrees of
+    freedom: the governor, cam and sensor state, then two speeds per degree of freedom
+    (the dampers' history)."""
+    return USERDATA_BASE + 2 * int(nv)
+
+
 class Installed:
     """Context manager: register one simulator's mjData with the C callbacks.
 
@@ -82,7 +96,7 @@ class Installed:
     data : mujoco.MjData
     model : mujoco.MjModel
         Its ``opt.timestep`` is read at every registration (the cam torque's step mean
-        and the governor's midpoint hold use it).
+        uses it).
     clock_adr : int
         sensordata address of the model's ``clock`` sensor: the governor reads the time
         there (position-stage sensors are computed before mjcb_control).
@@ -99,10 +113,14 @@ class Installed:
     sensor_pitch_deg : float
         Cam position sensor slot pitch [crank deg of camshaft angle] = 720 / slots;
         0 disables the event detection.  The angle of slot 0 is state, in userdata[7].
+    damping : (nv, nv) array, optional
+        Damping matrix [N m s/rad in generalised coordinates] the passive callback applies
+        (the model's dampers, taken out of the compiled model; see ``dampers()`` in
+        evvt_mj/_native.c); default none.
     """
 
     def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
-                 lobes, sensor_pitch_deg: float = 0.0):
+                 lobes, sensor_pitch_deg: float = 0.0, damping=None):
         self._data = data
         self._model = model
         self._clock = int(clock_adr)
@@ -112,10 +130,22 @@ class Installed:
         self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
         self._sensor = np.array([float(sensor_pitch_deg)], dtype=np.float64)
         self._flags = (int(gov_on), int(anti_windup), int(cam_on))
+        nv = int(model.nv)
+        if nv > MAX_NV:
+            raise ValueError(f"model.nv = {nv}: the C callbacks take at most {MAX_NV} degrees "
+                             "of freedom")
+        dm = np.zeros((nv, nv)) if damping is None else np.asarray(damping, dtype=np.float64)
+        if dm.shape != (nv, nv) or not np.all(np.isfinite(dm)):
+            raise ValueError(f"damping: must be a finite ({nv}, {nv}) matrix, got shape {dm.shape}")
+        self._damp = np.ascontiguousarray(dm)
         self.active = False
 
     def __enter__(self):
         d = self._data
+        need = userdata_size(self._model.nv)
+        if len(d.userdata) < need:
+            raise RuntimeError(f"nuserdata = {len(d.userdata)}: the model must reserve at "
+                               f"least {need} userdata entries (evvt_mj.model.userdata_size)")
         with _lock:
             for kind in _CB:
                 cur = _current(kind)
@@ -125,7 +155,8 @@ class Installed:
                         f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))")
             rc = lib.evvt_register(
                 ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
-                _ptr(d.ctrl), _ptr(d.userdata), _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
+                _ptr(self._damp), int(self._model.nv), _ptr(d.ctrl), _ptr(d.userdata),
+                _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
                 _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
                 len(self._lobes), _ptr(self._sensor), float(self._model.opt.timestep))
             if rc == -2:
@@ -155,8 +186,9 @@ def cam_torque_c(cam, lobes, angle_deg: float) -> float:
 
 
 def cam_torque_mean_c(cam, lobes, angle_deg: float, sweep_deg: float) -> float:
-    """The C callback's step mean: the cam torque's mean over camshaft angles
-    ``angle_deg`` .. ``angle_deg + sweep_deg`` [crank deg]."""
+    """The C step mean: the cam torque's mean over camshaft angles ``angle_deg`` ..
+    ``angle_deg + sweep_deg`` [crank deg] (the callback calls it on the step interval
+    centred on the current angle, :func:`evvt_mj.camtorque.step_interval`)."""
     c = np.ascontiguousarray(cam, dtype=np.float64)
     lb = np.ascontiguousarray(lobes, dtype=np.float64)
     return float(lib.evvt_cam_torque_mean_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg),

@@ -244,15 +244,22 @@ class EngineParams:
     rpm : float
         Default engine speed [rpm].
     ring_servo_gain : float
-        Gain of the velocity servo that holds the ring speed [N m s/rad]; large, so the
-        ring's dynamics are negligible as in the paper.
+        Gain of the velocity servo that holds the ring speed [N m s/rad].
     ring_armature : float
-        Crank-train inertia reflected to the ring [kg m^2].
+        Inertia of the ring's drive [kg m^2] (the crank train seen at the cam pulley).
+
+    The paper's ring follows the crank exactly.  The defaults (1e7 N m s/rad on
+    1000 kg m^2: time constant 1e-4 s) make the ring that rigid: the cam torque's reaction
+    moves its speed by about 3e-7 rad/s.  The former 1e4 on 1 kg m^2 (the same time
+    constant) let the ring give way by 3e-4 rad/s, which moved the phase after 1 s at
+    600 rpm by 0.045 crank deg, and its step-to-step jitter under the gear constraints
+    was a first-order error in dt (MuJoCo applies the servo's implicit damping after the
+    constraint solve).  A compliant belt drive is a separate model (not the ring servo).
     """
 
     rpm: float = 1500.0
-    ring_servo_gain: float = 1e4
-    ring_armature: float = 1.0
+    ring_servo_gain: float = 1e7
+    ring_armature: float = 1e3
 
     def __post_init__(self):
         s = "engine"
@@ -379,14 +386,13 @@ class SolverParams:
     timestep : float
         Physics step dt [s]; 5e-5 from the convergence study
         (scripts/timestep_envelope.py: halving dt moves the phase after 1 s by at most
-        0.002 crank deg at every point of the paper preset's envelope, 600-6000 rpm,
-        oil -20/25/110 C, open and closed loop; the bench preset's open loop at 25 and
-        110 C, 600-1500 rpm, still moves 0.014-0.041 deg, the first-order time shift of
-        its large cam-ripple phase swing).  The tightest `evvt validate` row at 5e-5 is
-        eq. (1) Willis with the cam load at 600 rpm (4.9e-5 of 1e-4; it fails at 1e-4:
-        the soft meshes, solref 2 dt, answer the preload steps too slowly).  The
-        governor loop T(s) no longer limits dt (2.4e-5 of 0.01 at 5e-5, 3.9e-4 at 2e-4:
-        its fast pole is integrated exactly, :mod:`evvt_mj.governor`).
+        1.3e-3 crank deg at every point of both presets' grid, 600-6000 rpm, oil
+        -20/25/110 C, open and closed loop, and 4.2e-3 where the bench's sensor quantiser
+        flips; at 1e-4 by at most 4.8e-3).  What keeps it at 5e-5: at 1e-4 the
+        `evvt validate` row eq. (1) Willis with the cam load at 600 rpm fails (1.23e-4 of
+        1e-4: the soft meshes, solref 2 dt, let the preload steps through as a brief
+        slip).  Upper bound :func:`evvt_mj.governor.max_timestep` (3.7e-4 s on the paper
+        preset), checked when a simulator is made.
     mesh_timeconst : float
         solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
         refsafe floor).

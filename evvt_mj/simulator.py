@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 from .camtorque import c_arguments, cam_torque
-from .governor import hold_integral, motor_controller
+from .governor import hold_integral, max_timestep, motor_controller
 from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
                      check_command, mujoco_warning_count, mujoco_warnings_since,
                      route_mujoco_warnings)
@@ -37,17 +37,44 @@ from .params import EVVTParams
 from .presets import paper
 from .trajectory import COLUMNS, Trajectory
 
-__all__ = ["Simulator", "rpm_to_ring_speed"]
+__all__ = ["Simulator", "rpm_to_ring_speed", "damping_matrix"]
 
 # userdata layout shared with evvt_mj/_native.c
 UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
 UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
 EVENT_RING = 64
+UD_UHELD = UD_SBUF + 2 * EVENT_RING     # the command held over the last physics step
+UD_VT, UD_VOK, UD_VPREV = UD_UHELD + 1, UD_UHELD + 2, UD_UHELD + 3   # the speed history
 #: Every MuJoCo warning: after any of them the state is no longer trusted.
 MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
                         for n in sorted(dir(mujoco.mjtWarning)) if n.startswith("mjWARN_"))
 
 route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
+
+
+def damping_matrix(m: mujoco.MjModel) -> np.ndarray:
+    """The model's linear dampers as one matrix D [N m s/rad, generalised coordinates],
+    passive force -D qvel: joint damping on the diagonal plus c c^T d for every fixed
+    tendon of damping d and joint coefficients c.  Polynomial damping and spatial tendons
+    are refused (the model has neither)."""
+    nv = m.nv
+    dd = np.asarray(m.dof_damping, dtype=float).reshape(nv, -1)
+    if dd.shape[1] > 1 and np.any(dd[:, 1:]):
+        raise ValueError("damping_matrix: polynomial joint damping is not supported")
+    D = np.diag(dd[:, 0]).copy()
+    td = np.asarray(m.tendon_damping, dtype=float).reshape(m.ntendon, -1)
+    if td.shape[1] > 1 and np.any(td[:, 1:]):
+        raise ValueError("damping_matrix: polynomial tendon damping is not supported")
+    for t in range(m.ntendon):
+        if td[t, 0] == 0.0:
+            continue
+        c = np.zeros(nv)
+        for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
+            if m.wrap_type[w] != mujoco.mjtWrap.mjWRAP_JOINT:
+                raise ValueError(f"damping_matrix: tendon {t} is not a fixed tendon")
+            c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
+        D += td[t, 0] * np.outer(c, c)
+    return D
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
@@ -74,6 +101,13 @@ class Simulator:
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         self.params = paper() if params is None else params
+        dmax = max_timestep(self.params)
+        if self.params.solver.timestep > dmax:
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmax:.3g} s "
+                "for these parameters (the governor's velocity gain and the dampers are "
+                "applied explicitly; (kdm + B) dt / J must stay <= 0.5, evvt_mj.governor."
+                "max_timestep)")
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -95,6 +129,11 @@ class Simulator:
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
         self._length0 = m.tendon_length0[self._mesh_tendons].copy()
+        # the model's dampers move into the C passive callback (second-order explicit
+        # damping, evvt_mj/_native.c dampers()): their matrix, then none left in the model
+        self.damping_matrix = damping_matrix(m)
+        m.dof_damping[:] = 0.0
+        m.tendon_damping[:] = 0.0
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
@@ -104,7 +143,8 @@ class Simulator:
             gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
-            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg)
+            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
+            damping=self.damping_matrix)
         self._events_read = 0
         self.reset()
 
@@ -149,7 +189,7 @@ class Simulator:
         ud[:] = 0.0
         mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
         if p.governor.enabled:
-            ud[UD_CMD] = wr
+            ud[UD_CMD] = ud[UD_UHELD] = wr
             ud[UD_INT] = hold_integral(p, wr, mean_load) + orbit["integral_rad"]
             ud[UD_FILT] = orbit["filter_rad_s"]
             ud[UD_ERR] = -dc
@@ -164,6 +204,24 @@ class Simulator:
         self._ring_settled_at = 0.0
         self._set_voltage_limit(rpm)
         self.health = Health(p.gears.phasing_range_deg, self._vmax)
+        self.forward()
+        # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
+        # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
+        # and each step's kick is the force at t_k.  The held state above is v(0); start
+        # the integration from v(-dt/2) = v(0) - (dt/2) a(0), a(0) the acceleration at the
+        # start (the cam torque's, mainly).  Otherwise the first kick adds an impulse
+        # (dt/2) T(0) that the soft governor loops carry for a second: a first-order
+        # error in every later phase (bench preset, 1500 rpm, 110 C, open loop with the
+        # governor off: 0.022 crank deg between dt = 1e-4 and 5e-5 after 50 ms, 0.0007
+        # with it).
+        # The C callbacks extrapolate the speed at each step's instant from the last two
+        # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
+        # gives v(0).
+        d, nv = self.data, self.model.nv
+        a0 = d.qacc.copy()
+        d.qvel[:] -= 0.5 * self._dt * a0
+        d.userdata[UD_VPREV:UD_VPREV + nv] = d.qvel - self._dt * a0
+        d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
         self.forward()
 
     def forward(self) -> None:
@@ -412,17 +470,27 @@ class Simulator:
         """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
         return math.degrees(self._s("ring_angle")) * 2.0
 
+    def speed_now(self, dof: int) -> float:
+        """Speed [rad/s] of degree of freedom ``dof`` at the current instant.
+
+        MuJoCo's ``qvel`` after a step is that step's mean speed (semi-implicit Euler is
+        the leapfrog scheme: velocities at the half steps); the speed at the step's
+        instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
+        ``qacc`` of the last mj_forward, which every :meth:`step` ends with)."""
+        d = self.data
+        return float(d.qvel[dof]) + 0.5 * self._dt * float(d.qacc[dof])
+
     def ring_speed(self) -> float:
-        """Ring speed [rad/s]."""
-        return self._s("ring_speed")
+        """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.ring_dof)
 
     def carrier_speed(self) -> float:
-        """Carrier (motor shaft) speed [rad/s]."""
-        return self._s("carrier_speed")
+        """Carrier (motor shaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.carrier_dof)
 
     def sun_speed(self) -> float:
-        """Sun (camshaft) speed [rad/s]."""
-        return self._s("sun_speed")
+        """Sun (camshaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.sun_dof)
 
     def ring_speed_deg_s(self) -> float:
         """Ring speed [deg/s], the unit of the carrier speed command."""
@@ -446,14 +514,16 @@ class Simulator:
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
-        kdm = self._ctl.controller[2]      # the implicit share; ff holds the rest
+        kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
         tau_c = kdm * (c - w) + float(d.ctrl[self.idx.motor_ctrl + 1])
         return min(max(R / K * tau_c + K * w, -vmax), vmax)
 
     def cam_torque(self) -> float:
         """Cam torque load on the sun [N m] applied from the current state: the mean of
-        Fig. 5's profile over the camshaft angles the coming physics step sweeps (at the
-        current sun speed), i.e. the force MuJoCo applies over that step."""
+        Fig. 5's profile over one physics step's camshaft angles centred on the current
+        angle (width: the current sun speed x dt,
+        :func:`evvt_mj.camtorque.step_interval`), i.e. the force MuJoCo applies over the
+        coming step."""
         if not self.params.cam.enabled:
             return 0.0
         return float(self.data.userdata[UD_CAM])

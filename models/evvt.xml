@@ -9,8 +9,8 @@
 
   Shafts (all hinges about z, the gear axis):
     ring     VVT pulley, belt-driven at half crank speed (Sec. 2.1); its dynamics are
-             ignored as in the paper: a stiff velocity servo plus the crank train's
-             inertia hold it at the commanded speed.
+             ignored as in the paper: a stiff velocity servo on a large inertia holds it
+             at the commanded speed (the cam torque's reaction moves it by ~3e-7 rad/s).
     carrier  EVVT motor shaft (motor shaft = carrier, Sec. 2.1); the rotor inertia is
              the carrier joint's armature.
     planet_* on pins on the carrier; their hinges measure spin RELATIVE to the carrier.
@@ -20,8 +20,9 @@
   The initial configuration (qpos0) is the "home" keyframe: mid-range phase, 22.5 crank
   deg, every mesh at zero offset.
   This file is loadable on its own (python -m mujoco.viewer --mjcf models/evvt.xml):
-  without evvt_mj's callbacks the governor (35) and the cam load are inactive and the
-  motor's "vel" and "ff" inputs act as a plain torque-space velocity servo.
+  without evvt_mj's callbacks the governor (35), the cam load and the motor are inactive
+  (the callbacks drive the motor's "ff" input), and MuJoCo integrates the dampers below
+  implicitly (evvt_mj moves them into its callback, evvt_mj/_native.c dampers()).
   evvt_mj.model.build_model() edits this file through MjSpec for other parameters
   (teeth, planets, motor, oil, solver) and adds one visual tooth per gear tooth.
 -->
@@ -31,13 +32,16 @@
        evvt validate); see SolverParams.timestep in evvt_mj/params.py. -->
   <option timestep="5e-5" integrator="implicitfast" solver="Newton" iterations="50"
           tolerance="1e-12" gravity="0 0 0"/>
-  <!-- userdata: state written by evvt_mj's control callback (layout in _native.c):
+  <!-- userdata: state written by evvt_mj's callbacks (layout in _native.c):
        [0-6] governor (35): speed command rad/s, integral rad, derivative filter rad/s,
        last error rad/s, last update time s, windup flag, cam torque applied over the
        coming step (the profile's step mean) N m;
        [7-140] cam position sensor: slot-0 angle, previous sample, event count and a
-       ring of the last 64 slot events (time s, phase crank deg). -->
-  <size nuserdata="141"/>
+       ring of the last 64 slot events (time s, phase crank deg);
+       [141] the speed command held over the last physics step rad/s;
+       [142-155] the speeds of the last two steps (2 x 6 dofs) and their time: the
+       history from which the callbacks extrapolate speeds to each step's instant. -->
+  <size nuserdata="156"/>
   <visual>
     <quality shadowsize="1024"/>
     <global offwidth="640" offheight="480"/>
@@ -77,7 +81,7 @@
 
     <!-- Ring gear, 60 internal teeth, pitch radius rr = m nr / 2 = 45 mm (eq. 6). -->
     <body name="ring" childclass="ring">
-      <joint name="ring" armature="1" damping="0"/>
+      <joint name="ring" armature="1000" damping="0"/>
       <inertial pos="0 0 0" mass="0.05504" diaginertia="5.987e-5 5.987e-5 1.1914e-4"/>
       <geom name="ring_plate" size="0.0525 0.002" pos="0 0 -0.009"/>
       <geom name="ring_marker" class="marker" size="0.003 0.0015 0.0045" pos="0 0.049 0"/>
@@ -176,19 +180,19 @@
 
   <actuator>
     <!-- Crank drive: ring speed [rad/s] = half crank speed (ctrl).  kv large against the
-         gear reaction torques, so the ring speed is constant as in Sec. 2.3. -->
-    <velocity name="ring_drive" joint="ring" kv="1e4"/>
+         gear reaction torques (time constant armature / kv = 1e-4 s), so the ring speed
+         is constant as in Sec. 2.3. -->
+    <velocity name="ring_drive" joint="ring" kv="1e7"/>
     <!-- EVVT DC motor on the carrier: R [Ohm], K [N m/A, = V s/rad].  Its on-board
          controller with inputs "vel ff" realises the paper's VOLTAGE-mode governor (35):
-         the velocity gain kdm = (K/R)(kp + kd35/tau + K) = 162.54 is split into the
-         implicit share kd = kdm_i given here (for this file's dt) and an explicit share
-         kdm - kdm_i that evvt_mj's control callback adds to ff, which makes the fast
-         governor pole exact per step; Vmax = voltage limit.  The callback writes
-         vel = (kp + kd35/tau) u / (kp + kd35/tau + K) and
-         ff = (K/R)(ki I - kd35/tau F) + (kdm - kdm_i)(vel - w) each physics step (see
-         evvt_mj/governor.py for the proof of the mapping and the split). -->
+         the velocity gain kdm = (K/R)(kp + kd35/tau + K) = 162.54 is applied by evvt_mj's
+         control callback through ff, on the carrier speed at each step's instant (so
+         kd = 0 here: MuJoCo would integrate it implicitly); Vmax = voltage limit.  The
+         callback writes vel = (kp + kd35/tau) u / (kp + kd35/tau + K) and
+         ff = (K/R)(ki I - kd35/tau F) + kdm (vel - w) each physics step (see
+         evvt_mj/governor.py for the proof of the mapping and the time stepping). -->
     <dcmotor name="motor" joint="carrier" resistance="7.4074e-4" motorconst="0.02 0.02"
-             input="vel ff" controller="0 0 82.158 0 0 12"/>
+             input="vel ff" controller="0 0 0 0 0 12"/>
   </actuator>
 
   <sensor>

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from evvt_mj.camtorque import c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg
+from evvt_mj.camtorque import (c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg,
+                               step_interval)
 from evvt_mj.native import cam_torque_c, cam_torque_mean_c
 from evvt_mj.params import CamLoadParams
 
@@ -97,13 +98,18 @@ def test_mean_tends_to_point_value_and_zero_sweep():
 
 
 def test_simulator_applies_the_step_mean():
-    """The stored cam torque (userdata[6]) is the mean over the step the sun speed sweeps,
-    and it is the force on the sun."""
+    """The stored cam torque (userdata[6]) is the mean over one step's sweep (sun speed x
+    dt) centred on the current camshaft angle, and it is the force on the sun."""
     from evvt_mj.simulator import Simulator
     sim = Simulator()
     sim.reset(phase_deg=20.0, rpm=3000.0)
     sim.step(37)
     dt = sim.model.opt.timestep
-    sweep = np.degrees(sim.sun_speed()) * 2.0 * dt
-    want = float(cam_torque_mean(sim.cam_angle_deg(), sweep, sim.params.cam))
+    qv = sim.data.qvel[sim.idx.sun_dof]         # the sun's half-step speed
+    sweep = np.degrees(qv) * 2.0 * dt
+    start, sw = step_interval(sim.cam_angle_deg(), qv, dt)
+    assert (start, sw) == pytest.approx((sim.cam_angle_deg() - 0.5 * sweep, sweep), abs=1e-12)
+    want = float(cam_torque_mean(start, sweep, sim.params.cam))
+    forward = float(cam_torque_mean(sim.cam_angle_deg(), sweep, sim.params.cam))
+    assert abs(want - forward) > 1e-6        # the two intervals are told apart here
     assert sim.cam_torque() == pytest.approx(want, abs=1e-9)

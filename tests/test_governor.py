@@ -1,47 +1,110 @@
-"""The governor (35) on the dcmotor: the implicit / explicit split of its velocity gain
-makes the carrier's fast pole exact per step, so T(s) holds at large dt."""
+"""The governor (35) on the dcmotor, stepped as leapfrog wants (evvt_mj/governor.py, "Time
+stepping"): its velocity gain acts on the speed at each step's instant and a command
+change acts from its instant, so T(s) and (40) converge at second order in dt."""
 import math
 
+import mujoco
+import numpy as np
 import pytest
 
 from evvt_mj import analytic
-from evvt_mj.governor import implicit_share, motor_controller
+from evvt_mj.governor import max_timestep, motor_controller
 from evvt_mj.presets import bench, paper
+from evvt_mj.simulator import Simulator
 from evvt_mj.validate import check_governor_loop
 
 
-@pytest.mark.parametrize("x", [1e-7, 5e-4, 1e-3, 2e-3, 0.034, 0.27, 1.0, 7.0])
-def test_split_step_is_the_exact_zero_order_hold(x):
-    """Scalar mode J w' = -c w + f, x = c dt / J: implicit share x_i, explicit x - x_i.
-    One step's decay and its response to a held force equal the exact solution."""
-    xi = implicit_share(x)
-    xe = x - xi
-    assert (1 - xe) / (1 + xi) == pytest.approx(math.exp(-x), rel=1e-12, abs=1e-15)
-    assert x / (1 + xi) == pytest.approx(1 - math.exp(-x), rel=1e-9)   # forcing, times c/J
-    assert 0.5 * x <= xi < x
-
-
-@pytest.mark.parametrize("make,dt", [(paper, 2.5e-5), (paper, 1e-4), (bench, 1e-4),
-                                     (lambda: bench().replace(oil__temperature_c=-20.0), 1e-4)])
-def test_motor_controller_split_sums_to_the_gain(make, dt):
-    p = make().replace(solver__timestep=dt)
-    ctl = motor_controller(p)
-    K, R = p.motor.torque_constant, p.motor.resistance
-    kdm = K / R * (ctl.kpv + K)
-    kdm_i = ctl.controller[2]
-    assert 0.0 <= kdm_i <= kdm
-    assert kdm_i + ctl.explicit_gain == pytest.approx(kdm, rel=1e-12)
-    J, B = analytic.total_inertia(p), analytic.mechanical_damping(p)
-    x = (kdm + B) * dt / J
-    if kdm_i > 0:
-        assert (kdm_i + B) * dt / J == pytest.approx(implicit_share(x), rel=1e-9)
+def _rows(dt, monkeypatch):
+    import evvt_mj.validate as v
+    monkeypatch.setattr(v, "paper", lambda **kw: paper(solver__timestep=dt, **kw))
+    return check_governor_loop()
 
 
 @pytest.mark.parametrize("dt", [1e-4, 2e-4])
 def test_governor_loop_holds_at_large_dt(dt, monkeypatch):
-    """T(s) within its 1 % bar (the bar of `evvt validate`) at 4x and 8x the old step."""
-    import evvt_mj.validate as v
-    monkeypatch.setattr(v, "paper", lambda **kw: paper(solver__timestep=dt, **kw))
-    rows = check_governor_loop()
+    """T(s) and (40) within their bars (those of `evvt validate`) at 2x and 4x the default
+    step.  Measured: T(s) 3.4e-4, 1.3e-3, 4.7e-3 of the final value at 5e-5, 1e-4,
+    2e-4 s; (40) 6.1e-6, 2.4e-5, 9.8e-5 crank deg."""
+    rows = _rows(dt, monkeypatch)
     assert all(r.passed for r in rows), [(r.check, r.error) for r in rows]
-    assert rows[0].error < 0.1 * rows[0].tolerance
+    assert rows[0].error < 0.6 * rows[0].tolerance and rows[1].error < 0.01 * rows[1].tolerance
+
+
+def test_governor_loop_converges_at_second_order(monkeypatch):
+    """Both errors shrink about 4x when dt halves (second order).  The former scheme (a
+    command change acting half a step early) gave (40) 1.7e-3 crank deg at 5e-5 s and
+    shrank 2x."""
+    e = [[r.error for r in _rows(dt, monkeypatch)] for dt in (2e-4, 1e-4)]
+    assert e[1][0] < e[0][0] / 3.0 and e[1][1] < e[0][1] / 3.0, e
+
+
+def test_command_set_between_bare_steps_acts_from_its_instant():
+    """A command set between bare mj_step calls (no mj_forward between, as a viewer loop
+    does) gives the same run as through Simulator.step (which ends with mj_forward): the
+    C callback takes the command held over each step from its own record."""
+    out = []
+    for bare in (False, True):
+        sim = Simulator(paper(cam__enabled=False))
+        sim.reset(phase_deg=10.0, rpm=1500.0)
+        with sim.installed():
+            for k in range(40):
+                sim.set_command(sim.ring_speed_deg_s() + (5.0 if k % 2 else -5.0))
+                if bare:
+                    mujoco.mj_step(sim.model, sim.data, nstep=5)
+                else:
+                    sim.step(5)
+            sim.forward()
+        out.append((sim.phase_deg(), sim.carrier_speed()))
+    assert out[1] == pytest.approx(out[0], rel=1e-12, abs=1e-12)
+
+
+def test_velocity_gain_is_applied_explicitly():
+    """The dcmotor keeps no velocity gain of its own (MuJoCo would integrate it implicitly
+    after the constraint solve); the callback applies kdm = (K/R)(kp + kd/tau + K)."""
+    p = paper()
+    ctl = motor_controller(p)
+    K, R = p.motor.torque_constant, p.motor.resistance
+    g = p.governor
+    assert ctl.controller[2] == 0.0
+    assert ctl.explicit_gain == pytest.approx(K / R * (g.kp + g.kd / g.derivative_tau + K))
+
+
+@pytest.mark.parametrize("make", [paper, bench, lambda: bench(oil__temperature_c=-20.0)])
+def test_timestep_beyond_the_explicit_bound_is_refused(make):
+    """The explicit velocity gain and dampers are stable for (kdm + B) dt / J < 1; the
+    simulator refuses dt beyond half that, naming the field, the value and the bound."""
+    p = make()
+    dmax = max_timestep(p)
+    J = analytic.total_inertia(p)
+    lam = (motor_controller(p).explicit_gain + analytic.mechanical_damping(p)) / J
+    assert dmax == pytest.approx(0.5 / lam)
+    Simulator(p.replace(solver__timestep=min(dmax, 5e-3) * 0.99))
+    if dmax < 5e-3:
+        with pytest.raises(ValueError, match=r"solver\.timestep = .*must be <= "):
+            Simulator(p.replace(solver__timestep=dmax * 1.01))
+
+
+def test_beyond_the_bound_the_explicit_scheme_oscillates():
+    """Why the bound: with the check bypassed, a speed step at 3x the bound (lam dt = 1.5,
+    past the explicit scheme's limit of 1) leaves the carrier speed jumping by rad/s from
+    step to step after 50 ms (the voltage limit bounds it), while at the bound it settles."""
+    import evvt_mj.simulator as S
+    p = paper(cam__enabled=False)
+    jumps = []
+    for f in (1.0, 3.0):
+        dt = f * max_timestep(p)
+        orig = S.max_timestep
+        try:
+            S.max_timestep = lambda _p: math.inf
+            sim = Simulator(p.replace(solver__timestep=dt))
+        finally:
+            S.max_timestep = orig
+        sim.reset(phase_deg=20.0, rpm=1500.0)
+        sim.set_command(sim.ring_speed_deg_s() + 1.0)
+        with sim.installed():
+            w = []
+            for _ in range(int(0.05 / dt)):
+                mujoco.mj_step(sim.model, sim.data)
+                w.append(float(sim.data.qvel[sim.idx.carrier_dof]))
+        jumps.append(float(np.max(np.abs(np.diff(w[-10:])))))
+    assert jumps[0] < 1e-4 and jumps[1] > 0.5, jumps

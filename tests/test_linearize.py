@@ -21,17 +21,23 @@ def paper_lin():
 
 def test_linearisation_matches_eq40_paper_preset(paper_lin):
     """Eq. (40) (analytic.plant, c2d zoh 5 ms) vs the MuJoCo model's linearisation, paper
-    preset, 0.1-300 rad/s: within 0.5 dB and 3 deg (measured 0.037 dB, 0.36 deg)."""
+    preset, 0.1-300 rad/s: within 0.5 dB and 3 deg, the issue's bar (measured 1.35e-4 dB,
+    1.7e-3 deg; before the leapfrog-consistent governor 0.037 dB, 0.36 deg), and within
+    10x the measured values, so a drift of the scheme shows."""
     c = compare_with_plant(paper_lin)
     assert c.bar_db == BAR_DB == 0.5 and c.bar_deg == BAR_DEG == 3.0
     assert c.max_db <= 0.5 and c.max_deg <= 3.0 and c.passes
+    assert c.max_db <= 1.5e-3 and c.max_deg <= 0.02
     assert c.reduced_max_db <= 0.5 and c.reduced_max_deg <= 3.0
     # the reduced model has (40)'s order and poles (4 digits)
-    assert paper_lin.reduced.nstates == 4 and paper_lin.full.nstates == 15
-    assert np.allclose(np.sort(paper_lin.poles_z.real), np.sort(c.reference_poles_z.real),
-                       rtol=1e-3, atol=1e-6)
-    s, sr = paper_lin.poles_s, c.reference_poles_s
-    assert np.allclose(s.real[1:], sr.real[1:], rtol=1e-3)     # -0.098, -15.9, -1439 rad/s
+    # 6 joint angles and speeds, integral, filter, error, held command, 6 speeds before
+    assert paper_lin.reduced.nstates == 4 and paper_lin.full.nstates == 22
+    # the slow poles to 4 digits; the fast governor pole (-1439 rad/s) is stepped at second
+    # order (lam dt = 0.068 per physics step; evvt_mj.governor, "Time stepping"): measured
+    # -1436 rad/s, 0.2 % off (exact under the former zero-order-hold scheme)
+    s, sr = np.sort(paper_lin.poles_s.real), np.sort(c.reference_poles_s.real)
+    assert np.allclose(s[1:], sr[1:], rtol=1e-4, atol=1e-6)       # -15.9, -0.098, 0 rad/s
+    assert s[0] == pytest.approx(sr[0], rel=0.01)                   # -1439 rad/s
 
 
 def test_integrator_gain_is_2k_eq40(paper_lin):
@@ -42,10 +48,12 @@ def test_integrator_gain_is_2k_eq40(paper_lin):
 
 
 def test_bench_preset_against_its_own_analytic_plant():
-    """The bench preset against its own analytic plant in the form of (40): same bar."""
+    """The bench preset against its own analytic plant in the form of (40): same bar
+    (measured 3.9e-4 dB, 4.1e-5 deg; bound at 10x)."""
     lin = linearize(bench(), rpm=3000.0, phase_deg=10.0)
     c = compare_with_plant(lin)
     assert c.max_db <= 0.5 and c.max_deg <= 3.0
+    assert c.max_db <= 4e-3 and c.max_deg <= 5e-4
     assert lin.integrator[1] == pytest.approx(6.0, rel=GAIN_RTOL)
     assert lin.reduced.nstates == 3          # integral-only governor: no filter mode
 
@@ -68,7 +76,7 @@ def test_cli_linearize_json(tmp_path, capsys):
     assert "dB" in text and "integrator" in text and "pass" in text
     doc = json.loads(out.read_text())
     A, B, C, D = (np.array(doc[k]) for k in ("A", "B", "C", "D"))
-    assert A.shape == (15, 15) and B.shape == (15, 1) and C.shape == (1, 15) and D.shape == (1, 1)
+    assert A.shape == (22, 22) and B.shape == (22, 1) and C.shape == (1, 22) and D.shape == (1, 1)
     assert doc["dt"] == 0.005 and doc["comparison"]["passes"]
     assert doc["integrator_gain"] == pytest.approx(6.0, rel=GAIN_RTOL)
     assert "units" in doc and "poles_z" in doc and "eq40" in doc

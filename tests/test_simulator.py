@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from evvt_mj import native
-from evvt_mj.camtorque import cam_torque_mean
+from evvt_mj.camtorque import cam_torque_mean, step_interval
 from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
 from evvt_mj.trajectory import COLUMNS, Trajectory
@@ -83,14 +83,17 @@ def test_foreign_callback_is_refused(sim):
 
 
 def test_cam_torque_recorded_matches_profile(sim):
-    """The recorded cam torque is the profile's mean over the step the sun speed sweeps
-    from each sample (what the next physics step applies)."""
+    """The recorded cam torque is the profile's mean over one step's sweep (the sun's
+    half-step speed qvel x dt) centred on the camshaft angle at each sample (what the
+    next physics step applies)."""
     sim.reset(phase_deg=10.0)
-    tr = sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
-    cam_angle = tr.crank_deg + tr.phase_deg      # camshaft angle in crank degrees
-    sweep = np.degrees(tr.sun_speed_rad_s) * 2.0 * sim.model.opt.timestep
-    np.testing.assert_allclose(tr.cam_torque_nm, cam_torque_mean(cam_angle, sweep, sim.params.cam),
-                               atol=1e-6)
+    sim.set_command(sim.ring_speed_deg_s())
+    dt = sim.model.opt.timestep
+    for _ in range(20):
+        sim.step(97)
+        start, sweep = step_interval(sim.cam_angle_deg(), sim.data.qvel[sim.idx.sun_dof], dt)
+        assert sim.cam_torque() == pytest.approx(
+            float(cam_torque_mean(start, sweep, sim.params.cam)), abs=1e-9)
 
 
 def test_trajectory_files(sim, tmp_path):

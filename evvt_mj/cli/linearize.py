@@ -68,7 +68,7 @@ def run(a) -> int:
           f"phase {lin.phase_deg:.4g} crank deg: u [deg/s] held over {lin.period_s * 1e3:g} ms "
           f"({lin.physics_steps} physics steps of {lin.timestep_s:g} s) -> phase [crank deg]")
     print(f"states: {lin.full.nstates} (joint angles and speeds, governor integral, filter, "
-          f"error); reduced: {lin.reduced.nstates}")
+          f"error, held command, the speeds of the step before); reduced: {lin.reduced.nstates}")
     print(f"against (40) discretised (zoh, {lin.period_s:g} s) over "
           f"{c.omega[0]:g}-{c.omega[-1]:g} rad/s: max {c.max_db:.3g} dB (at {c.at_db:.3g} rad/s), "
           f"max {c.max_deg:.3g} deg (at {c.at_deg:.3g} rad/s); bar {c.bar_db:g} dB, "

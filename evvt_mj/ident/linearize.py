@@ -13,8 +13,11 @@ Method (:func:`linearize`).
 * State x = (qpos [rad], qvel [rad/s] of every joint: ring, carrier, planets, sun) and
   the governor's dynamic entries of ``mjData.userdata`` advanced by the C control
   callback (evvt_mj/_native.c): the speed-error integral [rad] (UD_INT), the derivative
-  filter state [rad/s] (UD_FILT) and the speed error at the last update [rad/s]
-  (UD_ERR).  The model has no actuator activations (na = 0).  The other userdata
+  filter state [rad/s] (UD_FILT), the speed error at the last update [rad/s]
+  (UD_ERR), the command held over the last physics step [rad/s] (UD_UHELD: a command
+  change is split over the kick at its instant) and the speeds of the step before
+  [rad/s] (UD_VPREV: the history from which the C callbacks extrapolate the dampers' and
+  the governor's speeds).  The model has no actuator activations (na = 0).  The other userdata
   entries are not states of the map: the command (UD_CMD) is the input, the
   update time (UD_TIME) is the clock, the anti-windup flag (UD_HOLD) and the cam torque
   (UD_CAM) are recomputed at every step, and the cam sensor's entries are only recorded.
@@ -44,14 +47,13 @@ removes them (staircase, relative tolerance ``tol``; the integrator and the slow
 pole are kept exactly) and truncates Hankel singular values below ``hsv_rtol`` of the
 largest.  ``control.minreal`` would need slycot, which the project does not require.
 
-Agreement with (40) (measured at the default dt 5e-5 s, 1500 rpm, mid-range phase; the
-same at 600 and 3000 rpm and other phases): paper preset 0.037 dB and 0.36 deg, bench
-preset against its own analytic plant 0.0012 dB and 0.41 deg, both largest at 300 rad/s;
-the poles agree to 4 digits and the integrator gain is 6 (paper 5.99998, bench 5.9995).
-The phase difference is a lead of about half a physics step (2.1e-5 s at dt = 5e-5,
-halving with dt: 0.71, 0.36, 0.18, 0.091 deg at dt = 1e-4, 5e-5, 2.5e-5, 1.25e-5 s):
-MuJoCo's semi-implicit Euler moves the angles by dt times the end-of-step speed, so the
-phase integrator (5) is a backward-Euler sum that leads the exact integral by dt/2.
+Agreement with (40) (measured at the default dt 5e-5 s, 600-3000 rpm, phases 10-40 crank
+deg): paper preset 1.35e-4 dB and 1.7e-3 deg, bench preset against its own analytic plant
+3.9e-4 dB and 4e-5 deg; the slow poles agree to 4 digits, the fast governor pole is
+-1436 against -1439 rad/s (stepped at second order, :mod:`evvt_mj.governor`), and the
+integrator gain is 6 (paper 6.00003, bench 6.00000).  Before the time stepping was made
+consistent with MuJoCo's leapfrog scheme, a command change acted half a physics step
+early: 0.037 dB and 0.36 deg, a phase lead of dt/2 that halved with dt.
 """
 from __future__ import annotations
 
@@ -223,9 +225,12 @@ def _names(m):
     names = [f"qpos[{n}]" for n in joints] + [f"qvel[{n}]" for n in joints]
     units = ["rad"] * m.nq + ["rad/s"] * m.nv
     steps = [FD_STEPS["angle"]] * m.nq + [FD_STEPS["speed"]] * m.nv
-    names += ["governor integral", "governor filter", "governor error"]
-    units += ["rad", "rad/s", "rad/s"]
-    steps += [FD_STEPS["integral"], FD_STEPS["filter"], FD_STEPS["error"]]
+    names += ["governor integral", "governor filter", "governor error", "command held"]
+    units += ["rad", "rad/s", "rad/s", "rad/s"]
+    steps += [FD_STEPS["integral"], FD_STEPS["filter"], FD_STEPS["error"], FD_STEPS["speed"]]
+    names += [f"qvel before[{n}]" for n in joints]
+    units += ["rad/s"] * m.nv
+    steps += [FD_STEPS["speed"]] * m.nv
     return tuple(names), tuple(units), np.array(steps)
 
 
@@ -275,7 +280,8 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     """
     import mujoco
     from ..presets import paper
-    from ..simulator import UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, Simulator
+    from ..simulator import (UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV,
+                             Simulator)
     p0 = paper() if params is None else params
     if not p0.governor.enabled:
         raise ValueError("governor.enabled = False: the linearisation's input is the "
@@ -298,7 +304,7 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     if m.nq != m.nv or m.na:
         raise RuntimeError("linearize: expects hinge joints only (nq = nv) and no activations")
     names, units, hx = _names(m)
-    ud_idx = np.array([UD_INT, UD_FILT, UD_ERR])
+    ud_idx = np.array([UD_INT, UD_FILT, UD_ERR, UD_UHELD] + list(range(UD_VPREV, UD_VPREV + m.nv)))
     nq, nv = m.nq, m.nv
     nx = nq + nv + len(ud_idx)
     hu = FD_STEPS["command"]
