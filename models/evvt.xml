@@ -30,8 +30,15 @@
   <compiler angle="radian" autolimits="true"/>
   <!-- dt = 5e-5 s: from the timestep convergence study (scripts/timestep_envelope.py,
        evvt validate); see SolverParams.timestep in evvt_mj/params.py. -->
+  <!-- No geom collides (every geom is contype="0" conaffinity="0", visual only): the
+       collision stage and the constraint-island discovery only cost time.  Disabling
+       them leaves every result bit-identical (with islands on, one island holds every
+       dof: the gear meshes couple all shafts) and makes stepping faster
+       (scripts/benchmark_speed.py measures both). -->
   <option timestep="5e-5" integrator="implicitfast" solver="Newton" iterations="50"
-          tolerance="1e-12" gravity="0 0 0"/>
+          tolerance="1e-12" gravity="0 0 0">
+    <flag contact="disable" island="disable"/>
+  </option>
   <!-- userdata: state written by evvt_mj's callbacks (layout in _native.c):
        [0-6] governor (35): speed command rad/s, integral rad, derivative filter rad/s,
        last error rad/s, last update time s, windup flag, cam torque applied over the

@@ -96,3 +96,21 @@ def test_bad_params_build_nothing(tmp_path):
     with pytest.raises(ValueError, match="gears.ring_teeth"):
         export_model(tmp_path / "x.xml", paper(gears__ring_teeth=61))
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("kw", [{}, {"gears__n_planets": 5}])
+def test_contact_and_island_disabled_since_nothing_collides(kw):
+    """The model disables MuJoCo's collision stage and island discovery (speed): right
+    only while no geom can collide (every contype and conaffinity 0, teeth included) and
+    one island would hold every dof anyway (the meshes couple all shafts)."""
+    m = build_model(paper(**kw), teeth=True)
+    bits = mujoco.mjtDisableBit
+    assert m.opt.disableflags & int(bits.mjDSBL_CONTACT)
+    assert m.opt.disableflags & int(bits.mjDSBL_ISLAND)
+    assert m.ngeom > 50 and not m.geom_contype.any() and not m.geom_conaffinity.any()
+    assert m.npair == 0
+    m.opt.disableflags &= ~(int(bits.mjDSBL_CONTACT) | int(bits.mjDSBL_ISLAND))
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, 0)
+    mujoco.mj_forward(m, d)
+    assert d.ncon == 0 and d.nisland == 1 and d.island_nv[0] == m.nv
