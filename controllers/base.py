@@ -177,7 +177,10 @@ class Sum(Controller):
 
     def update(self, reference_deg, measured_deg, ring_speed_deg_s):
         """Update every part and return the sum of their commands [deg/s]."""
-        return float(sum(p.update(reference_deg, measured_deg, ring_speed_deg_s) for p in self.parts))
+        total = 0
+        for p in self.parts:
+            total += p.update(reference_deg, measured_deg, ring_speed_deg_s)
+        return float(total)
 
     def __repr__(self) -> str:
         return " + ".join(repr(p) for p in self.parts)

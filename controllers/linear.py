@@ -172,6 +172,9 @@ class DiscreteTF(Controller):
         n = A.shape[0]
         self.integrating = bool(n and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
         self._x = np.zeros(n)
+        # one state (the feedforward filter, PD): the same products and sums in floats,
+        # without numpy's per-call cost
+        self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
 
     def _sample(self, sys):
         src = ct.ss(sys) if _is_static(sys) else sys
@@ -220,6 +223,12 @@ class DiscreteTF(Controller):
     def step(self, u: float) -> float:
         """Output for input ``u`` at this sample, then advance the state; returns gain * y."""
         u = float(u)
+        if self._one is not None:
+            a, b, c = self._one
+            x = float(self._x[0])
+            y = c * x + self._d * u
+            self._x[0] = a * x + b * u
+            return self.gain * y
         y = float(self._c @ self._x) + self._d * u
         self._x = self._A @ self._x + self._b * u
         return self.gain * y

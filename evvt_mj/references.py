@@ -74,6 +74,12 @@ class Reference:
     def __call__(self, crank_deg, rpm: float = 1500.0):
         """Phase reference [crank deg] at crank angles ``crank_deg`` [crank deg since
         the start of the run] (scalar or array) and engine speed ``rpm``."""
+        if type(crank_deg) is float and self._shape_scalar is not None:
+            # one control instant: the same arithmetic on a Python float, without
+            # numpy's per-call cost (tests hold the two equal bit for bit)
+            x = crank_deg - self.start_crank_deg
+            x = x if x > START_TOL_DEG else 0.0
+            return float(self.initial_deg + (self._shape_scalar(x, rpm) if x > 0 else 0.0))
         x = np.asarray(crank_deg, dtype=float) - self.start_crank_deg
         # the start is taken as reached only START_TOL_DEG after it: a plant's crank
         # angle carries round-off (MuJoCo's ring angle ~1e-10 deg), and a step that
@@ -84,6 +90,10 @@ class Reference:
 
     def _shape(self, x, rpm):          # change from initial_deg, x >= 0 crank deg
         return np.zeros_like(x)
+
+    #: ``_shape`` of one float x > 0 in plain floating point, the same operations in the
+    #: same order (None: the subclass has none, numpy evaluates it)
+    _shape_scalar = None
 
     def cycle_ends(self, n: int) -> np.ndarray:
         """Crank angles [crank deg since the run's start] of the ends of the first ``n``
@@ -123,6 +133,12 @@ class Ramps(Reference):
             out += self.change_deg * f * np.clip(x / CYCLE_DEG - i, 0.0, 1.0)
         return out
 
+    def _shape_scalar(self, x, rpm):
+        out = 0.0
+        for i, f in enumerate(self.fractions):
+            out += self.change_deg * f * min(max(x / CYCLE_DEG - i, 0.0), 1.0)
+        return out
+
     @property
     def final_deg(self) -> float:
         return self.initial_deg + self.change_deg
@@ -156,6 +172,9 @@ class Step(Reference):
 
     def _shape(self, x, rpm):
         return np.full_like(x, self.amplitude_deg)
+
+    def _shape_scalar(self, x, rpm):
+        return self.amplitude_deg
 
 
 def _period_crank(self, rpm):

@@ -129,6 +129,16 @@ class Simulator:
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
         self._length0 = m.tendon_length0[self._mesh_tendons].copy()
+        self._mesh_pairs = [(int(j), float(l0)) for j, l0 in zip(self._mesh_tendons, self._length0)]
+        # numpy views of mjData's arrays, made once: each ``self.data.sensordata`` access
+        # builds a new array object, a cost paid on every accessor call otherwise
+        d = self.data
+        self._sd, self._ud, self._ctrl, self._ten = d.sensordata, d.userdata, d.ctrl, d.ten_length
+        self._qv, self._qa = d.qvel, d.qacc
+        s = self._sens
+        self._a_phase, self._a_ring_angle, self._a_ring = s["phase"], s["ring_angle"], s["ring_speed"]
+        self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
+                                                        s["motor_torque"])
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/_native.c dampers()): their matrix, then none left in the model
         self.damping_matrix = damping_matrix(m)
@@ -249,7 +259,7 @@ class Simulator:
         if not self.params.governor.enabled:
             raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
         u = check_command("command_deg_s", command_deg_s)
-        self.data.userdata[UD_CMD] = math.radians(u)
+        self._ud[UD_CMD] = math.radians(u)
 
     def set_voltage(self, volts: float) -> None:
         """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
@@ -308,13 +318,16 @@ class Simulator:
         """
         if nstep < 0:
             raise ValueError(f"nstep = {nstep!r}: must be >= 0")
-        with self.installed():
-            t0, mark = float(self.data.time), mujoco_warning_count()
-            if nstep:
-                mujoco.mj_step(self.model, self.data, nstep=int(nstep))
-            mujoco.mj_forward(self.model, self.data)
-            if nstep:
-                self.check(t0, int(nstep), mark)
+        if not self._install.active:
+            with self._install:
+                return self.step(nstep)
+        m, d = self.model, self.data
+        t0, mark = float(d.time), mujoco_warning_count()
+        if nstep:
+            mujoco.mj_step(m, d, nstep=int(nstep))
+        mujoco.mj_forward(m, d)
+        if nstep:
+            self.check(t0, int(nstep), mark)
 
     def state(self) -> dict:
         """The state in a few numbers (for error messages): phase [crank deg], ring,
@@ -336,6 +349,7 @@ class Simulator:
         after a speed change)."""
         d, dt = self.data, self._dt
         warned = [name for w, name in self._warning_views if w.number]
+        t = d.time
         if warned:
             said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
             raise SimulationError(
@@ -344,26 +358,29 @@ class Simulator:
                 "reaction: controls zeroed or mjData reset)" if said else
                 "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
         expected = t0 + nstep * dt
-        if not abs(d.time - expected) <= 0.5 * dt:
-            raise SimulationError("simulated time did not advance by the steps taken", d.time,
+        if not abs(t - expected) <= 0.5 * dt:
+            raise SimulationError("simulated time did not advance by the steps taken", t,
                                   self.state(), detail=f"expected {expected:.9g} s after "
                                   f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
         ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
         if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
-            raise SimulationError("the cam phase passed an end stop", d.time, self.state(),
+            raise SimulationError("the cam phase passed an end stop", t, self.state(),
                                   detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
                                   f"(+-{STOP_BREACH_DEG:g} allowed)")
-        wr_cmd = float(d.ctrl[self.idx.ring_ctrl])
+        wr_cmd = float(self._ctrl[self.idx.ring_ctrl])
         ring_err = (self.ring_speed() - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
-        if d.time >= self._ring_settled_at and abs(ring_err) > RING_SPEED_TOLERANCE:
-            raise SimulationError("the ring lost its commanded speed", d.time, self.state(),
+        settled = t >= self._ring_settled_at
+        if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
+            raise SimulationError("the ring lost its commanded speed", t, self.state(),
                                   detail=f"ring {self.ring_speed():.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
-        lengths = d.ten_length
-        mesh = max((abs(lengths[j] - l0) for j, l0 in zip(self._mesh_tendons, self._length0)),
-                   default=0.0)
+        ten, mesh = self._ten, 0.0
+        for j, l0 in self._mesh_pairs:
+            v = abs(float(ten[j]) - l0)
+            if v > mesh:
+                mesh = v
         self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
-                        ring_err if d.time >= self._ring_settled_at else None)
+                        ring_err if settled else None)
 
     def advance(self, duration_s: float) -> None:
         """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
@@ -435,7 +452,7 @@ class Simulator:
         :class:`evvt_mj.sensor.CamSensor`.  Raises RuntimeError if more than 64 events
         were left unread (the C ring would have overwritten some).
         """
-        ud = self.data.userdata
+        ud = self._ud
         n = int(ud[UD_SN])
         new = n - self._events_read
         if new > EVENT_RING:
@@ -460,15 +477,15 @@ class Simulator:
         return float(self.data.time)
 
     def _s(self, name):
-        return float(self.data.sensordata[self._sens[name]])
+        return float(self._sd[self._sens[name]])
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop."""
-        return math.degrees(self._s("phase")) * 2.0
+        return math.degrees(float(self._sd[self._a_phase])) * 2.0
 
     def crank_angle_deg(self) -> float:
         """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
-        return math.degrees(self._s("ring_angle")) * 2.0
+        return math.degrees(float(self._sd[self._a_ring_angle])) * 2.0
 
     def speed_now(self, dof: int) -> float:
         """Speed [rad/s] of degree of freedom ``dof`` at the current instant.
@@ -477,8 +494,7 @@ class Simulator:
         the leapfrog scheme: velocities at the half steps); the speed at the step's
         instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
         ``qacc`` of the last mj_forward, which every :meth:`step` ends with)."""
-        d = self.data
-        return float(d.qvel[dof]) + 0.5 * self._dt * float(d.qacc[dof])
+        return float(self._qv[dof]) + 0.5 * self._dt * float(self._qa[dof])
 
     def ring_speed(self) -> float:
         """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
@@ -502,20 +518,20 @@ class Simulator:
 
     def motor_current(self) -> float:
         """Motor current [A] = motor torque / K."""
-        return self._s("motor_torque") / self.params.motor.torque_constant
+        return float(self._sd[self._a_torque]) / self.params.motor.torque_constant
 
     def motor_voltage(self) -> float:
         """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
         voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
         voltage clamped (governor off)."""
-        p, d = self.params, self.data
+        p, ctrl = self.params, self._ctrl
         K, R, vmax = p.motor.torque_constant, p.motor.resistance, self._vmax
-        c = float(d.ctrl[self.idx.motor_ctrl])
+        c = float(ctrl[self.idx.motor_ctrl])
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
         kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
-        tau_c = kdm * (c - w) + float(d.ctrl[self.idx.motor_ctrl + 1])
+        tau_c = kdm * (c - w) + float(ctrl[self.idx.motor_ctrl + 1])
         return min(max(R / K * tau_c + K * w, -vmax), vmax)
 
     def cam_torque(self) -> float:
@@ -526,7 +542,7 @@ class Simulator:
         coming step."""
         if not self.params.cam.enabled:
             return 0.0
-        return float(self.data.userdata[UD_CAM])
+        return float(self._ud[UD_CAM])
 
     def cam_torque_profile(self, cam_angle_deg):
         """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""

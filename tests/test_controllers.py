@@ -256,6 +256,26 @@ def test_bad_inputs_name_the_field(build, field):
         build()
 
 
+@pytest.mark.parametrize("make_tf", [
+    lambda: c.PD(7.0, 0.03, period_s=T).discrete_tf,                       # one state
+    lambda: c.PD(1.0, 0.005, period_s=T, tau_s=0.0).discrete_tf,
+    lambda: c.ReferenceSlope(tau_s=0.05, period_s=T).discrete_tf,
+    lambda: c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T),
+])
+def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
+    """y = C x + D u, x <- A x + B u, as numpy evaluates it, for any state count."""
+    d = make_tf()
+    A, b, cc, dd = d._A, d._b, d._c, d._d
+    rng = np.random.default_rng(3)
+    d.settle(0.7)
+    x = d.state
+    for u in rng.standard_normal(300) * 10.0:
+        y = float(cc @ x) + dd * u
+        x = A @ x + b * u
+        assert np.float64(d.step(u)).tobytes() == np.float64(d.gain * y).tobytes()
+        assert d.state.tobytes() == x.tobytes()
+
+
 # --- independence from MuJoCo ----------------------------------------------------------
 
 def test_import_without_mujoco_or_evvt_mj():

@@ -59,3 +59,17 @@ def test_bad_reference_inputs_name_the_field():
         R.Sine(frequency_hz=1.0, period_cycles=2.0)
     with pytest.raises(ValueError, match="reference.start_cycle"):
         R.transition(start_cycle=-1)
+
+
+@settings(max_examples=200, deadline=None)
+@given(crank=st.one_of(st.floats(-100.0, 5000.0), st.sampled_from([720.0, 720.0 + 1e-7, 1440.0,
+                                                                   2160.0, 2880.0])),
+       ref=st.sampled_from([R.transition(), R.transition(initial_deg=40, change_deg=-45),
+                            R.bench_transition(), R.bench_transition(change_deg=-7.5, start_cycle=0.5),
+                            R.Step(), R.Step(initial_deg=10, amplitude_deg=20, start_cycle=0)]))
+def test_scalar_path_is_the_array_path_bit_for_bit(crank, ref):
+    """A control instant evaluates one float without numpy; it must be the array value."""
+    one = ref(crank, 1500.0)
+    assert type(one) is float
+    assert np.float64(one).tobytes() == ref(np.array([crank]), 1500.0)[0].tobytes()
+    assert np.float64(one).tobytes() == np.float64(ref(np.float64(crank), 1500.0)).tobytes()
