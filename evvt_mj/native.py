@@ -14,11 +14,10 @@ from __future__ import annotations
 import ctypes
 import threading
 
-import mujoco
 import numpy as np
 
 __all__ = ["CallbackConflict", "Installed", "lib", "registered_count", "cam_torque_c",
-           "cam_torque_mean_c"]
+           "cam_torque_mean_c", "CamTorque"]
 
 
 class CallbackConflict(RuntimeError):
@@ -56,6 +55,7 @@ def _addr(fn):
 
 
 def _current(kind):
+    import mujoco
     cb = getattr(mujoco, f"get_mjcb_{kind}")()
     if cb is None:
         return None
@@ -141,6 +141,7 @@ class Installed:
         self.active = False
 
     def __enter__(self):
+        import mujoco
         d = self._data
         need = userdata_size(self._model.nv)
         if len(d.userdata) < need:
@@ -169,6 +170,7 @@ class Installed:
         return self
 
     def __exit__(self, *exc):
+        import mujoco
         with _lock:
             lib.evvt_unregister(ctypes.c_void_p(self._data._address))
             self.active = False
@@ -193,3 +195,27 @@ def cam_torque_mean_c(cam, lobes, angle_deg: float, sweep_deg: float) -> float:
     lb = np.ascontiguousarray(lobes, dtype=np.float64)
     return float(lib.evvt_cam_torque_mean_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg),
                                                float(sweep_deg)))
+
+
+class CamTorque:
+    """The C point formula of Fig. 5 (the callback's own, ``evvt_cam_torque``) bound to
+    one cam: ``CamTorque(cam, lobes)(angle_deg)`` is the torque [N m] at a camshaft angle
+    [crank deg], as :func:`cam_torque_c` but without converting the arrays per call.
+
+    Parameters
+    ----------
+    cam, lobes : sequence of float
+        As :func:`evvt_mj.camtorque.c_arguments` returns them (the offset is unused).
+    """
+
+    def __init__(self, cam, lobes):
+        self._cam = np.ascontiguousarray(cam, dtype=np.float64)
+        self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
+        if self._cam.shape != (5,) or self._lobes.ndim != 1 or len(self._lobes) > 64:
+            raise ValueError(f"cam, lobes = shapes {self._cam.shape}, {self._lobes.shape}: "
+                             "must be 5 numbers and at most 64 lobe centres")
+        self._args = (_ptr(self._cam), _ptr(self._lobes), len(self._lobes))
+        self._f = lib.evvt_cam_torque_eval
+
+    def __call__(self, angle_deg: float) -> float:
+        return self._f(*self._args, angle_deg)

@@ -12,7 +12,9 @@
   phase integrator (5)) plus the cam-torque path Gm / (1 + Ge Kmotor) of (20), from
   :func:`evvt_mj.analytic.phase_plant_ss`, integrated exactly (zero-order hold) over
   sub-steps of ``substep_s``; the cam torque of Fig. 5 is evaluated at each sub-step's
-  start (camshaft angle = crank + phase) and held; slot events by
+  start (camshaft angle = crank + phase; the C point formula of the extension,
+  :class:`evvt_mj.native.CamTorque`, the one the tests hold against
+  :func:`evvt_mj.camtorque.cam_torque`) and held; slot events by
   :func:`evvt_mj.sensor.crossings` within each sub-step.
 
 Each plant has ``health`` (:class:`evvt_mj.health.Health`) and raises
@@ -30,7 +32,7 @@ import numpy as np
 import scipy.linalg
 
 from .analytic import phase_plant_ss
-from .camtorque import cam_torque
+from .camtorque import c_arguments
 from .health import Health, SimulationError, check_command
 from .hold import cam_ripple, periodic_orbit
 from .params import EVVTParams
@@ -121,6 +123,8 @@ class AnalyticPlant:
         self._h = float(substep_s)
         self._disc = {}
         self._pitch = self.params.sensor.pitch_deg
+        from .native import CamTorque
+        self._cam_torque = CamTorque(*c_arguments(self.params.cam))
         self.reset(self.params.gears.phasing_range_deg / 2, self.params.engine.rpm)
 
     def _discrete(self, h):
@@ -164,7 +168,8 @@ class AnalyticPlant:
         cam = self.params.cam
         if not cam.enabled:
             return 0.0
-        return float(cam_torque(self.crank_deg() + self.phase_deg(), cam)) - cam.friction_torque
+        # the C formula of the MuJoCo plant's callback (evvt_mj/_native.c), point value
+        return self._cam_torque(self.crank_deg() + self.phase_deg()) - cam.friction_torque
 
     def advance_to(self, t_s: float) -> None:
         """Integrate to ``t_s`` [s] in sub-steps of at most ``substep_s``.

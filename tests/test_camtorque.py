@@ -113,3 +113,26 @@ def test_simulator_applies_the_step_mean():
     forward = float(cam_torque_mean(sim.cam_angle_deg(), sweep, sim.params.cam))
     assert abs(want - forward) > 1e-6        # the two intervals are told apart here
     assert sim.cam_torque() == pytest.approx(want, abs=1e-9)
+
+
+@pytest.mark.parametrize("preset", ["paper", "bench"])
+def test_bound_c_cam_torque_agrees_with_numpy_on_a_dense_grid(preset):
+    """The analytic plant's cam torque (the C point formula, arrays bound once) is the
+    numpy formula of Fig. 5 at every angle, lobe edges and both rotations included."""
+    from evvt_mj import presets
+    from evvt_mj.camtorque import c_arguments, lobe_centres_deg
+    from evvt_mj.native import CamTorque
+    cam = presets.PRESETS[preset]().cam
+    f = CamTorque(*c_arguments(cam))
+    edges = np.concatenate([lobe_centres_deg(cam) + s * cam.lobe_duration_deg / 2
+                            for s in (-1.0, 0.0, 1.0)])
+    x = np.concatenate([np.linspace(-1440.0, 2880.0, 40001), edges, edges + 1e-9, edges - 1e-9])
+    c = np.array([f(float(a)) for a in x])
+    np.testing.assert_allclose(c, cam_torque(x, cam), rtol=0, atol=1e-12)
+    assert f(np.float64(100.0)) == f(100.0)
+
+
+def test_bound_c_cam_torque_refuses_bad_arrays():
+    from evvt_mj.native import CamTorque
+    with pytest.raises(ValueError, match="5 numbers"):
+        CamTorque([1.0, 2.0], [0.0])
