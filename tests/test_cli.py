@@ -1,9 +1,11 @@
 """CLI: model export, validate rows/JSON, simulate presets, identify, design-occ, error paths."""
 import argparse
 import json
+import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import mujoco
 import pytest
@@ -30,6 +32,55 @@ def test_bad_argument_exit_2():
     r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "model", "--planets", "x",
                         "--export", "y"], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+#: Heavy packages the command line must not load before a command needs them.
+HEAVY = ("control", "matplotlib", "scipy", "mujoco", "PIL", "imageio")
+
+
+def _imported_after(code: str) -> list[str]:
+    """The HEAVY packages a fresh interpreter has imported after ``code``."""
+    probe = (f"import sys\n{code}\n"
+             f"print(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r})))")
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout.strip().splitlines()[-1].replace("'", '"'))
+
+
+def test_parser_and_help_import_no_heavy_package():
+    """`evvt --help` (and every command's parser) loads neither python-control, SciPy,
+    matplotlib nor MuJoCo: they are imported where a command uses them."""
+    assert _imported_after("import evvt_mj.cli\nevvt_mj.cli.build_parser()") == []
+    assert _imported_after("import evvt_mj.cli\ntry:\n    evvt_mj.cli.main(['--help'])\n"
+                           "except SystemExit:\n    pass") == []
+
+
+def test_pin_blas_threads_only_before_numpy_and_unless_the_user_chose():
+    from evvt_mj.cli import pin_blas_threads
+    env = {"PATH": "/usr/bin"}
+    assert pin_blas_threads(env, modules={}) and env["OPENBLAS_NUM_THREADS"] == "1"
+    for var in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"):
+        env = {var: "4"}
+        assert not pin_blas_threads(env, modules={}) and env == {var: "4"}
+    env = {}
+    assert not pin_blas_threads(env, modules={"numpy": object()}) and env == {}
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads in /proc")
+def test_evvt_runs_openblas_on_one_thread():
+    """The command's process (and its workers) has no OpenBLAS worker thread."""
+    code = ("import os, sys\nimport evvt_mj.cli\n"
+            "sys.argv = ['evvt', 'params', '--dump', '--preset', 'paper']\n"
+            "import contextlib, io\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    evvt_mj.cli.main(sys.argv[1:])\n"
+            "import numpy, scipy.linalg\n"
+            "print(os.environ.get('OPENBLAS_NUM_THREADS'), len(os.listdir('/proc/self/task')))\n")
+    env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["1", "1"]
 
 
 def test_validate_json(tmp_path, monkeypatch):

@@ -35,13 +35,14 @@ commands are in :mod:`evvt_mj.cli._common` and :mod:`evvt_mj.cli._run`.
 from __future__ import annotations
 
 import logging
+import os
 import sys
 
 from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
                validate, view)
 from ._common import Help, Parser, TopHelp, one_line
 
-__all__ = ["main", "build_parser", "COMMANDS"]
+__all__ = ["main", "build_parser", "COMMANDS", "pin_blas_threads", "BLAS_THREAD_VARS"]
 
 #: The command modules, in the order of ``evvt --help``.
 COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, animate,
@@ -65,7 +66,27 @@ def build_parser() -> Parser:
     return p
 
 
+#: Environment variables that set OpenBLAS's thread count (in the order it reads them).
+BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def pin_blas_threads(environ=os.environ, modules=sys.modules) -> bool:
+    """Run OpenBLAS (numpy's and SciPy's) on one thread in this process and its children:
+    set ``OPENBLAS_NUM_THREADS=1`` unless the user has set a thread count or numpy is
+    already loaded (then it would come too late, and the process is not ours to change).
+
+    Every matrix here is a few rows: a second BLAS thread does no useful work, but once
+    woken it spins on the other core, so that a serial run burns 1.5 cores and runs
+    slower when the machine is busy (scripts/benchmark_speed.py measures it), and each
+    worker process of a parallel study would add its own.  Returns True if it set it."""
+    if "numpy" in modules or any(v in environ for v in BLAS_THREAD_VARS):
+        return False
+    environ["OPENBLAS_NUM_THREADS"] = "1"
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
+    pin_blas_threads()          # before the parser imports numpy (controllers)
     # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
     log = logging.getLogger("evvt_mj.mujoco")
     if not any(isinstance(h, logging.NullHandler) for h in log.handlers):
