@@ -14,7 +14,7 @@ import ctypes.util
 import os
 import sys
 
-__all__ = ["select", "require", "advice", "CHOSEN", "LATE"]
+__all__ = ["select", "require", "advice", "no_rendering", "CHOSEN", "LATE"]
 
 #: The backend this module chose ("egl", "osmesa"), or None (user's choice or a display).
 CHOSEN: str | None = None
@@ -45,6 +45,19 @@ def select() -> str | None:
             CHOSEN = backend
             return backend
     return None
+
+
+def no_rendering() -> bool:
+    """Declare that this process will not render (a command that only simulates): set
+    ``MUJOCO_GL=disable`` so that ``import mujoco`` skips loading an OpenGL backend
+    (EGL and PyOpenGL: about a tenth of a second), unless the user chose a backend or
+    mujoco is already imported.  Child processes inherit it.  Returns True if set."""
+    global CHOSEN
+    if "mujoco" in sys.modules or ("MUJOCO_GL" in os.environ and CHOSEN is None):
+        return False
+    os.environ["MUJOCO_GL"] = "disable"
+    CHOSEN = None
+    return True
 
 
 def require() -> str:

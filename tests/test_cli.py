@@ -55,6 +55,44 @@ def test_parser_and_help_import_no_heavy_package():
                            "except SystemExit:\n    pass") == []
 
 
+def test_default_simulate_run_loads_no_opengl(tmp_path):
+    """The default `evvt simulate` (OCC (42) + ff on the Sec. 4 transition) renders
+    nothing, so it loads no OpenGL backend (python-control, which the controllers use to
+    sample their laws, still brings matplotlib)."""
+    out = tmp_path / "run.json"
+    code = ("import sys\nimport evvt_mj.cli\n"
+            f"assert evvt_mj.cli.main(['simulate', '--json', {str(out)!r}]) == 0\n"
+            "bad = [m for m in ('mujoco.egl', 'mujoco.osmesa', 'mujoco.glfw', 'OpenGL') "
+            "if m in sys.modules]\n"
+            "assert not bad, bad\n")
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                       env=env)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(out.read_text())["cycle_end_error_deg"]
+
+
+def test_no_rendering_leaves_a_users_backend_alone(monkeypatch):
+    """A command that does not render imports mujoco without an OpenGL backend, unless
+    the user chose one (or mujoco is already loaded: then it is too late to matter)."""
+    from evvt_mj import _gl
+    monkeypatch.setattr(_gl, "CHOSEN", "egl")
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    monkeypatch.delitem(sys.modules, "mujoco")
+    assert _gl.no_rendering() and os.environ["MUJOCO_GL"] == "disable" and _gl.CHOSEN is None
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")                  # the user's own choice
+    assert not _gl.no_rendering() and os.environ["MUJOCO_GL"] == "osmesa"
+    monkeypatch.setitem(sys.modules, "mujoco", mujoco)
+    monkeypatch.setattr(_gl, "CHOSEN", "egl")
+    assert not _gl.no_rendering() and os.environ["MUJOCO_GL"] == "osmesa"
+
+
+def test_rendering_commands_keep_an_opengl_backend():
+    from evvt_mj.cli import COMMANDS
+    renders = {c.__name__.rsplit(".", 1)[-1] for c in COMMANDS if getattr(c, "RENDERS", False)}
+    assert renders == {"animate", "view", "reproduce"}
+
+
 def test_pin_blas_threads_only_before_numpy_and_unless_the_user_chose():
     from evvt_mj.cli import pin_blas_threads
     env = {"PATH": "/usr/bin"}

@@ -38,6 +38,7 @@ import logging
 import os
 import sys
 
+from .. import _gl
 from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
                validate, view)
 from ._common import Help, Parser, TopHelp, one_line
@@ -92,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     if not any(isinstance(h, logging.NullHandler) for h in log.handlers):
         log.addHandler(logging.NullHandler())
     a = build_parser().parse_args(argv)
+    if not getattr(sys.modules[a.func.__module__], "RENDERS", False):
+        _gl.no_rendering()      # import mujoco without an OpenGL backend: faster start
     try:
         return a.func(a)
     except ValueError as e:              # bad parameter values: one line, status 2

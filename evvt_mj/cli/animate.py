@@ -8,6 +8,9 @@ import sys
 from ._common import one_line, positive_float, positive_int
 from ._run import given_run_options, run_args, simulate_run
 
+#: This command renders with MuJoCo (the CLI keeps an OpenGL backend for it).
+RENDERS = True
+
 __all__ = ["ANIMATION_FORMATS", "add_parser", "run", "load_npz"]
 
 ANIMATION_FORMATS = (".mp4", ".gif")

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 __all__ = ["STUDIES", "add_parser", "run"]
 
+#: ``reproduce all`` renders an animation with MuJoCo (the CLI keeps an OpenGL backend).
+RENDERS = True
+
 STUDIES = ("sim-study", "bench", "all")
 
 

@@ -9,6 +9,9 @@ from ..health import SimulationError
 from ._common import positive_float
 from ._run import run_args, run_setup
 
+#: This command renders with MuJoCo (the CLI keeps an OpenGL backend for it).
+RENDERS = True
+
 __all__ = ["add_parser", "run"]
 
 
