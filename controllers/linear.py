@@ -175,6 +175,7 @@ class DiscreteTF(Controller):
         # one state (the feedforward filter, PD): the same products and sums in floats,
         # without numpy's per-call cost
         self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
+        self._ax, self._bu = np.empty(n), np.empty(n)       # buffers of step()
 
     def _sample(self, sys):
         src = ct.ss(sys) if _is_static(sys) else sys
@@ -229,8 +230,11 @@ class DiscreteTF(Controller):
             y = c * x + self._d * u
             self._x[0] = a * x + b * u
             return self.gain * y
-        y = float(self._c @ self._x) + self._d * u
-        self._x = self._A @ self._x + self._b * u
+        # y = C x + D u, x <- A x + B u: numpy's products and sums, into buffers
+        y = float(self._c.dot(self._x)) + self._d * u
+        self._A.dot(self._x, out=self._ax)
+        np.multiply(self._b, u, out=self._bu)
+        np.add(self._ax, self._bu, out=self._x)
         return self.gain * y
 
     def reset(self, reference_deg, measured_deg, ring_speed_deg_s):

@@ -71,9 +71,10 @@ def periodic_orbit(A, b, ripple, period_s: float) -> np.ndarray:
     # roundings) and the matrix product into a buffer: a third less time per reset
     forced = bd * np.asarray(ripple, dtype=float)[:, None]
     x, ax = np.zeros(n), np.empty(n)
+    dot, add = np.ascontiguousarray(Ad).dot, np.add
     for f in forced:
-        np.matmul(Ad, x, out=ax)
-        np.add(ax, f, out=x)
+        dot(x, out=ax)
+        add(ax, f, out=x)
     phi = np.linalg.matrix_power(Ad, m)
     return np.linalg.solve(np.eye(n) - phi, x)
 
