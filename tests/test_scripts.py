@@ -19,6 +19,17 @@ def test_benchmark_runs(monkeypatch, capsys):
     assert "ratio" in capsys.readouterr().out
 
 
+def test_benchmark_speed_runs(monkeypatch, capsys):
+    """The speed benchmark (a script, not a timed test) runs and prints every ratio."""
+    monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
+    runpy.run_path(str(SCRIPTS / "benchmark_speed.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy", "disabled / enabled",
+                  "numpy / C", "replay reproduces the run's phase     : True",
+                  "state bit-identical after 1000 steps: True"):
+        assert ratio in out, ratio
+
+
 def _run(monkeypatch, name, *args):
     monkeypatch.setattr(sys, "argv", [name, *map(str, args)])
     runpy.run_path(str(SCRIPTS / name), run_name="__main__")

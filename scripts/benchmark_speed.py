@@ -1,0 +1,345 @@
+"""Speed ratios of issue 12, all measured in one run of this script on this machine.
+
+Not a timed test: it prints figures and ratios, and says nothing passes or fails.  The
+things compared are timed in turn, round after round, and each figure is the least of
+its rounds (the least disturbed by other work on the machine); in-process figures are
+the thread's CPU time (wall time beside it), which a busy machine disturbs less.
+
+* closed loop: :func:`evvt_mj.closedloop.run_closed_loop` (OCC (42) + ff (37) with the
+  CLI's default ff tau 0, the Sec. 4 transition, paper preset, 1500 rpm, 0.4 s) on an
+  already compiled MuJoCo plant (its reset and the whole loop; the model's compile is
+  timed apart), against bare ``mujoco.mj_step(m, d, nstep=N)`` of the same compiled model
+  at the same dt from the same initial state, with and without the C callbacks, and
+  against the run's own commands replayed with no Python but one write per period
+  (the same trajectory: what is left is the loop's Python);
+* start-up: ``python -m evvt_mj.cli --help`` (what the ``evvt`` script runs) against
+  ``python -c "import numpy"``, and the wall time of ``python -m evvt_mj.cli simulate
+  --json ...`` (the default run: the Sec. 4 transition) including interpreter start;
+* contact and island: stepping the compiled model with MuJoCo's collision and island
+  stages enabled against disabled (``opt.disableflags``), and whether the two states are
+  bit-identical after the run;
+* analytic plant: the Fig. 5 cam torque of one camshaft angle in numpy
+  (:func:`evvt_mj.camtorque.cam_torque`, what the analytic plant called) against the C
+  function of the extension (:func:`evvt_mj.native.cam_torque_c`, and
+  :class:`evvt_mj.native.CamTorque` where it exists: what the plant calls now), and a
+  whole analytic-plant closed loop;
+* BLAS threads: three serial closed loops in a fresh process with OpenBLAS's default
+  threads and with ``OPENBLAS_NUM_THREADS=1`` (wall and CPU time).
+
+The script runs OpenBLAS on one thread itself (as the ``evvt`` command does) unless the
+environment sets a thread count, and works on older checkouts of the package too
+(``PYTHONPATH=OLD_CHECKOUT python scripts/benchmark_speed.py``) for before/after figures.
+
+Usage: python scripts/benchmark_speed.py [--repeats N] [--quick]
+(``--quick``: fewer repeats and a shorter run, to check that the script works.)
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def best(fn, repeats):
+    """(least, median) wall time [s] of ``fn()`` over ``repeats`` calls."""
+    ts = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t0)
+    ts.sort()
+    return ts[0], ts[len(ts) // 2]
+
+
+def run_process(cmd, env=None):
+    """(wall [s], CPU user + system [s]) of one child process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def processes(cmds, repeats, env=None):
+    """Least wall and CPU time of each command, the commands interleaved so that they
+    share the machine's load alike."""
+    out = [[math_inf(), math_inf()] for _ in cmds]
+    for _ in range(repeats):
+        for i, cmd in enumerate(cmds):
+            w, c = run_process(cmd, env)
+            out[i][0] = min(out[i][0], w)
+            out[i][1] = min(out[i][1], c)
+    return out
+
+
+def math_inf():
+    return float("inf")
+
+
+def section(title):
+    print(f"\n## {title}")
+
+
+def interleaved(fns: dict, rounds: int) -> dict:
+    """Least wall and least thread-CPU time [s] of each function, called in turn for
+    ``rounds`` rounds so that each sees the machine's load alike."""
+    out = {name: [math_inf(), math_inf()] for name in fns}
+    for _ in range(rounds):
+        for name, fn in fns.items():
+            c0, t0 = time.thread_time(), time.perf_counter()
+            fn()
+            wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+            out[name] = [min(out[name][0], wall), min(out[name][1], cpu)]
+    return out
+
+
+def closed_loop(repeats, duration):
+    import math
+
+    import mujoco
+
+    import controllers
+    import evvt_mj.closedloop as cl
+    from evvt_mj import paper, transition
+    from evvt_mj.plants import make_plant
+    from evvt_mj.simulator import UD_CMD
+
+    p = paper()
+    plant = make_plant("mujoco", p)
+    real_make = cl.make_plant
+
+    def loop():
+        return cl.run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p,
+                                  rpm=1500.0, duration_s=duration)
+
+    def loop_on_plant():
+        cl.make_plant = lambda name, params=None: plant       # reuse the compiled model
+        try:
+            return loop()
+        finally:
+            cl.make_plant = real_make
+
+    run = loop_on_plant()
+    sim = plant.sim
+    m = sim.model
+    k = int(round(run.meta["period_s"] / m.opt.timestep))
+    n = int(round(run.trajectory.t_s[-1] / m.opt.timestep))
+    commands = [math.radians(u) for u in run.trajectory.command_deg_s[:-1]]
+    plant.reset(run.meta["initial_phase_deg"], 1500.0)
+    start = mujoco.MjData(m)
+    mujoco.mj_copyData(start, m, sim.data)
+    d = mujoco.MjData(m)
+
+    def bare():
+        mujoco.mj_copyData(d, m, start)
+        mujoco.mj_step(m, d, nstep=n)
+
+    def bare_callbacks():
+        mujoco.mj_copyData(sim.data, m, start)
+        with sim.installed():
+            mujoco.mj_step(m, sim.data, nstep=n)
+
+    def replay():
+        # the run's own commands, one userdata write, mj_step(nstep=k) and the loop's
+        # mj_forward per period: the same trajectory in MuJoCo's C loop, no other Python
+        ud = sim.data.userdata
+        mujoco.mj_copyData(sim.data, m, start)
+        with sim.installed():
+            for u in commands:
+                ud[UD_CMD] = u
+                mujoco.mj_step(m, sim.data, nstep=k)
+                mujoco.mj_forward(m, sim.data)
+
+    replay()
+    same = sim.phase_deg() == run.trajectory.phase_deg[-1]
+    t = interleaved({"loop": loop_on_plant, "with compile": loop, "bare": bare,
+                     "bare callbacks": bare_callbacks, "replay": replay,
+                     "reset": lambda: plant.reset(42.5, 1500.0)}, repeats)
+    section(f"closed loop vs bare mj_step ({n} steps of {m.opt.timestep:g} s, "
+            f"{len(run.trajectory.t_s)} control instants; least of {repeats} interleaved rounds)")
+    print(f"{'':38s}{'wall':>10s}{'thread CPU':>12s}")
+    rows = (("closed loop on the compiled plant", "loop"),
+            ("  of which the reset (initial state)", "reset"),
+            ("closed loop with the model's compile", "with compile"),
+            ("bare mj_step(nstep=N), no callbacks", "bare"),
+            ("mj_step(nstep=N) with the C callbacks", "bare callbacks"),
+            ("the run's commands replayed in C", "replay"))
+    for label, key in rows:
+        print(f"{label:38s}{1e3 * t[key][0]:8.2f} ms{1e3 * t[key][1]:9.2f} ms")
+    print(f"replay reproduces the run's phase     : {same}")
+    ratio = t["loop"][1] / t["bare"][1]
+    print(f"RATIO closed loop / bare mj_step      : {ratio:.3f} (CPU), "
+          f"{t['loop'][0] / t['bare'][0]:.3f} (wall)")
+    print(f"ratio closed loop / with C callbacks  : {t['loop'][1] / t['bare callbacks'][1]:.3f} (CPU)")
+    print(f"ratio closed loop / replay            : {t['loop'][1] / t['replay'][1]:.3f} (CPU): "
+          f"{1e6 * (t['loop'][1] - t['replay'][1]) / len(commands):.0f} us of Python per period")
+    print(f"ratio with the compile / bare         : {t['with compile'][1] / t['bare'][1]:.3f} (CPU)")
+    return {"closed_loop_over_bare": ratio,
+            "closed_loop_over_replay": t["loop"][1] / t["replay"][1]}
+
+
+def startup(repeats):
+    py = sys.executable
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "run.json")
+        (numpy_t, numpy_cpu), (help_t, help_cpu), (sim_t, sim_cpu) = processes(
+            [[py, "-c", "import numpy"], [py, "-m", "evvt_mj.cli", "--help"],
+             [py, "-m", "evvt_mj.cli", "simulate", "--json", out]], repeats)
+        n_rows = len(json.loads(Path(out).read_text())["t"])
+    section("start-up (fresh interpreter each time)")
+    print(f'python -c "import numpy"            : {numpy_t:.3f} s wall, {numpy_cpu:.3f} s CPU')
+    print(f"python -m evvt_mj.cli --help        : {help_t:.3f} s wall, {help_cpu:.3f} s CPU")
+    print(f"python -m evvt_mj.cli simulate      : {sim_t:.3f} s wall, {sim_cpu:.3f} s CPU "
+          f"(Sec. 4 transition, {n_rows} control instants, JSON written)")
+    print(f"RATIO evvt --help / import numpy    : {help_t / numpy_t:.2f}")
+    print(f"evvt simulate wall time             : {sim_t:.3f} s")
+    return {"help_over_numpy": help_t / numpy_t, "simulate_s": sim_t}
+
+
+def contact_island(repeats, duration):
+    import mujoco
+    import numpy as np
+
+    from evvt_mj import Simulator
+
+    sim = Simulator()
+    m = sim.model
+    n = sim.steps_in(duration)
+    bits = mujoco.mjtDisableBit
+    flags = int(bits.mjDSBL_CONTACT) | int(bits.mjDSBL_ISLAND)
+    saved = int(m.opt.disableflags)
+    sim.reset(phase_deg=20.0)
+    start = mujoco.MjData(m)
+    mujoco.mj_copyData(start, m, sim.data)
+
+    def stepped(disabled):
+        m.opt.disableflags = (saved | flags) if disabled else (saved & ~flags)
+        mujoco.mj_copyData(sim.data, m, start)
+        with sim.installed():
+            mujoco.mj_step(m, sim.data, nstep=n)
+
+    t = interleaved({"enabled": lambda: stepped(False), "disabled": lambda: stepped(True)},
+                    repeats)
+    finals = []
+    for disabled in (False, True):
+        stepped(disabled)
+        finals.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.userdata,
+                                      sim.data.sensordata]).copy())
+    m.opt.disableflags = saved
+    same = finals[0].tobytes() == finals[1].tobytes()
+    section(f"contact and island ({n} steps of the held actuator with the C callbacks)")
+    print(f"model's own flags                   : contact "
+          f"{'disabled' if saved & int(bits.mjDSBL_CONTACT) else 'enabled'}, island "
+          f"{'disabled' if saved & int(bits.mjDSBL_ISLAND) else 'enabled'}")
+    for key in ("enabled", "disabled"):
+        print(f"contact + island {key:19s}: {1e3 * t[key][0]:8.2f} ms wall, "
+              f"{1e3 * t[key][1]:8.2f} ms CPU")
+    ratio = t["disabled"][1] / t["enabled"][1]
+    print(f"RATIO disabled / enabled            : {ratio:.3f} (CPU), "
+          f"{t['disabled'][0] / t['enabled'][0]:.3f} (wall)")
+    print(f"state bit-identical after {n} steps: {same}")
+    return {"disabled_over_enabled": ratio, "identical": same}
+
+
+def analytic(repeats, duration):
+    import numpy as np
+
+    import controllers
+    from evvt_mj import paper, run_closed_loop, transition
+    from evvt_mj.camtorque import c_arguments, cam_torque
+    from evvt_mj.native import cam_torque_c
+
+    p = paper()
+    cam, lobes = c_arguments(p.cam)
+    angles = [float(a) for a in np.linspace(0.0, 720.0, 2001)]
+    try:
+        from evvt_mj.native import CamTorque            # what the analytic plant calls
+        bound = CamTorque(cam, lobes)
+    except ImportError:                                 # older checkouts
+        bound = None
+    fns = {"python": lambda: [float(cam_torque(a, p.cam)) for a in angles],
+           "c": lambda: [cam_torque_c(cam, lobes, a) for a in angles]}
+    if bound is not None:
+        fns["bound"] = lambda: [bound(a) for a in angles]
+    fns["plant"] = lambda: run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p,
+                                           rpm=1500.0, plant="analytic", duration_s=duration)
+    t = interleaved(fns, repeats)
+    per = {k: t[k][1] / len(angles) for k in fns if k != "plant"}
+    section("analytic plant")
+    print(f"cam torque, numpy (camtorque.cam_torque) : {1e6 * per['python']:8.2f} us per angle")
+    print(f"cam torque, C (native.cam_torque_c)       : {1e6 * per['c']:8.2f} us per angle")
+    if bound is not None:
+        print(f"cam torque, C bound once (CamTorque)      : {1e6 * per['bound']:8.2f} us per angle")
+    fastest = per.get("bound", per["c"])
+    print(f"RATIO numpy / C                           : {per['python'] / fastest:.1f}")
+    print(f"analytic-plant closed loop ({duration:g} s)     : {1e3 * t['plant'][0]:8.2f} ms wall, "
+          f"{1e3 * t['plant'][1]:8.2f} ms CPU")
+    return {"cam_python_over_c": per["python"] / fastest, "analytic_run_s": t["plant"][1]}
+
+
+def blas(repeats, duration):
+    code = ("import json, time\nimport controllers\n"
+            "from evvt_mj import paper, run_closed_loop, transition\n"
+            "def run():\n"
+            "    run_closed_loop(controllers.make('occ', ff_tau_s=0.0), transition(), paper(), "
+            f"rpm=1500.0, duration_s={duration!r})\n"
+            "run()\n"
+            "w, c = time.perf_counter(), time.process_time()\n"
+            "for _ in range(3):\n"
+            "    run()\n"
+            "print(json.dumps([time.perf_counter() - w, time.process_time() - c]))\n")
+    env_default = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    env_one = dict(env_default, OPENBLAS_NUM_THREADS="1")
+    res = {}
+    for name, env in (("default", env_default), ("one", env_one)):
+        runs = [json.loads(subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                          capture_output=True, text=True).stdout)
+                for _ in range(repeats)]
+        res[name] = min(runs)                    # the least disturbed wall time
+    section("BLAS threads (3 serial MuJoCo closed loops in a fresh process, after one warm-up)")
+    for name, label in (("default", "OpenBLAS default threads"), ("one", "OPENBLAS_NUM_THREADS=1")):
+        w, c = res[name]
+        print(f"{label:36s}: {w:.3f} s wall, {c:.3f} s CPU, CPU/wall {c / w:.2f}")
+    return {"cpu_per_wall_default": res["default"][1] / res["default"][0],
+            "cpu_per_wall_one": res["one"][1] / res["one"][0]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=15,
+                    help="interleaved rounds per in-process figure (default 15; half as many, "
+                         "at least 3, for the figures that start a process)")
+    ap.add_argument("--quick", action="store_true", help="2 repeats, 0.05 s runs: a smoke run")
+    a = ap.parse_args(argv)
+    repeats = 2 if a.quick else max(1, a.repeats)
+    duration = 0.05 if a.quick else 0.4
+    pinned = "numpy" not in sys.modules and not any(
+        v in os.environ for v in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"))
+    if pinned:                              # as the evvt command does (evvt_mj.cli)
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    import evvt_mj
+    print(f"evvt_mj from {Path(evvt_mj.__file__).parent}; {os.cpu_count()} cores, load average "
+          f"{', '.join(f'{x:.2f}' for x in os.getloadavg())}; OPENBLAS_NUM_THREADS="
+          f"{os.environ.get('OPENBLAS_NUM_THREADS')}{' (set here)' if pinned else ''}")
+    results = {}
+    per_process = max(3, repeats // 2) if not a.quick else 2
+    results.update(closed_loop(repeats, duration))
+    results.update(startup(per_process))
+    results.update(contact_island(repeats, duration))
+    results.update(analytic(repeats, duration))
+    results.update(blas(per_process, duration))
+    section("ratios")
+    for k, v in results.items():
+        print(f"{k:24s}: {v:.3f}" if isinstance(v, float) else f"{k:24s}: {v}")
+    return results
+
+
+if __name__ == "__main__":
+    main()
