@@ -13,10 +13,16 @@ import functools
 import math
 import warnings
 
-import control as ct
 import numpy as np
 
 from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
+
+
+def _control():
+    """python-control, imported where a law is sampled (not when the package loads: the
+    command line's parser and --help stay light)."""
+    import control
+    return control
 
 __all__ = ["DiscreteTF", "PD", "Proportional", "filtered_derivative"]
 
@@ -28,6 +34,7 @@ _DERIVATIVE_ON = ("error", "measurement")
 
 @functools.lru_cache(maxsize=None)
 def _accepted_method(method: str) -> bool:
+    ct = _control()
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
@@ -77,6 +84,7 @@ def filtered_derivative(tau_s: float, period_s: float) -> ct.TransferFunction:
     With the Tustin method and ``tau_s = period_s / 2`` the sampled filter is exactly
     the backward difference: its pole lands at z = 0.
     """
+    ct = _control()
     tau = check_nonneg("tau_s", tau_s)
     period = check_positive("period_s", period_s)
     if tau > 0:
@@ -85,10 +93,12 @@ def filtered_derivative(tau_s: float, period_s: float) -> ct.TransferFunction:
 
 
 def _is_static(sys) -> bool:
+    ct = _control()
     return ct.poles(sys).size == 0
 
 
 def _describe(sys) -> str:
+    ct = _control()
     if isinstance(sys, ct.TransferFunction):
         return f"num {np.asarray(sys.num[0][0]).tolist()} / den {np.asarray(sys.den[0][0]).tolist()}"
     return f"<{type(sys).__name__} with {sys.nstates} states>"
@@ -139,6 +149,7 @@ class DiscreteTF(Controller):
 
     def __init__(self, sys, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
                  gain: float = 1.0, name: str | None = None):
+        ct = _control()
         super().__init__(period_s)
         self.method = check_method(method)
         self.gain = check_finite("gain", gain)
@@ -178,6 +189,7 @@ class DiscreteTF(Controller):
         self._ax, self._bu = np.empty(n), np.empty(n)       # buffers of step()
 
     def _sample(self, sys):
+        ct = _control()
         src = ct.ss(sys) if _is_static(sys) else sys
         try:
             with warnings.catch_warnings(), np.errstate(all="ignore"):
@@ -200,6 +212,7 @@ class DiscreteTF(Controller):
         period_s, method, gain, name
             As for :class:`DiscreteTF`.
         """
+        ct = _control()
         return cls(ct.tf(list(num), list(den)), period_s=period_s, method=method, gain=gain, name=name)
 
     @property

@@ -7,7 +7,6 @@ to cam phase in crank degrees, with command and speed in one angle unit per seco
 """
 from __future__ import annotations
 
-import control as ct
 import numpy as np
 
 from .oil import gear_set_damping
@@ -57,6 +56,7 @@ def mechanical_damping(p: EVVTParams) -> float:
 
 
 def _den(p):
+    import control as ct
     m = p.motor
     el = ct.tf([m.inductance, m.resistance], [1])
     return el * ct.tf([total_inertia(p), mechanical_damping(p)], [1]) + m.torque_constant ** 2, el
@@ -67,6 +67,7 @@ def Ge(p: EVVTParams, approximate: bool | None = None) -> ct.TransferFunction:
 
     Ks / ((Lm s + Rm)(J s + B) + Ks Km); with ``approximate`` (default: when Lm = 0)
     the inductance is dropped as in (19)'s right-hand side."""
+    import control as ct
     q = p if not approximate else p.replace(motor__inductance=0.0)
     den, _ = _den(q)
     return _normal(ct.tf([q.motor.torque_constant], [1]) / den)
@@ -82,6 +83,7 @@ def Gm(p: EVVTParams, approximate: bool | None = None) -> ct.TransferFunction:
 
 def governor(p: EVVTParams) -> ct.TransferFunction:
     """Speed governor, eq. (35): Kmotor(s) = kp + ki/s + kd s/(tau s + 1) [V per rad/s]."""
+    import control as ct
     g = p.governor
     return _normal(ct.tf([g.kp], [1]) + ct.tf([g.ki], [1, 0])
                    + ct.tf([g.kd, 0], [g.derivative_tau, 1]))
@@ -90,12 +92,14 @@ def governor(p: EVVTParams) -> ct.TransferFunction:
 def governor_loop(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> carrier speed with the governor closed, T(s) [-]
     (Sec. 3.2, from (33) and (35): (1350 s^2 + 22522.5 s + 2250) / (s^3 + 1455 s^2 + ...))."""
+    import control as ct
     return _normal(ct.feedback(governor(p) * Ge(p), 1))
 
 
 def disturbance_loop(p: EVVTParams) -> ct.TransferFunction:
     """Cam torque -> carrier speed with the governor closed [rad/s per N m]:
     Gm / (1 + Ge Kmotor), eqs. (18)-(20) with (35)."""
+    import control as ct
     return _normal(Gm(p) * ct.feedback(ct.tf([1], [1]), governor(p) * Ge(p)))
 
 
@@ -108,6 +112,7 @@ def phase_plant_ss(p: EVVTParams) -> ct.StateSpace:
     Phase = (2 k / s) (Wc - Wr), eq. (5); Wc - Wr = T(s) U + (180/pi) S(s) Tcam with T
     :func:`governor_loop` and S :func:`disturbance_loop`.
     """
+    import control as ct
     su = ct.ss(governor_loop(p))
     sd = ct.ss(disturbance_loop(p) * (180.0 / np.pi))
     n1, n2 = su.nstates, sd.nstates
@@ -128,17 +133,20 @@ def phase_plant_ss(p: EVVTParams) -> ct.StateSpace:
 def plant(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> cam phase [crank deg per (deg/s)], eq. (40):
     Phi = (2 k / s) T(s) U (eq. (5) with the governor loop)."""
+    import control as ct
     return _normal(2.0 * p.gears.k * governor_loop(p) * ct.tf([1], [1, 0]))
 
 
 def plant_ss(p: EVVTParams) -> ct.StateSpace:
     """Eq. (40) in controllable (reachable) canonical form, as printed in the paper."""
+    import control as ct
     sys, _ = ct.canonical_form(ct.ss(plant(p)), "reachable")
     return sys
 
 
 def _normal(sys: ct.TransferFunction) -> ct.TransferFunction:
     """Cancel exact common factors and make the denominator monic."""
+    import control as ct
     num = np.atleast_1d(np.squeeze(sys.num[0][0]))
     den = np.atleast_1d(np.squeeze(sys.den[0][0]))
     num = np.trim_zeros(num, "f") if np.any(num) else np.array([0.0])

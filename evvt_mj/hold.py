@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
 
 from .analytic import mechanical_damping, total_inertia
 from .camtorque import cam_torque
@@ -59,6 +58,7 @@ def periodic_orbit(A, b, ripple, period_s: float) -> np.ndarray:
     -------
     numpy.ndarray, shape (n,)
     """
+    import scipy.linalg
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float).reshape(-1)
     n, m = A.shape[0], len(ripple)

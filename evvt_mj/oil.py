@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq
 
 __all__ = ["GRADES", "OilGrade", "kinematic_viscosity", "density", "dynamic_viscosity",
            "gear_set_damping",
@@ -78,6 +77,8 @@ def kinematic_viscosity(grade: str, temperature_c):
     if np.any(t <= 0):
         raise ValueError(f"temperature_c = {temperature_c!r}: must be above -273.15 deg C")
     z = 10.0 ** (10.0 ** (a - b * np.log10(t)))
+
+    from scipy.optimize import brentq
 
     def solve(zi):
         if zi - 0.7 > 2.0:                 # correction term below 1e-3 cSt

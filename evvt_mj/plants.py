@@ -29,7 +29,6 @@ import contextlib
 import math
 
 import numpy as np
-import scipy.linalg
 
 from .analytic import phase_plant_ss
 from .camtorque import c_arguments
@@ -133,6 +132,7 @@ class AnalyticPlant:
             n, m = self._B.shape
             M = np.zeros((n + m, n + m))
             M[:n, :n], M[:n, n:] = self._A, self._B
+            import scipy.linalg
             E = scipy.linalg.expm(M * h)
             self._disc[key] = (E[:n, :n], E[:n, n:])
         return self._disc[key]
