@@ -111,7 +111,14 @@ def governor_hold_state(p: EVVTParams, phase_deg: float, rpm: float, n: int = 72
     ])
     b = np.array([-p.gears.k / J, 0.0, 0.0])
     period = CYCLE_DEG / crank_rate_deg_s(rpm)
-    x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
+    if g.ki == 0:
+        # no integral action: I does not act back, its mode is a pure integrator (no
+        # periodic orbit of its own); the orbit of delta and F, with I held at its value
+        keep = [0, 2]
+        xs = periodic_orbit(A[np.ix_(keep, keep)], b[keep], cam_ripple(p, phase_deg, n), period)
+        x = np.array([xs[0], 0.0, xs[1]])
+    else:
+        x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
     if not np.all(np.isfinite(x)):
         raise SimulationError("governor_hold_state: no periodic orbit of the governor (35) loop", 0.0,
                               detail="unstable governor?")

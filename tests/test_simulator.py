@@ -115,3 +115,18 @@ def test_governor_saturates_at_the_voltage_limit():
     s.reset(phase_deg=5.0)
     tr = s.run(0.05, command_deg_s=s.ring_speed_deg_s() + 3000.0)
     assert tr.motor_voltage_v.max() == pytest.approx(2.0, abs=1e-9)
+
+
+def test_governor_without_integral_action_runs():
+    """ki = 0 (a PD governor) has no periodic orbit for the integral (a pure integrator
+    that does not act back): the reset holds it instead of failing with numpy's
+    "Singular matrix".  Without integral action nothing supplies the hold voltage, so
+    the carrier lags the ring by V / kp and the phase runs to the retard stop, which the
+    run's health records."""
+    from evvt_mj.presets import paper
+    sim = Simulator(paper(governor__ki=0.0))
+    sim.reset(phase_deg=20.0, rpm=1500.0)
+    tr = sim.run(0.2, command_deg_s=sim.ring_speed_deg_s())
+    assert np.all(np.isfinite(tr.phase_deg))
+    assert tr.phase_deg[-1] < 1.0
+    assert tr.meta["health"]["at_retard_stop_share"] > 0.2
