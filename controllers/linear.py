@@ -13,10 +13,16 @@ import functools
 import math
 import warnings
 
-import control as ct
 import numpy as np
 
 from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
+
+
+def _control():
+    """python-control, imported where a law is sampled (not when the package loads: the
+    command line's parser and --help stay light)."""
+    import control
+    return control
 
 __all__ = ["DiscreteTF", "PD", "Proportional", "filtered_derivative"]
 
@@ -28,6 +34,7 @@ _DERIVATIVE_ON = ("error", "measurement")
 
 @functools.lru_cache(maxsize=None)
 def _accepted_method(method: str) -> bool:
+    ct = _control()
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
@@ -77,6 +84,7 @@ def filtered_derivative(tau_s: float, period_s: float) -> ct.TransferFunction:
     With the Tustin method and ``tau_s = period_s / 2`` the sampled filter is exactly
     the backward difference: its pole lands at z = 0.
     """
+    ct = _control()
     tau = check_nonneg("tau_s", tau_s)
     period = check_positive("period_s", period_s)
     if tau > 0:
@@ -85,10 +93,12 @@ def filtered_derivative(tau_s: float, period_s: float) -> ct.TransferFunction:
 
 
 def _is_static(sys) -> bool:
+    ct = _control()
     return ct.poles(sys).size == 0
 
 
 def _describe(sys) -> str:
+    ct = _control()
     if isinstance(sys, ct.TransferFunction):
         return f"num {np.asarray(sys.num[0][0]).tolist()} / den {np.asarray(sys.den[0][0]).tolist()}"
     return f"<{type(sys).__name__} with {sys.nstates} states>"
@@ -139,6 +149,7 @@ class DiscreteTF(Controller):
 
     def __init__(self, sys, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
                  gain: float = 1.0, name: str | None = None):
+        ct = _control()
         super().__init__(period_s)
         self.method = check_method(method)
         self.gain = check_finite("gain", gain)
@@ -172,8 +183,13 @@ class DiscreteTF(Controller):
         n = A.shape[0]
         self.integrating = bool(n and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
         self._x = np.zeros(n)
+        # one state (the feedforward filter, PD): the same products and sums in floats,
+        # without numpy's per-call cost
+        self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
+        self._ax, self._bu = np.empty(n), np.empty(n)       # buffers of step()
 
     def _sample(self, sys):
+        ct = _control()
         src = ct.ss(sys) if _is_static(sys) else sys
         try:
             with warnings.catch_warnings(), np.errstate(all="ignore"):
@@ -196,6 +212,7 @@ class DiscreteTF(Controller):
         period_s, method, gain, name
             As for :class:`DiscreteTF`.
         """
+        ct = _control()
         return cls(ct.tf(list(num), list(den)), period_s=period_s, method=method, gain=gain, name=name)
 
     @property
@@ -220,8 +237,17 @@ class DiscreteTF(Controller):
     def step(self, u: float) -> float:
         """Output for input ``u`` at this sample, then advance the state; returns gain * y."""
         u = float(u)
-        y = float(self._c @ self._x) + self._d * u
-        self._x = self._A @ self._x + self._b * u
+        if self._one is not None:
+            a, b, c = self._one
+            x = float(self._x[0])
+            y = c * x + self._d * u
+            self._x[0] = a * x + b * u
+            return self.gain * y
+        # y = C x + D u, x <- A x + B u: numpy's products and sums, into buffers
+        y = float(self._c.dot(self._x)) + self._d * u
+        self._A.dot(self._x, out=self._ax)
+        np.multiply(self._b, u, out=self._bu)
+        np.add(self._ax, self._bu, out=self._x)
         return self.gain * y
 
     def reset(self, reference_deg, measured_deg, ring_speed_deg_s):

@@ -21,7 +21,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
 
 from .analytic import mechanical_damping, total_inertia
 from .camtorque import cam_torque
@@ -59,6 +58,7 @@ def periodic_orbit(A, b, ripple, period_s: float) -> np.ndarray:
     -------
     numpy.ndarray, shape (n,)
     """
+    import scipy.linalg
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float).reshape(-1)
     n, m = A.shape[0], len(ripple)
@@ -67,9 +67,14 @@ def periodic_orbit(A, b, ripple, period_s: float) -> np.ndarray:
     M[:n, :n], M[:n, n] = A, b
     E = scipy.linalg.expm(M * h)
     Ad, bd = E[:n, :n], E[:n, n]
-    x = np.zeros(n)
-    for tq in ripple:
-        x = Ad @ x + bd * tq
+    # x <- Ad x + bd T_k over the sub-steps; the products bd T_k all at once (the same
+    # roundings) and the matrix product into a buffer: a third less time per reset
+    forced = bd * np.asarray(ripple, dtype=float)[:, None]
+    x, ax = np.zeros(n), np.empty(n)
+    dot, add = np.ascontiguousarray(Ad).dot, np.add
+    for f in forced:
+        dot(x, out=ax)
+        add(ax, f, out=x)
     phi = np.linalg.matrix_power(Ad, m)
     return np.linalg.solve(np.eye(n) - phi, x)
 
@@ -106,7 +111,14 @@ def governor_hold_state(p: EVVTParams, phase_deg: float, rpm: float, n: int = 72
     ])
     b = np.array([-p.gears.k / J, 0.0, 0.0])
     period = CYCLE_DEG / crank_rate_deg_s(rpm)
-    x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
+    if g.ki == 0:
+        # no integral action: I does not act back, its mode is a pure integrator (no
+        # periodic orbit of its own); the orbit of delta and F, with I held at its value
+        keep = [0, 2]
+        xs = periodic_orbit(A[np.ix_(keep, keep)], b[keep], cam_ripple(p, phase_deg, n), period)
+        x = np.array([xs[0], 0.0, xs[1]])
+    else:
+        x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
     if not np.all(np.isfinite(x)):
         raise SimulationError("governor_hold_state: no periodic orbit of the governor (35) loop", 0.0,
                               detail="unstable governor?")

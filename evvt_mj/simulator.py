@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 from .camtorque import c_arguments, cam_torque
-from .governor import hold_integral, motor_controller
+from .governor import hold_integral, max_timestep, motor_controller
 from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
                      check_command, mujoco_warning_count, mujoco_warnings_since,
                      route_mujoco_warnings)
@@ -37,17 +37,44 @@ from .params import EVVTParams
 from .presets import paper
 from .trajectory import COLUMNS, Trajectory
 
-__all__ = ["Simulator", "rpm_to_ring_speed"]
+__all__ = ["Simulator", "rpm_to_ring_speed", "damping_matrix"]
 
 # userdata layout shared with evvt_mj/_native.c
 UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
 UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
 EVENT_RING = 64
+UD_UHELD = UD_SBUF + 2 * EVENT_RING     # the command held over the last physics step
+UD_VT, UD_VOK, UD_VPREV = UD_UHELD + 1, UD_UHELD + 2, UD_UHELD + 3   # the speed history
 #: Every MuJoCo warning: after any of them the state is no longer trusted.
 MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
                         for n in sorted(dir(mujoco.mjtWarning)) if n.startswith("mjWARN_"))
 
 route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
+
+
+def damping_matrix(m: mujoco.MjModel) -> np.ndarray:
+    """The model's linear dampers as one matrix D [N m s/rad, generalised coordinates],
+    passive force -D qvel: joint damping on the diagonal plus c c^T d for every fixed
+    tendon of damping d and joint coefficients c.  Polynomial damping and spatial tendons
+    are refused (the model has neither)."""
+    nv = m.nv
+    dd = np.asarray(m.dof_damping, dtype=float).reshape(nv, -1)
+    if dd.shape[1] > 1 and np.any(dd[:, 1:]):
+        raise ValueError("damping_matrix: polynomial joint damping is not supported")
+    D = np.diag(dd[:, 0]).copy()
+    td = np.asarray(m.tendon_damping, dtype=float).reshape(m.ntendon, -1)
+    if td.shape[1] > 1 and np.any(td[:, 1:]):
+        raise ValueError("damping_matrix: polynomial tendon damping is not supported")
+    for t in range(m.ntendon):
+        if td[t, 0] == 0.0:
+            continue
+        c = np.zeros(nv)
+        for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
+            if m.wrap_type[w] != mujoco.mjtWrap.mjWRAP_JOINT:
+                raise ValueError(f"damping_matrix: tendon {t} is not a fixed tendon")
+            c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
+        D += td[t, 0] * np.outer(c, c)
+    return D
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
@@ -74,6 +101,13 @@ class Simulator:
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         self.params = paper() if params is None else params
+        dmax = max_timestep(self.params)
+        if self.params.solver.timestep > dmax:
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmax:.3g} s "
+                "for these parameters (the governor's velocity gain and the dampers are "
+                "applied explicitly; (kdm + B) dt / J must stay <= 0.5, evvt_mj.governor."
+                "max_timestep)")
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -95,6 +129,21 @@ class Simulator:
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
         self._length0 = m.tendon_length0[self._mesh_tendons].copy()
+        self._mesh_pairs = [(int(j), float(l0)) for j, l0 in zip(self._mesh_tendons, self._length0)]
+        # numpy views of mjData's arrays, made once: each ``self.data.sensordata`` access
+        # builds a new array object, a cost paid on every accessor call otherwise
+        d = self.data
+        self._sd, self._ud, self._ctrl, self._ten = d.sensordata, d.userdata, d.ctrl, d.ten_length
+        self._qv, self._qa = d.qvel, d.qacc
+        s = self._sens
+        self._a_phase, self._a_ring_angle, self._a_ring = s["phase"], s["ring_angle"], s["ring_speed"]
+        self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
+                                                        s["motor_torque"])
+        # the model's dampers move into the C passive callback (second-order explicit
+        # damping, evvt_mj/_native.c dampers()): their matrix, then none left in the model
+        self.damping_matrix = damping_matrix(m)
+        m.dof_damping[:] = 0.0
+        m.tendon_damping[:] = 0.0
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
@@ -104,7 +153,8 @@ class Simulator:
             gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
-            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg)
+            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
+            damping=self.damping_matrix)
         self._events_read = 0
         self.reset()
 
@@ -149,7 +199,7 @@ class Simulator:
         ud[:] = 0.0
         mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
         if p.governor.enabled:
-            ud[UD_CMD] = wr
+            ud[UD_CMD] = ud[UD_UHELD] = wr
             ud[UD_INT] = hold_integral(p, wr, mean_load) + orbit["integral_rad"]
             ud[UD_FILT] = orbit["filter_rad_s"]
             ud[UD_ERR] = -dc
@@ -164,6 +214,24 @@ class Simulator:
         self._ring_settled_at = 0.0
         self._set_voltage_limit(rpm)
         self.health = Health(p.gears.phasing_range_deg, self._vmax)
+        self.forward()
+        # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
+        # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
+        # and each step's kick is the force at t_k.  The held state above is v(0); start
+        # the integration from v(-dt/2) = v(0) - (dt/2) a(0), a(0) the acceleration at the
+        # start (the cam torque's, mainly).  Otherwise the first kick adds an impulse
+        # (dt/2) T(0) that the soft governor loops carry for a second: a first-order
+        # error in every later phase (bench preset, 1500 rpm, 110 C, open loop with the
+        # governor off: 0.022 crank deg between dt = 1e-4 and 5e-5 after 50 ms, 0.0007
+        # with it).
+        # The C callbacks extrapolate the speed at each step's instant from the last two
+        # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
+        # gives v(0).
+        d, nv = self.data, self.model.nv
+        a0 = d.qacc.copy()
+        d.qvel[:] -= 0.5 * self._dt * a0
+        d.userdata[UD_VPREV:UD_VPREV + nv] = d.qvel - self._dt * a0
+        d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
         self.forward()
 
     def forward(self) -> None:
@@ -191,7 +259,7 @@ class Simulator:
         if not self.params.governor.enabled:
             raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
         u = check_command("command_deg_s", command_deg_s)
-        self.data.userdata[UD_CMD] = math.radians(u)
+        self._ud[UD_CMD] = math.radians(u)
 
     def set_voltage(self, volts: float) -> None:
         """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
@@ -250,13 +318,16 @@ class Simulator:
         """
         if nstep < 0:
             raise ValueError(f"nstep = {nstep!r}: must be >= 0")
-        with self.installed():
-            t0, mark = float(self.data.time), mujoco_warning_count()
-            if nstep:
-                mujoco.mj_step(self.model, self.data, nstep=int(nstep))
-            mujoco.mj_forward(self.model, self.data)
-            if nstep:
-                self.check(t0, int(nstep), mark)
+        if not self._install.active:
+            with self._install:
+                return self.step(nstep)
+        m, d = self.model, self.data
+        t0, mark = float(d.time), mujoco_warning_count()
+        if nstep:
+            mujoco.mj_step(m, d, nstep=int(nstep))
+        mujoco.mj_forward(m, d)
+        if nstep:
+            self.check(t0, int(nstep), mark)
 
     def state(self) -> dict:
         """The state in a few numbers (for error messages): phase [crank deg], ring,
@@ -278,6 +349,7 @@ class Simulator:
         after a speed change)."""
         d, dt = self.data, self._dt
         warned = [name for w, name in self._warning_views if w.number]
+        t = d.time
         if warned:
             said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
             raise SimulationError(
@@ -286,26 +358,29 @@ class Simulator:
                 "reaction: controls zeroed or mjData reset)" if said else
                 "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
         expected = t0 + nstep * dt
-        if not abs(d.time - expected) <= 0.5 * dt:
-            raise SimulationError("simulated time did not advance by the steps taken", d.time,
+        if not abs(t - expected) <= 0.5 * dt:
+            raise SimulationError("simulated time did not advance by the steps taken", t,
                                   self.state(), detail=f"expected {expected:.9g} s after "
                                   f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
         ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
         if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
-            raise SimulationError("the cam phase passed an end stop", d.time, self.state(),
+            raise SimulationError("the cam phase passed an end stop", t, self.state(),
                                   detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
                                   f"(+-{STOP_BREACH_DEG:g} allowed)")
-        wr_cmd = float(d.ctrl[self.idx.ring_ctrl])
+        wr_cmd = float(self._ctrl[self.idx.ring_ctrl])
         ring_err = (self.ring_speed() - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
-        if d.time >= self._ring_settled_at and abs(ring_err) > RING_SPEED_TOLERANCE:
-            raise SimulationError("the ring lost its commanded speed", d.time, self.state(),
+        settled = t >= self._ring_settled_at
+        if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
+            raise SimulationError("the ring lost its commanded speed", t, self.state(),
                                   detail=f"ring {self.ring_speed():.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
-        lengths = d.ten_length
-        mesh = max((abs(lengths[j] - l0) for j, l0 in zip(self._mesh_tendons, self._length0)),
-                   default=0.0)
+        ten, mesh = self._ten, 0.0
+        for j, l0 in self._mesh_pairs:
+            v = abs(float(ten[j]) - l0)
+            if v > mesh:
+                mesh = v
         self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
-                        ring_err if d.time >= self._ring_settled_at else None)
+                        ring_err if settled else None)
 
     def advance(self, duration_s: float) -> None:
         """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
@@ -377,7 +452,7 @@ class Simulator:
         :class:`evvt_mj.sensor.CamSensor`.  Raises RuntimeError if more than 64 events
         were left unread (the C ring would have overwritten some).
         """
-        ud = self.data.userdata
+        ud = self._ud
         n = int(ud[UD_SN])
         new = n - self._events_read
         if new > EVENT_RING:
@@ -402,27 +477,36 @@ class Simulator:
         return float(self.data.time)
 
     def _s(self, name):
-        return float(self.data.sensordata[self._sens[name]])
+        return float(self._sd[self._sens[name]])
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop."""
-        return math.degrees(self._s("phase")) * 2.0
+        return math.degrees(float(self._sd[self._a_phase])) * 2.0
 
     def crank_angle_deg(self) -> float:
         """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
-        return math.degrees(self._s("ring_angle")) * 2.0
+        return math.degrees(float(self._sd[self._a_ring_angle])) * 2.0
+
+    def speed_now(self, dof: int) -> float:
+        """Speed [rad/s] of degree of freedom ``dof`` at the current instant.
+
+        MuJoCo's ``qvel`` after a step is that step's mean speed (semi-implicit Euler is
+        the leapfrog scheme: velocities at the half steps); the speed at the step's
+        instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
+        ``qacc`` of the last mj_forward, which every :meth:`step` ends with)."""
+        return float(self._qv[dof]) + 0.5 * self._dt * float(self._qa[dof])
 
     def ring_speed(self) -> float:
-        """Ring speed [rad/s]."""
-        return self._s("ring_speed")
+        """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.ring_dof)
 
     def carrier_speed(self) -> float:
-        """Carrier (motor shaft) speed [rad/s]."""
-        return self._s("carrier_speed")
+        """Carrier (motor shaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.carrier_dof)
 
     def sun_speed(self) -> float:
-        """Sun (camshaft) speed [rad/s]."""
-        return self._s("sun_speed")
+        """Sun (camshaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
+        return self.speed_now(self.idx.sun_dof)
 
     def ring_speed_deg_s(self) -> float:
         """Ring speed [deg/s], the unit of the carrier speed command."""
@@ -434,29 +518,31 @@ class Simulator:
 
     def motor_current(self) -> float:
         """Motor current [A] = motor torque / K."""
-        return self._s("motor_torque") / self.params.motor.torque_constant
+        return float(self._sd[self._a_torque]) / self.params.motor.torque_constant
 
     def motor_voltage(self) -> float:
         """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
         voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
         voltage clamped (governor off)."""
-        p, d = self.params, self.data
+        p, ctrl = self.params, self._ctrl
         K, R, vmax = p.motor.torque_constant, p.motor.resistance, self._vmax
-        c = float(d.ctrl[self.idx.motor_ctrl])
+        c = float(ctrl[self.idx.motor_ctrl])
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
-        kdm = self._ctl.controller[2]      # the implicit share; ff holds the rest
-        tau_c = kdm * (c - w) + float(d.ctrl[self.idx.motor_ctrl + 1])
+        kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
+        tau_c = kdm * (c - w) + float(ctrl[self.idx.motor_ctrl + 1])
         return min(max(R / K * tau_c + K * w, -vmax), vmax)
 
     def cam_torque(self) -> float:
         """Cam torque load on the sun [N m] applied from the current state: the mean of
-        Fig. 5's profile over the camshaft angles the coming physics step sweeps (at the
-        current sun speed), i.e. the force MuJoCo applies over that step."""
+        Fig. 5's profile over one physics step's camshaft angles centred on the current
+        angle (width: the current sun speed x dt,
+        :func:`evvt_mj.camtorque.step_interval`), i.e. the force MuJoCo applies over the
+        coming step."""
         if not self.params.cam.enabled:
             return 0.0
-        return float(self.data.userdata[UD_CAM])
+        return float(self._ud[UD_CAM])
 
     def cam_torque_profile(self, cam_angle_deg):
         """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""
