@@ -122,10 +122,10 @@ def test_failing_and_invalid_runs_are_recorded_not_raised():
                "run": {"controller": "occ-bench", "duration": 0.1}})
     assert bad["status"] == "invalid" and bad["metrics"] is None
     assert "motor.resistance = -1.0: must be a finite number > 0" in bad["error"]
-    # the calibration map's corner: SAE 30 at -20 C pushes the phase through the retard stop
-    failed = one({"base": {"preset": "bench", "oil.grade": "SAE 30", "oil.temperature_c": -20.0},
-                  "run": {"controller": "occ-bench", "reference": "step", "rpm": 1500,
-                          "duration": 0.5}})
-    assert failed["status"] == "failed" and "end stop" in failed["error"]
+    # a crank drive too weak to hold the ring: the guards stop the run
+    failed = one({"base": {"preset": "paper", "engine.ring_servo_gain": 1e-3,
+                           "engine.ring_armature": 1e-3},
+                  "run": {"controller": "occ", "duration": 0.3}})
+    assert failed["status"] == "failed" and "ring lost its commanded speed" in failed["error"]
     assert "\n" not in failed["error"]
     json.dumps(failed, allow_nan=False)
