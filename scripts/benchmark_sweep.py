@@ -11,8 +11,8 @@ own times) x steps per run x runs / workers, for 100,000 runs on this machine's 
 workers and on a 64-worker cluster at the parallel efficiency measured here.
 
 Usage: python scripts/benchmark_sweep.py [--spec SPEC] [--workers N] [--no-dask]
-(default spec: examples/sweeps/calibration_map.toml, 162 runs; on 2 cores about 5
-minutes).  Not a timed test: the numbers depend on what else the machine runs.
+[--rounds R] (default spec: examples/sweeps/calibration_map.toml, 162 runs; 2 interleaved
+rounds, each mode's best compared: about 8 minutes on 2 cores).  Not a timed test: the numbers depend on what else the machine runs.
 """
 import argparse
 import json
@@ -45,15 +45,14 @@ def sweep(spec, out, *args):
     return dt, cpu
 
 
-def steps_and_seconds(spec, out):
-    """(physics steps, run seconds, runs) summed over the ok runs of a finished sweep."""
+def steps_per_run(spec, out):
+    """(physics steps, seconds) of each ok run of a finished sweep."""
     from evvt_mj.params import SolverParams
     from evvt_mj.sweep.spec import load_spec
     s = load_spec(spec)
     by_id = {r.run_id: r for r in s.runs()}
     dt = SolverParams().timestep
-    steps = secs = 0.0
-    ok = 0
+    out_ = []
     for line in (Path(out) / "runs.jsonl").read_text().splitlines():
         rec = json.loads(line)
         if rec["status"] != "ok":
@@ -64,10 +63,8 @@ def steps_and_seconds(spec, out):
         if dur is None:                                 # the references' default: 1 + 4 cycles
             rpm = run["run"].get("rpm", p.get("engine.rpm", 1500.0))
             dur = 5 * 720.0 / (6.0 * rpm)
-        steps += round(dur / dt)
-        secs += rec["seconds"]
-        ok += 1
-    return steps, secs, ok
+        out_.append((round(dur / dt), rec["seconds"]))
+    return out_
 
 
 def main(argv=None):
@@ -75,6 +72,8 @@ def main(argv=None):
     ap.add_argument("--spec", default=str(ROOT / "examples" / "sweeps" / "calibration_map.toml"))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--no-dask", action="store_true", help="skip the dask LocalCluster")
+    ap.add_argument("--rounds", type=int, default=2,
+                    help="interleaved rounds of every mode; each mode's best is compared")
     a = ap.parse_args(argv)
     from evvt_mj.sweep.spec import load_spec
     n = len(load_spec(a.spec))
@@ -84,23 +83,29 @@ def main(argv=None):
         modes = [("serial", ["--workers", "1"]), (f"{a.workers} local processes", ["--workers", str(a.workers)])]
         if not a.no_dask:
             modes.append((f"dask LocalCluster of {a.workers}", ["--dask-local", str(a.workers)]))
-        times = {}
-        for name, args in modes:
-            times[name], cpu = sweep(a.spec, tmp / name.replace(" ", "_"), *args)
-            print(f"{name:28s}: {times[name]:7.1f} s  ({n / times[name]:.2f} runs/s; CPU "
-                  f"{cpu:.0f} s = {cpu / times[name]:.2f} cores busy; load average "
-                  f"{os.getloadavg()[0]:.2f} at its end)")
+        times, same = {}, True
+        for k in range(a.rounds):                   # interleaved: drift hits every mode alike
+            for name, args in modes:
+                out = tmp / f"{name.replace(' ', '_')}_{k}"
+                t, cpu = sweep(a.spec, out, *args)
+                times[name] = min(times.get(name, t), t)
+                per_run = sorted(json.loads(x)["seconds"] for x in
+                                 (out / "runs.jsonl").read_text().splitlines())
+                print(f"round {k + 1} {name:26s}: {t:7.1f} s  ({n / t:.2f} runs/s; CPU {cpu:.0f} s = "
+                      f"{cpu / t:.2f} cores busy; a run's median {per_run[len(per_run) // 2]:.3f} s; "
+                      f"load average {os.getloadavg()[0]:.2f} at its end)")
+                same &= (out / "results.csv").read_bytes() == (tmp / "serial_0" / "results.csv").read_bytes()
         t_serial = times["serial"]
-        csvs = {name: (tmp / name.replace(" ", "_") / "results.csv").read_bytes() for name in times}
-        same = all(c == csvs["serial"] for c in csvs.values())
         for name in list(times)[1:]:
-            print(f"ratio {name:22s}: {t_serial / times[name]:.2f}x serial")
-        print(f"results.csv identical     : {'yes' if same else 'NO'} ({', '.join(times)})")
-        steps, secs, ok = steps_and_seconds(a.spec, tmp / "serial")
-        if ok:
-            us, mean_steps = 1e6 * secs / steps, steps / ok
-            print(f"cost model: {us:.2f} us per physics step (the serial runs' own time, closed "
-                  f"loop) x {mean_steps:.0f} steps per run x runs / workers")
+            print(f"ratio {name:22s}: {t_serial / times[name]:.2f}x serial (best of {a.rounds} each)")
+        print(f"results.csv identical     : {'yes' if same else 'NO'} ({', '.join(times)}, "
+              f"every round)")
+        runs = steps_per_run(a.spec, tmp / "serial_0")
+        if runs:
+            per_step = sorted(sec / st for st, sec in runs)       # the median: not the first
+            us, mean_steps = 1e6 * per_step[len(per_step) // 2], sum(st for st, _ in runs) / len(runs)
+            print(f"cost model: {us:.2f} us per physics step (median of the serial runs' own "
+                  f"times, closed loop) x {mean_steps:.0f} steps per run x runs / workers")
             names = list(times)
             for label, workers, name in ((f"this machine's {a.workers} local workers", a.workers, names[1]),
                                          ("a 64-worker dask cluster", 64, names[-1])):

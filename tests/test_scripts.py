@@ -73,7 +73,7 @@ def test_benchmark_sweep_runs(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[run]\ncontroller = "occ"\nduration = 0.05\n[axes]\nrpm = [1500, 3000]\n')
     mod = runpy.run_path(str(SCRIPTS / "benchmark_sweep.py"), run_name="bench")
-    assert mod["main"](["--spec", str(spec), "--no-dask"]) == 0
+    assert mod["main"](["--spec", str(spec), "--no-dask", "--rounds", "1"]) == 0
     out = capsys.readouterr().out
     assert "ratio 2 local processes" in out and "results.csv identical     : yes" in out
     assert "us per physics step" in out and "64-worker dask cluster" in out

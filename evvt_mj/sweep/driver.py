@@ -112,8 +112,8 @@ def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
     seconds = time.perf_counter() - t0
     paths = {"runs": store.runs_path, "results": store.write_results(runs, records)}
     from .report import write_report
-    rep = write_report(store.out, spec, runs, records, executor=ex.describe(),
-                       seconds=seconds if todo else None, figures=figures)
+    rep = write_report(store.out, spec, runs, records, executor=ex.describe(), seconds=seconds,
+                       figures=figures, ran=len(todo))
     paths.update(rep)
     status: dict = {}
     for rec in records.values():

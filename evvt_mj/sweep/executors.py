@@ -10,7 +10,8 @@ yields the records as runs finish (in any order; the driver orders them).
   so a sweep of any size holds few futures.
 * :class:`Dask`: a ``dask.distributed`` cluster: an existing scheduler's ``address``
   (``tcp://host:8786``), or a ``LocalCluster`` of ``local_workers`` worker processes of
-  one thread each (their nannies start them with BLAS_ENV).  Needs the ``cluster``
+  one thread each (their nannies start them with BLAS_ENV; no dashboard, and no worker
+  profiler).  Needs the ``cluster``
   extra (``pip install evvt-mj[cluster]``).  The workers of a remote cluster must have
   this package installed.
 
@@ -129,12 +130,16 @@ class Dask:
         return f"dask LocalCluster of {self.local_workers} worker processes"
 
     def map(self, tasks):
+        import dask
         from distributed import Client, LocalCluster, as_completed
         cluster = None
         if self.address is None:
-            cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1,
-                                   processes=True, dashboard_address=None,
-                                   env=dict(BLAS_ENV))
+            # no dashboard, so no use for the workers' statistical profiler (a stack sample
+            # every 10 ms, taken under the GIL from the thread that runs the closed loop)
+            with dask.config.set({"distributed.worker.profile.enabled": False}):
+                cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1,
+                                       processes=True, dashboard_address=None,
+                                       env=dict(BLAS_ENV))
             client = Client(cluster)
         else:
             try:

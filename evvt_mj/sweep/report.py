@@ -166,8 +166,9 @@ def _figures(fig_dir: Path, spec, runs, records, metrics, title) -> list[Path]:
 
 
 def write_report(out, spec, runs, records: dict, executor: str = "", seconds: float | None = None,
-                 figures: bool = True) -> dict:
-    """Write ``summary.md`` (and ``figures/*.png``) of a sweep into ``out``.
+                 figures: bool = True, ran: int | None = None) -> dict:
+    """Write ``summary.md`` (and ``figures/*.png``) of a sweep into ``out``; ``executor``,
+    ``ran`` and ``seconds`` describe this session's runs (None: not said).
 
     Returns ``{"summary": path, "figures": [paths]}``.
     """
@@ -184,9 +185,11 @@ def write_report(out, spec, runs, records: dict, executor: str = "", seconds: fl
          f"{spec.n_points} grid point{'s' if spec.n_points != 1 else ''}"
          + (f" x {spec.samples} Monte Carlo samples (seed {spec.seed})" if spec.samples else "")
          + "; " + ", ".join(f"{v} {k}" for k, v in sorted(status.items())) + "."]
-    if executor or seconds is not None:
-        L.append(f"Ran on {executor or '?'}" + (f" in {seconds:.1f} s" if seconds is not None else "")
-                 + " (this session's runs).")
+    if ran:
+        L.append(f"This session ran {ran} of them on {executor or '?'}"
+                 + (f" in {seconds:.1f} s." if seconds is not None else "."))
+    elif ran == 0:
+        L.append("This session ran none: every run was already in runs.jsonl.")
     L += ["", "Base: preset `" + str(spec.preset or "default") + "`"
           + "".join(f", `{k}` = {v!r}" for k, v in spec.base.items())
           + "; run: " + ", ".join(f"`{k}` = {v!r}" for k, v in spec.run.items()) + "."]
