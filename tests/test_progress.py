@@ -45,9 +45,13 @@ def test_bar_draws_with_carriage_returns_on_a_tty():
 
 
 def test_spinner_ticks_during_one_long_call():
+    """The spinner redraws on its own while the caller is busy: wait (up to 10 s, so a
+    loaded machine cannot fail it) until it has drawn three times."""
     s = Tty()
     with Bar("identify", stream=s, spin_s=0.01):
-        time.sleep(0.08)
+        deadline = time.monotonic() + 10.0
+        while s.getvalue().count("\r") < 3 and time.monotonic() < deadline:
+            time.sleep(0.01)
     assert s.getvalue().count("\r") >= 3 and "identify " in s.getvalue()
 
 
