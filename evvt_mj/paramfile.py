@@ -26,7 +26,7 @@ from pathlib import Path
 from .params import _GROUPS, EVVTParams
 from .presets import PRESETS
 
-__all__ = ["dump_toml", "load_toml", "apply_table", "toml_preset", "field_docs"]
+__all__ = ["dump_toml", "load_toml", "apply_table", "read_toml", "toml_preset", "field_docs"]
 
 #: Comment width [characters].
 WIDTH = 88
@@ -170,7 +170,9 @@ def _changes(base: EVVTParams, params: EVVTParams) -> list[str]:
     return [f"{g}.{f}" for g in a for f in a[g] if a[g][f] != b[g][f]]
 
 
-def _read(path) -> dict:
+def read_toml(path) -> dict:
+    """The TOML document at ``path`` as a dict; ValueError naming the file when it cannot
+    be read, is not UTF-8 or is not valid TOML (one line each)."""
     p = Path(path)
     try:
         data = p.read_bytes()
@@ -199,7 +201,7 @@ def toml_preset(path) -> str | None:
     ValueError
         The file cannot be read, is not TOML, or names an unknown preset.
     """
-    return _preset_key(_read(path), path)
+    return _preset_key(read_toml(path), path)
 
 
 def load_toml(path, base: EVVTParams | None = None) -> EVVTParams:
@@ -224,7 +226,7 @@ def load_toml(path, base: EVVTParams | None = None) -> EVVTParams:
         One line naming the file and the bad key or value, e.g. ``params.toml:
         motor.resistance = -1.0: must be a finite number > 0``.
     """
-    doc = _read(path)
+    doc = read_toml(path)
     name = _preset_key(doc, path)
     if base is None:
         base = PRESETS[name or "paper"]()

@@ -42,10 +42,9 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 
+from ..paramfile import read_toml
 from .runs import OPTION_PARAMS, PRESET_NAMES, RUN_OPTIONS, check_option, option_name
 
 __all__ = ["SweepSpec", "RunSpec", "load_spec", "run_id", "canonical", "TABLES"]
@@ -243,19 +242,6 @@ class SweepSpec:
         return out
 
 
-def _read(path) -> dict:
-    try:
-        data = Path(path).read_bytes()
-    except OSError as e:
-        raise ValueError(f"{path}: cannot read: {e.strerror or e}") from None
-    try:
-        return tomllib.loads(data.decode("utf-8"))
-    except UnicodeDecodeError as e:
-        raise ValueError(f"{path}: not UTF-8 text ({e.reason} at byte {e.start})") from None
-    except tomllib.TOMLDecodeError as e:
-        raise ValueError(f"{path}: not valid TOML: {e}") from None
-
-
 def _table(src, doc, name) -> dict:
     t = doc.get(name, {})
     if not isinstance(t, dict):
@@ -350,7 +336,7 @@ def load_spec(spec, source: str | None = None) -> SweepSpec:
     if isinstance(spec, dict):
         doc, src = spec, source or "spec"
     else:
-        doc, src = _read(spec), source or str(spec)
+        doc, src = read_toml(spec), source or str(spec)
     try:
         return _load(doc, src)
     except ValueError as e:
