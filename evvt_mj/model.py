@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
+import numpy as np
 
 from .fileio import atomic_write
 from .governor import motor_controller
@@ -28,7 +29,8 @@ from .oil import gear_set_damping
 from .params import EVVTParams
 from .presets import paper
 
-__all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex"]
+__all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex",
+           "damping_matrix"]
 
 
 def model_path() -> Path:
@@ -307,3 +309,29 @@ def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
     xml = spec.to_xml()
     # the written file must load on its own before it replaces anything
     return atomic_write(path, lambda f: f.write(xml), check=mujoco.MjModel.from_xml_path)
+
+
+
+def damping_matrix(m: mujoco.MjModel) -> np.ndarray:
+    """The model's linear dampers as one matrix D [N m s/rad, generalised coordinates],
+    passive force -D qvel: joint damping on the diagonal plus c c^T d for every fixed
+    tendon of damping d and joint coefficients c.  Polynomial damping and spatial tendons
+    are refused (the model has neither)."""
+    nv = m.nv
+    dd = np.asarray(m.dof_damping, dtype=float).reshape(nv, -1)
+    if dd.shape[1] > 1 and np.any(dd[:, 1:]):
+        raise ValueError("damping_matrix: polynomial joint damping is not supported")
+    D = np.diag(dd[:, 0]).copy()
+    td = np.asarray(m.tendon_damping, dtype=float).reshape(m.ntendon, -1)
+    if td.shape[1] > 1 and np.any(td[:, 1:]):
+        raise ValueError("damping_matrix: polynomial tendon damping is not supported")
+    for t in range(m.ntendon):
+        if td[t, 0] == 0.0:
+            continue
+        c = np.zeros(nv)
+        for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
+            if m.wrap_type[w] != mujoco.mjtWrap.mjWRAP_JOINT:
+                raise ValueError(f"damping_matrix: tendon {t} is not a fixed tendon")
+            c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
+        D += td[t, 0] * np.outer(c, c)
+    return D

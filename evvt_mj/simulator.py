@@ -31,13 +31,13 @@ from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationEr
                      check_command, mujoco_warning_count, mujoco_warnings_since,
                      route_mujoco_warnings)
 from .hold import governor_hold_state
-from .model import ModelIndex, build_model, home_state
+from .model import ModelIndex, build_model, damping_matrix, home_state
 from .native import Installed
 from .params import EVVTParams
 from .presets import paper
 from .trajectory import COLUMNS, Trajectory
 
-__all__ = ["Simulator", "rpm_to_ring_speed", "damping_matrix"]
+__all__ = ["Simulator", "rpm_to_ring_speed"]
 
 # userdata layout shared with evvt_mj/_native.c
 UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
@@ -50,31 +50,6 @@ MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
                         for n in sorted(dir(mujoco.mjtWarning)) if n.startswith("mjWARN_"))
 
 route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
-
-
-def damping_matrix(m: mujoco.MjModel) -> np.ndarray:
-    """The model's linear dampers as one matrix D [N m s/rad, generalised coordinates],
-    passive force -D qvel: joint damping on the diagonal plus c c^T d for every fixed
-    tendon of damping d and joint coefficients c.  Polynomial damping and spatial tendons
-    are refused (the model has neither)."""
-    nv = m.nv
-    dd = np.asarray(m.dof_damping, dtype=float).reshape(nv, -1)
-    if dd.shape[1] > 1 and np.any(dd[:, 1:]):
-        raise ValueError("damping_matrix: polynomial joint damping is not supported")
-    D = np.diag(dd[:, 0]).copy()
-    td = np.asarray(m.tendon_damping, dtype=float).reshape(m.ntendon, -1)
-    if td.shape[1] > 1 and np.any(td[:, 1:]):
-        raise ValueError("damping_matrix: polynomial tendon damping is not supported")
-    for t in range(m.ntendon):
-        if td[t, 0] == 0.0:
-            continue
-        c = np.zeros(nv)
-        for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
-            if m.wrap_type[w] != mujoco.mjtWrap.mjWRAP_JOINT:
-                raise ValueError(f"damping_matrix: tendon {t} is not a fixed tendon")
-            c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
-        D += td[t, 0] * np.outer(c, c)
-    return D
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
