@@ -70,24 +70,27 @@ def walther_constants(grade: str) -> tuple[float, float]:
 def kinematic_viscosity(grade: str, temperature_c):
     """Kinematic viscosity [mm^2/s] of a grade at temperature_c [deg C] (ASTM D341).
 
-    Solves Z(nu) = 10**10**(A - B log10 T) for nu (Z is monotonic); array input works.
+    Solves Z(nu) = 10**10**(A - B log10 T) for nu by the fixed point
+    nu = Z - 0.7 - exp(-1.47 - 1.84 nu - 0.51 nu^2): on nu >= 0 the map contracts by
+    (1.84 + 1.02 nu) exp(...) <= 0.42 (below 3e-3 once nu > 2 cSt), so it converges to
+    rounding in a few steps (at most 60 are allowed).  Z = 10**10**(...) > 1 > Z(0) = 0.93,
+    so a root nu > 0 exists at every temperature; array input works.
     """
     a, b = walther_constants(grade)
     t = np.asarray(temperature_c, dtype=float) + 273.15
     if np.any(t <= 0):
         raise ValueError(f"temperature_c = {temperature_c!r}: must be above -273.15 deg C")
     z = 10.0 ** (10.0 ** (a - b * np.log10(t)))
-
-    from scipy.optimize import brentq
-
-    def solve(zi):
-        if zi - 0.7 > 2.0:                 # correction term below 1e-3 cSt
-            lo = zi - 0.7 - 1e-2
-            return brentq(lambda nu: _z(nu) - zi, max(lo, 0.0), zi)
-        return brentq(lambda nu: _z(nu) - zi, 0.0, zi)
-
-    out = np.vectorize(solve, otypes=[float])(z)
-    return float(out) if out.ndim == 0 else out
+    nu = np.maximum(z - 0.7, 0.0)
+    for _ in range(60):
+        nxt = z - 0.7 - np.exp(-1.47 - 1.84 * nu - 0.51 * nu * nu)
+        done = np.all(np.abs(nxt - nu) <= 4 * np.finfo(float).eps * np.abs(nxt))
+        nu = nxt
+        if done:
+            break
+    else:
+        raise ArithmeticError(f"kinematic_viscosity({grade!r}, {temperature_c!r}) did not converge")
+    return float(nu) if nu.ndim == 0 else nu
 
 
 def density(grade: str, temperature_c):
