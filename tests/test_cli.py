@@ -61,7 +61,8 @@ def test_default_simulate_run_loads_no_opengl(tmp_path):
     sample their laws, still brings matplotlib)."""
     out = tmp_path / "run.json"
     code = ("import sys\nimport evvt_mj.cli\n"
-            f"assert evvt_mj.cli.main(['simulate', '--json', {str(out)!r}]) == 0\n"
+            f"sys.argv = ['evvt', 'simulate', '--json', {str(out)!r}]\n"
+            "assert evvt_mj.cli.main() == 0\n"
             "bad = [m for m in ('mujoco.egl', 'mujoco.osmesa', 'mujoco.glfw', 'OpenGL') "
             "if m in sys.modules]\n"
             "assert not bad, bad\n")
@@ -70,6 +71,23 @@ def test_default_simulate_run_loads_no_opengl(tmp_path):
                        env=env)
     assert r.returncode == 0, r.stderr
     assert json.loads(out.read_text())["cycle_end_error_deg"]
+
+
+def test_main_called_from_a_program_leaves_its_environment_alone(tmp_path):
+    """``main([...])`` from a program (argv given) neither pins BLAS threads nor turns
+    OpenGL off for the process: the program may render afterwards."""
+    out = tmp_path / "run.json"
+    code = ("import os\nimport evvt_mj.cli\n"
+            f"assert evvt_mj.cli.main(['simulate', '--duration', '0.05', '--json', {str(out)!r}]) == 0\n"
+            "print(os.environ.get('MUJOCO_GL'), os.environ.get('OPENBLAS_NUM_THREADS'))\n")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM", "OPENBLAS_NUM_THREADS",
+                        "GOTO_NUM_THREADS", "OMP_NUM_THREADS")}
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,
+                       env=env)
+    assert r.returncode == 0, r.stderr
+    gl, blas = r.stdout.splitlines()[-1].split()
+    assert gl != "disable" and blas == "None"
 
 
 def test_no_rendering_leaves_a_users_backend_alone(monkeypatch):

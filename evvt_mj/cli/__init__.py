@@ -90,13 +90,23 @@ def pin_blas_threads(environ=os.environ, modules=sys.modules) -> bool:
 
 
 def main(argv: list[str] | None = None) -> int:
-    pin_blas_threads()          # before the parser imports numpy (controllers)
+    """The ``evvt`` command; ``argv`` None reads ``sys.argv`` (the console script and
+    ``python -m evvt_mj.cli``).
+
+    Only as the process's entry point (``argv`` None) does it change the process's
+    environment: OpenBLAS on one thread (:func:`pin_blas_threads`) and, for a command
+    that does not render, ``MUJOCO_GL=disable`` (:func:`evvt_mj._gl.no_rendering`).  A
+    program that calls ``main([...])`` keeps its own settings, so that it can still
+    render after, e.g., ``main(["simulate", ...])``.  Returns the exit status."""
+    entry = argv is None
+    if entry:
+        pin_blas_threads()      # before the parser imports numpy (controllers)
     # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
     log = logging.getLogger("evvt_mj.mujoco")
     if not any(isinstance(h, logging.NullHandler) for h in log.handlers):
         log.addHandler(logging.NullHandler())
     a = build_parser().parse_args(argv)
-    if not getattr(sys.modules[a.func.__module__], "RENDERS", False):
+    if entry and not getattr(sys.modules[a.func.__module__], "RENDERS", False):
         _gl.no_rendering()      # import mujoco without an OpenGL backend: faster start
     try:
         return a.func(a)
