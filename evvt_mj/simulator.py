@@ -131,6 +131,7 @@ class Simulator:
             cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
             damping=self.damping_matrix)
         self._events_read = 0
+        self._changes = {}       # inputs changed since the last step (see _set_input)
         self.reset()
 
     # -- state ------------------------------------------------------------------
@@ -185,6 +186,7 @@ class Simulator:
         # at the held phase (camshaft angle = crank angle + phase, crank 0 at reset)
         ud[UD_SLOT0] = phase + p.sensor.offset_deg
         self._events_read = 0
+        self._changes = {}       # inputs changed since the last step (see _set_input)
         self.reference_deg = math.nan
         self._ring_settled_at = 0.0
         self._set_voltage_limit(rpm)
@@ -245,7 +247,24 @@ class Simulator:
         v = float(volts)
         if not math.isfinite(v):
             raise ValueError(f"volts = {volts!r}: must be a finite number")
-        self.data.ctrl[self.idx.motor_ctrl] = v
+        self._set_input("voltage", self.data.ctrl, self.idx.motor_ctrl, v)
+
+    def _set_input(self, key, array, i, value: float) -> None:
+        """Change an input held from now on (zero-order hold from this instant).
+
+        MuJoCo's semi-implicit Euler is the leapfrog scheme: the next step's kick stands
+        for the force over the interval from half a step before this instant to half a
+        step after, so an input that changes now enters that kick as the mean of the old
+        and the new value, and every later kick with the new one (as the speed command
+        does in the C callback, userdata[141]).  The mean is written now; :meth:`step`
+        writes the new value after the first step."""
+        held = self._changes[key][2] if key in self._changes else float(array[i])
+        if value == held:
+            self._changes.pop(key, None)
+            array[i] = value
+            return
+        self._changes[key] = (array, i, held, value)
+        array[i] = 0.5 * (held + value)
 
     def set_engine_speed(self, rpm: float) -> None:
         """Engine speed [rpm]: the ring is driven at half this speed."""
@@ -277,9 +296,14 @@ class Simulator:
             self._install.__enter__()
 
     def set_cam_torque_extra(self, torque_nm: float) -> None:
-        """A constant extra torque [N m] loading the sun (test input for Gm, eq. (20));
-        applied as a native generalised force, outside the cam profile."""
-        self.data.qfrc_applied[self.idx.sun_dof] = -torque_nm
+        """A constant extra torque [N m] loading the sun from this instant on (test input
+        for Gm, eq. (20)); applied as a native generalised force, outside the cam
+        profile (its first step takes the mean of the old and new torque, as
+        :meth:`set_voltage`)."""
+        t = float(torque_nm)
+        if not math.isfinite(t):
+            raise ValueError(f"torque_nm = {torque_nm!r}: must be a finite number")
+        self._set_input("cam_extra", self.data.qfrc_applied, self.idx.sun_dof, -t)
 
     # -- stepping ---------------------------------------------------------------
     def step(self, nstep: int = 1) -> None:
@@ -298,7 +322,14 @@ class Simulator:
                 return self.step(nstep)
         m, d = self.model, self.data
         t0, mark = float(d.time), mujoco_warning_count()
-        if nstep:
+        if nstep and self._changes:                   # inputs changed at this instant
+            mujoco.mj_step(m, d)                      # their first kick: the mean
+            for array, i, _, value in self._changes.values():
+                array[i] = value
+            self._changes.clear()
+            if nstep > 1:
+                mujoco.mj_step(m, d, nstep=int(nstep) - 1)
+        elif nstep:
             mujoco.mj_step(m, d, nstep=int(nstep))
         mujoco.mj_forward(m, d)
         if nstep:

@@ -184,7 +184,15 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
                           base: EVVTParams | None = None) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
     against Gm (20).  Error: max |carrier speed deviation - analytic| over the run,
-    divided by the analytic final value."""
+    divided by the analytic final value.
+
+    Measured (paper preset, dt 5e-5 s): 4.2e-5 for both.  That is the first-order error of
+    MuJoCo's implicit back-EMF in voltage mode (the dcmotor's -K^2/R wc, integrated as
+    implicit Euler on the carrier speed): a time constant longer by dt/2, a relative
+    error of dt / (2 tau) / e = 4.5e-5 at the response's knee (tau = 0.205 s).  The
+    steps themselves enter the first kick as the mean of the old and new input
+    (:meth:`evvt_mj.simulator.Simulator.set_voltage`); applied whole, they added 8.3e-5
+    (the row measured 1.25e-4)."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):

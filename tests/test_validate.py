@@ -71,3 +71,13 @@ def test_envelope_grid_is_the_issues():
     assert "paper 30/60/15 x3 600 rpm" in labels and "bench 24/72/24 x3 6000 rpm" in labels
     k = {x[1].gears.k for x in pts}
     assert k == {3.0, 4.0}
+
+
+def test_open_loop_steps_take_the_input_change_at_the_kicks_mean():
+    """Eqs. (19)-(20): the voltage and load-torque steps agree with Ge and Gm to 4.2e-5
+    of the final value (measured; MuJoCo's implicit back-EMF).  An input change applied
+    whole at the next kick instead of as the mean of old and new acts half a step early
+    and measured 1.25e-4."""
+    from evvt_mj.validate import check_open_loop_steps
+    for row in check_open_loop_steps():
+        assert row.error < 1e-4, (row.check, row.error)
