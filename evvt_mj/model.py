@@ -70,7 +70,8 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     g, mo, eng, so = p.gears, p.motor, p.engine, p.solver
     spec = mujoco.MjSpec.from_file(str(model_path()))
     spec.modelname = "evvt"
-    spec.nuserdata = userdata_size(3 + g.n_planets)    # dofs: ring, carrier, sun, planets
+    # dofs: ring, carrier, sun, planets (and the crank drive behind a belt)
+    spec.nuserdata = userdata_size(3 + g.n_planets + (0 if p.belt.rigid else 1))
     spec.delete(spec.key("home"))     # re-created for this parameter set at the end
 
     # -- solver ---------------------------------------------------------------
@@ -93,6 +94,9 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     spec.geom("ring_plate").pos = [0, 0, -half_w - 0.004]
     spec.geom("ring_marker").pos = [0, rr + 1.5 * g.module, 0]
     spec.actuator("ring_drive").set_to_velocity(kv=eng.ring_servo_gain)
+
+    if not p.belt.rigid:
+        _add_belt(spec, p)
 
     # -- carrier = motor shaft --------------------------------------------------
     car = spec.body("carrier")
@@ -177,6 +181,36 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     return spec
 
 
+def _add_belt(spec, p):
+    """A compliant belt drive (:class:`evvt_mj.params.BeltParams`): the crank drive
+    becomes a body of its own (hinge ``crank``, turning at half crank speed: the crank
+    train seen at the cam pulley, with the drive's inertia and velocity servo), and the
+    ring follows it through the fixed tendon ``belt`` = ring - crank [cam rad] with the
+    belt's stiffness (rest length 0) and damping.  The tendon ``timing`` = sun - crank
+    [cam rad] is the cam phase against the crank that the cam sensor and the controller
+    see; ``phase`` (sun - ring) keeps the end stops, which are in the phaser."""
+    be, eng = p.belt, p.engine
+    spec.joint("ring").armature = 0.0                 # the ring is its body alone now
+    crank = spec.worldbody.add_body(name="crank")
+    crank.mass, crank.inertia, crank.explicitinertial = 1e-3, [1e-7, 1e-7, 1e-7], True
+    crank.add_joint(name="crank", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
+                    armature=eng.ring_armature)
+    spec.actuator("ring_drive").target = "crank"
+    t = spec.add_tendon(name="belt")
+    t.wrap_joint("ring", 1.0)
+    t.wrap_joint("crank", -1.0)
+    t.stiffness = [be.stiffness, 0.0, 0.0]
+    t.damping = [be.damping, 0.0, 0.0]
+    t.springlength = [0.0, 0.0]
+    t = spec.add_tendon(name="timing")
+    t.wrap_joint("sun", 1.0)
+    t.wrap_joint("crank", -1.0)
+    spec.add_sensor(name="timing", type=mujoco.mjtSensor.mjSENS_TENDONPOS,
+                    objtype=mujoco.mjtObj.mjOBJ_TENDON, objname="timing")
+    spec.add_sensor(name="crank_angle", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+                    objtype=mujoco.mjtObj.mjOBJ_JOINT, objname="crank")
+
+
 def _add_teeth(spec, p):
     g = p.gears
     m, hw = g.module, g.face_width / 2
@@ -219,6 +253,8 @@ def home_state(p: EVVTParams, phase_deg: float, rpm: float):
     th_c = _cam_rad(phase_deg) / g.k          # sun - ring = k (carrier - ring), eq. (7)
     qpos = {"ring": 0.0, "carrier": th_c, "sun": g.k * th_c}
     qvel = {"ring": wr, "carrier": wr, "sun": wr}
+    if not p.belt.rigid:
+        qpos["crank"], qvel["crank"] = 0.0, wr     # the belt at its rest length
     for i in range(g.n_planets):
         qpos[f"planet_{i}"] = -(g.ring_teeth / g.planet_teeth) * th_c
         qvel[f"planet_{i}"] = 0.0

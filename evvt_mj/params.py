@@ -20,7 +20,7 @@ from ._validation import fail as _fail, integer as _integer, nonneg as _nonneg
 from ._validation import positive as _positive, typed as _typed
 
 __all__ = [
-    "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
+    "GearParams", "MotorParams", "GovernorParams", "EngineParams", "BeltParams", "CamLoadParams",
     "OilParams", "SolverParams", "SensorParams", "EVVTParams",
 ]
 
@@ -269,6 +269,44 @@ class EngineParams:
 
 
 @dataclass(frozen=True)
+class BeltParams:
+    """Timing belt (or chain) between the crank drive and the ring (beyond the paper,
+    whose ring follows the crank exactly, Sec. 2.3).
+
+    Parameters
+    ----------
+    stiffness : float
+        Torsional stiffness of the belt drive seen at the cam pulley (the ring)
+        [N m/rad, per cam radian]; 0 (the default) is a rigid drive: the ring itself is
+        driven, exactly the paper's model.  With a belt a crank body (the crank drive
+        seen at the cam pulley: ``engine.ring_armature``, ``engine.ring_servo_gain``)
+        turns at half crank speed and the ring follows it through this spring.
+    damping : float
+        Viscous damping of the belt [N m s/rad]; needs a stiffness.
+
+    A timing belt of EA 1e5-3e5 N with a 0.3 m span on a 60 mm cam pulley radius gives
+    k = EA r^2 / L, about 1200-3600 N m/rad per span.  The ring's torsional mode on the belt (see
+    :func:`evvt_mj.drivetrain.belt_mode`) must be resolved by the physics step: the
+    simulator refuses dt above 0.5 / omega (:func:`evvt_mj.drivetrain.belt_max_timestep`).
+    """
+
+    stiffness: float = 0.0
+    damping: float = 0.0
+
+    def __post_init__(self):
+        s = "belt"
+        _nonneg(s, self, "stiffness", "damping")
+        if self.damping > 0 and self.stiffness == 0:
+            _fail(s, "damping", self.damping, "a belt damping needs a belt stiffness > 0 "
+                  "(stiffness 0 is the rigid drive)")
+
+    @property
+    def rigid(self) -> bool:
+        """True when the ring is driven directly (stiffness 0)."""
+        return self.stiffness == 0.0
+
+
+@dataclass(frozen=True)
 class CamLoadParams:
     """Cam torque load on the sun (Fig. 5): friction + cam-profile sinusoid + valve-spring
     preload steps per valve event, N cylinders 720/N crank deg apart, intake and exhaust.
@@ -482,6 +520,7 @@ class EVVTParams:
     oil: OilParams = field(default_factory=OilParams)
     solver: SolverParams = field(default_factory=SolverParams)
     sensor: SensorParams = field(default_factory=SensorParams)
+    belt: BeltParams = field(default_factory=BeltParams)
 
     def __post_init__(self):
         for f in fields(self):
@@ -566,4 +605,4 @@ class EVVTParams:
 
 _GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
            "engine": EngineParams, "cam": CamLoadParams, "oil": OilParams,
-           "solver": SolverParams, "sensor": SensorParams}
+           "solver": SolverParams, "sensor": SensorParams, "belt": BeltParams}

@@ -76,6 +76,9 @@ class Simulator:
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         self.params = paper() if params is None else params
+        if not self.params.belt.rigid:
+            raise NotImplementedError("belt.stiffness > 0: the simulator does not run the "
+                                      "belt drive yet (the model builds: evvt_mj.model)")
         dmax = max_timestep(self.params)
         if self.params.solver.timestep > dmax:
             raise ValueError(

@@ -1,0 +1,102 @@
+# evvt_mj.drivetrain: analytic expectations of the drivetrain beyond the paper (belt).
+"""The belt drive's torsional mode, from the gear set's kinematics.
+
+With a compliant belt (:class:`evvt_mj.params.BeltParams`) the crank drive, a speed
+source at half crank speed, reaches the ring through a spring k and damper c.  The gear
+set has two degrees of freedom, the ring and carrier angles (th_r, th_c); the others
+follow from the meshes:
+
+* sun (Willis, eq. (1)): th_s = k th_c + (1 - k) th_r, k = 1 + nr/ns;
+* each planet about its pin, relative to the carrier (eq. (9)):
+  th_p = rho (th_r - th_c), rho = nr/np; its absolute spin th_c + th_p;
+* each planet's centre circles the sun with the carrier, at a = rs + rp (eq. (12)).
+
+The kinetic energy gives the 2 x 2 mass matrix in (th_r, th_c)
+(:func:`ring_carrier_mass_matrix`).  The belt acts on th_r alone, so with the carrier
+free (its own inertia, the motor rotor's, is 400 times the ring side's) the mode is a
+single inertia on the spring: omega_n^2 = k / J, J = M_rr - M_rc^2 / M_cc (the two-inertia
+formula with the crank side infinitely stiff: the drive is a speed servo), mode shape
+(1, -M_rc / M_cc).  Its damping ratio is zeta = c_mode / (2 J omega_n), c_mode the
+dampers (belt, oil films, motor bearing, the motor's velocity gain) projected on the mode
+shape, valid for light damping (the slow mode - the carrier's - is far below).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .oil import gear_set_damping
+from .params import EVVTParams
+
+__all__ = ["ring_carrier_mass_matrix", "belt_mode", "belt_max_timestep"]
+
+
+def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
+    """Mass matrix of the gear set in (ring angle, carrier angle) [kg m^2].
+
+    M_rr = Jr + (1 - k)^2 Js + N rho^2 Jp,
+    M_rc = k (1 - k) Js + N rho (1 - rho) Jp,
+    M_cc = Jrotor + Jc + k^2 Js + N [(1 - rho)^2 Jp + mp a^2]  (= J of eq. (16)),
+
+    Jr, Jc, Js, Jp the bodies' polar inertias, mp a planet's mass.  ``ring_drive``: add the
+    drive's inertia ``engine.ring_armature`` to the ring (the rigid drive's model)."""
+    g = p.gears
+    _, jr, _ = g.ring_mass_props
+    _, jc, _ = g.carrier_mass_props
+    _, js, _ = g.sun_mass_props
+    mp, jp, _ = g.planet_mass_props
+    k, rho, n = g.k, g.ring_teeth / g.planet_teeth, g.n_planets
+    mrr = jr + (1 - k) ** 2 * js + n * rho ** 2 * jp
+    if ring_drive:
+        mrr += p.engine.ring_armature
+    mrc = k * (1 - k) * js + n * rho * (1 - rho) * jp
+    mcc = (p.motor.rotor_inertia + jc + k ** 2 * js
+           + n * ((1 - rho) ** 2 * jp + mp * g.centre_distance ** 2))
+    return np.array([[mrr, mrc], [mrc, mcc]])
+
+
+def _mode_damping(p: EVVTParams, shape) -> float:
+    """Dampers projected on a (ring, carrier) motion [N m s/rad]: each damps its own
+    relative speed (belt: ring - crank; sun-ring film: sun - ring = k (th_c - th_r);
+    carrier-ring film: th_c - th_r; pin films: th_p = rho (th_r - th_c); motor bearing
+    and the motor's velocity feedback on th_c: the back-EMF K^2/R with the governor
+    off, the governor's velocity gain kdm with it on)."""
+    from .governor import motor_controller
+    r, c = shape
+    g, mo = p.gears, p.motor
+    b = gear_set_damping(p.oil)
+    rho = g.ring_teeth / g.planet_teeth
+    motor = (motor_controller(p).explicit_gain if p.governor.enabled
+             else mo.torque_constant ** 2 / mo.resistance)
+    return (p.belt.damping * r * r + b["sun_ring"] * (g.k * (c - r)) ** 2
+            + b["carrier_ring"] * (c - r) ** 2 + g.n_planets * b["pin"] * (rho * (r - c)) ** 2
+            + (mo.damping + motor) * c * c)
+
+
+def belt_mode(p: EVVTParams) -> dict:
+    """The ring's torsional mode on the belt.
+
+    Returns
+    -------
+    dict
+        ``omega_rad_s`` undamped natural frequency omega_n [rad/s], ``frequency_hz``,
+        ``zeta`` damping ratio [-], ``inertia_kg_m2`` the modal inertia J [kg m^2],
+        ``shape`` (ring, carrier) [-]; None for a rigid drive.
+    """
+    if p.belt.rigid:
+        return None
+    M = ring_carrier_mass_matrix(p)
+    shape = (1.0, float(-M[0, 1] / M[1, 1]))
+    J = float(M[0, 0] - M[0, 1] ** 2 / M[1, 1])
+    w = math.sqrt(p.belt.stiffness / J)
+    return {"omega_rad_s": w, "frequency_hz": w / (2 * math.pi),
+            "zeta": float(_mode_damping(p, shape) / (2 * J * w)), "inertia_kg_m2": J, "shape": shape}
+
+
+def belt_max_timestep(p: EVVTParams) -> float:
+    """Largest physics step [s] for the belt's mode: omega_n dt <= 0.5 (the belt spring is
+    explicit in MuJoCo's leapfrog, stable for omega dt < 2; at 0.5 its frequency is 1 %
+    high, (omega dt)^2 / 24).  Infinite for a rigid drive."""
+    m = belt_mode(p)
+    return math.inf if m is None else 0.5 / m["omega_rad_s"]
