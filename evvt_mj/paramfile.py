@@ -23,6 +23,7 @@ import tomllib
 from dataclasses import fields
 from pathlib import Path
 
+from ._validation import field_bounds
 from .params import _GROUPS, EVVTParams
 from .presets import PRESETS
 
@@ -35,7 +36,8 @@ WIDTH = 88
 def field_docs(cls) -> dict[str, str]:
     """Field name -> description of the numpydoc ``Parameters`` section of ``cls``.
 
-    An entry naming several fields (``a, b : float``) gives each the same text.
+    An entry naming several fields (``a, b : float``) gives each the same text (the
+    parameter groups document every field on its own, with its unit).
     """
     lines = (inspect.getdoc(cls) or "").splitlines()
     out: dict[str, str] = {}
@@ -62,10 +64,6 @@ def field_docs(cls) -> dict[str, str]:
         for n in names.split(","):
             out[n.strip()] = text
     return out
-
-
-def _first_sentence(text: str) -> str:
-    return re.split(r"(?<=[.)\]])\s+(?=[A-Z])", text, maxsplit=1)[0]
 
 
 def _plain(text: str) -> str:
@@ -116,7 +114,8 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
     -------
     str
         ``# header``, optional ``preset = ...``, then one ``[group]`` table per group
-        with a ``# description [unit]`` line (or lines) above every ``field = value``.
+        with a ``# description [unit]`` comment and, where the field has bounds, a
+        ``# Allowed: ...`` line above every ``field = value``.
         :func:`load_toml` of it gives ``params`` back exactly.
     """
     if preset_name is not None and preset_name not in PRESETS:
@@ -151,15 +150,12 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
         lines.append("")
         lines += _comment(_summary(cls))
         lines.append(f"[{g}]")
-        seen = set()
         for f in fields(cls):
             text = docs.get(f.name, "")
-            if text in seen and text:
-                text = _first_sentence(text)        # a shared entry: its full text is above
-            else:
-                seen.add(text)
             if text:
                 lines += _comment(text)
+            if field_bounds(f) is not None:
+                lines.append(f"# Allowed: {field_bounds(f).text()}.")
             lines.append(f"{f.name} = {_value(getattr(group, f.name))}")
     return "\n".join(lines) + "\n"
 

@@ -5,7 +5,11 @@ All values are SI inside (metres, kilograms, seconds, radians, volts, ohms) unle
 field's name says otherwise (``*_deg`` crank degrees, ``*_rpm``, ``*_c`` deg Celsius).
 Each group is a frozen dataclass that validates itself on construction and raises a
 :class:`ValueError` naming the field, the value and the rule; nothing is built from an
-invalid parameter set.  The presets built from these groups (:func:`evvt_mj.presets.paper`,
+invalid parameter set.  Types are those of the annotations (a bool field takes a bool;
+a numpy integer or float is taken where an int or float is, and stored as the Python
+type), every float must be finite, and a number with physical bounds (declared with its
+field, :func:`evvt_mj._validation.bounded`; the ``Allowed:`` lines of ``evvt params
+--dump``) must lie within them.  The presets built from these groups (:func:`evvt_mj.presets.paper`,
 :func:`evvt_mj.presets.bench`) live in :mod:`evvt_mj.presets`: they are solved from
 the analytic twin, which itself reads these groups.
 """
@@ -16,8 +20,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 
-from ._validation import fail as _fail, integer as _integer, nonneg as _nonneg
-from ._validation import positive as _positive, typed as _typed
+from ._validation import bounded, check_fields, fail as _fail, nonneg, positive
 
 __all__ = [
     "GearParams", "MotorParams", "GovernorParams", "EngineParams", "CamLoadParams",
@@ -25,7 +28,14 @@ __all__ = [
 ]
 
 STEEL_DENSITY = 7850.0  # kg/m^3
-
+#: Smallest mass [kg] and inertia [kg m^2] of a gear body: MuJoCo's compiler refuses a
+#: moving body below mjMINVAL = 1e-15; 1e-12 keeps a factor 1000 of margin.
+MIN_BODY = 1e-12
+_TEETH = "the model adds one visual geom per tooth"
+_RPM = "the simulator's engine speeds, up to 20000 rpm"
+_FILM = ("a film of engine oil thinner than 1 um is boundary lubrication, outside "
+         "Petroff's law")
+_SIZE = "0.1 mm .. 0.5 m, a phaser's parts are millimetres to centimetres"
 
 
 @dataclass(frozen=True)
@@ -34,14 +44,19 @@ class GearParams:
 
     Parameters
     ----------
-    sun_teeth, ring_teeth, planet_teeth : int
-        Teeth counts ns, nr, np [-].  Assembly needs nr = ns + 2 np (eq. (6) with a
-        common module); equal planet spacing needs (ns + nr) / n_planets integer.
+    sun_teeth : int
+        Sun teeth ns [-].
+    ring_teeth : int
+        Ring teeth nr [-]; assembly needs nr = ns + 2 np (eq. (6) with a common module).
+    planet_teeth : int
+        Planet teeth np [-].
     n_planets : int
-        Number of planets N [-] (the paper's analysis uses one "without loss of
-        generality"; the nominal unit has three).
+        Number of planets N [-]; equal spacing needs (ns + nr) / N integer (the paper's
+        analysis uses one "without loss of generality"; the nominal unit has three).
     module : float
-        Gear module m [m]; pitch radius r = m n / 2.
+        Gear module m [m]; pitch radius r = m n / 2.  With the face width, carrier
+        thickness and density, every gear body's mass [kg] and inertias [kg m^2] must
+        be >= 1e-12 (MuJoCo's compiler refuses moving bodies below 1e-15).
     face_width : float
         Face width of every gear [m] (sets the disc masses).
     density : float
@@ -56,25 +71,24 @@ class GearParams:
         Mechanical phasing range [crank deg] between the end stops (45 on the bench).
     """
 
-    sun_teeth: int = 30
-    ring_teeth: int = 60
-    planet_teeth: int = 15
-    n_planets: int = 3
-    module: float = 1.5e-3
-    face_width: float = 8e-3
-    density: float = STEEL_DENSITY
-    carrier_thickness: float = 4e-3
-    pressure_angle_deg: float = 20.0
-    phasing_range_deg: float = 45.0
+    sun_teeth: int = bounded(30, 4, 1000, why=_TEETH)
+    ring_teeth: int = bounded(60, 12, 3000, why=_TEETH)
+    planet_teeth: int = bounded(15, 4, 1000, why=_TEETH)
+    n_planets: int = bounded(3, 1)
+    module: float = bounded(1.5e-3, 1e-4, 0.1, unit="m", why=(
+        "fine-pitch 0.1 mm .. 100 mm, the top of ISO 54; at 0.05 mm the default gear set's "
+        "run diverges within 1 ms"))
+    face_width: float = bounded(8e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    density: float = bounded(STEEL_DENSITY, 100.0, 25000.0, unit="kg/m^3",
+                             why="foamed plastics .. above osmium, 22590 kg/m^3")
+    carrier_thickness: float = bounded(4e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    pressure_angle_deg: float = bounded(20.0, 0.0, 45.0, lo_open=True, hi_open=True, unit="deg")
+    phasing_range_deg: float = bounded(45.0, 0.0, 180.0, lo_open=True, hi_open=True,
+                                       unit="crank deg")
 
     def __post_init__(self):
         s = "gears"
-        _integer(s, self, "sun_teeth", 4)
-        _integer(s, self, "planet_teeth", 4)
-        _integer(s, self, "ring_teeth", 12)
-        _integer(s, self, "n_planets", 1)
-        _positive(s, self, "module", "face_width", "density", "carrier_thickness",
-                  "phasing_range_deg")
+        check_fields(s, self)
         if self.ring_teeth != self.sun_teeth + 2 * self.planet_teeth:
             _fail(s, "ring_teeth", self.ring_teeth,
                   "assembly condition nr = ns + 2 np requires "
@@ -89,10 +103,15 @@ class GearParams:
             if 2 * a * math.sin(math.pi / self.n_planets) <= 2 * (self.planet_radius + self.module):
                 _fail(s, "n_planets", self.n_planets,
                       "neighbouring planets would overlap (2 a sin(pi/N) <= 2 (rp + m))")
-        if not 0 < self.pressure_angle_deg < 45:
-            _fail(s, "pressure_angle_deg", self.pressure_angle_deg, "must be in (0, 45) deg")
-        if self.phasing_range_deg >= 180:
-            _fail(s, "phasing_range_deg", self.phasing_range_deg, "must be < 180 crank deg")
+        for part in ("sun", "planet", "carrier", "ring"):
+            smallest = min(getattr(self, f"{part}_mass_props"))
+            if smallest < MIN_BODY:
+                _fail(s, "module", self.module,
+                      f"with face_width {self.face_width:g} m, carrier_thickness "
+                      f"{self.carrier_thickness:g} m and density {self.density:g} kg/m^3 the "
+                      f"{part}'s mass or inertia is {smallest:.3g} (kg, kg m^2), below "
+                      f"{MIN_BODY:g} (MuJoCo refuses moving bodies below 1e-15): make the "
+                      "gears larger or denser")
 
     # -- geometry, eq. (6) --------------------------------------------------
     @property
@@ -177,19 +196,17 @@ class MotorParams:
         Engine speed [rpm] above which the limit rises (see ``voltage_limit_slope``).
     """
 
-    resistance: float = 7.4074e-4
-    torque_constant: float = 0.02
-    inductance: float = 0.0
-    rotor_inertia: float = 0.1194
-    damping: float = 0.046
-    voltage_limit: float = 12.0
-    voltage_limit_slope: float = 0.0
-    voltage_limit_rpm: float = 0.0
+    resistance: float = positive(7.4074e-4)
+    torque_constant: float = positive(0.02)
+    inductance: float = nonneg(0.0)
+    rotor_inertia: float = positive(0.1194)
+    damping: float = nonneg(0.046)
+    voltage_limit: float = positive(12.0)
+    voltage_limit_slope: float = nonneg(0.0)
+    voltage_limit_rpm: float = bounded(0.0, 0.0, 20000.0, unit="rpm", why=_RPM)
 
     def __post_init__(self):
-        s = "motor"
-        _positive(s, self, "resistance", "torque_constant", "voltage_limit", "rotor_inertia")
-        _nonneg(s, self, "inductance", "damping", "voltage_limit_slope", "voltage_limit_rpm")
+        check_fields("motor", self)
 
     def drive_voltage_limit(self, ring_speed_rad_s: float) -> float:
         """The drive's voltage limit [V] at a ring speed [rad/s] (half crank speed)."""
@@ -221,16 +238,15 @@ class GovernorParams:
     """
 
     enabled: bool = True
-    kp: float = 1.0
-    ki: float = 0.1
-    kd: float = 0.05
-    derivative_tau: float = 0.01
+    kp: float = nonneg(1.0)
+    ki: float = nonneg(0.1)
+    kd: float = nonneg(0.05)
+    derivative_tau: float = positive(0.01)
     anti_windup: bool = True
 
     def __post_init__(self):
         s = "governor"
-        _positive(s, self, "derivative_tau")
-        _nonneg(s, self, "kp", "ki", "kd")
+        check_fields(s, self)
         if self.kp + self.kd / self.derivative_tau <= 0:
             _fail(s, "kp", self.kp, "kp + kd/derivative_tau must be > 0")
 
@@ -257,15 +273,12 @@ class EngineParams:
     constraint solve).  A compliant belt drive is a separate model (not the ring servo).
     """
 
-    rpm: float = 1500.0
-    ring_servo_gain: float = 1e7
-    ring_armature: float = 1e3
+    rpm: float = bounded(1500.0, 0.0, 20000.0, lo_open=True, unit="rpm", why=_RPM)
+    ring_servo_gain: float = positive(1e7)
+    ring_armature: float = positive(1e3)
 
     def __post_init__(self):
-        s = "engine"
-        _positive(s, self, "rpm", "ring_servo_gain", "ring_armature")
-        if self.rpm > 20000:
-            _fail(s, "rpm", self.rpm, "must be <= 20000 rpm")
+        check_fields("engine", self)
 
 
 @dataclass(frozen=True)
@@ -292,32 +305,33 @@ class CamLoadParams:
         closes.
     lobe_duration_deg : float
         Valve-event duration [crank deg].
-    intake_centre_deg, exhaust_centre_deg : float
-        Lobe centre lines [crank deg after cylinder 1 firing TDC, camshaft at phase 0].
-    valves_intake, valves_exhaust : int
-        Valves per cylinder actuated by each lobe's event on this camshaft [-].
+    intake_centre_deg : float
+        Intake lobe centre line [crank deg after cylinder 1 firing TDC, camshaft at
+        phase 0].
+    exhaust_centre_deg : float
+        Exhaust lobe centre line [crank deg after cylinder 1 firing TDC, camshaft at
+        phase 0].
+    valves_intake : int
+        Intake valves per cylinder actuated by this camshaft's intake events [-].
+    valves_exhaust : int
+        Exhaust valves per cylinder actuated by this camshaft's exhaust events [-].
     """
 
     enabled: bool = True
-    n_cylinders: int = 4
-    friction_torque: float = 1.0
-    lobe_amplitude: float = 2.5
-    preload_torque: float = 2.0
-    lobe_duration_deg: float = 240.0
+    n_cylinders: int = bounded(4, 1)
+    friction_torque: float = nonneg(1.0)
+    lobe_amplitude: float = nonneg(2.5)
+    preload_torque: float = nonneg(2.0)
+    lobe_duration_deg: float = bounded(240.0, 0.0, 720.0, lo_open=True, hi_open=True,
+                                       unit="crank deg", why="one engine cycle")
     intake_centre_deg: float = 470.0
     exhaust_centre_deg: float = 250.0
-    valves_intake: int = 1
-    valves_exhaust: int = 1
+    valves_intake: int = bounded(1, 0)
+    valves_exhaust: int = bounded(1, 0)
 
     def __post_init__(self):
         s = "cam"
-        _integer(s, self, "n_cylinders", 1)
-        _integer(s, self, "valves_intake", 0)
-        _integer(s, self, "valves_exhaust", 0)
-        _nonneg(s, self, "friction_torque", "lobe_amplitude", "preload_torque")
-        _positive(s, self, "lobe_duration_deg")
-        if self.lobe_duration_deg >= 720:
-            _fail(s, "lobe_duration_deg", self.lobe_duration_deg, "must be < 720 crank deg")
+        check_fields(s, self)
         if 2 * self.n_cylinders * max(self.valves_intake, self.valves_exhaust) > 64:
             _fail(s, "n_cylinders", self.n_cylinders, "at most 64 valve events per cycle")
 
@@ -339,42 +353,54 @@ class OilParams:
         Oil grade, a key of ``evvt_mj.oil.GRADES``.
     temperature_c : float
         Oil temperature [deg C].
-    pin_radius, pin_length, pin_clearance : float
-        Planet pin journal [m].
-    sun_radius, sun_length, sun_clearance : float
-        Camshaft-nose journal in the ring hub [m].
-    carrier_radius, carrier_length, carrier_clearance : float
-        Carrier journal in the ring [m].
+    pin_radius : float
+        Radius of each planet's pin journal [m].
+    pin_length : float
+        Length of each planet's pin journal [m].
+    pin_clearance : float
+        Radial clearance of each planet's pin journal [m].
+    sun_radius : float
+        Radius of the camshaft-nose journal in the ring hub [m].
+    sun_length : float
+        Length of the camshaft-nose journal in the ring hub [m].
+    sun_clearance : float
+        Radial clearance of the camshaft-nose journal in the ring hub [m].
+    carrier_radius : float
+        Radius of the carrier's journal in the ring [m].
+    carrier_length : float
+        Length of the carrier's journal in the ring [m].
+    carrier_clearance : float
+        Radial clearance of the carrier's journal in the ring [m].
     drag_scale : float
         Multiplier on every Petroff coefficient [-] (the bench calibration).
     """
 
     enabled: bool = True
     grade: str = "5W-20"
-    temperature_c: float = 25.0
-    pin_radius: float = 4e-3
-    pin_length: float = 8e-3
-    pin_clearance: float = 10e-6
-    sun_radius: float = 20e-3
-    sun_length: float = 10e-3
-    sun_clearance: float = 30e-6
-    carrier_radius: float = 10e-3
-    carrier_length: float = 8e-3
-    carrier_clearance: float = 20e-6
-    drag_scale: float = 1.0
+    temperature_c: float = bounded(25.0, -40.0, 200.0, unit="deg C",
+                                   why="the range of ASTM D341 use here")
+    pin_radius: float = bounded(4e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    pin_length: float = bounded(8e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    pin_clearance: float = bounded(10e-6, 1e-6, unit="m", why=_FILM)
+    sun_radius: float = bounded(20e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    sun_length: float = bounded(10e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    sun_clearance: float = bounded(30e-6, 1e-6, unit="m", why=_FILM)
+    carrier_radius: float = bounded(10e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    carrier_length: float = bounded(8e-3, 1e-4, 0.5, unit="m", why=_SIZE)
+    carrier_clearance: float = bounded(20e-6, 1e-6, unit="m", why=_FILM)
+    drag_scale: float = nonneg(1.0)
 
     def __post_init__(self):
         from .oil import GRADES
         s = "oil"
+        check_fields(s, self)
         if self.grade not in GRADES:
             _fail(s, "grade", self.grade, f"must be one of {sorted(GRADES)}")
-        _positive(s, self, "pin_radius", "pin_length", "pin_clearance", "sun_radius",
-                  "sun_length", "sun_clearance", "carrier_radius", "carrier_length",
-                  "carrier_clearance")
-        _nonneg(s, self, "drag_scale")
-        if not -40 <= self.temperature_c <= 200:
-            _fail(s, "temperature_c", self.temperature_c,
-                  "must be within -40 .. 200 deg C (range of ASTM D341 use here)")
+        for j in ("pin", "sun", "carrier"):
+            c, r = getattr(self, f"{j}_clearance"), getattr(self, f"{j}_radius")
+            if c > 0.1 * r:
+                _fail(s, f"{j}_clearance", c, f"must be <= 0.1 {j}_radius = {0.1 * r:g} m "
+                      "(Petroff's law is for a thin film, clearance << radius)")
 
 
 @dataclass(frozen=True)
@@ -391,34 +417,39 @@ class SolverParams:
         flips; at 1e-4 by at most 4.8e-3).  What keeps it at 5e-5: at 1e-4 the
         `evvt validate` row eq. (1) Willis with the cam load at 600 rpm fails (1.23e-4 of
         1e-4: the soft meshes, solref 2 dt, let the preload steps through as a brief
-        slip).  Upper bound :func:`evvt_mj.governor.max_timestep` (3.7e-4 s on the paper
-        preset), checked when a simulator is made.
+        slip).  Bounds 1e-6 .. 5e-3 s: below 1e-6 a simulated second takes more than 1e6
+        steps (about 15 s of computing at the 70,000 steps/s of README "Speed", for no
+        accuracy: 5e-5 is converged), above 5e-3 the step exceeds the 5 ms control
+        period.  The upper bound for a given parameter set is
+        :func:`evvt_mj.governor.max_timestep` (3.7e-4 s on the paper preset), checked
+        when a simulator is made.
     mesh_timeconst : float
         solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
-        refsafe floor).
+        refsafe floor; a value between 0 and 2 dt is refused, MuJoCo would raise it).
     mesh_impedance : float
-        solimp dmin = dmax of the mesh equalities [-], in (0, 1).
+        solimp dmin = dmax of the mesh equalities [-].
     stop_timeconst : float
-        solref time constant of the end stops [s]; 0 means 2 dt.
+        solref time constant of the end stops [s]; 0 means 2 dt (as mesh_timeconst).
     iterations : int
-        Newton iterations per step.
+        Newton iterations per step [-].
     """
 
-    timestep: float = 5e-5
-    mesh_timeconst: float = 0.0
-    mesh_impedance: float = 0.9999
-    stop_timeconst: float = 0.0
-    iterations: int = 50
+    timestep: float = bounded(5e-5, 1e-6, 5e-3, unit="s", why=(
+        "1e-6 s: 1e6 steps per simulated second, for no accuracy; 5e-3 s: the 5 ms "
+        "control period"))
+    mesh_timeconst: float = nonneg(0.0)
+    mesh_impedance: float = bounded(0.9999, 0.0, 1.0, lo_open=True, hi_open=True)
+    stop_timeconst: float = nonneg(0.0)
+    iterations: int = bounded(50, 1)
 
     def __post_init__(self):
         s = "solver"
-        _positive(s, self, "timestep")
-        _nonneg(s, self, "mesh_timeconst", "stop_timeconst")
-        if self.timestep > 5e-3:
-            _fail(s, "timestep", self.timestep, "must be <= 5e-3 s (the 5 ms control period)")
-        if not 0 < self.mesh_impedance < 1:
-            _fail(s, "mesh_impedance", self.mesh_impedance, "must be in (0, 1)")
-        _integer(s, self, "iterations", 1)
+        check_fields(s, self)
+        for name in ("mesh_timeconst", "stop_timeconst"):
+            tc = getattr(self, name)
+            if 0 < tc < 2 * self.timestep:
+                _fail(s, name, tc, f"must be 0 (= 2 dt) or >= 2 timestep = "
+                      f"{2 * self.timestep:g} s (MuJoCo's refsafe would raise it to 2 dt)")
 
 
 @dataclass(frozen=True)
@@ -445,24 +476,17 @@ class SensorParams:
         Standard deviation of Gaussian measurement noise [crank deg] added before
         quantisation; 0 = none.
     seed : int
-        Seed of the noise generator (numpy's default_rng), reset with every run.
+        Seed of the noise generator (numpy's default_rng) [-], reset with every run.
     """
 
-    slots: int = 4
-    resolution_deg: float = 1.0 / 64.0
+    slots: int = bounded(4, 1, 64, why="the C event ring holds 64 events")
+    resolution_deg: float = nonneg(1.0 / 64.0)
     offset_deg: float = 0.0
-    noise_deg: float = 0.0
-    seed: int = 0
+    noise_deg: float = nonneg(0.0)
+    seed: int = bounded(0, 0)
 
     def __post_init__(self):
-        s = "sensor"
-        _integer(s, self, "slots", 1)
-        if self.slots > 64:
-            _fail(s, "slots", self.slots, "must be <= 64 (the C event ring holds 64 events)")
-        _nonneg(s, self, "resolution_deg", "noise_deg")
-        if not (isinstance(self.offset_deg, (int, float)) and math.isfinite(self.offset_deg)):
-            _fail(s, "offset_deg", self.offset_deg, "must be a finite number")
-        _integer(s, self, "seed", 0)
+        check_fields("sensor", self)
 
     @property
     def pitch_deg(self) -> float:
@@ -555,12 +579,10 @@ class EVVTParams:
             if not isinstance(values, Mapping):
                 raise ValueError(f"params.{g} = {values!r}: must be a mapping of fields")
             known = {f.name: f for f in fields(_GROUPS[g])}
-            kw = {}
-            for name, v in values.items():
+            for name in values:
                 if name not in known:
                     raise ValueError(f"{g}.{name}: unknown field; one of {sorted(known)}")
-                kw[name] = _typed(g, known[name], v)
-            groups[g] = _GROUPS[g](**kw)
+            groups[g] = _GROUPS[g](**values)        # each group checks its types
         return cls(**groups)
 
 

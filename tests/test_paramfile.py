@@ -125,3 +125,30 @@ def test_dump_header_lists_changes_from_the_preset():
     assert "the bench preset (evvt_mj.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
     with pytest.raises(ValueError, match="preset_name"):
         dump_toml(paper(), "race")
+
+
+def test_every_field_has_its_own_comment_with_its_unit():
+    """Issue 13: one comment per field (not "Planet pin journal [m]." for three), a unit
+    in brackets on every numeric field, the bounds on an ``Allowed:`` line, and the paper
+    cited (never the restatement "SPEC.md", which is not in the repository)."""
+    from evvt_mj._validation import field_bounds
+    text = dump_toml(paper(), "paper")
+    assert "SPEC" not in text
+    lines = text.splitlines()
+    for g, cls in _GROUPS.items():
+        start = lines.index(f"[{g}]")
+        comments = {}
+        for f in fields(cls):
+            i = next(k for k in range(start, len(lines)) if lines[k].startswith(f"{f.name} = "))
+            j = i
+            while lines[j - 1].startswith("#"):        # up to the previous field's line
+                j -= 1
+            block = lines[j:i]
+            allowed = [b for b in block if b.startswith("# Allowed:")]
+            own = " ".join(b[2:] for b in block if not b.startswith("# Allowed:"))
+            comments[f.name] = own
+            if f.type in ("int", "float"):
+                assert "[" in own and "]" in own, (g, f.name, own)
+            b = field_bounds(f)
+            assert allowed == ([f"# Allowed: {b.text()}."] if b else []), (g, f.name, block)
+        assert len(set(comments.values())) == len(comments), (g, comments)

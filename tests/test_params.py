@@ -14,7 +14,7 @@ from evvt_mj.presets import paper
     (dict(ring_teeth=59), "gears.ring_teeth", "nr = ns + 2 np"),
     (dict(n_planets=4), "gears.n_planets", "(ns + nr) / N integer"),
     (dict(n_planets=9), "gears.n_planets", "overlap"),
-    (dict(module=-1.0), "gears.module", "> 0"),
+    (dict(module=-1.0), "gears.module", "in [0.0001, 0.1] m"),
     (dict(sun_teeth=2.5), "gears.sun_teeth", "integer"),
 ])
 def test_gear_errors(kw, field, rule):
@@ -90,4 +90,159 @@ def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
 
 def test_paper_preset_error_names_what_exceeds():
     with pytest.raises(ValueError, match=r"^paper preset: gears: .* exceed the J = 0.12"):
-        paper(gears__density=7850.0 * 500)
+        paper(gears__module=0.01)          # 10 mm gears: 1.1 kg m^2 of their own
+
+
+# -- types and bounds, checked when a group is made (issue 13) -------------------------------
+import numpy as np                                      # noqa: E402
+from dataclasses import fields                          # noqa: E402
+
+from evvt_mj._validation import field_bounds            # noqa: E402
+from evvt_mj.params import _GROUPS                      # noqa: E402
+from evvt_mj.presets import bench                       # noqa: E402
+
+ALL_FIELDS = [(g, cls, f) for g, cls in _GROUPS.items() for f in fields(cls)]
+BOUNDED = [(g, cls, f) for g, cls, f in ALL_FIELDS if field_bounds(f) is not None]
+
+
+def test_a_bool_field_takes_a_bool_only():
+    with pytest.raises(ValueError, match=r"^cam\.enabled = 'false': must be true or false"):
+        paper(cam__enabled="false")
+    with pytest.raises(ValueError, match=r"^governor\.anti_windup = 1: must be true or false"):
+        paper(governor__anti_windup=1)
+    assert paper(cam__enabled=np.bool_(False)).cam.enabled is False
+
+
+@pytest.mark.parametrize("g, cls, f", ALL_FIELDS, ids=[f"{g}.{f.name}" for g, _, f in ALL_FIELDS])
+def test_numpy_scalars_are_taken_as_python_values(g, cls, f):
+    """A numpy integer or float is accepted where a Python int or float is, and stored
+    as the Python type (so reports, JSON and TOML see plain values)."""
+    v = getattr(cls(), f.name)
+    to_numpy = {"int": np.int64, "float": np.float64, "bool": np.bool_}.get(f.type)
+    if to_numpy is None:
+        return                                          # str: no numpy form
+    made = cls(**{f.name: to_numpy(v)})
+    got = getattr(made, f.name)
+    assert type(got) is type(v) and got == v and made == cls()
+
+
+def test_the_issue_examples():
+    p = paper(gears__n_planets=np.int64(3), engine__rpm=np.float32(1500.0))
+    assert p == paper() and type(p.gears.n_planets) is int and type(p.engine.rpm) is float
+    with pytest.raises(ValueError, match=r"^gears\.module = 1e-300: .*in \[0\.0001, 0\.1\] m"):
+        paper(gears__module=1e-300)
+    with pytest.raises(ValueError, match=r"^solver\.timestep = 1e-12: .*in \[1e-06, 0\.005\] s"):
+        paper(solver__timestep=1e-12)
+
+
+@pytest.mark.parametrize("g, cls, f", ALL_FIELDS, ids=[f"{g}.{f.name}" for g, _, f in ALL_FIELDS])
+def test_wrong_types_are_refused_naming_the_field(g, cls, f):
+    bad = [True, np.bool_(True), "1"] if f.type in ("int", "float") else [1, "x"]
+    if f.type == "int":
+        bad.append(1.0)
+    if f.type == "str":
+        bad = [1, True]
+    for v in bad:
+        with pytest.raises(ValueError) as e:
+            cls(**{f.name: v})
+        assert str(e.value).startswith(f"{g}.{f.name} = {v!r}: must be "), str(e.value)
+
+
+@pytest.mark.parametrize("v", [math.nan, math.inf, -math.inf])
+def test_every_float_field_must_be_finite(v):
+    for g, cls, f in ALL_FIELDS:
+        if f.type == "float":
+            with pytest.raises(ValueError, match=rf"^{g}\.{f.name} = .*must be a finite number"):
+                cls(**{f.name: v})
+
+
+def _outside(data, b, kind):
+    side = data.draw(st.sampled_from([s for s in ("lo", "hi") if getattr(b, s) is not None]))
+    edge, is_open = (b.lo, b.lo_open) if side == "lo" else (b.hi, b.hi_open)
+    if kind == "int":
+        step = data.draw(st.integers(1, 10**6))
+        return int(edge) - step if side == "lo" else int(edge) + step
+    if side == "lo":
+        return data.draw(st.floats(max_value=edge, exclude_max=not is_open, allow_nan=False,
+                                   allow_infinity=False))
+    return data.draw(st.floats(min_value=edge, exclude_min=not is_open, allow_nan=False,
+                               allow_infinity=False))
+
+
+@settings(max_examples=200)
+@given(data=st.data())
+def test_a_value_beyond_a_bound_is_refused_naming_the_field_and_the_bound(data):
+    g, cls, f = data.draw(st.sampled_from(BOUNDED), label="field")
+    b = field_bounds(f)
+    v = _outside(data, b, f.type)
+    with pytest.raises(ValueError) as e:
+        cls(**{f.name: v})
+    msg = str(e.value)
+    assert msg.startswith(f"{g}.{f.name} = {v!r}: must be ") and b.text() in msg, msg
+
+
+@settings(max_examples=200)
+@given(data=st.data())
+def test_a_value_within_the_bounds_passes_the_bound_rule(data):
+    """Inside its bounds a value is accepted, or refused by a rule across fields (the
+    assembly condition, the body inertia floor, ...), never by its own bounds."""
+    g, cls, f = data.draw(st.sampled_from(BOUNDED), label="field")
+    b = field_bounds(f)
+    if f.type == "int":
+        v = data.draw(st.integers(int(b.lo), int(b.hi) if b.hi is not None else int(b.lo) + 1000))
+    else:
+        v = data.draw(st.floats(b.lo, b.hi, exclude_min=b.lo_open, exclude_max=b.hi_open,
+                                allow_nan=False, allow_infinity=False, allow_subnormal=False))
+    try:
+        made = cls(**{f.name: v})
+    except ValueError as e:
+        assert b.rule(f.type) not in str(e), str(e)
+    else:
+        assert getattr(made, f.name) == v
+
+
+def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
+    """The bounds refuse nothing the presets, the envelopes or the example sweeps use."""
+    from pathlib import Path
+    from evvt_mj.presets import ENVELOPES
+    from evvt_mj.sweep.spec import load_spec
+    for make in (paper, bench):
+        for region in ENVELOPES["paper"] + ENVELOPES["bench"]:
+            for rpm in region["rpm"]:
+                for t in region["temperature_c"]:
+                    make(engine__rpm=rpm, oil__temperature_c=t)
+    from evvt_mj.sweep.runs import RUN_OPTIONS, _table, setup_run
+    specs = sorted(Path(__file__).parent.parent.glob("examples/sweeps/*.toml"))
+    assert len(specs) >= 2
+    for path in specs:
+        for r in load_spec(path).runs():             # every run's parameters, as run_one
+            spec = r.resolved
+            options = {RUN_OPTIONS[k][0]: v for k, v in spec.get("run", {}).items()}
+            s = setup_run(options, spec.get("preset"), table=_table(spec.get("params", {})))
+            s.params.replace(**{f"{k.replace('.', '__')}": getattr(
+                getattr(s.params, k.split(".")[0]), k.split(".")[1]) * v
+                for k, v in (spec.get("scale") or {}).items()})
+
+
+@settings(max_examples=15)
+@given(module=st.floats(1e-4, 4e-3), face=st.floats(1e-4, 0.02), density=st.floats(100, 25000),
+       ns=st.integers(4, 40), np_=st.integers(4, 30))
+def test_a_gear_set_the_checks_accept_compiles_in_mujoco(module, face, density, ns, np_):
+    """What the gear checks accept, MuJoCo's compiler accepts (it refuses bodies of mass
+    or inertia below 1e-15; the checks keep 1e-12)."""
+    from evvt_mj.model import build_model
+    from evvt_mj.params import EVVTParams
+    try:
+        g = GearParams(module=module, face_width=face, density=density, sun_teeth=ns,
+                       planet_teeth=np_, ring_teeth=ns + 2 * np_, n_planets=1)
+    except ValueError as e:
+        assert str(e).startswith("gears.")
+        return
+    build_model(EVVTParams(gears=g), teeth=False)
+
+
+def test_the_body_inertia_floor_names_the_gear_size():
+    with pytest.raises(ValueError, match=r"^gears\.module = 0\.0002: .*planet's mass or inertia"
+                                         r" is .* below 1e-12"):
+        GearParams(module=2e-4, density=100.0, face_width=1e-4, sun_teeth=40, planet_teeth=4,
+                   ring_teeth=48, n_planets=1)
