@@ -49,12 +49,23 @@ def paper(**overrides) -> EVVTParams:
     then no longer hold exactly.  The bench preset (:func:`bench`) is the one whose oil
     drag is calibrated (Sec. 7.4).
 
+    The solved motor fields as overrides: (33) fixes only the ratio Ks / Rm, so
+    ``motor__resistance`` is honoured and the torque constant solved from it (Ks = 27 Rm;
+    ``motor__torque_constant``, the other way round, solves Rm); giving both is refused.
+    ``motor__rotor_inertia`` and ``motor__damping`` are refused: they are what is left of
+    J and B once the gears, the oil and Ks Km / Rm are counted, so a value of one's own
+    breaks (33)-(34).  To set them anyway, replace them on the preset
+    (``paper().replace(motor__rotor_inertia=0.5)``); to change what they are solved from,
+    override the gears, the oil or the motor constants.
+
     Parameters
     ----------
     **overrides
         ``group__field=value``.  Oil overrides are applied after the motor is solved; all
         others (e.g. ``gears__n_planets=1``, ``motor__torque_constant``) before it, so
-        (33)-(34) hold for the changed gear set.
+        (33)-(34) hold for the changed gear set.  Not ``motor=`` (a whole group: the
+        preset solves three of its fields), ``motor__rotor_inertia`` or
+        ``motor__damping`` (see above).
 
     Returns
     -------
@@ -64,18 +75,24 @@ def paper(**overrides) -> EVVTParams:
     ------
     ValueError
         The overrides leave nothing for the motor: the gears' reflected inertia alone
-        exceeds J = 0.12 kg m^2, or the oil's damping and Ks Km / Rm exceed B = 0.6.
+        exceeds J = 0.12 kg m^2, or the oil's damping and Ks Km / Rm exceed B = 0.6; or
+        an override of a solved field (above).
     """
     oil_kw = {k: v for k, v in overrides.items() if k == "oil" or k.startswith("oil__")}
     solve_kw = {k: v for k, v in overrides.items() if k not in oil_kw}
+    _refuse_solved(solve_kw)
     p = EVVTParams().replace(**solve_kw) if solve_kw else EVVTParams()
     k = p.gears.k
     # DC gains: Ge0 = (K/R) / Beff = 45, Gm0 = -k / Beff = -5  ->  Beff = k / 5
     b_total = k / -PAPER_GM_GAIN
     j_total = PAPER_GE_TAU * b_total
     k_over_r = PAPER_GE_GAIN * b_total
-    K = p.motor.torque_constant
-    R = K / k_over_r
+    if "motor__resistance" in solve_kw:          # honoured: Ks follows from (33)'s Ks / Rm
+        R = p.motor.resistance
+        K = k_over_r * R
+    else:
+        K = p.motor.torque_constant
+        R = K / k_over_r
     j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]
     b_oil = reflected_damping(p)
     if j_total <= j_fixed:
@@ -87,10 +104,41 @@ def paper(**overrides) -> EVVTParams:
         raise ValueError(
             f"paper preset: Ks Km / Rm = {K * K / R:.4g} plus the reference oil's damping "
             f"{b_oil:.4g} N m s/rad exceed the B = {b_total:.4g} N m s/rad implied by (33)-(34)")
-    motor = replace(p.motor, resistance=R, rotor_inertia=j_total - j_fixed,
+    motor = replace(p.motor, resistance=R, torque_constant=K, rotor_inertia=j_total - j_fixed,
                     damping=b_total - K * K / R - b_oil)
     p = dataclasses.replace(p, motor=motor)
     return p.replace(**oil_kw) if oil_kw else p
+
+
+#: Motor fields :func:`paper` solves from (33)-(34), refused as overrides: what from.
+PAPER_SOLVED = {
+    "rotor_inertia": "J = tau B (tau = 0.2 s of (33)-(34); J = 0.12 kg m^2 with the default "
+                     "gears) less the gears' reflected inertia and the carrier plate",
+    "damping": "B = k / 5 N m s/rad (the DC gains 45 and -5 of (33)-(34); 0.6 with the "
+               "default gears) less Ks Km / Rm and the reference oil's reflected damping",
+}
+
+
+def _refuse_solved(kw: dict) -> None:
+    """ValueError for an override of a field :func:`paper` solves (see its docstring)."""
+    if "motor" in kw:
+        raise ValueError(
+            "paper preset: motor = MotorParams(...): the preset solves motor.rotor_inertia, "
+            "motor.damping and motor.resistance (or torque_constant); give the other motor "
+            "fields as motor__field=value, or set the whole group as written with "
+            "paper().replace(motor=...) ((33)-(34) then no longer hold)")
+    for f, source in PAPER_SOLVED.items():
+        if f"motor__{f}" in kw:
+            v = kw[f"motor__{f}"]
+            raise ValueError(
+                f"paper preset: motor.{f} = {v!r}: solved by the preset from {source}; to set "
+                f"it anyway use paper().replace(motor__{f}={v!r}) ((33)-(34) then no longer "
+                "hold), or override what it is solved from (gears, oil, motor constants)")
+    if "motor__resistance" in kw and "motor__torque_constant" in kw:
+        raise ValueError(
+            f"paper preset: motor.resistance = {kw['motor__resistance']!r} and "
+            f"motor.torque_constant = {kw['motor__torque_constant']!r}: (33) fixes Ks / Rm = "
+            "27 N m/V, so the preset solves one from the other; give only one")
 
 
 #: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).
@@ -157,8 +205,13 @@ def bench(**overrides) -> EVVTParams:
     Parameters
     ----------
     **overrides
-        ``group__field=value`` applied last (e.g. ``oil__grade="SAE 30"``); unlike
-        :func:`paper`, gear overrides do not re-solve the motor.
+        ``group__field=value`` applied last (e.g. ``oil__grade="SAE 30"``), as written:
+        unlike :func:`paper`, gear overrides do not re-solve the motor, and the fitted
+        values (governor, rotor inertia, drag scale, voltage limit) may be overridden.
+        The one solved field, ``motor.voltage_limit_slope``, is re-solved
+        (:func:`bench_voltage_slope`) when ``motor__resistance``,
+        ``motor__torque_constant`` or ``motor__damping`` is overridden, unless it is
+        given itself.
 
     Returns
     -------
@@ -171,7 +224,14 @@ def bench(**overrides) -> EVVTParams:
     p = p.replace(motor__voltage_limit=BENCH_VOLTAGE_LIMIT,
                   motor__voltage_limit_slope=bench_voltage_slope(p),
                   motor__voltage_limit_rpm=BENCH_VOLTAGE_RPM)
-    return p.replace(**overrides) if overrides else p
+    if not overrides:
+        return p
+    p = p.replace(**overrides)
+    keys = overrides.keys()
+    if not {"motor", "motor__voltage_limit_slope"} & keys and \
+            {"motor__resistance", "motor__torque_constant", "motor__damping"} & keys:
+        p = p.replace(motor__voltage_limit_slope=bench_voltage_slope(p))
+    return p
 
 
 #: Presets by name.

@@ -99,7 +99,7 @@ from dataclasses import fields                          # noqa: E402
 
 from evvt_mj._validation import field_bounds            # noqa: E402
 from evvt_mj.params import _GROUPS                      # noqa: E402
-from evvt_mj.presets import bench                       # noqa: E402
+from evvt_mj.presets import PAPER_SOLVED, bench, bench_voltage_slope   # noqa: E402
 
 ALL_FIELDS = [(g, cls, f) for g, cls in _GROUPS.items() for f in fields(cls)]
 BOUNDED = [(g, cls, f) for g, cls, f in ALL_FIELDS if field_bounds(f) is not None]
@@ -246,3 +246,38 @@ def test_the_body_inertia_floor_names_the_gear_size():
                                          r" is .* below 1e-12"):
         GearParams(module=2e-4, density=100.0, face_width=1e-4, sun_teeth=40, planet_teeth=4,
                    ring_teeth=48, n_planets=1)
+
+
+# -- fields a preset solves --------------------------------------------------------------------
+@pytest.mark.parametrize("name", sorted(PAPER_SOLVED))
+def test_paper_refuses_an_override_of_a_field_it_solves(name):
+    with pytest.raises(ValueError) as e:
+        paper(**{f"motor__{name}": 0.5})
+    msg = str(e.value)
+    assert msg.startswith(f"paper preset: motor.{name} = 0.5: solved by the preset from ")
+    assert f"paper().replace(motor__{name}=0.5)" in msg
+    assert getattr(paper().replace(**{f"motor__{name}": 0.5}).motor, name) == 0.5   # the way out
+
+
+def test_paper_honours_a_resistance_and_solves_the_torque_constant():
+    """(33) fixes Ks / Rm = 27 N m/V only: a given Rm gives Ks = 27 Rm, and (33)-(34)
+    hold as they do with the default motor."""
+    p = paper(motor__resistance=5e-4)
+    K, R = p.motor.torque_constant, p.motor.resistance
+    assert R == 5e-4 and K == pytest.approx(27 * 5e-4, rel=1e-12)
+    assert analytic.total_inertia(p) == pytest.approx(0.12, rel=1e-12)
+    assert analytic.mechanical_damping(p) + K * K / R == pytest.approx(0.6, rel=1e-12)
+    with pytest.raises(ValueError, match=r"^paper preset: motor\.resistance = .* and motor\."
+                                         r"torque_constant = .*give only one"):
+        paper(motor__resistance=5e-4, motor__torque_constant=0.01)
+    with pytest.raises(ValueError, match=r"^paper preset: motor = MotorParams"):
+        paper(motor=MotorParams())
+
+
+def test_bench_resolves_its_voltage_slope_around_motor_overrides():
+    p = bench(motor__damping=0.06)
+    assert p.motor.damping == 0.06 and p.motor.voltage_limit_slope == bench_voltage_slope(p)
+    assert p.motor.voltage_limit_slope != bench().motor.voltage_limit_slope
+    q = bench(motor__damping=0.06, motor__voltage_limit_slope=0.0)     # given: as written
+    assert q.motor.voltage_limit_slope == 0.0
+    assert bench(motor__rotor_inertia=0.2).motor.rotor_inertia == 0.2   # fitted: as written
