@@ -33,8 +33,10 @@ from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationEr
 from .hold import governor_hold_state
 from .model import ModelIndex, build_model, damping_matrix, home_state
 from .native import Installed
+from ._threads import OneThread, exclusive
 from .params import EVVTParams
 from .presets import paper
+from .readings import Readings
 from .trajectory import COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
@@ -57,8 +59,14 @@ def rpm_to_ring_speed(rpm: float) -> float:
     return rpm * 2.0 * math.pi / 60.0 / 2.0
 
 
-class Simulator:
-    """One EVVT model and its state.
+class Simulator(Readings):
+    """One EVVT model and its state (the named accessors: :class:`evvt_mj.readings.Readings`).
+
+    Thread rule: one Simulator is driven by one thread at a time.  :meth:`reset`,
+    :meth:`forward`, :meth:`step`, :meth:`advance`, :meth:`run`, :meth:`installed` and
+    :meth:`set_engine_speed` called while another thread is inside one of them raise
+    :class:`evvt_mj._threads.ConcurrentUseError` (a RuntimeError) instead of corrupting
+    the shared mjData; give each thread its own Simulator (they run in parallel).
 
     Parameters
     ----------
@@ -75,6 +83,7 @@ class Simulator:
     """
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
+        self._one_thread = OneThread("Simulator")
         self.params = paper() if params is None else params
         dmax = max_timestep(self.params)
         if self.params.solver.timestep > dmax:
@@ -134,6 +143,7 @@ class Simulator:
         self.reset()
 
     # -- state ------------------------------------------------------------------
+    @exclusive
     def reset(self, phase_deg: float | None = None, rpm: float | None = None) -> None:
         """Put the actuator in a held state.
 
@@ -209,6 +219,7 @@ class Simulator:
         d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
         self.forward()
 
+    @exclusive
     def forward(self) -> None:
         """mj_forward with the callbacks installed: every recorded quantity (governor
         state, cam torque, forces) then refers to the current time."""
@@ -218,12 +229,13 @@ class Simulator:
     @contextlib.contextmanager
     def installed(self):
         """Keep this simulator's C callbacks installed for a block of calls (nested use
-        is free); they are removed on exit, also on error."""
-        if self._install.active:
-            yield self
-            return
-        with self._install:
-            yield self
+        is free); they are removed on exit, also on error.  Holds the thread rule."""
+        with self._one_thread:
+            if self._install.active:
+                yield self
+                return
+            with self._install:
+                yield self
 
     # -- inputs ------------------------------------------------------------------
     def set_command(self, command_deg_s: float) -> None:
@@ -247,6 +259,7 @@ class Simulator:
             raise ValueError(f"volts = {volts!r}: must be a finite number")
         self.data.ctrl[self.idx.motor_ctrl] = v
 
+    @exclusive
     def set_engine_speed(self, rpm: float) -> None:
         """Engine speed [rpm]: the ring is driven at half this speed."""
         if not 0.0 < rpm <= 20000:
@@ -282,6 +295,7 @@ class Simulator:
         self.data.qfrc_applied[self.idx.sun_dof] = -torque_nm
 
     # -- stepping ---------------------------------------------------------------
+    @exclusive
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
         quantities (one mj_forward) and run the guards (:meth:`check`).
@@ -303,13 +317,6 @@ class Simulator:
         mujoco.mj_forward(m, d)
         if nstep:
             self.check(t0, int(nstep), mark)
-
-    def state(self) -> dict:
-        """The state in a few numbers (for error messages): phase [crank deg], ring,
-        carrier and sun speeds [rad/s], motor voltage [V] and current [A]."""
-        return {"phase_deg": self.phase_deg(), "ring_rad_s": self.ring_speed(),
-                "carrier_rad_s": self.carrier_speed(), "sun_rad_s": self.sun_speed(),
-                "motor_v": self.motor_voltage(), "motor_a": self.motor_current()}
 
     def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
         """The guards after ``nstep`` steps from time ``t0`` [s], and the health account
@@ -440,74 +447,7 @@ class Simulator:
         self._events_read = n
         return out
 
-    def cam_angle_deg(self) -> float:
-        """Camshaft angle [crank deg] = crank angle + cam phase: the angle the sensor
-        slots and the cam lobes are placed in."""
-        return self.crank_angle_deg() + self.phase_deg()
-
-    # -- named accessors ------------------------------------------------------------
-    @property
-    def time(self) -> float:
-        """Simulation time [s]."""
-        return float(self.data.time)
-
-    def _s(self, name):
-        return float(self._sd[self._sens[name]])
-
-    def phase_deg(self) -> float:
-        """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop."""
-        return math.degrees(float(self._sd[self._a_phase])) * 2.0
-
-    def crank_angle_deg(self) -> float:
-        """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
-        return math.degrees(float(self._sd[self._a_ring_angle])) * 2.0
-
-    def speed_now(self, dof: int) -> float:
-        """Speed [rad/s] of degree of freedom ``dof`` at the current instant.
-
-        MuJoCo's ``qvel`` after a step is that step's mean speed (semi-implicit Euler is
-        the leapfrog scheme: velocities at the half steps); the speed at the step's
-        instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
-        ``qacc`` of the last mj_forward, which every :meth:`step` ends with)."""
-        return float(self._qv[dof]) + 0.5 * self._dt * float(self._qa[dof])
-
-    def ring_speed(self) -> float:
-        """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.ring_dof)
-
-    def carrier_speed(self) -> float:
-        """Carrier (motor shaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.carrier_dof)
-
-    def sun_speed(self) -> float:
-        """Sun (camshaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.sun_dof)
-
-    def ring_speed_deg_s(self) -> float:
-        """Ring speed [deg/s], the unit of the carrier speed command."""
-        return math.degrees(self.ring_speed())
-
-    def engine_rpm(self) -> float:
-        """Commanded engine speed [rpm]."""
-        return self._rpm
-
-    def motor_current(self) -> float:
-        """Motor current [A] = motor torque / K."""
-        return float(self._sd[self._a_torque]) / self.params.motor.torque_constant
-
-    def motor_voltage(self) -> float:
-        """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
-        voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
-        voltage clamped (governor off)."""
-        p, ctrl = self.params, self._ctrl
-        K, R, vmax = p.motor.torque_constant, p.motor.resistance, self._vmax
-        c = float(ctrl[self.idx.motor_ctrl])
-        if not p.governor.enabled:
-            return min(max(c, -vmax), vmax)
-        w = self.carrier_speed()
-        kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
-        tau_c = kdm * (c - w) + float(ctrl[self.idx.motor_ctrl + 1])
-        return min(max(R / K * tau_c + K * w, -vmax), vmax)
+    # -- named accessors: evvt_mj.readings.Readings; the cam torque needs the userdata layout
 
     def cam_torque(self) -> float:
         """Cam torque load on the sun [N m] applied from the current state: the mean of
@@ -522,16 +462,3 @@ class Simulator:
     def cam_torque_profile(self, cam_angle_deg):
         """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""
         return cam_torque(cam_angle_deg, self.params.cam)
-
-    def tooth_forces(self) -> np.ndarray:
-        """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):
-        (sun-planet, planet-ring).  The mesh tendons are pitch-arc lengths, so each
-        equality's constraint force is the tangential force; the normal tooth force of
-        eqs. (8)-(11) is this / cos(pressure angle)."""
-        d = self.data
-        out = np.zeros((len(self.idx.mesh_eq), 2))
-        ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
-               if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY}
-        for i, (a, b) in enumerate(self.idx.mesh_eq):
-            out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
-        return out

@@ -130,3 +130,59 @@ def test_governor_without_integral_action_runs():
     assert np.all(np.isfinite(tr.phase_deg))
     assert tr.phase_deg[-1] < 1.0
     assert tr.meta["health"]["at_retard_stop_share"] > 0.2
+
+
+# -- the thread rule (issue 13) ------------------------------------------------------------------
+def test_a_second_thread_is_refused_while_one_drives_the_simulator():
+    """One Simulator, one thread at a time: while a thread is inside installed() (as in
+    run), another thread's step, reset, run, forward or set_engine_speed raises a
+    RuntimeError naming the rule (stepping one mjData from two threads corrupted it or
+    crashed the process); afterwards the other thread may drive it.  No sleeps: the
+    holder waits on an event."""
+    import threading
+    from evvt_mj._threads import ConcurrentUseError
+    sim = Simulator(paper(cam__enabled=False))
+    inside, done = threading.Event(), threading.Event()
+
+    def hold():
+        with sim.installed():
+            inside.set()
+            done.wait()
+
+    t = threading.Thread(target=hold, name="holder")
+    t.start()
+    try:
+        assert inside.wait(60)
+        calls = [lambda: sim.step(10), sim.reset, lambda: sim.run(0.01), sim.forward,
+                 lambda: sim.set_engine_speed(2000.0), lambda: sim.advance(0.001)]
+        for call in calls:
+            with pytest.raises(ConcurrentUseError, match=r"^Simulator is in use by thread "
+                               r"'holder': one Simulator is driven by one thread at a time"):
+                call()
+        assert isinstance(ConcurrentUseError("x"), RuntimeError)
+    finally:
+        done.set()
+        t.join()
+    t0 = sim.time
+    sim.step(10)                                   # free again, from this thread
+    assert sim.time == pytest.approx(t0 + 10 * sim.model.opt.timestep)
+
+
+def test_a_simulator_per_thread_runs_in_parallel_as_it_runs_alone():
+    """The way out the error names: each thread its own Simulator; the runs are the same,
+    bit for bit, as one after the other."""
+    import threading
+    p = paper()
+    alone = Simulator(p).run(0.2, command_deg_s=lambda t, s: s.ring_speed_deg_s() + 5.0)
+    out = [None, None]
+
+    def go(i):
+        s = Simulator(p)
+        out[i] = s.run(0.2, command_deg_s=lambda t, s: s.ring_speed_deg_s() + 5.0)
+
+    ts = [threading.Thread(target=go, args=(i,)) for i in range(2)]
+    [t.start() for t in ts]
+    [t.join() for t in ts]
+    for tr in out:
+        assert np.array_equal(tr.phase_deg, alone.phase_deg)
+        assert np.array_equal(tr.motor_voltage_v, alone.motor_voltage_v)
