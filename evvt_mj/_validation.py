@@ -16,7 +16,8 @@ import math
 import numbers
 from dataclasses import dataclass, field, fields
 
-__all__ = ["fail", "typed", "Bounds", "bounded", "check_fields"]
+__all__ = ["fail", "typed", "Bounds", "bounded", "positive", "nonneg", "field_bounds",
+           "check_fields"]
 
 
 def fail(section: str, name: str, value, rule: str):
@@ -89,10 +90,6 @@ class Bounds:
         what = "an integer" if kind == "int" else "a finite number"
         why = f" ({self.why})" if self.why else ""
         return f"must be {what}{'' if self.text() == 'any value' else ' ' + self.text()}{why}"
-
-
-POSITIVE = Bounds(0.0, lo_open=True)
-NONNEG = Bounds(0.0)
 
 
 def bounded(default, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", why=""):
