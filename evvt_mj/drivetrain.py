@@ -95,8 +95,12 @@ def belt_mode(p: EVVTParams) -> dict:
 
 
 def belt_max_timestep(p: EVVTParams) -> float:
-    """Largest physics step [s] for the belt's mode: omega_n dt <= 0.5 (the belt spring is
-    explicit in MuJoCo's leapfrog, stable for omega dt < 2; at 0.5 its frequency is 1 %
-    high, (omega dt)^2 / 24).  Infinite for a rigid drive."""
+    """Largest physics step [s] for the belt's mode: omega_n dt <= 0.5 and, for its
+    damping, 2 zeta omega_n dt <= 0.5.  The belt's spring and damper are explicit in
+    MuJoCo's leapfrog (the damper on the extrapolated speed, evvt_mj.governor), stable
+    for omega dt < 2; at 0.5 the mode's frequency is 1 % high, (omega dt)^2 / 24.
+    Infinite for a rigid drive."""
     m = belt_mode(p)
-    return math.inf if m is None else 0.5 / m["omega_rad_s"]
+    if m is None:
+        return math.inf
+    return 0.5 / max(m["omega_rad_s"], 2.0 * m["zeta"] * m["omega_rad_s"])

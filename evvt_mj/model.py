@@ -294,6 +294,8 @@ class ModelIndex:
     motor_id: int
     phase_tendon: int
     mesh_eq: tuple           # equality ids: (sun_planet_i, planet_ring_i) per planet
+    drive_qpos: int = -1     # the driven joint (half crank speed): the crank behind a
+    drive_dof: int = -1      # belt, else the ring itself
 
     @classmethod
     def of(cls, m: mujoco.MjModel) -> "ModelIndex":
@@ -308,6 +310,7 @@ class ModelIndex:
 
         planets = sorted(m.joint(i).name for i in range(m.njnt)
                          if m.joint(i).name.startswith("planet_"))
+        drive = "crank" if jid("crank") >= 0 else "ring"
         return cls(
             ring_qpos=int(m.jnt_qposadr[jid("ring")]),
             carrier_qpos=int(m.jnt_qposadr[jid("carrier")]),
@@ -323,6 +326,8 @@ class ModelIndex:
             phase_tendon=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, "phase"),
             mesh_eq=tuple((eid(f"mesh_sun_planet_{i}"), eid(f"mesh_planet_ring_{i}"))
                           for i in range(len(planets))),
+            drive_qpos=int(m.jnt_qposadr[jid(drive)]),
+            drive_dof=int(m.jnt_dofadr[jid(drive)]),
         )
 
 

@@ -303,12 +303,16 @@ class BeltParams:
     simulator refuses dt above 0.5 / omega (:func:`evvt_mj.drivetrain.belt_max_timestep`).
     """
 
-    stiffness: float = 0.0
-    damping: float = 0.0
+    stiffness: float = bounded(0.0, 0.0, 1e7, unit="N m/rad", why=(
+        "a chain drive is about 1e4-1e5; at 1e7 the default gear set's ring mode is at "
+        "1.8e5 rad/s and needs dt < 2.7e-6 s"))
+    damping: float = bounded(0.0, 0.0, 100.0, unit="N m s/rad", why=(
+        "critical damping of the default gear set's ring mode at the largest stiffness "
+        "is 2 sqrt(k J) = 110"))
 
     def __post_init__(self):
         s = "belt"
-        _nonneg(s, self, "stiffness", "damping")
+        check_fields(s, self)
         if self.damping > 0 and self.stiffness == 0:
             _fail(s, "damping", self.damping, "a belt damping needs a belt stiffness > 0 "
                   "(stiffness 0 is the rigid drive)")

@@ -86,7 +86,9 @@ class MujocoPlant:
         return self.sim.crank_angle_deg()
 
     def ring_speed_deg_s(self) -> float:
-        return self.sim.ring_speed_deg_s()
+        """Half the crank speed [deg/s] (the ring's own with a rigid drive; behind a belt
+        the crank drive's, as an engine controller measures it)."""
+        return self.sim.drive_speed_deg_s()
 
     def sensor_events(self):
         return self.sim.sensor_events()

@@ -43,12 +43,31 @@ class Readings:
         return float(self._sd[self._sens[name]])
 
     def phase_deg(self) -> float:
-        """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop."""
+        """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop;
+        with a belt drive (``belt.stiffness`` > 0) the camshaft against the crank,
+        2 x (sun - crank drive), what the cam sensor measures: the phaser's own angle
+        (:meth:`phaser_deg`) plus twice the belt's twist."""
         return math.degrees(float(self._sd[self._a_phase])) * 2.0
 
+    def phaser_deg(self) -> float:
+        """The phaser's angle [crank deg], 2 x (sun - ring), between its end stops (0 and
+        ``gears.phasing_range_deg``); :meth:`phase_deg` with a rigid drive."""
+        return math.degrees(float(self._sd[self._a_stops])) * 2.0
+
     def crank_angle_deg(self) -> float:
-        """Crank angle [crank deg] = 2 x ring angle (the ring turns at half crank speed)."""
+        """Crank angle [crank deg] = 2 x the drive's angle (the ring, or behind a belt
+        the crank drive, turns at half crank speed)."""
         return math.degrees(float(self._sd[self._a_ring_angle])) * 2.0
+
+    def drive_speed(self) -> float:
+        """Speed of the crank drive [rad/s], half the crank speed, at the current
+        instant: the ring's with a rigid drive, else the crank body's behind the belt
+        (what an engine controller knows from its crank sensor)."""
+        return self.speed_now(self.idx.drive_dof)
+
+    def drive_speed_deg_s(self) -> float:
+        """:meth:`drive_speed` [deg/s], the unit of the carrier speed command."""
+        return math.degrees(self.drive_speed())
 
     def speed_now(self, dof: int) -> float:
         """Speed [rad/s] of degree of freedom ``dof`` at the current instant.

@@ -26,6 +26,7 @@ import mujoco
 import numpy as np
 
 from .camtorque import c_arguments, cam_torque
+from .drivetrain import belt_max_timestep, belt_mode
 from .governor import hold_integral, max_timestep, motor_controller
 from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
                      check_command, mujoco_warning_count, mujoco_warnings_since,
@@ -85,9 +86,6 @@ class Simulator(Readings):
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         self._one_thread = OneThread("Simulator")
         self.params = paper() if params is None else params
-        if not self.params.belt.rigid:
-            raise NotImplementedError("belt.stiffness > 0: the simulator does not run the "
-                                      "belt drive yet (the model builds: evvt_mj.model)")
         dmax = max_timestep(self.params)
         if self.params.solver.timestep > dmax:
             raise ValueError(
@@ -95,6 +93,14 @@ class Simulator(Readings):
                 "for these parameters (the governor's velocity gain and the dampers are "
                 "applied explicitly; (kdm + B) dt / J must stay <= 0.5, evvt_mj.governor."
                 "max_timestep)")
+        dbelt = belt_max_timestep(self.params)
+        if self.params.solver.timestep > dbelt:
+            mode = belt_mode(self.params)
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dbelt:.3g} s "
+                f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
+                f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
+                "evvt_mj.drivetrain.belt_max_timestep)")
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -102,13 +108,14 @@ class Simulator(Readings):
         self._ctl = motor_controller(p)
         self._dt = float(m.opt.timestep)
         self._clock = int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "time")])
+        belt = not p.belt.rigid
         self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
                       for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
-                                "motor_torque")}
+                                "motor_torque") + (("timing", "crank_angle") if belt else ())}
         self._mesh_tendons = np.array([int(m.eq_obj1id[e]) for pair in self.idx.mesh_eq
                                        for e in pair], dtype=int)
         # the ring servo's time constant [s]: after a speed change, its error decays so
-        self._ring_tau = float(m.dof_armature[m.jnt_dofadr[m.joint("ring").id]]) / p.engine.ring_servo_gain
+        self._ring_tau = float(m.dof_armature[self.idx.drive_dof]) / p.engine.ring_servo_gain
         self._ring_settled_at = 0.0
         self._vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm))
         self.health = Health(p.gears.phasing_range_deg, self._vmax)
@@ -124,6 +131,9 @@ class Simulator(Readings):
         self._qv, self._qa = d.qvel, d.qacc
         s = self._sens
         self._a_phase, self._a_ring_angle, self._a_ring = s["phase"], s["ring_angle"], s["ring_speed"]
+        self._a_stops = s["phase"]          # sun - ring: the phaser between its end stops
+        if belt:                            # phase and crank angle against the crank
+            self._a_phase, self._a_ring_angle = s["timing"], s["crank_angle"]
         self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
                                                         s["motor_torque"])
         # the model's dampers move into the C passive callback (second-order explicit
@@ -136,7 +146,7 @@ class Simulator(Readings):
         self._install = Installed(
             self.data, self.model, self._clock,
             idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
-                 self.idx.motor_ctrl + 1, self.idx.ring_qpos],
+                 self.idx.motor_ctrl + 1, self.idx.drive_qpos],
             gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
@@ -170,7 +180,11 @@ class Simulator(Readings):
             raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        qpos, qvel = home_state(p, phase, rpm)
+        twist = self._belt_twist()                        # [cam rad], 0 when rigid
+        qpos, qvel = home_state(p, phase - 2.0 * math.degrees(twist), rpm)
+        for name in qpos:                                 # the gear set turned by it
+            if name in ("ring", "carrier", "sun"):
+                qpos[name] += twist
         orbit = governor_hold_state(p, phase, rpm)        # on the cam ripple's orbit
         dc = orbit["delta_rad_s"]
         qvel["carrier"] += dc
@@ -223,6 +237,15 @@ class Simulator(Readings):
         d.userdata[UD_VPREV:UD_VPREV + nv] = d.qvel - self._dt * a0
         d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
         self.forward()
+
+    def _belt_twist(self) -> float:
+        """The belt's static twist under the mean cam torque [cam rad] (ring ahead of the
+        crank drive; 0 with a rigid drive): the sun's load T reaches the ring as
+        (nr/ns) T (eq. (8)-(11) at rest), which the belt carries as k x."""
+        p = self.params
+        if p.belt.rigid or not p.cam.enabled:
+            return 0.0
+        return p.gears.ring_teeth / p.gears.sun_teeth * p.cam.friction_torque / p.belt.stiffness
 
     @exclusive
     def forward(self) -> None:
@@ -378,17 +401,19 @@ class Simulator(Readings):
             raise SimulationError("simulated time did not advance by the steps taken", t,
                                   self.state(), detail=f"expected {expected:.9g} s after "
                                   f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
-        ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
+        ph, rng = self.phaser_deg(), self.params.gears.phasing_range_deg
         if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
             raise SimulationError("the cam phase passed an end stop", t, self.state(),
                                   detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
                                   f"(+-{STOP_BREACH_DEG:g} allowed)")
         wr_cmd = float(self._ctrl[self.idx.ring_ctrl])
-        ring_err = (self.ring_speed() - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
+        wd = self.drive_speed()
+        ring_err = (wd - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
         settled = t >= self._ring_settled_at
         if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
             raise SimulationError("the ring lost its commanded speed", t, self.state(),
-                                  detail=f"ring {self.ring_speed():.6g} rad/s against "
+                                  detail=f"{'ring' if self.params.belt.rigid else 'crank drive'} "
+                                  f"{wd:.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
         ten, mesh = self._ten, 0.0
         for j, l0 in self._mesh_pairs:
