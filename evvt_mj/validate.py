@@ -1,9 +1,18 @@
 # evvt_mj.validate: physics-vs-analytic checks of the MuJoCo model, each naming its equation.
 """The checks behind ``evvt validate`` and the test suite (both call these functions).
 
-Each check returns :class:`Row` objects: quantity, analytic value, MuJoCo value, error,
-tolerance and verdict.  Errors are as stated in each check's docstring (absolute, or
-relative to a named scale); a row passes when error <= tolerance.
+Each check returns :class:`Row` objects.  A row compares one quantity, in one unit: a
+``reference`` (the analytic formula, the paper's printed number, the half-step run, or 0
+for a residual) against the ``model`` value (the MuJoCo model's; for eqs. (33), (34) and
+(40) the preset's analytic model).  Its error is of one of two kinds, named by ``kind``:
+
+* ``"abs"``: ``|model - reference|``, in the row's unit, against a tolerance in that unit;
+* ``"rel"``: ``|model - reference| / scale``, dimensionless, where ``scale`` (in the row's
+  unit) is named in the quantity (the reference itself, the analytic final value, ...).
+
+Where a check takes the worst of a run or of several numbers, the row reports the pair at
+that worst point, so the identity above holds for every row.  A row passes when
+error <= tolerance.
 """
 from __future__ import annotations
 
@@ -25,19 +34,33 @@ __all__ = ["Row", "ALL_CHECKS", "run_all", "check_paper_transfer_functions", "ch
            "check_mesh_violation", "reflected_inertia_from_model", "ENVELOPE_GEARS",
            "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]
 
+#: The error kinds of a :class:`Row`.
+KINDS = ("abs", "rel")
+
 
 @dataclass
 class Row:
-    """One check result."""
+    """One check result: ``reference`` vs ``model`` [``unit``] and its error.
+
+    ``kind`` ``"abs"``: error = ``|model - reference|`` [``unit``]; ``"rel"``: error =
+    ``|model - reference| / scale`` (``scale`` in ``unit``; dimensionless error).  The
+    tolerance is in the error's unit.
+    """
 
     check: str
     quantity: str
-    analytic: float
-    mujoco: float
+    reference: float
+    model: float
     error: float
     tolerance: float
-    unit: str = ""
+    unit: str
+    kind: str = "abs"
+    scale: float = 1.0       # what a "rel" error is divided by [unit]; 1.0 for "abs"
     point: str = ""          # the operating point (preset, gears, rpm) of an envelope row
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"Row.kind: {self.kind!r} is not one of {KINDS}")
 
     @property
     def passed(self) -> bool:
@@ -47,10 +70,29 @@ class Row:
     def verdict(self) -> str:
         return "pass" if self.passed else "FAIL"
 
+    @property
+    def error_unit(self) -> str:
+        """The unit of ``error`` and ``tolerance``: the row's unit, or "" for "rel"."""
+        return self.unit if self.kind == "abs" else ""
+
     def as_dict(self) -> dict:
         d = asdict(self)
         d["verdict"] = self.verdict
         return d
+
+
+def _rel(check, quantity, reference, model, scale, tol, unit, point="") -> Row:
+    """A "rel" row: error = |model - reference| / |scale|."""
+    scale = abs(float(scale))
+    err = abs(float(model) - float(reference)) / scale if scale else math.inf
+    return Row(check, quantity, float(reference), float(model), err, tol, unit, "rel", scale,
+               point)
+
+
+def _abs(check, quantity, reference, model, tol, unit) -> Row:
+    """An "abs" row: error = |model - reference| [unit]."""
+    return Row(check, quantity, float(reference), float(model),
+               abs(float(model) - float(reference)), tol, unit)
 
 
 #: Tolerance of the 4-significant-digit comparisons: after rounding, two numbers are either
@@ -65,40 +107,55 @@ def _phasing(p: EVVTParams, deg_s: float) -> float:
     return deg_s * 3.0 / p.gears.k
 
 
+def _per_s(n: int) -> str:
+    return "1/s" if n == 1 else f"1/s^{n}"
+
+
 def _sig(x: float, n: int = 4) -> float:
     return float(f"{x:.{n - 1}e}")
 
 
 # -- eqs. (33), (34), (40): the preset reproduces the paper's printed numbers -------------
+#: Largest deviation of eq. (40)'s printed 0/1 entries (A rows 2-4, B, D) from the
+#: companion form: numpy.allclose's default atol.
+SHAPE_TOL = 1e-8
+
+
 def check_paper_transfer_functions(p: EVVTParams | None = None) -> list[Row]:
     """Ge (33), Gm (34) and the state-space plant (40) from the paper preset, against the
-    printed coefficients, to 4 significant digits.  The error is the largest relative
-    difference after rounding both to 4 significant digits (0 = equal)."""
+    coefficients the paper prints, one row per coefficient.  Reference: the printed number
+    rounded to 4 significant digits; model: the preset's, rounded the same way; error:
+    relative (0 = equal).  Ge and Gm are written as gain / (tau s + 1).  Eq. (40)'s printed
+    zeros A[0,3] and C[0,0] are compared unrounded (A[0,3] absolute, C[0,0] relative to
+    the printed C[0,1]), and its companion form (A rows 2-4, B, D) absolutely.  Units of
+    (40): input carrier speed deg/s, output crank deg, B = [1, 0, 0, 0]."""
     p = paper() if p is None else p
     rows = []
 
-    def tf_row(name, sys, num, den):
+    def sig_row(check, what, printed, ours, unit):
+        a, b = _sig(printed), _sig(ours)
+        rows.append(_rel(check, f"{what}, 4 sig. digits", a, b, a, SIG_TOL, unit))
+
+    for check, sys, gain, tau, unit in (("eq. (33) Ge", analytic.Ge(p), 45.0, 0.2, "rad/s/V"),
+                                        ("eq. (34) Gm", analytic.Gm(p), -5.0, 0.2, "rad/s/(N m)")):
         n = np.atleast_1d(np.squeeze(sys.num[0][0]))
         d = np.atleast_1d(np.squeeze(sys.den[0][0]))
-        # write as gain/(tau s + 1): normalise by the constant denominator term
-        n, d = n / d[-1], d / d[-1]
-        ours = list(n) + list(d)
-        theirs = list(num) + list(den)
-        err = max(abs(_sig(a) - _sig(b)) / max(abs(_sig(b)), 1e-300) for a, b in zip(ours, theirs))
-        rows.append(Row(name, "coefficients, 4 sig. digits", theirs[0], ours[0], err, SIG_TOL))
-
-    tf_row("eq. (33) Ge", analytic.Ge(p), [45.0], [0.2, 1.0])
-    tf_row("eq. (34) Gm", analytic.Gm(p), [-5.0], [0.2, 1.0])
+        n, d = n / d[-1], d / d[-1]          # gain/(tau s + 1): divide by the constant term
+        sig_row(check, "gain", gain, n[0], unit)
+        sig_row(check, "time constant tau", tau, d[0], "s")
     ss = analytic.plant_ss(p)
-    a_pap = [-1455, -23023, -2250, 0]
-    c_pap = [0, 8100, 135130, 13500]
-    errs = [abs(_sig(x) - _sig(y)) / abs(_sig(y)) for x, y in zip(ss.A[0], a_pap) if y]
-    errs += [abs(_sig(x) - _sig(y)) / abs(_sig(y)) for x, y in zip(ss.C[0], c_pap) if y]
-    errs += [abs(ss.C[0][0]) / 8100.0, abs(ss.A[0][3])]
-    shape_ok = (np.allclose(ss.A[1:], np.eye(4)[:3]) and np.allclose(ss.B.ravel(), [1, 0, 0, 0])
-                and np.allclose(ss.D, 0))
-    rows.append(Row("eq. (40) plant", "A row 1, C, 4 sig. digits", a_pap[1], float(ss.A[0][1]),
-                    max(errs) if shape_ok else math.inf, SIG_TOL))
+    check = "eq. (40) plant"
+    for j, printed in enumerate([-1455, -23023, -2250]):
+        sig_row(check, f"A[0,{j}]", printed, ss.A[0][j], _per_s(j + 1))
+    rows.append(_abs(check, "A[0,3] (printed 0)", 0.0, ss.A[0][3], SIG_TOL, "1/s^4"))
+    rows.append(_rel(check, "C[0,0] (printed 0), relative to the printed C[0,1] = 8100",
+                     0.0, ss.C[0][0], 8100.0, SIG_TOL, "-"))
+    for j, printed in ((1, 8100), (2, 135130), (3, 13500)):
+        sig_row(check, f"C[0,{j}]", printed, ss.C[0][j], _per_s(j))
+    shape = np.concatenate([(ss.A[1:] - np.eye(4)[:3]).ravel(),
+                            (ss.B.ravel() - [1, 0, 0, 0]), np.ravel(ss.D)])
+    rows.append(_abs(check, "companion form: A rows 2-4, B, D, max |deviation|", 0.0,
+                     float(np.max(np.abs(shape))), SHAPE_TOL, "-"))
     return rows
 
 
@@ -112,8 +169,9 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
                  tol=1e-4, base: EVVTParams | None = None) -> list[Row]:
     """Eq. (1) Willis and eq. (9) planet relations evaluated on the bodies' angular
     velocities (mjData.cvel, world z) while phasing (command = ring speed + 20 deg/s).
-    Error: largest |residual| over the run divided by the ring speed.  ``base``: the
-    parameters (default the paper preset)."""
+    Reference 0, model the residual [rad/s] at the sample where |residual| / ring speed is
+    largest; error: relative to the ring speed at that sample.  ``base``: the parameters
+    (default the paper preset)."""
     rows = []
     base = paper() if base is None else base
     for c in cam:
@@ -123,21 +181,24 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
         for rpm in rpms:
             sim.reset(phase_deg=10.0, rpm=rpm)
             sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
-            w1 = w9 = 0.0
+            w1 = w9 = (0.0, 0.0, 1.0)           # (|residual| / ring, residual, ring)
             n = sim.steps_in(duration)
             with sim.installed():
                 for _ in range(n // 10):
                     sim.step(10)
                     wr, wc, ws = (_body_wz(sim, b) for b in ("ring", "carrier", "sun"))
-                    w1 = max(w1, abs(kinematics.willis_residual(wr, wc, ws, g.sun_teeth,
-                                                                g.ring_teeth)) / wr)
+                    res = float(kinematics.willis_residual(wr, wc, ws, g.sun_teeth,
+                                                           g.ring_teeth))
+                    w1 = max(w1, (abs(res) / abs(wr), res, wr))
                     for i in range(g.n_planets):
                         wp = _body_wz(sim, f"planet_{i}")
-                        res = wp - kinematics.planet_speed(wc, ws, g.sun_teeth, g.planet_teeth)
-                        w9 = max(w9, abs(res) / wr)
+                        res = float(wp - kinematics.planet_speed(wc, ws, g.sun_teeth,
+                                                                 g.planet_teeth))
+                        w9 = max(w9, (abs(res) / abs(wr), res, wr))
             tag = f"{rpm:.0f} rpm, cam {'on' if c else 'off'}"
-            rows.append(Row("eq. (1) Willis", f"residual / ring speed, {tag}", 0.0, w1, w1, tol))
-            rows.append(Row("eq. (9) planet", f"residual / ring speed, {tag}", 0.0, w9, w9, tol))
+            for check, (_, res, wr) in (("eq. (1) Willis", w1), ("eq. (9) planet", w9)):
+                rows.append(_rel(check, f"speed residual, rel. to ring speed, {tag}", 0.0, res,
+                                 wr, tol, "rad/s"))
     return rows
 
 
@@ -147,8 +208,8 @@ def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01,
     """Cam phase of the model (sun - ring, eq. (3)) against eq. (5) integrated from the
     carrier and ring speeds, with the cam load on, command = ring speed + 2 sin(pi t)
     deg/s.  The speeds are summed as MuJoCo integrates positions (semi-implicit Euler:
-    q += dt v_new), so the difference is the gear meshes' compliance.  Error: |difference|
-    after ``duration`` [crank deg]."""
+    q += dt v_new), so the difference is the gear meshes' compliance.  Reference: the
+    integral; model: the bodies' phase; error: absolute [crank deg]."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
@@ -169,22 +230,26 @@ def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01,
         mujoco.mj_forward(sim.model, d)
     integ = phase0 + gain * dt * rate
     model = sim.phase_deg()
-    return [Row("eq. (5) phase integral", f"phase after {duration:g} s, cam load on [crank deg]",
-                integ, model, abs(model - integ), tol, "deg")]
+    return [_abs("eq. (5) phase integral", f"phase after {duration:g} s, cam load on", integ,
+                 model, tol, "crank deg")]
 
 
 def _step_dev(t, y, sys, amp):
+    """The step response of ``sys`` to ``amp`` on ``t`` against ``y``: (time, analytic,
+    ``y``) at the largest |y - analytic|, and the analytic final value."""
     resp = ct.forced_response(sys, T=t, U=np.full_like(t, amp))
     ya = np.asarray(resp.outputs).ravel()
-    return float(np.max(np.abs(y - ya))), float(ya[-1])
+    i = int(np.argmax(np.abs(y - ya)))
+    return (float(t[i]), float(ya[i]), float(y[i])), float(ya[-1])
 
 
 # -- eqs. (19), (20): open-loop steps with the governor off ---------------------------------
 def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
                           base: EVVTParams | None = None) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
-    against Gm (20).  Error: max |carrier speed deviation - analytic| over the run,
-    divided by the analytic final value."""
+    against Gm (20).  Reference: the analytic carrier speed deviation, model: the MuJoCo
+    one, both at the time of their largest difference over the run; error: relative to
+    the analytic final value."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):
@@ -200,9 +265,10 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
             tr = sim.run(duration, voltage_v=v0, period_s=1e-3)
             sys = analytic.Gm(p)
         y = tr.carrier_speed_rad_s - w0
-        dev, final = _step_dev(tr.t_s, y, sys, amp)
-        rows.append(Row(name, f"step response, max dev / final ({amp:g} {'V' if 'Ge' in name else 'N m'})",
-                        final, float(y[-1]), dev / abs(final), tol, "rad/s"))
+        (ti, ya, ym), final = _step_dev(tr.t_s, y, sys, amp)
+        step = f"{amp:g} {'V' if 'Ge' in name else 'N m'}"
+        rows.append(_rel(name, f"{step} step: speed change at worst t={ti:.3g} s, rel. to final {final:.3g}",
+                         ya, ym, final, tol, "rad/s"))
     return rows
 
 
@@ -210,8 +276,9 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
 def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=0.01,
                         tol_phase=0.05, base: EVVTParams | None = None) -> list[Row]:
     """Governor (35) closed, cam off: a speed-command step of ``amp_deg_s`` against T(s)
-    (error: max |deviation| / final) and the phase against (40) (error: max |deviation|
-    over the run [crank deg])."""
+    and the phase against (40).  Each row: analytic (reference) and MuJoCo (model) at the
+    time of their largest difference over the run; error: the speed relative to the
+    analytic final value, the phase absolute [crank deg]."""
     p = (paper() if base is None else base).replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -219,12 +286,14 @@ def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=0.01,
     ph0 = sim.phase_deg()
     tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + amp_deg_s, period_s=1e-3)
     y = np.degrees(tr.carrier_speed_rad_s - w0)
-    dev, final = _step_dev(tr.t_s, y, analytic.governor_loop(p), amp_deg_s)
-    dph, fph = _step_dev(tr.t_s, tr.phase_deg - ph0, analytic.plant_ss(p), amp_deg_s)
-    return [Row("T(s) governor loop", f"speed step, max dev / final ({amp_deg_s:g} deg/s)",
-                final, float(y[-1]), dev / abs(final), tol_speed, "deg/s"),
-            Row("eq. (40) plant", f"phase over {duration:g} s, max dev [crank deg]",
-                fph, float(tr.phase_deg[-1] - ph0), dph, tol_phase, "deg")]
+    (ts, sa, sm), final = _step_dev(tr.t_s, y, analytic.governor_loop(p), amp_deg_s)
+    (tp, pa, pm), _ = _step_dev(tr.t_s, tr.phase_deg - ph0, analytic.plant_ss(p), amp_deg_s)
+    step = f"{amp_deg_s:g} deg/s step"
+    return [_rel("T(s) governor loop",
+                 f"{step}: speed at worst t={ts:.3g} s, rel. to final {final:.3g}", sa, sm,
+                 final, tol_speed, "deg/s"),
+            _abs("eq. (40) plant", f"{step}: phase change at worst t={tp:.3g} s", pa, pm,
+                 tol_phase, "crank deg")]
 
 
 # -- eq. (14): reflected inertia ----------------------------------------------------------------
@@ -252,7 +321,8 @@ def reflected_inertia_from_model(sim: Simulator) -> float:
 
 def check_reflected_inertia(tol=0.005) -> list[Row]:
     """Jgears of eq. (14) from the model's mass matrix vs the analytic formula, for the
-    paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Error: relative."""
+    paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Reference: the
+    formula; model: the mass matrix; error: relative to the formula."""
     rows = []
     for label, kw in (("paper 30/60/15, 3 planets", {}),
                       ("24/72/24, 3 planets", dict(gears__sun_teeth=24, gears__ring_teeth=72,
@@ -262,7 +332,8 @@ def check_reflected_inertia(tol=0.005) -> list[Row]:
         sim = Simulator(p)
         jm = reflected_inertia_from_model(sim)
         ja = analytic.reflected_inertia(p)
-        rows.append(Row("eq. (14) Jgears", label, ja, jm, abs(jm - ja) / ja, tol, "kg m^2"))
+        rows.append(_rel("eq. (14) Jgears", f"mass matrix vs formula, {label}", ja, jm, ja, tol,
+                         "kg m^2"))
     return rows
 
 
@@ -271,8 +342,11 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
                        base: EVVTParams | None = None) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and
-    the reduced carrier load (13)-(14).  Error: largest |residual| over the samples
-    divided by the largest |reference| of that equation."""
+    the reduced carrier load (13)-(14).  Each row, at the sample with the largest
+    |residual|: reference the equation's right-hand side (inertia torque, plus k Tcam for
+    (13)-(14)), model its left-hand side from the tooth forces [N m]; error: relative to
+    that equation's scale over the run (max |Tcam| for (8), max |rp F_sp| for (10), max
+    |right-hand side| for (13)-(14))."""
     p = (paper() if base is None else base).replace(oil__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -283,7 +357,11 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
     jp = g.planet_mass_props[1]
     jgears = analytic.reflected_inertia(p)
     d, ix = sim.data, sim.idx
-    res = {"8": [0.0, 0.0], "10": [0.0, 0.0], "14": [0.0, 0.0]}
+    # per equation: (max |lhs - rhs|, rhs, lhs) at the worst sample, and the scale
+    res = {k: [(0.0, 0.0, 0.0), 0.0] for k in ("8", "10", "14")}
+
+    def seen(k, lhs, rhs, scale):
+        res[k] = [max(res[k][0], (abs(lhs - rhs), rhs, lhs)), max(res[k][1], abs(scale))]
     with sim.installed():
         for _ in range(sim.steps_in(duration) // 20):
             sim.step(20)
@@ -291,22 +369,25 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
             tcam = sim.cam_torque()
             acc = d.qacc
             # (8): sum F_t rs - Tcam = Js dws/dt
-            lhs, ref = rs * f[:, 0].sum() - tcam, js * acc[ix.sun_dof]
-            res["8"] = [max(res["8"][0], abs(lhs - ref)), max(res["8"][1], abs(tcam))]
+            seen("8", rs * f[:, 0].sum() - tcam, js * acc[ix.sun_dof], tcam)
             # (10): (F_sp + F_pr) rp = Jp dwp/dt (absolute planet acceleration)
             for i, dof in enumerate(ix.planet_dof):
-                lhs = rp * (f[i, 0] + f[i, 1])
-                ref = jp * (acc[ix.carrier_dof] + acc[dof])
-                res["10"] = [max(res["10"][0], abs(lhs - ref)),
-                             max(res["10"][1], abs(rp * f[i, 0]))]
+                seen("10", rp * (f[i, 0] + f[i, 1]), jp * (acc[ix.carrier_dof] + acc[dof]),
+                     rp * f[i, 0])
             # (13)-(14): carrier load from the teeth = Jgears dwc/dt + k Tcam
             tload = -(-rs * f[:, 0].sum() + rr * f[:, 1].sum())
             ref = jgears * acc[ix.carrier_dof] + g.k * tcam
-            res["14"] = [max(res["14"][0], abs(tload - ref)), max(res["14"][1], abs(ref))]
-    names = {"8": "eq. (8) sun", "10": "eq. (10) planet", "14": "eqs. (13)-(14) carrier load"}
-    # analytic column: max |reference| [N m]; MuJoCo column: max |residual| [N m]
-    return [Row(names[k], "max |residual| / max |reference|", v[1], v[0], v[0] / v[1], tol, "N m")
-            for k, v in res.items()]
+            seen("14", tload, ref, ref)
+    names = {"8": ("eq. (8) sun", "torque: teeth - Tcam vs Js dws/dt", "max |Tcam|"),
+             "10": ("eq. (10) planet", "torque: teeth vs Jp dwp/dt", "max |rp F_sp|"),
+             "14": ("eqs. (13)-(14) carrier load", "teeth vs Jgears dwc/dt + k Tcam",
+                    "max |Jgears dwc/dt + k Tcam|")}
+    rows = []
+    for k, ((_, rhs, lhs), scale) in res.items():
+        check, what, of = names[k]
+        rows.append(_rel(check, f"{what} at worst sample, rel. to {of} = {scale:.3g}", rhs, lhs,
+                         scale, tol, "N m"))
+    return rows
 
 
 # -- timestep convergence -------------------------------------------------------------------------
@@ -316,7 +397,7 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=0.01, rpm: float | Non
     33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
     preset's SolverParams.timestep (the default step, chosen by
     scripts/timestep_envelope.py over the whole operating envelope).
-    Error: |difference| [crank deg]."""
+    Reference: the dt/2 run; model: the dt run; error: absolute [crank deg]."""
     p = paper() if base is None else base
     dt = p.solver.timestep if dt is None else dt
     out = []
@@ -325,14 +406,15 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=0.01, rpm: float | Non
         sim.reset(phase_deg=10.0, rpm=rpm)
         tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + _phasing(p, 4.0))
         out.append(tr.phase_deg[-1])
-    return [Row("timestep convergence", f"phase after {duration:g} s, dt={dt:g} vs dt/2",
-                out[1], out[0], abs(out[0] - out[1]), tol, "deg")]
+    return [_abs("timestep convergence", f"phase after {duration:g} s, dt={dt:g} s vs dt/2",
+                 out[1], out[0], tol, "crank deg")]
 
 
 def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
                          base: EVVTParams | None = None) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
-    phasing: the measured bound behind the mesh solref/solimp choice."""
+    phasing: the measured bound behind the mesh solref/solimp choice.  Reference 0,
+    model the violation; error: absolute [m]."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -344,7 +426,8 @@ def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
             sim.step(5)
             eq = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
             worst = max(worst, float(np.max(np.abs(d.efc_pos[:d.nefc][eq]))))
-    return [Row("mesh compliance", "max equality violation [m]", 0.0, worst, worst, tol, "m")]
+    return [_abs("mesh compliance", "gear-mesh equality violation, max over run", 0.0, worst,
+                 tol, "m")]
 
 
 ALL_CHECKS = (check_paper_transfer_functions, check_willis, check_phase_integral,
@@ -405,8 +488,8 @@ def envelope_checks(progress=None) -> list[Row]:
             seen.add(gears)
             sim = Simulator(p)
             jm, ja = reflected_inertia_from_model(sim), analytic.reflected_inertia(p)
-            out.append(Row("eq. (14) Jgears", "mass matrix vs formula", ja, jm,
-                           abs(jm - ja) / ja, 0.005, "kg m^2"))
+            out.append(_rel("eq. (14) Jgears", "mass matrix vs formula", ja, jm, ja, 0.005,
+                            "kg m^2"))
         for r in out:
             r.point = label
         rows += out

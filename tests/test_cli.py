@@ -121,21 +121,28 @@ def test_evvt_runs_openblas_on_one_thread():
     assert r.stdout.split() == ["1", "1"]
 
 
-def test_validate_json(tmp_path, monkeypatch):
+def test_validate_json(tmp_path, monkeypatch, capsys):
     from evvt_mj import validate
     monkeypatch.setattr(validate, "ALL_CHECKS", (validate.check_paper_transfer_functions,
                                                  validate.check_reflected_inertia))
     out = tmp_path / "v.json"
     assert main(["validate", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    head = text.splitlines()[0].split()
+    assert head == ["check", "reference", "model", "unit", "error", "tol", "kind", "verdict",
+                    "quantity"]
+    assert "abs = |model - reference|" in text and "rel = |model - reference| / scale" in text
+    a01 = next(ln for ln in text.splitlines() if "A[0,1]" in ln)
+    assert "-23020" in a01 and " 1/s^2 " in a01 and " rel " in a01
     doc = json.loads(out.read_text())
-    assert doc["passed"] and {"check", "quantity", "analytic", "mujoco", "error", "tolerance",
-                              "verdict"} <= set(doc["rows"][0])
+    assert doc["passed"] and {"check", "quantity", "reference", "model", "unit", "kind", "scale",
+                              "error", "tolerance", "verdict"} <= set(doc["rows"][0])
 
 
 def test_validate_fails_with_status_1(monkeypatch):
     from evvt_mj import validate
     monkeypatch.setattr(validate, "ALL_CHECKS",
-                        (lambda: [validate.Row("x", "y", 1.0, 2.0, 1.0, 0.1)],))
+                        (lambda: [validate.Row("x", "y", 1.0, 2.0, 1.0, 0.1, "deg")],))
     assert main(["validate"]) == 1
 
 

@@ -12,13 +12,60 @@ def _ids(rows):
     return [f"{r.check} | {r.quantity}" for r in rows]
 
 
+def assert_row_semantics(r):
+    """What a row says is what it computed: its error is |model - reference| in its unit
+    ("abs") or that divided by its scale ("rel"), and it names its quantity and unit."""
+    assert r.check and r.quantity and r.unit, r
+    assert r.kind in ("abs", "rel"), r
+    diff = abs(r.model - r.reference)
+    want = diff if r.kind == "abs" else diff / r.scale
+    assert r.error == pytest.approx(want, rel=1e-12, abs=0.0), r
+    assert r.error_unit == (r.unit if r.kind == "abs" else "")
+
+
 @pytest.mark.parametrize("check", v.ALL_CHECKS, ids=lambda c: c.__name__)
 def test_check_passes(check):
     rows = check()
     assert rows, "a check must produce rows"
+    for r in rows:
+        assert_row_semantics(r)
     bad = [f"{r.check} {r.quantity}: error {r.error:.3g} > tol {r.tolerance:.3g}"
            for r in rows if not r.passed]
     assert not bad, "\n".join(bad)
+
+
+def test_row_semantics_catch_an_inconsistent_row():
+    """The semantics test can fail: a row whose error is not its |model - reference|."""
+    with pytest.raises(AssertionError):
+        assert_row_semantics(v.Row("x", "q", 1.0, 2.0, 1e-20, 1e-12, "deg"))
+    with pytest.raises(AssertionError):       # the old tooth-force rows: 8.70 vs 1e-14
+        assert_row_semantics(v.Row("x", "q", 8.70, 1.1e-14, 1.3e-15, 0.01, "N m", "rel", 8.7))
+    with pytest.raises(ValueError, match="kind"):
+        v.Row("x", "q", 1.0, 1.0, 0.0, 0.1, "deg", "relative")
+
+
+def test_paper_coefficients_one_row_each():
+    """Eqs. (33), (34), (40): one row per printed coefficient, both sides to 4 significant
+    digits; the eq. (40) row A[0,1] shows the printed -23023 as -2.302e4, not an error of
+    another coefficient."""
+    rows = v.check_paper_transfer_functions()
+    a01 = [r for r in rows if r.check == "eq. (40) plant" and r.quantity.startswith("A[0,1]")]
+    assert len(a01) == 1 and a01[0].reference == -2.302e4 and a01[0].kind == "rel"
+    assert a01[0].model == pytest.approx(-2.302e4) and a01[0].unit == "1/s^2"
+    ge = {r.quantity.split(",")[0]: r for r in rows if r.check == "eq. (33) Ge"}
+    assert ge["gain"].reference == 45.0 and ge["gain"].unit == "rad/s/V"
+    assert ge["time constant tau"].reference == 0.2 and ge["time constant tau"].unit == "s"
+
+
+def test_tooth_force_rows_compare_like_with_like():
+    """Each tooth-force row shows both sides of its equation at the worst sample (values of
+    one size), not a scale against a residual."""
+    for r in v.check_tooth_forces(duration=0.05):
+        assert_row_semantics(r)
+        assert r.kind == "rel" and r.unit == "N m"
+        assert r.scale > 0 and f"{r.scale:.3g}" in r.quantity
+        assert r.reference != 0.0 and r.model != 0.0
+        assert abs(r.model - r.reference) <= r.tolerance * r.scale
 
 
 def test_tolerances_are_the_issue_bar():
@@ -56,11 +103,13 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     p = bench(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24)
     monkeypatch.setattr(V, "envelope_points", lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
     rows = V.envelope_checks()
+    for r in rows:
+        assert_row_semantics(r)
     assert rows and all(r.point == "bench 24/72/24 x3 6000 rpm" for r in rows)
     assert any("6000 rpm" in r.quantity for r in rows if r.check == "eq. (1) Willis")
     jg = [r for r in rows if r.check == "eq. (14) Jgears"]
     from evvt_mj import analytic
-    assert len(jg) == 1 and jg[0].analytic == analytic.reflected_inertia(p)
+    assert len(jg) == 1 and jg[0].reference == analytic.reflected_inertia(p)
 
 
 def test_envelope_grid_is_the_issues():

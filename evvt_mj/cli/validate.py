@@ -1,13 +1,15 @@
 # evvt_mj.cli.validate: `evvt validate`, the physics-vs-analytic checks as a table.
 """``evvt validate``: one row per check of :mod:`evvt_mj.validate`; exit 1 if any fails.
 ``--envelope`` runs the checks at every operating point of
-:func:`evvt_mj.validate.envelope_points` instead, each row with its point."""
+:func:`evvt_mj.validate.envelope_points` instead, each row with its point.  Columns: the
+reference and model values in the row's unit, the error (kind ``abs``: in that unit; ``rel``:
+divided by the row's scale) and its tolerance, the verdict, and what the row compares."""
 from __future__ import annotations
 
 import json
 import sys
 
-__all__ = ["add_parser", "run"]
+__all__ = ["add_parser", "run", "format_row", "header", "ERROR_NOTE"]
 
 
 def add_parser(add) -> None:
@@ -20,20 +22,35 @@ def add_parser(add) -> None:
     v.set_defaults(func=run)
 
 
+#: How the table's error column is computed, printed under it.
+ERROR_NOTE = ("error: abs = |model - reference| in the row's unit, against a tolerance in that "
+              "unit;\n       rel = |model - reference| / scale, dimensionless; the scale is the "
+              "reference unless the quantity names another.")
+
+
+def format_row(r, envelope: bool = False) -> str:
+    """One table line of a :class:`evvt_mj.validate.Row`."""
+    where = f"{r.point[:28]:28s} " if envelope else ""
+    return (f"{where}{r.check:28s} {r.reference:12.6g} {r.model:12.6g} {r.unit:11s} "
+            f"{r.error:10.3g} {r.tolerance:8.3g} {r.kind:4s} {r.verdict:7s} {r.quantity}")
+
+
+def header(envelope: bool = False) -> str:
+    point = f"{'operating point':28s} " if envelope else ""
+    return (f"{point}{'check':28s} {'reference':>12s} {'model':>12s} {'unit':11s} "
+            f"{'error':>10s} {'tol':>8s} {'kind':4s} {'verdict':7s} quantity")
+
+
 def run(a) -> int:
     from .. import validate
     rows = []
-    point = f"{'operating point':28s} " if a.envelope else ""
-    head = (f"{point}{'check':30s} {'quantity':62s} {'analytic':>12s} {'MuJoCo':>12s} "
-            f"{'error':>10s} {'tol':>8s}  verdict")
+    head = header(a.envelope)
     print(head)
     print("-" * len(head))
 
     def show(r):
         rows.append(r)
-        where = f"{r.point[:28]:28s} " if a.envelope else ""
-        print(f"{where}{r.check:30s} {r.quantity[:62]:62s} {r.analytic:12.6g} {r.mujoco:12.6g} "
-              f"{r.error:10.3g} {r.tolerance:8.3g}  {r.verdict}", flush=True)
+        print(format_row(r, a.envelope), flush=True)
 
     if a.envelope:
         for r in validate.envelope_checks():
@@ -43,6 +60,8 @@ def run(a) -> int:
             for r in check():
                 show(r)
     failed = [r for r in rows if not r.passed]
+    print("-" * len(head))
+    print(ERROR_NOTE)
     print(f"\n{len(rows) - len(failed)} passed, {len(failed)} failed")
     if failed and a.envelope:
         points = sorted({r.point for r in failed})
