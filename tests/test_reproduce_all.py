@@ -72,7 +72,12 @@ def test_reproduce_all_writes_index_with_relative_links(tmp_path, monkeypatch):
     for link in links:                      # relative, and every target exists
         assert not link.startswith("/") and (index.parent / link).exists(), link
     assert "0.123" in text and "0.456" in text                        # Tables 2 and 3
-    assert "`rise_ratio` | 1.6" in text and "`rise_s_SAE 30` | 0.48" in text
+    assert "| Sec. 7.4: rise-time ratio SAE 30 / 5W-20 at 25 °C [-] (paper 1.60) | 1.6 |" in text
+    assert "| Sec. 7.4 (Fig. 15): 10-90 % rise time of the 20 deg step, SAE 30 at 25 °C [s] " \
+           "(paper 0.48) | 0.48 |" in text
+    for raw in ("rise_ratio", "rise_s_", "occ59_max_db", "`"):          # no raw keys
+        assert raw not in text.split("## Bench study")[1].split("## Animation")[0], raw
+    assert "[Fig. 15 (Sec. 7.4)](bench/oil.png)" in text and "Tables 5-6" in text
     assert any("animation: wrote" in line for line in lines)
 
 

@@ -4,7 +4,7 @@
 Two stages, repeated until the values settle (issue 4, item 0 and item 6):
 
 1. Linear (analytic plant, eq. (40)'s structure with the bench governor): the PI gains
-   of the bench's speed governor and the command scale (carrier deg/s per bench unit)
+   of the bench's speed governor and the command scale (deg/s (carrier speed) per bench unit)
    minimise the misfit to Table 6 (closed loops of (60) and (59), 1000 and 1500 rpm,
    magnitude in dB and lag / 10 deg) and to (56) (magnitude over 1-10 rad/s in dB,
    phase over 3-10 rad/s / 5 deg).  The sampled sensor and the 5 ms controller are

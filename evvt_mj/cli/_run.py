@@ -34,8 +34,8 @@ def run_args(p: argparse.ArgumentParser, *, plant: bool = True,
     g.add_argument("--controller", choices=sorted(PRESETS),
                    help="pd = 7+0.03s (39); pdff = 1+0.005s + ff (37); occ = (42) + ff; "
                         "p-bench (60) / occ-bench (59) [bench command units, 1 unit = "
-                        f"{DEG_S_PER_BENCH_UNIT:g} deg/s carrier speed (the paper's '1000 rpm' "
-                        "label read literally, 6000 deg/s, is wrong: see controllers.units)]; "
+                        f"{DEG_S_PER_BENCH_UNIT:g} deg/s (carrier speed); the paper's '1000 rpm' "
+                        "label read literally, 6000 deg/s, is wrong: see controllers.units]; "
                         "none = ring speed only (default occ)")
     g.add_argument("--preset", choices=("paper", "bench"),
                    help="parameter set: paper (Sec. 3.2, plant (40)) or bench (Sec. 5-7, fitted "

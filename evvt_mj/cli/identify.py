@@ -120,7 +120,7 @@ def run(a) -> int:
                "auto_order": ident.auto_order, "singular_values": sv,
                "residual_ratio": ident.residual_ratio, "n_markov": ident.n_markov,
                "units": {"identified, preset_plant, eq56": "crank deg per bench unit "
-                         f"(1 unit = {DEG_S_PER_BENCH_UNIT} deg/s carrier speed), continuous "
+                         f"(1 unit = {DEG_S_PER_BENCH_UNIT} deg/s (carrier speed)), continuous "
                          "time, coefficients in descending powers of s",
                          "closed_loop": "H, reference -> measured phase [crank deg / crank deg], "
                          "continuous by the inverse bilinear map",

@@ -30,7 +30,7 @@ def run(a) -> int:
         return 1
     doc = result.to_dict()
     doc["units"] = {"t": "s", "reference_deg": "crank deg", "phase_deg": "crank deg",
-                    "measured_deg": "crank deg", "command": "deg/s carrier speed",
+                    "measured_deg": "crank deg", "command": "deg/s (carrier speed)",
                     "cycle_end_error_deg": "crank deg, phase - reference"}
     atomic_write(a.json, lambda f: json.dump(doc, f))
     print(f"wrote {a.json}")

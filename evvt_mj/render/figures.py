@@ -461,6 +461,6 @@ def oil_study(steps: list, sweep: dict, path, paper_rise_s: dict | None = None,
     axs[2].yaxis.set_minor_formatter(_PlainLog(labelOnlyBase=False))
     _log_grid(axs[2])
     axs[2].legend(loc="best")
-    _suptitle(fig, title or "Fig. 15: oil viscosity, 20 deg advance step at 1500 rpm with "
-              "OCC (59) (bench preset)", DOUBLE_COLUMN)
+    _suptitle(fig, title or "Fig. 15 (Sec. 7.4): oil viscosity, 20 deg advance step at "
+              "1500 rpm with OCC (59) (bench preset)", DOUBLE_COLUMN)
     return save(fig, path)

@@ -116,8 +116,9 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
         ``table2`` and ``table3`` [crank deg], ``figures`` (file names; default
         fig6.png, fig7.png).
     bench : dict
-        :func:`evvt_mj.studies.benchreport.reproduce`'s results: ``summary`` (name -> number)
-        and ``figures`` (name -> file name).
+        :func:`evvt_mj.studies.benchreport.reproduce`'s results: ``summary`` (key -> number,
+        shown by its :func:`~evvt_mj.studies.benchsummary.summary_label`) and ``figures``
+        (key -> file name).
     anim : dict
         ``path`` (or None) and ``frames`` ..., or ``skipped`` with the reason.
     """
@@ -142,18 +143,19 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
     L.append("Figures: " + ", ".join(_link(out, sd / f, Path(f).stem) for f in figs) + ".")
     L.append("")
 
-    L += ["## Bench study (Sec. 5-7, Tables 5-6, Figs. 11-13, oil)", "",
+    from .benchsummary import FIGURE_LABELS, headline
+    L += ["## Bench study (Sec. 5-7, Tables 5-6, Figs. 11-13, 15)", "",
           f"Report: {_link(out, bd / 'report.md')}; results: {_link(out, bd / 'results.json')}.",
           ""]
     summary = bench.get("summary", {})
     if summary:
-        L += ["| headline (`summary` of results.json) | value |", "|---|---|"]
-        L += [f"| `{name}` | {_num(v)} |" for name, v in summary.items()]
+        L += ["| headline | value |", "|---|---|"]
+        L += [f"| {label} | {value} |" for label, value in headline(summary)]
         L.append("")
     bfigs = bench.get("figures") or {}
     if bfigs:
-        L.append("Figures: " + ", ".join(_link(out, bd / f, name) for name, f in bfigs.items())
-                 + ".")
+        L.append("Figures: " + ", ".join(_link(out, bd / f, FIGURE_LABELS.get(name, Path(f).stem))
+                                         for name, f in bfigs.items()) + ".")
         L.append("")
 
     L += ["## Animation", ""]

@@ -146,7 +146,9 @@ def _rms(x):
 def claims(res: dict) -> list[dict]:
     """The paper's Sec. 4 claims, tested on a result dict (ours or the paper's).
 
-    Each: the claim, the rule we apply, the numbers, held (bool)."""
+    Each: the claim, the rule we apply, the numbers (for results.json), ``numbers_text``
+    (the same numbers as a sentence with their meaning and unit, for the report) and held
+    (bool).  Every number is an RMS of cycle-end errors [crank deg] unless named."""
     def err(r, n, c):
         return np.asarray(res[(r, n, c)])
     out = []
@@ -154,11 +156,15 @@ def claims(res: dict) -> list[dict]:
     out.append({"claim": "OCC w/ ff has the lowest overall tracking error",
                 "rule": "RMS over all 16 cycle-end errors of Tables 2-3 lowest for OCC w/ ff",
                 "numbers": {LABELS[c]: round(v, 3) for c, v in overall.items()},
+                "numbers_text": "RMS [crank deg]: " + ", ".join(
+                    f"{LABELS[c]} {v:.3f}" for c, v in overall.items()),
                 "held": bool(min(overall, key=overall.get) == "occ")})
     grow = {c: (_rms(err(1500, 4, c)), _rms(err(2000, 4, c))) for c in CONTROLLERS}
     out.append({"claim": "tracking error grows from 1500 to 2000 rpm",
                 "rule": "RMS of the 4 cycle-end errors larger at 2000 than at 1500 rpm, for every controller",
                 "numbers": {LABELS[c]: [round(a, 3), round(b, 3)] for c, (a, b) in grow.items()},
+                "numbers_text": "RMS [crank deg] at 1500 -> 2000 rpm: " + ", ".join(
+                    f"{LABELS[c]} {a:.3f} -> {b:.3f}" for c, (a, b) in grow.items()),
                 "held": bool(all(b > a for a, b in grow.values()))})
     rate = {c: [_rms(err(2000, n, c)) for n in (4, 8, 16)] for c in CONTROLLERS}
     helps = all(v[1] < v[0] for v in rate.values())
@@ -166,12 +172,19 @@ def claims(res: dict) -> list[dict]:
     out.append({"claim": "8 samples per cycle reduce the error, 16 barely more",
                 "rule": "at 2000 rpm RMS(8) < RMS(4), and |RMS(8) - RMS(16)| <= 0.5 |RMS(4) - RMS(8)|, every controller",
                 "numbers": {LABELS[c]: [round(x, 3) for x in v] for c, v in rate.items()},
+                "numbers_text": "RMS [crank deg] at 2000 rpm with 4 / 8 / 16 samples per "
+                                "cycle: " + ", ".join(f"{LABELS[c]} " + " / ".join(
+                                    f"{x:.3f}" for x in v) for c, v in rate.items()),
                 "held": bool(helps and barely)})
     occ = rate["occ"]
     out.append({"claim": "4 samples per cycle are enough for OCC w/ ff",
                 "rule": "OCC w/ ff at 2000 rpm: RMS(4) - RMS(16) <= 0.3 crank deg and every |error| <= 1 deg at 4 samples",
                 "numbers": {"RMS 4/8/16": [round(x, 3) for x in occ],
                             "max |error| at 4": round(float(np.max(np.abs(err(2000, 4, "occ")))), 3)},
+                "numbers_text": "OCC w/ ff at 2000 rpm: RMS [crank deg] with 4 / 8 / 16 "
+                                "samples per cycle " + " / ".join(f"{x:.3f}" for x in occ)
+                                + "; max |error| with 4: "
+                                f"{float(np.max(np.abs(err(2000, 4, 'occ')))):.3f} crank deg",
                 "held": bool(occ[0] - occ[2] <= 0.3 and np.max(np.abs(err(2000, 4, "occ"))) <= 1.0)})
     return out
 
@@ -284,7 +297,7 @@ def _report(res, ours, evidence) -> str:
     L.append("| claim | rule | ours | held (ours) | held (paper's own numbers) |")
     L.append("|---|---|---|---|---|")
     for a, b in zip(res["claims"], res["paper_claims"]):
-        L.append(f"| {a['claim']} | {a['rule']} | {json.dumps(a['numbers'])} | "
+        L.append(f"| {a['claim']} | {a['rule']} | {a['numbers_text']} | "
                  f"{'held' if a['held'] else 'NOT held'} | {'held' if b['held'] else 'NOT held'} |")
     L.append("")
     L.append(f"## Which reading: the evidence ({res['evidence_plant']} plant)\n")
