@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.render.animation import Animator, animate, joint_angles
+from evvt_mj.render.animation import Animator, animate, caption, joint_angles
 from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
 
@@ -24,6 +24,22 @@ def test_frame_is_not_blank_and_changes_with_the_phase(animator):
     assert np.mean(np.abs(f0.astype(int) - f1)) > 1.0     # the sun and carrier moved
     np.testing.assert_array_equal(f0, animator.render(720.0, 5.0))   # ring frame: crank-free
     assert np.mean(np.abs(animator.render(90.0, 5.0, "world").astype(int) - f0)) > 1.0
+
+
+def test_view_has_a_white_background_not_black_margins(animator):
+    """The 3-D view's background is the plot's white: the side columns and the corners
+    (outside the ring) are white, and no column of the frame is black."""
+    f = animator.render(0.0, 20.0).astype(int)
+    for col in (f[:, 0], f[:, -1], f[:3, :3].reshape(-1, 3), f[-3:, -3:].reshape(-1, 3)):
+        assert col.min() >= 235, col.min()
+    assert (f.max(axis=(0, 2)) > 60).all()           # no black column anywhere
+
+
+def test_caption_states_time_speed_phase_and_the_markers_cam_degrees():
+    assert caption(0.2, 15.3, 15.8, 1500.0) == ["t = 0.200 s, engine 1500 rpm",
+                                                "phase 15.3 (ref. 15.8) crank deg",
+                                                "markers 7.7 cam deg apart"]
+    assert caption(1.0, 20.0, float("nan"), 600.0)[1] == "phase 20.0 crank deg"
 
 
 def test_joint_angles_follow_the_gear_kinematics():
@@ -76,3 +92,17 @@ def test_bad_arguments(tmp_path, trajectory):
     with pytest.raises(ValueError, match="width = 8"):
         Animator(paper(), 8, 100)
     assert not list(tmp_path.iterdir())
+
+
+def test_frame_at_480x360_has_a_caption_and_no_black_margins(tmp_path, trajectory):
+    """The whole frame at 480x360: the caption strip above the view has text in its
+    top-left corner, the view's sides are white, and no column is black."""
+    import imageio.v2 as iio
+
+    res = animate(trajectory, tmp_path / "a.gif", width=480, height=360, fps=5.0)
+    f = iio.mimread(res.path)[0][..., :3].astype(int)
+    assert f.shape == (360, 480, 3)
+    assert (f.max(axis=(0, 2)) > 60).all()
+    assert f[:, 0].min() >= 235 and f[-1, :200].min() >= 235     # white edges of the view
+    text = f[:20, :150]
+    assert (text.max(axis=2) < 100).sum() > 50                      # dark caption glyphs

@@ -5,10 +5,13 @@ An EVVT turns at hundreds of rpm while its phase moves by a few degrees, so a vi
 of the world frame is a blur.  The default is the **ring frame**: every body's angle
 minus the ring's, so the ring (the crank-driven pulley) stands still, the carrier and
 the sun turn by the phase change only (sun - ring = phase / 2 in camshaft degrees,
-eq. (3)), and the planets spin about their pins.  The red markers on the sun and the
-ring show the phase as the angle between them.  ``frame="world"`` renders the true
-angles (use ``slowmo``).  Beside the 3-D view, a plot of phase against reference and
-of the carrier-minus-ring speed, with a cursor at the frame's time.
+eq. (3)), and the planets spin about their pins.  The angle between the red markers on
+the sun and the ring is the sun-ring angle in camshaft degrees: half the phase in crank
+degrees.  ``frame="world"`` renders the true angles (use ``slowmo``).  Each frame states
+its time, engine speed, phase (and reference) in a strip above the view; beside the 3-D
+view, a plot of phase against reference and of the carrier-minus-ring speed [deg/s], as
+``evvt simulate --plot`` draws speeds, with a cursor at the frame's time.  The view's
+background is white like the plot's, so the frame has no black margins.
 
 The joint angles come from the trajectory's crank angle and phase by the gear
 kinematics (eqs. (1), (3), (9); :func:`evvt_mj.model.home_state`), so any saved run
@@ -33,10 +36,13 @@ from ..fileio import publish
 from ..params import EVVTParams
 from ..presets import paper
 
-__all__ = ["FRAMES", "AnimationResult", "joint_angles", "Animator", "animate"]
+__all__ = ["FRAMES", "BACKGROUND", "CAPTION_LINES", "AnimationResult", "joint_angles",
+           "Animator", "caption", "animate"]
 
 #: Reference frames of the view.
 FRAMES = ("ring", "world")
+#: Background of the 3-D view (RGB, 0-1): the plot's white.
+BACKGROUND = (1.0, 1.0, 1.0)
 _FORMATS = (".mp4", ".gif")
 
 
@@ -101,13 +107,17 @@ class Animator:
         _gl.require()
         import mujoco
 
-        from ..model import build_model
+        from ..model import build_spec
 
         self.params = paper() if params is None else params
         for name, v in (("width", width), ("height", height)):
             if not isinstance(v, (int, np.integer)) or v < 16 or v > 4096:
                 raise ValueError(f"{name} = {v!r}: must be an integer in 16 .. 4096 pixels")
-        m = build_model(self.params, teeth=True)
+        spec = build_spec(self.params, teeth=True)
+        spec.add_texture(name="animation_background", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+                         builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT, rgb1=BACKGROUND,
+                         rgb2=BACKGROUND, width=8, height=8)
+        m = spec.compile()
         m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), int(width))
         m.vis.global_.offheight = max(int(m.vis.global_.offheight), int(height))
         m.vis.quality.shadowsize = 1024
@@ -125,7 +135,9 @@ class Animator:
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         g = self.params.gears
         self.camera.lookat[:] = [0.0, 0.0, 0.0]
-        self.camera.distance = 3.4 * (g.ring_radius + 3 * g.module)
+        # the ring's outer edge, with 8 % room, fills the view's shorter side
+        half = 1.08 * (g.ring_radius + 3 * g.module) / min(1.0, width / height)
+        self.camera.distance = half / math.tan(math.radians(m.vis.global_.fovy) / 2.0)
         self.camera.azimuth, self.camera.elevation = 90.0, -90.0
         self._adr = {j: int(m.jnt_qposadr[m.joint(j).id]) for j in
                      ["ring", "carrier", "sun"] + [f"planet_{i}" for i in range(g.n_planets)]}
@@ -146,30 +158,41 @@ class Animator:
         self.renderer.close()
 
 
+def _font_pt(width: int, height: int) -> float:
+    """Text size [pt at 100 dpi] of the plot panel and the frame's caption: about a
+    twenty-fifth of the panel's width, 8-12 pt."""
+    return float(np.clip(min(width / 25.0, height / 30.0), 8.0, 12.0))
+
+
 def _plot_panel(tr, width: int, height: int):
     """Static plot of the run and a function mapping time -> cursor pixel column."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     dpi = 100
+    fs = _font_pt(width, height)
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(width / dpi, height / dpi), dpi=dpi,
                                  sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     t = tr.t_s
     if np.any(np.isfinite(tr.reference_deg)):
         ax.plot(t, tr.reference_deg, "k--", lw=1, label="reference")
     ax.plot(t, tr.phase_deg, color="C0", lw=1.4, label="phase")
-    ax.set_ylabel("cam phase [crank deg]", fontsize=8)
-    ax.legend(fontsize=7, loc="best")
-    d = (tr.carrier_speed_rad_s - tr.ring_speed_rad_s) * 30.0 / math.pi
+    ax.set_ylabel("cam phase [crank deg]", fontsize=fs)
+    ax.legend(fontsize=fs - 1, loc="best", handlelength=1.5, borderaxespad=0.3)
+    d = np.degrees(tr.carrier_speed_rad_s - tr.ring_speed_rad_s)
     bx.plot(t, d, color="C1", lw=0.8)
-    bx.set_ylabel("motor - ring [rpm]", fontsize=8)
-    bx.set_xlabel("time [s]", fontsize=8)
+    bx.set_ylabel("carrier - ring\n[deg/s]", fontsize=fs)
+    bx.set_xlabel("time [s]", fontsize=fs)
     for a in (ax, bx):
-        a.tick_params(labelsize=7)
+        a.tick_params(labelsize=fs - 1)
         a.grid(True, alpha=0.3)
-    fig.tight_layout(pad=0.4)
+        a.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
+        a.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(4 if a is ax else 3))
+    fig.align_ylabels((ax, bx))
+    fig.tight_layout(pad=0.3, h_pad=0.4)
     fig.canvas.draw()
     img = np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
     x0, _ = ax.transData.transform((t[0], 0.0))
@@ -184,6 +207,37 @@ def _plot_panel(tr, width: int, height: int):
         return int(round(x0 + f * (x1 - x0)))
 
     return img, column, span
+
+
+#: Lines of a frame's caption (see :func:`caption`).
+CAPTION_LINES = 3
+
+
+def _captioner(width: int, height: int):
+    """(strip height [px], function lines -> white RGB strip (strip height, width, 3) with
+    the caption): the strip above the 3-D view, so the text covers nothing."""
+    from matplotlib import font_manager
+    from PIL import Image, ImageDraw, ImageFont
+
+    px = int(round(_font_pt(width, height) * 100 / 72))
+    font = ImageFont.truetype(font_manager.findfont("DejaVu Sans"), px)
+    strip = int(CAPTION_LINES * px * 1.25 + 8)
+
+    def draw(lines) -> np.ndarray:
+        im = Image.new("RGB", (width, strip), tuple(int(255 * c) for c in BACKGROUND))
+        ImageDraw.Draw(im).multiline_text((6, 4), "\n".join(lines), font=font,
+                                          fill=(20, 20, 20), spacing=int(0.25 * px))
+        return np.asarray(im)
+
+    return strip, draw
+
+
+def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float) -> list[str]:
+    """The caption of a frame (:data:`CAPTION_LINES` lines): time [s] and engine speed
+    [rpm]; phase and reference [crank deg]; the markers' angle, half the phase [cam deg]."""
+    ref = f" (ref. {reference_deg:.1f})" if math.isfinite(reference_deg) else ""
+    return [f"t = {t_s:.3f} s, engine {rpm:.0f} rpm", f"phase {phase_deg:.1f}{ref} crank deg",
+            f"markers {phase_deg / 2:.1f} cam deg apart"]
 
 
 def _writer(path: Path, fps: float):
@@ -244,11 +298,22 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     times = t_all[0] + np.arange(n) / fps / slowmo
     crank = np.interp(times, t_all, trajectory.crank_deg)
     phase = np.interp(times, t_all, trajectory.phase_deg)
+    ref = (np.interp(times, t_all, trajectory.reference_deg)
+           if "reference_deg" in trajectory.data else np.full(n, np.nan))
+    if "ring_speed_rad_s" in trajectory.data:      # the ring turns at half crank speed
+        rpm = np.interp(times, t_all, trajectory.ring_speed_rad_s) * 60.0 / math.pi
+    else:
+        rpm = np.gradient(np.asarray(trajectory.crank_deg, float), t_all) / 6.0
+        rpm = np.interp(times, t_all, rpm) if len(t_all) > 1 else np.full(n, np.nan)
 
     wp = int(0.45 * width) // 2 * 2 if plot else 0
     w3 = width - wp
     t0 = time.perf_counter()
-    anim = Animator(params, w3, height)
+    strip, captions = _captioner(w3, height)
+    if height - strip < 16:
+        raise ValueError(f"height = {height!r}: too small for the caption ({strip} px) and "
+                         "a view")
+    anim = Animator(params, w3, height - strip)
     panel = _plot_panel(trajectory, wp, height) if plot else None
     out.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=out.stem + ".", suffix=out.suffix, dir=out.parent)
@@ -261,6 +326,8 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
                 a = time.perf_counter()
                 img = anim.render(crank[k], phase[k], frame)
                 b = time.perf_counter()
+                img = np.concatenate([captions(caption(times[k], phase[k], ref[k], rpm[k])),
+                                      img], axis=0)
                 if panel is not None:
                     bg, column, (y0, y1) = panel
                     side = bg.copy()

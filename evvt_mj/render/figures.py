@@ -8,7 +8,8 @@
 * One colour per controller in every figure (:data:`CONTROLLER_COLORS`: P, OCC, OCC-ID
   of the bench study, PD, PD w/ ff, OCC w/ ff of the simulation study; the OCC is red in
   both); other series (engine speeds, oil grades) take :data:`SERIES_COLORS`.  The
-  reference and the paper's printed values are black dashed, a preset's own model grey.
+  reference and the paper's printed values are black dashed, a preset's own model a wide
+  translucent grey band under the curves that follow it.
 * Every axis is labelled with its unit; every figure title starts with the paper's
   figure, table or equation number ("Fig. 12: ...", "Table 6: ...", "Eqs. (42), (59): ...").
 * :func:`save` writes atomically, in the format of the extension (PNG at :data:`DPI`
@@ -93,7 +94,8 @@ _ALIASES = {"p-bench": "P", "occ-bench": "OCC", "pd": "PD", "pdff": "PD w/ ff",
 SERIES_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#a6761d")
 _REFERENCE = {"color": "k", "ls": "--", "lw": 0.9}
 _ROLES = {"paper": {"color": "k", "ls": "--", "lw": 1.0},
-          "preset": {"color": "0.55", "ls": "-", "lw": 2.2, "alpha": 0.55},
+          "preset": {"color": "0.5", "ls": "-", "lw": 5.0, "alpha": 0.35, "zorder": 1,
+                     "solid_capstyle": "butt"},
           "ours": {}}
 _META = {"png": {}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}
 
@@ -215,7 +217,7 @@ def _line_kw(curve: dict, index: int) -> dict:
     kw = dict(_ROLES.get(curve.get("role", "ours"), {}))
     if "controller" in curve:
         kw["color"] = controller_color(curve["controller"], SERIES_COLORS[index % len(SERIES_COLORS)])
-    for k in ("color", "ls", "lw", "alpha", "marker", "ms"):
+    for k in ("color", "ls", "lw", "alpha", "marker", "ms", "zorder"):
         if k in curve:
             kw[k] = curve[k]
     kw.setdefault("color", SERIES_COLORS[index % len(SERIES_COLORS)])
@@ -375,8 +377,11 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
     one legend of the controllers under the grid.
 
     ``panels``: a list of ``{"title": str, "runs": [run, ...]}``; a run is a dict with
-    ``controller``, ``t_s``, ``reference_deg``, ``phase_deg``.  The reference is drawn
-    from each panel's first run.  ``relative_time``: time from the panel's first sample."""
+    ``controller``, ``t_s``, ``reference_deg``, ``phase_deg`` and optionally ``rpm``.  The
+    reference is drawn from each panel's first run.  ``relative_time``: time from the
+    panel's first sample.  The cam torque ripple makes the phase of each run a band a few
+    tenths of a degree wide, so a run with ``rpm`` is drawn faint and its mean over one
+    engine cycle (120 / rpm s, centred; where the window fits the record) bold on top."""
     nrows = -(-len(panels) // ncols)
     fig, axs = plt.subplots(nrows, ncols, figsize=(DOUBLE_COLUMN, panel_height * nrows + 0.7),
                             sharey=True, sharex="col", squeeze=False)
@@ -390,9 +395,16 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
             line, = ax.plot(np.asarray(r0["t_s"]) - t0, r0["reference_deg"], **_REFERENCE)
             legend.setdefault("reference", line)
             for i, r in enumerate(runs):
-                line, = ax.plot(np.asarray(r["t_s"]) - t0, r["phase_deg"],
-                                color=controller_color(r["controller"], SERIES_COLORS[i % len(SERIES_COLORS)]))
-                legend.setdefault(r["controller"], line)
+                col = controller_color(r["controller"], SERIES_COLORS[i % len(SERIES_COLORS)])
+                t = np.asarray(r["t_s"], dtype=float)
+                if r.get("rpm"):
+                    ax.plot(t - t0, r["phase_deg"], color=col, lw=0.5, alpha=0.3)
+                    mean = _running_mean(t, r["phase_deg"], 120.0 / float(r["rpm"]))
+                    line, = ax.plot(t - t0, mean, color=col, lw=1.6)
+                    legend.setdefault(f"{r['controller']} (engine-cycle mean; raw faint)", line)
+                else:
+                    line, = ax.plot(t - t0, r["phase_deg"], color=col)
+                    legend.setdefault(r["controller"], line)
         ax.set_title(panel.get("title", ""))
     for k in range(len(panels), nrows * ncols):
         axs[k // ncols, k % ncols].set_visible(False)
@@ -402,7 +414,7 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
         axs[nrows - 1, j].set_xlabel("time from the first sample [s]" if relative_time
                                      else "time [s]")
     fig.legend(list(legend.values()), list(legend), loc="outside lower center",
-               ncol=len(legend))
+               ncol=min(len(legend), 4))
     _suptitle(fig, title, DOUBLE_COLUMN)
     return save(fig, path)
 

@@ -75,7 +75,7 @@ def figures(out, r, t6_res, traj_res, oil_steps, fit42, fit59, ids, unit, format
             panels.append({"title": f"{rpm} rpm\nRMS error [deg]: {rms}", "runs": runs})
         names[kind] = F.tracking_grid(panels, title, paths(stem)).name
     panels = [{"title": f"{f:g} Hz, {rpm} rpm",
-               "runs": [{"controller": x["controller"], **x["trace"]} for x in t6_res
+               "runs": [{"controller": x["controller"], "rpm": x["rpm"], **x["trace"]} for x in t6_res
                         if x["rpm"] == rpm and x["freq_hz"] == f and "trace" in x]}
               for rpm in (1000, 1500) for f in (0.2, 1.0)]
     names["sine"] = F.tracking_grid(panels, "Fig. 13: sinusoidal responses, 10 deg about "
