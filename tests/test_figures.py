@@ -181,3 +181,48 @@ def test_style_is_scoped():
     with F.style():
         assert F.plt.rcParams["font.size"] == F.STYLE["font.size"]
     assert F.plt.rcParams["font.size"] == before
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The figures passed to save(), instead of writing them."""
+    figs = []
+    monkeypatch.setattr(F, "save", lambda fig, path: figs.append(fig) or path)
+    return figs
+
+
+def test_tracking_grid_draws_the_engine_cycle_mean_bold_over_the_faint_raw_trace(drawn):
+    """With the run's rpm, the cam ripple (here 4 per engine cycle, 0.5 deg) stays in a
+    faint raw trace and the bold line is its engine-cycle mean, which has no ripple."""
+    rpm = 1000.0
+    t = np.arange(0.0, 2.0, 1e-3)
+    ref = 20 + 5 * np.sin(2 * np.pi * 0.2 * t)
+    ripple = 0.5 * np.sin(2 * np.pi * 4 * t * rpm / 120.0)
+    run = {"controller": "P", "rpm": rpm, "t_s": t, "reference_deg": ref,
+           "phase_deg": ref + ripple}
+    F.tracking_grid([{"title": "x", "runs": [run]}], "Fig. 13: test", "x.png", ncols=1)
+    ax = drawn[-1].axes[0]
+    faint = [ln for ln in ax.get_lines() if ln.get_alpha() == 0.3]
+    bold = [ln for ln in ax.get_lines() if ln.get_linewidth() == 1.6]
+    assert len(faint) == 1 and len(bold) == 1
+    y = bold[0].get_ydata()
+    ok = np.isfinite(y)
+    assert ok.mean() > 0.9
+    assert np.max(np.abs(y[ok] - ref[ok])) < 0.01           # the ripple averaged out
+    assert np.ptp(faint[0].get_ydata() - ref) > 0.9          # the raw keeps it
+    assert bold[0].get_zorder() >= faint[0].get_zorder()
+    labels = [t.get_text() for t in drawn[-1].legends[0].get_texts()]
+    assert "P (engine-cycle mean; raw faint)" in labels
+
+
+def test_bode_preset_is_a_band_under_the_curves_that_follow_it(drawn):
+    """The preset's own model is a wide translucent band drawn under the other curves,
+    so identified curves on top of it leave it visible on both sides."""
+    w = np.logspace(-1, 2, 30)
+    s = 1j * w
+    curves = [F.bode_curve("preset", w, 10 / (s + 1), role="preset"),
+              F.bode_curve("identified", w, 10 / (s + 1))]
+    F.bode_comparison([{"curves": curves}], "Eqs. (44), (56): test", "x.png")
+    pre, ident = drawn[-1].axes[0].get_lines()[:2]
+    assert pre.get_linewidth() >= 4 * ident.get_linewidth()
+    assert pre.get_zorder() < ident.get_zorder() and pre.get_alpha() < 0.5
