@@ -1,7 +1,8 @@
 # evvt_mj.response: step and sinusoid measures of a recorded response.
 """Measures of a sampled response ``y(t)``: the 10-90 % rise time, overshoot and 2 %
-settling time of a step, and the least-squares sinusoid at a known frequency (amplitude
-ratio and lag of a sine response).
+settling time of a step, the least-squares sinusoid at a known frequency (amplitude
+ratio and lag of a sine response), and the natural frequency and damping ratio of a
+ring-down (a decaying oscillation).
 
 Plain functions of time [s] and signal arrays, so they serve the bench study
 (:mod:`evvt_mj.studies.oilstudy`, :mod:`evvt_mj.studies.benchstudy`) and the sweep
@@ -14,7 +15,7 @@ import math
 
 import numpy as np
 
-__all__ = ["rise_time", "overshoot", "settling_time", "fit_sinusoid"]
+__all__ = ["rise_time", "overshoot", "settling_time", "fit_sinusoid", "fit_ringdown"]
 
 
 def _after(t, y, t_step):
@@ -76,3 +77,44 @@ def fit_sinusoid(t, y, freq_hz: float):
     X = np.column_stack([np.sin(w * t), np.cos(w * t), np.ones_like(t)])
     (a, b, c), *_ = np.linalg.lstsq(X, y, rcond=None)
     return float(np.hypot(a, b)), float(np.arctan2(b, a)), float(c)
+
+
+def fit_ringdown(t, y) -> dict:
+    """Natural frequency and damping of a decaying oscillation ``y(t)`` about a slowly
+    drifting level: the least-squares fit of
+    y = a + b t + exp(-sigma t) (c cos(wd t) + d sin(wd t)), t from the first sample.
+
+    The starting frequency comes from the signal's own mean-level crossings (none from
+    outside); the fit then refines every parameter (:func:`scipy.optimize.least_squares`).
+
+    Returns
+    -------
+    dict
+        ``omega_rad_s`` the undamped natural frequency sqrt(sigma^2 + wd^2) [rad/s],
+        ``zeta`` the damping ratio sigma / omega [-], ``offset`` a (y's level at the
+        first sample, without the oscillation) and ``drift`` b [y's unit per s],
+        ``residual`` the fit's RMS residual [y's unit].  ValueError if ``y`` does not
+        oscillate (fewer than 4 crossings of its mean).
+    """
+    from scipy.optimize import least_squares
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    t = t - t[0]
+    n = len(y)
+    level = y[n // 2:].mean()
+    s = np.sign(y - level)
+    i = np.flatnonzero(s[:-1] * s[1:] < 0)
+    if len(i) < 4:
+        raise ValueError(f"fit_ringdown: y does not oscillate ({len(i)} crossings of its mean)")
+    wd0 = math.pi / float(np.mean(np.diff(t[i[:8]])))
+
+    def f(q):
+        a, b, sig, c, d, wd = q
+        e = np.exp(-sig * t)
+        return a + b * t + e * (c * np.cos(wd * t) + d * np.sin(wd * t)) - y
+
+    r = least_squares(f, [level, 0.0, 0.05 * wd0, y[0] - level, 0.0, wd0], x_scale="jac")
+    a, b, sig, _, _, wd = r.x
+    w = math.hypot(sig, wd)
+    return {"omega_rad_s": w, "zeta": sig / w, "offset": float(a), "drift": float(b),
+            "residual": float(np.sqrt(np.mean(r.fun ** 2)))}
