@@ -21,8 +21,9 @@ from .simulator import Simulator
 
 __all__ = ["Row", "ALL_CHECKS", "run_all", "check_paper_transfer_functions", "check_willis",
            "check_phase_integral", "check_open_loop_steps", "check_governor_loop",
-           "check_reflected_inertia", "check_tooth_forces", "check_timestep_convergence",
-           "check_mesh_violation", "reflected_inertia_from_model", "ENVELOPE_GEARS",
+           "check_reflected_inertia", "check_reflected_damping", "check_tooth_forces",
+           "check_timestep_convergence", "check_mesh_violation", "reflected_inertia_from_model",
+           "reflected_damping_from_model", "JGEARS_TOL", "ENVELOPE_GEARS",
            "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]
 
 
@@ -113,7 +114,14 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
     """Eq. (1) Willis and eq. (9) planet relations evaluated on the bodies' angular
     velocities (mjData.cvel, world z) while phasing (command = ring speed + 20 deg/s).
     Error: largest |residual| over the run divided by the ring speed.  ``base``: the
-    parameters (default the paper preset)."""
+    parameters (default the paper preset).
+
+    Measured (dt 5e-5 s): cam off 6.9e-8 (600 rpm) and less; cam on 4.0e-5 / 4.4e-5
+    (Willis / planet) at 600 rpm, 1.5e-5 at 3000, 8.8e-6 at 6000; over the envelope the
+    bench preset at 600 rpm, 5.4e-5 / 6.0e-5.  The bar 1e-4 (issue 2's) sits 1.7x above
+    that worst point, not 10x: the residual is the gear meshes' soft-constraint slip
+    under the cam load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt
+    and largest at low rpm; it is what keeps dt at 5e-5 s (README, Validation)."""
     rows = []
     base = paper() if base is None else base
     for c in cam:
@@ -142,13 +150,14 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
 
 
 # -- eqs. (3), (5): phase from the bodies vs phase integrated from shaft speeds ------------
-def check_phase_integral(duration=10.0, rpm=1500.0, tol=0.01,
+def check_phase_integral(duration=10.0, rpm=1500.0, tol=1e-3,
                          base: EVVTParams | None = None) -> list[Row]:
     """Cam phase of the model (sun - ring, eq. (3)) against eq. (5) integrated from the
     carrier and ring speeds, with the cam load on, command = ring speed + 2 sin(pi t)
     deg/s.  The speeds are summed as MuJoCo integrates positions (semi-implicit Euler:
     q += dt v_new), so the difference is the gear meshes' compliance.  Error: |difference|
-    after ``duration`` [crank deg]."""
+    after ``duration`` [crank deg].  Measured: 6.8e-5 crank deg (paper, 1500 rpm, 10 s);
+    over the envelope (2 s) at most 7.4e-5 (bench, 600 rpm); bar 1e-3."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
@@ -180,11 +189,14 @@ def _step_dev(t, y, sys, amp):
 
 
 # -- eqs. (19), (20): open-loop steps with the governor off ---------------------------------
-def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
+def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=3e-3,
                           base: EVVTParams | None = None) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
     against Gm (20).  Error: max |carrier speed deviation - analytic| over the run,
-    divided by the analytic final value."""
+    divided by the analytic final value.  Measured: 1.25e-4 for both (paper, 1500 rpm);
+    over the envelope at most 2.9e-4 (bench, 6000 rpm); bar 3e-3 (was 1 %, about 80x the
+    model's error: a dropped oil film passed it).  The bar cannot see an error in B below
+    about 0.3 %: :func:`check_reflected_damping` checks the dampers themselves."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):
@@ -207,11 +219,13 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=0.01,
 
 
 # -- governor loop T(s) and plant (40) --------------------------------------------------------
-def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=0.01,
-                        tol_phase=0.05, base: EVVTParams | None = None) -> list[Row]:
+def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=4e-3,
+                        tol_phase=1e-4, base: EVVTParams | None = None) -> list[Row]:
     """Governor (35) closed, cam off: a speed-command step of ``amp_deg_s`` against T(s)
     (error: max |deviation| / final) and the phase against (40) (error: max |deviation|
-    over the run [crank deg])."""
+    over the run [crank deg]).  Measured: T(s) 3.4e-4 (paper, 1500 rpm; the envelope's
+    largest too), (40) 6.1e-6 crank deg (envelope: 8.1e-6, paper 24/72/24 at 6000 rpm);
+    bars 4e-3 and 1e-4 crank deg (were 0.01 and 0.05)."""
     p = (paper() if base is None else base).replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -233,31 +247,30 @@ def reflected_inertia_from_model(sim: Simulator) -> float:
     constraint-consistent motion with the ring held and the carrier at 1 rad/s, minus
     the carrier's own inertia (armature + plate).  The motion is the null space of the
     mesh constraint Jacobian with the ring fixed, so it is the model's own kinematics."""
-    m, d = sim.model, sim.data
-    mujoco.mj_forward(m, d)
-    ix = sim.idx
-    rows = [i for i in range(d.nefc) if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY]
-    J = d.efc_J.reshape(d.nefc, m.nv)[rows] if d.nefc else np.zeros((0, m.nv))
-    free = [i for i in range(m.nv) if i not in (ix.ring_dof, ix.carrier_dof)]
-    # J[:, free] v_free = -J[:, carrier] * 1  (ring velocity 0)
-    v_free, *_ = np.linalg.lstsq(J[:, free], -J[:, ix.carrier_dof], rcond=None)
-    v = np.zeros(m.nv)
-    v[ix.carrier_dof] = 1.0
-    v[free] = v_free
+    m, d, ix = sim.model, sim.data, sim.idx
+    v = _carrier_motion(sim)
     Mv = np.zeros(m.nv)
     mujoco.mj_mulM(m, d, Mv, v)
     carrier_own = m.dof_armature[ix.carrier_dof] + sim.params.gears.carrier_mass_props[1]
     return float(v @ Mv - carrier_own)
 
 
-def check_reflected_inertia(tol=0.005) -> list[Row]:
+#: Bar of the eq. (14) rows [relative]: both sides are exact (the mass matrix of the
+#: constrained motion against the formula), measured 1.2e-14 .. 1.1e-13, float round-off.
+JGEARS_TOL = 1e-9
+
+_GEAR_CASES = (("paper 30/60/15, 3 planets", {}),
+               ("24/72/24, 3 planets", dict(gears__sun_teeth=24, gears__ring_teeth=72,
+                                            gears__planet_teeth=24, gears__n_planets=3)),
+               ("paper 30/60/15, 1 planet", dict(gears__n_planets=1)))
+
+
+def check_reflected_inertia(tol=JGEARS_TOL) -> list[Row]:
     """Jgears of eq. (14) from the model's mass matrix vs the analytic formula, for the
-    paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Error: relative."""
+    paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Error: relative.
+    Measured 1.2e-14 .. 1.1e-13 (round-off; bar 1e-9, was 5e-3)."""
     rows = []
-    for label, kw in (("paper 30/60/15, 3 planets", {}),
-                      ("24/72/24, 3 planets", dict(gears__sun_teeth=24, gears__ring_teeth=72,
-                                                    gears__planet_teeth=24, gears__n_planets=3)),
-                      ("paper 30/60/15, 1 planet", dict(gears__n_planets=1))):
+    for label, kw in _GEAR_CASES:
         p = paper(**kw)
         sim = Simulator(p)
         jm = reflected_inertia_from_model(sim)
@@ -266,13 +279,65 @@ def check_reflected_inertia(tol=0.005) -> list[Row]:
     return rows
 
 
+# -- eq. (16): B, the dampers seen at the carrier ------------------------------------------------
+def _carrier_motion(sim: Simulator) -> np.ndarray:
+    """Generalised velocity of the model's own constrained motion with the ring held and
+    the carrier at 1 rad/s (the null space of the mesh constraint Jacobian)."""
+    m, d = sim.model, sim.data
+    mujoco.mj_forward(m, d)
+    ix = sim.idx
+    rows = [i for i in range(d.nefc) if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY]
+    J = d.efc_J.reshape(d.nefc, m.nv)[rows] if d.nefc else np.zeros((0, m.nv))
+    free = [i for i in range(m.nv) if i not in (ix.ring_dof, ix.carrier_dof)]
+    v_free, *_ = np.linalg.lstsq(J[:, free], -J[:, ix.carrier_dof], rcond=None)
+    v = np.zeros(m.nv)
+    v[ix.carrier_dof] = 1.0
+    v[free] = v_free
+    return v
+
+
+def reflected_damping_from_model(sim: Simulator) -> float:
+    """B of eq. (16) [N m s/rad] from the dampers the simulator applies: v^T D v with D
+    its damping matrix (``Simulator.damping_matrix``, the compiled model's joint and
+    tendon damping) and v the model's constrained motion with the ring held and the
+    carrier at 1 rad/s (the dissipated power at unit carrier speed)."""
+    v = _carrier_motion(sim)
+    return float(v @ sim.damping_matrix @ v)
+
+
+def check_reflected_damping(tol=1e-9) -> list[Row]:
+    """B of eq. (16), motor bearings plus the oil films reflected to the carrier: the
+    simulator's damping matrix on the model's own constrained motion against
+    :func:`evvt_mj.analytic.mechanical_damping`, for the gear sets of
+    :func:`check_reflected_inertia` (paper preset) and the bench preset at -20 C.  The
+    coefficients of each film are shared (:func:`evvt_mj.oil.gear_set_damping`; a hand
+    Petroff calculation in tests/test_oil.py checks them), the ratios they are reflected
+    by are not.  Error: relative.  Measured at most 4e-16 (round-off); bar 1e-9.  A
+    dropped film (the carrier bearing, 3.5e-4 of the carrier's B + K^2/R) moved the
+    open-loop steps by less than their bar."""
+    from .presets import bench
+    rows = []
+    cases = [(label, paper(**kw)) for label, kw in _GEAR_CASES]
+    cases.append(("bench, 5W-20 at -20 C", bench(oil__temperature_c=-20.0)))
+    for label, p in cases:
+        sim = Simulator(p)
+        bm = reflected_damping_from_model(sim)
+        ba = analytic.mechanical_damping(p)
+        rows.append(Row("eq. (16) B", label, ba, bm, abs(bm - ba) / ba, tol, "N m s/rad"))
+    return rows
+
+
 # -- eqs. (8), (10), (13)-(14): tooth forces ----------------------------------------------------------------
 def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
-                       base: EVVTParams | None = None) -> list[Row]:
+                       base: EVVTParams | None = None, tol_exact=1e-13) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and
     the reduced carrier load (13)-(14).  Error: largest |residual| over the samples
-    divided by the largest |reference| of that equation."""
+    divided by the largest |reference| of that equation.  (8) and (10) hold to round-off
+    (measured 5.9e-16 and 1.0e-15; envelope at most 6.5e-15): bar ``tol_exact`` 1e-13
+    (was 0.01).  (13)-(14) leaves out the ring's tiny acceleration and the planets'
+    own spin inertia terms the formula folds into Jgears: measured 2.7e-4 (paper, 1500
+    rpm), envelope at most 8.7e-4 (paper 24/72/24, 6000 rpm); bar ``tol`` 0.01."""
     p = (paper() if base is None else base).replace(oil__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -305,18 +370,19 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
             res["14"] = [max(res["14"][0], abs(tload - ref)), max(res["14"][1], abs(ref))]
     names = {"8": "eq. (8) sun", "10": "eq. (10) planet", "14": "eqs. (13)-(14) carrier load"}
     # analytic column: max |reference| [N m]; MuJoCo column: max |residual| [N m]
-    return [Row(names[k], "max |residual| / max |reference|", v[1], v[0], v[0] / v[1], tol, "N m")
-            for k, v in res.items()]
+    return [Row(names[k], "max |residual| / max |reference|", v[1], v[0], v[0] / v[1],
+                tol if k == "14" else tol_exact, "N m") for k, v in res.items()]
 
 
 # -- timestep convergence -------------------------------------------------------------------------
-def check_timestep_convergence(dt=None, duration=1.0, tol=0.01, rpm: float | None = None,
+def check_timestep_convergence(dt=None, duration=1.0, tol=5e-3, rpm: float | None = None,
                                base: EVVTParams | None = None) -> list[Row]:
     """Phase after a 1 s phasing run (cam load on, command ring + 4 deg/s, from 10 to about
     33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
     preset's SolverParams.timestep (the default step, chosen by
     scripts/timestep_envelope.py over the whole operating envelope).
-    Error: |difference| [crank deg]."""
+    Error: |difference| [crank deg].  Measured 3.7e-4 crank deg (paper, 1500 rpm); over
+    the envelope at most 5.5e-4 (paper 24/72/24, 1500 rpm); bar 5e-3 (was 0.01)."""
     p = paper() if base is None else base
     dt = p.solver.timestep if dt is None else dt
     out = []
@@ -332,7 +398,10 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=0.01, rpm: float | Non
 def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
                          base: EVVTParams | None = None) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
-    phasing: the measured bound behind the mesh solref/solimp choice."""
+    phasing: the measured bound behind the mesh solref/solimp choice.  Measured 5.4e-8 m
+    (paper, 1500 rpm); over the envelope at most 2.7e-7 (bench, 600 rpm); bar 1e-6
+    (3.8x that worst point: the violation is the mesh constraint's softness, the
+    same slip as the Willis rows')."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -349,7 +418,8 @@ def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
 
 ALL_CHECKS = (check_paper_transfer_functions, check_willis, check_phase_integral,
               check_open_loop_steps, check_governor_loop, check_reflected_inertia,
-              check_tooth_forces, check_timestep_convergence, check_mesh_violation)
+              check_reflected_damping, check_tooth_forces, check_timestep_convergence,
+              check_mesh_violation)
 
 
 def run_all() -> list[Row]:
@@ -406,7 +476,7 @@ def envelope_checks(progress=None) -> list[Row]:
             sim = Simulator(p)
             jm, ja = reflected_inertia_from_model(sim), analytic.reflected_inertia(p)
             out.append(Row("eq. (14) Jgears", "mass matrix vs formula", ja, jm,
-                           abs(jm - ja) / ja, 0.005, "kg m^2"))
+                           abs(jm - ja) / ja, JGEARS_TOL, "kg m^2"))
         for r in out:
             r.point = label
         rows += out

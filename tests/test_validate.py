@@ -21,19 +21,36 @@ def test_check_passes(check):
     assert not bad, "\n".join(bad)
 
 
-def test_tolerances_are_the_issue_bar():
-    """The tolerances are the issue's, not loosened: spot-check the defaults."""
+def test_tolerances_are_about_ten_times_the_measured_error():
+    """The bars sit about 10x above what each check measures today (issue 15; each
+    check's docstring gives its measured value): spot-check the defaults, so that a bar
+    is not widened quietly.  Willis (1e-4, issue 2's bar) and mesh compliance (1e-6) sit
+    closer, for the reason their docstrings give."""
     import inspect
     sig = {c.__name__: inspect.signature(c).parameters for c in v.ALL_CHECKS}
     assert sig["check_willis"]["tol"].default == 1e-4
-    assert sig["check_phase_integral"]["tol"].default == 0.01
+    assert sig["check_phase_integral"]["tol"].default == 1e-3
     assert sig["check_phase_integral"]["duration"].default == 10.0
-    assert sig["check_open_loop_steps"]["tol"].default == 0.01
-    assert sig["check_governor_loop"]["tol_speed"].default == 0.01
-    assert sig["check_governor_loop"]["tol_phase"].default == 0.05
-    assert sig["check_reflected_inertia"]["tol"].default == 0.005
+    assert sig["check_open_loop_steps"]["tol"].default == 3e-3
+    assert sig["check_governor_loop"]["tol_speed"].default == 4e-3
+    assert sig["check_governor_loop"]["tol_phase"].default == 1e-4
+    assert sig["check_reflected_inertia"]["tol"].default == 1e-9
+    assert sig["check_reflected_damping"]["tol"].default == 1e-9
     assert sig["check_tooth_forces"]["tol"].default == 0.01
-    assert sig["check_timestep_convergence"]["tol"].default == 0.01
+    assert sig["check_tooth_forces"]["tol_exact"].default == 1e-13
+    assert sig["check_timestep_convergence"]["tol"].default == 5e-3
+    assert sig["check_mesh_violation"]["tol"].default == 1e-6
+
+
+def test_each_check_sits_below_half_its_bar():
+    """Issue 15: a check above half its bar needs a physics fix or a written reason.
+    The checks measured on the default operating point (the same runs as
+    test_check_passes would repeat, so only the cheap ones here)."""
+    rows = (v.check_open_loop_steps() + v.check_governor_loop() + v.check_reflected_inertia()
+            + v.check_reflected_damping() + v.check_tooth_forces())
+    high = [(r.check, r.quantity, r.error, r.tolerance) for r in rows
+            if r.error > 0.5 * r.tolerance]
+    assert not high, high
 
 
 def test_check_detects_a_wrong_model():
