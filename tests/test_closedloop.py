@@ -97,9 +97,36 @@ def test_sim_study_writes_report_results_and_figures(study):
     # every cell of Tables 2 and 3 beside ours
     rows = [ln for ln in report.splitlines() if ln.startswith("| 1500 |") or ln.startswith("| 2000 |")]
     assert len(rows) == 16
-    for claim in ("lowest overall", "grows from 1500 to 2000", "8 samples", "enough for OCC"):
-        assert claim in report
+    # the claims table prints each verdict the study computed (not just the words)
+    for c in res["claims"]:
+        line = [ln for ln in report.splitlines() if ln.startswith(f"| {c['claim']} |")]
+        assert len(line) == 1 and line[0].split(" | ")[3] == ("held" if c["held"] else "NOT held")
     assert "Assumed (the default reading)" in report
+
+
+def _rms(x):
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def test_paper_claims_by_our_numbers(study):
+    """The Sec. 4 claims, re-evaluated here from the pinned cells (rules as the report
+    states them) and compared with the study's verdicts: by our numbers one of the four
+    holds.  OCC w/ ff is not the lowest overall (RMS 1.07 against PD w/ ff 0.99); the
+    error grows from 1500 to 2000 rpm for every controller (held); 8 samples do not help
+    PD (RMS 3.39 -> 4.40 at 2000 rpm); 4 samples are not enough for OCC (an error of
+    1.42 deg > 1)."""
+    _, res = study
+    C = ("pd", "pdff", "occ")
+    cells = [(1500, 4), (2000, 4), (2000, 8), (2000, 16)]
+    overall = {c: _rms(np.concatenate([PINNED[(r, n, c)] for r, n in cells])) for c in C}
+    grows = all(_rms(PINNED[(2000, 4, c)]) > _rms(PINNED[(1500, 4, c)]) for c in C)
+    rate = {c: [_rms(PINNED[(2000, n, c)]) for n in (4, 8, 16)] for c in C}
+    eight = all(v[1] < v[0] and abs(v[1] - v[2]) <= 0.5 * abs(v[0] - v[1]) for v in rate.values())
+    four = (rate["occ"][0] - rate["occ"][2] <= 0.3
+            and max(abs(x) for x in PINNED[(2000, 4, "occ")]) <= 1.0)
+    expected = [min(overall, key=overall.get) == "occ", grows, eight, four]
+    assert expected == [False, True, False, False]
+    assert [c["held"] for c in res["claims"]] == expected
 
 
 def test_sim_study_numbers_are_pinned(study):

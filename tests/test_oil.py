@@ -4,12 +4,16 @@ import pytest
 from evvt_mj import oil
 
 
-@pytest.mark.parametrize("grade, temp, mpas", [
-    ("5W-20", 25.0, 82.8), ("5W-20", 90.0, 8.4), ("5W-20", -10.0, 864.0),
-    ("SAE 30", 25.0, 212.0), ("SAE 30", 90.0, 12.8), ("SAE 30", -10.0, 4326.0),
+@pytest.mark.parametrize("grade, temp, mpas, rel", [
+    ("5W-20", 25.0, 82.8, 6e-3), ("5W-20", 90.0, 8.4, 0.01), ("5W-20", -10.0, 864.0, 9e-3),
+    ("SAE 30", 25.0, 212.0, 0.01), ("SAE 30", 90.0, 12.8, 0.01), ("SAE 30", -10.0, 4326.0, 1.2e-3),
 ])
-def test_worked_numbers(grade, temp, mpas):
-    assert oil.dynamic_viscosity(grade, temp) * 1e3 == pytest.approx(mpas, rel=0.01)
+def test_worked_numbers(grade, temp, mpas, rel):
+    """Against the worked numbers of the oil notes (Walther x linear density).  Measured
+    relative differences 5.9e-4, 6.1e-3, 8.7e-4, 1.5e-3, 2.6e-3, 4.0e-5; bars 10x those,
+    but no wider than the former 1 % (8.4 is printed to 2 digits, +-6e-3) and no
+    narrower than the printing of the figure (4326: +-1.2e-4)."""
+    assert oil.dynamic_viscosity(grade, temp) * 1e3 == pytest.approx(mpas, rel=rel)
 
 
 def test_grade_table_points_are_reproduced():

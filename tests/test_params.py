@@ -44,13 +44,10 @@ def test_replace_names_unknown_fields():
         paper().replace(gear__sun_teeth=3)
 
 
-def test_paper_preset_implied_values():
-    """Sec. 3.2, (33)-(34): J = 0.12 kg m^2, B + Ks Km / Rm = 0.6 N m s/rad, Ks/Rm = 27."""
-    p = paper()
-    K, R = p.motor.torque_constant, p.motor.resistance
-    assert analytic.total_inertia(p) == pytest.approx(0.12, rel=1e-12)
-    assert analytic.mechanical_damping(p) + K * K / R == pytest.approx(0.6, rel=1e-12)
-    assert K / R == pytest.approx(27.0, rel=1e-12)
+# The paper preset's solve (J = 0.12, B + Ks Km / Rm = 0.6, Ks/Rm = 27 from (33)-(34)) is
+# checked by hand and on the compiled model's mass and damping matrices in
+# tests/test_handcalc.py (asserting total_inertia == 0.12 right after the solve that
+# makes it so could not fail).
 
 
 @settings(max_examples=30, deadline=None)

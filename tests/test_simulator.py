@@ -111,10 +111,96 @@ def test_trajectory_files(sim, tmp_path):
 
 
 def test_governor_saturates_at_the_voltage_limit():
-    s = Simulator(paper(motor__voltage_limit=2.0, cam__enabled=False))
+    """A 3000 deg/s command against a 2 V drive: the voltage the motor sees, read from the
+    physics (MuJoCo's motor torque, R I + K w with I = torque / K; the inductance is 0),
+    sits at the limit and not above it.  (``motor_voltage`` clips in Python, so it would
+    read 2 V with the limit gone: then the current reached 338 kA instead of 577 A.)
+    Measured: 2 V + 3.3e-5 V (the torque acts on the half-step speed, the record on the
+    speed at the instant); bound 3.3e-4 V."""
+    p = paper(motor__voltage_limit=2.0, cam__enabled=False)
+    s = Simulator(p)
     s.reset(phase_deg=5.0)
-    tr = s.run(0.05, command_deg_s=s.ring_speed_deg_s() + 3000.0)
-    assert tr.motor_voltage_v.max() == pytest.approx(2.0, abs=1e-9)
+    tr = s.run(0.05, command_deg_s=s.ring_speed_deg_s() + 3000.0, period_s=1e-3)
+    K, R = p.motor.torque_constant, p.motor.resistance
+    v = R * tr.motor_current_a + K * tr.carrier_speed_rad_s
+    assert np.all(v <= 2.0 + 3.3e-4), v.max()
+    assert np.all(v[1:] >= 2.0 - 3.3e-4), v[1:].min()          # at the limit throughout
+    assert tr.motor_current_a.max() < 600.0
+
+
+def test_anti_windup_holds_the_integral_at_the_limit():
+    """Conditional integration (anti_windup, evvt_mj/_native.c): while the drive is at its
+    limit and the speed error pushes further, the governor's integral does not grow; the
+    same run without it winds the integral up by 0.048 rad in 30 ms."""
+    grown = {}
+    for aw in (True, False):
+        p = paper(motor__voltage_limit=1.75, cam__enabled=False, governor__anti_windup=aw)
+        s = Simulator(p)
+        s.reset(phase_deg=5.0)
+        i0 = float(s.data.userdata[1])
+        tr = s.run(0.03, command_deg_s=s.ring_speed_deg_s() + 100.0, period_s=1e-3)
+        K, R = p.motor.torque_constant, p.motor.resistance
+        v = R * tr.motor_current_a + K * tr.carrier_speed_rad_s
+        assert np.all(v[1:] >= 1.75 - 1e-3)                    # saturated the whole run
+        grown[aw] = float(s.data.userdata[1]) - i0
+    assert grown[True] == 0.0
+    assert grown[False] > 0.04
+
+
+def test_reset_holds_the_phase_against_the_cam_load():
+    """The reset preloads the governor's integral for the mean cam torque reflected to the
+    carrier (k x friction, eq. (13)): held at 20 crank deg, 1500 rpm, the phase's mean over
+    0.5 s stays at 20 (measured -0.22 deg: the ripple's own rectified mean) while the
+    ripple swings it by 0.46 deg.  Bounds 10x measured is too wide for a ripple (it would
+    pass a phase sliding to a stop); they are 2x: mean 0.45 deg, swing 1 deg."""
+    s = Simulator(paper())
+    s.reset(phase_deg=20.0, rpm=1500.0)
+    tr = s.run(0.5, command_deg_s=s.ring_speed_deg_s())
+    assert abs(tr.phase_deg.mean() - 20.0) < 0.45
+    assert np.max(np.abs(tr.phase_deg - 20.0)) < 1.0
+
+
+def test_speeds_are_those_of_the_instant():
+    """The speed accessors give the speed at the step's instant: in the leapfrog scheme the
+    mean of the half-step speeds either side, (v_k + v_(k+1)) / 2, exactly (measured
+    2.9e-8 rad/s on 160 rad/s while the carrier accelerates; bound 3e-7; a speed taken a
+    whole step on is off by dt/2 x acceleration, 4e-5 here)."""
+    s = Simulator(paper())
+    s.reset(phase_deg=10.0)
+    s.set_command(s.ring_speed_deg_s() + 20.0)
+    ix = s.idx
+    worst = 0.0
+    with s.installed():
+        s.step(37)
+        for _ in range(20):
+            now = np.array([s.carrier_speed(), s.sun_speed(), s.ring_speed()])
+            v0 = s.data.qvel.copy()
+            s.step(1)
+            v1 = s.data.qvel
+            dofs = [ix.carrier_dof, ix.sun_dof, ix.ring_dof]
+            worst = max(worst, float(np.max(np.abs(now - 0.5 * (v0[dofs] + v1[dofs])))))
+            s.step(13)
+    assert worst < 3e-7
+
+
+def test_dampers_act_on_the_speed_at_the_instant():
+    """The passive force MuJoCo applies (cam load off) is -D v(t_k), the damping matrix on
+    the speed at the step's instant, during a transient on the bench preset at -20 C
+    (dampers 360x the paper preset's): measured 6.5e-7 N m of 3.6 N m (second order in dt);
+    bound 6.5e-6.  Dampers on the half-step speed (first order) are off by D dt/2 a,
+    6.8e-5 here."""
+    from evvt_mj.presets import bench
+    s = Simulator(bench(oil__temperature_c=-20.0, cam__enabled=False))
+    s.reset(phase_deg=20.0, rpm=1500.0)
+    s.set_command(s.ring_speed_deg_s() + 30.0)
+    worst = 0.0
+    with s.installed():
+        for _ in range(40):
+            s.step(7)
+            d = s.data
+            f = -s.damping_matrix @ (d.qvel + 0.5 * s.model.opt.timestep * d.qacc)
+            worst = max(worst, float(np.max(np.abs(d.qfrc_passive - f))))
+    assert worst < 6.5e-6
 
 
 def test_governor_without_integral_action_runs():
