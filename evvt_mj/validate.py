@@ -19,7 +19,7 @@ from .params import EVVTParams
 from .presets import paper
 from .simulator import Simulator
 
-__all__ = ["Row", "ALL_CHECKS", "run_all", "check_paper_transfer_functions", "check_willis",
+__all__ = ["Row", "ALL_CHECKS", "check_paper_transfer_functions", "check_willis",
            "check_phase_integral", "check_open_loop_steps", "check_governor_loop",
            "check_reflected_inertia", "check_reflected_damping", "check_tooth_forces",
            "check_timestep_convergence", "check_mesh_violation", "reflected_inertia_from_model",
@@ -420,14 +420,6 @@ ALL_CHECKS = (check_paper_transfer_functions, check_willis, check_phase_integral
               check_open_loop_steps, check_governor_loop, check_reflected_inertia,
               check_reflected_damping, check_tooth_forces, check_timestep_convergence,
               check_mesh_violation)
-
-
-def run_all() -> list[Row]:
-    """Every check, in order."""
-    rows: list[Row] = []
-    for c in ALL_CHECKS:
-        rows += c()
-    return rows
 
 
 # -- the checks across the operating envelope -------------------------------------------------

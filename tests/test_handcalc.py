@@ -126,3 +126,44 @@ def test_cam_torque_by_hand(angle, torque):
     assert float(cam_torque(angle + 720.0, cam)) == pytest.approx(torque, abs=1e-9)
     assert HAND[0][1] == pytest.approx(6.080127, abs=1e-6)
     assert HAND[1][1] == pytest.approx(-0.120719, abs=1e-6)
+
+
+# -- public helpers no test called (issue 15, item 4) -----------------------------------
+def test_speed_conversions_by_hand():
+    """1500 rpm: the crank turns 1500 x 360 / 60 = 9000 deg/s, an engine cycle (720 deg)
+    takes 80 ms, the ring at half crank speed 1500 x 2 pi / 60 / 2 = 78.54 rad/s."""
+    from evvt_mj.references import crank_rate_deg_s, cycle_seconds
+    from evvt_mj.simulator import rpm_to_ring_speed
+    assert crank_rate_deg_s(1500.0) == pytest.approx(9000.0, rel=1e-15)
+    assert cycle_seconds(1500.0) == pytest.approx(0.08, rel=1e-15)
+    assert rpm_to_ring_speed(1500.0) == pytest.approx(78.53981634, rel=1e-9)
+
+
+def test_walther_constants_by_hand():
+    """ASTM D341 for 5W-20 (KV40 48.8, KV100 8.3 mm^2/s): Z = nu + 0.7 (the correction
+    term is below 1e-14 there), y = log10 log10 Z at 313.15 K and 373.15 K, the line
+    through both: B = (y40 - y100) / log10(373.15 / 313.15), A = y40 + B log10 313.15."""
+    y40 = math.log10(math.log10(48.8 + 0.7))
+    y100 = math.log10(math.log10(8.3 + 0.7))
+    b = (y40 - y100) / math.log10(373.15 / 313.15)
+    a = y40 + b * math.log10(313.15)
+    assert oil.walther_constants("5W-20") == pytest.approx((a, b), rel=1e-12)
+    assert (a, b) == pytest.approx((8.4053, 3.2761), abs=1e-4)   # values by hand, 4 decimals
+
+
+def test_bench_voltage_slope_is_the_hold_voltages_slope():
+    """The bench drive's limit slope is that of the voltage holding the phase: K + (R/K) b
+    per rad/s of ring speed.  Measured on the model: the motor voltage (R I + K w from
+    MuJoCo's motor torque) of a held phase at 2000 and 3000 rpm, cam load off, differs
+    by the slope x the ring speed difference (measured 1e-7 V relative)."""
+    from evvt_mj.presets import bench, bench_voltage_slope
+    p = bench(cam__enabled=False)
+    K, R = p.motor.torque_constant, p.motor.resistance
+    volts = []
+    for rpm in (2000.0, 3000.0):
+        s = Simulator(p)
+        s.reset(phase_deg=20.0, rpm=rpm)
+        s.run(0.05, command_deg_s=s.ring_speed_deg_s())
+        volts.append(R * s.motor_current() + K * s.carrier_speed())
+    dw = (3000.0 - 2000.0) * math.pi / 60.0
+    assert (volts[1] - volts[0]) / dw == pytest.approx(bench_voltage_slope(p), rel=1e-5)
