@@ -21,7 +21,7 @@ last line ``mutants: K/N killed``; the exit status is 0 only if every mutant was
 It refuses to start while any file it mutates has uncommitted changes (the restore
 writes back the text it read, and a clean tree makes that the committed text).
 
-Usage (from the repository root, in the project's venv; a few minutes on 2 cores)::
+Usage (from the repository root, in the project's venv; about 10 minutes on 2 cores)::
 
     python tools/mutants.py               # every mutant
     python tools/mutants.py -k oil        # only mutants whose name contains "oil"
