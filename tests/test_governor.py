@@ -24,10 +24,13 @@ def _rows(dt, monkeypatch):
 def test_governor_loop_holds_at_large_dt(dt, monkeypatch):
     """T(s) and (40) stay close at 2x and 4x the default step.  Measured: T(s) 3.4e-4,
     1.3e-3, 4.7e-3 of the final value at 5e-5, 1e-4, 2e-4 s; (40) 6.1e-6, 2.4e-5, 9.8e-5
-    crank deg.  Bounds here 10x the measured value at each dt (the `evvt validate` bars
-    are for the default dt, 10x its errors)."""
+    crank deg.  Bounds here: 10x the measured value at each dt, but never wider than
+    the former ones (the validate bars of the time, 0.6 x 0.01 for T(s) and 0.01 x 0.05
+    for (40)): T(s) 6e-3 at both steps (1.3x the measured value at 2e-4 s: the speed
+    step's error grows as dt^2 and 2e-4 s is 4x the default step), (40) 2.4e-4 and
+    5e-4 crank deg.  The `evvt validate` bars are for the default dt."""
     rows = _rows(dt, monkeypatch)
-    bound = {1e-4: (1.3e-2, 2.4e-4), 2e-4: (4.7e-2, 9.8e-4)}[dt]
+    bound = {1e-4: (6e-3, 2.4e-4), 2e-4: (6e-3, 5e-4)}[dt]
     assert rows[0].error < bound[0] and rows[1].error < bound[1], [(r.check, r.error) for r in rows]
 
 
