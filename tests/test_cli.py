@@ -129,7 +129,7 @@ def test_evvt_runs_openblas_on_one_thread():
             "sys.argv = ['evvt', 'params', '--dump', '--preset', 'paper']\n"
             "import contextlib, io\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
-            "    evvt_mj.cli.main(sys.argv[1:])\n"
+            "    evvt_mj.cli.main()\n"
             "import numpy, scipy.linalg\n"
             "print(os.environ.get('OPENBLAS_NUM_THREADS'), len(os.listdir('/proc/self/task')))\n")
     env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
