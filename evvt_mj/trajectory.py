@@ -73,8 +73,63 @@ class Trajectory:
 
     @classmethod
     def from_npz(cls, path) -> "Trajectory":
+        """Read a trajectory written by :meth:`to_npz`, checked: a readable .npz (never
+        unpickled), every column of :data:`COLUMNS` one-dimensional, numeric and of one
+        length, at least one row, ``_meta`` JSON.  ``OSError`` if the file cannot be
+        opened; ``ValueError`` naming the file and what is wrong otherwise."""
         import json
-        with np.load(path) as z:
-            data = {k: z[k] for k in z.files if k != "_meta"}
-            meta = json.loads(str(z["_meta"])) if "_meta" in z.files else {}
+        import zipfile
+        name = str(path)
+        try:
+            z = np.load(path, allow_pickle=False)
+        except OSError as e:
+            if isinstance(e, (FileNotFoundError, PermissionError, IsADirectoryError)):
+                raise
+            raise ValueError(f"{name}: not a readable .npz file ({e})") from None
+        except (ValueError, EOFError, zipfile.BadZipFile) as e:
+            raise ValueError(f"{name}: not an .npz file of numeric columns (truncated, or "
+                             "another kind of file)") from None
+        if not isinstance(z, np.lib.npyio.NpzFile):
+            raise ValueError(f"{name}: holds a single array, not a trajectory's columns "
+                             "(write it with Trajectory.to_npz or `evvt simulate --npz`)")
+        data, meta_text = {}, None
+        with z:
+            for k in z.files:
+                try:
+                    v = z[k]
+                except ValueError as e:
+                    if "pickle" in str(e):          # never loaded: no code from a file
+                        raise ValueError(f"{name}: {k} holds Python objects, not numbers "
+                                         "(such data is never loaded)") from None
+                    raise ValueError(f"{name}: {k} cannot be read (truncated or corrupt "
+                                     "file)") from None
+                except (OSError, EOFError, zipfile.BadZipFile, KeyError):
+                    raise ValueError(f"{name}: {k} cannot be read (truncated or corrupt "
+                                     "file)") from None
+                if k == "_meta":
+                    meta_text = str(v)
+                else:
+                    data[k] = v
+        missing = sorted(set(COLUMNS) - set(data))
+        if missing:
+            raise ValueError(f"{name}: missing the columns {missing} (a trajectory has "
+                             f"{list(COLUMNS)})")
+        for k, v in data.items():
+            if v.ndim != 1:
+                raise ValueError(f"{name}: column {k} has shape {v.shape}; every column must "
+                                 "be one-dimensional")
+            if not (np.issubdtype(v.dtype, np.number) or v.dtype == bool):
+                raise ValueError(f"{name}: column {k} is of type {v.dtype}, not numbers")
+        lengths = {k: len(v) for k, v in data.items()}
+        if len(set(lengths.values())) > 1:
+            raise ValueError(f"{name}: the columns differ in length ("
+                             + ", ".join(f"{k} {n}" for k, n in lengths.items()) + ")")
+        if lengths["t_s"] == 0:
+            raise ValueError(f"{name}: holds no samples (zero rows)")
+        try:
+            meta = json.loads(meta_text) if meta_text is not None else {}
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{name}: its _meta is not valid JSON ({e})") from None
+        if not isinstance(meta, dict):
+            raise ValueError(f"{name}: its _meta is not a JSON object")
         return cls(data, meta)

@@ -195,7 +195,29 @@ def test_design_occ_infeasible_exits_1_and_writes_json(tmp_path, capsys):
     doc = json.loads(js.read_text())
     assert doc["status"] == "infeasible" and not doc["converged"] and "infeasible" in doc["message"]
     assert doc["max_mag_db"] is None
-    assert "infeasible" in capsys.readouterr().out
+    cap = capsys.readouterr()
+    assert "status: infeasible" not in cap.out      # said once, on stderr, with what to try
+    err = cap.err.strip().splitlines()
+    assert len(err) == 1 and err[0].count("infeasible:") == 2 and "try a larger --ybar" in err[0]
+
+
+def test_design_occ_without_json_prints_the_design(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["design-occ", "--plant", "bench", "--ybar", "306"]) == 0
+    out = capsys.readouterr().out
+    assert "status: converged" in out and "largest difference to" in out and "wrote" not in out
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_design_occ_on_a_plant_it_cannot_design_for_is_exit_1(tmp_path, capsys):
+    """The short PRBS's identified plant has an uncontrollable unstable mode: the run
+    failed (exit 1, what to try), not a bad argument (exit 2); nothing written."""
+    js = tmp_path / "occ.json"
+    assert main(["design-occ", "--plant", "identified", "--prbs-order", "9", "--quiet",
+                 "--json", str(js)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not stabilisable" in err[0] and "try" in err[0], err
+    assert not js.exists()
 
 
 def test_design_occ_bench_explicit_weights(tmp_path):
@@ -344,7 +366,7 @@ def test_defaults_are_shown_where_not_written_out(capsys):
 
 
 @pytest.mark.parametrize("args, needle", [
-    (["simulate"], "--json"),
+    (["simulate", "--rpm", "-1"], "--rpm"),
     (["animate", "--width", "0", "--out", "a.mp4"], "--width"),
     (["animate", "--frame", "side", "--out", "a.mp4"], "--frame"),
     (["view", "--slowmo", "-2"], "--slowmo"),
@@ -471,6 +493,7 @@ def _fake_animation(monkeypatch, fail=None):
         return types.SimpleNamespace(path=Path(out), frames=4, render_ms_per_frame=1.5,
                                      total_s=0.25)
     mod.animate = animate
+    mod.check_trajectory = lambda trajectory: None
     monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", mod)
     return mod
 
@@ -518,8 +541,9 @@ def test_animate_simulates_and_renders_with_the_options(tmp_path, monkeypatch, c
                  "--out", str(out), "--width", "320", "--height", "240", "--fps", "12",
                  "--slowmo", "4", "--frame", "world", "--no-plot"]) == 0
     cap = capsys.readouterr()
-    assert cap.out.strip().splitlines()[-1] == (
-        f"wrote {out}: 4 frames, 1.5 ms per frame (render), 0.2 s in total")
+    assert cap.out.strip().splitlines()[-2:] == [
+        f"wrote {out}", "4 frames (0.3 s at 12 fps, 4 times slower than the run), 1.5 ms per "
+        "frame (render), 0.2 s in total"]
     assert cap.err == ""                                  # no progress bar off a terminal
     (call,) = mod.calls
     assert (call["width"], call["height"], call["fps"], call["slowmo"], call["frame"],

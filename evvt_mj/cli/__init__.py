@@ -24,7 +24,11 @@ Subcommands:
 
 Every command that builds a model takes ``--params FILE`` (evvt_mj.paramfile): the file
 is applied on top of ``--preset`` and explicit options override it.  Bad option values
-exit with status 2 and a one-line message; ``validate`` and ``design-occ`` exit with
+and output paths that cannot be written (checked before the run: an existing folder, a
+read-only location, a parent that cannot be created) exit with status 2 and a one-line
+message; every output is written at the end, all of them to temporary names first, then
+renamed (:mod:`evvt_mj.cli._outputs`), and a file that cannot be read or written then is
+one line naming it, exit status 1, as is a run that fails (the line says what to try); ``validate`` and ``design-occ`` exit with
 status 1 when a check fails or the design does not converge (``linearize`` when it misses
 (40) by more than its bar, ``sweep`` when a run of the sweep failed), ``animate`` and
 ``view`` when nothing can be rendered or displayed.
@@ -44,6 +48,7 @@ from .. import _gl
 from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
                sweep, validate, view)
 from ._common import Help, Parser, TopHelp, one_line
+from ._outputs import OutputError, RunFailed
 
 __all__ = ["main", "build_parser", "COMMANDS", "pin_blas_threads", "BLAS_THREAD_VARS"]
 
@@ -57,9 +62,11 @@ def build_parser() -> Parser:
                description="EVVT actuator on MuJoCo (Ren & Zhu, JDSMC 2014): build, validate, "
                            "simulate, identify, control, animate and view the model.",
                epilog="`evvt COMMAND --help` lists a command's options with their units and "
-                      "defaults.  Exit status: 0 done, 1 a check failed / the design did not "
-                      "converge / a sweep's run failed / nothing to render or display, 2 bad "
-                      "arguments.")
+                      "defaults.  Outputs are checked before the run and written together at its "
+                      "end.  Exit status: 0 done; 1 the run failed (a check failed, the design "
+                      "did not converge, a sweep's run failed, nothing to render or display, a "
+                      "file could not be read or written), with what to try; 2 bad arguments "
+                      "(an option value, an output path that cannot be written).")
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=Parser, metavar="COMMAND")
 
     def add(name, help, **kw):
@@ -100,6 +107,19 @@ def main(argv: list[str] | None = None) -> int:
         _gl.no_rendering()      # import mujoco without an OpenGL backend: faster start
     try:
         return a.func(a)
-    except ValueError as e:              # bad parameter values: one line, status 2
+    except ValueError as e:              # bad parameter values, bad output paths: status 2
         print(f"evvt {a.cmd}: error: {one_line(e)}", file=sys.stderr)
         return 2
+    except RunFailed as e:               # the run failed: what failed, what to try
+        print(f"evvt {a.cmd}: {one_line(e)}", file=sys.stderr)
+        return 1
+    except OSError as e:                 # a file could not be read or written: its path
+        print(f"evvt {a.cmd}: error: {one_line(os_error_text(e))}", file=sys.stderr)
+        return 1
+
+
+def os_error_text(e: OSError) -> str:
+    """An OSError as one line that names its path."""
+    if isinstance(e, OutputError) or not e.filename:
+        return str(e)
+    return f"{e.filename}: {e.strerror or e}"

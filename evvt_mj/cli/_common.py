@@ -1,7 +1,7 @@
 # evvt_mj.cli._common: what every command shares: parser classes, option types, parameters.
 """Shared pieces of the ``evvt`` commands: the argument parser that fails in one line
 (exit status 2), the help formatters, the option types, the gear/oil/solver options and
-the parameters they select, and the printing of written files."""
+the parameters they select (the output files: :mod:`evvt_mj.cli._outputs`)."""
 from __future__ import annotations
 
 import argparse
@@ -12,7 +12,7 @@ from ..params import SolverParams
 
 __all__ = ["PARAMS_HELP", "Parser", "Help", "TopHelp", "positive_float", "int_range",
            "positive_int", "gear_args", "PARAM_OPTIONS", "params_from_args", "one_line",
-           "write_json", "fmt_root", "as_option"]
+           "fmt_root", "as_option"]
 
 #: Help of every ``--params`` option.
 PARAMS_HELP = ("parameter file (TOML, as written by `evvt params --dump`; any subset of its "
@@ -134,12 +134,6 @@ def params_from_args(a, preset: str | None = None, **extra):
 
 def one_line(e) -> str:
     return " ".join(str(e).split())
-
-
-def write_json(path, doc) -> None:
-    """Write ``doc`` as strict JSON (:func:`evvt_mj.fileio.write_json`) and say so."""
-    from ..fileio import write_json as write
-    print(f"wrote {write(path, doc)}")
 
 
 def fmt_root(re_im) -> str:

@@ -6,14 +6,17 @@ from __future__ import annotations
 import sys
 
 from ._common import one_line, positive_float, positive_int
+from ._outputs import Outputs
 from ._run import given_run_options, run_args, simulate_run
 
 #: This command renders with MuJoCo (the CLI keeps an OpenGL backend for it).
 RENDERS = True
 
-__all__ = ["ANIMATION_FORMATS", "add_parser", "run", "load_npz"]
+__all__ = ["ANIMATION_FORMATS", "MIN_VIDEO_S", "add_parser", "run", "load_npz", "default_slowmo"]
 
 ANIMATION_FORMATS = (".mp4", ".gif")
+#: Without --slowmo the video lasts at least this long [s] (slowed down, never sped up).
+MIN_VIDEO_S = 4.0
 
 
 def add_parser(add) -> None:
@@ -33,8 +36,11 @@ def add_parser(add) -> None:
     v3.add_argument("--height", type=positive_int, default=480, metavar="PX", help="frame height [pixels]")
     v3.add_argument("--fps", type=positive_float, default=30.0, metavar="FPS",
                     help="video frames per second [1/s]")
-    v3.add_argument("--slowmo", type=positive_float, default=1.0, metavar="SLOWMO",
-                    help="slow-motion factor [-]: the video lasts SLOWMO times the run")
+    v3.add_argument("--slowmo", type=positive_float, metavar="SLOWMO",
+                    help="slow-motion factor [-]: the video lasts SLOWMO times the run "
+                         f"(default: the run slowed down to last at least {MIN_VIDEO_S:g} s, "
+                         "or 1 if it is longer: the default 0.4 s transition at 30 fps gives "
+                         "a 4 s video of 121 frames, 10 times slower)")
     v3.add_argument("--frame", choices=("ring", "world"), default="ring",
                     help="view frame: ring = turning with the ring (the phase shows as the "
                          "sun's angle), world = fixed")
@@ -44,14 +50,27 @@ def add_parser(add) -> None:
     an.set_defaults(func=run)
 
 
+def default_slowmo(t_s) -> float:
+    """The slow-motion factor that makes a run of times ``t_s`` [s] last at least
+    :data:`MIN_VIDEO_S` as a video (1 if it already does)."""
+    length = float(t_s[-1] - t_s[0]) if len(t_s) else 0.0
+    return max(1.0, MIN_VIDEO_S / length) if length > 0 else 1.0
+
+
 def load_npz(path):
-    """(trajectory, params) of a saved run (``evvt simulate --npz``)."""
+    """(trajectory, params) of a saved run (``evvt simulate --npz``); ValueError
+    ``--from PATH: what is wrong`` for a file that is not one."""
     from ..params import EVVTParams
     from ..trajectory import Trajectory
     try:
         tr = Trajectory.from_npz(path)
-    except (OSError, ValueError, KeyError) as e:
-        raise ValueError(f"--from {path}: cannot read the trajectory: {e}") from None
+    except OSError as e:
+        raise ValueError(f"--from {path}: cannot open it ({e.strerror or e})") from None
+    except ValueError as e:
+        text = str(e)
+        if text.startswith(f"{path}: "):
+            text = text[len(f"{path}: "):]
+        raise ValueError(f"--from {path}: {text}") from None
     if "params" not in tr.meta:
         raise ValueError(f"--from {path}: its meta holds no params (write it with "
                          "`evvt simulate --npz`)")
@@ -65,8 +84,9 @@ def run(a) -> int:
     import importlib
     from pathlib import Path
     from ..progress import Bar
-    if Path(a.out).suffix.lower() not in ANIMATION_FORMATS:
-        raise ValueError(f"--out {a.out}: must end in {' or '.join(ANIMATION_FORMATS)}")
+    outs = Outputs()
+    outs.add("--out", a.out, formats=ANIMATION_FORMATS)
+    outs.check()
     if a.from_npz:
         given = given_run_options(a)
         if given:
@@ -78,22 +98,35 @@ def run(a) -> int:
     except ImportError as e:
         print(f"evvt animate: rendering unavailable: {one_line(e)}", file=sys.stderr)
         return 1
-    if not a.from_npz:
+    if a.from_npz:
+        try:
+            animation.check_trajectory(traj)
+        except ValueError as e:
+            raise ValueError(f"--from {a.from_npz}: "
+                             f"{one_line(e).removeprefix('trajectory: ')}") from None
+    else:
         s, result = simulate_run(a, "animate")
         if result is None:
             return 1
         traj, params = result.trajectory, s.params
+    slowmo = default_slowmo(traj.t_s) if a.slowmo is None else a.slowmo
     bar = Bar("animate: frames", quiet=a.quiet)
+    done = {}
+
+    def write(tmp):
+        done["res"] = animation.animate(traj, tmp, params=params, width=a.width,
+                                        height=a.height, fps=a.fps, slowmo=slowmo,
+                                        frame=a.frame, plot=not a.no_plot, progress=bar)
     try:
-        res = animation.animate(traj, a.out, params=params, width=a.width, height=a.height,
-                                fps=a.fps, slowmo=a.slowmo, frame=a.frame, plot=not a.no_plot,
-                                progress=bar)
+        outs.write({"--out": write})
+        res = done["res"]
     except RuntimeError as e:            # no OpenGL backend, no video writer
         bar.close()
         print(f"evvt animate: {one_line(e)}", file=sys.stderr)
         return 1
     finally:
         bar.close()                      # idempotent
-    print(f"wrote {res.path}: {res.frames} frames, {res.render_ms_per_frame:.1f} ms per frame "
+    print(f"{res.frames} frames ({res.frames / a.fps:.1f} s at {a.fps:g} fps, "
+          f"{slowmo:.3g} times slower than the run), {res.render_ms_per_frame:.1f} ms per frame "
           f"(render), {res.total_s:.1f} s in total")
     return 0

@@ -9,8 +9,8 @@ import math
 import sys
 
 from ..health import SimulationError
-from ._common import (PARAMS_HELP, fmt_root, int_range, params_from_args, positive_float,
-                      write_json)
+from ._common import PARAMS_HELP, fmt_root, int_range, params_from_args, positive_float
+from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 
 __all__ = ["PLANT_LABELS", "add_parser", "run"]
 
@@ -23,8 +23,9 @@ def add_parser(add) -> None:
             description="Design an output covariance constraint controller "
             "(controllers.occ.occ_design; process noise at the plant input) and "
             "compare it with the paper's (42) (plant (40), weights (41)) or (59) "
-            "(plant (56), weights (58)).  Exit status 1 if the design does not "
-            "converge (the JSON is still written).")
+            "(plant (56), weights (58)), printing the design; --json and --plot also write "
+            "it.  Exit status 1 if the design does not converge or the plant cannot be "
+            "designed for (the JSON is still written for a design that did not converge).")
     d.add_argument("--plant", choices=("paper", "bench", "identified"), default="paper",
                    help="paper = (40) [deg/s -> crank deg]; bench = (56) [bench unit -> crank "
                         "deg]; identified = G(s) of (44) from the Table 5 experiment on the bench "
@@ -47,8 +48,8 @@ def add_parser(add) -> None:
     d.add_argument("--params", metavar="FILE",
                    help="identified only: the experiment's parameters instead of the bench "
                         "preset; " + PARAMS_HELP)
-    d.add_argument("--json", required=True, metavar="PATH",
-                   help="write the design (status, q, Y, U, K(s), state space)")
+    d.add_argument("--json", metavar="PATH",
+                   help="also write the design (status, q, Y, U, K(s), state space)")
     d.add_argument("--plot", metavar="PATH",
                    help="Bode of the designed vs the printed controller, 0.1-1000 rad/s")
     d.add_argument("--quiet", action="store_true", help="no progress lines (identified)")
@@ -68,8 +69,7 @@ def _identified_plant(a):
         ident, settings = identify_with_progress(p, preset, "mujoco", rpm, 4, None, order,
                                                  a.quiet)
     except (SimulationError, FloatingPointError) as e:
-        print(f"evvt design-occ: {e}", file=sys.stderr)
-        return None, None
+        raise RunFailed(f"the identification experiment failed: {e}") from None
     plant, dropped, d_drop = design_plant(ident.plant, math.pi / SAMPLE_S)
     print(f"identified plant: the feedthrough D = {d_drop:.4g} crank deg per bench unit "
           "of the continuous (Tustin) model"
@@ -98,6 +98,10 @@ def run(a) -> int:
     for key, val in (("Wp", a.wp), ("V", a.v), ("R", a.r)):
         if val is not None:
             weights[key] = val
+    outs = Outputs()
+    outs.add("--json", a.json)
+    outs.add("--plot", a.plot, formats=FIGURE_FORMATS)
+    outs.check()
     ident_doc = None
     if a.plant == "paper":
         plant, target, target_name = S.paper_plant_40(), S.paper_target_tf(), "(42)"
@@ -109,19 +113,24 @@ def run(a) -> int:
             plant = S.bench_plant_56()
         else:
             plant, ident_doc = _identified_plant(a)
-            if plant is None:
-                return 1
     ybar, ybar_source = a.ybar, "--ybar"
     if ybar is None:
         ybar = fit().ybar
         ybar_source = f"the bound whose design best reproduces {target_name} (evvt_mj.studies.occstudy)"
-    res = occ_design(plant, ybar, weights["Wp"], weights["V"], weights["R"],
-                     exponent=S.OCC_EXPONENT, tol=S.OCC_TOL)
+    try:
+        res = occ_design(plant, ybar, weights["Wp"], weights["V"], weights["R"],
+                         exponent=S.OCC_EXPONENT, tol=S.OCC_TOL)
+    except ValueError as e:             # the plant, not an option: the run failed
+        hint = ("try the Table 5 experiment's full PRBS (--prbs-order 13, the default) or "
+                "another --rpm: a short experiment identifies too short an impulse response"
+                if a.plant == "identified" else "try the default weights and bound")
+        raise RunFailed(f"no OCC design on {PLANT_LABELS[a.plant]}: {e}; {hint}") from None
     unit_in = "deg/s" if a.plant == "paper" else "bench unit"
     K = describe_tf(clean_tf(res.controller_tf))
     print(f"OCC design on {PLANT_LABELS[a.plant]}: Wp = {weights['Wp']:g}, V = {weights['V']:g}, "
           f"R = {weights['R']:g}, ybar = {ybar:.6g} crank deg^2 ({ybar_source})")
-    print(f"status: {res.status} ({res.message})")
+    if res.converged:
+        print(f"status: {res.status} ({res.message})")
     print(f"iterations: {res.iterations}, q = {float(res.q[0]):.6g}")
     print(f"Y = {float(res.Y[0]):.6g} crank deg^2 (ybar {ybar:.6g}), "
           f"U = {float(np.asarray(res.U)[0, 0]):.6g} ({unit_in})^2")
@@ -150,14 +159,22 @@ def run(a) -> int:
         doc["max_mag_db"], doc["max_phase_deg"] = db, deg
         print(f"largest difference to {target_name} over {S.FIT_OMEGA[0]:g}-{S.FIT_OMEGA[-1]:g} "
               f"rad/s: {db:.3g} dB, {deg:.3g} deg")
-    write_json(a.json, doc)
-    if not res.converged:
-        print(f"evvt design-occ: {res.status}: {res.message}", file=sys.stderr)
-        return 1
-    if a.plot:
+    writers = {}
+    if a.json:
+        from ..fileio import write_json
+        writers["--json"] = lambda tmp: write_json(tmp, doc)
+    if a.plot and res.converged:
         from ..render import figures
-        path = figures.bode_models({"designed": res.controller_tf, f"printed {target_name}": target},
-                                   S.FIT_OMEGA, f"OCC K(s) on {PLANT_LABELS[a.plant]} vs {target_name}",
-                                   a.plot, f"{unit_in} per crank deg")
-        print(f"wrote {path}")
+        writers["--plot"] = lambda tmp: figures.bode_models(
+            {"designed": res.controller_tf, f"printed {target_name}": target}, S.FIT_OMEGA,
+            f"OCC K(s) on {PLANT_LABELS[a.plant]} vs {target_name}", tmp,
+            f"{unit_in} per crank deg")
+    outs.write(writers)
+    if not res.converged:
+        hint = (f"a larger --ybar (the output variance bound, crank deg^2; {ybar:.6g} was "
+                "given) or the default" if res.status == "infeasible" else
+                "the default weights and bound")
+        print(f"evvt design-occ: {res.status}: {res.message}; try {hint}"
+              + ("; no --plot drawn" if a.plot else ""), file=sys.stderr)
+        return 1
     return 0

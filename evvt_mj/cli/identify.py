@@ -3,11 +3,11 @@
 its poles printed beside the preset's analytic plant and eq. (56)."""
 from __future__ import annotations
 
-import sys
 
 from ..health import SimulationError
 from ._common import (PARAMS_HELP, as_option, fmt_root, int_range, params_from_args,
-                      positive_float, positive_int, write_json)
+                      positive_float, positive_int)
+from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 
 __all__ = ["add_parser", "run", "identify_with_progress"]
 
@@ -83,13 +83,16 @@ def run(a) -> int:
     from .. import analytic
     from ..lti import d2c_tustin, describe_tf
     from ..studies.benchdata import gevvt_56
+    outs = Outputs()
+    outs.add("--json", a.json)
+    outs.add("--plot", a.plot, formats=FIGURE_FORMATS)
+    outs.check()
     p, preset = params_from_args(a, "bench")
     try:
         ident, settings = identify_with_progress(p, preset, a.plant, a.rpm, a.order, a.markov,
                                                  a.prbs_order, a.quiet)
     except (SimulationError, FloatingPointError) as e:
-        print(f"evvt identify: {e}", file=sys.stderr)
-        return 1
+        raise RunFailed(f"the identification experiment failed: {e}") from None
     if a.params:
         settings["params_file"] = str(a.params)
     own = analytic.plant(p) * DEG_S_PER_BENCH_UNIT
@@ -112,6 +115,7 @@ def run(a) -> int:
     print(f"residual ratio ||y - H u|| / ||y||: {ident.residual_ratio:.4g}")
     print(f"Markov parameters: {settings['markov_output']} at the output rate "
           f"({ident.n_markov} at 5 ms); {settings['n_outputs']} output samples")
+    writers = {}
     if a.json:
         doc = {"command": "identify", "settings": settings,
                "identified": models["identified"], "preset_plant": models[own_label],
@@ -130,14 +134,15 @@ def run(a) -> int:
                          "amplitude_deg, centre_deg": "crank deg",
                          "*_s": "s", "unit_deg_s": "deg/s per bench unit",
                          "singular_values": "of the Markov-parameter Hankel matrix [-]"}}
-        write_json(a.json, doc)
+        from ..fileio import write_json
+        writers["--json"] = lambda tmp: write_json(tmp, doc)
     if a.plot:
         from ..render import figures
         omega = np.logspace(-1.0, 2.0, 300)
-        path = figures.bode_models(
+        writers["--plot"] = lambda tmp: figures.bode_models(
             {"identified (44)": ident.plant, f"{own_label} (analytic)": own,
              "eq. (56)": gevvt_56()}, omega,
             f"plant G(s), Table 5 identification at {a.rpm:g} rpm ({preset}, {a.plant})",
-            a.plot, "crank deg per bench unit")
-        print(f"wrote {path}")
+            tmp, "crank deg per bench unit")
+    outs.write(writers)
     return 0

@@ -8,7 +8,8 @@ from __future__ import annotations
 import sys
 
 from ..health import SimulationError
-from ._common import PARAMS_HELP, as_option, fmt_root, params_from_args, positive_float, write_json
+from ._common import PARAMS_HELP, as_option, fmt_root, params_from_args, positive_float
+from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 
 __all__ = ["add_parser", "run"]
 
@@ -49,6 +50,10 @@ def _roots(z):
 def run(a) -> int:
     import numpy as np
     from ..ident.linearize import compare_with_plant, linearize
+    outs = Outputs()
+    outs.add("--json", a.json)
+    outs.add("--plot", a.plot, formats=FIGURE_FORMATS)
+    outs.check()
     p, preset = params_from_args(a)
     try:
         lin = linearize(p, a.rpm, a.phase, a.period, preset=preset)
@@ -59,8 +64,7 @@ def run(a) -> int:
                 raise as_option(e, name, flag) from None
         raise
     except SimulationError as e:
-        print(f"evvt linearize: {' '.join(str(e).split())}", file=sys.stderr)
-        return 1
+        raise RunFailed(f"the linearisation's runs failed: {e}") from None
     c = compare_with_plant(lin)
     zi, gain = lin.integrator
     src = preset + (" + --params" if a.params else "")
@@ -82,6 +86,7 @@ def run(a) -> int:
     for i in range(rows):
         cells = [col[i] if i < len(col) else "" for col in (zs, zr, ss, sr)]
         print("".join(f"{x:>26s}" for x in cells))
+    writers = {}
     if a.json:
         f = lin.full
         doc = {"command": "linearize", "preset": preset, "params_file": a.params,
@@ -117,17 +122,18 @@ def run(a) -> int:
                          "hankel_singular_values": "crank deg per deg/s",
                          "max_db": "dB", "max_deg": "deg", "at_db, at_deg, omega_*": "rad/s",
                          "fd_steps": "per state, in state_units; fd_step_command deg/s"}}
-        write_json(a.json, doc)
+        from ..fileio import write_json
+        writers["--json"] = lambda tmp: write_json(tmp, doc)
     if a.plot:
         from ..render import figures
         curves = [figures.bode_curve("MuJoCo linearisation", c.omega, c.identified),
                   figures.bode_curve("eq. (40), zoh", c.omega, c.reference, role="paper")]
-        path = figures.bode_comparison(
+        writers["--plot"] = lambda tmp: figures.bode_comparison(
             [{"curves": curves}], f"u -> phase at {a.rpm:g} rpm ({src}): MuJoCo model vs (40), "
-            f"T = {lin.period_s * 1e3:g} ms", a.plot,
+            f"T = {lin.period_s * 1e3:g} ms", tmp,
             mag_label="magnitude [dB re 1 crank deg per deg/s]", phase_label="phase [deg]",
             size=(figures.SINGLE_COLUMN * 1.6, 4.6))
-        print(f"wrote {path}")
+    outs.write(writers)
     if not c.passes:
         print(f"evvt linearize: the linearisation differs from (40) by {c.max_db:.3g} dB, "
               f"{c.max_deg:.3g} deg (bar {c.bar_db:g} dB, {c.bar_deg:g} deg)", file=sys.stderr)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import PARAMS_HELP, gear_args, params_from_args
+from ._outputs import Outputs
 
 __all__ = ["add_parser", "run"]
 
@@ -21,7 +22,9 @@ def add_parser(add) -> None:
 
 def run(a) -> int:
     from ..model import export_model
+    outs = Outputs()
+    outs.add("--export", a.export)
+    outs.check()
     p, _ = params_from_args(a)
-    path = export_model(a.export, p, teeth=not a.no_teeth)
-    print(f"wrote {path}")
+    outs.write({"--export": lambda tmp: export_model(tmp, p, teeth=not a.no_teeth)})
     return 0

@@ -22,6 +22,10 @@ def add_parser(add) -> None:
 
 def run(a) -> int:
     from .. import validate
+    from ._outputs import Outputs
+    outs = Outputs()
+    outs.add("--json", a.json)
+    outs.check()
     rows = []
     point = f"{'operating point':28s} " if a.envelope else ""
     head = (f"{point}{'check':30s} {'quantity':62s} {'analytic':>12s} {'MuJoCo':>12s} "
@@ -51,6 +55,5 @@ def run(a) -> int:
         from ..fileio import atomic_write
         doc = {"rows": [r.as_dict() for r in rows], "passed": not failed,
                "envelope": bool(a.envelope)}
-        path = atomic_write(a.json, lambda f: json.dump(doc, f, indent=2))
-        print(f"wrote {path}")
+        outs.write({"--json": lambda tmp: atomic_write(tmp, lambda f: json.dump(doc, f, indent=2))})
     return 1 if failed else 0

@@ -33,7 +33,7 @@ from ..fileio import publish
 from ..params import EVVTParams
 from ..presets import paper
 
-__all__ = ["FRAMES", "AnimationResult", "joint_angles", "Animator", "animate"]
+__all__ = ["FRAMES", "AnimationResult", "joint_angles", "Animator", "animate", "check_trajectory"]
 
 #: Reference frames of the view.
 FRAMES = ("ring", "world")
@@ -195,6 +195,24 @@ def _writer(path: Path, fps: float):
     return iio.get_writer(str(path), format="GIF", mode="I", duration=1000.0 / fps, loop=0)
 
 
+def check_trajectory(trajectory) -> None:
+    """ValueError unless ``trajectory`` can be animated: columns ``t_s`` [s],
+    ``crank_deg`` and ``phase_deg`` [crank deg] present, at least one row, every value
+    finite, time increasing."""
+    for c in ("t_s", "crank_deg", "phase_deg"):
+        if c not in trajectory.data:
+            raise ValueError(f"trajectory: column {c!r} missing")
+        v = np.asarray(trajectory.data[c], dtype=float)
+        if v.size == 0:
+            raise ValueError("trajectory: no samples (zero rows)")
+        bad = int(np.count_nonzero(~np.isfinite(v)))
+        if bad:
+            raise ValueError(f"trajectory: column {c!r} has {bad} of {v.size} values not "
+                             "finite (NaN or inf); the animation needs every one")
+    if np.any(np.diff(np.asarray(trajectory.data["t_s"], dtype=float)) <= 0):
+        raise ValueError("trajectory: column 't_s' is not increasing")
+
+
 def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 640,
             height: int = 480, fps: float = 30.0, slowmo: float = 1.0, frame: str = "ring",
             plot: bool = True, progress=None) -> AnimationResult:
@@ -232,9 +250,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
             raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
     if frame not in FRAMES:
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
-    for c in ("t_s", "crank_deg", "phase_deg"):
-        if c not in trajectory.data:
-            raise ValueError(f"trajectory: column {c!r} missing")
+    check_trajectory(trajectory)
     if params is None:
         meta = getattr(trajectory, "meta", {}) or {}
         params = EVVTParams.from_dict(meta["params"]) if "params" in meta else paper()
