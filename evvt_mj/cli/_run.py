@@ -4,6 +4,7 @@ translation into the objects of :func:`evvt_mj.closedloop.run_closed_loop`."""
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from types import SimpleNamespace
 
@@ -12,7 +13,7 @@ from ._common import PARAMS_HELP, one_line, positive_float, positive_int
 
 __all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
            "given_run_options", "reference_from_args", "controller_from_args", "run_setup",
-           "simulate_run", "health_line"]
+           "simulate_run", "health_line", "summary_lines"]
 
 #: Run options (dest, flag) in the order of the help; animate --from takes none of them.
 RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params", "--params"),
@@ -23,8 +24,15 @@ RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params"
                ("sensor_offset", "--sensor-offset"), ("noise", "--noise"), ("seed", "--seed"),
                ("oil", "--oil"), ("oil_temp", "--oil-temp"), ("duration", "--duration"))
 
+#: The default run length, as --help says it (evvt_mj.sweep.runs.default_duration_s).
+DURATION_HELP = ("run length [s] (default: the 1-cycle hold, then 4 engine cycles for a "
+                 "transition, 4 cycles or 1.5 s for a step, whichever is longer, and for a "
+                 "square wave or sine a whole number of periods, at least 2 and at least 4 "
+                 "cycles)")
+
+
 def run_args(p: argparse.ArgumentParser, *, plant: bool = True,
-             duration_help: str = "run length [s] (default: 1 cycle hold + 4 cycles)"):
+             duration_help: str = DURATION_HELP):
     """The options of one closed-loop run (simulate, animate, view).  Every default is
     None here and filled in by :func:`run_setup`, so that explicit options can be told
     apart (``--params`` files, ``animate --from``)."""
@@ -108,7 +116,7 @@ def run_setup(a, cmd: str):
     for w in s.warnings:
         print(f"evvt {cmd}: warning: {w}", file=sys.stderr)
     return SimpleNamespace(controller=s.controller, reference=s.reference, params=s.params,
-                           preset=s.preset, rpm=s.rpm, plant=s.plant)
+                           preset=s.preset, rpm=s.rpm, plant=s.plant, duration=s.duration)
 
 
 def simulate_run(a, cmd: str):
@@ -118,7 +126,7 @@ def simulate_run(a, cmd: str):
     s = run_setup(a, cmd)
     try:
         run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
-                              duration_s=a.duration)
+                              duration_s=s.duration)
     except (SimulationError, FloatingPointError) as e:
         print(f"evvt {cmd}: the run failed: {one_line(e)}", file=sys.stderr)
         return s, None
@@ -145,3 +153,74 @@ def health_line(health: dict) -> str:
             f"{'n/a' if cur is None else f'{cur:.4g} A'}, largest mesh violation "
             f"{'n/a' if mesh is None else f'{mesh:.2g} m'}, ring speed off its command by at "
             f"most {100 * health['max_ring_speed_error']:.2g} %")
+
+
+def _s(x, fmt=".3g", unit=" s") -> str:
+    return "n/a" if x is None else f"{x:{fmt}}{unit}"
+
+
+def summary_lines(run, reference) -> list[str]:
+    """What a run shows, by the kind of its reference, from
+    :func:`evvt_mj.sweep.metrics.run_metrics` (each metric computed there only):
+
+    * a transition: the cycle-end errors (Tables 2-3), their RMS and the worst;
+    * a step: 10-90 % rise, overshoot and 2 % settling of the measured phase, the final
+      error;
+    * a sinusoid: the amplitude ratio and lag of the measured phase, the RMS tracking
+      error;
+    * a square wave: the RMS tracking error and the final error;
+
+    and, where a run is too short for its metrics, how long it would have to be."""
+    from ..references import Ramps, Sine, Square, Step, crank_rate_deg_s
+    from ..sweep.metrics import run_metrics, sine_periods
+    m = run_metrics(run, reference)
+    rpm = float(run.meta["rpm"])
+    w = crank_rate_deg_s(rpm)
+    t_end = float(run.trajectory.t_s[-1])
+    t0 = reference.start_crank_deg / w
+    rms = m["tracking_error_rms_deg"]
+    track = ("tracking error RMS " + (f"{rms:.3g} crank deg" if rms is not None else "n/a")
+             + " (phase - reference from the reference's start)")
+    if t_end <= t0 + 1e-12:
+        return [f"the run ({t_end:g} s) ends before the reference starts ({t0:g} s at "
+                f"{rpm:g} rpm): nothing to measure; give --duration longer than {t0:g}"]
+    if isinstance(reference, Ramps):
+        e = m["cycle_end_errors_deg"]
+        if not e:
+            first = reference.cycle_ends(1)[0] / w
+            return [f"no cycle-end errors: the run ({t_end:g} s) ends before the first engine "
+                    f"cycle after the reference's start ends ({first:g} s at {rpm:g} rpm); "
+                    f"give --duration {first:g} or more"]
+        errs = ", ".join(f"{x:+.2f}" for x in e)
+        return [f"cycle-end errors [crank deg, phase - reference]: {errs}; RMS "
+                f"{m['cycle_end_error_rms_deg']:.3g}, worst {m['cycle_end_error_worst_deg']:+.3g}"]
+    if isinstance(reference, Step):
+        y1 = reference.initial_deg + reference.amplitude_deg
+        head = (f"step {reference.initial_deg:g} -> {y1:g} crank deg at {t0:g} s, from the cam "
+                f"sensor's samples: ")
+        if m["rise_s"] is None:
+            return [head + f"no 10-90 % rise by the end of the run ({t_end:g} s): give a longer "
+                    f"--duration; final error {_s(m['final_error_deg'], '+.3g', ' crank deg')}"]
+        settle = (_s(m["settling_s"]) if m["settling_s"] is not None
+                  else f"not within the 2 % band by the end of the run ({t_end:g} s)")
+        return [head + f"10-90 % rise {_s(m['rise_s'])}, overshoot "
+                f"{_s(m['overshoot_pct'], '.3g', ' %')}, 2 % settling {settle}; final error "
+                f"{_s(m['final_error_deg'], '+.3g', ' crank deg')}"]
+    if isinstance(reference, Sine):
+        period_s, _, n = sine_periods(reference, rpm, t_end)
+        if m["amplitude_ratio"] is None:
+            need = t0 + 2 * period_s
+            return [f"sine {1 / period_s:.3g} Hz: no amplitude ratio or lag: they are fitted "
+                    f"over the second half of at least 2 whole periods after the start, and "
+                    f"the run ({t_end:g} s) has {n}; give --duration {need:g} or more; {track}"]
+        return [f"sine {1 / period_s:.3g} Hz, {abs(reference.amplitude_deg):g} crank deg about "
+                f"{reference.initial_deg:g}: amplitude ratio {m['amplitude_ratio']:.3g} "
+                f"(measured / reference), lag {m['lag_deg']:.3g} deg of the period "
+                f"({m['lag_s']:.3g} s), fitted over periods {n - n // 2 + 1}-{n} of {n}; {track}"]
+    if isinstance(reference, Square):
+        period_s, _, n = sine_periods(reference, rpm, t_end)
+        edges = max(0, math.ceil((t_end - t0) / (period_s / 2) - 1e-9))   # the first at t0
+        return [f"square wave {1 / period_s:.3g} Hz, {edges} edge{'s' if edges != 1 else ''} in "
+                f"the run: {track}; final error "
+                f"{_s(m['final_error_deg'], '+.3g', ' crank deg')}"]
+    return [track]

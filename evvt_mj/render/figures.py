@@ -223,6 +223,15 @@ def _line_kw(curve: dict, index: int) -> dict:
 
 
 # -------------------------------------------------------------------------- figures
+#: Reference type (``Reference.describe()["type"]``) -> what the x axes call its start.
+REFERENCE_KINDS = {"Ramps": "transition", "Step": "step", "Sine": "sinusoid",
+                   "Square": "square wave", "Samples": "sequence"}
+
+
+def _reference_kind(described: dict) -> str:
+    return REFERENCE_KINDS.get(described.get("type"), "reference")
+
+
 @_styled
 def phase_tracking(runs: dict, title: str, path, show_measured: bool = False) -> Path:
     """Cam phase vs time of several closed-loop runs against their common reference
@@ -254,7 +263,7 @@ def phase_tracking(runs: dict, title: str, path, show_measured: bool = False) ->
     ax.set_ylabel("cam phase [crank deg]")
     _suptitle(fig, title, DOUBLE_COLUMN)
     ax.legend(loc="best")
-    bx.set_xlabel("time from the start of the transition [ms]")
+    bx.set_xlabel(f"time from the start of the {_reference_kind(first.meta['reference'])} [ms]")
     bx.set_ylabel("command - ring\nspeed [deg/s]")
     return save(fig, path)
 

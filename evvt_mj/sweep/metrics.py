@@ -5,7 +5,8 @@ metric does not apply or the plant does not model it).
 * every reference: the cycle-end errors phase - reference [crank deg] at the end of each
   engine cycle after the reference starts (the errors of Tables 2-3), their RMS and the
   worst (largest magnitude, with its sign); the final error (true phase - reference at
-  the last control instant);
+  the last control instant); the RMS of phase - reference [crank deg] over the control
+  instants from the reference's start (the tracking error of any shape);
 * steps (:class:`~evvt_mj.references.Step`): 10-90 % rise time [s], overshoot [%] and
   2 % settling time [s] after the step, from the cam sensor's measurements (what the
   bench measures, and what the Sec. 7.4 calibration of the bench preset's oil drag
@@ -31,7 +32,8 @@ import numpy as np
 from ..references import CYCLE_DEG, Sine, Step, crank_rate_deg_s
 from ..response import fit_sinusoid, overshoot, rise_time, settling_time
 
-__all__ = ["METRICS", "HEALTH_KEYS", "cycle_end_columns", "run_metrics", "metric_columns"]
+__all__ = ["METRICS", "HEALTH_KEYS", "cycle_end_columns", "run_metrics", "metric_columns",
+           "sine_periods"]
 
 #: Metric -> meaning and unit, in the column order of results.csv (the cycle-end errors
 #: ``cycle_end_error_<k>_deg`` come first, as many as the longest run has).
@@ -39,6 +41,8 @@ METRICS = {
     "cycle_end_error_rms_deg": "RMS of the cycle-end errors [crank deg]",
     "cycle_end_error_worst_deg": "cycle-end error of largest magnitude, signed [crank deg]",
     "final_error_deg": "phase - reference at the last control instant [crank deg]",
+    "tracking_error_rms_deg": "RMS of phase - reference at the control instants from the "
+                              "reference's start [crank deg]",
     "rise_s": "10-90 % rise time of the measured phase after the step [s]",
     "overshoot_pct": "overshoot of the measured phase beyond the step [% of the step]",
     "settling_s": "2 % settling time of the measured phase after the step [s]",
@@ -88,13 +92,19 @@ def _step_metrics(run, ref: Step, rpm: float) -> dict:
             "settling_s": _f(settling_time(t, y, y0, y1, t0))}
 
 
-def _sine_metrics(run, ref: Sine, rpm: float) -> dict:
+def sine_periods(ref, rpm: float, t_end: float) -> tuple[float, float, int]:
+    """(period [s], start [s], whole periods from the start to ``t_end`` [s]) of a
+    :class:`~evvt_mj.references.Sine` or :class:`~evvt_mj.references.Square` at
+    ``rpm``."""
     w = crank_rate_deg_s(rpm)
     period_s = (ref.period_cycles * CYCLE_DEG / w if ref.period_cycles is not None
                 else 1.0 / ref.frequency_hz)
     t0 = ref.start_crank_deg / w
-    t_end = float(run.trajectory.t_s[-1])
-    n = int(math.floor((t_end - t0) / period_s + 1e-9))
+    return period_s, t0, max(0, int(math.floor((t_end - t0) / period_s + 1e-9)))
+
+
+def _sine_metrics(run, ref: Sine, rpm: float) -> dict:
+    period_s, t0, n = sine_periods(ref, rpm, float(run.trajectory.t_s[-1]))
     if n < 2 or ref.amplitude_deg == 0:
         return {}
     k = n // 2
@@ -124,6 +134,11 @@ def run_metrics(run, reference) -> dict:
     tr = run.trajectory
     rpm = float(run.meta["rpm"])
     out["final_error_deg"] = _f(tr.phase_deg[-1] - tr.reference_deg[-1])
+    t0 = reference.start_crank_deg / crank_rate_deg_s(rpm)
+    err = (tr.phase_deg - tr.reference_deg)[tr.t_s >= t0 - 1e-12]
+    err = err[np.isfinite(err)]
+    if len(err):
+        out["tracking_error_rms_deg"] = _f(np.sqrt(np.mean(err ** 2)))
     if isinstance(reference, Step):
         out.update(_step_metrics(run, reference, rpm))
     elif isinstance(reference, Sine):

@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 
 __all__ = ["REFERENCES", "BENCH_LAWS", "CONTROLLERS", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
            "RUN_OPTIONS", "RUN_PARAMS", "OPTION_PARAMS", "option_name", "check_option",
-           "make_reference", "make_controller", "RunSetup", "setup_run", "run_one"]
+           "make_reference", "make_controller", "default_duration_s", "RunSetup", "setup_run",
+           "run_one"]
 
 #: Phase references of ``--reference``.
 REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
@@ -149,6 +150,42 @@ def make_controller(name: str = "occ", ff_tau: float = 0.0):
     return presets.make(name, **kw)
 
 
+#: Engine cycles after its start that a transition runs by default (Tables 2-3 read 4).
+DEFAULT_CYCLES = 4
+#: Least time after a step that a step runs by default [s] (the bench's rise is 0.3 s,
+#: p-bench (60) settles within 2 % in 0.94 s).
+STEP_SETTLE_S = 1.5
+#: Whole periods that a square wave or sinusoid runs by default (the amplitude ratio and
+#: lag are fitted over the second half of them: evvt_mj.sweep.metrics).
+DEFAULT_PERIODS = 2
+
+
+def default_duration_s(reference, rpm: float) -> float:
+    """The default run length [s] of ``reference`` at ``rpm`` [rpm]: the hold before the
+    reference starts, then
+
+    * a transition (any :class:`~evvt_mj.references.Ramps`): 4 engine cycles, whose
+      ends are the cycle-end errors of Tables 2-3;
+    * a step: 4 engine cycles or 1.5 s, whichever is longer (rise, overshoot and 2 %
+      settling);
+    * a square wave or sinusoid: a whole number of periods, at least 2 and at least 4
+      engine cycles (a square wave shows at least 4 edges).
+    """
+    from ..references import CYCLE_DEG, Sine, Square, Step, crank_rate_deg_s
+    w = crank_rate_deg_s(rpm)
+    t0 = reference.start_crank_deg / w
+    cycles_s = DEFAULT_CYCLES * CYCLE_DEG / w
+    if isinstance(reference, Step):
+        return t0 + max(cycles_s, STEP_SETTLE_S)
+    if isinstance(reference, (Sine, Square)):
+        from .metrics import sine_periods
+        period_s = sine_periods(reference, rpm, t0)[0]
+        n = max(DEFAULT_PERIODS, math.ceil(cycles_s / period_s - 1e-9))
+        return t0 + n * period_s
+    ends = reference.cycle_ends(DEFAULT_CYCLES)
+    return float(ends[-1]) / w
+
+
 @dataclass
 class RunSetup:
     """What :func:`setup_run` builds: the objects of one closed-loop run and the
@@ -206,7 +243,8 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
     Returns
     -------
     RunSetup
-        The options with their defaults filled in are in ``options``.
+        The options with their defaults filled in are in ``options``; ``duration`` [s]
+        is ``options["duration"]`` or :func:`default_duration_s` of the reference.
 
     Notes
     -----
@@ -236,11 +274,14 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
         warnings.append(f"{p.engine.rpm:g} rpm with {p.oil.grade} at {p.oil.temperature_c:g} C "
                         f"is outside the {name} preset's envelope ({regions}, 5W-20), where it "
                         "holds a phase within 1 deg (evvt_mj.presets.ENVELOPES)")
+    reference = make_reference(o["reference"], o.get("amplitude"), o.get("centre"),
+                               o.get("frequency"))
+    duration = o.get("duration")
+    if duration is None:
+        duration = default_duration_s(reference, p.engine.rpm)
     return RunSetup(controller=make_controller(o["controller"], o["ff_tau"]),
-                    reference=make_reference(o["reference"], o.get("amplitude"), o.get("centre"),
-                                             o.get("frequency")),
-                    params=p, preset=name, rpm=p.engine.rpm, plant=o["plant"],
-                    duration=o.get("duration"), options=o, warnings=warnings)
+                    reference=reference, params=p, preset=name, rpm=p.engine.rpm,
+                    plant=o["plant"], duration=duration, options=o, warnings=warnings)
 
 
 def _table(params: dict) -> dict:
