@@ -522,6 +522,11 @@ def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "Table 2 0.12 deg, Table 3 0.46 deg" in out and "rise_ratio: 1.6" in out
     assert f"wrote {tmp_path / 'index.md'}" in out
+    # with its progress lines (not a terminal) the index is still said once
+    assert main(["reproduce", "all", "--out", str(tmp_path / "new")]) == 0
+    out = capsys.readouterr().out
+    assert out.count("index.md") == 1 and f"wrote {tmp_path / 'new' / 'index.md'}" in out
+    assert out.splitlines()[0] == f"created folder {tmp_path / 'new'}"
     text = (tmp_path / "index.md").read_text()
     for link in ("(sim-study/report.md)", "(bench/report.md)", "(sim-study/fig6.png)",
                  "(bench/table6.png)", "(animation.mp4)"):

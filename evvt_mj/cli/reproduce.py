@@ -34,6 +34,11 @@ def run(a) -> int:
                          "its plants itself)")
     if a.study not in STUDIES:
         raise ValueError(f"study = {a.study!r}: must be one of {list(STUDIES)}")
+    from ._outputs import Outputs
+    outs = Outputs()
+    outs.add("--out", a.out, folder=True)
+    outs.check()
+    outs.make_folders()
     with LogBar(f"reproduce {a.study}", quiet=a.quiet) as log:
         if a.study == "sim-study":
             from ..studies.simstudy import reproduce

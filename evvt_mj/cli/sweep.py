@@ -57,7 +57,13 @@ def run(a) -> int:
     from ..sweep.driver import run_sweep
     from ..sweep.executors import make_executor
     from ..sweep.spec import load_spec
+    from ._outputs import Outputs
     spec = load_spec(a.spec)
+    outs = Outputs()
+    outs.add("--out", a.out, folder=True)
+    outs.check()
+    if not a.quiet:
+        outs.make_folders()
     ex = make_executor(a.workers, a.scheduler, a.dask_local)
     n = len(spec)
     if not a.quiet:

@@ -86,7 +86,6 @@ def reproduce_all(out_dir, log=print, progress=None, animation: bool = True) -> 
             else {"path": None, "skipped": "not requested"})
     text = index_markdown(out, sim, bench, anim)
     index = atomic_write(out / "index.md", lambda f: f.write(text))
-    log(f"all: wrote {index}")
     return {"sim_study": sim, "bench": bench, "animation": anim, "index": str(index)}
 
 
