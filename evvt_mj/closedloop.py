@@ -110,16 +110,19 @@ class ClosedLoopRun:
                                self.meta["params"]["gears"]["phasing_range_deg"])
 
     def to_dict(self) -> dict:
-        """Plain-JSON form (lists), the keys of ``evvt simulate --json``."""
+        """Plain-JSON form (lists), the keys of ``evvt simulate --json``: the
+        trajectory's columns under their own names (:data:`evvt_mj.trajectory.COLUMNS`,
+        the unit in the name: ``t_s`` [s], ``command_deg_s`` [deg/s of carrier speed],
+        ``*_deg`` [crank deg]), as in its CSV and NPZ."""
         tr = self.trajectory
         return {
-            "t": tr.t_s.tolist(), "reference_deg": tr.reference_deg.tolist(),
+            "t_s": tr.t_s.tolist(), "reference_deg": tr.reference_deg.tolist(),
             "phase_deg": tr.phase_deg.tolist(), "measured_deg": tr.measured_deg.tolist(),
-            "command": tr.command_deg_s.tolist(), "command_unit": "deg/s (carrier speed)",
-            "crank_deg": tr.crank_deg.tolist(),
-            "events": {"t": self.events[:, 0].tolist(), "phase_deg": self.events[:, 1].tolist(),
+            "command_deg_s": tr.command_deg_s.tolist(), "crank_deg": tr.crank_deg.tolist(),
+            "events": {"t_s": self.events[:, 0].tolist(),
+                       "phase_deg": self.events[:, 1].tolist(),
                        "measured_deg": self.events[:, 2].tolist()},
-            "cycle_end_t": self.cycle_ends[:, 0].tolist(),
+            "cycle_end_t_s": self.cycle_ends[:, 0].tolist(),
             "cycle_end_reference_deg": self.cycle_ends[:, 1].tolist(),
             "cycle_end_phase_deg": self.cycle_ends[:, 2].tolist(),
             "cycle_end_error_deg": self.cycle_ends[:, 3].tolist(),

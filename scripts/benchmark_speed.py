@@ -192,7 +192,8 @@ def startup(repeats):
         (numpy_t, numpy_cpu), (help_t, help_cpu), (sim_t, sim_cpu) = processes(
             [[py, "-c", "import numpy"], [py, "-m", "evvt_mj.cli", "--help"],
              [py, "-m", "evvt_mj.cli", "simulate", "--json", out]], repeats)
-        n_rows = len(json.loads(Path(out).read_text())["t"])
+        doc = json.loads(Path(out).read_text())
+        n_rows = len(doc["t_s"] if "t_s" in doc else doc["t"])     # "t" before the one naming
     section("start-up (fresh interpreter each time)")
     print(f'python -c "import numpy"            : {numpy_t:.3f} s wall, {numpy_cpu:.3f} s CPU')
     print(f"python -m evvt_mj.cli --help        : {help_t:.3f} s wall, {help_cpu:.3f} s CPU")

@@ -147,12 +147,22 @@ def test_simulate_writes_json_csv_plot(tmp_path):
                "--samples-per-cycle", "8", "--json", str(js), "--csv", str(cs), "--plot", str(pn)])
     assert rc == 0
     doc = json.loads(js.read_text())
-    for k in ("t", "reference_deg", "phase_deg", "measured_deg", "command",
+    for k in ("t_s", "reference_deg", "phase_deg", "measured_deg", "command_deg_s",
               "cycle_end_error_deg", "params"):
         assert k in doc
     assert len(doc["cycle_end_error_deg"]) == 4
     assert doc["params"]["sensor"]["slots"] == 8 and doc["rpm"] == 2000.0
     assert cs.stat().st_size > 0 and pn.stat().st_size > 1000
+    # one name per quantity: every trajectory column of the JSON is the CSV's column of
+    # the same name, value for value, and every key has its unit
+    import csv
+    with open(cs, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for k in ("t_s", "reference_deg", "phase_deg", "measured_deg", "command_deg_s", "crank_deg"):
+        assert [float(r[k]) for r in rows] == pytest.approx(doc[k], nan_ok=True), k
+    assert set(doc["events"]) == {"t_s", "phase_deg", "measured_deg"}
+    assert "t" not in doc and "command" not in doc and "command_unit" not in doc
+    assert {"t_s", "command_deg_s", "cycle_end_t_s"} <= set(doc["units"])
 
 
 @pytest.mark.parametrize("args", [
