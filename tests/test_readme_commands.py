@@ -1,0 +1,34 @@
+"""Every `evvt` command of the README runs as written: the fast ones here, in the
+README's order in one scratch folder (a saved run feeds `animate --from`, a dumped
+parameter file `--params`); the slow ones (the studies, the identification, the
+checks, the sweeps) by `python tools/readme_commands.py`, which runs them all."""
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+TOOL = Path(__file__).resolve().parent.parent / "tools" / "readme_commands.py"
+spec = importlib.util.spec_from_file_location("readme_commands", TOOL)
+rc = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(rc)
+
+
+def test_the_readme_commands_are_found():
+    cmds = rc.readme_commands()
+    for c in ("evvt validate", "evvt reproduce all --out out", "evvt design-occ --plant paper",
+              "evvt design-occ --plant bench", "evvt params --dump",
+              "evvt animate --from s.npz --out s.mp4 --slowmo 4"):
+        assert c in cmds, c
+    # names in prose and placeholders are not commands
+    text = "`evvt animate` and `evvt sweep SPEC.toml --out DIR`; `evvt x --a 1` / `--a 2`\n"
+    assert rc.readme_commands(text) == ["evvt x --a 1", "evvt x --a 2"]
+
+
+def test_the_fast_readme_commands_run_as_written(tmp_path):
+    fast = [c for c in rc.readme_commands() if not rc.is_slow(c)]
+    assert len(fast) >= 7
+    results = list(rc.run_commands(fast, tmp_path))
+    failed = [(c, code, err) for c, code, _, err in results if code != 0]
+    assert not failed, failed
+    for name in ("my.toml", "s.json", "s.npz", "s.mp4", "m.xml", "run.json", "run.png"):
+        assert (tmp_path / name).stat().st_size > 0, name
