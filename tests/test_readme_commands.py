@@ -16,7 +16,7 @@ spec.loader.exec_module(rc)
 def test_the_readme_commands_are_found():
     cmds = rc.readme_commands()
     for c in ("evvt validate", "evvt reproduce all --out out", "evvt design-occ --plant paper",
-              "evvt design-occ --plant bench", "evvt params --dump",
+              "evvt design-occ --plant bench", "evvt params --dump my.toml --preset bench",
               "evvt animate --from s.npz --out s.mp4 --slowmo 4"):
         assert c in cmds, c
     # names in prose and placeholders are not commands
