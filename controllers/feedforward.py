@@ -15,7 +15,7 @@ from .linear import DiscreteTF, filtered_derivative
 
 __all__ = ["RingSpeed", "ReferenceSlope", "Feedforward", "PAPER_FF_GAIN", "PAPER_FF_TAU_S"]
 
-#: KFF of eq. (37) [deg/s of carrier per crank deg/s of phase] = 1/6 (inverse of eq. (36)).
+#: KFF of eq. (37) [deg/s (carrier speed) per crank deg/s of phase] = 1/6 (inverse of eq. (36)).
 PAPER_FF_GAIN = 1.0 / 6.0
 #: Time constant of the derivative filter s / (0.05 s + 1) of eq. (38) [s].
 PAPER_FF_TAU_S = 0.05
@@ -45,7 +45,7 @@ class ReferenceSlope(Controller):
     Parameters
     ----------
     gain : float, optional
-        KFF [deg/s of carrier per crank deg/s], finite; eq. (37): 1/6.
+        KFF [deg/s (carrier speed) per crank deg/s of phase], finite; eq. (37): 1/6.
     tau_s : float, optional
         Filter time constant [s], >= 0; eq. (38): 0.05.  0 selects the backward
         difference (see :func:`controllers.filtered_derivative`).
