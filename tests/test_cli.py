@@ -555,7 +555,9 @@ def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys):
     _fake_animation(monkeypatch)
     assert main(["reproduce", "all", "--out", str(tmp_path), "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "Table 2 0.12 deg, Table 3 0.46 deg" in out and "rise_ratio: 1.6" in out
+    from evvt_mj.studies.benchsummary import summary_label
+    assert "Table 2 0.12 deg, Table 3 0.46 deg" in out
+    assert f"{summary_label('rise_ratio')}: 1.6" in out and "rise_ratio" not in out
     assert f"wrote {tmp_path / 'index.md'}" in out
     # with its progress lines (not a terminal) the index is still said once
     assert main(["reproduce", "all", "--out", str(tmp_path / "new")]) == 0

@@ -1,4 +1,4 @@
-# evvt_mj.cli.reproduce: `evvt reproduce sim-study | bench | all`, the paper's studies.
+# evvt_mj.cli.reproduce: `evvt reproduce sim-study | bench | drivetrain | all`.
 """``evvt reproduce STUDY --out DIR``: :mod:`evvt_mj.studies` into a folder, with a
 progress bar on a terminal and progress lines otherwise."""
 from __future__ import annotations
@@ -8,15 +8,17 @@ __all__ = ["STUDIES", "add_parser", "run"]
 #: ``reproduce all`` renders an animation with MuJoCo (the CLI keeps an OpenGL backend).
 RENDERS = True
 
-STUDIES = ("sim-study", "bench", "all")
+STUDIES = ("sim-study", "bench", "drivetrain", "all")
 
 
 def add_parser(add) -> None:
-    r = add("reproduce", "the paper's studies into a folder: sim-study, bench or all")
+    r = add("reproduce", "the paper's studies into a folder: sim-study, bench, drivetrain or all")
     r.add_argument("study", choices=STUDIES,
                    help="sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench: Sec. 5-7 (Table 5 "
                         "identification, (56)-(60), Table 6, Sec. 7.4) on the bench preset; "
-                        "all: both (into DIR/sim-study, DIR/bench), an animation "
+                        "drivetrain: beyond the paper, Table 6 and Tables 2-3 behind timing "
+                        "belts of 300-10000 N m/rad (about 15 min on one core; not part of "
+                        "all); all: both (into DIR/sim-study, DIR/bench), an animation "
                         "(DIR/animation.mp4, skipped with a note if nothing renders) and "
                         "DIR/index.md linking them")
     r.add_argument("--out", required=True, metavar="DIR", help="output folder")
@@ -46,6 +48,9 @@ def run(a) -> int:
         elif a.study == "bench":
             from ..studies.benchreport import reproduce
             res = reproduce(a.out, log=log)
+        elif a.study == "drivetrain":
+            from ..studies.drivetrain import reproduce
+            res = reproduce(a.out, log=log)
         else:
             from ..studies.reproduce_all import reproduce_all
 
@@ -56,8 +61,12 @@ def run(a) -> int:
         r = (res["sim_study"] if a.study == "all" else res)["rms_difference_deg"]
         print(f"RMS difference to the paper: Table 2 {r['table2']:.2f} deg, Table 3 {r['table3']:.2f} deg")
     if a.study in ("bench", "all"):
+        from ..studies.benchsummary import summary_label
         for name, value in (res["bench"] if a.study == "all" else res)["summary"].items():
-            print(f"{name}: {value:.6g}" if isinstance(value, float) else f"{name}: {value}")
+            v = f"{value:.6g}" if isinstance(value, float) else f"{value}"
+            print(f"{summary_label(name)}: {v}")
+    if a.study == "drivetrain":
+        print(f"wrote {a.out}/report.md")
     if a.study == "all":
         an = res["animation"]
         print(f"animation: {an['path']}" if an.get("path") else f"animation: skipped ({an['skipped']})")

@@ -69,7 +69,8 @@ def _periods(freq_hz: float) -> float:
 
 def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "bench",
                   num=None, den=None, settle_s: float = 3.0, periods: int | None = None,
-                  keep_trace: bool = False, plant: str = "mujoco") -> dict:
+                  keep_trace: bool = False, plant: str = "mujoco", params=None,
+                  with_health: bool = False) -> dict:
     """Closed-loop response to a 10 deg sinusoid about 20 deg (Sec. 7.3, Table 6).
 
     Returns
@@ -78,10 +79,12 @@ def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "be
         ``mag`` [-], ``lag_deg`` (in (-90, 270]; see :func:`unwrap_lags` for the branch
         across frequencies), ``offset_deg`` (mean measured minus centre), the settings,
         and with ``keep_trace`` the time, reference and measured phase of the last
-        period (for Fig. 13).
+        period (for Fig. 13); with ``with_health`` the run's ``health`` summary.
+        ``params``: the parameters to run instead of the preset's (``preset`` then only
+        names them in the result).
     """
     n = _periods(freq_hz) if periods is None else float(periods)
-    p = PRESETS[preset]()
+    p = PRESETS[preset]() if params is None else params
     ref = Sine(initial_deg=CENTRE_DEG, start_cycle=1.0, amplitude_deg=AMPLITUDE_DEG,
                frequency_hz=freq_hz)
     t0 = CYCLE_DEG / crank_rate_deg_s(rpm)
@@ -99,6 +102,8 @@ def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "be
            "preset": preset, "mag": amp / AMPLITUDE_DEG, "lag_deg": lag,
            "offset_deg": c - CENTRE_DEG, "periods": n, "settle_s": settle_s,
            "samples": int(m.sum())}
+    if with_health:
+        out["health"] = run.health
     if keep_trace:
         tr = run.trajectory
         k = tr.t_s >= dur - min(n, 1.0) / freq_hz - 1e-12

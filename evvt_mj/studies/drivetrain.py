@@ -1,0 +1,163 @@
+# evvt_mj.studies.drivetrain: what a compliant belt changes in the paper's studies.
+"""``evvt reproduce drivetrain``: the paper's open differences against a timing belt
+(:class:`evvt_mj.params.BeltParams`, beyond the paper's rigid drive).
+
+* **Table 6 with a belt.**  The paper's Table 6 has a 1.33 peak at 1 Hz at 1000 rpm that
+  it puts down to the belt, and our rigid model does not produce it.  The bench's closed
+  loops ((60) P and (59) OCC, Sec. 7.3 sinusoids) at 1000 and 1500 rpm, 0.8, 1 and
+  1.5 Hz, rigid and behind belts of :data:`STIFFNESSES` with the belt's own damping
+  ratio :data:`BELT_ZETA`; each run's health (time at the end stops and the voltage
+  limit, the phase's extremes) beside its magnitude and lag.
+* **Tables 2-3 with a belt.**  The Sec. 4 transitions (every cell of Tables 2-3, paper
+  preset) behind the same belts: the RMS difference of each column to the paper's.
+
+Backlash, mesh stiffness and mesh losses are not modelled yet; the report says so.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+from ..drivetrain import belt_mode
+from ..fileio import atomic_write, write_json
+from ..presets import bench, paper
+from .benchdata import TABLE6, TABLE6_HZ
+from .benchstudy import sine_response
+from . import simstudy
+
+__all__ = ["STIFFNESSES", "BELT_ZETA", "FREQS_HZ", "belt_params", "table6_rows",
+           "tables23_rows", "reproduce"]
+
+#: Belt stiffnesses of the study [N m/rad at the cam pulley]: a soft and a stiff timing
+#: belt (k = EA r^2 / L: 1200-3600 per span), a chain.
+STIFFNESSES = (300.0, 1000.0, 3000.0, 10000.0)
+#: The belt's own damping ratio on the ring's mode (the oil films add theirs).
+BELT_ZETA = 0.05
+#: Table 6's rows around its 1 Hz peak.
+FREQS_HZ = (0.8, 1.0, 1.5)
+
+
+def belt_params(base, stiffness: float | None, zeta: float = BELT_ZETA):
+    """``base`` behind a belt of ``stiffness`` [N m/rad] whose damping gives the ring's
+    mode the damping ratio ``zeta`` by itself, c = 2 zeta sqrt(k J) (J the mode's inertia,
+    :func:`evvt_mj.drivetrain.belt_mode`); ``base`` itself for None (rigid)."""
+    if stiffness is None:
+        return base
+    J = belt_mode(base.replace(belt__stiffness=stiffness))["inertia_kg_m2"]
+    return base.replace(belt__stiffness=stiffness,
+                        belt__damping=2.0 * zeta * math.sqrt(stiffness * J))
+
+
+def _mode_hz(p):
+    m = belt_mode(p)
+    return None if m is None else m["frequency_hz"]
+
+
+def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQS_HZ,
+                controllers=("P", "OCC"), log=print) -> list[dict]:
+    """One row per (belt, rpm, controller, frequency): magnitude [-], lag [deg], the
+    paper's, the run's health (shares of time at the stops and the voltage limit, phase
+    extremes [crank deg]) and the belt mode [Hz]."""
+    rows = []
+    for k in stiffnesses:
+        p = belt_params(bench(), k)
+        for rpm in rpms:
+            for c in controllers:
+                for f in freqs:
+                    r = sine_response(c, rpm, f, params=p, with_health=True)
+                    h = r["health"]
+                    i = TABLE6_HZ.index(f) if f in TABLE6_HZ else None
+                    paper_mag = None if i is None else TABLE6[(rpm, c)]["mag"][i]
+                    rows.append({"stiffness": k, "damping": p.belt.damping, "mode_hz": _mode_hz(p),
+                                 "rpm": rpm, "controller": c, "freq_hz": f, "mag": r["mag"],
+                                 "lag_deg": r["lag_deg"], "offset_deg": r["offset_deg"],
+                                 "paper_mag": paper_mag,
+                                 "paper_lag_deg": None if i is None else TABLE6[(rpm, c)]["lag_deg"][i],
+                                 "stops_share": h["at_retard_stop_share"] + h["at_advance_stop_share"],
+                                 "limit_share": h["at_voltage_limit_share"],
+                                 "phase_min_deg": h["phase_min_deg"],
+                                 "phase_max_deg": h["phase_max_deg"]})
+                    log(f"Table 6, belt {k}, {rpm} rpm, {c}, {f} Hz: magnitude {r['mag']:.3f}")
+    return rows
+
+
+def tables23_rows(stiffnesses=(None,) + STIFFNESSES, log=print) -> list[dict]:
+    """Per belt: the RMS difference [crank deg] of each Tables 2-3 column to the paper's
+    and over all cells (the sim study's default reading)."""
+    rows = []
+    for k in stiffnesses:
+        base = belt_params(paper(), k)
+        ours = simstudy.run_cells(base=base)
+        row = {"stiffness": k, "damping": base.belt.damping, "mode_hz": _mode_hz(base),
+               "rms_all_deg": simstudy.rms_difference(ours)}
+        for c in simstudy.CONTROLLERS:
+            row[f"rms_{c}_deg"] = simstudy.rms_difference(ours, controllers=(c,))
+        rows.append(row)
+        log(f"Tables 2-3, belt {k}: RMS difference {row['rms_all_deg']:.2f} deg")
+    return rows
+
+
+def _k(k):
+    return "rigid" if k is None else f"{k:g}"
+
+
+def _fmt(x, spec):
+    return "-" if x is None else format(x, spec)
+
+
+def report_markdown(t6: list[dict], t23: list[dict]) -> str:
+    """The study's report (numbers only from the rows)."""
+    lines = ["# The drivetrain beyond the paper: a compliant belt", "",
+             "Backlash, mesh stiffness and mesh losses are not modelled yet; this report covers "
+             f"the belt (`belt.stiffness`, `belt.damping` with the belt's own damping ratio "
+             f"{BELT_ZETA:g} on the ring's mode).", "",
+             "## Table 6 behind a belt (bench preset, Sec. 7.3 sinusoids)", "",
+             "| belt [N m/rad] | mode [Hz] | rpm | controller | Hz | magnitude | paper | lag [deg] "
+             "| paper | at stops [%] | at voltage limit [%] | phase range [crank deg] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in t6:
+        lines.append(
+            f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rpm']} | {r['controller']} "
+            f"| {r['freq_hz']:g} | {r['mag']:.3f} | {_fmt(r['paper_mag'], 'g')} | {r['lag_deg']:.1f} "
+            f"| {_fmt(r['paper_lag_deg'], 'g')} | {100 * r['stops_share']:.1f} "
+            f"| {_fmt(None if r['limit_share'] is None else 100 * r['limit_share'], '.1f')} "
+            f"| {r['phase_min_deg']:.1f} .. {r['phase_max_deg']:.1f} |")
+    at1 = [r for r in t6 if r["rpm"] == 1000 and r["freq_hz"] == 1.0 and r["stiffness"] is not None]
+    healthy = [r for r in at1 if r["stops_share"] == 0.0]
+    lines += ["", "## What it shows", ""]
+    if at1:
+        best = max(healthy or at1, key=lambda r: r["mag"])
+        lines.append(f"- At 1000 rpm and 1 Hz the largest magnitude behind a belt is "
+                     f"{best['mag']:.3f} ({best['controller']}, {_k(best['stiffness'])} N m/rad); "
+                     f"the paper's is {best['paper_mag']:g}.  The belt's mode sits at "
+                     f"{min(r['mode_hz'] for r in at1):.0f}-{max(r['mode_hz'] for r in at1):.0f} Hz, "
+                     "two decades above the loop's 1 Hz.")
+    bad = sorted({(r["stiffness"], r["rpm"]) for r in t6
+                  if r["stiffness"] is not None and abs(r["offset_deg"]) > 1.0})
+    if bad:
+        lines.append("- Runs whose phase left the sinusoid's centre by more than 1 crank deg "
+                     "(the loop lost the phase): " + ", ".join(f"{_k(k)} N m/rad at {rpm} rpm"
+                                                               for k, rpm in bad) + ".")
+    lines += ["", "## Tables 2-3 behind a belt (paper preset, Sec. 4 transitions)", "",
+              "| belt [N m/rad] | mode [Hz] | RMS all [crank deg] | "
+              + " | ".join(f"RMS {c}" for c in simstudy.CONTROLLERS) + " |",
+              "|---|---|---|" + "---|" * len(simstudy.CONTROLLERS)]
+    for r in t23:
+        lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rms_all_deg']:.2f} | "
+                     + " | ".join(f"{r[f'rms_{c}_deg']:.2f}" for c in simstudy.CONTROLLERS) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(out_dir, log=print, stiffnesses=(None,) + STIFFNESSES) -> dict:
+    """Run both parts into ``out_dir``: ``results.json`` and ``report.md``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.time()
+    t6 = table6_rows(stiffnesses, log=log)
+    t23 = tables23_rows(stiffnesses, log=log)
+    res = {"table6": t6, "tables23": t23, "belt_zeta": BELT_ZETA,
+           "elapsed_s": time.time() - t0}
+    write_json(out / "results.json", res)
+    atomic_write(out / "report.md", lambda f: f.write(report_markdown(t6, t23)))
+    return res

@@ -1,0 +1,44 @@
+"""The drivetrain study (evvt reproduce drivetrain): its runs and its report."""
+import math
+
+import pytest
+
+from evvt_mj import drivetrain
+from evvt_mj.presets import bench
+from evvt_mj.studies import drivetrain as study
+
+
+def test_belt_params_give_the_belt_its_damping_ratio():
+    """c = 2 zeta sqrt(k J): the belt alone gives the ring's mode the ratio asked for (the
+    mode's ratio is that plus the oil films' share)."""
+    p = study.belt_params(bench(), 3000.0, zeta=0.05)
+    m = drivetrain.belt_mode(p)
+    own = p.belt.damping / (2 * m["inertia_kg_m2"] * m["omega_rad_s"])
+    assert own == pytest.approx(0.05, rel=1e-12) and m["zeta"] > 0.05
+    assert study.belt_params(bench(), None) == bench()
+
+
+def test_a_stiff_belt_leaves_table6_at_1000_rpm_as_the_rigid_drive():
+    """OCC (59), 1000 rpm, 1 Hz: behind a 3000 N m/rad belt the magnitude is the rigid
+    drive's within 0.02 (measured 0.941 against 0.940), far from the paper's 1.35."""
+    rows = study.table6_rows(stiffnesses=(None, 3000.0), rpms=(1000,), freqs=(1.0,),
+                             controllers=("OCC",), log=lambda s: None)
+    rigid, belt = rows
+    assert rigid["stiffness"] is None and belt["stiffness"] == 3000.0
+    assert abs(belt["mag"] - rigid["mag"]) < 0.02
+    assert belt["paper_mag"] == 1.35 and belt["stops_share"] == 0.0
+    assert belt["mode_hz"] == pytest.approx(drivetrain.belt_mode(study.belt_params(bench(), 3000.0))["frequency_hz"])
+
+
+def test_report_is_made_from_the_rows():
+    row = {"stiffness": 1000.0, "damping": 0.05, "mode_hz": 293.0, "rpm": 1000, "controller": "P",
+           "freq_hz": 1.0, "mag": 0.893, "lag_deg": 79.5, "offset_deg": -0.006, "paper_mag": 1.33,
+           "paper_lag_deg": 94, "stops_share": 0.0, "limit_share": 0.0, "phase_min_deg": 9.8,
+           "phase_max_deg": 30.1}
+    lost = dict(row, rpm=1500, offset_deg=-16.9, paper_mag=0.95)
+    t23 = [{"stiffness": None, "damping": 0.0, "mode_hz": None, "rms_all_deg": 0.96,
+            "rms_pd_deg": 1.5, "rms_pdff_deg": 0.5, "rms_occ_deg": 0.4}]
+    md = study.report_markdown([row, lost], t23)
+    assert "largest magnitude behind a belt is 0.893 (P, 1000 N m/rad); the paper's is 1.33" in md
+    assert "1000 N m/rad at 1500 rpm" in md
+    assert "| rigid | - | 0.96 | 1.50 | 0.50 | 0.40 |" in md
