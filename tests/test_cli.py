@@ -708,7 +708,7 @@ def test_paper_preset_cold_oil_same_from_options_and_from_a_file(tmp_path):
 def test_validate_envelope_prints_the_operating_point(monkeypatch, capsys, tmp_path):
     from evvt_mj import validate
     from evvt_mj.presets import paper
-    monkeypatch.setattr(validate, "envelope_points",
+    monkeypatch.setattr(validate.envelope, "envelope_points",
                         lambda: iter([("paper 30/60/15 x3 1500 rpm", paper(), 1500.0)]))
     js = tmp_path / "v.json"
     code = main(["validate", "--envelope", "--json", str(js)])

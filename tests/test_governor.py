@@ -15,7 +15,7 @@ from evvt_mj.validate import check_governor_loop
 
 
 def _rows(dt, monkeypatch):
-    import evvt_mj.validate as v
+    import evvt_mj.validate.dynamics as v
     monkeypatch.setattr(v, "paper", lambda **kw: paper(solver__timestep=dt, **kw))
     return check_governor_loop()
 

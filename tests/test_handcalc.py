@@ -18,7 +18,7 @@ from evvt_mj.native import cam_torque_c
 from evvt_mj.params import CamLoadParams
 from evvt_mj.presets import paper
 from evvt_mj.simulator import Simulator
-from evvt_mj.validate import _carrier_motion
+from evvt_mj.validate.gearset import _carrier_motion
 
 # -- the gear set of Table 1 by hand ---------------------------------------------------------
 MODULE, FACE, RHO = 1.5e-3, 8e-3, 7850.0          # m, m, kg/m^3 (steel)

@@ -118,7 +118,8 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     from evvt_mj import validate as V
     from evvt_mj.presets import bench
     p = bench(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24)
-    monkeypatch.setattr(V, "envelope_points", lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
+    monkeypatch.setattr(V.envelope, "envelope_points",
+                        lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
     rows = V.envelope_checks()
     for r in rows:
         assert_row_semantics(r)

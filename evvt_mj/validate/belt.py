@@ -1,0 +1,65 @@
+# evvt_mj.validate.belt: the belt drive (beyond the paper).
+"""The ring's torsional mode on a compliant belt against :mod:`evvt_mj.drivetrain`."""
+from __future__ import annotations
+
+import numpy as np
+
+from .. import drivetrain
+from ..params import EVVTParams
+from ..presets import paper
+from ..simulator import Simulator
+from .rows import Row, _rel
+
+__all__ = ["belt_ringdown", "check_belt_mode"]
+
+
+# -- beyond the paper: the belt drive's torsional mode ------------------------------------------
+def belt_ringdown(p: EVVTParams, torque_nm: float = 1.0, duration=0.1, rpm=1500.0) -> dict:
+    """The belt's twist (ring - crank drive [cam rad]) after a step of ``torque_nm`` [N m]
+    loading the sun, governor on, cam profile off: its fitted natural frequency, damping
+    ratio and level (:func:`evvt_mj.response.fit_ringdown`) over ``duration`` [s]."""
+    from ..response import fit_ringdown
+    p = p.replace(cam__enabled=False)
+    sim = Simulator(p)
+    sim.reset(phase_deg=20.0, rpm=rpm)
+    qr = sim.model.jnt_qposadr[sim.model.joint("ring").id]
+    qd = sim.idx.drive_qpos
+    sim.set_cam_torque_extra(torque_nm)
+    n = sim.steps_in(duration)
+    t, x = np.empty(n), np.empty(n)
+    with sim.installed():
+        for i in range(n):
+            sim.step(1)
+            t[i], x[i] = sim.time, sim.data.qpos[qr] - sim.data.qpos[qd]
+    return fit_ringdown(t, x)
+
+
+def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, tol_zeta=0.05,
+                    tol_twist=3e-3) -> list[Row]:
+    """A compliant belt (``belt.stiffness`` > 0, beyond the paper): the ring's torsional
+    mode on the belt after a 1 N m load step on the sun, fitted from the model's twist,
+    against :func:`evvt_mj.drivetrain.belt_mode` (the two-inertia formula from the gear
+    set's hand kinematics, the dampers projected on the mode), and the twist's level
+    against the static (nr/ns) T / k.  Paper preset, 1500 rpm, governor on.
+
+    Measured (dt 5e-5 s): frequency 1.5e-4 (500 N m/rad) and 5.8e-4 (2000; the leapfrog's
+    own (omega dt)^2 / 24 = 7e-4 at 2600 rad/s), damping ratio 1.7e-3 and 6.5e-3, twist
+    3.4e-4 and 3.6e-4 (the governor's transient in the fit's level); bars 5e-3, 0.05 and
+    3e-3."""
+    rows = []
+    for k in stiffnesses:
+        p = paper(belt__stiffness=k, belt__damping=damping)
+        mode = drivetrain.belt_mode(p)
+        fit = belt_ringdown(p)
+        g = p.gears
+        static = g.ring_teeth / g.sun_teeth * 1.0 / k
+        kk = f"belt {k:g} N m/rad, {damping:g} N m s/rad"
+        rows += [_rel("belt mode", f"natural frequency, {kk}", mode["omega_rad_s"],
+                      fit["omega_rad_s"], mode["omega_rad_s"], tol_freq, "rad/s"),
+                 _rel("belt mode", f"damping ratio, {kk}", mode["zeta"], fit["zeta"],
+                      mode["zeta"], tol_zeta, "-"),
+                 _rel("belt twist", f"static twist under 1 N m on the sun, {kk}", static,
+                      fit["offset"], static, tol_twist, "rad")]
+    return rows
+
+
