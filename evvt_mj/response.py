@@ -84,8 +84,9 @@ def fit_ringdown(t, y) -> dict:
     drifting level: the least-squares fit of
     y = a + b t + exp(-sigma t) (c cos(wd t) + d sin(wd t)), t from the first sample.
 
-    The starting frequency comes from the signal's own mean-level crossings (none from
-    outside); the fit then refines every parameter (:func:`scipy.optimize.least_squares`).
+    The starting frequency comes from the signal's own crossings of its level and drift
+    (a straight line fitted to its later half; nothing from outside); the fit then
+    refines every parameter (:func:`scipy.optimize.least_squares`).
 
     Returns
     -------
@@ -101,19 +102,22 @@ def fit_ringdown(t, y) -> dict:
     y = np.asarray(y, dtype=float)
     t = t - t[0]
     n = len(y)
-    level = y[n // 2:].mean()
-    s = np.sign(y - level)
+    half = slice(n // 2, None)                       # the level and drift, from the late half
+    b0, a0 = np.polyfit(t[half], y[half], 1) if n >= 4 else (0.0, float(np.mean(y)))
+    s = np.sign(y - (a0 + b0 * t))
     i = np.flatnonzero(s[:-1] * s[1:] < 0)
     if len(i) < 4:
         raise ValueError(f"fit_ringdown: y does not oscillate ({len(i)} crossings of its mean)")
     wd0 = math.pi / float(np.mean(np.diff(t[i[:8]])))
+    level = a0
 
     def f(q):
         a, b, sig, c, d, wd = q
         e = np.exp(-sig * t)
         return a + b * t + e * (c * np.cos(wd * t) + d * np.sin(wd * t)) - y
 
-    r = least_squares(f, [level, 0.0, 0.05 * wd0, y[0] - level, 0.0, wd0], x_scale="jac")
+    r = least_squares(f, [level, b0, 0.05 * wd0, y[0] - level, 0.0, wd0], x_scale="jac",
+                      xtol=1e-12, ftol=1e-12, gtol=1e-12)
     a, b, sig, _, _, wd = r.x
     w = math.hypot(sig, wd)
     return {"omega_rad_s": w, "zeta": sig / w, "offset": float(a), "drift": float(b),
