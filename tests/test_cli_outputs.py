@@ -34,14 +34,15 @@ def _one_error(capsys, code_needles):
     return err[0]
 
 
-@pytest.mark.parametrize("case", ["folder", "read-only", "parent-is-file", "uncreatable",
-                                  "same-twice", "bad-extension"])
+@pytest.mark.parametrize("case", ["folder", "trailing-separator", "read-only", "parent-is-file",
+                                  "uncreatable", "same-twice", "bad-extension"])
 def test_bad_output_path_is_exit_2_before_the_run(case, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "adir").mkdir()
     (tmp_path / "afile").write_text("x")
     ro = _read_only(tmp_path)
     bad = {"folder": (["--csv", "adir"], "is a folder"),
+           "trailing-separator": (["--csv", "bad/"], "--csv bad/: names a folder"),
            "read-only": (["--csv", str(ro / "x.csv")], f"cannot write in {ro}"),
            "parent-is-file": (["--csv", "afile/x.csv"], "afile is a file, not a folder"),
            "uncreatable": (["--csv", str(ro / "a" / "b" / "x.csv")], f"cannot create folders in {ro}"),

@@ -85,6 +85,11 @@ def test_summary_of_a_step_is_rise_overshoot_settling(capsys):
 def test_summary_of_a_square_wave_counts_its_edges(capsys):
     (line,) = _summary(capsys, "--reference", "square", "--controller", "pd")
     assert line.startswith("square wave 0.5 Hz, 4 edges in the run: tracking error RMS")
+    # the run ends on an edge: the error shown is where the last plateau ends, not the jump
+    import re
+    err = float(re.search(r"end of the last plateau \(t = [0-9.]+ s\) ([-+0-9.e]+) crank deg",
+                          line).group(1))
+    assert abs(err) < 2.0, line
 
 
 @pytest.mark.parametrize("args, needle", [

@@ -115,6 +115,11 @@ class Outputs:
         allowed and means the second)."""
         if path is None:
             return
+        text = str(path)
+        if not folder and text.endswith(("/", "\\")):
+            # Path() drops a trailing separator: "bad/" would become a file named "bad"
+            raise ValueError(f"{flag} {text}: names a folder (ends in a separator); give a "
+                             "file name")
         (self.folders if folder else self.files)[flag] = Path(path)
         if formats:
             self.formats[flag] = tuple(formats)

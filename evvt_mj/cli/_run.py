@@ -168,7 +168,8 @@ def summary_lines(run, reference) -> list[str]:
       error;
     * a sinusoid: the amplitude ratio and lag of the measured phase, the RMS tracking
       error;
-    * a square wave: the RMS tracking error and the final error;
+    * a square wave: the RMS tracking error and the error where the last whole plateau
+      ends (just before the last edge);
 
     and, where a run is too short for its metrics, how long it would have to be."""
     from ..references import Ramps, Sine, Square, Step, crank_rate_deg_s
@@ -220,7 +221,15 @@ def summary_lines(run, reference) -> list[str]:
     if isinstance(reference, Square):
         period_s, _, n = sine_periods(reference, rpm, t_end)
         edges = max(0, math.ceil((t_end - t0) / (period_s / 2) - 1e-9))   # the first at t0
+        # the error where the last whole plateau ends (the last instant before the last
+        # edge): a run that ends on an edge would show the jump, not the tracking
+        import numpy as np
+        tr = run.trajectory
+        last_edge = t0 + (edges - 1) * period_s / 2 if edges else math.nan
+        before = np.flatnonzero(tr.t_s < last_edge - 1e-12)
+        end = (f"error at the end of the last plateau (t = {tr.t_s[before[-1]]:.3g} s) "
+               f"{tr.phase_deg[before[-1]] - tr.reference_deg[before[-1]]:+.3g} crank deg"
+               if edges >= 2 and len(before) else "no whole plateau in the run")
         return [f"square wave {1 / period_s:.3g} Hz, {edges} edge{'s' if edges != 1 else ''} in "
-                f"the run: {track}; final error "
-                f"{_s(m['final_error_deg'], '+.3g', ' crank deg')}"]
+                f"the run: {track}; {end}"]
     return [track]
