@@ -42,3 +42,27 @@ def test_report_is_made_from_the_rows():
     assert "largest magnitude behind a belt is 0.893 (P, 1000 N m/rad); the paper's is 1.33" in md
     assert "1000 N m/rad at 1500 rpm" in md
     assert "| rigid | - | 0.96 | 1.50 | 0.50 | 0.40 |" in md
+
+
+def test_report_says_a_failed_run():
+    failed = {"stiffness": 300.0, "damping": 0.03, "mode_hz": 160.0, "rpm": 1500, "controller": "P",
+              "freq_hz": 1.0, "paper_mag": 0.95, "failed": "the cam phase passed an end stop at t = 0.085 s"}
+    t23 = [{"stiffness": 300.0, "damping": 0.03, "mode_hz": 160.0, "failed": "the cam phase passed an end stop"}]
+    md = study.report_markdown([failed], t23)
+    assert "FAILED: the cam phase passed an end stop at t = 0.085 s" in md
+    assert "2 run(s) failed" in md
+
+
+def test_cli_turns_a_failed_simulation_into_one_line_and_status_1(monkeypatch, capsys):
+    """A SimulationError out of any command: one line saying the run failed, status 1."""
+    import evvt_mj.cli as C
+    from evvt_mj.health import SimulationError
+
+    def boom(a):
+        raise SimulationError("the cam phase passed an end stop", 0.085, {"phase_deg": 45.6})
+    parser = C.build_parser()
+    parser._subparsers._group_actions[0].choices["simulate"].set_defaults(func=boom)
+    monkeypatch.setattr(C, "build_parser", lambda: parser)
+    assert C.main(["simulate"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("evvt simulate: the run failed: the cam phase passed")

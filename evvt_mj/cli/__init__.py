@@ -126,6 +126,12 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as e:                 # a file could not be read or written: its path
         print(f"evvt {a.cmd}: error: {one_line(os_error_text(e))}", file=sys.stderr)
         return 1
+    except RuntimeError as e:            # a simulation that went wrong: say so, status 1
+        from ..health import SimulationError
+        if not isinstance(e, SimulationError):
+            raise
+        print(f"evvt {a.cmd}: the run failed: {one_line(e)}", file=sys.stderr)
+        return 1
 
 
 def os_error_text(e: OSError) -> str:

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from ..drivetrain import belt_mode
 from ..fileio import atomic_write, write_json
+from ..health import SimulationError
 from ..presets import bench, paper
 from .benchdata import TABLE6, TABLE6_HZ
 from .benchstudy import sine_response
@@ -65,10 +66,17 @@ def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQ
         for rpm in rpms:
             for c in controllers:
                 for f in freqs:
-                    r = sine_response(c, rpm, f, params=p, with_health=True)
-                    h = r["health"]
                     i = TABLE6_HZ.index(f) if f in TABLE6_HZ else None
                     paper_mag = None if i is None else TABLE6[(rpm, c)]["mag"][i]
+                    head = {"stiffness": k, "damping": p.belt.damping, "mode_hz": _mode_hz(p),
+                            "rpm": rpm, "controller": c, "freq_hz": f, "paper_mag": paper_mag}
+                    try:
+                        r = sine_response(c, rpm, f, params=p, with_health=True)
+                    except SimulationError as e:         # recorded, and said in the report
+                        rows.append({**head, "failed": " ".join(str(e).split())})
+                        log(f"Table 6, belt {k}, {rpm} rpm, {c}, {f} Hz: FAILED ({e})")
+                        continue
+                    h = r["health"]
                     rows.append({"stiffness": k, "damping": p.belt.damping, "mode_hz": _mode_hz(p),
                                  "rpm": rpm, "controller": c, "freq_hz": f, "mag": r["mag"],
                                  "lag_deg": r["lag_deg"], "offset_deg": r["offset_deg"],
@@ -88,9 +96,14 @@ def tables23_rows(stiffnesses=(None,) + STIFFNESSES, log=print) -> list[dict]:
     rows = []
     for k in stiffnesses:
         base = belt_params(paper(), k)
-        ours = simstudy.run_cells(base=base)
-        row = {"stiffness": k, "damping": base.belt.damping, "mode_hz": _mode_hz(base),
-               "rms_all_deg": simstudy.rms_difference(ours)}
+        head = {"stiffness": k, "damping": base.belt.damping, "mode_hz": _mode_hz(base)}
+        try:
+            ours = simstudy.run_cells(base=base)
+        except SimulationError as e:                     # recorded, and said in the report
+            rows.append({**head, "failed": " ".join(str(e).split())})
+            log(f"Tables 2-3, belt {k}: FAILED ({e})")
+            continue
+        row = {**head, "rms_all_deg": simstudy.rms_difference(ours)}
         for c in simstudy.CONTROLLERS:
             row[f"rms_{c}_deg"] = simstudy.rms_difference(ours, controllers=(c,))
         rows.append(row)
@@ -117,13 +130,19 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
              "| paper | at stops [%] | at voltage limit [%] | phase range [crank deg] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in t6:
+        if "failed" in r:
+            lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rpm']} "
+                         f"| {r['controller']} | {r['freq_hz']:g} | FAILED: {r['failed']} "
+                         "| | | | | | |")
+            continue
         lines.append(
             f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rpm']} | {r['controller']} "
             f"| {r['freq_hz']:g} | {r['mag']:.3f} | {_fmt(r['paper_mag'], 'g')} | {r['lag_deg']:.1f} "
             f"| {_fmt(r['paper_lag_deg'], 'g')} | {100 * r['stops_share']:.1f} "
             f"| {_fmt(None if r['limit_share'] is None else 100 * r['limit_share'], '.1f')} "
             f"| {r['phase_min_deg']:.1f} .. {r['phase_max_deg']:.1f} |")
-    at1 = [r for r in t6 if r["rpm"] == 1000 and r["freq_hz"] == 1.0 and r["stiffness"] is not None]
+    ok6 = [r for r in t6 if "failed" not in r]
+    at1 = [r for r in ok6 if r["rpm"] == 1000 and r["freq_hz"] == 1.0 and r["stiffness"] is not None]
     healthy = [r for r in at1 if r["stops_share"] == 0.0]
     lines += ["", "## What it shows", ""]
     if at1:
@@ -133,17 +152,24 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
                      f"the paper's is {best['paper_mag']:g}.  The belt's mode sits at "
                      f"{min(r['mode_hz'] for r in at1):.0f}-{max(r['mode_hz'] for r in at1):.0f} Hz, "
                      "two decades above the loop's 1 Hz.")
-    bad = sorted({(r["stiffness"], r["rpm"]) for r in t6
+    bad = sorted({(r["stiffness"], r["rpm"]) for r in ok6
                   if r["stiffness"] is not None and abs(r["offset_deg"]) > 1.0})
     if bad:
-        lines.append("- Runs whose phase left the sinusoid's centre by more than 1 crank deg "
+        lines.append("- Runs whose phase's mean left the sinusoid's centre by more than 1 crank deg "
                      "(the loop lost the phase): " + ", ".join(f"{_k(k)} N m/rad at {rpm} rpm"
                                                                for k, rpm in bad) + ".")
+    failed = [r for r in t6 + t23 if "failed" in r]
+    if failed:
+        lines.append(f"- {len(failed)} run(s) failed (the simulator's guards; each row says why).")
     lines += ["", "## Tables 2-3 behind a belt (paper preset, Sec. 4 transitions)", "",
               "| belt [N m/rad] | mode [Hz] | RMS all [crank deg] | "
               + " | ".join(f"RMS {c}" for c in simstudy.CONTROLLERS) + " |",
               "|---|---|---|" + "---|" * len(simstudy.CONTROLLERS)]
     for r in t23:
+        if "failed" in r:
+            lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | FAILED: "
+                         f"{r['failed']} |" + " |" * len(simstudy.CONTROLLERS))
+            continue
         lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rms_all_deg']:.2f} | "
                      + " | ".join(f"{r[f'rms_{c}_deg']:.2f}" for c in simstudy.CONTROLLERS) + " |")
     return "\n".join(lines) + "\n"
