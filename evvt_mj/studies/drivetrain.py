@@ -152,12 +152,14 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
                      f"the paper's is {best['paper_mag']:g}.  The belt's mode sits at "
                      f"{min(r['mode_hz'] for r in at1):.0f}-{max(r['mode_hz'] for r in at1):.0f} Hz, "
                      "two decades above the loop's 1 Hz.")
-    bad = sorted({(r["stiffness"], r["rpm"]) for r in ok6
-                  if r["stiffness"] is not None and abs(r["offset_deg"]) > 1.0})
-    if bad:
-        lines.append("- Runs whose phase's mean left the sinusoid's centre by more than 1 crank deg "
-                     "(the loop lost the phase): " + ", ".join(f"{_k(k)} N m/rad at {rpm} rpm"
-                                                               for k, rpm in bad) + ".")
+    lost = [r for r in ok6 if r["mag"] < 0.1]
+    if lost:
+        pts = sorted({(r["stiffness"] or 0.0, r["rpm"]) for r in lost})
+        lim = [100 * r["limit_share"] for r in lost if r["limit_share"] is not None]
+        lines.append("- The loop did not follow the sinusoid (magnitude below 0.1) behind "
+                     + ", ".join(f"{_k(k or None)} N m/rad at {rpm} rpm" for k, rpm in pts)
+                     + (f": the motor at its voltage limit {min(lim):.0f}-{max(lim):.0f} % of "
+                        "the time" if lim else "") + ".")
     failed = [r for r in t6 + t23 if "failed" in r]
     if failed:
         lines.append(f"- {len(failed)} run(s) failed (the simulator's guards; each row says why).")
@@ -165,6 +167,7 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
               "| belt [N m/rad] | mode [Hz] | RMS all [crank deg] | "
               + " | ".join(f"RMS {c}" for c in simstudy.CONTROLLERS) + " |",
               "|---|---|---|" + "---|" * len(simstudy.CONTROLLERS)]
+    pd = {r["stiffness"]: r.get("rms_pd_deg") for r in t23 if "failed" not in r}
     for r in t23:
         if "failed" in r:
             lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | FAILED: "
@@ -172,6 +175,10 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
             continue
         lines.append(f"| {_k(r['stiffness'])} | {_fmt(r['mode_hz'], '.0f')} | {r['rms_all_deg']:.2f} | "
                      + " | ".join(f"{r[f'rms_{c}_deg']:.2f}" for c in simstudy.CONTROLLERS) + " |")
+    belts = [v for k, v in pd.items() if k is not None and v is not None]
+    if None in pd and belts:
+        lines += ["", f"- The PD column's RMS difference to the paper: {pd[None]:.2f} crank deg "
+                  f"rigid, {min(belts):.2f}-{max(belts):.2f} behind the belts that ran."]
     return "\n".join(lines) + "\n"
 
 
