@@ -27,6 +27,10 @@ Usage (from the repository root, in the project's venv; about 10 minutes on 2 co
     python tools/mutants.py -k oil        # only mutants whose name contains "oil"
     python tools/mutants.py --list        # the table, nothing run
 
+While it runs, the tree's source files are mutated in place: nothing else may import the
+package from this tree meanwhile (a sweep's or a test run's new processes would load the
+mutant; run such work from another clone).
+
 It runs on demand, not in CI (the score is in the README's validation section).  A
 mutant that makes the selected tests run past ``--timeout`` seconds counts as killed
 (a hang is caught).  A C mutant that fails to compile is an error in this table, not a
