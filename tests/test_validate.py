@@ -78,7 +78,7 @@ def test_tolerances_are_about_ten_times_the_measured_error():
     assert sig["check_willis"]["tol"].default == 1e-4
     assert sig["check_phase_integral"]["tol"].default == 1e-3
     assert sig["check_phase_integral"]["duration"].default == 10.0
-    assert sig["check_open_loop_steps"]["tol"].default == 3e-3
+    assert sig["check_open_loop_steps"]["tol"].default == 5e-4
     assert sig["check_governor_loop"]["tol_speed"].default == 4e-3
     assert sig["check_governor_loop"]["tol_phase"].default == 1e-4
     assert sig["check_reflected_inertia"]["tol"].default == 1e-9

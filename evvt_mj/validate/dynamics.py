@@ -70,7 +70,7 @@ def _step_dev(t, y, sys, amp):
 
 
 # -- eqs. (19), (20): open-loop steps with the governor off ---------------------------------
-def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=3e-3,
+def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=5e-4,
                           base: EVVTParams | None = None) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
     against Gm (20).  Reference: the analytic carrier speed deviation, model: the MuJoCo
@@ -82,11 +82,12 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=3e-3,
     implicit Euler on the carrier speed): a time constant longer by dt/2, a relative
     error of dt / (2 tau) / e = 4.5e-5 at the response's knee (tau = 0.205 s).  The
     steps themselves enter the first kick as the mean of the old and new input
-    (:meth:`evvt_mj.simulator.Simulator.set_voltage`); applied whole, they added 8.3e-5
-    (the row measured 1.25e-4, over the envelope at most 2.9e-4: bench, 6000 rpm).  Bar
-    3e-3 (was 1 %, about 80x the model's error: a dropped oil film passed it).  The bar
-    cannot see an error in B below about 0.3 %: :func:`check_reflected_damping` checks
-    the dampers themselves."""
+    (:meth:`evvt_mj.simulator.Simulator.set_voltage`); applied whole, they added a
+    first-order error (the row measured 1.25e-4, over the envelope at most 2.9e-4, bench
+    at 6000 rpm, and 3.8e-3 on the bench preset at -20 C).  Now at most 5.1e-5 over the
+    envelope's points and the bench and paper presets at -20 and 110 C (bench, -20 C,
+    Gm).  Bar 5e-4, 10x that (it was 1 %, then 3e-3).  The bar cannot see an error in B
+    below about 0.05 %: :func:`check_reflected_damping` checks the dampers themselves."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):
