@@ -29,7 +29,7 @@ import numpy as np
 from .oil import gear_set_damping
 from .params import EVVTParams
 
-__all__ = ["ring_carrier_mass_matrix", "belt_mode", "belt_max_timestep"]
+__all__ = ["ring_carrier_mass_matrix", "belt_mode", "belt_max_timestep", "static_twist"]
 
 
 def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
@@ -104,3 +104,12 @@ def belt_max_timestep(p: EVVTParams) -> float:
     if m is None:
         return math.inf
     return 0.5 / max(m["omega_rad_s"], 2.0 * m["zeta"] * m["omega_rad_s"])
+
+
+def static_twist(p: EVVTParams, sun_torque_nm: float) -> float:
+    """The belt's static twist [cam rad, ring ahead of the crank drive] under a steady
+    torque ``sun_torque_nm`` [N m] loading the sun: the ring carries (nr/ns) T (eqs.
+    (8)-(11) at rest), which the belt holds as k x.  0 for a rigid drive."""
+    if p.belt.rigid:
+        return 0.0
+    return p.gears.ring_teeth / p.gears.sun_teeth * sun_torque_nm / p.belt.stiffness

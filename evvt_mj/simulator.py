@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 from .camtorque import c_arguments, cam_torque
-from .drivetrain import belt_max_timestep, belt_mode
+from .drivetrain import belt_max_timestep, belt_mode, static_twist
 from .governor import hold_integral, max_timestep, motor_controller
 from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
                      check_command, mujoco_warning_count, mujoco_warnings_since,
@@ -239,13 +239,10 @@ class Simulator(Readings):
         self.forward()
 
     def _belt_twist(self) -> float:
-        """The belt's static twist under the mean cam torque [cam rad] (ring ahead of the
-        crank drive; 0 with a rigid drive): the sun's load T reaches the ring as
-        (nr/ns) T (eq. (8)-(11) at rest), which the belt carries as k x."""
+        """The belt's static twist under the mean cam torque [cam rad]
+        (:func:`evvt_mj.drivetrain.static_twist`; 0 with a rigid drive)."""
         p = self.params
-        if p.belt.rigid or not p.cam.enabled:
-            return 0.0
-        return p.gears.ring_teeth / p.gears.sun_teeth * p.cam.friction_torque / p.belt.stiffness
+        return static_twist(p, p.cam.friction_torque) if p.cam.enabled else 0.0
 
     @exclusive
     def forward(self) -> None:

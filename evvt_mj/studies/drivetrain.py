@@ -77,10 +77,8 @@ def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQ
                         log(f"Table 6, belt {k}, {rpm} rpm, {c}, {f} Hz: FAILED ({e})")
                         continue
                     h = r["health"]
-                    rows.append({"stiffness": k, "damping": p.belt.damping, "mode_hz": _mode_hz(p),
-                                 "rpm": rpm, "controller": c, "freq_hz": f, "mag": r["mag"],
-                                 "lag_deg": r["lag_deg"], "offset_deg": r["offset_deg"],
-                                 "paper_mag": paper_mag,
+                    rows.append({**head, "mag": r["mag"], "lag_deg": r["lag_deg"],
+                                 "offset_deg": r["offset_deg"],
                                  "paper_lag_deg": None if i is None else TABLE6[(rpm, c)]["lag_deg"][i],
                                  "stops_share": h["at_retard_stop_share"] + h["at_advance_stop_share"],
                                  "limit_share": h["at_voltage_limit_share"],

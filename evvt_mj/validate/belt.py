@@ -51,8 +51,7 @@ def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, to
         p = paper(belt__stiffness=k, belt__damping=damping)
         mode = drivetrain.belt_mode(p)
         fit = belt_ringdown(p)
-        g = p.gears
-        static = g.ring_teeth / g.sun_teeth * 1.0 / k
+        static = drivetrain.static_twist(p, 1.0)
         kk = f"belt {k:g} N m/rad, {damping:g} N m s/rad"
         rows += [_rel("belt mode", f"natural frequency, {kk}", mode["omega_rad_s"],
                       fit["omega_rad_s"], mode["omega_rad_s"], tol_freq, "rad/s"),
