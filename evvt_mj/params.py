@@ -69,6 +69,25 @@ class GearParams:
         tangential force / cos(theta).
     phasing_range_deg : float
         Mechanical phasing range [crank deg] between the end stops (45 on the bench).
+    backlash : float
+        Total play of each mesh [m of pitch-circle arc]; 0 (the default) is the paper's
+        mesh without play.  Beyond the paper: the sun's free play against the carrier and
+        ring is 2 b / rs [cam rad] (:func:`evvt_mj.drivetrain.backlash_play`).
+    mesh_stiffness : float
+        Tooth stiffness of each mesh along the pitch line [N/m]; 0 (the default) is the
+        rigid mesh (a near-rigid constraint).  With a stiffness the mesh is a spring (and
+        ``mesh_damping``) outside its backlash, as Modelica's ``ElastoBacklash``; its
+        modes must be resolved by the physics step (the simulator refuses dt above
+        :func:`evvt_mj.drivetrain.mesh_max_timestep`).  Spur gears of steel: about
+        1.4e10 N/m per metre of face width (ISO 6336's c'), 1.1e8 N/m for 8 mm.
+    mesh_damping : float
+        Viscous damping of each mesh along the pitch line [N s/m] (needs a stiffness);
+        it acts across the play as well (the oil between the flanks).
+    mesh_efficiency : float
+        Efficiency of each mesh [-]; 1 (the default) is lossless.  Below 1 each mesh
+        loses (1 - eta) of the power it transmits, as Modelica's ``LossyGear``: a
+        friction force (1 - eta) |F| on the driven member, F the tooth force, its
+        direction from the power flow (:func:`evvt_mj.drivetrain.lossy_carrier_torque`).
     """
 
     sun_teeth: int = bounded(30, 4, 1000, why=_TEETH)
@@ -85,6 +104,17 @@ class GearParams:
     pressure_angle_deg: float = bounded(20.0, 0.0, 45.0, lo_open=True, hi_open=True, unit="deg")
     phasing_range_deg: float = bounded(45.0, 0.0, 180.0, lo_open=True, hi_open=True,
                                        unit="crank deg")
+    backlash: float = bounded(0.0, 0.0, 1e-3, unit="m", why=(
+        "automotive gears of module 1-3 mm have 0.03-0.2 mm; 1 mm is five times the "
+        "loosest"))
+    mesh_stiffness: float = bounded(0.0, 0.0, 1e10, unit="N/m", why=(
+        "steel spur gears are about 1.4e10 N/m per metre of face width; at 1e10 the "
+        "default gear set's planet mode needs dt < 1.4e-7 s"))
+    mesh_damping: float = bounded(0.0, 0.0, 1e5, unit="N s/m", why=(
+        "critical damping of a planet on two meshes of 1e10 N/m is 2 sqrt(k m) = 2.2e4"))
+    mesh_efficiency: float = bounded(1.0, 0.5, 1.0, lo_open=True, why=(
+        "spur meshes run at 0.97-0.995; below 0.5 a reversed mesh would need more than "
+        "twice the torque"))
 
     def __post_init__(self):
         s = "gears"
@@ -112,6 +142,13 @@ class GearParams:
                       f"{part}'s mass or inertia is {smallest:.3g} (kg, kg m^2), below "
                       f"{MIN_BODY:g} (MuJoCo refuses moving bodies below 1e-15): make the "
                       "gears larger or denser")
+        pitch = math.pi * self.module
+        if self.backlash >= 0.5 * pitch:
+            _fail(s, "backlash", self.backlash, f"the play must be below half the circular "
+                  f"pitch pi m / 2 = {0.5 * pitch:.4g} m (the teeth would clear each other)")
+        if self.mesh_damping > 0 and self.mesh_stiffness == 0:
+            _fail(s, "mesh_damping", self.mesh_damping, "a mesh damping needs a "
+                  "mesh_stiffness > 0 (stiffness 0 is the rigid mesh)")
 
     # -- geometry, eq. (6) --------------------------------------------------
     @property
@@ -160,6 +197,15 @@ class GearParams:
         ri, ro, w = self.ring_radius, self.ring_radius + 2 * self.module, self.face_width
         m = self.density * math.pi * (ro * ro - ri * ri) * w
         return m, 0.5 * m * (ro * ro + ri * ri), m * (3 * (ro * ro + ri * ri) + w * w) / 12
+
+    @property
+    def mesh_kind(self) -> str:
+        """How the model builds each mesh: ``"rigid"`` (an equality, the paper's),
+        ``"play"`` (rigid flanks with backlash: a two-sided tendon limit) or
+        ``"elastic"`` (a tendon spring, with a dead band of the backlash)."""
+        if self.mesh_stiffness > 0:
+            return "elastic"
+        return "play" if self.backlash > 0 else "rigid"
 
     @property
     def k(self) -> float:
