@@ -1,5 +1,14 @@
 """Build step that pyproject.toml cannot express: the C callback extension and the
-copy of models/evvt.xml into the package (so a non-editable install finds it)."""
+copy of models/evvt.xml into the package (so a non-editable install finds it).
+
+The extension reads mjData's layout (the mesh losses read the constraint solve's arrays),
+so it is compiled against the headers the ``mujoco`` package ships
+(``mujoco/include/mujoco/*.h``, in the mujoco-core wheel; a build requirement in
+pyproject.toml).  It does not link libmujoco: it calls no mj_ function.  At import,
+evvt_mj.native refuses an extension built with headers of another MuJoCo version than the
+one installed.
+"""
+import importlib.util
 import shutil
 from pathlib import Path
 
@@ -18,8 +27,26 @@ class BuildPyWithModel(build_py):
         shutil.copyfile(src, dst)
 
 
+
+
+def mujoco_include() -> str:
+    """The folder holding ``mujoco/mujoco.h`` of the installed ``mujoco`` package, found
+    without importing it (the build environment need not load its library)."""
+    spec = importlib.util.find_spec("mujoco")
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError("building evvt_mj._native needs the MuJoCo headers of the mujoco "
+                           "package (mujoco-core): pip install 'mujoco-core>=4.0,<4.1'")
+    for loc in spec.submodule_search_locations:
+        inc = Path(loc) / "include"
+        if (inc / "mujoco" / "mujoco.h").is_file():
+            return str(inc)
+    raise RuntimeError(f"no include/mujoco/mujoco.h under {list(spec.submodule_search_locations)}:"
+                       " this mujoco package ships no headers")
+
+
 setup(
     ext_modules=[Extension("evvt_mj._native", ["evvt_mj/_native.c"],
+                           include_dirs=[mujoco_include()],
                            extra_compile_args=["-O2"], libraries=["m"])],
     cmdclass={"build_py": BuildPyWithModel},
 )

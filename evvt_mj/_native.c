@@ -30,13 +30,27 @@
  *   [142] time of the dampers' last step [s]   [143] 1 once [144...] hold a history
  *   [144 .. 144+nv) the speeds of the step before [rad/s], [144+nv .. 144+2nv) this step's
  *       (the dampers' extrapolation, see dampers())
+ * and only with mesh losses (evvt_set_losses(); the model then reserves them), from
+ * b = 144 + 2nv: [b] time of the newest stored solve [s], [b+1] 1 if valid, [b+2], [b+3]
+ * the same of the one before, [b+4] count of friction rows not found, then per mesh F, f
+ * [N] of the newest solve, then of the one before (mesh_loss()).
  * The event is located inside the physics step by linear interpolation of the camshaft
  * angle between the step's end points; the phase at the event is interpolated alike.
+ *
+ * Mesh losses (gears.mesh_efficiency < 1 only; see mesh_loss() below):
+ *   evvt_sensor   (mjcb_sensor, acceleration stage): reads each mesh's tooth force out of
+ *                  the constraint solve just done and stores it, keyed by time, in
+ *                  userdata after the dampers' history (LOSS_* below); fills the model's
+ *                  tooth_force_* user sensors.
+ *   evvt_control  then sets each mesh's dry-friction bound from the stored forces.
+ * These read mjData's layout (efc_* arrays, which live in the arena and move every step),
+ * hence the MuJoCo headers; no mj_ function is called (the library is not linked).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
 #include <stddef.h>
+#include <mujoco/mujoco.h>   /* mjModel / mjData layout and mjVERSION_HEADER only */
 
 #define EVVT_MAX_SLOTS 64
 #define EVVT_MAX_LOBES 64
@@ -48,6 +62,28 @@ enum { UD_UHELD = UD_SBUF + 2 * EVVT_EVENT_RING,
        UD_VOK,       /* 1 once UD_VPREV is valid (0 after a reset) */
        UD_VPREV };   /* nv speeds of the step before, then nv of this step [rad/s] */
 #define EVVT_MAX_NV 32
+#define EVVT_MAX_MESH 32
+#define EVVT_MESH_COEF 4
+/* how a mesh is built (GearParams.mesh_kind): a tendon equality, a two-sided tendon limit
+   (the play), a tendon spring and damper (with a dead band of the play) */
+enum { MESH_RIGID = 0, MESH_PLAY = 1, MESH_ELASTIC = 2 };
+/* the loss block in userdata, from loss_base = UD_VPREV + 2 nv: the tooth forces of the
+   newest solve ("cur") and of the one before ("prev"), each a time, a valid flag and
+   2 numbers per mesh (F, f: see mesh_loss()); then a count of friction rows not found */
+enum { LOSS_TCUR = 0, LOSS_OKCUR, LOSS_TPREV, LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD };
+
+typedef struct {
+  int kind;            /* MESH_RIGID / MESH_PLAY / MESH_ELASTIC */
+  int eq;              /* the mesh's equality id (rigid), else -1 */
+  int tendon;          /* the mesh tendon [m of pitch arc, relative to the carrier] */
+  int loss;            /* the loss tendon: member A's part of the mesh tendon (frictionloss) */
+  int sensor_adr;      /* sensordata address of its tooth_force sensor, -1: none */
+  double lo, hi;       /* play: the tendon's limit range; elastic: the spring's dead band [m] */
+  double k, c;         /* elastic: stiffness [N/m] and damping [N s/m] along the pitch line */
+  int ncoef;           /* the mesh tendon's joints (for the damper's speed) */
+  int dof[EVVT_MESH_COEF];
+  double coef[EVVT_MESH_COEF];
+} mesh_t;
 
 typedef struct {
   const void* volatile data;      /* mjData address; NULL = free slot */
@@ -69,6 +105,10 @@ typedef struct {
   int cam_on, nlobe;
   double friction, amplitude, preload, duration_deg, cam_offset_deg;
   double lobe_centre_deg[EVVT_MAX_LOBES];  /* crank degrees of camshaft angle */
+  /* mesh losses (mesh_loss()): off unless evvt_set_losses() was called */
+  int loss_on, nmesh, loss_base;
+  double eta;                     /* efficiency of each mesh [-] */
+  mesh_t mesh[EVVT_MAX_MESH];
 } slot_t;
 
 static slot_t slots[EVVT_MAX_SLOTS];
@@ -149,10 +189,135 @@ static void sense(slot_t* s) {
   ud[UD_ST] = t; ud[UD_SCAM] = cam; ud[UD_SPH] = ph; ud[UD_SOK] = 1.0;
 }
 
-void evvt_control(const void* m, void* d) {
+/* ---- mesh losses ---------------------------------------------------------------------
+   Each mesh loses (1 - eta) of the power it transmits, as Modelica's LossyGear, in the
+   carrier frame (the basic-ratio method).  A fixed tendon "loss" on member A of the mesh
+   (the sun's arc rs (th_s - th_c) of a sun-planet mesh, the ring's arc -rr (th_r - th_c) of
+   a planet-ring mesh: those joints' coefficients in the mesh tendon) carries MuJoCo's own dry
+   friction (tendon frictionloss: a constraint row of the solver whose force f lies in
+   [-b, b] and holds the tendon still while it can, so it sticks), its bound set each step:
+       b = (1 - eta) max(|F|, |F + f|),
+   F the mesh's own force along the pitch line [N] (the equality's, the limit's or the
+   spring's), f the friction row's force, both of the previous solve.  Member B (the planet)
+   feels F, member A feels F + f.  The driver is the member that feels the larger force and
+   the teeth carry the driver's force (the tooth_force sensor).  Sliding, |f| = (1 - eta)
+   |F_driver| and the driven member gets eta of the driver's power whichever way the power
+   flows (A driven: |F + f| = eta |F|; B driven: |F| = eta |F + f|); stuck, the row holds
+   while |F_A - F_B| <= (1 - eta) max(|F_A|, |F_B|), the limits of both directions, so the
+   breakaway torques are those of the two sliding directions.  On a rigid mesh the
+   friction's place does not change the motion: moving it from A's arc to B's changes the
+   generalised force by a multiple of the mesh's own Jacobian, which the mesh constraint
+   takes up (only F changes, by f).  On a compliant mesh it is a rigid lossy mesh on A's
+   side in series with the compliance (Modelica: LossyGear, then ElastoBacklash).
+   The bound uses the previous solve's forces (they change little over one step); they are
+   stored keyed by time, so a repeated mj_forward at one instant (the simulator calls one
+   after each batch of steps) sets the bounds the next step sets, and an instant's forces are
+   those of its first solve. */
+
+/* the efc row of constraint `type` on object `id` that MuJoCo lists first for tendon `ten`
+   (equality rows: the first ne rows are searched); -1 if there is none */
+static int tendon_row(const mjData* d, int ten, int type, int id) {
+  if (type == mjCNSTR_EQUALITY) {
+    for (int i = 0; i < d->ne; i++)
+      if (d->efc_type[i] == mjCNSTR_EQUALITY && d->efc_id[i] == id) return i;
+    return -1;
+  }
+  int r = d->tendon_efcadr[ten];
+  return (r >= 0 && r < d->nefc && d->efc_type[r] == type && d->efc_id[r] == id) ? r : -1;
+}
+
+/* the mesh's own force F along its tendon [N] (generalised force J^T F), this solve's */
+static double mesh_own_force(const slot_t* s, const mjData* d, const mesh_t* g) {
+  int r;
+  switch (g->kind) {
+  case MESH_RIGID:
+    r = tendon_row(d, g->tendon, mjCNSTR_EQUALITY, g->eq);
+    return r < 0 ? 0.0 : d->efc_force[r];
+  case MESH_PLAY: {
+    /* a limit row pushes away from its end: its Jacobian is +J at the lower end, -J at the
+       upper (mj_instantiateLimit), its force >= 0 */
+    r = tendon_row(d, g->tendon, mjCNSTR_LIMIT_TENDON, g->tendon);
+    if (r < 0) return 0.0;
+    double L = d->ten_length[g->tendon];
+    return (L < 0.5 * (g->lo + g->hi) ? 1.0 : -1.0) * d->efc_force[r];
+  }
+  case MESH_ELASTIC: {
+    /* MuJoCo's tendon spring with a dead band (mj_passive), and the mesh damper as the C
+       dampers apply it: on the speed extrapolated to the step's instant (dampers()) */
+    double L = d->ten_length[g->tendon];
+    double x = L > g->hi ? L - g->hi : (L < g->lo ? L - g->lo : 0.0);
+    double v = 0.0;
+    for (int j = 0; j < g->ncoef; j++)
+      v += g->coef[j] * (1.5 * d->qvel[g->dof[j]] - 0.5 * s->udata[UD_VPREV + g->dof[j]]);
+    return -g->k * x - (s->damp_on ? g->c * v : 0.0);
+  }
+  }
+  return 0.0;
+}
+
+/* mjcb_sensor: after the solve, each mesh's F and f into the loss block and its tooth
+   force (the driver's: the larger of F and F + f) into its sensor */
+void evvt_sensor(const mjModel* m, mjData* d, int stage) {
+  (void)m;
+  if (stage != mjSTAGE_ACC) return;
+  slot_t* s = find(d);
+  if (!s || !s->loss_on) return;
+  int n = s->nmesh;
+  double Ff[2 * EVVT_MAX_MESH];
+  for (int j = 0; j < n; j++) {
+    const mesh_t* g = &s->mesh[j];
+    double F = mesh_own_force(s, d, g);
+    int r = tendon_row(d, g->loss, mjCNSTR_FRICTION_TENDON, g->loss);
+    double f = r < 0 ? 0.0 : d->efc_force[r];
+    Ff[2 * j] = F; Ff[2 * j + 1] = f;
+    if (g->sensor_adr >= 0) d->sensordata[g->sensor_adr] = fabs(F + f) > fabs(F) ? F + f : F;
+  }
+  double* L = s->udata + s->loss_base;
+  double* cur = L + LOSS_HEAD;
+  double* prev = cur + 2 * n;
+  double t = d->time;
+  if (L[LOSS_OKCUR] != 0.0 && t == L[LOSS_TCUR]) return;   /* a repeated solve: keep the first */
+  if (L[LOSS_OKCUR] != 0.0 && t > L[LOSS_TCUR]) {          /* a new instant: shift */
+    for (int j = 0; j < 2 * n; j++) prev[j] = cur[j];
+    L[LOSS_TPREV] = L[LOSS_TCUR]; L[LOSS_OKPREV] = 1.0;
+  } else {
+    L[LOSS_OKPREV] = 0.0;                                 /* a fresh start, or time went back */
+  }
+  for (int j = 0; j < 2 * n; j++) cur[j] = Ff[j];
+  L[LOSS_TCUR] = t; L[LOSS_OKCUR] = 1.0;
+}
+
+/* from mjcb_control (after mj_makeConstraint, before the solve): each loss row's bound from
+   the forces of the last solve before this instant (or of this instant's first solve, after
+   a reset); none yet: no friction */
+static void mesh_loss(slot_t* s, mjData* d) {
+  double* L = s->udata + s->loss_base;
+  const double* cur = L + LOSS_HEAD;
+  const double* prev = cur + 2 * s->nmesh;
+  const double* use = NULL;
+  double t = d->time;
+  if (L[LOSS_OKCUR] != 0.0 && L[LOSS_TCUR] < t) use = cur;
+  else if (L[LOSS_OKCUR] != 0.0 && L[LOSS_TCUR] == t)
+    use = (L[LOSS_OKPREV] != 0.0 && L[LOSS_TPREV] < t) ? prev : cur;
+  for (int j = 0; j < s->nmesh; j++) {
+    int loss = s->mesh[j].loss;
+    int r = tendon_row(d, loss, mjCNSTR_FRICTION_TENDON, loss);
+    if (r < 0) { L[LOSS_MISSING] += 1.0; continue; }
+    double b = 0.0;
+    if (use) {
+      double F = use[2 * j], f = use[2 * j + 1];
+      b = (1.0 - s->eta) * fmax(fabs(F), fabs(F + f));
+    }
+    d->efc_frictionloss[r] = b;
+    if (d->nisland > 0) d->iefc_frictionloss[d->map_efc2iefc[r]] = b;   /* islands' copy */
+  }
+}
+
+void evvt_control(const mjModel* m, mjData* d) {
   (void)m;
   slot_t* s = find(d);
   if (!s) return;
+  if (s->loss_on) mesh_loss(s, d);
   if (s->sensor_on) sense(s);
   if (!s->gov_on) return;
   double* ud = s->udata;
@@ -236,7 +401,7 @@ static void dampers(slot_t* s) {
   }
 }
 
-void evvt_passive(const void* m, void* d) {
+void evvt_passive(const mjModel* m, mjData* d) {
   (void)m;
   slot_t* s = find(d);
   if (!s) return;
@@ -295,12 +460,50 @@ int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc,
       s->duration_deg = cam[3]; s->cam_offset_deg = cam[4];
       s->nlobe = nlobe;
       for (int j = 0; j < nlobe; j++) s->lobe_centre_deg[j] = lobes[j];
+      s->loss_on = 0; s->nmesh = 0;              /* evvt_set_losses() turns them on */
+      s->loss_base = UD_VPREV + 2 * nv;
       s->data = data;                            /* publish last */
       return i;
     }
   }
   return -1;
 }
+
+/* Turn on the mesh losses of a registered mjData (after evvt_register).  Per mesh,
+   ints: kind, eq, tendon, loss, sensor_adr, ncoef, dof[4]; doubles: lo, hi, k, c, coef[4]
+   (mesh_t).  Returns 0, or -1 if the mjData is not registered, -2 if nmesh is outside
+   1..EVVT_MAX_MESH, -3 if a mesh has more than 4 joints or an unknown kind, -4 if eta is not
+   in (0, 1). */
+int evvt_set_losses(const void* data, double eta, int nmesh, const int* ints,
+                    const double* dbl) {
+  slot_t* s = find(data);
+  if (!s) return -1;
+  if (nmesh < 1 || nmesh > EVVT_MAX_MESH) return -2;
+  if (!(eta > 0.0 && eta < 1.0)) return -4;
+  for (int j = 0; j < nmesh; j++) {
+    const int* a = ints + 10 * j;
+    if (a[5] < 0 || a[5] > EVVT_MESH_COEF || a[0] < MESH_RIGID || a[0] > MESH_ELASTIC) return -3;
+  }
+  s->loss_on = 0;
+  for (int j = 0; j < nmesh; j++) {
+    const int* a = ints + 10 * j;
+    const double* x = dbl + 8 * j;
+    mesh_t* g = &s->mesh[j];
+    g->kind = a[0]; g->eq = a[1]; g->tendon = a[2]; g->loss = a[3]; g->sensor_adr = a[4];
+    g->ncoef = a[5];
+    g->lo = x[0]; g->hi = x[1]; g->k = x[2]; g->c = x[3];
+    for (int i = 0; i < g->ncoef; i++) { g->dof[i] = a[6 + i]; g->coef[i] = x[4 + i]; }
+  }
+  s->eta = eta; s->nmesh = nmesh;
+  s->loss_on = 1;
+  return 0;
+}
+
+/* userdata entries the loss block takes for nmesh meshes (after the dampers' history) */
+int evvt_loss_size(int nmesh) { return LOSS_HEAD + 4 * nmesh; }
+
+/* the MuJoCo version whose headers this file was compiled with (mjData's layout) */
+int evvt_header_version(void) { return mjVERSION_HEADER; }
 
 int evvt_unregister(const void* data) {
   slot_t* s = find(data);

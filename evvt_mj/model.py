@@ -24,13 +24,13 @@ import numpy as np
 
 from .fileio import atomic_write
 from .governor import motor_controller
-from .native import userdata_size
+from .native import MeshLosses, userdata_size
 from .oil import gear_set_damping
 from .params import EVVTParams
 from .presets import paper
 
 __all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex",
-           "damping_matrix"]
+           "damping_matrix", "mesh_losses"]
 
 
 def model_path() -> Path:
@@ -70,8 +70,10 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     g, mo, eng, so = p.gears, p.motor, p.engine, p.solver
     spec = mujoco.MjSpec.from_file(str(model_path()))
     spec.modelname = "evvt"
-    # dofs: ring, carrier, sun, planets (and the crank drive behind a belt)
-    spec.nuserdata = userdata_size(3 + g.n_planets + (0 if p.belt.rigid else 1))
+    # dofs: ring, carrier, sun, planets (and the crank drive behind a belt); the loss
+    # block for 2 meshes per planet when they lose power
+    spec.nuserdata = userdata_size(3 + g.n_planets + (0 if p.belt.rigid else 1),
+                                   2 * g.n_planets if g.lossy else 0)
     spec.delete(spec.key("home"))     # re-created for this parameter set at the end
 
     # -- solver ---------------------------------------------------------------
@@ -154,6 +156,9 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
             e.solref = [mesh_tc, 1.0]
             e.solimp = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
 
+    if g.lossy:
+        _add_losses(spec, p, mesh_tc)
+
     # -- phase tendon: end stops and the sun-ring oil film; carrier-ring film ---
     ph = spec.tendon("phase")
     ph.range = [0.0, _cam_rad(g.phasing_range_deg)]
@@ -209,6 +214,38 @@ def _add_belt(spec, p):
                     objtype=mujoco.mjtObj.mjOBJ_TENDON, objname="timing")
     spec.add_sensor(name="crank_angle", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
                     objtype=mujoco.mjtObj.mjOBJ_JOINT, objname="crank")
+
+
+#: frictionloss [N] of a loss tendon in the compiled model: only so that MuJoCo makes its
+#: friction row (it makes one for frictionloss > 0); the C control callback sets the real
+#: bound each step (evvt_mj/_native.c mesh_loss()).  Negligible without the callbacks.
+LOSS_PLACEHOLDER_N = 1e-9
+
+
+def _add_losses(spec, p, timeconst):
+    """The mesh losses (``gears.mesh_efficiency`` < 1, Modelica's ``LossyGear`` per mesh;
+    evvt_mj/_native.c ``mesh_loss()``): per mesh a fixed tendon ``loss_<mesh>``, member A's
+    part of the mesh tendon [m of pitch arc relative to the carrier] (the sun's
+    rs (th_s - th_c) for sun-planet, the ring's -rr (th_r - th_c) for planet-ring), with
+    MuJoCo's dry friction on it (a placeholder bound; the control callback sets the real one)
+    as stiff as the mesh (solreffriction timeconst, solimpfriction the mesh impedance), and a
+    user sensor ``tooth_force_<mesh>`` [N] that the sensor callback fills with the tangential
+    tooth force after each solve."""
+    g, so = p.gears, p.solver
+    rs, rr = g.sun_radius, g.ring_radius
+    for i in range(g.n_planets):
+        for kind, coefs in (("sun_planet", (("sun", rs), ("carrier", -rs))),
+                            ("planet_ring", (("ring", -rr), ("carrier", rr)))):
+            t = spec.add_tendon(name=f"loss_{kind}_{i}")
+            for joint, c in coefs:
+                t.wrap_joint(joint, c)
+            t.frictionloss = LOSS_PLACEHOLDER_N
+            t.solref_friction = [timeconst, 1.0]
+            t.solimp_friction = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
+            spec.add_sensor(name=f"tooth_force_{kind}_{i}", type=mujoco.mjtSensor.mjSENS_USER,
+                            dim=1, needstage=mujoco.mjtStage.mjSTAGE_ACC,
+                            datatype=mujoco.mjtDataType.mjDATATYPE_REAL,
+                            objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=f"mesh_{kind}_{i}")
 
 
 def _add_teeth(spec, p):
@@ -351,6 +388,46 @@ def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
     # the written file must load on its own before it replaces anything
     return atomic_write(path, lambda f: f.write(xml), check=mujoco.MjModel.from_xml_path)
 
+
+
+def mesh_losses(m: mujoco.MjModel, p: EVVTParams):
+    """The lossy meshes of a compiled model as the C callbacks take them
+    (:class:`evvt_mj.native.MeshLosses`), or None when ``gears.mesh_efficiency`` is 1.
+
+    Call it before the simulator takes the dampers out of the model: an elastic mesh's
+    damping is read from its tendon.  Refuses a model whose options would silently drop the
+    losses (sensors, frictionloss or constraints disabled)."""
+    g = p.gears
+    if not g.lossy:
+        return None
+    off = int(m.opt.disableflags)
+    for flag in ("mjDSBL_SENSOR", "mjDSBL_FRICTIONLOSS", "mjDSBL_CONSTRAINT"):
+        if off & int(getattr(mujoco.mjtDisableBit, flag)):
+            raise ValueError(f"gears.mesh_efficiency = {g.mesh_efficiency:g}: the model disables "
+                             f"{flag} (the mesh losses need sensors and tendon frictionloss)")
+    kind = g.mesh_kind
+
+    def oid(obj, name):
+        return mujoco.mj_name2id(m, obj, name)
+    meshes = []
+    for i in range(g.n_planets):
+        for mesh in ("sun_planet", "planet_ring"):
+            name = f"mesh_{mesh}_{i}"
+            t = oid(mujoco.mjtObj.mjOBJ_TENDON, name)
+            coef = {}
+            for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
+                dof = int(m.jnt_dofadr[m.wrap_objid[w]])
+                coef[dof] = coef.get(dof, 0.0) + float(m.wrap_prm[w])
+            lo, hi = (m.tendon_range[t] if kind == "play" else m.tendon_lengthspring[t])
+            meshes.append({
+                "kind": kind, "tendon": t, "coef": coef,
+                "eq": oid(mujoco.mjtObj.mjOBJ_EQUALITY, name) if kind == "rigid" else -1,
+                "loss": oid(mujoco.mjtObj.mjOBJ_TENDON, f"loss_{mesh}_{i}"),
+                "sensor_adr": int(m.sensor_adr[oid(mujoco.mjtObj.mjOBJ_SENSOR,
+                                                   f"tooth_force_{mesh}_{i}")]),
+                "lo": float(lo), "hi": float(hi), "k": float(m.tendon_stiffness[t]),
+                "c": float(np.ravel(m.tendon_damping[t])[0])})
+    return MeshLosses(g.mesh_efficiency, meshes)
 
 
 def damping_matrix(m: mujoco.MjModel) -> np.ndarray:

@@ -1,4 +1,4 @@
-# evvt_mj.native: install and remove the C callbacks (governor, cam torque).
+# evvt_mj.native: install and remove the C callbacks (governor, cam torque, dampers, losses).
 """The per-physics-step callbacks, compiled C in ``evvt_mj._native``.
 
 MuJoCo's callbacks are process-global.  The C functions look up the ``mjData`` they
@@ -16,8 +16,8 @@ import threading
 
 import numpy as np
 
-__all__ = ["CallbackConflict", "Installed", "lib", "registered_count", "cam_torque_c",
-           "cam_torque_mean_c", "CamTorque"]
+__all__ = ["CallbackConflict", "Installed", "MeshLosses", "lib", "registered_count",
+           "cam_torque_c", "cam_torque_mean_c", "CamTorque", "userdata_size", "loss_base"]
 
 
 class CallbackConflict(RuntimeError):
@@ -31,6 +31,15 @@ def _load():
         raise ImportError("evvt_mj._native (the C callbacks) is not built: reinstall with "
                           "'pip install -e .' on a machine with a C compiler") from exc
     so = ctypes.CDLL(_native.__file__)
+    so.evvt_header_version.restype = ctypes.c_int
+    import mujoco
+    built, running = int(so.evvt_header_version()), int(mujoco.mj_version())
+    if built != running:
+        raise ImportError(
+            f"evvt_mj._native was compiled against the headers of MuJoCo {_version(built)} but "
+            f"mujoco {_version(running)} is installed (the callbacks read mjData's layout, "
+            "which changes between releases): reinstall evvt-mj against the installed mujoco, "
+            "pip install --no-build-isolation --force-reinstall --no-deps -e .")
     P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
     so.evvt_register.argtypes = [P] * 5 + [I] + [P] * 3 + [P, P, I, I, I, P, P, I, P, D]
     so.evvt_register.restype = I
@@ -41,13 +50,24 @@ def _load():
     so.evvt_cam_torque_eval.restype = D
     so.evvt_cam_torque_mean_eval.argtypes = [P, P, I, D, D]
     so.evvt_cam_torque_mean_eval.restype = D
+    so.evvt_set_losses.argtypes = [P, D, I, P, P]
+    so.evvt_set_losses.restype = I
+    so.evvt_loss_size.argtypes = [I]
+    so.evvt_loss_size.restype = I
     return so
+
+
+def _version(v: int) -> str:
+    """MuJoCo's version number (mj_version(), mjVERSION_HEADER: 4000001) as 4.0.1."""
+    return f"{v // 1000000}.{v // 1000 % 1000}.{v % 1000}"
 
 
 lib = _load()
 _lock = threading.Lock()
 _CB = ("control", "passive")
-_FN = {"control": lib.evvt_control, "passive": lib.evvt_passive}
+_FN = {"control": lib.evvt_control, "passive": lib.evvt_passive, "sensor": lib.evvt_sensor}
+#: registered simulators that use each callback (a callback is set while its count is > 0)
+_users = {kind: 0 for kind in _FN}
 
 
 def _addr(fn):
@@ -81,11 +101,67 @@ USERDATA_BASE = 144
 MAX_NV = 32
 
 
-def userdata_size(nv: int) -> int:
+#: Largest number of gear meshes with losses (EVVT_MAX_MESH in _native.c).
+MAX_MESH = 32
+#: Mesh kinds as the C callbacks number them (MESH_RIGID, MESH_PLAY, MESH_ELASTIC).
+MESH_KINDS = {"rigid": 0, "play": 1, "elastic": 2}
+
+
+def userdata_size(nv: int, loss_meshes: int = 0) -> int:
     """mjData.userdata entries the C callbacks need for a model with ``nv`` degrees of
     freedom: the governor, cam and sensor state, then two speeds per degree of freedom
-    (the dampers' history)."""
+    (the dampers' history), then, with ``loss_meshes`` > 0 lossy meshes, the loss block
+    (each mesh's forces of the last two solves, evvt_mj/_native.c)."""
+    n = USERDATA_BASE + 2 * int(nv)
+    return n + (int(lib.evvt_loss_size(int(loss_meshes))) if loss_meshes else 0)
+
+
+def loss_base(nv: int) -> int:
+    """First userdata entry of the loss block (after the dampers' history)."""
     return USERDATA_BASE + 2 * int(nv)
+
+
+#: Entries of the loss block, from :func:`loss_base` (LOSS_* in _native.c): the time of the
+#: newest stored solve and its flag, the one before, the count of friction rows not found.
+LOSS_TCUR, LOSS_OKCUR, LOSS_TPREV, LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD = range(6)
+
+
+class MeshLosses:
+    """The lossy meshes of one model, as :meth:`Installed` hands them to C.
+
+    Parameters
+    ----------
+    eta : float
+        Efficiency of each mesh [-], in (0, 1).
+    meshes : sequence of dict
+        Per mesh: ``kind`` ("rigid", "play", "elastic"), ``eq`` (its equality id, rigid;
+        else -1), ``tendon`` (the mesh tendon id), ``loss`` (its loss tendon id),
+        ``sensor_adr`` (sensordata address of its tooth_force sensor, -1: none), ``lo``,
+        ``hi`` (the play's limit range or the spring's dead band [m]), ``k`` [N/m], ``c``
+        [N s/m] (the elastic mesh's spring and damper), ``coef`` (dof -> coefficient of the
+        mesh tendon, at most 4).
+    """
+
+    def __init__(self, eta: float, meshes):
+        self.eta = float(eta)
+        if not 0.0 < self.eta < 1.0:
+            raise ValueError(f"eta = {eta!r}: must be in (0, 1) (1 is lossless: no MeshLosses)")
+        meshes = list(meshes)
+        if not 1 <= len(meshes) <= MAX_MESH:
+            raise ValueError(f"{len(meshes)} lossy meshes: the C callbacks take 1 .. {MAX_MESH}")
+        ints, dbl = [], []
+        for g in meshes:
+            coef = list(g["coef"].items())
+            if len(coef) > 4:
+                raise ValueError(f"mesh tendon {g['tendon']}: {len(coef)} joints, at most 4")
+            coef += [(0, 0.0)] * (4 - len(coef))
+            ints += [MESH_KINDS[g["kind"]], int(g["eq"]), int(g["tendon"]), int(g["loss"]),
+                     int(g["sensor_adr"]), len(g["coef"])] + [int(j) for j, _ in coef]
+            dbl += [float(g["lo"]), float(g["hi"]), float(g["k"]), float(g["c"])] + \
+                [float(c) for _, c in coef]
+        self.n = len(meshes)
+        self._ints = np.ascontiguousarray(ints, dtype=np.intc)
+        self._dbl = np.ascontiguousarray(dbl, dtype=np.float64)
 
 
 class Installed:
@@ -117,10 +193,15 @@ class Installed:
         Damping matrix [N m s/rad in generalised coordinates] the passive callback applies
         (the model's dampers, taken out of the compiled model; see ``dampers()`` in
         evvt_mj/_native.c); default none.
+    losses : MeshLosses, optional
+        The lossy meshes (``gears.mesh_efficiency`` < 1): the sensor callback reads their
+        tooth forces, the control callback sets their friction (``mesh_loss()`` in
+        evvt_mj/_native.c); default none (and the sensor callback is not used).
     """
 
     def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
-                 lobes, sensor_pitch_deg: float = 0.0, damping=None):
+                 lobes, sensor_pitch_deg: float = 0.0, damping=None,
+                 losses: MeshLosses | None = None):
         self._data = data
         self._model = model
         self._clock = int(clock_adr)
@@ -138,17 +219,19 @@ class Installed:
         if dm.shape != (nv, nv) or not np.all(np.isfinite(dm)):
             raise ValueError(f"damping: must be a finite ({nv}, {nv}) matrix, got shape {dm.shape}")
         self._damp = np.ascontiguousarray(dm)
+        self._losses = losses
+        self._kinds = _CB + (("sensor",) if losses is not None else ())
         self.active = False
 
     def __enter__(self):
         import mujoco
         d = self._data
-        need = userdata_size(self._model.nv)
+        need = userdata_size(self._model.nv, self._losses.n if self._losses else 0)
         if len(d.userdata) < need:
             raise RuntimeError(f"nuserdata = {len(d.userdata)}: the model must reserve at "
                                f"least {need} userdata entries (evvt_mj.model.userdata_size)")
         with _lock:
-            for kind in _CB:
+            for kind in self._kinds:
                 cur = _current(kind)
                 if cur is not None and cur != _addr(_FN[kind]):
                     raise CallbackConflict(
@@ -164,8 +247,17 @@ class Installed:
                 raise RuntimeError("this MjData is already being stepped by another simulator")
             if rc < 0:
                 raise RuntimeError(f"evvt_mj C callback registry refused the simulator (code {rc})")
-            for kind in _CB:
-                getattr(mujoco, f"set_mjcb_{kind}")(_FN[kind])
+            if self._losses is not None:
+                ls = self._losses
+                rc = lib.evvt_set_losses(ctypes.c_void_p(d._address), ls.eta, ls.n,
+                                         _ptr(ls._ints), _ptr(ls._dbl))
+                if rc < 0:
+                    lib.evvt_unregister(ctypes.c_void_p(d._address))
+                    raise RuntimeError(f"evvt_mj C callbacks refused the mesh losses (code {rc})")
+            for kind in self._kinds:
+                if _users[kind] == 0:
+                    getattr(mujoco, f"set_mjcb_{kind}")(_FN[kind])
+                _users[kind] += 1
             self.active = True
         return self
 
@@ -173,9 +265,12 @@ class Installed:
         import mujoco
         with _lock:
             lib.evvt_unregister(ctypes.c_void_p(self._data._address))
+            if not self.active:
+                return False
             self.active = False
-            if lib.evvt_registered() == 0:
-                for kind in _CB:
+            for kind in self._kinds:
+                _users[kind] -= 1
+                if _users[kind] == 0:
                     getattr(mujoco, f"set_mjcb_{kind}")(None)
         return False
 

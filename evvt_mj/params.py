@@ -208,6 +208,11 @@ class GearParams:
         return "play" if self.backlash > 0 else "rigid"
 
     @property
+    def lossy(self) -> bool:
+        """Whether the meshes lose power (``mesh_efficiency`` < 1)."""
+        return self.mesh_efficiency < 1.0
+
+    @property
     def k(self) -> float:
         """Gear-ratio factor k = (nr + ns) / ns of eq. (14) [-]."""
         return (self.ring_teeth + self.sun_teeth) / self.sun_teeth

@@ -5,7 +5,7 @@ They only read the current ``mjData`` (sensor data, speeds, controls, constraint
 and convert it to the public units: phase and crank angle in crank degrees, speeds in
 rad/s, voltage in V, current in A, tooth forces in N.  The attributes they read
 (``data``, ``params``, ``idx``, the numpy views ``_sd``, ``_qv``, ``_qa``, ``_ctrl``, the
-sensor addresses ``_a_*``, ``_dt``, ``_vmax``, ``_ctl``, ``_rpm``) are set by
+sensor addresses ``_a_*`` and ``_tooth_adr``, ``_dt``, ``_vmax``, ``_ctl``, ``_rpm``) are set by
 ``Simulator.__init__`` and ``reset``; stepping, inputs and guards stay in
 :mod:`evvt_mj.simulator`.
 """
@@ -120,7 +120,11 @@ class Readings:
         """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):
         (sun-planet, planet-ring).  The mesh tendons are pitch-arc lengths, so each
         equality's constraint force is the tangential force; the normal tooth force of
-        eqs. (8)-(11) is this / cos(pressure angle)."""
+        eqs. (8)-(11) is this / cos(pressure angle).  With mesh losses
+        (``gears.mesh_efficiency`` < 1) it is the force the driving member puts through the
+        teeth, the model's ``tooth_force_*`` sensors (evvt_mj/_native.c ``mesh_loss()``)."""
+        if self._tooth_adr is not None:
+            return self._sd[self._tooth_adr].astype(float)
         d = self.data
         out = np.zeros((len(self.idx.mesh_eq), 2))
         ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)

@@ -32,8 +32,8 @@ from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationEr
                      check_command, mujoco_warning_count, mujoco_warnings_since,
                      route_mujoco_warnings)
 from .hold import governor_hold_state
-from .model import ModelIndex, build_model, damping_matrix, home_state
-from .native import Installed
+from .model import ModelIndex, build_model, damping_matrix, home_state, mesh_losses
+from .native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR, Installed, loss_base
 from ._threads import OneThread, exclusive
 from .params import EVVTParams
 from .presets import paper
@@ -138,6 +138,7 @@ class Simulator(Readings):
                                                         s["motor_torque"])
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/_native.c dampers()): their matrix, then none left in the model
+        self._losses = mesh_losses(m, p)                    # None when lossless
         self.damping_matrix = damping_matrix(m)
         m.dof_damping[:] = 0.0
         m.tendon_damping[:] = 0.0
@@ -151,7 +152,12 @@ class Simulator(Readings):
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
             cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
-            damping=self.damping_matrix)
+            damping=self.damping_matrix, losses=self._losses)
+        self._loss_at = loss_base(m.nv) if self._losses else -1
+        self._tooth_adr = (np.array([[int(m.sensor_adr[mujoco.mj_name2id(
+            m, mujoco.mjtObj.mjOBJ_SENSOR, f"tooth_force_{k}_{i}")])
+            for k in ("sun_planet", "planet_ring")] for i in range(p.gears.n_planets)])
+            if self._losses else None)
         self._events_read = 0
         self._changes = {}       # inputs changed since the last step (see _set_input)
         self.reset()
@@ -393,6 +399,8 @@ class Simulator(Readings):
                 when=f"in the {nstep} steps from t = {t0:.6g} s", detail=" / ".join(said) + " (the state below is after MuJoCo's "
                 "reaction: controls zeroed or mjData reset)" if said else
                 "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
+        if self._loss_at >= 0:
+            self._check_losses(t)
         expected = t0 + nstep * dt
         if not abs(t - expected) <= 0.5 * dt:
             raise SimulationError("simulated time did not advance by the steps taken", t,
@@ -419,6 +427,19 @@ class Simulator(Readings):
                 mesh = v
         self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
                         ring_err if settled else None)
+
+    def _check_losses(self, t: float) -> None:
+        """The mesh losses acted: every step found each mesh's friction row, and the tooth
+        forces of the current instant were read (else the losses silently stopped)."""
+        ud, b = self._ud, self._loss_at
+        if ud[b + LOSS_MISSING]:
+            raise SimulationError("a mesh's friction row was missing", t, self.state(),
+                                  detail=f"{int(ud[b + LOSS_MISSING])} times the control "
+                                  "callback found no frictionloss row of a loss tendon")
+        if not (ud[b + LOSS_OKCUR] and ud[b + LOSS_TCUR] == t):
+            raise SimulationError("the mesh losses' tooth forces were not read", t, self.state(),
+                                  detail=f"newest at t = {ud[b + LOSS_TCUR]:.9g} s "
+                                  "(the sensor callback did not run: sensors disabled?)")
 
     def advance(self, duration_s: float) -> None:
         """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""

@@ -47,7 +47,9 @@
        ring of the last 64 slot events (time s, phase crank deg);
        [141] the speed command held over the last physics step rad/s;
        [142-155] the speeds of the last two steps (2 x 6 dofs) and their time: the
-       history from which the callbacks extrapolate speeds to each step's instant. -->
+       history from which the callbacks extrapolate speeds to each step's instant.
+       With gears.mesh_efficiency < 1 evvt_mj.model adds the mesh losses' block after these
+       (and a loss tendon and a tooth_force sensor per mesh). -->
   <size nuserdata="156"/>
   <visual>
     <quality shadowsize="1024"/>
