@@ -1,0 +1,236 @@
+"""Mesh losses (issue 14, gears.mesh_efficiency): Modelica's LossyGear per mesh in the
+carrier frame, built on MuJoCo's tendon dry friction (evvt_mj/_native.c mesh_loss()).
+The validate rows (motor torque, power balance, stiction) run in tests/test_validate.py;
+here the formulas by hand, the model's structure, the tooth forces per mesh, the
+timestepping rules and the guards."""
+import ast
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from evvt_mj import drivetrain, native, paper
+from evvt_mj.health import SimulationError
+from evvt_mj.model import LOSS_PLACEHOLDER_N, build_model, mesh_losses
+from evvt_mj.simulator import Simulator
+from evvt_mj.validate import losses
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+# -- the basic-ratio formulas (evvt_mj.drivetrain), by hand -----------------------------------
+def test_lossless_carrier_torque_is_k_tcam():
+    """eta = 1: Tc = k Tcam, the carrier load of eqs. (13)-(14), either way."""
+    p = paper()
+    for d in (1.0, -1.0):
+        assert drivetrain.lossy_carrier_torque(p, -1.5, d) == pytest.approx(3.0 * 1.5, rel=1e-15)
+
+
+def test_lossy_torques_by_hand():
+    """eta 0.9 (eta0 0.81), nr/ns = 2, a 1 N m cam load (Ts = -1): advancing, the motor
+    drives the train, Tr = (nr/ns) Ts / eta0, Tc = 1 + 2 / 0.81 = 3.4691; retarding, the
+    load drives it, Tr = eta0 (nr/ns) Ts, Tc = 1 + 2 x 0.81 = 2.62."""
+    p = paper(gears__mesh_efficiency=0.9)
+    assert drivetrain.train_efficiency(p) == pytest.approx(0.81, rel=1e-15)
+    assert drivetrain.lossy_ring_torque(p, -1.0, 1.0) == pytest.approx(-2.0 / 0.81, rel=1e-14)
+    assert drivetrain.lossy_ring_torque(p, -1.0, -1.0) == pytest.approx(-1.62, rel=1e-14)
+    assert drivetrain.lossy_carrier_torque(p, -1.0, 1.0) == pytest.approx(1 + 2 / 0.81, rel=1e-14)
+    assert drivetrain.lossy_carrier_torque(p, -1.0, -1.0) == pytest.approx(2.62, rel=1e-14)
+    # a torque along the rotation on the sun (Ts > 0) drives it when advancing
+    assert drivetrain.sun_drives(1.0, 1.0) and not drivetrain.sun_drives(-1.0, 1.0)
+    with pytest.raises(ValueError, match="direction"):
+        drivetrain.sun_drives(1.0, 0.0)
+
+
+@pytest.mark.parametrize("ts, ws", [(-1.0, 0.1), (-1.0, -0.1), (2.0, 0.3), (2.0, -0.3)])
+def test_loss_is_the_power_the_train_takes_in(ts, ws):
+    """The loss of mesh_loss_power is what the external torques put into the train in the
+    carrier frame, Ts (w_s - w_c) + Tr (w_r - w_c) (the carrier's torque does no work
+    there), with Tr from lossy_ring_torque and w_r - w_c = (w_s - w_c) / rho, rho = -nr/ns:
+    the two formulas agree, in all four quadrants."""
+    p = paper(gears__mesh_efficiency=0.93)
+    g = p.gears
+    rho = -g.ring_teeth / g.sun_teeth
+    tr = drivetrain.lossy_ring_torque(p, ts, ws)
+    taken = ts * ws + tr * ws / rho
+    assert taken > 0
+    assert drivetrain.mesh_loss_power(p, ts, ws) == pytest.approx(taken, rel=1e-13)
+
+
+# -- the model -----------------------------------------------------------------------------------
+def test_lossless_model_has_no_loss_machinery():
+    """eta = 1 (the default): no loss tendons, no user sensors, the userdata as before
+    (156 entries for 6 dofs), so every existing result stays bit-identical."""
+    m = build_model(paper(), teeth=False)
+    names = [m.tendon(i).name for i in range(m.ntendon)]
+    assert not [n for n in names if n.startswith("loss_")]
+    assert not any(m.sensor_type == mujoco.mjtSensor.mjSENS_USER)
+    assert m.nuserdata == native.userdata_size(6) == 156
+    assert mesh_losses(m, paper()) is None
+
+
+def test_lossy_model_has_a_loss_tendon_and_a_sensor_per_mesh():
+    """eta < 1: per mesh a loss tendon on member A (the sun's rs (th_s - th_c), the ring's
+    -rr (th_r - th_c)) with a placeholder frictionloss and the mesh's stiffness, and a
+    tooth_force user sensor at the acceleration stage; the userdata grows by the loss
+    block (5 + 4 per mesh)."""
+    p = paper(gears__mesh_efficiency=0.97)
+    g = p.gears
+    m = build_model(p, teeth=False)
+    dof = {n: int(m.jnt_dofadr[m.joint(n).id]) for n in ("sun", "carrier", "ring")}
+    for i in range(g.n_planets):
+        for kind, want in (("sun_planet", {"sun": g.sun_radius, "carrier": -g.sun_radius}),
+                           ("planet_ring", {"ring": -g.ring_radius, "carrier": g.ring_radius})):
+            t = m.tendon(f"loss_{kind}_{i}")
+            row = losses._fixed_tendon_row(m, t.name)
+            assert {n: row[dof[n]] for n in want} == pytest.approx(want, rel=1e-15)
+            assert np.count_nonzero(row) == 2
+            assert m.tendon_frictionloss[t.id] == LOSS_PLACEHOLDER_N
+            assert m.tendon_solref_fri[t.id][0] == pytest.approx(2 * p.solver.timestep)
+            s = m.sensor(f"tooth_force_{kind}_{i}")
+            assert s.type == mujoco.mjtSensor.mjSENS_USER and s.needstage == mujoco.mjtStage.mjSTAGE_ACC
+    assert m.nuserdata == native.userdata_size(6) + 5 + 4 * 2 * g.n_planets
+
+
+def test_model_options_that_would_drop_the_losses_are_refused():
+    p = paper(gears__mesh_efficiency=0.97)
+    m = build_model(p, teeth=False)
+    m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS)
+    with pytest.raises(ValueError, match="mjDSBL_FRICTIONLOSS"):
+        mesh_losses(m, p)
+
+
+def test_a_run_whose_losses_stopped_fails_loudly():
+    """Sensors switched off after the build: the tooth forces are no longer read, so the
+    friction would silently freeze: the guards raise."""
+    sim = Simulator(paper(gears__mesh_efficiency=0.97))
+    sim.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    with pytest.raises(SimulationError, match="tooth forces were not read"):
+        sim.step(10)
+
+
+# -- the tooth forces: each mesh loses its own (1 - eta) ------------------------------------------
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+def test_each_mesh_passes_eta_of_its_drivers_force(direction):
+    """Phasing steadily against a sun load L, the teeth carry the driving member's force:
+    advancing (the ring drives, carrier frame) the planet-ring mesh carries L / (N rs eta^2)
+    and the sun-planet mesh L / (N rs eta) (each mesh passes eta of its driver's force on);
+    retarding (the sun drives) the sun-planet mesh carries L / (N rs) and the planet-ring
+    mesh eta L / (N rs).  Measured 8.4e-7 / 9.7e-7 relative after 0.6 s (the carrier still
+    settling); bar 1e-5."""
+    eta = 0.8
+    p = losses.lossy_params(eta, dampers=False)
+    g = p.gears
+    sim = Simulator(p)
+    sim.reset(phase_deg=22.5 - 10 * direction, rpm=1500.0)
+    sim.set_cam_torque_extra(1.0)
+    wc = sim.ring_speed() + math.radians(10 * direction / (2 * g.k))
+    sim.set_voltage(losses._voltage(sim, wc, drivetrain.lossy_carrier_torque(p, -1.0, direction)))
+    sim.advance(0.6)
+    f = np.abs(sim.tooth_forces())
+    sun = 1.0 / (g.n_planets * g.sun_radius)
+    want = (sun / eta, sun / eta ** 2) if direction > 0 else (sun, eta * sun)
+    assert np.max(np.abs(f / np.array(want) - 1)) < 1e-5, (f, want)
+
+
+# -- timestepping -----------------------------------------------------------------------------
+def _state(sim):
+    d = sim.data
+    return np.concatenate([d.qpos, d.qvel, d.userdata])
+
+
+def test_an_extra_forward_between_steps_changes_nothing():
+    """The friction bounds come from the forces of the last solve before the step's
+    instant, stored keyed by time: stepping one step at a time (each step followed by the
+    simulator's mj_forward, a second solve at that instant) and in one batch give the
+    same state bit for bit."""
+    p = paper(gears__mesh_efficiency=0.97)
+    out = []
+    for single in (True, False):
+        sim = Simulator(p)
+        sim.reset(phase_deg=10.0, rpm=1500.0)
+        sim.set_command(sim.ring_speed_deg_s() + 30.0)
+        with sim.installed():
+            if single:
+                for _ in range(400):
+                    sim.step(1)
+            else:
+                sim.step(400)
+        out.append(_state(sim))
+    assert np.array_equal(out[0], out[1])
+
+
+def test_constraint_islands_see_the_friction_bounds():
+    """With MuJoCo's constraint islands on, the solver reads its own copy of the bounds
+    (iefc_frictionloss, made before the control callback); the callback writes both, so the
+    run is the islands-off run bit for bit (without the copy's write: 0.06 rad apart)."""
+    p = paper(gears__mesh_efficiency=0.97)
+    out = []
+    for islands in (False, True):
+        sim = Simulator(p)
+        if islands:
+            sim.model.opt.disableflags &= ~int(mujoco.mjtDisableBit.mjDSBL_ISLAND)
+        sim.reset(phase_deg=10.0, rpm=1500.0)
+        sim.set_command(sim.ring_speed_deg_s() + 30.0)
+        sim.step(400)
+        assert sim.data.nisland == (1 if islands else 0)
+        out.append(_state(sim)[:2 * sim.model.nv])
+    assert np.array_equal(out[0], out[1])
+
+
+def test_losses_change_the_run_and_are_off_at_eta_1():
+    """The losses act (a run at eta 0.97 differs from the lossless one) and a lossless
+    simulator next to a lossy one is unaffected by the sensor callback the lossy one sets."""
+    def run(eta, other=None):
+        sim = Simulator(paper(gears__mesh_efficiency=eta))
+        sim.reset(phase_deg=10.0, rpm=1500.0)
+        sim.set_command(sim.ring_speed_deg_s() + 30.0)
+        if other is None:
+            sim.step(400)
+        else:
+            with other.installed():
+                sim.step(400)
+        return sim.phase_deg()
+    lossy = Simulator(paper(gears__mesh_efficiency=0.97))
+    lossless = run(1.0)
+    assert run(1.0, other=lossy) == lossless
+    assert abs(run(0.97) - lossless) > 1e-3
+
+
+# -- stiction ---------------------------------------------------------------------------------------
+def test_the_creep_row_would_see_a_lossless_model():
+    """The stiction rows can fail: the load that a lossy mesh holds (90 % of the way to
+    its retarding edge, eta 0.8) runs a lossless model away (measured 106 crank deg/s over
+    the creep row's window; the lossy model creeps 2.4e-3)."""
+    p8 = losses.lossy_params(0.8, dampers=False)
+    tc = p8.gears.k * losses.LOAD_NM
+    load = 1.0 + 0.9 * (losses.breakaway_formula(p8, tc, -1.0) - 1.0)
+    sim = losses._held(losses.lossy_params(1.0, dampers=False), load, 1500.0, tc)
+    sim.advance(0.1)
+    ph0 = sim.phase_deg()
+    sim.advance(0.1)
+    assert abs(sim.phase_deg() - ph0) / 0.1 > 10.0
+
+
+# -- the build: MuJoCo's headers ----------------------------------------------------------------------
+def test_extension_refuses_other_mujoco_headers(monkeypatch):
+    """An extension compiled against another MuJoCo's headers (mjData's layout) is refused
+    at import with what to do."""
+    monkeypatch.setattr(mujoco, "mj_version", lambda: 4000999)
+    with pytest.raises(ImportError, match=r"headers of MuJoCo 4\.0\.1 but mujoco 4\.0\.999 .*reinstall"):
+        native._load()
+
+
+def test_setup_finds_the_headers_without_importing_mujoco():
+    """setup.py's mujoco_include() locates include/mujoco/mujoco.h through the import
+    system's spec only: mujoco is not imported (a build need not load its library)."""
+    tree = ast.parse((ROOT / "setup.py").read_text())
+    fn = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "mujoco_include")
+    code = ("import importlib.util, sys\nfrom pathlib import Path\n" + ast.unparse(fn)
+            + "\ninc = mujoco_include()\nprint(inc)\nassert 'mujoco' not in sys.modules\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert (Path(out.stdout.strip()) / "mujoco" / "mujoco.h").is_file()
