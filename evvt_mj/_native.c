@@ -32,7 +32,8 @@
  *       (the dampers' extrapolation, see dampers())
  * and only with mesh losses (evvt_set_losses(); the model then reserves them), from
  * b = 144 + 2nv: [b] time of the newest stored solve [s], [b+1] 1 if valid, [b+2], [b+3]
- * the same of the one before, [b+4] count of friction rows not found, then per mesh F, f
+ * the same of the one before, [b+4] count of solves whose friction rows or bounds were
+ * missing, then per mesh F, f
  * [N] of the newest solve, then of the one before (mesh_loss()).
  * The event is located inside the physics step by linear interpolation of the camshaft
  * angle between the step's end points; the phase at the event is interpolated alike.
@@ -69,14 +70,15 @@ enum { UD_UHELD = UD_SBUF + 2 * EVVT_EVENT_RING,
 enum { MESH_RIGID = 0, MESH_PLAY = 1, MESH_ELASTIC = 2 };
 /* the loss block in userdata, from loss_base = UD_VPREV + 2 nv: the tooth forces of the
    newest solve ("cur") and of the one before ("prev"), each a time, a valid flag and
-   2 numbers per mesh (F, f: see mesh_loss()); then a count of friction rows not found */
+   2 numbers per mesh (F, f: see mesh_loss()); then a count of solves whose friction rows
+   or bounds were missing */
 enum { LOSS_TCUR = 0, LOSS_OKCUR, LOSS_TPREV, LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD };
 
 typedef struct {
   int kind;            /* MESH_RIGID / MESH_PLAY / MESH_ELASTIC */
   int eq;              /* the mesh's equality id (rigid), else -1 */
   int tendon;          /* the mesh tendon [m of pitch arc, relative to the carrier] */
-  int loss;            /* the loss tendon: member A's part of the mesh tendon (frictionloss) */
+  int group;           /* its friction row's group (the loss tendon of its member A) */
   int sensor_adr;      /* sensordata address of its tooth_force sensor, -1: none */
   double lo, hi;       /* play: the tendon's limit range; elastic: the spring's dead band [m] */
   double k, c;         /* elastic: stiffness [N/m] and damping [N s/m] along the pitch line */
@@ -106,9 +108,13 @@ typedef struct {
   double friction, amplitude, preload, duration_deg, cam_offset_deg;
   double lobe_centre_deg[EVVT_MAX_LOBES];  /* crank degrees of camshaft angle */
   /* mesh losses (mesh_loss()): off unless evvt_set_losses() was called */
-  int loss_on, nmesh, loss_base;
+  int loss_on, nmesh, loss_base, ngroup;
   double eta;                     /* efficiency of each mesh [-] */
   mesh_t mesh[EVVT_MAX_MESH];
+  int group_tendon[EVVT_MAX_MESH]; /* the loss tendon of each group */
+  double bound[EVVT_MAX_MESH];    /* each mesh's bound as set for the current solve [N] */
+  double group_bound[EVVT_MAX_MESH];
+  double bound_t;                 /* the time they were set at [s]; NAN: not yet */
 } slot_t;
 
 static slot_t slots[EVVT_MAX_SLOTS];
@@ -191,25 +197,32 @@ static void sense(slot_t* s) {
 
 /* ---- mesh losses ---------------------------------------------------------------------
    Each mesh loses (1 - eta) of the power it transmits, as Modelica's LossyGear, in the
-   carrier frame (the basic-ratio method).  A fixed tendon "loss" on member A of the mesh
-   (the sun's arc rs (th_s - th_c) of a sun-planet mesh, the ring's arc -rr (th_r - th_c) of
-   a planet-ring mesh: those joints' coefficients in the mesh tendon) carries MuJoCo's own dry
-   friction (tendon frictionloss: a constraint row of the solver whose force f lies in
-   [-b, b] and holds the tendon still while it can, so it sticks), its bound set each step:
+   carrier frame (the basic-ratio method).  Member A of each mesh (the sun of a sun-planet
+   mesh, the ring of a planet-ring mesh) feels MuJoCo's own dry friction on its pitch arc
+   relative to the carrier (rs (th_s - th_c), resp. -rr (th_r - th_c): those joints'
+   coefficients in the mesh tendon): tendon frictionloss, a constraint row of the solver
+   whose force f lies in [-b, b] and holds the tendon still while it can, so it sticks.
+   Per mesh the bound is
        b = (1 - eta) max(|F|, |F + f|),
    F the mesh's own force along the pitch line [N] (the equality's, the limit's or the
-   spring's), f the friction row's force, both of the previous solve.  Member B (the planet)
+   spring's), f the mesh's friction, both of the previous solve.  Member B (the planet)
    feels F, member A feels F + f.  The driver is the member that feels the larger force and
    the teeth carry the driver's force (the tooth_force sensor).  Sliding, |f| = (1 - eta)
    |F_driver| and the driven member gets eta of the driver's power whichever way the power
-   flows (A driven: |F + f| = eta |F|; B driven: |F| = eta |F + f|); stuck, the row holds
+   flows (A driven: |F + f| = eta |F|; B driven: |F| = eta |F + f|); stuck, the mesh holds
    while |F_A - F_B| <= (1 - eta) max(|F_A|, |F_B|), the limits of both directions, so the
    breakaway torques are those of the two sliding directions.  On a rigid mesh the
    friction's place does not change the motion: moving it from A's arc to B's changes the
    generalised force by a multiple of the mesh's own Jacobian, which the mesh constraint
    takes up (only F changes, by f).  On a compliant mesh it is a rigid lossy mesh on A's
    side in series with the compliance (Modelica: LossyGear, then ElastoBacklash).
-   The bound uses the previous solve's forces (they change little over one step); they are
+   Every sun-planet mesh has the same member A and so the same friction Jacobian (likewise
+   every planet-ring mesh): one friction row per member ("group") carries the sum of its
+   meshes' bounds (identical rows would only split the same force among themselves), and
+   each mesh's share of the row's force is its share of the bound (sliding, every mesh is
+   then at its own bound; stuck, the split is the solver's to choose, as it is statically
+   indeterminate in the gear set).
+   The bounds use the previous solve's forces (they change little over one step); those are
    stored keyed by time, so a repeated mj_forward at one instant (the simulator calls one
    after each batch of steps) sets the bounds the next step sets, and an instant's forces are
    those of its first solve. */
@@ -263,19 +276,29 @@ void evvt_sensor(const mjModel* m, mjData* d, int stage) {
   slot_t* s = find(d);
   if (!s || !s->loss_on) return;
   int n = s->nmesh;
+  double* L = s->udata + s->loss_base;
+  double t = d->time;
+  if (!(s->bound_t == t)) {           /* the control callback did not set this solve's bounds */
+    L[LOSS_MISSING] += 1.0;
+    return;
+  }
+  double fg[EVVT_MAX_MESH];
+  for (int k = 0; k < s->ngroup; k++) {
+    int ten = s->group_tendon[k];
+    int r = tendon_row(d, ten, mjCNSTR_FRICTION_TENDON, ten);
+    fg[k] = r < 0 ? 0.0 : d->efc_force[r];
+  }
   double Ff[2 * EVVT_MAX_MESH];
   for (int j = 0; j < n; j++) {
     const mesh_t* g = &s->mesh[j];
     double F = mesh_own_force(s, d, g);
-    int r = tendon_row(d, g->loss, mjCNSTR_FRICTION_TENDON, g->loss);
-    double f = r < 0 ? 0.0 : d->efc_force[r];
+    double B = s->group_bound[g->group];
+    double f = B > 0.0 ? fg[g->group] * (s->bound[j] / B) : 0.0;
     Ff[2 * j] = F; Ff[2 * j + 1] = f;
     if (g->sensor_adr >= 0) d->sensordata[g->sensor_adr] = fabs(F + f) > fabs(F) ? F + f : F;
   }
-  double* L = s->udata + s->loss_base;
   double* cur = L + LOSS_HEAD;
   double* prev = cur + 2 * n;
-  double t = d->time;
   if (L[LOSS_OKCUR] != 0.0 && t == L[LOSS_TCUR]) return;   /* a repeated solve: keep the first */
   if (L[LOSS_OKCUR] != 0.0 && t > L[LOSS_TCUR]) {          /* a new instant: shift */
     for (int j = 0; j < 2 * n; j++) prev[j] = cur[j];
@@ -287,9 +310,9 @@ void evvt_sensor(const mjModel* m, mjData* d, int stage) {
   L[LOSS_TCUR] = t; L[LOSS_OKCUR] = 1.0;
 }
 
-/* from mjcb_control (after mj_makeConstraint, before the solve): each loss row's bound from
+/* from mjcb_control (after mj_makeConstraint, before the solve): each mesh's bound from
    the forces of the last solve before this instant (or of this instant's first solve, after
-   a reset); none yet: no friction */
+   a reset; none yet: no friction), each row's the sum over its group */
 static void mesh_loss(slot_t* s, mjData* d) {
   double* L = s->udata + s->loss_base;
   const double* cur = L + LOSS_HEAD;
@@ -299,18 +322,24 @@ static void mesh_loss(slot_t* s, mjData* d) {
   if (L[LOSS_OKCUR] != 0.0 && L[LOSS_TCUR] < t) use = cur;
   else if (L[LOSS_OKCUR] != 0.0 && L[LOSS_TCUR] == t)
     use = (L[LOSS_OKPREV] != 0.0 && L[LOSS_TPREV] < t) ? prev : cur;
+  for (int k = 0; k < s->ngroup; k++) s->group_bound[k] = 0.0;
   for (int j = 0; j < s->nmesh; j++) {
-    int loss = s->mesh[j].loss;
-    int r = tendon_row(d, loss, mjCNSTR_FRICTION_TENDON, loss);
-    if (r < 0) { L[LOSS_MISSING] += 1.0; continue; }
     double b = 0.0;
     if (use) {
       double F = use[2 * j], f = use[2 * j + 1];
       b = (1.0 - s->eta) * fmax(fabs(F), fabs(F + f));
     }
-    d->efc_frictionloss[r] = b;
-    if (d->nisland > 0) d->iefc_frictionloss[d->map_efc2iefc[r]] = b;   /* islands' copy */
+    s->bound[j] = b;
+    s->group_bound[s->mesh[j].group] += b;
   }
+  for (int k = 0; k < s->ngroup; k++) {
+    int ten = s->group_tendon[k];
+    int r = tendon_row(d, ten, mjCNSTR_FRICTION_TENDON, ten);
+    if (r < 0) { L[LOSS_MISSING] += 1.0; continue; }
+    d->efc_frictionloss[r] = s->group_bound[k];
+    if (d->nisland > 0) d->iefc_frictionloss[d->map_efc2iefc[r]] = s->group_bound[k];
+  }
+  s->bound_t = t;
 }
 
 void evvt_control(const mjModel* m, mjData* d) {
@@ -470,7 +499,8 @@ int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc,
 }
 
 /* Turn on the mesh losses of a registered mjData (after evvt_register).  Per mesh,
-   ints: kind, eq, tendon, loss, sensor_adr, ncoef, dof[4]; doubles: lo, hi, k, c, coef[4]
+   ints: kind, eq, tendon, loss (the loss tendon of its member A: meshes with one loss
+   tendon share its friction row), sensor_adr, ncoef, dof[4]; doubles: lo, hi, k, c, coef[4]
    (mesh_t).  Returns 0, or -1 if the mjData is not registered, -2 if nmesh is outside
    1..EVVT_MAX_MESH, -3 if a mesh has more than 4 joints or an unknown kind, -4 if eta is not
    in (0, 1). */
@@ -485,16 +515,22 @@ int evvt_set_losses(const void* data, double eta, int nmesh, const int* ints,
     if (a[5] < 0 || a[5] > EVVT_MESH_COEF || a[0] < MESH_RIGID || a[0] > MESH_ELASTIC) return -3;
   }
   s->loss_on = 0;
+  s->ngroup = 0;
   for (int j = 0; j < nmesh; j++) {
     const int* a = ints + 10 * j;
     const double* x = dbl + 8 * j;
     mesh_t* g = &s->mesh[j];
-    g->kind = a[0]; g->eq = a[1]; g->tendon = a[2]; g->loss = a[3]; g->sensor_adr = a[4];
+    g->kind = a[0]; g->eq = a[1]; g->tendon = a[2]; g->sensor_adr = a[4];
+    int k = 0;
+    while (k < s->ngroup && s->group_tendon[k] != a[3]) k++;
+    if (k == s->ngroup) s->group_tendon[s->ngroup++] = a[3];
+    g->group = k;
     g->ncoef = a[5];
     g->lo = x[0]; g->hi = x[1]; g->k = x[2]; g->c = x[3];
     for (int i = 0; i < g->ncoef; i++) { g->dof[i] = a[6 + i]; g->coef[i] = x[4 + i]; }
   }
   s->eta = eta; s->nmesh = nmesh;
+  s->bound_t = NAN;
   s->loss_on = 1;
   return 0;
 }

@@ -218,34 +218,51 @@ def _add_belt(spec, p):
 
 #: frictionloss [N] of a loss tendon in the compiled model: only so that MuJoCo makes its
 #: friction row (it makes one for frictionloss > 0); the C control callback sets the real
-#: bound each step (evvt_mj/_native.c mesh_loss()).  Negligible without the callbacks.
+#: bound each step (evvt_mj/_native.c mesh_loss()).  Negligible without the callbacks (the
+#: exported model run on its own is lossless to 1e-9 N).
 LOSS_PLACEHOLDER_N = 1e-9
 
 
 def _add_losses(spec, p, timeconst):
     """The mesh losses (``gears.mesh_efficiency`` < 1, Modelica's ``LossyGear`` per mesh;
-    evvt_mj/_native.c ``mesh_loss()``): per mesh a fixed tendon ``loss_<mesh>``, member A's
-    part of the mesh tendon [m of pitch arc relative to the carrier] (the sun's
-    rs (th_s - th_c) for sun-planet, the ring's -rr (th_r - th_c) for planet-ring), with
-    MuJoCo's dry friction on it (a placeholder bound; the control callback sets the real one)
-    as stiff as the mesh (solreffriction timeconst, solimpfriction the mesh impedance), and a
-    user sensor ``tooth_force_<mesh>`` [N] that the sensor callback fills with the tangential
-    tooth force after each solve."""
+    evvt_mj/_native.c ``mesh_loss()``): the fixed tendons ``loss_sun`` = rs (th_s - th_c) and
+    ``loss_ring`` = -rr (th_r - th_c) [m of pitch arc relative to the carrier], member A of
+    every sun-planet and of every planet-ring mesh (those joints' part of the mesh tendons),
+    each with MuJoCo's dry friction (a placeholder bound; the control callback sets the sum
+    of its meshes' bounds each step) as stiff as the meshes (solreffriction timeconst,
+    solimpfriction the mesh impedance); and per mesh a user sensor ``tooth_force_<mesh>``
+    [N] that the sensor callback fills with the tangential tooth force after each solve."""
     g, so = p.gears, p.solver
     rs, rr = g.sun_radius, g.ring_radius
+    for name, coefs in (("loss_sun", (("sun", rs), ("carrier", -rs))),
+                        ("loss_ring", (("ring", -rr), ("carrier", rr)))):
+        t = spec.add_tendon(name=name)
+        for joint, c in coefs:
+            t.wrap_joint(joint, c)
+        t.frictionloss = LOSS_PLACEHOLDER_N
+        t.solref_friction = [timeconst, 1.0]
+        t.solimp_friction = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
     for i in range(g.n_planets):
-        for kind, coefs in (("sun_planet", (("sun", rs), ("carrier", -rs))),
-                            ("planet_ring", (("ring", -rr), ("carrier", rr)))):
-            t = spec.add_tendon(name=f"loss_{kind}_{i}")
-            for joint, c in coefs:
-                t.wrap_joint(joint, c)
-            t.frictionloss = LOSS_PLACEHOLDER_N
-            t.solref_friction = [timeconst, 1.0]
-            t.solimp_friction = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
+        for kind in ("sun_planet", "planet_ring"):
             spec.add_sensor(name=f"tooth_force_{kind}_{i}", type=mujoco.mjtSensor.mjSENS_USER,
                             dim=1, needstage=mujoco.mjtStage.mjSTAGE_ACC,
                             datatype=mujoco.mjtDataType.mjDATATYPE_REAL,
                             objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=f"mesh_{kind}_{i}")
+
+
+#: The loss tendon of each mesh kind's member A (:func:`_add_losses`).
+LOSS_TENDON = {"sun_planet": "loss_sun", "planet_ring": "loss_ring"}
+
+#: Scale on the loss tendons' ``tendon_invweight0`` in the compiled model.  MuJoCo's dry
+#: friction is soft: a stuck friction row under force f slips at R f / b, its regulariser
+#: R = (1 - d) / d x tendon_invweight0 (d the impedance, at most 0.9999) and b = 1 / dt
+#: (timeconst 2 dt), so a held phase creeps (eta 0.97: 8e-4 crank deg/s with the compiled
+#: value, one row per member carrying all its meshes' friction).  invweight0 enters nothing
+#: else of these rows (mj_makeImpedance's diagApprox), so scaling it is a stiffer impedance
+#: than the XML can ask for: the measured creep falls with the scale down to 0.003 (x 1/300),
+#: the breakaway loads and the motor torques unchanged; at 0.001 the stuck solve drifts
+#: (1e-4 crank deg/s one way).  0.01: creep 8e-6 (eta 0.97) to 7e-5 (0.8) crank deg/s.
+LOSS_INVWEIGHT_SCALE = 0.01
 
 
 def _add_teeth(spec, p):
@@ -369,8 +386,14 @@ class ModelIndex:
 
 
 def build_model(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.MjModel:
-    """Compile the model for ``params`` (default: the paper preset)."""
-    return build_spec(params, teeth=teeth).compile()
+    """Compile the model for ``params`` (default: the paper preset).  With mesh losses
+    the loss tendons' ``tendon_invweight0`` is scaled by :data:`LOSS_INVWEIGHT_SCALE`."""
+    p = paper() if params is None else params
+    m = build_spec(p, teeth=teeth).compile()
+    if isinstance(p, EVVTParams) and p.gears.lossy:
+        for name in LOSS_TENDON.values():
+            m.tendon_invweight0[m.tendon(name).id] *= LOSS_INVWEIGHT_SCALE
+    return m
 
 
 def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
@@ -422,7 +445,7 @@ def mesh_losses(m: mujoco.MjModel, p: EVVTParams):
             meshes.append({
                 "kind": kind, "tendon": t, "coef": coef,
                 "eq": oid(mujoco.mjtObj.mjOBJ_EQUALITY, name) if kind == "rigid" else -1,
-                "loss": oid(mujoco.mjtObj.mjOBJ_TENDON, f"loss_{mesh}_{i}"),
+                "loss": oid(mujoco.mjtObj.mjOBJ_TENDON, LOSS_TENDON[mesh]),
                 "sensor_adr": int(m.sensor_adr[oid(mujoco.mjtObj.mjOBJ_SENSOR,
                                                    f"tooth_force_{mesh}_{i}")]),
                 "lo": float(lo), "hi": float(hi), "k": float(m.tendon_stiffness[t]),

@@ -135,7 +135,8 @@ class MeshLosses:
         Efficiency of each mesh [-], in (0, 1).
     meshes : sequence of dict
         Per mesh: ``kind`` ("rigid", "play", "elastic"), ``eq`` (its equality id, rigid;
-        else -1), ``tendon`` (the mesh tendon id), ``loss`` (its loss tendon id),
+        else -1), ``tendon`` (the mesh tendon id), ``loss`` (the id of its member A's loss
+        tendon; meshes with the same one share its friction row),
         ``sensor_adr`` (sensordata address of its tooth_force sensor, -1: none), ``lo``,
         ``hi`` (the play's limit range or the spring's dead band [m]), ``k`` [N/m], ``c``
         [N s/m] (the elastic mesh's spring and damper), ``coef`` (dof -> coefficient of the

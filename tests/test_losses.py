@@ -73,26 +73,30 @@ def test_lossless_model_has_no_loss_machinery():
     assert mesh_losses(m, paper()) is None
 
 
-def test_lossy_model_has_a_loss_tendon_and_a_sensor_per_mesh():
-    """eta < 1: per mesh a loss tendon on member A (the sun's rs (th_s - th_c), the ring's
-    -rr (th_r - th_c)) with a placeholder frictionloss and the mesh's stiffness, and a
-    tooth_force user sensor at the acceleration stage; the userdata grows by the loss
-    block (5 + 4 per mesh)."""
+def test_lossy_model_has_loss_tendons_and_a_sensor_per_mesh():
+    """eta < 1: a loss tendon on member A of the sun-planet meshes (the sun's
+    rs (th_s - th_c)) and of the planet-ring meshes (the ring's -rr (th_r - th_c)), with a
+    placeholder frictionloss and the meshes' stiffness, shared by each kind's meshes (they
+    have one friction Jacobian); a tooth_force user sensor per mesh at the acceleration
+    stage; the userdata grows by the loss block (5 + 4 per mesh)."""
     p = paper(gears__mesh_efficiency=0.97)
     g = p.gears
     m = build_model(p, teeth=False)
     dof = {n: int(m.jnt_dofadr[m.joint(n).id]) for n in ("sun", "carrier", "ring")}
+    for name, want in (("loss_sun", {"sun": g.sun_radius, "carrier": -g.sun_radius}),
+                       ("loss_ring", {"ring": -g.ring_radius, "carrier": g.ring_radius})):
+        t = m.tendon(name)
+        row = losses._fixed_tendon_row(m, name)
+        assert {n: row[dof[n]] for n in want} == pytest.approx(want, rel=1e-15)
+        assert np.count_nonzero(row) == 2
+        assert m.tendon_frictionloss[t.id] == LOSS_PLACEHOLDER_N
+        assert m.tendon_solref_fri[t.id][0] == pytest.approx(2 * p.solver.timestep)
+    assert sum(m.tendon(i).name.startswith("loss_") for i in range(m.ntendon)) == 2
     for i in range(g.n_planets):
-        for kind, want in (("sun_planet", {"sun": g.sun_radius, "carrier": -g.sun_radius}),
-                           ("planet_ring", {"ring": -g.ring_radius, "carrier": g.ring_radius})):
-            t = m.tendon(f"loss_{kind}_{i}")
-            row = losses._fixed_tendon_row(m, t.name)
-            assert {n: row[dof[n]] for n in want} == pytest.approx(want, rel=1e-15)
-            assert np.count_nonzero(row) == 2
-            assert m.tendon_frictionloss[t.id] == LOSS_PLACEHOLDER_N
-            assert m.tendon_solref_fri[t.id][0] == pytest.approx(2 * p.solver.timestep)
+        for kind in ("sun_planet", "planet_ring"):
             s = m.sensor(f"tooth_force_{kind}_{i}")
-            assert s.type == mujoco.mjtSensor.mjSENS_USER and s.needstage == mujoco.mjtStage.mjSTAGE_ACC
+            assert s.type == mujoco.mjtSensor.mjSENS_USER
+            assert s.needstage == mujoco.mjtStage.mjSTAGE_ACC
     assert m.nuserdata == native.userdata_size(6) + 5 + 4 * 2 * g.n_planets
 
 
@@ -205,7 +209,7 @@ def test_losses_change_the_run_and_are_off_at_eta_1():
 def test_the_creep_row_would_see_a_lossless_model():
     """The stiction rows can fail: the load that a lossy mesh holds (90 % of the way to
     its retarding edge, eta 0.8) runs a lossless model away (measured 106 crank deg/s over
-    the creep row's window; the lossy model creeps 2.4e-3)."""
+    the creep row's window; the lossy model creeps 7.2e-5)."""
     p8 = losses.lossy_params(0.8, dampers=False)
     tc = p8.gears.k * losses.LOAD_NM
     load = 1.0 + 0.9 * (losses.breakaway_formula(p8, tc, -1.0) - 1.0)
@@ -234,3 +238,18 @@ def test_setup_finds_the_headers_without_importing_mujoco():
             + "\ninc = mujoco_include()\nprint(inc)\nassert 'mujoco' not in sys.modules\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert (Path(out.stdout.strip()) / "mujoco" / "mujoco.h").is_file()
+
+
+def test_loss_rows_are_stiffened():
+    """The compiled lossy model's loss tendons have their invweight0 scaled (a stiffer
+    friction impedance than MJCF allows: the held phase creeps 100x less); the exported
+    XML stays MuJoCo's own."""
+    from evvt_mj.model import LOSS_INVWEIGHT_SCALE, build_spec
+    p = paper(gears__mesh_efficiency=0.97)
+    plain = build_spec(p, teeth=False).compile()
+    m = build_model(p, teeth=False)
+    for name in ("loss_sun", "loss_ring"):
+        t = m.tendon(name).id
+        assert m.tendon_invweight0[t] == plain.tendon_invweight0[t] * LOSS_INVWEIGHT_SCALE
+    other = [i for i in range(m.ntendon) if not m.tendon(i).name.startswith("loss_")]
+    assert np.array_equal(m.tendon_invweight0[other], plain.tendon_invweight0[other])

@@ -87,6 +87,10 @@ def test_tolerances_are_about_ten_times_the_measured_error():
     assert sig["check_tooth_forces"]["tol_exact"].default == 1e-13
     assert sig["check_timestep_convergence"]["tol"].default == 5e-3
     assert sig["check_mesh_violation"]["tol"].default == 1e-6
+    assert sig["check_lossy_torque"]["tol"].default == 5e-7
+    assert sig["check_lossy_power_balance"]["tol"].default == 1e-3
+    assert sig["check_lossy_stiction"]["tol"].default == 1e-3
+    assert sig["check_lossy_stiction"]["tol_creep"].default == 1e-3
 
 
 def test_each_check_sits_below_half_its_bar():

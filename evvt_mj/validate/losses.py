@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 
 from .. import drivetrain
+from ..model import LOSS_TENDON
 from ..params import EVVTParams
 from ..presets import paper
 from ..simulator import Simulator
@@ -107,8 +108,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     dtau = np.zeros(m.nv)             # d tau / d v of the actuators MuJoCo integrates implicitly
     dtau[ix.ring_dof] = float(m.actuator_biasprm[m.actuator("ring_drive").id, 2])   # -kv
     dtau[ix.carrier_dof] = -mo.torque_constant ** 2 / mo.resistance                  # back-EMF
-    loss = [f"loss_{k}_{i}" for i in range(g.n_planets) for k in ("sun_planet", "planet_ring")]
-    jac = {int(m.tendon(t).id): _fixed_tendon_row(m, t) for t in loss}
+    jac = {int(m.tendon(t).id): _fixed_tendon_row(m, t) for t in LOSS_TENDON.values()}
     e = dict.fromkeys(("input", "output", "dampers"), 0.0)
     n = sim.steps_in(window_s)
     with sim.installed():
@@ -170,8 +170,9 @@ def breakaway_load(p: EVVTParams, direction: float, rpm: float = 1500.0,
     advancing), found by bisection: a load moves the phase when, ``hold_s`` [s] after it
     is applied, the phase goes that way faster than ``moving_deg_s`` [crank deg/s] over the
     next ``hold_s``.  (A rate, not a distance: near the edge a stuck phase first gives a
-    little, up to 2e-3 crank deg at eta = 0.8, then creeps at most 2.4e-3 crank deg/s, while
-    past it the phase slides at the speed where the back-EMF takes up the excess torque:
+    little when the load steps on, up to 2e-3 crank deg at eta = 0.8 (the friction bounds
+    follow the tooth forces a step late), then creeps at most 1e-4 crank deg/s, while past
+    it the phase slides at the speed where the back-EMF takes up the excess torque:
     0.05 crank deg/s is 2.6e-5 N m past the edge.)  The motor holds ``motor_torque_nm``
     (default the lossless hold k x LOAD_NM); the bracket is the lossless hold (sticks) and
     the formula's edge pushed out by a fifth of the band."""
@@ -205,8 +206,7 @@ def hold_creep(p: EVVTParams, direction: float, fraction: float = 0.9, rpm: floa
     from the lossless hold to the breakaway load in ``direction``: its mean rate over
     ``window_s`` after ``settle_s``.  MuJoCo's dry friction is soft (the friction row's
     force is -(J a - aref) / R in its sticking zone, aref = -b v): a stuck row under force
-    f slips at R f / b, R = (1 - d) / d x its inverse inertia (d = the impedance 0.9999)
-    and b = 1 / dt (timeconst 2 dt)."""
+    f slips at R f / b (see :data:`evvt_mj.model.LOSS_INVWEIGHT_SCALE`)."""
     g = p.gears
     tc = g.k * LOAD_NM
     hold = tc / g.k
@@ -271,7 +271,7 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
     return rows
 
 
-def check_lossy_stiction(etas=(0.97, 0.8), tol=1e-3, tol_creep=0.03) -> list[Row]:
+def check_lossy_stiction(etas=(0.97, 0.8), tol=1e-3, tol_creep=1e-3) -> list[Row]:
     """A held phase sticks: the motor holds the lossless 3 N m (k x 1 N m) at 1500 rpm,
     oil off, and the sun load breaks the phase away only past the stiction band's edges,
     advancing below Tc / (1 + nr / (ns eta0)), retarding above Tc / (1 + eta0 nr / ns)
@@ -281,7 +281,7 @@ def check_lossy_stiction(etas=(0.97, 0.8), tol=1e-3, tol_creep=0.03) -> list[Row
     phase slides at tenths to tens of crank deg/s, and a lossless model under the same
     imbalance runs away).  Measured (dt 5e-5 s) breakaway 2.5e-5 / 3.8e-5 (eta 0.97,
     advancing / retarding), 7.8e-5 / 5.0e-5 (0.8), the bisection's resolution; creep
-    2.7e-4 / 2.8e-4 and 1.6e-3 / 2.4e-3 crank deg/s; bars 1e-3 and 0.03 crank deg/s."""
+    8.1e-6 / 8.5e-6 and 4.9e-5 / 7.2e-5 crank deg/s; bars 1e-3 and 1e-3 crank deg/s."""
     rows = []
     for eta in etas:
         p = lossy_params(eta, dampers=False)
