@@ -1,5 +1,9 @@
-# evvt_mj.drivetrain: analytic expectations of the drivetrain beyond the paper (belt).
-"""The belt drive's torsional mode, from the gear set's kinematics.
+# evvt_mj.drivetrain: analytic expectations of the drivetrain beyond the paper.
+"""The drivetrain beyond the paper: the belt's torsional mode, the meshes' play and
+stiffness, from the gear set's kinematics.
+
+Belt
+----
 
 With a compliant belt (:class:`evvt_mj.params.BeltParams`) the crank drive, a speed
 source at half crank speed, reaches the ring through a spring k and damper c.  The gear
@@ -29,7 +33,9 @@ import numpy as np
 from .oil import gear_set_damping
 from .params import EVVTParams
 
-__all__ = ["ring_carrier_mass_matrix", "belt_mode", "belt_max_timestep", "static_twist"]
+__all__ = ["ring_carrier_mass_matrix", "belt_mode", "belt_max_timestep", "static_twist",
+           "backlash_play", "mesh_offsets", "gear_set_mass_matrix", "mesh_directions",
+           "mesh_max_timestep"]
 
 
 def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
@@ -113,3 +119,80 @@ def static_twist(p: EVVTParams, sun_torque_nm: float) -> float:
     if p.belt.rigid:
         return 0.0
     return p.gears.ring_teeth / p.gears.sun_teeth * sun_torque_nm / p.belt.stiffness
+
+
+def backlash_play(p: EVVTParams) -> float:
+    """The sun's free play against the carrier and ring [cam rad]: 2 b / rs, the two
+    meshes in series each contributing b / rs (module docstring).  0 without backlash."""
+    return 2.0 * p.gears.backlash / p.gears.sun_radius
+
+
+def mesh_offsets(p: EVVTParams, sun_torque_nm: float) -> tuple:
+    """Static mesh coordinates (x_sp, x_pr) [m] under a steady torque ``sun_torque_nm``
+    [N m] loading the sun (positive: a load against the sun's forward rotation, as the cam
+    friction): the flanks at the loaded side of the play and each mesh deflected by the
+    tooth force F = T / (N rs) over its stiffness (0 for a rigid mesh):
+    x_sp = -(b/2 + F/k) sign(T), x_pr = -x_sp.  (0, 0) with no load."""
+    g = p.gears
+    if sun_torque_nm == 0.0:
+        return 0.0, 0.0
+    f = abs(sun_torque_nm) / (g.n_planets * g.sun_radius)
+    x = 0.5 * g.backlash + (f / g.mesh_stiffness if g.mesh_stiffness > 0 else 0.0)
+    x = math.copysign(x, sun_torque_nm)
+    return -x, x
+
+
+def mesh_directions(p: EVVTParams) -> list:
+    """The meshes' directions in the gear set's joint coordinates (ring, carrier, sun,
+    planet_0 .. planet_N-1): one row c per mesh, x = c . q [m], in the model's order
+    (sun_planet_0, planet_ring_0, sun_planet_1, ...)."""
+    g = p.gears
+    n = 3 + g.n_planets
+    rows = []
+    for i in range(g.n_planets):
+        c = np.zeros(n)
+        c[2], c[1], c[3 + i] = g.sun_radius, -g.sun_radius, g.planet_radius
+        rows.append(c)
+        c = np.zeros(n)
+        c[3 + i], c[0], c[1] = g.planet_radius, -g.ring_radius, g.ring_radius
+        rows.append(c)
+    return rows
+
+
+def gear_set_mass_matrix(p: EVVTParams) -> np.ndarray:
+    """Mass matrix [kg m^2] of the gear set in its joint coordinates (ring, carrier, sun,
+    planet_0 ..), each planet's hinge relative to the carrier (its absolute spin
+    th_c + th_p), its centre on the carrier at a = rs + rp; the ring with the drive's
+    inertia when the drive is rigid, alone behind a belt."""
+    g = p.gears
+    _, jr, _ = g.ring_mass_props
+    _, jc, _ = g.carrier_mass_props
+    _, js, _ = g.sun_mass_props
+    mp, jp, _ = g.planet_mass_props
+    n = 3 + g.n_planets
+    M = np.zeros((n, n))
+    M[0, 0] = jr + (p.engine.ring_armature if p.belt.rigid else 0.0)
+    M[1, 1] = p.motor.rotor_inertia + jc + g.n_planets * (jp + mp * g.centre_distance ** 2)
+    M[2, 2] = js
+    for i in range(g.n_planets):
+        M[3 + i, 3 + i] = jp
+        M[1, 3 + i] = M[3 + i, 1] = jp
+    return M
+
+
+def mesh_max_timestep(p: EVVTParams) -> float:
+    """Largest physics step [s] for elastic meshes (``gears.mesh_stiffness`` > 0): the
+    gear set's fastest mode omega on the mesh springs (generalised eigenvalues of
+    K = k sum c c^T against :func:`gear_set_mass_matrix`) needs omega dt <= 0.5, and the
+    mesh dampers' fastest rate sigma (of C = c_m sum c c^T) sigma dt <= 0.5: both are
+    explicit in MuJoCo's leapfrog (as the belt's, :func:`belt_max_timestep`).  Infinite
+    for rigid meshes, with or without play (their limits are constraints, implicit)."""
+    from scipy.linalg import eigh
+    g = p.gears
+    if g.mesh_stiffness == 0.0:
+        return math.inf
+    M = gear_set_mass_matrix(p)
+    S = sum(np.outer(c, c) for c in mesh_directions(p))
+    w = math.sqrt(float(eigh(g.mesh_stiffness * S, M, eigvals_only=True)[-1]))
+    sig = float(eigh(g.mesh_damping * S, M, eigvals_only=True)[-1]) if g.mesh_damping else 0.0
+    return 0.5 / max(w, sig)

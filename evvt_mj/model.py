@@ -133,26 +133,7 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
         pl.add_geom(name=f"planet_{i}_marker", default=spec.find_default("marker"),
                     type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.1 * rp, 0.25 * rp, half_w + 0.0005],
                     pos=[0, 0.7 * rp, 0])
-    mesh = spec.find_default("mesh")
-    for i in range(g.n_planets):
-        # sun-planet (external), relative to the carrier: rs(th_s - th_c) + rp th_p = 0
-        t = spec.add_tendon(name=f"mesh_sun_planet_{i}")
-        t.wrap_joint("sun", rs)
-        t.wrap_joint("carrier", -rs)
-        t.wrap_joint(f"planet_{i}", rp)
-        # planet-ring (internal): rp th_p - rr (th_r - th_c) = 0
-        t = spec.add_tendon(name=f"mesh_planet_ring_{i}")
-        t.wrap_joint(f"planet_{i}", rp)
-        t.wrap_joint("ring", -rr)
-        t.wrap_joint("carrier", rr)
-    for i in range(g.n_planets):
-        for kind in ("sun_planet", "planet_ring"):
-            e = spec.add_equality(name=f"mesh_{kind}_{i}", default=mesh)
-            e.type = mujoco.mjtEq.mjEQ_TENDON
-            e.objtype = mujoco.mjtObj.mjOBJ_TENDON
-            e.name1 = f"mesh_{kind}_{i}"
-            e.solref = [mesh_tc, 1.0]
-            e.solimp = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
+    _add_meshes(spec, p, mesh_tc)
 
     # -- phase tendon: end stops and the sun-ring oil film; carrier-ring film ---
     ph = spec.tendon("phase")
@@ -179,6 +160,60 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     # -- home keyframe: held at the default engine speed, mid-range phase --------
     _set_home(spec, p)
     return spec
+
+
+def _add_meshes(spec, p, mesh_tc):
+    """One fixed tendon per mesh, in metres of pitch arc relative to the carrier (its
+    force is the mesh's tangential tooth force [N]), held as ``gears.mesh_kind`` says:
+
+    * ``rigid`` (the paper's): an equality pins the tendon at 0, near-rigid (the mesh
+      default class's solref/solimp);
+    * ``play`` (``gears.backlash`` b > 0): the tendon is free within [-b/2, b/2] and
+      each end is a limit constraint as stiff as the rigid mesh: flanks without
+      compliance, contact on one side at a time;
+    * ``elastic`` (``gears.mesh_stiffness`` k > 0): a tendon spring k with a dead band
+      [-b/2, b/2] (MuJoCo's two-valued springlength) and damper ``gears.mesh_damping``
+      (Modelica's ElastoBacklash; the damper acts across the play too).
+    """
+    g, so = p.gears, p.solver
+    rs, rp, rr = g.sun_radius, g.planet_radius, g.ring_radius
+    kind, half = g.mesh_kind, 0.5 * g.backlash
+    solimp = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
+    mesh = spec.find_default("mesh")
+    tendons = []
+    for i in range(g.n_planets):
+        # sun-planet (external), relative to the carrier: rs(th_s - th_c) + rp th_p = 0
+        t = spec.add_tendon(name=f"mesh_sun_planet_{i}")
+        t.wrap_joint("sun", rs)
+        t.wrap_joint("carrier", -rs)
+        t.wrap_joint(f"planet_{i}", rp)
+        tendons.append(t)
+        # planet-ring (internal): rp th_p - rr (th_r - th_c) = 0
+        t = spec.add_tendon(name=f"mesh_planet_ring_{i}")
+        t.wrap_joint(f"planet_{i}", rp)
+        t.wrap_joint("ring", -rr)
+        t.wrap_joint("carrier", rr)
+        tendons.append(t)
+    for t in tendons:
+        if kind == "play":
+            t.range = [-half, half]
+            t.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+            t.solref_limit = [mesh_tc, 1.0]
+            t.solimp_limit = solimp
+        elif kind == "elastic":
+            t.stiffness = [g.mesh_stiffness, 0.0, 0.0]
+            t.springlength = [-half, half]
+            t.damping = [g.mesh_damping, 0.0, 0.0]
+    if kind != "rigid":
+        return
+    for i in range(g.n_planets):
+        for name in ("sun_planet", "planet_ring"):
+            e = spec.add_equality(name=f"mesh_{name}_{i}", default=mesh)
+            e.type = mujoco.mjtEq.mjEQ_TENDON
+            e.objtype = mujoco.mjtObj.mjOBJ_TENDON
+            e.name1 = f"mesh_{name}_{i}"
+            e.solref = [mesh_tc, 1.0]
+            e.solimp = solimp
 
 
 def _add_belt(spec, p):
@@ -293,9 +328,11 @@ class ModelIndex:
     motor_ctrl: int          # first control of the motor (vel, or voltage)
     motor_id: int
     phase_tendon: int
-    mesh_eq: tuple           # equality ids: (sun_planet_i, planet_ring_i) per planet
+    mesh_eq: tuple           # equality ids: (sun_planet_i, planet_ring_i) per planet,
+                             # -1 where the mesh is not an equality (play, elastic)
     drive_qpos: int = -1     # the driven joint (half crank speed): the crank behind a
     drive_dof: int = -1      # belt, else the ring itself
+    mesh_tendon: tuple = ()  # tendon ids: (sun_planet_i, planet_ring_i) per planet
 
     @classmethod
     def of(cls, m: mujoco.MjModel) -> "ModelIndex":
@@ -307,6 +344,9 @@ class ModelIndex:
 
         def eid(n):
             return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n)
+
+        def tid(n):
+            return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, n)
 
         planets = sorted(m.joint(i).name for i in range(m.njnt)
                          if m.joint(i).name.startswith("planet_"))
@@ -328,6 +368,8 @@ class ModelIndex:
                           for i in range(len(planets))),
             drive_qpos=int(m.jnt_qposadr[jid(drive)]),
             drive_dof=int(m.jnt_dofadr[jid(drive)]),
+            mesh_tendon=tuple((tid(f"mesh_sun_planet_{i}"), tid(f"mesh_planet_ring_{i}"))
+                              for i in range(len(planets))),
         )
 
 

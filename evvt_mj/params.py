@@ -109,7 +109,7 @@ class GearParams:
         "loosest"))
     mesh_stiffness: float = bounded(0.0, 0.0, 1e10, unit="N/m", why=(
         "steel spur gears are about 1.4e10 N/m per metre of face width; at 1e10 the "
-        "default gear set's planet mode needs dt < 1.4e-7 s"))
+        "default gear set's fastest mode needs dt < 3.6e-7 s"))
     mesh_damping: float = bounded(0.0, 0.0, 1e5, unit="N s/m", why=(
         "critical damping of a planet on two meshes of 1e10 N/m is 2 sqrt(k m) = 2.2e4"))
     mesh_efficiency: float = bounded(1.0, 0.5, 1.0, lo_open=True, why=(

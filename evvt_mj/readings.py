@@ -118,13 +118,39 @@ class Readings:
 
     def tooth_forces(self) -> np.ndarray:
         """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):
-        (sun-planet, planet-ring).  The mesh tendons are pitch-arc lengths, so each
-        equality's constraint force is the tangential force; the normal tooth force of
-        eqs. (8)-(11) is this / cos(pressure angle)."""
-        d = self.data
-        out = np.zeros((len(self.idx.mesh_eq), 2))
-        ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
-               if d.efc_type[i] == mujoco.mjtConstraint.mjCNSTR_EQUALITY}
-        for i, (a, b) in enumerate(self.idx.mesh_eq):
-            out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
+        (sun-planet, planet-ring), each the force along its mesh tendon (pitch-arc
+        length relative to the carrier; positive lengthens it).  Rigid meshes: the
+        equality's constraint force; meshes with play: the limit constraint's, 0 inside
+        the play; elastic meshes: the spring and damper, -k dz(x) - c dx/dt (dz the
+        distance beyond the play).  The normal tooth force of eqs. (8)-(11) is this /
+        cos(pressure angle)."""
+        d, g = self.data, self.params.gears
+        kind = g.mesh_kind
+        tendons = self.idx.mesh_tendon
+        out = np.zeros((len(tendons), 2))
+        if kind == "elastic":
+            half = 0.5 * g.backlash
+            for i, pair in enumerate(tendons):
+                for j, t in enumerate(pair):
+                    x = float(d.ten_length[t])
+                    dz = x - half if x > half else (x + half if x < -half else 0.0)
+                    out[i, j] = -g.mesh_stiffness * dz - g.mesh_damping * float(d.ten_velocity[t])
+            return out
+        C = mujoco.mjtConstraint
+        if kind == "rigid":
+            ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
+                   if d.efc_type[i] == C.mjCNSTR_EQUALITY}
+            for i, (a, b) in enumerate(self.idx.mesh_eq):
+                out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
+            return out
+        # play: a limit row's Jacobian is the tendon's at the lower end, its negative at
+        # the upper; its force (>= 0) pushes the tendon back inside the play
+        ten = {}
+        for i in range(d.nefc):
+            if d.efc_type[i] == C.mjCNSTR_LIMIT_TENDON:
+                t = int(d.efc_id[i])
+                sign = -1.0 if float(d.ten_length[t]) > 0.0 else 1.0
+                ten[t] = ten.get(t, 0.0) + sign * float(d.efc_force[i])
+        for i, (a, b) in enumerate(tendons):
+            out[i] = ten.get(a, 0.0), ten.get(b, 0.0)
         return out

@@ -26,7 +26,7 @@ import mujoco
 import numpy as np
 
 from .camtorque import c_arguments, cam_torque
-from .drivetrain import belt_max_timestep, belt_mode, static_twist
+from .drivetrain import belt_max_timestep, belt_mode, mesh_max_timestep, mesh_offsets, static_twist
 from .governor import hold_integral, max_timestep, motor_controller
 from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
                      check_command, mujoco_warning_count, mujoco_warnings_since,
@@ -101,6 +101,14 @@ class Simulator(Readings):
                 f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
                 f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
                 "evvt_mj.drivetrain.belt_max_timestep)")
+        dmesh = mesh_max_timestep(self.params)
+        if self.params.solver.timestep > dmesh:
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmesh:.3g} s "
+                f"for gears.mesh_stiffness = {self.params.gears.mesh_stiffness:g} N/m and "
+                f"mesh_damping = {self.params.gears.mesh_damping:g} N s/m (the gear set's "
+                "fastest mode on the mesh springs needs omega dt <= 0.5; "
+                "evvt_mj.drivetrain.mesh_max_timestep)")
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -112,8 +120,8 @@ class Simulator(Readings):
         self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
                       for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
                                 "motor_torque") + (("timing", "crank_angle") if belt else ())}
-        self._mesh_tendons = np.array([int(m.eq_obj1id[e]) for pair in self.idx.mesh_eq
-                                       for e in pair], dtype=int)
+        self._mesh_tendons = np.array([t for pair in self.idx.mesh_tendon for t in pair],
+                                      dtype=int)
         # the ring servo's time constant [s]: after a speed change, its error decays so
         self._ring_tau = float(m.dof_armature[self.idx.drive_dof]) / p.engine.ring_servo_gain
         self._ring_settled_at = 0.0
@@ -123,7 +131,12 @@ class Simulator(Readings):
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
         self._length0 = m.tendon_length0[self._mesh_tendons].copy()
+        # the guard's mesh violation: the tendon's distance from 0 (rigid) or beyond the
+        # play (play); an elastic mesh's deflection is physics, not a violation
         self._mesh_pairs = [(int(j), float(l0)) for j, l0 in zip(self._mesh_tendons, self._length0)]
+        self._mesh_free = 0.5 * p.gears.backlash
+        if p.gears.mesh_kind == "elastic":
+            self._mesh_pairs = []
         # numpy views of mjData's arrays, made once: each ``self.data.sensordata`` access
         # builds a new array object, a cost paid on every accessor call otherwise
         d = self.data
@@ -181,7 +194,18 @@ class Simulator(Readings):
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         twist = self._belt_twist()                        # [cam rad], 0 when rigid
+        # the meshes on their loaded flanks, deflected by the cam torque at the start
+        # (drivetrain.mesh_offsets; their modes are fast, they follow the load): the sun
+        # turns by (x_sp - x_pr) / rs on the carrier, each planet by x_pr / rp
         qpos, qvel = home_state(p, phase - 2.0 * math.degrees(twist), rpm)
+        if p.gears.mesh_kind != "rigid" and p.cam.enabled:
+            load = float(cam_torque(math.degrees(2.0 * (qpos["sun"] + twist)), p.cam))
+            x_sp, x_pr = mesh_offsets(p, load)
+            dsun = (x_sp - x_pr) / p.gears.sun_radius
+            qpos, qvel = home_state(p, phase - 2.0 * math.degrees(twist + dsun), rpm)
+            qpos["sun"] += dsun
+            for i in range(p.gears.n_planets):
+                qpos[f"planet_{i}"] += x_pr / p.gears.planet_radius
         for name in qpos:                                 # the gear set turned by it
             if name in ("ring", "carrier", "sun"):
                 qpos[name] += twist
@@ -412,12 +436,13 @@ class Simulator(Readings):
                                   detail=f"{'ring' if self.params.belt.rigid else 'crank drive'} "
                                   f"{wd:.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
-        ten, mesh = self._ten, 0.0
+        ten, mesh, free = self._ten, 0.0, self._mesh_free
         for j, l0 in self._mesh_pairs:
-            v = abs(float(ten[j]) - l0)
+            v = abs(float(ten[j]) - l0) - free
             if v > mesh:
                 mesh = v
-        self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(), mesh,
+        self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(),
+                        mesh if self._mesh_pairs else None,
                         ring_err if settled else None)
 
     def advance(self, duration_s: float) -> None:

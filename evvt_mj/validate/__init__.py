@@ -16,7 +16,8 @@ error <= tolerance.
 
 The checks live in :mod:`~evvt_mj.validate.dynamics` (transfer functions, time
 responses), :mod:`~evvt_mj.validate.gearset` (kinematics, inertia, dampers, tooth forces),
-:mod:`~evvt_mj.validate.belt` (the belt drive) and :mod:`~evvt_mj.validate.envelope`; the
+:mod:`~evvt_mj.validate.belt` (the belt drive), :mod:`~evvt_mj.validate.meshes` (backlash,
+mesh stiffness) and :mod:`~evvt_mj.validate.envelope`; the
 row type in :mod:`~evvt_mj.validate.rows`.
 """
 from __future__ import annotations
@@ -28,12 +29,14 @@ from .envelope import ENVELOPE_GEARS, ENVELOPE_RPMS, envelope_checks, envelope_p
 from .gearset import (JGEARS_TOL, check_mesh_violation, check_phase_integral, check_reflected_damping,
                       check_reflected_inertia, check_tooth_forces, check_willis,
                       reflected_damping_from_model, reflected_inertia_from_model)
+from .meshes import check_backlash, check_mesh_stiffness
 from .rows import Row
 
 __all__ = ["Row", "ALL_CHECKS", "check_paper_transfer_functions", "check_willis",
            "check_phase_integral", "check_open_loop_steps", "check_governor_loop",
            "check_reflected_inertia", "check_reflected_damping", "check_tooth_forces",
            "check_timestep_convergence", "check_mesh_violation", "check_belt_mode",
+           "check_backlash", "check_mesh_stiffness",
            "belt_ringdown", "reflected_inertia_from_model", "reflected_damping_from_model",
            "JGEARS_TOL", "ENVELOPE_GEARS",
            "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]
@@ -41,6 +44,6 @@ __all__ = ["Row", "ALL_CHECKS", "check_paper_transfer_functions", "check_willis"
 ALL_CHECKS = (check_paper_transfer_functions, check_willis, check_phase_integral,
               check_open_loop_steps, check_governor_loop, check_reflected_inertia,
               check_reflected_damping, check_tooth_forces, check_timestep_convergence,
-              check_mesh_violation, check_belt_mode)
+              check_mesh_violation, check_belt_mode, check_backlash, check_mesh_stiffness)
 
 
