@@ -67,3 +67,36 @@ def test_cli_turns_a_failed_simulation_into_one_line_and_status_1(monkeypatch, c
     assert C.main(["simulate"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("evvt simulate: the run failed: the cam phase passed")
+
+
+def test_mesh_report_is_made_from_the_rows():
+    from evvt_mj.studies import meshstudy
+    base = {"rms_all_deg": 1.5, "rms_pdff_deg": 0.9, "rms_occ_deg": 0.6,
+            "paper_pd_cycle4_max_deg": 0.2, "mesh_mode_hz": None}
+    t23 = [dict(base, variant="rigid, no play", overrides={}, rms_pd_deg=2.44, pd_cycle4_max_deg=0.21),
+           dict(base, variant="play 0.3 mm", overrides={"gears__backlash": 3e-4}, rms_pd_deg=1.78,
+                pd_cycle4_max_deg=1.7),
+           dict(base, variant="1e8 N/m, no play", overrides={"gears__mesh_stiffness": 1e8},
+                rms_pd_deg=2.438, pd_cycle4_max_deg=0.21, mesh_mode_hz=22300.0),
+           {"variant": "play 0.5 mm", "overrides": {"gears__backlash": 5e-4}, "failed": "end stop"}]
+    oil = [{"efficiency": 0.97, "grade": "5W-20", "paper_rise_s": 0.3, "rise_s": 0.31},
+           {"efficiency": 0.97, "grade": "SAE 30", "paper_rise_s": 0.48, "failed": "stop"}]
+    md = "\n".join(meshstudy.report_lines(t23, oil))
+    assert "| play 0.3 mm | 1.50 | 1.78 | 0.90 | 0.60 | 1.70 |" in md
+    assert "2.44 crank deg with the paper's meshes and 1.78 at best with play (play 0.3 mm)" in md
+    assert "stands 1.70 deg off at worst (the paper's: 0.2; rigid 0.21)" in md
+    assert "changes the PD column's RMS by -0.002 crank deg" in md and "(22 kHz)" in md
+    assert "| play 0.5 mm | FAILED: end stop |" in md
+    assert "| 0.97 | 5W-20 | 0.310 | 0.3 |" in md and "| 0.97 | SAE 30 | FAILED: stop | |" in md
+
+
+def test_a_play_shows_in_the_pd_columns_fourth_cycle():
+    """Tables 2-3 with a 0.2 mm play per mesh: the phase stands in the play, so the PD
+    column's worst fourth-cycle error grows (measured 1.01 against 0.21 crank deg with
+    the paper's meshes) while its RMS difference to the paper falls (1.89 against 2.44)."""
+    from evvt_mj.studies import meshstudy
+    rigid, play = meshstudy.tables23_mesh_rows(
+        variants=(("rigid", {}), ("play 0.2 mm", {"gears__backlash": 2e-4})), log=lambda s: None)
+    assert play["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + 0.5
+    assert play["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
+    assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from evvt_mj.studies import benchreport, reproduce_all, simstudy
+from evvt_mj.studies import benchreport, drivetrain, reproduce_all, simstudy
 
 
 def fake_studies(monkeypatch):
@@ -30,8 +30,24 @@ def fake_studies(monkeypatch):
         log("  [2/2] step grade=SAE 30: 1.0 s")
         return {"summary": {"rise_ratio": 1.6, "occ59_max_db": 0.29, "rise_s_SAE 30": 0.48},
                 "figures": {"table6": "table6.png", "oil": "oil.png"}}
+    def drive(out, log=print, quick=False, **kw):
+        out = Path(out)
+        out.mkdir(parents=True)
+        for f in ("report.md", "results.json"):
+            (out / f).write_text("x")
+        assert quick
+        return {"quick": True,
+                "table6": [{"rpm": 1000, "freq_hz": 1.0, "stiffness": 1000.0, "controller": "OCC",
+                            "mag": 0.91, "paper_mag": 1.35},
+                           {"rpm": 1000, "freq_hz": 1.0, "stiffness": None, "controller": "OCC",
+                            "mag": 0.99, "paper_mag": 1.35}],
+                "tables23_meshes": [{"variant": "rigid, no play", "overrides": {},
+                                     "rms_pd_deg": 2.44, "pd_cycle4_max_deg": 0.21},
+                                    {"variant": "play 0.3 mm", "overrides": {"gears__backlash": 3e-4},
+                                     "rms_pd_deg": 1.78, "pd_cycle4_max_deg": 1.7}]}
     monkeypatch.setattr(simstudy, "reproduce", sim)
     monkeypatch.setattr(benchreport, "reproduce", bench)
+    monkeypatch.setattr(drivetrain, "reproduce", drive)
     monkeypatch.setattr(reproduce_all, "showcase_run", lambda: ("trajectory", "params"))
 
 
@@ -67,7 +83,8 @@ def test_reproduce_all_writes_index_with_relative_links(tmp_path, monkeypatch):
     links = _links(text)
     for link in ("sim-study/report.md", "sim-study/results.json", "sim-study/fig6.png",
                  "sim-study/fig7.png", "bench/report.md", "bench/results.json",
-                 "bench/table6.png", "bench/oil.png", "animation.mp4"):
+                 "bench/table6.png", "bench/oil.png", "animation.mp4",
+                 "drivetrain/report.md", "drivetrain/results.json"):
         assert link in links, link
     for link in links:                      # relative, and every target exists
         assert not link.startswith("/") and (index.parent / link).exists(), link
@@ -76,9 +93,12 @@ def test_reproduce_all_writes_index_with_relative_links(tmp_path, monkeypatch):
     assert "| Sec. 7.4 (Fig. 15): 10-90 % rise time of the 20 deg step, SAE 30 at 25 °C [s] " \
            "(paper 0.48) | 0.48 |" in text
     for raw in ("rise_ratio", "rise_s_", "occ59_max_db", "`"):          # no raw keys
-        assert raw not in text.split("## Bench study")[1].split("## Animation")[0], raw
+        assert raw not in text.split("## Bench study")[1].split("\n## ")[0], raw
     assert "[Fig. 15 (Sec. 7.4)](bench/oil.png)" in text and "Tables 5-6" in text
     assert any("animation: wrote" in line for line in lines)
+    assert ("| Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt [-] (paper 1.35) | "
+            "0.91 (OCC, 1000 N m/rad) |") in text                     # the rigid row left out
+    assert "(play 0.3 mm; worst cycle-4 error then, crank deg) | 1.78 (1.7) |" in text
 
 
 def test_reproduce_all_notes_a_missing_renderer_and_goes_on(tmp_path, monkeypatch):

@@ -17,13 +17,17 @@ def add_parser(add) -> None:
                    help="sim-study: Sec. 4, Tables 2-3, Figs. 6-7; bench: Sec. 5-7 (Table 5 "
                         "identification, (56)-(60), Table 6, Sec. 7.4) on the bench preset; "
                         "drivetrain: beyond the paper, Table 6 and Tables 2-3 behind timing "
-                        "belts of 300-10000 N m/rad (about 15 min on one core; not part of "
-                        "all); all: both (into DIR/sim-study, DIR/bench), an animation "
-                        "(DIR/animation.mp4, skipped with a note if nothing renders) and "
-                        "DIR/index.md linking them")
+                        "belts of 300-10000 N m/rad, Tables 2-3 with gear backlash and mesh "
+                        "stiffness, the Sec. 7.4 oil step with mesh losses (about 20 min on "
+                        "2 cores; --quick: Table 6 at 1 Hz only, about 5 min); all: "
+                        "sim-study, bench and the quick drivetrain (into DIR/sim-study, "
+                        "DIR/bench, DIR/drivetrain), an animation (DIR/animation.mp4, skipped "
+                        "with a note if nothing renders) and DIR/index.md linking them")
     r.add_argument("--out", required=True, metavar="DIR", help="output folder")
     r.add_argument("--plant", choices=("mujoco", "analytic"),
                    help="sim-study only: MuJoCo model or the analytic twin (default mujoco)")
+    r.add_argument("--quick", action="store_true",
+                   help="drivetrain only: Table 6 at 1 Hz behind two belts (what all runs)")
     r.add_argument("--quiet", action="store_true",
                    help="no progress (a bar on a terminal, progress lines otherwise)")
     r.set_defaults(func=run)
@@ -34,6 +38,8 @@ def run(a) -> int:
     if a.plant is not None and a.study != "sim-study":
         raise ValueError(f"--plant {a.plant}: only for sim-study (the {a.study} study chooses "
                          "its plants itself)")
+    if a.quick and a.study != "drivetrain":
+        raise ValueError(f"--quick: only for drivetrain (the {a.study} study has no quick form)")
     if a.study not in STUDIES:
         raise ValueError(f"study = {a.study!r}: must be one of {list(STUDIES)}")
     from ._outputs import Outputs
@@ -50,7 +56,7 @@ def run(a) -> int:
             res = reproduce(a.out, log=log)
         elif a.study == "drivetrain":
             from ..studies.drivetrain import reproduce
-            res = reproduce(a.out, log=log)
+            res = reproduce(a.out, log=log, quick=a.quick)
         else:
             from ..studies.reproduce_all import reproduce_all
 

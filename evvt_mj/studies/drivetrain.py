@@ -1,6 +1,7 @@
-# evvt_mj.studies.drivetrain: what a compliant belt changes in the paper's studies.
+# evvt_mj.studies.drivetrain: what the drivetrain beyond the paper changes in its studies.
 """``evvt reproduce drivetrain``: the paper's open differences against a timing belt
-(:class:`evvt_mj.params.BeltParams`, beyond the paper's rigid drive).
+(:class:`evvt_mj.params.BeltParams`, beyond the paper's rigid drive) and against the
+meshes' play, stiffness and losses (:mod:`evvt_mj.studies.meshstudy`).
 
 * **Table 6 with a belt.**  The paper's Table 6 has a 1.33 peak at 1 Hz at 1000 rpm that
   it puts down to the belt, and our rigid model does not produce it.  The bench's closed
@@ -10,8 +11,11 @@
   limit, the phase's extremes) beside its magnitude and lag.
 * **Tables 2-3 with a belt.**  The Sec. 4 transitions (every cell of Tables 2-3, paper
   preset) behind the same belts: the RMS difference of each column to the paper's.
+* **The meshes** (:mod:`evvt_mj.studies.meshstudy`): Tables 2-3 with backlash and mesh
+  stiffness; the oil study (Sec. 7.4) with mesh losses.
 
-Backlash, mesh stiffness and mesh losses are not modelled yet; the report says so.
+``quick=True`` (what ``evvt reproduce all`` runs) keeps Table 6 to 1 Hz behind
+:data:`QUICK_STIFFNESSES` and every other part whole.
 """
 from __future__ import annotations
 
@@ -25,14 +29,16 @@ from ..health import SimulationError
 from ..presets import bench, paper
 from .benchdata import TABLE6, TABLE6_HZ
 from .benchstudy import sine_response
-from . import simstudy
+from . import meshstudy, simstudy
 
-__all__ = ["STIFFNESSES", "BELT_ZETA", "FREQS_HZ", "belt_params", "table6_rows",
-           "tables23_rows", "reproduce"]
+__all__ = ["STIFFNESSES", "QUICK_STIFFNESSES", "BELT_ZETA", "FREQS_HZ", "belt_params",
+           "table6_rows", "tables23_rows", "reproduce"]
 
 #: Belt stiffnesses of the study [N m/rad at the cam pulley]: a soft and a stiff timing
 #: belt (k = EA r^2 / L: 1200-3600 per span), a chain.
 STIFFNESSES = (300.0, 1000.0, 3000.0, 10000.0)
+#: The belt stiffnesses of the quick study (``reproduce(quick=True)``).
+QUICK_STIFFNESSES = (1000.0, 10000.0)
 #: The belt's own damping ratio on the ring's mode (the oil films add theirs).
 BELT_ZETA = 0.05
 #: Table 6's rows around its 1 Hz peak.
@@ -117,12 +123,13 @@ def _fmt(x, spec):
     return "-" if x is None else format(x, spec)
 
 
-def report_markdown(t6: list[dict], t23: list[dict]) -> str:
+def report_markdown(t6: list[dict], t23: list[dict], mesh23: list[dict] | None = None,
+                    oil: list[dict] | None = None) -> str:
     """The study's report (numbers only from the rows)."""
-    lines = ["# The drivetrain beyond the paper: a compliant belt", "",
-             "Backlash, mesh stiffness and mesh losses are not modelled yet; this report covers "
-             f"the belt (`belt.stiffness`, `belt.damping` with the belt's own damping ratio "
-             f"{BELT_ZETA:g} on the ring's mode).", "",
+    lines = ["# The drivetrain beyond the paper: belt, backlash, mesh stiffness, mesh losses", "",
+             f"The belt: `belt.stiffness`, `belt.damping` with the belt's own damping ratio "
+             f"{BELT_ZETA:g} on the ring's mode.  The meshes: `gears.backlash`, "
+             "`gears.mesh_stiffness`, `gears.mesh_efficiency`.", "",
              "## Table 6 behind a belt (bench preset, Sec. 7.3 sinusoids)", "",
              "| belt [N m/rad] | mode [Hz] | rpm | controller | Hz | magnitude | paper | lag [deg] "
              "| paper | at stops [%] | at voltage limit [%] | phase range [crank deg] |",
@@ -177,18 +184,29 @@ def report_markdown(t6: list[dict], t23: list[dict]) -> str:
     if None in pd and belts:
         lines += ["", f"- The PD column's RMS difference to the paper: {pd[None]:.2f} crank deg "
                   f"rigid, {min(belts):.2f}-{max(belts):.2f} behind the belts that ran."]
+    if mesh23 is not None or oil is not None:
+        lines += [""] + meshstudy.report_lines(mesh23 or [], oil or [])
     return "\n".join(lines) + "\n"
 
 
-def reproduce(out_dir, log=print, stiffnesses=(None,) + STIFFNESSES) -> dict:
-    """Run both parts into ``out_dir``: ``results.json`` and ``report.md``."""
+def reproduce(out_dir, log=print, stiffnesses=(None,) + STIFFNESSES, quick: bool = False,
+              meshes: bool = True) -> dict:
+    """Run every part into ``out_dir``: ``results.json`` and ``report.md``.
+
+    ``quick``: Table 6 at 1 Hz only, behind :data:`QUICK_STIFFNESSES` (and rigid), the
+    rest whole (about 4 minutes instead of 15 on 2 cores).  ``meshes``: run the mesh
+    parts (:mod:`evvt_mj.studies.meshstudy`)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
-    t6 = table6_rows(stiffnesses, log=log)
+    if quick:
+        stiffnesses = (None,) + QUICK_STIFFNESSES
+    t6 = table6_rows(stiffnesses, freqs=(1.0,) if quick else FREQS_HZ, log=log)
     t23 = tables23_rows(stiffnesses, log=log)
-    res = {"table6": t6, "tables23": t23, "belt_zeta": BELT_ZETA,
-           "elapsed_s": time.time() - t0}
+    mesh23 = meshstudy.tables23_mesh_rows(log=log) if meshes else None
+    oil = meshstudy.oil_loss_rows(log=log) if meshes else None
+    res = {"table6": t6, "tables23": t23, "tables23_meshes": mesh23, "oil_losses": oil,
+           "belt_zeta": BELT_ZETA, "quick": bool(quick), "elapsed_s": time.time() - t0}
     write_json(out / "results.json", res)
-    atomic_write(out / "report.md", lambda f: f.write(report_markdown(t6, t23)))
+    atomic_write(out / "report.md", lambda f: f.write(report_markdown(t6, t23, mesh23, oil)))
     return res

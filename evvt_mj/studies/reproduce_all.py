@@ -1,6 +1,8 @@
 # evvt_mj.studies.reproduce_all: every study of the paper into one folder, with an index.
 """``evvt reproduce all``: the simulation study (Sec. 4) into ``DIR/sim-study``, the
-bench study (Sec. 5-7) into ``DIR/bench``, an animation of the default closed-loop run
+bench study (Sec. 5-7) into ``DIR/bench``, the drivetrain beyond the paper (belt,
+backlash, mesh stiffness and losses; its quick form) into ``DIR/drivetrain``, an
+animation of the default closed-loop run
 into ``DIR/animation.mp4`` (skipped with a note where nothing can render offscreen), and
 ``DIR/index.md`` linking the reports, their headline numbers, figures and the
 animation (relative links, so the folder can be moved or published as it is).
@@ -77,16 +79,18 @@ def reproduce_all(out_dir, log=print, progress=None, animation: bool = True) -> 
         ``sim_study`` and ``bench`` (the studies' results), ``animation`` (path, frames
         and timings, or ``skipped`` with the reason) and ``index`` (the index path).
     """
-    from . import benchreport, simstudy
+    from . import benchreport, drivetrain, simstudy
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sim = simstudy.reproduce(out / "sim-study", plant="mujoco", log=log)
     bench = benchreport.reproduce(out / "bench", log=log)
+    drive = drivetrain.reproduce(out / "drivetrain", log=log, quick=True)
     anim = (_animate(out / "animation.mp4", log, progress) if animation
             else {"path": None, "skipped": "not requested"})
-    text = index_markdown(out, sim, bench, anim)
+    text = index_markdown(out, sim, bench, anim, drive)
     index = atomic_write(out / "index.md", lambda f: f.write(text))
-    return {"sim_study": sim, "bench": bench, "animation": anim, "index": str(index)}
+    return {"sim_study": sim, "bench": bench, "drivetrain": drive, "animation": anim,
+            "index": str(index)}
 
 
 def _link(out: Path, target, label: str | None = None) -> str:
@@ -102,7 +106,39 @@ def _num(v) -> str:
     return f"{v:.4g}"
 
 
-def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
+def _drivetrain_section(out: Path, drive: dict) -> list[str]:
+    """Headlines of the drivetrain study: Table 6's 1 Hz peak at 1000 rpm behind the belts,
+    the PD column with the meshes' play (numbers only from the rows)."""
+    dd = out / "drivetrain"
+    L = ["## Beyond the paper: belt, backlash, mesh stiffness and losses", "",
+         f"Report: {_link(out, dd / 'report.md')}; results: {_link(out, dd / 'results.json')}"
+         + (" (quick form: Table 6 at 1 Hz only; `evvt reproduce drivetrain` runs it whole)."
+            if drive.get("quick") else "."), ""]
+    rows = []
+    at1 = [r for r in drive.get("table6") or [] if "failed" not in r and r.get("rpm") == 1000
+           and r.get("freq_hz") == 1.0 and r.get("stiffness") is not None]
+    if at1:
+        best = max(at1, key=lambda r: r["mag"])
+        rows.append((f"Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt [-] (paper "
+                     f"{best['paper_mag']:g})", f"{_num(best['mag'])} ({best['controller']}, "
+                     f"{best['stiffness']:g} N m/rad)"))
+    mesh = [r for r in drive.get("tables23_meshes") or [] if "failed" not in r]
+    rigid = next((r for r in mesh if not r.get("overrides")), None)
+    if rigid:
+        rows.append(("Tables 2-3, PD column: RMS difference to the paper, paper's meshes "
+                     "[crank deg]", _num(rigid["rms_pd_deg"])))
+        plays = [r for r in mesh if r.get("overrides") and "gears__mesh_stiffness" not in r["overrides"]]
+        if plays:
+            best = min(plays, key=lambda r: r["rms_pd_deg"])
+            rows.append((f"Tables 2-3, PD column: the best with a play [crank deg] ({best['variant']}; "
+                         "worst cycle-4 error then, crank deg)",
+                         f"{_num(best['rms_pd_deg'])} ({_num(best['pd_cycle4_max_deg'])})"))
+    if rows:
+        L += ["| headline | value |", "|---|---|"] + [f"| {a} | {b} |" for a, b in rows] + [""]
+    return L
+
+
+def index_markdown(out_dir, sim: dict, bench: dict, anim: dict, drive: dict | None = None) -> str:
     """The text of ``index.md`` for the results of the two studies and the animation.
 
     Parameters
@@ -120,6 +156,9 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
         (key -> file name).
     anim : dict
         ``path`` (or None) and ``frames`` ..., or ``skipped`` with the reason.
+    drive : dict, optional
+        :func:`evvt_mj.studies.drivetrain.reproduce`'s results (``table6``,
+        ``tables23_meshes`` rows); None: no such section.
     """
     out = Path(out_dir)
     sd, bd = out / "sim-study", out / "bench"
@@ -156,6 +195,9 @@ def index_markdown(out_dir, sim: dict, bench: dict, anim: dict) -> str:
         L.append("Figures: " + ", ".join(_link(out, bd / f, FIGURE_LABELS.get(name, Path(f).stem))
                                          for name, f in bfigs.items()) + ".")
         L.append("")
+
+    if drive is not None:
+        L += _drivetrain_section(out, drive)
 
     L += ["## Animation", ""]
     if anim.get("path"):

@@ -115,15 +115,17 @@ def make_controller(name: str, reading: Reading = DEFAULT):
 
 
 def run_cells(reading: Reading = DEFAULT, plant: str = "mujoco", cells=CELLS,
-              base: EVVTParams | None = None, keep_runs: bool = False):
-    """Errors at the end of cycles 1-4 [crank deg] of every (rpm, samples, controller).
+              base: EVVTParams | None = None, keep_runs: bool = False,
+              controllers=CONTROLLERS):
+    """Errors at the end of cycles 1-4 [crank deg] of every (rpm, samples, controller)
+    (``controllers``: the columns to run, default all three).
 
     Returns ``{(rpm, samples, controller): ndarray(4)}`` and, with ``keep_runs``, also
     the runs themselves in a second dict."""
     out, runs = {}, {}
     for rpm, n in cells:
         p = reading.params(n, base)
-        for c in CONTROLLERS:
+        for c in controllers:
             run = run_closed_loop(make_controller(c, reading), transition(), p, rpm=rpm,
                                   plant=plant, cycles=4)
             out[(rpm, n, c)] = run.cycle_end_error_deg
