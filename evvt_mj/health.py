@@ -134,7 +134,9 @@ class Health:
     of physics steps (each control period in a closed loop) and weighted by its length.
 
     ``range_deg`` is the phasing range [crank deg]; ``voltage_limit`` [V] (None: no limit
-    is modelled, e.g. the analytic twin)."""
+    is modelled, e.g. the analytic twin); ``mesh_constraints``: the meshes are constraints
+    whose violation is tracked (False for elastic meshes, ``gears.mesh_stiffness`` > 0,
+    whose deflection is physics: their ``max_mesh_violation_m`` is None)."""
 
     range_deg: float
     voltage_limit: float | None = None
@@ -148,6 +150,7 @@ class Health:
     phase_min_deg: float = math.inf
     phase_max_deg: float = -math.inf
     notes: list = field(default_factory=list)
+    mesh_constraints: bool = True
 
     def add(self, dt_s: float, phase_deg: float, voltage_v: float | None = None,
             current_a: float | None = None, mesh_violation_m: float | None = None,
@@ -182,7 +185,8 @@ class Health:
             "at_voltage_limit_share": (None if self.voltage_limit is None else
                                        (self.at_limit_s / T if self.time_s else 0.0)),
             "peak_motor_current_a": None if self.voltage_limit is None else self.peak_current_a,
-            "max_mesh_violation_m": None if self.voltage_limit is None else self.max_mesh_violation_m,
+            "max_mesh_violation_m": (None if self.voltage_limit is None or not self.mesh_constraints
+                                     else self.max_mesh_violation_m),
             "max_ring_speed_error": self.max_ring_speed_error,
             "phase_min_deg": self.phase_min_deg if self.time_s else None,
             "phase_max_deg": self.phase_max_deg if self.time_s else None,

@@ -126,7 +126,8 @@ class Simulator(Readings):
         self._ring_tau = float(m.dof_armature[self.idx.drive_dof]) / p.engine.ring_servo_gain
         self._ring_settled_at = 0.0
         self._vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm))
-        self.health = Health(p.gears.phasing_range_deg, self._vmax)
+        self.health = Health(p.gears.phasing_range_deg, self._vmax,
+                             mesh_constraints=p.gears.mesh_kind != "elastic")
         # views into mjData kept for the guards (stable for the mjData's lifetime; the
         # warning stats are live views, each d.warning access would build them anew)
         self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
@@ -241,7 +242,8 @@ class Simulator(Readings):
         self.reference_deg = math.nan
         self._ring_settled_at = 0.0
         self._set_voltage_limit(rpm)
-        self.health = Health(p.gears.phasing_range_deg, self._vmax)
+        self.health = Health(p.gears.phasing_range_deg, self._vmax,
+                             mesh_constraints=p.gears.mesh_kind != "elastic")
         self.forward()
         # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
         # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),

@@ -169,3 +169,12 @@ def test_elastic_play_health_measures_beyond_the_play():
     sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
     v = sim.health.summary()["max_mesh_violation_m"]
     assert 0.0 < v < 5e-5
+
+
+def test_elastic_meshes_report_no_constraint_violation():
+    """An elastic mesh's deflection is physics, not a violation: the health says None."""
+    sim = Simulator(paper(**ELASTIC))
+    sim.run(0.005, command_deg_s=sim.ring_speed_deg_s())
+    assert sim.health.summary()["max_mesh_violation_m"] is None
+    sim.reset()
+    assert sim.health.summary()["max_mesh_violation_m"] is None
