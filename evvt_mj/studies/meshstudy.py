@@ -132,7 +132,7 @@ def report_lines(t23: list[dict], oil: list[dict]) -> list[str]:
         lines.append(f"- Steel-like mesh stiffness ({s['variant']}) changes the PD column's "
                      f"RMS by {s['rms_pd_deg'] - rigid['rms_pd_deg']:+.3f} crank deg: the "
                      f"meshes' fastest mode ({s['mesh_mode_hz'] / 1e3:.0f} kHz) is far above "
-                     "the loop's bandwidth (a few Hz) and its 5-40 ms sampling.")
+                     "the loop's bandwidth (a few Hz) and its 4-16 samples per engine cycle.")
     lines += ["", "## The oil study with mesh losses (bench preset, Sec. 7.4 step, 25 C)", "",
               "| mesh efficiency | oil | rise [s] | paper [s] |", "|---|---|---|---|"]
     for r in oil:
