@@ -202,16 +202,19 @@ static void sense(slot_t* s) {
    relative to the carrier (rs (th_s - th_c), resp. -rr (th_r - th_c): those joints'
    coefficients in the mesh tendon): tendon frictionloss, a constraint row of the solver
    whose force f lies in [-b, b] and holds the tendon still while it can, so it sticks.
-   Per mesh the bound is
-       b = (1 - eta) max(|F|, |F + f|),
    F the mesh's own force along the pitch line [N] (the equality's, the limit's or the
-   spring's), f the mesh's friction, both of the previous solve.  Member B (the planet)
-   feels F, member A feels F + f.  The driver is the member that feels the larger force and
-   the teeth carry the driver's force (the tooth_force sensor).  Sliding, |f| = (1 - eta)
-   |F_driver| and the driven member gets eta of the driver's power whichever way the power
+   spring's) and f the mesh's friction: member B (the planet) feels F, member A feels F + f.
+   The driver is the member that feels the larger force (A when f has the sign of F) and the
+   teeth carry the driver's force (the tooth_force sensor); the friction is (1 - eta) of it:
+       b = (1 - eta) max(|F|, |F + f|).
+   Sliding, the driven member then gets eta of the driver's power whichever way the power
    flows (A driven: |F + f| = eta |F|; B driven: |F| = eta |F + f|); stuck, the mesh holds
    while |F_A - F_B| <= (1 - eta) max(|F_A|, |F_B|), the limits of both directions, so the
-   breakaway torques are those of the two sliding directions.  On a rigid mesh the
+   breakaway torques are those of the two sliding directions.  f is the previous solve's,
+   and so is F of a rigid mesh or one with play (a constraint force exists only after the
+   solve); an elastic mesh's F is the current spring and damper (with the previous solve's,
+   the friction of a driving member A feeds the mesh's fast mode a step late: a stick-slip
+   cycle at eta 0.8 with light mesh damping and dt at drivetrain.mesh_max_timestep).  On a rigid mesh the
    friction's place does not change the motion: moving it from A's arc to B's changes the
    generalised force by a multiple of the mesh's own Jacobian, which the mesh constraint
    takes up (only F changes, by f).  On a compliant mesh it is a rigid lossy mesh on A's
@@ -222,10 +225,10 @@ static void sense(slot_t* s) {
    each mesh's share of the row's force is its share of the bound (sliding, every mesh is
    then at its own bound; stuck, the split is the solver's to choose, as it is statically
    indeterminate in the gear set).
-   The bounds use the previous solve's forces (they change little over one step); those are
-   stored keyed by time, so a repeated mj_forward at one instant (the simulator calls one
-   after each batch of steps) sets the bounds the next step sets, and an instant's forces are
-   those of its first solve. */
+   The previous solve's forces (they change little over one step) are stored keyed by time,
+   so a repeated mj_forward at one instant (the simulator calls one after each batch of
+   steps) sets the bounds the next step sets, and an instant's forces are those of its first
+   solve. */
 
 /* the efc row of constraint `type` on object `id` that MuJoCo lists first for tendon `ten`
    (equality rows: the first ne rows are searched); -1 if there is none */
@@ -324,13 +327,19 @@ static void mesh_loss(slot_t* s, mjData* d) {
     use = (L[LOSS_OKPREV] != 0.0 && L[LOSS_TPREV] < t) ? prev : cur;
   for (int k = 0; k < s->ngroup; k++) s->group_bound[k] = 0.0;
   for (int j = 0; j < s->nmesh; j++) {
+    const mesh_t* g = &s->mesh[j];
+    /* the mesh's force: an elastic mesh's spring and damper are known before the solve
+       (the positions and the dampers' speed history are this step's); a constraint's
+       force only after it, so the last solve's */
+    int now = g->kind == MESH_ELASTIC;
     double b = 0.0;
-    if (use) {
-      double F = use[2 * j], f = use[2 * j + 1];
+    if (use || now) {
+      double F = now ? mesh_own_force(s, d, g) : use[2 * j];
+      double f = use ? use[2 * j + 1] : 0.0;
       b = (1.0 - s->eta) * fmax(fabs(F), fabs(F + f));
     }
     s->bound[j] = b;
-    s->group_bound[s->mesh[j].group] += b;
+    s->group_bound[g->group] += b;
   }
   for (int k = 0; k < s->ngroup; k++) {
     int ten = s->group_tendon[k];

@@ -141,6 +141,27 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
     assert np.max(np.abs(f / np.array(want) - 1)) < 1e-5, (f, want)
 
 
+@pytest.mark.parametrize("direction", [1.0, -1.0])
+@pytest.mark.parametrize("kind", ["play", "elastic"])
+def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
+    """Meshes with play (the limit row's force) and elastic ones (the spring and damper,
+    with play too) lose as rigid ones: the steady motor torque is the basic-ratio formula's
+    and the friction dissipates the LossyGear loss (eta 0.8, both power flows, after 1.5 s:
+    measured torque 3.6e-6 / 5.4e-6 (play) and 2.3e-6 / 4.9e-6 (elastic), friction 1.0e-8
+    and 6.7e-9; bars 5e-5 and 1e-7).  The elastic case retarding has the sun, a member A,
+    drive its mesh: with the spring force of the previous solve its friction fed the
+    mesh's mode a step late (a stick-slip cycle); the current one keeps it steady."""
+    kw = ({"gears__backlash": 1e-4} if kind == "play" else
+          {"gears__mesh_stiffness": 1e7, "gears__mesh_damping": 20.0, "gears__backlash": 5e-5})
+    p = losses.lossy_params(0.8, dampers=False).replace(**kw)
+    assert p.gears.mesh_kind == kind
+    p = p.replace(solver__timestep=min(p.solver.timestep, drivetrain.mesh_max_timestep(p)))
+    r = losses.steady_phasing(p, 10.0 * direction, settle_s=1.5, window_s=0.05)
+    tc = drivetrain.lossy_carrier_torque(p, r["sun_torque_nm"], direction)
+    assert r["motor_torque_nm"] == pytest.approx(tc, rel=5e-5)
+    assert r["friction"] == pytest.approx(r["expected"], rel=1e-7)
+
+
 # -- timestepping -----------------------------------------------------------------------------
 def _state(sim):
     d = sim.data

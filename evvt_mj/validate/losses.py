@@ -79,13 +79,15 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     Returns
     -------
     dict
-        ``motor_torque_nm`` mean motor torque (actuator force) [N m]; ``sun_torque_nm`` mean
-        external torque on the sun (the load and the sun's oil film) [N m]; ``sun_speed_cf``
-        mean w_s - w_c [rad/s]; ``phase_rate_deg_s`` the phase's mean rate [crank deg/s];
-        energies over the window [J]: ``input`` (motor and ring drive), ``output`` (into the
-        sun load), ``dampers`` (the oil films' and bearings' dissipation), ``dke`` (kinetic
-        energy gained), ``loss`` = input - output - dampers - dke (the balance's mesh
-        loss), ``expected`` (the integral of :func:`evvt_mj.drivetrain.mesh_loss_power` over
+        ``motor_torque_nm`` mean motor torque (actuator force) [N m]; ``sun_torque_nm``
+        mean external torque on the sun (the load and the sun's oil film, not the meshes')
+        [N m]; ``sun_speed_cf`` mean w_s - w_c [rad/s]; ``phase_rate_deg_s`` the phase's mean
+        rate [crank deg/s]; energies over the window [J]: ``input`` (motor and ring drive),
+        ``output`` (into the sun load), ``dampers`` (the oil films' and bearings'
+        dissipation), ``dke`` (kinetic energy gained), ``dpe`` (energy stored in the springs
+        of elastic meshes: minus their work), ``loss`` = input - output - dampers - dke - dpe
+        (the balance's mesh loss), ``expected`` (the integral of
+        :func:`evvt_mj.drivetrain.mesh_loss_power` over
         the steps), ``friction`` (the friction rows' own dissipation).
     """
     g = p.gears
@@ -109,13 +111,15 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     dtau[ix.ring_dof] = float(m.actuator_biasprm[m.actuator("ring_drive").id, 2])   # -kv
     dtau[ix.carrier_dof] = -mo.torque_constant ** 2 / mo.resistance                  # back-EMF
     jac = {int(m.tendon(t).id): _fixed_tendon_row(m, t) for t in LOSS_TENDON.values()}
-    e = dict.fromkeys(("input", "output", "dampers"), 0.0)
+    e = dict.fromkeys(("input", "output", "dampers", "dpe"), 0.0)
     n = sim.steps_in(window_s)
     with sim.installed():
         sim.step(sim.steps_in(settle_s))
         ke0 = 0.5 * d.qvel @ M @ d.qvel
         ph0, t0 = sim.phase_deg(), sim.time
-        qv, qa, qp, qx = d.qvel, d.qfrc_actuator, d.qfrc_passive, d.qfrc_applied
+        # qfrc_passive: the C dampers (and MuJoCo's springs: elastic meshes), qfrc_spring
+        qv, qa, qp, qs, qx = (d.qvel, d.qfrc_actuator, d.qfrc_passive, d.qfrc_spring,
+                              d.qfrc_applied)
         rows, jrows = None, None
         w = np.zeros((n, 4))         # per step: motor torque, sun torque, w_s - w_c, friction power
         for i in range(n):
@@ -124,13 +128,14 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
             v = 0.5 * (v0 + qv)
             e["input"] += dt * ((qa + dtau * (qv - v0)) @ v)
             e["output"] -= dt * (qx @ v)
-            e["dampers"] -= dt * (qp @ v)
+            e["dampers"] -= dt * ((qp - qs) @ v)
+            e["dpe"] -= dt * (qs @ v)
             if rows is None or len(d.efc_type) != len(rows[0]):
                 typ, oid = np.array(d.efc_type), np.array(d.efc_id)
                 sel = [r for r in range(len(typ)) if typ[r] == _FRICTION and int(oid[r]) in jac]
                 rows = (typ, np.array(sel))
                 jrows = np.array([jac[int(oid[r])] for r in sel])
-            w[i] = (d.actuator_force[ix.motor_id], qx[ix.sun_dof] + qp[ix.sun_dof],
+            w[i] = (d.actuator_force[ix.motor_id], qx[ix.sun_dof] + qp[ix.sun_dof] - qs[ix.sun_dof],
                     v[ix.sun_dof] - v[ix.carrier_dof], d.efc_force[rows[1]] @ (jrows @ v))
         e["friction"] = -dt * float(w[:, 3].sum())
         e["expected"] = dt * sum(drivetrain.mesh_loss_power(p, a, b) for a, b in w[:, 1:3])
@@ -140,7 +145,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
         ke1 = 0.5 * d.qvel @ M @ d.qvel
         rate = (sim.phase_deg() - ph0) / (sim.time - t0)
     e["dke"] = ke1 - ke0
-    e["loss"] = e["input"] - e["output"] - e["dampers"] - e["dke"]
+    e["loss"] = e["input"] - e["output"] - e["dampers"] - e["dke"] - e["dpe"]
     return {"motor_torque_nm": float(np.mean(tm)), "sun_torque_nm": float(np.mean(ts)),
             "sun_speed_cf": float(np.mean(wsc)), "phase_rate_deg_s": rate, **e}
 
