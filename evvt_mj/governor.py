@@ -61,7 +61,7 @@ import math
 from .analytic import mechanical_damping, total_inertia
 from .params import EVVTParams
 
-__all__ = ["MotorController", "motor_controller", "hold_integral", "max_timestep"]
+__all__ = ["MotorController", "motor_controller", "hold_voltage", "hold_integral", "max_timestep"]
 
 CTRL_VEL_FF = 2 | 4     # dcmotor input signature bits: pos 1, vel 2, ff 4, voltage 8
 CTRL_VOLTAGE = 8
@@ -107,13 +107,20 @@ def max_timestep(p: EVVTParams) -> float:
     return math.inf if c <= 0 else 0.5 * total_inertia(p) / c
 
 
+def hold_voltage(p: EVVTParams, carrier_speed: float, load_torque: float) -> float:
+    """Motor voltage [V] that holds ``carrier_speed`` [rad/s] against a steady cam torque
+    ``load_torque`` [N m] on the sun: V = K wc + (R/K)(B wc + k T) (eqs. (15)-(17) at
+    rest, the carrier carrying k T), B the motor bearings' damping (the oil films see no
+    relative motion while the phase is held)."""
+    K, R = p.motor.torque_constant, p.motor.resistance
+    return K * carrier_speed + R / K * (p.motor.damping * carrier_speed + p.gears.k * load_torque)
+
+
 def hold_integral(p: EVVTParams, carrier_speed: float, load_torque: float) -> float:
     """Governor integral state [rad] that holds ``carrier_speed`` [rad/s] against a
-    steady cam torque ``load_torque`` [N m] with zero speed error:
-    ki I = V = K wc + (R/K)(B wc + k T), B the motor bearings' damping (the oil films
-    see no relative motion while the phase is held)."""
-    K, R = p.motor.torque_constant, p.motor.resistance
-    v = K * carrier_speed + R / K * (p.motor.damping * carrier_speed + p.gears.k * load_torque)
+    steady cam torque ``load_torque`` [N m] with zero speed error: ki I = V,
+    V :func:`hold_voltage`."""
+    v = hold_voltage(p, carrier_speed, load_torque)
     if p.governor.ki == 0:
         return 0.0
     return v / p.governor.ki
