@@ -220,8 +220,8 @@ def _record(rows, k, pl, r, u, meas):
     rows["reference_deg"][k] = r
     rows["command_deg_s"][k] = u
     rows["measured_deg"][k] = meas
-    for c, v in pl.sample().items():
-        rows[c][k] = v
+    for c, v in pl.sample().items():       # a plant's own columns (a belt's) on first use
+        rows.setdefault(c, np.full(len(rows["t_s"]), np.nan))[k] = v
 
 
 def _describe(controller) -> str:

@@ -209,6 +209,37 @@ def _add_belt(spec, p):
                     objtype=mujoco.mjtObj.mjOBJ_TENDON, objname="timing")
     spec.add_sensor(name="crank_angle", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
                     objtype=mujoco.mjtObj.mjOBJ_JOINT, objname="crank")
+    _add_pulley(spec, crank, p)
+
+
+def _add_pulley(spec, crank, p):
+    """The crank drive's pulley, drawn behind the ring (visual only: no collision, and
+    the crank body's inertia is explicit, so the physics does not see it): a near-black
+    disc ``crank_pulley`` reaching 8 modules past the ring's plate, a yellow marker
+    ``crank_marker`` across its rim at the ring marker's angle, so that the ring's red
+    marker sits on it at zero twist and the angle between them is the belt's twist, and
+    four white rim marks to show the pulley turn."""
+    g = p.gears
+    half_w = g.face_width / 2
+    r_ring = g.ring_radius + 2.5 * g.module          # the ring plate's radius
+    r = r_ring + 8.0 * g.module
+    z = -half_w - 0.004 - 0.001 - 0.0025              # behind the ring plate (1 mm thick)
+    top = z + 0.0017                                  # on the disc's face (half 1.5 mm)
+    mid, half = (r + r_ring) / 2, 0.45 * (r - r_ring)
+    look = {"contype": 0, "conaffinity": 0, "group": 1}
+    crank.add_geom(name="crank_pulley", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                   size=[r, 0.0015, 0], pos=[0, 0, z], rgba=[0.12, 0.12, 0.14, 1], **look)
+    for j in range(4):                                # rim marks, 90 deg apart, off the marker
+        ang = math.pi / 4 + j * math.pi / 2
+        crank.add_geom(name=f"crank_rim_mark_{j}", type=mujoco.mjtGeom.mjGEOM_BOX,
+                       size=[half, 0.5 * g.module, 0.0005],
+                       pos=[mid * math.cos(ang), mid * math.sin(ang), top],
+                       quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)],
+                       rgba=[0.9, 0.9, 0.9, 1], **look)
+    crank.add_geom(name="crank_marker", type=mujoco.mjtGeom.mjGEOM_BOX,
+                   size=[0.5 * g.module, half + 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), 0.0005],
+                   pos=[0, mid - 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), top],
+                   rgba=[1.0, 0.85, 0.0, 1], contype=0, conaffinity=0, group=2)
 
 
 def _add_teeth(spec, p):

@@ -95,9 +95,12 @@ class MujocoPlant:
 
     def sample(self) -> dict:
         s = self.sim
-        return {"ring_speed_rad_s": s.ring_speed(), "carrier_speed_rad_s": s.carrier_speed(),
-                "sun_speed_rad_s": s.sun_speed(), "motor_voltage_v": s.motor_voltage(),
-                "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}
+        out = {"ring_speed_rad_s": s.ring_speed(), "carrier_speed_rad_s": s.carrier_speed(),
+               "sun_speed_rad_s": s.sun_speed(), "motor_voltage_v": s.motor_voltage(),
+               "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}
+        if not self.params.belt.rigid:                # evvt_mj.trajectory.BELT_COLUMNS
+            out["phaser_deg"] = s.phaser_deg()
+        return out
 
 
 class AnalyticPlant:

@@ -38,7 +38,7 @@ from ._threads import OneThread, exclusive
 from .params import EVVTParams
 from .presets import paper
 from .readings import Readings
-from .trajectory import COLUMNS, Trajectory
+from .trajectory import BELT_COLUMNS, COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
 
@@ -453,6 +453,8 @@ class Simulator(Readings):
             raise ValueError(f"period_s = {period_s!r}: shorter than the timestep")
         n = self.steps_in(duration_s) // k
         cols = {c: np.empty(n + 1) for c in COLUMNS}
+        if not self.params.belt.rigid:
+            cols.update({c: np.empty(n + 1) for c in BELT_COLUMNS})
         with self.installed():
             self._record(cols, 0, reference_deg)
             for i in range(n):
@@ -480,6 +482,8 @@ class Simulator(Readings):
         cols["motor_voltage_v"][i] = self.motor_voltage()
         cols["motor_current_a"][i] = self.motor_current()
         cols["cam_torque_nm"][i] = self.cam_torque()
+        if "phaser_deg" in cols:
+            cols["phaser_deg"][i] = self.phaser_deg()
 
     def sensor_events(self) -> list[tuple[float, float]]:
         """Cam-sensor slot events since the last call (or the reset), oldest first.

@@ -10,7 +10,7 @@ import numpy as np
 
 from .fileio import atomic_write
 
-__all__ = ["Trajectory", "COLUMNS"]
+__all__ = ["Trajectory", "COLUMNS", "BELT_COLUMNS"]
 
 #: Column name -> unit and meaning.
 COLUMNS = {
@@ -25,6 +25,11 @@ COLUMNS = {
     "motor_voltage_v": "motor terminal voltage [V]",
     "motor_current_a": "motor current [A]",
     "cam_torque_nm": "cam torque load on the sun [N m]",
+}
+#: Columns recorded only behind a belt (``belt.stiffness`` > 0), name -> unit and meaning.
+BELT_COLUMNS = {
+    "phaser_deg": "the phaser's own angle 2 x (sun - ring) [crank deg], between the end "
+                  "stops; phase_deg minus twice the belt's twist",
 }
 
 

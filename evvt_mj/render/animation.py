@@ -7,7 +7,11 @@ minus the ring's, so the ring (the crank-driven pulley) stands still, the carrie
 the sun turn by the phase change only (sun - ring = phase / 2 in camshaft degrees,
 eq. (3)), and the planets spin about their pins.  The angle between the red markers on
 the sun and the ring is the sun-ring angle in camshaft degrees: half the phase in crank
-degrees.  ``frame="world"`` renders the true angles (use ``slowmo``).  Each frame states
+degrees.  Behind a belt (``belt.stiffness`` > 0) the crank drive's pulley, a dark disc
+behind the ring with its own red marker on the rim, turns with the crank: its marker
+lines up with the ring's at zero twist, and the angle between them is the belt's twist
+(from the trajectory's ``phaser_deg`` column, :data:`evvt_mj.trajectory.BELT_COLUMNS`).
+``frame="world"`` renders the true angles (use ``slowmo``).  Each frame states
 its time, engine speed, phase (and reference) in a strip above the view; beside the 3-D
 view, a plot of phase against reference and of the carrier-minus-ring speed [deg/s], as
 ``evvt simulate --plot`` draws speeds, with a cursor at the frame's time.  The view's
@@ -73,23 +77,36 @@ class AnimationResult:
 
 
 def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
-                 frame: str = "ring") -> dict:
+                 frame: str = "ring", phaser_deg: float | None = None) -> dict:
     """Joint angles [rad] of the model at a crank angle and a phase [crank deg].
 
     The ring turns at half crank speed; with the ring held, carrier - ring =
     (sun - ring) / k and sun - ring = phase / 2 [cam deg] (eqs. (3), (7)); the planets
     turn by -(nr/np) (carrier - ring) on their pins (eq. (9)).  In the ring frame the
     ring's angle is subtracted from every absolute joint.
+
+    Behind a belt ``phase_deg`` is the timing (sun against the crank drive) and
+    ``phaser_deg`` the phaser's own angle (sun - ring, the trajectory's column of
+    :data:`evvt_mj.trajectory.BELT_COLUMNS`): the gear set takes the phaser's angle and
+    the crank drive's pulley lags the ring by the belt's twist, (phase - phaser) / 2
+    [cam deg].  Without ``phaser_deg`` the twist is drawn as 0.
     """
     from ..model import home_state
 
     if frame not in FRAMES:
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
-    q, _ = home_state(params, float(phase_deg), params.engine.rpm)
+    belt = not params.belt.rigid
+    phaser = float(phase_deg) if phaser_deg is None or not belt else float(phaser_deg)
+    q, _ = home_state(params, phaser, params.engine.rpm)
+    twist = math.radians(float(phase_deg) - phaser) / 2.0     # ring - crank [cam rad]
+    if belt:
+        q["crank"] = -twist
     if frame == "world":
-        ring = math.radians(float(crank_deg)) / 2.0
-        for name in ("ring", "carrier", "sun"):
-            q[name] += ring
+        drive = math.radians(float(crank_deg)) / 2.0           # the crank drive's angle
+        ring = drive + twist if belt else drive
+        for name in ("ring", "carrier", "sun", "crank"):
+            if name in q:
+                q[name] += ring
     return q
 
 
@@ -135,16 +152,22 @@ class Animator:
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         g = self.params.gears
         self.camera.lookat[:] = [0.0, 0.0, 0.0]
-        # the ring's outer edge, with 8 % room, fills the view's shorter side
-        half = 1.08 * (g.ring_radius + 3 * g.module) / min(1.0, width / height)
+        # the ring's outer edge (behind a belt the crank pulley's), with 8 % room, fills
+        # the view's shorter side
+        edge = (g.ring_radius + 3 * g.module if self.params.belt.rigid
+                else float(m.geom("crank_pulley").size[0]))
+        half = 1.08 * edge / min(1.0, width / height)
         self.camera.distance = half / math.tan(math.radians(m.vis.global_.fovy) / 2.0)
         self.camera.azimuth, self.camera.elevation = 90.0, -90.0
         self._adr = {j: int(m.jnt_qposadr[m.joint(j).id]) for j in
-                     ["ring", "carrier", "sun"] + [f"planet_{i}" for i in range(g.n_planets)]}
+                     ["ring", "carrier", "sun"] + [f"planet_{i}" for i in range(g.n_planets)]
+                     + ([] if self.params.belt.rigid else ["crank"])}
 
-    def render(self, crank_deg: float, phase_deg: float, frame: str = "ring") -> np.ndarray:
-        """One RGB frame (height, width, 3) uint8."""
-        q = joint_angles(self.params, crank_deg, phase_deg, frame)
+    def render(self, crank_deg: float, phase_deg: float, frame: str = "ring",
+               phaser_deg: float | None = None) -> np.ndarray:
+        """One RGB frame (height, width, 3) uint8 (``phaser_deg``: behind a belt, see
+        :func:`joint_angles`)."""
+        q = joint_angles(self.params, crank_deg, phase_deg, frame, phaser_deg)
         for name, adr in self._adr.items():
             self.data.qpos[adr] = q[name]
         self._mj.mj_kinematics(self.model, self.data)
@@ -232,12 +255,19 @@ def _captioner(width: int, height: int):
     return strip, draw
 
 
-def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float) -> list[str]:
+def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float,
+            phaser_deg: float | None = None) -> list[str]:
     """The caption of a frame (:data:`CAPTION_LINES` lines): time [s] and engine speed
-    [rpm]; phase and reference [crank deg]; the markers' angle, half the phase [cam deg]."""
+    [rpm]; phase and reference [crank deg]; the markers' angle, half the phase [cam deg].
+    Behind a belt (``phaser_deg`` given, :func:`joint_angles`) the sun and ring markers
+    are half the phaser's angle apart, and the ring leads the crank pulley's marker by
+    the belt's twist, (phase - phaser) / 2 [cam deg]."""
     ref = f" (ref. {reference_deg:.1f})" if math.isfinite(reference_deg) else ""
-    return [f"t = {t_s:.3f} s, engine {rpm:.0f} rpm", f"phase {phase_deg:.1f}{ref} crank deg",
-            f"markers {phase_deg / 2:.1f} cam deg apart"]
+    head = [f"t = {t_s:.3f} s, engine {rpm:.0f} rpm", f"phase {phase_deg:.1f}{ref} crank deg"]
+    if phaser_deg is None:
+        return head + [f"markers {phase_deg / 2:.1f} cam deg apart"]
+    return head + [f"markers {phaser_deg / 2:.1f} cam deg apart, belt twist "
+                   f"{(phase_deg - phaser_deg) / 2:.2f} cam deg"]
 
 
 def _writer(path: Path, fps: float):
@@ -314,9 +344,12 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     times = t_all[0] + np.arange(n) / fps / slowmo
     crank = np.interp(times, t_all, trajectory.crank_deg)
     phase = np.interp(times, t_all, trajectory.phase_deg)
+    phaser = (np.interp(times, t_all, trajectory.data["phaser_deg"])
+              if "phaser_deg" in trajectory.data else [None] * n)
     ref = (np.interp(times, t_all, trajectory.reference_deg)
            if "reference_deg" in trajectory.data else np.full(n, np.nan))
-    if "ring_speed_rad_s" in trajectory.data:      # the ring turns at half crank speed
+    if "ring_speed_rad_s" in trajectory.data and "phaser_deg" not in trajectory.data:
+        # the ring turns at half crank speed (behind a belt it swings on it: the crank's)
         rpm = np.interp(times, t_all, trajectory.ring_speed_rad_s) * 60.0 / math.pi
     else:
         rpm = np.gradient(np.asarray(trajectory.crank_deg, float), t_all) / 6.0
@@ -340,10 +373,10 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
         try:
             for k in range(n):
                 a = time.perf_counter()
-                img = anim.render(crank[k], phase[k], frame)
+                img = anim.render(crank[k], phase[k], frame, phaser[k])
                 b = time.perf_counter()
-                img = np.concatenate([captions(caption(times[k], phase[k], ref[k], rpm[k])),
-                                      img], axis=0)
+                lines = caption(times[k], phase[k], ref[k], rpm[k], phaser[k])
+                img = np.concatenate([captions(lines), img], axis=0)
                 if panel is not None:
                     bg, column, (y0, y1) = panel
                     side = bg.copy()
