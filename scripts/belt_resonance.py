@@ -25,7 +25,8 @@ mechanisms, each with numbers (bench preset throughout):
 7. **Interventions**: the loop with the drive's limit raised by the formula's extra hold
    voltage, and without the cam ripple.
 
-Usage: python scripts/belt_resonance.py [--quick]   (--quick: fewer simulations)
+Usage: python scripts/belt_resonance.py [--quick | --no-sim]
+(--quick: fewer simulations; --no-sim: the formulas and the linear analysis only)
 Headless; prints its findings (about 5 min on one core; --quick about 1 min).
 """
 import os
@@ -106,7 +107,7 @@ def phaser_swing(p, rpm):
         Z = s * M + D + S / s
         Z[cr, cr] += z
         x = np.linalg.solve(Z, -b * tm) / s                     # angles of the harmonic
-        out += np.real(2 * np.degrees(p.gears.k * (x[cr] - x[r])) * np.exp(1j * o * th))
+        out += np.real(2 * (180 / math.pi) * p.gears.k * (x[cr] - x[r]) * np.exp(1j * o * th))
     return float(out.min()), float(out.max())
 
 
@@ -157,7 +158,7 @@ def loops(ks):
     print("   belt | governed-plant poles [rad/s] (the belt's and the drive servo's; the "
           "governor's pair) | " + " | ".join(f"{c}: GM [dB] at [rad/s], PM [deg] at [rad/s], "
                                               "max |closed-loop pole|" for c in ctrl))
-    wgrid = np.logspace(-2, math.log10(math.pi / T) - 1e-9, 20000)
+    wgrid = np.logspace(-2, math.log10(math.pi / T) - 1e-9, 2000)
     for k in ks:
         sys = governed_plant(_params(k))
         poles = np.sort_complex(sys.poles())
@@ -401,9 +402,10 @@ def belt_damping(ks, zetas, sim_cases):
         print(f"   MuJoCo, P at 1 Hz, 1500 rpm, belt {k:g} with zeta {z:g} (c = {p.belt.damping:.3g} "
               f"N m s/rad, dt {p.solver.timestep:.3g} s): magnitude {r['mag']:.3f}, at the voltage limit "
               f"{100 * r['health']['at_voltage_limit_share']:.0f} %")
-    print("   -> no: the belt's damper adds to the films' dissipation at a stiff belt and takes "
-          "over only when it is so large (c ~ 5-10 N m s/rad, zeta ~ 10) that it locks the "
-          "ring to the crank at the ripple's frequencies, i.e. a rigid drive.")
+    print("   -> no: up to zeta ~ 2 the belt's damper adds to the films' dissipation (1000 N m/rad: "
+          "worse), and it cures only at c ~ 10 N m s/rad (zeta 10-20, against a belt's "
+          "0.02-0.1), where it locks the ring to the crank at the ripple's frequencies "
+          "(c w = 3000 N m/rad at 50 Hz): a rigid drive.")
     print()
 
 
@@ -435,19 +437,25 @@ def interventions(k=300.0, rpm=1500):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer simulations")
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--quick", action="store_true", help="fewer simulations")
+    g.add_argument("--no-sim", action="store_true",
+                   help="only the formulas and the linear analysis, no MuJoCo run (seconds)")
     a = ap.parse_args(argv)
     ks = (300.0, 1000.0, 3000.0, 10000.0)
     mode_and_harmonics(ks)
     loops((None,) + ks)
     if a.quick:
         ripple_load_check([(None, 1500, None), (3000.0, 1000, None)])
-    else:
+    elif not a.no_sim:
         ripple_load_check([(None, 1000, None), (None, 1500, None), (300.0, 1000, None),
                            (1000.0, 1000, None), (3000.0, 1000, None), (3000.0, 1500, None),
                            (10000.0, 1500, None), (300.0, 1500, 3.0), (1000.0, 1500, 3.0)])
     headroom_table((None, 100.0, 300.0, 700.0, 1000.0, 1200.0, 1500.0, 2000.0, 3000.0, 10000.0))
-    if a.quick:
+    if a.no_sim:
+        thresholds((), (), controllers=())
+        belt_damping((300.0, 1000.0, 3000.0), (0.0, 0.05, 1.0, 10.0), ())
+    elif a.quick:
         open_loop([(300.0, 1500)], duration_s=1.0)
         thresholds((1000.0, 1500.0), (), controllers=("P",))
         belt_damping((1000.0,), (0.05, 1.0, 10.0), ())

@@ -35,13 +35,15 @@ def test_report_is_made_from_the_rows():
            "freq_hz": 1.0, "mag": 0.893, "lag_deg": 79.5, "offset_deg": -0.006, "paper_mag": 1.33,
            "paper_lag_deg": 94, "stops_share": 0.0, "limit_share": 0.0, "phase_min_deg": 9.8,
            "phase_max_deg": 30.1}
-    lost = dict(row, rpm=1500, offset_deg=-16.9, paper_mag=0.95, mag=0.003, limit_share=0.43)
+    lost = dict(row, rpm=1500, offset_deg=-16.9, paper_mag=0.95, mag=0.003, limit_share=0.43,
+                hold_headroom_mv=-1.7)
     t23 = [{"stiffness": None, "damping": 0.0, "mode_hz": None, "rms_all_deg": 0.96,
             "rms_pd_deg": 1.5, "rms_pdff_deg": 0.5, "rms_occ_deg": 0.4}]
     md = study.report_markdown([row, lost], t23)
     assert "largest magnitude behind a belt is 0.893 (P, 1000 N m/rad); the paper's is 1.33" in md
     assert ("did not follow the sinusoid (magnitude below 0.1) behind 1000 N m/rad at 1500 rpm: "
             "the motor at its voltage limit 43-43 % of the time") in md
+    assert "leaves the drive -1.7 to -1.7 mV of headroom there" in md
     assert "| rigid | - | 0.96 | 1.50 | 0.50 | 0.40 |" in md
 
 

@@ -77,3 +77,13 @@ def test_benchmark_sweep_runs(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "ratio 2 local processes" in out and "results.csv identical     : yes" in out
     assert "us per physics step" in out and "64-worker dask cluster" in out
+
+
+def test_belt_resonance_formulas(capsys):
+    """scripts/belt_resonance.py without MuJoCo runs: the belt mode, the loops' margins and
+    the ripple-load thresholds it prints (the full run: python scripts/belt_resonance.py)."""
+    mod = runpy.run_path(str(SCRIPTS / "belt_resonance.py"), run_name="belt")
+    assert mod["main"](["--no-sim"]) == 0
+    out = capsys.readouterr().out
+    assert "at 1500 rpm below k* = 1096 N m/rad" in out
+    assert "   1000 | 0.0865, 1.2572, +570.0 | 0.1171, 1.8288, -1.7" in out

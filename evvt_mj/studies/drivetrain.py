@@ -23,7 +23,7 @@ import math
 import time
 from pathlib import Path
 
-from ..drivetrain import belt_mode
+from ..drivetrain import belt_mode, ripple_hold
 from ..fileio import atomic_write, write_json
 from ..health import SimulationError
 from ..presets import bench, paper
@@ -65,7 +65,9 @@ def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQ
                 controllers=("P", "OCC"), log=print) -> list[dict]:
     """One row per (belt, rpm, controller, frequency): magnitude [-], lag [deg], the
     paper's, the run's health (shares of time at the stops and the voltage limit, phase
-    extremes [crank deg]) and the belt mode [Hz]."""
+    extremes [crank deg]), the belt mode [Hz] and the drive's headroom [mV] over the
+    voltage that holds the phase against the cam ripple's mean load
+    (:func:`evvt_mj.drivetrain.ripple_hold`; below 0 the motor cannot hold it)."""
     rows = []
     for k in stiffnesses:
         p = belt_params(bench(), k)
@@ -75,7 +77,8 @@ def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQ
                     i = TABLE6_HZ.index(f) if f in TABLE6_HZ else None
                     paper_mag = None if i is None else TABLE6[(rpm, c)]["mag"][i]
                     head = {"stiffness": k, "damping": p.belt.damping, "mode_hz": _mode_hz(p),
-                            "rpm": rpm, "controller": c, "freq_hz": f, "paper_mag": paper_mag}
+                            "rpm": rpm, "controller": c, "freq_hz": f, "paper_mag": paper_mag,
+                            "hold_headroom_mv": 1e3 * ripple_hold(p, rpm)["headroom_v"]}
                     try:
                         r = sine_response(c, rpm, f, params=p, with_health=True)
                     except SimulationError as e:         # recorded, and said in the report
@@ -165,6 +168,13 @@ def report_markdown(t6: list[dict], t23: list[dict], mesh23: list[dict] | None =
                      + ", ".join(f"{_k(k or None)} N m/rad at {rpm} rpm" for k, rpm in pts)
                      + (f": the motor at its voltage limit {min(lim):.0f}-{max(lim):.0f} % of "
                         "the time" if lim else "") + ".")
+        hr = [r["hold_headroom_mv"] for r in lost if r.get("hold_headroom_mv") is not None]
+        if hr:
+            lines.append(f"  The voltage that holds the phase against the cam ripple's mean load "
+                         f"(`drivetrain.ripple_hold`: the power the oil films take out of the "
+                         f"ring's swing on the belt) leaves the drive {min(hr):+.1f} to "
+                         f"{max(hr):+.1f} mV of headroom there (below 0: the motor cannot hold; "
+                         "scripts/belt_resonance.py).")
     failed = [r for r in t6 + t23 if "failed" in r]
     if failed:
         lines.append(f"- {len(failed)} run(s) failed (the simulator's guards; each row says why).")
