@@ -82,5 +82,7 @@ def test_the_twist_moves_only_the_pulley_in_the_frame():
 
 
 def test_caption_gives_the_twist_behind_a_belt():
-    assert caption(0.2, 20.0, float("nan"), 1500.0, phaser_deg=14.0)[2] == \
-        "markers 7.0 cam deg apart, belt twist 3.00 cam deg"
+    """Short enough for the 3-D view of a 640 px frame (352 px: "markers 0.7 cam deg apart,
+    belt twist 2.61 cam deg" was cut there)."""
+    lines = caption(0.2, 20.0, float("nan"), 1500.0, phaser_deg=14.0)
+    assert lines[2] == "markers 7.0, belt twist 3.00 cam deg"

@@ -266,7 +266,7 @@ def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float,
     head = [f"t = {t_s:.3f} s, engine {rpm:.0f} rpm", f"phase {phase_deg:.1f}{ref} crank deg"]
     if phaser_deg is None:
         return head + [f"markers {phase_deg / 2:.1f} cam deg apart"]
-    return head + [f"markers {phaser_deg / 2:.1f} cam deg apart, belt twist "
+    return head + [f"markers {phaser_deg / 2:.1f}, belt twist "
                    f"{(phase_deg - phaser_deg) / 2:.2f} cam deg"]
 
 
