@@ -32,7 +32,8 @@ from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationEr
                      check_command, mujoco_warning_count, mujoco_warnings_since,
                      route_mujoco_warnings)
 from .hold import governor_hold_state
-from .model import ModelIndex, build_model, damping_matrix, home_state, mesh_losses
+from .meshloss import mesh_losses
+from .model import ModelIndex, build_model, damping_matrix, home_state
 from .native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR, Installed, loss_base
 from ._threads import OneThread, exclusive
 from .params import EVVTParams

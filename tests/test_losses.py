@@ -15,7 +15,8 @@ import pytest
 
 from evvt_mj import drivetrain, native, paper
 from evvt_mj.health import SimulationError
-from evvt_mj.model import LOSS_PLACEHOLDER_N, build_model, mesh_losses
+from evvt_mj.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
+from evvt_mj.model import build_model
 from evvt_mj.simulator import Simulator
 from evvt_mj.validate import losses
 
@@ -265,7 +266,7 @@ def test_loss_rows_are_stiffened():
     """The compiled lossy model's loss tendons have their invweight0 scaled (a stiffer
     friction impedance than MJCF allows: the held phase creeps 100x less); the exported
     XML stays MuJoCo's own."""
-    from evvt_mj.model import LOSS_INVWEIGHT_SCALE, build_spec
+    from evvt_mj.model import build_spec
     p = paper(gears__mesh_efficiency=0.97)
     plain = build_spec(p, teeth=False).compile()
     m = build_model(p, teeth=False)

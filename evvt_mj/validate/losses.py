@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 
 from .. import drivetrain
-from ..model import LOSS_TENDON
+from ..meshloss import LOSS_TENDON
 from ..params import EVVTParams
 from ..presets import paper
 from ..simulator import Simulator
@@ -211,7 +211,7 @@ def hold_creep(p: EVVTParams, direction: float, fraction: float = 0.9, rpm: floa
     from the lossless hold to the breakaway load in ``direction``: its mean rate over
     ``window_s`` after ``settle_s``.  MuJoCo's dry friction is soft (the friction row's
     force is -(J a - aref) / R in its sticking zone, aref = -b v): a stuck row under force
-    f slips at R f / b (see :data:`evvt_mj.model.LOSS_INVWEIGHT_SCALE`)."""
+    f slips at R f / b (see :data:`evvt_mj.meshloss.LOSS_INVWEIGHT_SCALE`)."""
     g = p.gears
     tc = g.k * LOAD_NM
     hold = tc / g.k
