@@ -227,6 +227,34 @@ def test_losses_change_the_run_and_are_off_at_eta_1():
     assert abs(run(0.97) - lossless) > 1e-3
 
 
+def test_the_sensor_callback_is_set_only_while_a_lossy_simulator_is_installed():
+    """mjcb_sensor belongs to the lossy simulators: a lossless one neither sets it nor
+    minds another's; it is cleared when the last lossy one leaves, while the control and
+    passive callbacks stay for a lossless one still installed."""
+    lossless, lossy = Simulator(paper()), Simulator(paper(gears__mesh_efficiency=0.97))
+    with lossless.installed():
+        assert mujoco.get_mjcb_sensor() is None and mujoco.get_mjcb_control() is not None
+        with lossy.installed():
+            assert mujoco.get_mjcb_sensor() is not None
+        assert mujoco.get_mjcb_sensor() is None and mujoco.get_mjcb_control() is not None
+    assert mujoco.get_mjcb_control() is None
+
+
+def test_a_foreign_sensor_callback_is_not_overwritten():
+    """Another mjcb_sensor in the process: a lossy simulator refuses to install (a
+    lossless one does not need it and runs)."""
+    import ctypes
+    foreign = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)(
+        lambda m, d, stage: None)
+    mujoco.set_mjcb_sensor(foreign)
+    try:
+        with pytest.raises(native.CallbackConflict, match="mjcb_sensor"):
+            Simulator(paper(gears__mesh_efficiency=0.97))
+        Simulator(paper()).step(10)
+    finally:
+        mujoco.set_mjcb_sensor(None)
+
+
 # -- stiction ---------------------------------------------------------------------------------------
 def test_the_creep_row_would_see_a_lossless_model():
     """The stiction rows can fail: the load that a lossy mesh holds (90 % of the way to
