@@ -100,6 +100,8 @@ class MujocoPlant:
                "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}
         if not self.params.belt.rigid:                # evvt_mj.trajectory.BELT_COLUMNS
             out["phaser_deg"] = s.phaser_deg()
+        if self.params.gears.mesh_kind != "rigid":    # evvt_mj.trajectory.PLAY_COLUMNS
+            out["play_deg"] = s.play_deg()
         return out
 
 

@@ -54,6 +54,17 @@ class Readings:
         ``gears.phasing_range_deg``); :meth:`phase_deg` with a rigid drive."""
         return math.degrees(float(self._sd[self._a_stops])) * 2.0
 
+    def play_deg(self) -> float:
+        """The sun's offset from its rigid-mesh angle [crank deg of phase]: 2 sigma,
+        sigma = (sun - ring) - k (carrier - ring) [cam rad] = (x_sp - x_pr) / rs, the
+        meshes' coordinates (:mod:`evvt_mj.drivetrain`).  In the play it lies within
+        +-(360/pi) b / rs (the play 2 b / rs in all, :func:`evvt_mj.drivetrain.backlash_play`);
+        0 up to the rigid meshes' compliance."""
+        q, i = self.data.qpos, self.idx
+        ring = q[i.ring_qpos]
+        sigma = (q[i.sun_qpos] - ring) - self.params.gears.k * (q[i.carrier_qpos] - ring)
+        return math.degrees(float(sigma)) * 2.0
+
     def crank_angle_deg(self) -> float:
         """Crank angle [crank deg] = 2 x the drive's angle (the ring, or behind a belt
         the crank drive, turns at half crank speed)."""

@@ -38,7 +38,7 @@ from ._threads import OneThread, exclusive
 from .params import EVVTParams
 from .presets import paper
 from .readings import Readings
-from .trajectory import BELT_COLUMNS, COLUMNS, Trajectory
+from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
 
@@ -482,6 +482,8 @@ class Simulator(Readings):
         cols = {c: np.empty(n + 1) for c in COLUMNS}
         if not self.params.belt.rigid:
             cols.update({c: np.empty(n + 1) for c in BELT_COLUMNS})
+        if self.params.gears.mesh_kind != "rigid":
+            cols.update({c: np.empty(n + 1) for c in PLAY_COLUMNS})
         with self.installed():
             self._record(cols, 0, reference_deg)
             for i in range(n):
@@ -511,6 +513,8 @@ class Simulator(Readings):
         cols["cam_torque_nm"][i] = self.cam_torque()
         if "phaser_deg" in cols:
             cols["phaser_deg"][i] = self.phaser_deg()
+        if "play_deg" in cols:
+            cols["play_deg"][i] = self.play_deg()
 
     def sensor_events(self) -> list[tuple[float, float]]:
         """Cam-sensor slot events since the last call (or the reset), oldest first.

@@ -10,7 +10,7 @@ import numpy as np
 
 from .fileio import atomic_write
 
-__all__ = ["Trajectory", "COLUMNS", "BELT_COLUMNS"]
+__all__ = ["Trajectory", "COLUMNS", "BELT_COLUMNS", "PLAY_COLUMNS"]
 
 #: Column name -> unit and meaning.
 COLUMNS = {
@@ -30,6 +30,14 @@ COLUMNS = {
 BELT_COLUMNS = {
     "phaser_deg": "the phaser's own angle 2 x (sun - ring) [crank deg], between the end "
                   "stops; phase_deg minus twice the belt's twist",
+}
+
+#: Columns recorded only with meshes that can move (``gears.backlash`` or
+#: ``gears.mesh_stiffness`` > 0), name -> unit and meaning.
+PLAY_COLUMNS = {
+    "play_deg": "the sun's offset from its rigid-mesh angle on the carrier and ring, in "
+                "phase [crank deg]: within +-(360/pi) b / rs in the play, beyond it by the "
+                "meshes' deflection",
 }
 
 

@@ -11,6 +11,13 @@ degrees.  Behind a belt (``belt.stiffness`` > 0) the crank drive's pulley, a dar
 behind the ring with its own red marker on the rim, turns with the crank: its marker
 lines up with the ring's at zero twist, and the angle between them is the belt's twist
 (from the trajectory's ``phaser_deg`` column, :data:`evvt_mj.trajectory.BELT_COLUMNS`).
+With gear backlash (``gears.backlash`` > 0) the sun sits in the meshes' play (the
+trajectory's ``play_deg``, :data:`evvt_mj.trajectory.PLAY_COLUMNS`): it is drawn at its
+true angle, too small to see (0.5 cam deg for 0.1 mm on Table 1's gears), so the caption
+adds a gauge of where the sun is in the play, from lagging its rigid-mesh angle by the
+play's half (left) to leading it by as much (right): a reversal's lost motion is the dot
+crossing the gauge while the carrier turns and the phase stands still (use a high
+``slowmo``).
 ``frame="world"`` renders the true angles (use ``slowmo``).  Each frame states
 its time, engine speed, phase (and reference) in a strip above the view; beside the 3-D
 view, a plot of phase against reference and of the carrier-minus-ring speed [deg/s], as
@@ -77,7 +84,8 @@ class AnimationResult:
 
 
 def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
-                 frame: str = "ring", phaser_deg: float | None = None) -> dict:
+                 frame: str = "ring", phaser_deg: float | None = None,
+                 play_deg: float | None = None) -> dict:
     """Joint angles [rad] of the model at a crank angle and a phase [crank deg].
 
     The ring turns at half crank speed; with the ring held, carrier - ring =
@@ -90,6 +98,12 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
     :data:`evvt_mj.trajectory.BELT_COLUMNS`): the gear set takes the phaser's angle and
     the crank drive's pulley lags the ring by the belt's twist, (phase - phaser) / 2
     [cam deg].  Without ``phaser_deg`` the twist is drawn as 0.
+
+    ``play_deg`` (meshes with play or stiffness: the trajectory's column of
+    :data:`evvt_mj.trajectory.PLAY_COLUMNS`, the sun's offset 2 sigma from its rigid-mesh
+    angle [crank deg]) turns the sun by sigma against the gear set at the same phase, the
+    carrier back by sigma / k, and the planets by half the offset each way
+    (x_sp = -x_pr = sigma rs / 2, :mod:`evvt_mj.drivetrain`).
     """
     from ..model import home_state
 
@@ -97,7 +111,13 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
     belt = not params.belt.rigid
     phaser = float(phase_deg) if phaser_deg is None or not belt else float(phaser_deg)
-    q, _ = home_state(params, phaser, params.engine.rpm)
+    sigma = 0.0 if play_deg is None else math.radians(float(play_deg)) / 2.0   # [cam rad]
+    g = params.gears
+    q, _ = home_state(params, phaser - 2.0 * math.degrees(sigma), params.engine.rpm)
+    if sigma:                       # sun - ring = the phaser's angle, sigma of it play
+        q["sun"] += sigma
+        for i in range(g.n_planets):
+            q[f"planet_{i}"] -= sigma * g.sun_radius / (2.0 * g.planet_radius)
     twist = math.radians(float(phase_deg) - phaser) / 2.0     # ring - crank [cam rad]
     if belt:
         q["crank"] = -twist
@@ -164,10 +184,10 @@ class Animator:
                      + ([] if self.params.belt.rigid else ["crank"])}
 
     def render(self, crank_deg: float, phase_deg: float, frame: str = "ring",
-               phaser_deg: float | None = None) -> np.ndarray:
-        """One RGB frame (height, width, 3) uint8 (``phaser_deg``: behind a belt, see
-        :func:`joint_angles`)."""
-        q = joint_angles(self.params, crank_deg, phase_deg, frame, phaser_deg)
+               phaser_deg: float | None = None, play_deg: float | None = None) -> np.ndarray:
+        """One RGB frame (height, width, 3) uint8 (``phaser_deg``: behind a belt;
+        ``play_deg``: the sun in the meshes' play; see :func:`joint_angles`)."""
+        q = joint_angles(self.params, crank_deg, phase_deg, frame, phaser_deg, play_deg)
         for name, adr in self._adr.items():
             self.data.qpos[adr] = q[name]
         self._mj.mj_kinematics(self.model, self.data)
@@ -236,20 +256,40 @@ def _plot_panel(tr, width: int, height: int):
 CAPTION_LINES = 3
 
 
-def _captioner(width: int, height: int):
-    """(strip height [px], function lines -> white RGB strip (strip height, width, 3) with
-    the caption): the strip above the 3-D view, so the text covers nothing."""
+def _captioner(width: int, height: int, play: bool = False):
+    """(strip height [px], function (lines, gauge) -> white RGB strip (strip height, width,
+    3) with the caption): the strip above the 3-D view, so the text covers nothing.
+    ``play``: one more row, the gauge of the sun in the meshes' play."""
     from matplotlib import font_manager
     from PIL import Image, ImageDraw, ImageFont
 
     px = int(round(_font_pt(width, height) * 100 / 72))
     font = ImageFont.truetype(font_manager.findfont("DejaVu Sans"), px)
-    strip = int(CAPTION_LINES * px * 1.25 + 8)
+    rows = CAPTION_LINES + (1 if play else 0)
+    strip = int(rows * px * 1.25 + 8)
 
-    def draw(lines) -> np.ndarray:
+    def draw(lines, gauge: float | None = None) -> np.ndarray:
+        """``gauge``: where the sun is in the meshes' play, -1 (lagging by the play's
+        half) .. 1 (leading), drawn as a dot on a bar in the row below the lines."""
         im = Image.new("RGB", (width, strip), tuple(int(255 * c) for c in BACKGROUND))
-        ImageDraw.Draw(im).multiline_text((6, 4), "\n".join(lines), font=font,
-                                          fill=(20, 20, 20), spacing=int(0.25 * px))
+        d = ImageDraw.Draw(im)
+        d.multiline_text((6, 4), "\n".join(lines), font=font, fill=(20, 20, 20),
+                         spacing=int(0.25 * px))
+        if play and gauge is not None:
+            top = 4 + int(round(len(lines) * px * 1.25))
+            label = "sun in the play"
+            d.text((6, top), label, font=font, fill=(20, 20, 20))
+            x0 = 6 + int(d.textlength(label, font=font)) + px
+            x1 = min(width - 8, x0 + max(60, width // 3))
+            y = top + px // 2 + 1
+            d.line([(x0, y), (x1, y)], fill=(120, 120, 120), width=2)
+            for x in (x0, (x0 + x1) / 2, x1):
+                h = px // 3 if x in (x0, x1) else px // 5
+                d.line([(x, y - h), (x, y + h)], fill=(20, 20, 20), width=2)
+            g = min(max(float(gauge), -1.0), 1.0)
+            xc = x0 + (g + 1.0) / 2.0 * (x1 - x0)
+            r = max(3, px // 3)
+            d.ellipse([(xc - r, y - r), (xc + r, y + r)], fill=(220, 30, 30))
         return np.asarray(im)
 
     return strip, draw
@@ -346,6 +386,10 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     phase = np.interp(times, t_all, trajectory.phase_deg)
     phaser = (np.interp(times, t_all, trajectory.data["phaser_deg"])
               if "phaser_deg" in trajectory.data else [None] * n)
+    play = (np.interp(times, t_all, trajectory.data["play_deg"])
+            if "play_deg" in trajectory.data else [None] * n)
+    # the play's half width [crank deg]: the gauge's ends (none without backlash)
+    half_play = math.degrees(params.gears.backlash / params.gears.sun_radius) * 2.0
     ref = (np.interp(times, t_all, trajectory.reference_deg)
            if "reference_deg" in trajectory.data else np.full(n, np.nan))
     if "ring_speed_rad_s" in trajectory.data and "phaser_deg" not in trajectory.data:
@@ -358,7 +402,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     wp = int(0.45 * width) // 2 * 2 if plot else 0
     w3 = width - wp
     t0 = time.perf_counter()
-    strip, captions = _captioner(w3, height)
+    strip, captions = _captioner(w3, height, play=params.gears.backlash > 0)
     if height - strip < 16:
         raise ValueError(f"height = {height!r}: too small for the caption ({strip} px) and "
                          "a view")
@@ -373,10 +417,12 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
         try:
             for k in range(n):
                 a = time.perf_counter()
-                img = anim.render(crank[k], phase[k], frame, phaser[k])
+                img = anim.render(crank[k], phase[k], frame, phaser[k], play[k])
                 b = time.perf_counter()
                 lines = caption(times[k], phase[k], ref[k], rpm[k], phaser[k])
-                img = np.concatenate([captions(lines), img], axis=0)
+                gauge = (play[k] / half_play if half_play > 0 and play[k] is not None
+                         else None)
+                img = np.concatenate([captions(lines, gauge), img], axis=0)
                 if panel is not None:
                     bg, column, (y0, y1) = panel
                     side = bg.copy()

@@ -25,10 +25,9 @@ __all__ = ["sun_offset", "torque_reversal", "phase_reversal", "static_deflection
 
 
 def sun_offset(sim: Simulator) -> float:
-    """The sun's offset sigma from its kinematic position [cam rad] (module docstring)."""
-    q, i, k = sim.data.qpos, sim.idx, sim.params.gears.k
-    ring = q[i.ring_qpos]
-    return float((q[i.sun_qpos] - ring) - k * (q[i.carrier_qpos] - ring))
+    """The sun's offset sigma from its kinematic position [cam rad] (module docstring;
+    :meth:`~evvt_mj.readings.Readings.play_deg` in crank degrees)."""
+    return math.radians(sim.play_deg()) / 2.0
 
 
 def _hold_mean(sim: Simulator, duration: float, tail: float = 0.25) -> float:
