@@ -83,13 +83,17 @@ def test_mesh_report_is_made_from_the_rows():
            {"variant": "play 0.5 mm", "overrides": {"gears__backlash": 5e-4}, "failed": "end stop"}]
     oil = [{"efficiency": 0.97, "grade": "5W-20", "paper_rise_s": 0.3, "rise_s": 0.31},
            {"efficiency": 0.97, "grade": "SAE 30", "paper_rise_s": 0.48, "failed": "stop"}]
-    md = "\n".join(meshstudy.report_lines(t23, oil))
+    cal = {"efficiency": 0.97, "lossless_drag_scale": 57.7732, "lossless_voltage_limit": 1.82712,
+           "drag_scale": 109.74, "voltage_limit": 1.83811, "rise_s": {"5W-20": 0.299, "SAE 30": 0.479}}
+    md = "\n".join(meshstudy.report_lines(t23, oil, cal))
     assert "| play 0.3 mm | 1.50 | 1.78 | 0.90 | 0.60 | 1.70 |" in md
     assert "2.44 crank deg with the paper's meshes and 1.78 at best with play (play 0.3 mm)" in md
     assert "stands 1.70 deg off at worst (the paper's: 0.2; rigid 0.21)" in md
     assert "changes the PD column's RMS by -0.002 crank deg" in md and "(22 kHz)" in md
     assert "| play 0.5 mm | FAILED: end stop |" in md
     assert "| 0.97 | 5W-20 | 0.310 | 0.3 |" in md and "| 0.97 | SAE 30 | FAILED: stop | |" in md
+    assert ("(5W-20 0.299 s, SAE 30 0.479 s) need an oil drag multiplier of 109.7 (lossless: "
+            "57.8) and a voltage limit of 1.8381 V (1.8271)") in md
 
 
 def test_a_play_shows_in_the_pd_columns_fourth_cycle():

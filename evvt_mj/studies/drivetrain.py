@@ -127,7 +127,7 @@ def _fmt(x, spec):
 
 
 def report_markdown(t6: list[dict], t23: list[dict], mesh23: list[dict] | None = None,
-                    oil: list[dict] | None = None) -> str:
+                    oil: list[dict] | None = None, cal: dict | None = None) -> str:
     """The study's report (numbers only from the rows)."""
     lines = ["# The drivetrain beyond the paper: belt, backlash, mesh stiffness, mesh losses", "",
              f"The belt: `belt.stiffness`, `belt.damping` with the belt's own damping ratio "
@@ -195,7 +195,7 @@ def report_markdown(t6: list[dict], t23: list[dict], mesh23: list[dict] | None =
         lines += ["", f"- The PD column's RMS difference to the paper: {pd[None]:.2f} crank deg "
                   f"rigid, {min(belts):.2f}-{max(belts):.2f} behind the belts that ran."]
     if mesh23 is not None or oil is not None:
-        lines += [""] + meshstudy.report_lines(mesh23 or [], oil or [])
+        lines += [""] + meshstudy.report_lines(mesh23 or [], oil or [], cal)
     return "\n".join(lines) + "\n"
 
 
@@ -204,7 +204,7 @@ def reproduce(out_dir, log=print, stiffnesses=(None,) + STIFFNESSES, quick: bool
     """Run every part into ``out_dir``: ``results.json`` and ``report.md``.
 
     ``quick``: Table 6 at 1 Hz only, behind :data:`QUICK_STIFFNESSES` (and rigid), the
-    rest whole (about 4 minutes instead of 15 on 2 cores).  ``meshes``: run the mesh
+    rest whole (about 3 minutes instead of 17 on 2 cores).  ``meshes``: run the mesh
     parts (:mod:`evvt_mj.studies.meshstudy`)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -215,8 +215,11 @@ def reproduce(out_dir, log=print, stiffnesses=(None,) + STIFFNESSES, quick: bool
     t23 = tables23_rows(stiffnesses, log=log)
     mesh23 = meshstudy.tables23_mesh_rows(log=log) if meshes else None
     oil = meshstudy.oil_loss_rows(log=log) if meshes else None
+    cal = meshstudy.oil_loss_calibration(log=log) if meshes else None
     res = {"table6": t6, "tables23": t23, "tables23_meshes": mesh23, "oil_losses": oil,
+           "oil_calibration_lossy": cal,
            "belt_zeta": BELT_ZETA, "quick": bool(quick), "elapsed_s": time.time() - t0}
     write_json(out / "results.json", res)
-    atomic_write(out / "report.md", lambda f: f.write(report_markdown(t6, t23, mesh23, oil)))
+    atomic_write(out / "report.md",
+                 lambda f: f.write(report_markdown(t6, t23, mesh23, oil, cal)))
     return res

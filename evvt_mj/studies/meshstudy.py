@@ -9,7 +9,9 @@ report).
   worst fourth-cycle error (where a play shows as a standing offset).
 * **The oil study with mesh losses** (:func:`oil_loss_rows`): Sec. 7.4's step (bench
   preset, OCC (59), 1500 rpm, 25 C) with SAE 5W-20 and SAE 30 at mesh efficiencies
-  :data:`EFFICIENCIES`: does a lossy mesh move the rise times the paper prints?
+  :data:`EFFICIENCIES`: does a lossy mesh move the rise times the paper prints?  And the
+  bench preset's oil calibration redone with lossy meshes (:func:`oil_loss_calibration`):
+  do mesh losses account for part of its large oil drag multiplier?
 """
 from __future__ import annotations
 
@@ -21,8 +23,8 @@ from ..presets import bench, paper
 from . import simstudy
 from .benchdata import RISE_TIMES_S
 
-__all__ = ["MESH_VARIANTS", "EFFICIENCIES", "tables23_mesh_rows", "oil_loss_rows",
-           "report_lines"]
+__all__ = ["MESH_VARIANTS", "EFFICIENCIES", "CALIBRATION_EFFICIENCY", "tables23_mesh_rows",
+           "oil_loss_rows", "oil_loss_calibration", "report_lines"]
 
 #: (label, overrides) of the Tables 2-3 runs: no play (the paper's), plays of 0.05-0.5 mm
 #: per mesh (automotive gears of module 1.5: 0.03-0.2 mm), steel-like mesh stiffness
@@ -42,6 +44,8 @@ MESH_VARIANTS = (
 )
 #: Mesh efficiencies of the oil study [-] (spur meshes: 0.97-0.995).
 EFFICIENCIES = (1.0, 0.99, 0.97, 0.95)
+#: Mesh efficiency of the re-done oil calibration [-].
+CALIBRATION_EFFICIENCY = 0.97
 
 
 def tables23_mesh_rows(variants=MESH_VARIANTS, log=print) -> list[dict]:
@@ -94,11 +98,32 @@ def oil_loss_rows(efficiencies=EFFICIENCIES, grades=("5W-20", "SAE 30"), log=pri
     return rows
 
 
+def oil_loss_calibration(efficiency: float = CALIBRATION_EFFICIENCY, log=print) -> dict:
+    """The bench preset's oil calibration (:func:`evvt_mj.studies.oilstudy.calibrate`: the
+    drag multiplier and the voltage limit fitted to Sec. 7.4's two rise times) with meshes
+    of ``efficiency`` [-], beside the preset's own (lossless) values.  The voltage bracket
+    is widened to 1.3 x the hold voltage (the losses need more voltage to rise)."""
+    from ..presets import BENCH_DRAG_SCALE, BENCH_VOLTAGE_LIMIT
+    from .oilstudy import calibrate, hold_voltage
+    p = bench(gears__mesh_efficiency=efficiency)
+    hold = hold_voltage(p)
+    head = {"efficiency": efficiency, "lossless_drag_scale": BENCH_DRAG_SCALE,
+            "lossless_voltage_limit": BENCH_VOLTAGE_LIMIT}
+    try:
+        r = calibrate(base=p, voltage_bracket=(hold, 1.3 * hold))
+    except (SimulationError, ValueError) as e:
+        log(f"oil calibration with eta {efficiency:g}: FAILED ({e})")
+        return {**head, "failed": " ".join(str(e).split())}
+    log(f"oil calibration with eta {efficiency:g}: drag {r['drag_scale']:.4g}, limit "
+        f"{r['voltage_limit']:.5g} V")
+    return {**head, **r}
+
+
 def _fmt(x, spec):
     return "-" if x is None else format(x, spec)
 
 
-def report_lines(t23: list[dict], oil: list[dict]) -> list[str]:
+def report_lines(t23: list[dict], oil: list[dict], cal: dict | None = None) -> list[str]:
     """The report's sections on the meshes (numbers only from the rows)."""
     cols = simstudy.CONTROLLERS
     lines = ["## Tables 2-3 with backlash and mesh stiffness (paper preset, Sec. 4 transitions)",
@@ -141,4 +166,31 @@ def report_lines(t23: list[dict], oil: list[dict]) -> list[str]:
             continue
         lines.append(f"| {r['efficiency']:g} | {r['grade']} | {r['rise_s']:.3f} | "
                      f"{_fmt(r['paper_rise_s'], 'g')} |")
+    ok = {(r["efficiency"], r["grade"]): r["rise_s"] for r in oil if "failed" not in r}
+    grades = sorted({g for _, g in ok})
+    etas = sorted({e for e, _ in ok}, reverse=True)
+    if 1.0 in etas and len(etas) > 1 and len(grades) == 2:
+        lossy = etas[-1]
+        g1, g2 = (("5W-20", "SAE 30") if set(grades) == {"5W-20", "SAE 30"} else grades)
+        if all((e, g) in ok for e in (1.0, lossy) for g in (g1, g2)):
+            lines += ["", f"- Mesh losses slow the step: at efficiency {lossy:g} the {g1} rise is "
+                      f"{ok[(lossy, g1)]:.3f} s ({ok[(1.0, g1)]:.3f} lossless) and the {g2} rise "
+                      f"{ok[(lossy, g2)]:.3f} s ({ok[(1.0, g2)]:.3f}); the ratio {g2} / {g1} "
+                      f"falls from {ok[(1.0, g2)] / ok[(1.0, g1)]:.2f} to "
+                      f"{ok[(lossy, g2)] / ok[(lossy, g1)]:.2f} (the loss does not depend on "
+                      "the oil).  The bench preset's drag multiplier and voltage limit were "
+                      "fitted to the two rise times with lossless meshes: whatever the bench "
+                      "loses in its meshes, the fit put into the oil films and the drive."]
+    if cal is not None and "failed" in cal:
+        lines += ["", f"- The oil calibration with mesh efficiency {cal['efficiency']:g} failed: "
+                  f"{cal['failed']}"]
+    elif cal is not None:
+        rs = cal["rise_s"]
+        lines += ["", f"- Re-fitted with mesh efficiency {cal['efficiency']:g}, the two rise times "
+                  f"({', '.join(f'{g} {t:.3f} s' for g, t in rs.items())}) need an oil drag "
+                  f"multiplier of {cal['drag_scale']:.1f} (lossless: {cal['lossless_drag_scale']:.1f}) "
+                  f"and a voltage limit of {cal['voltage_limit']:.4f} V "
+                  f"({cal['lossless_voltage_limit']:.4f}): the losses, the same for both oils, "
+                  "narrow the two rises' ratio, so the fit needs more viscous drag, not less.  "
+                  "Mesh losses do not account for the large drag multiplier."]
     return lines
