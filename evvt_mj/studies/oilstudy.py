@@ -235,13 +235,13 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
 
 
 def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
-    """Drive voltage [V] that holds the phase at ``rpm`` against the mean cam torque."""
-    from ..governor import hold_integral
+    """Drive voltage [V] that holds the phase at ``rpm`` against the mean cam torque
+    (:func:`evvt_mj.governor.hold_voltage` at the ring's speed)."""
+    from .. import governor
     from ..simulator import rpm_to_ring_speed
 
-    wr = rpm_to_ring_speed(rpm)
     load = p.cam.friction_torque if p.cam.enabled else 0.0
-    return hold_integral(p, wr, load) * p.governor.ki
+    return governor.hold_voltage(p, rpm_to_ring_speed(rpm), load)
 
 
 def temperature_sweep(params: EVVTParams | None = None, grades=SWEEP_GRADES,
