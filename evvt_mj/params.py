@@ -85,9 +85,11 @@ class GearParams:
         it acts across the play as well (the oil between the flanks).
     mesh_efficiency : float
         Efficiency of each mesh [-]; 1 (the default) is lossless.  Below 1 each mesh
-        loses (1 - eta) of the power it transmits, as Modelica's ``LossyGear``: a
-        friction force (1 - eta) |F| on the driven member, F the tooth force, its
-        direction from the power flow (:func:`evvt_mj.drivetrain.lossy_carrier_torque`).
+        loses (1 - eta) of the power it transmits, as Modelica's ``LossyGear``, counted
+        in the carrier frame: a dry friction bounded by (1 - eta) x the driving member's
+        tooth force, so the driven member gets eta of the driver's power whichever way
+        it flows, and a held phase sticks (:func:`evvt_mj.drivetrain.lossy_carrier_torque`;
+        the model: :mod:`evvt_mj.meshloss`).
     """
 
     sun_teeth: int = bounded(30, 4, 1000, why=_TEETH)
