@@ -54,12 +54,15 @@ __all__ = ["ring_carrier_mass_matrix", "gear_set_damping_matrix", "belt_mode", "
            "static_twist", "gear_set_matrices", "motor_impedance", "sun_mobility",
            "cam_harmonics", "ripple_load", "ripple_hold",
            "backlash_play", "mesh_offsets", "gear_set_mass_matrix", "mesh_directions",
-           "mesh_max_timestep", "train_efficiency", "sun_drives", "lossy_carrier_torque",
+           "mesh_fastest_mode", "mesh_max_timestep", "train_efficiency", "sun_drives", "lossy_carrier_torque",
            "lossy_ring_torque", "mesh_loss_power"]
 
 
 def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
-    """Mass matrix of the gear set in (ring angle, carrier angle) [kg m^2].
+    """Mass matrix of the gear set in (ring angle, carrier angle) [kg m^2]:
+    :func:`gear_set_mass_matrix` on the two motions the rigid meshes allow (module
+    docstring: sun k th_c + (1 - k) th_r, each planet rho (th_r - th_c)), V^T M V.
+    Written out,
 
     M_rr = Jr + (1 - k)^2 Js + N rho^2 Jp,
     M_rc = k (1 - k) Js + N rho (1 - rho) Jp,
@@ -68,18 +71,11 @@ def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndar
     Jr, Jc, Js, Jp the bodies' polar inertias, mp a planet's mass.  ``ring_drive``: add the
     drive's inertia ``engine.ring_armature`` to the ring (the rigid drive's model)."""
     g = p.gears
-    _, jr, _ = g.ring_mass_props
-    _, jc, _ = g.carrier_mass_props
-    _, js, _ = g.sun_mass_props
-    mp, jp, _ = g.planet_mass_props
-    k, rho, n = g.k, g.ring_teeth / g.planet_teeth, g.n_planets
-    mrr = jr + (1 - k) ** 2 * js + n * rho ** 2 * jp
-    if ring_drive:
-        mrr += p.engine.ring_armature
-    mrc = k * (1 - k) * js + n * rho * (1 - rho) * jp
-    mcc = (p.motor.rotor_inertia + jc + k ** 2 * js
-           + n * ((1 - rho) ** 2 * jp + mp * g.centre_distance ** 2))
-    return np.array([[mrr, mrc], [mrc, mcc]])
+    k, rho = g.k, g.ring_teeth / g.planet_teeth
+    V = np.zeros((3 + g.n_planets, 2))      # (ring, carrier, sun, planets) per (th_r, th_c)
+    V[0, 0], V[1, 1], V[2] = 1.0, 1.0, (1.0 - k, k)
+    V[3:] = (rho, -rho)
+    return V.T @ gear_set_mass_matrix(p, ring_drive) @ V
 
 
 def gear_set_damping_matrix(p: EVVTParams) -> np.ndarray:
@@ -318,11 +314,12 @@ def mesh_directions(p: EVVTParams) -> list:
     return rows
 
 
-def gear_set_mass_matrix(p: EVVTParams) -> np.ndarray:
+def gear_set_mass_matrix(p: EVVTParams, ring_drive: bool | None = None) -> np.ndarray:
     """Mass matrix [kg m^2] of the gear set in its joint coordinates (ring, carrier, sun,
     planet_0 ..), each planet's hinge relative to the carrier (its absolute spin
-    th_c + th_p), its centre on the carrier at a = rs + rp; the ring with the drive's
-    inertia when the drive is rigid, alone behind a belt."""
+    th_c + th_p), its centre on the carrier at a = rs + rp.  ``ring_drive``: the ring with
+    the drive's inertia ``engine.ring_armature``; default as the model has it, with it
+    when the drive is rigid, alone behind a belt."""
     g = p.gears
     _, jr, _ = g.ring_mass_props
     _, jc, _ = g.carrier_mass_props
@@ -330,13 +327,27 @@ def gear_set_mass_matrix(p: EVVTParams) -> np.ndarray:
     mp, jp, _ = g.planet_mass_props
     n = 3 + g.n_planets
     M = np.zeros((n, n))
-    M[0, 0] = jr + (p.engine.ring_armature if p.belt.rigid else 0.0)
+    drive = p.belt.rigid if ring_drive is None else ring_drive
+    M[0, 0] = jr + (p.engine.ring_armature if drive else 0.0)
     M[1, 1] = p.motor.rotor_inertia + jc + g.n_planets * (jp + mp * g.centre_distance ** 2)
     M[2, 2] = js
     for i in range(g.n_planets):
         M[3 + i, 3 + i] = jp
         M[1, 3 + i] = M[3 + i, 1] = jp
     return M
+
+
+def mesh_fastest_mode(p: EVVTParams) -> float | None:
+    """The gear set's fastest mode on elastic meshes [rad/s]: the largest generalised
+    eigenvalue's root of K = k sum c c^T (:func:`mesh_directions`) against
+    :func:`gear_set_mass_matrix`; None for rigid meshes (with or without play)."""
+    from scipy.linalg import eigh
+    g = p.gears
+    if g.mesh_stiffness == 0.0:
+        return None
+    S = sum(np.outer(c, c) for c in mesh_directions(p))
+    return math.sqrt(float(eigh(g.mesh_stiffness * S, gear_set_mass_matrix(p),
+                                eigvals_only=True)[-1]))
 
 
 def mesh_max_timestep(p: EVVTParams) -> float:
@@ -348,12 +359,12 @@ def mesh_max_timestep(p: EVVTParams) -> float:
     for rigid meshes, with or without play (their limits are constraints, implicit)."""
     from scipy.linalg import eigh
     g = p.gears
-    if g.mesh_stiffness == 0.0:
+    w = mesh_fastest_mode(p)
+    if w is None:
         return math.inf
-    M = gear_set_mass_matrix(p)
     S = sum(np.outer(c, c) for c in mesh_directions(p))
-    w = math.sqrt(float(eigh(g.mesh_stiffness * S, M, eigvals_only=True)[-1]))
-    sig = float(eigh(g.mesh_damping * S, M, eigvals_only=True)[-1]) if g.mesh_damping else 0.0
+    sig = (float(eigh(g.mesh_damping * S, gear_set_mass_matrix(p), eigvals_only=True)[-1])
+           if g.mesh_damping else 0.0)
     return 0.5 / max(w, sig)
 
 

@@ -62,10 +62,10 @@ def tables23_mesh_rows(variants=MESH_VARIANTS, log=print) -> list[dict]:
             rows.append({**head, "failed": " ".join(str(e).split())})
             log(f"Tables 2-3, {label}: FAILED ({e})")
             continue
-        mode = drivetrain.mesh_max_timestep(paper(**kw))
+        mode = drivetrain.mesh_fastest_mode(paper(**kw))
         row = {**head, "rms_all_deg": simstudy.rms_difference(ours),
-               # the meshes' fastest mode [Hz] (None: rigid flanks): 0.5 / (2 pi dt_max)
-               "mesh_mode_hz": None if mode == float("inf") else 0.5 / mode / (2 * np.pi),
+               # the meshes' fastest mode [Hz] (None: rigid flanks)
+               "mesh_mode_hz": None if mode is None else mode / (2 * np.pi),
                "pd_cycle4_max_deg": float(max(abs(np.asarray(ours[c + ("pd",)])[3])
                                               for c in simstudy.CELLS)),
                "paper_pd_cycle4_max_deg": float(paper4)}
