@@ -91,3 +91,96 @@ def test_cli_linearize_bad_arguments_exit_2(args, capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "error" in err
+
+
+# -- the verdict: both bars must hold ------------------------------------------------------
+
+def _comparison(max_db, max_deg, **bars):
+    """A :class:`~evvt_mj.ident.linearize.Comparison` with the given largest differences
+    [dB], [deg] (and bars, default 0.5 dB and 3 deg); the responses are placeholders."""
+    from evvt_mj.ident import Comparison
+    w = np.array([0.1, 1.0, 300.0])
+    h = np.ones(3, dtype=complex)
+    z = np.array([1.0, 0.9995, 0.92, 7.6e-4])
+    return Comparison(omega=w, identified=h, reference=h, max_db=max_db, max_deg=max_deg,
+                      at_db=1.0, at_deg=300.0, reduced_max_db=max_db, reduced_max_deg=max_deg,
+                      reference_sys=None, reference_poles_z=z,
+                      reference_poles_s=np.array([0.0, -0.098, -15.9, -1439.0]),
+                      reference_integrator_gain=6.0, **bars)
+
+
+@pytest.mark.parametrize("max_db, max_deg, passes", [
+    (1.35e-4, 1.7e-3, True),       # both within (the paper preset's measured figures)
+    (0.5, 3.0, True),              # both on their bar: the bars are inclusive
+    (0.75, 1.25, False),           # magnitude misses, phase within
+    (0.25, 4.5, False),            # magnitude within, phase misses
+    (0.75, 4.5, False),            # both miss
+    (0.5000001, 3.0, False),       # just over either bar
+    (0.5, 3.0000001, False),
+])
+def test_comparison_passes_only_within_both_bars(max_db, max_deg, passes):
+    c = _comparison(max_db, max_deg)
+    assert (c.bar_db, c.bar_deg) == (BAR_DB, BAR_DEG) == (0.5, 3.0)
+    assert c.passes is passes
+
+
+def test_comparison_passes_against_its_own_bars():
+    """``passes`` reads the comparison's bar fields, not the module's defaults."""
+    assert _comparison(0.75, 4.5, bar_db=1.0, bar_deg=5.0).passes is True
+    assert _comparison(0.75, 4.5, bar_db=1.0, bar_deg=4.0).passes is False
+    assert _comparison(0.75, 4.5, bar_db=0.7, bar_deg=5.0).passes is False
+    assert _comparison(0.25, 1.0, bar_db=0.2, bar_deg=0.5).passes is False
+
+
+def _fake_linearisation():
+    """What `evvt linearize` reads of a LinearModel (the paper preset's figures at
+    1500 rpm, rounded), without the 2 s of finite differences."""
+    from types import SimpleNamespace
+    return SimpleNamespace(
+        phase_deg=22.5, period_s=5e-3, physics_steps=100, timestep_s=5e-5,
+        full=SimpleNamespace(nstates=22), reduced=SimpleNamespace(nstates=4),
+        integrator=(complex(0.999999998), 6.00003),
+        poles_z=np.array([0.999999998, 0.9995, 0.9236, 7.6e-4]),
+        poles_s=np.array([-4.7e-7, -0.0983, -15.9, -1436.0]))
+
+
+@pytest.mark.parametrize("max_db, max_deg, code, message", [
+    (0.25, 1.25, 0, None),
+    (0.75, 1.25, 1, "evvt linearize: the linearisation differs from (40) by 0.75 dB, 1.25 deg "
+                    "(bar 0.5 dB, 3 deg)"),
+    (0.25, 4.5, 1, "evvt linearize: the linearisation differs from (40) by 0.25 dB, 4.5 deg "
+                   "(bar 0.5 dB, 3 deg)"),
+    (0.75, 4.5, 1, "evvt linearize: the linearisation differs from (40) by 0.75 dB, 4.5 deg "
+                   "(bar 0.5 dB, 3 deg)"),
+])
+def test_cli_linearize_verdict_and_exit_status(monkeypatch, capsys, max_db, max_deg, code, message):
+    """`evvt linearize` says pass and exits 0 only if both bars hold; otherwise FAIL on
+    stdout, exit 1 and one line on stderr naming both figures and both bars.  The
+    linearisation and the comparison are fakes (the verdict is all that is tested)."""
+    import importlib
+    mod = importlib.import_module("evvt_mj.ident.linearize")   # the module, not the function
+    lin = _fake_linearisation()
+    calls = []
+
+    def fake_linearize(p, rpm, phase, period, preset=""):
+        calls.append((rpm, phase, period, preset))
+        return lin
+
+    def fake_compare(got):
+        assert got is lin
+        return _comparison(max_db, max_deg)
+
+    monkeypatch.setattr(mod, "linearize", fake_linearize)
+    monkeypatch.setattr(mod, "compare_with_plant", fake_compare)
+    assert main(["linearize", "--rpm", "1500"]) == code
+    assert calls == [(1500.0, None, 5e-3, "paper")]
+    out, err = capsys.readouterr()
+    verdict = [ln for ln in out.splitlines() if ln.startswith("against (40)")]
+    assert len(verdict) == 1
+    assert verdict[0].endswith(f"max {max_db:.3g} dB (at 1 rad/s), max {max_deg:.3g} deg "
+                               f"(at 300 rad/s); bar 0.5 dB, 3 deg: "
+                               + ("pass" if code == 0 else "FAIL"))
+    if message is None:
+        assert err == "" and "FAIL" not in out
+    else:
+        assert err == message + "\n" and "pass" not in verdict[0]

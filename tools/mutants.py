@@ -362,6 +362,23 @@ MUTANTS = (
        "f = 1.0 / e0 if sun_drives(sun_torque_nm, direction) else e0",
        "tests/test_losses.py::test_lossy_torques_by_hand",
        "the basic-ratio exponent's sign from the wrong power flow"),
+    # -- metrics and verdicts (issue 21: not pinned exactly before) ---------------------------
+    _m("metric-settling-one-sample-early", "evvt_mj/response.py",
+       "k = 0 if len(i) == 0 else int(i[-1]) + 1", "k = 0 if len(i) == 0 else int(i[-1])",
+       "tests/test_response.py",
+       "the 2 % settling time at the last sample outside the band (one sample early; the "
+       "sweep's settling_s, one sensor event = 20 ms early at 1500 rpm, 4 slots)"),
+    _m("metric-settling-one-sample-late", "evvt_mj/response.py",
+       "return float(t[k] - t_step)", "return float(t[min(k + 1, len(t) - 1)] - t_step)",
+       "tests/test_response.py",
+       "the 2 % settling time at the second sample inside the band (one sample late)"),
+    _m("metric-linearize-verdict-either-bar", "evvt_mj/ident/linearize.py",
+       "return self.max_db <= self.bar_db and self.max_deg <= self.bar_deg",
+       "return self.max_db <= self.bar_db or self.max_deg <= self.bar_deg",
+       ("tests/test_linearize.py::test_comparison_passes_only_within_both_bars",
+        "tests/test_linearize.py::test_comparison_passes_against_its_own_bars",
+        "tests/test_linearize.py::test_cli_linearize_verdict_and_exit_status"),
+       "`evvt linearize` passing when only one of its bars (0.5 dB, 3 deg) holds"),
     # -- controllers (pure Python) -------------------------------------------------------------
     _m("ctrl-error-sign", "controllers/base.py",
        "    return reference - measured\n", "    return measured - reference\n",
