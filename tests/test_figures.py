@@ -33,7 +33,7 @@ def _check(paths, returned):
     assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in paths[1].read_bytes()[:2000]
     assert paths[2].read_bytes()[:5] == b"%PDF-"
-    assert not list(paths[0].parent.glob("*.tmp"))
+    assert not [p for p in paths[0].parent.iterdir() if ".part." in p.name]   # no temporary
 
 
 def _table6_entries():

@@ -89,7 +89,7 @@ def test_export_roundtrip(tmp_path):
                        paper(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24))
     m = mujoco.MjModel.from_xml_path(str(out))
     assert m.neq == 6
-    assert not list(tmp_path.glob("sub/*.tmp"))
+    assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["evvt_24.xml"]
 
 
 def test_bad_params_build_nothing(tmp_path):

@@ -107,7 +107,7 @@ def test_trajectory_files(sim, tmp_path):
     rows = (tmp_path / "a.csv").read_text().splitlines()
     assert rows[0].split(",")[:3] == ["t_s", "crank_deg", "phase_deg"]
     assert len(rows) == len(tr) + 1
-    assert not list(tmp_path.glob("*.tmp"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "a.npz"]
 
 
 def test_governor_saturates_at_the_voltage_limit():

@@ -3,9 +3,10 @@
 """Every ``evvt`` command handles its output paths the same way:
 
 1. **Before the run** (:meth:`Outputs.check`): each path is checked: not given twice,
-   not an existing folder (or, for a folder output, not an existing file), its folder
-   either exists and takes a new file, or can be created (the nearest existing folder
-   above it takes one).  A bad path is a bad argument: one line, exit status 2, and
+   not an existing folder (or, for a folder output, not an existing file), every name in
+   it within the file system's limit (255 bytes), its folder either exists and takes the
+   very temporary file the output will be written to (:func:`evvt_mj.fileio.temp_file`),
+   or can be created (the nearest existing folder above it takes a new file).  A bad path is a bad argument: one line, exit status 2, and
    nothing has run.
 2. **At the end** (:meth:`Outputs.write`): the missing folders are created, each said
    once (``created folder out/``); every output is written to a temporary name beside
@@ -16,7 +17,6 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -35,13 +35,17 @@ class OutputError(OSError):
     """An output that could not be written; its message names the path (exit 1)."""
 
 
-def _probe(folder: Path) -> str | None:
-    """None if a new file can be created in the existing ``folder``, else why not."""
+def _probe(folder: Path, target: Path | None = None, suffix: str | None = None) -> str | None:
+    """None if a new file can be created in the existing ``folder``, else why not; with
+    ``target`` (a file in ``folder``) the file created is the real temporary name of
+    ``target`` (:func:`evvt_mj.fileio.temp_file`), so a name the file system cannot hold
+    fails here, before the run."""
+    from ..fileio import temp_file
     try:
-        fd, tmp = tempfile.mkstemp(prefix=".evvt-probe.", dir=folder)
+        tmp = temp_file(target if target is not None else folder / ".evvt-probe",
+                        suffix=suffix)
     except OSError as e:
         return e.strerror or type(e).__name__
-    os.close(fd)
     os.unlink(tmp)
     return None
 
@@ -53,7 +57,11 @@ def _existing_ancestor(path: Path) -> Path:
     return p
 
 
-def _check_path(flag: str, path: Path, folder: bool) -> None:
+def _check_path(flag: str, path: Path, folder: bool, suffix: str | None = None) -> None:
+    from ..fileio import name_too_long
+    long = name_too_long(os.path.abspath(path))
+    if long:
+        raise ValueError(f"{flag} {path}: {long}")
     if folder:
         if path.exists() and not path.is_dir():
             raise ValueError(f"{flag} {path}: is a file, not a folder")
@@ -66,13 +74,17 @@ def _check_path(flag: str, path: Path, folder: bool) -> None:
     else:
         if path.is_dir():
             raise ValueError(f"{flag} {path}: is a folder; give a file name")
-        base = _existing_ancestor(path) if not path.parent.is_dir() else path.parent
+        if path.parent.is_dir():
+            why = _probe(path.parent, path, suffix)
+            if why:
+                raise ValueError(f"{flag} {path}: cannot write in {path.parent} ({why})")
+            return
+        base = _existing_ancestor(path)
     if not base.is_dir():
         raise ValueError(f"{flag} {path}: {base} is a file, not a folder")
     why = _probe(base)
     if why:
-        what = "write in" if base == path.parent else "create folders in"
-        raise ValueError(f"{flag} {path}: cannot {what} {base} ({why})")
+        raise ValueError(f"{flag} {path}: cannot create folders in {base} ({why})")
 
 
 def ensure_folder(folder, say: Callable[[str], None] = print) -> list[Path]:
@@ -139,7 +151,8 @@ class Outputs:
             if fmts and path.suffix.lower() not in fmts:
                 raise ValueError(f"{flag} {path}: must end in "
                                  f"{' or '.join(f for f in fmts if f)}")
-            _check_path(flag, path, folder=flag in self.folders)
+            _check_path(flag, path, folder=flag in self.folders,
+                        suffix=self._tmp_suffix(flag) if flag in self.files else None)
 
     def _tmp_suffix(self, flag: str) -> str:
         suffix = self.files[flag].suffix
@@ -170,9 +183,8 @@ class Outputs:
                 if flag not in writers:
                     continue
                 made += ensure_folder(path.parent, notes.append)
-                fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.part.",
-                                           suffix=self._tmp_suffix(flag), dir=path.parent)
-                os.close(fd)
+                from ..fileio import temp_file
+                tmp = temp_file(path, suffix=self._tmp_suffix(flag))
                 tmps[flag] = tmp
                 try:
                     writers[flag](tmp)

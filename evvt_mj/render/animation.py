@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _gl
-from ..fileio import publish
+from ..fileio import publish, temp_file
 from ..params import EVVTParams
 from ..presets import paper
 
@@ -409,8 +408,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     anim = Animator(params, w3, height - strip)
     panel = _plot_panel(trajectory, wp, height) if plot else None
     out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=out.stem + ".", suffix=out.suffix, dir=out.parent)
-    os.close(fd)
+    tmp = temp_file(out)
     t_render = t_compose = 0.0
     try:
         w = _writer(Path(tmp), fps)
