@@ -182,3 +182,106 @@ def test_tolerance_monte_carlo_example_reduced(tmp_path):
     assert len({r["cycle_end_error_worst_deg"] for r in rows}) == 4
     assert sorted(x.name for x in (tmp_path / "mc" / "figures").iterdir())[0].startswith("hist_")
     assert "## Sensitivity to the sampled parameters" in (tmp_path / "mc" / "summary.md").read_text()
+
+
+# -- misuse: --fresh, two sweeps on one folder, the size guard, a refused scheduler ---------
+
+def test_fresh_on_a_folder_of_the_users_files_is_exit_2_naming_them(tmp_path, capsys):
+    spec = write(tmp_path, QUICK)
+    out = tmp_path / "o"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "mine.png").write_bytes(b"mine")
+    (out / "notes.txt").write_text("mine")
+    assert main(["sweep", spec, "--out", str(out), "--workers", "1", "--fresh"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "figures/mine.png, notes.txt" in err[0], err
+    assert sorted(str(p.relative_to(out)) for p in out.rglob("*")) == [
+        "figures", "figures/mine.png", "notes.txt"]
+    assert main(["sweep", spec, "--out", str(out), "--workers", "1", "--fresh",
+                 "--keep-other-files"]) == 0
+    assert (out / "figures" / "mine.png").read_bytes() == b"mine"
+    assert (out / "notes.txt").read_text() == "mine" and (out / "results.csv").exists()
+    capsys.readouterr()
+    assert main(["sweep", spec, "--out", str(out), "--keep-other-files"]) == 2
+    assert "--keep-other-files: only with --fresh" in capsys.readouterr().err
+
+
+def test_a_second_sweep_on_the_same_folder_exits_2_at_once(tmp_path):
+    """Two real processes: the second is refused while the first holds the folder's lock,
+    naming the lock and the first's process id; the first runs every run once."""
+    spec = write(tmp_path, QUICK.replace("duration = 0.05", "duration = 1.0").replace(
+        "rpm = [1500, 3000]", "rpm = [1500, 1600, 1700, 1800, 1900, 2000, 2100, 2200, 2300, "
+        "2400, 2500, 2600, 2700, 2800, 2900, 3000]"))
+    out = tmp_path / "o"
+    cmd = [sys.executable, "-m", "evvt_mj.cli", "sweep", spec, "--out", str(out), "--workers",
+           "1", "--no-figures", "--quiet"]
+    first = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    lock = out / ".evvt.lock"
+    try:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and first.poll() is None:
+            if lock.exists() and lock.read_text().strip() == str(first.pid):
+                break
+            time.sleep(0.01)
+        assert first.poll() is None, first.communicate()
+        t0 = time.monotonic()
+        second = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+        took = time.monotonic() - t0
+        still = first.poll() is None
+    finally:
+        rest = first.communicate(timeout=240)
+    assert still, "the first sweep ended before the second was refused: make it longer"
+    assert second.returncode == 2, second
+    err = second.stderr.strip().splitlines()
+    assert len(err) == 1 and str(lock) in err[0] and f"process id {first.pid}" in err[0], err
+    assert took < 10                                          # at once: no run was built
+    assert first.returncode == 0, rest
+    lines = (out / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == 16 and len({json.loads(x)["run_id"] for x in lines}) == 16
+
+
+def test_a_sweep_too_large_is_refused_at_once_with_its_estimate(tmp_path, capsys):
+    axis = ", ".join(str(1000 + k) for k in range(1000))
+    spec = write(tmp_path, QUICK.replace("rpm = [1500, 3000]", f"rpm = [{axis}]\n"
+                                         f'"oil.temperature_c" = [{axis}]\n'
+                                         f'"sensor.offset_deg" = [{axis}]'))
+    out = tmp_path / "o"
+    t0 = time.perf_counter()
+    assert main(["sweep", spec, "--out", str(out), "--workers", "2"]) == 2
+    took = time.perf_counter() - t0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert ("1000000000 runs (1000 x 1000 x 1000 grid points) is more than --max-runs 100000"
+            in err[0])
+    # 0.05 s simulated = 1000 steps of 5e-5 s at 8 us: 8 ms a run, 1e9 runs on 2 workers
+    assert "1000 physics steps a run" in err[0] and "46.3 days on 2 local worker" in err[0]
+    assert "1.2 TB of runs.jsonl" in err[0] and "--max-runs 1000000000" in err[0]
+    assert took < 1.0 and not out.exists()
+
+
+def test_max_runs_allows_a_sweep_and_its_default_is_the_drivers(tmp_path, capsys):
+    from evvt_mj.cli import sweep as cli_sweep
+    from evvt_mj.sweep import driver
+    assert cli_sweep.MAX_RUNS == driver.MAX_RUNS == 100_000
+    spec = write(tmp_path, QUICK)
+    assert main(["sweep", spec, "--out", str(tmp_path / "o"), "--max-runs", "1"]) == 2
+    assert "2 runs (2 grid points) is more than --max-runs 1" in capsys.readouterr().err
+    assert main(["sweep", spec, "--out", str(tmp_path / "o"), "--max-runs", "2", "--workers",
+                 "1", "--no-figures", "--quiet"]) == 0
+
+
+def test_a_refused_scheduler_writes_nothing(tmp_path):
+    """Nothing listens on the address: ValueError, and neither the folder nor a sweep.json
+    (it used to be written before the executor connected)."""
+    pytest.importorskip("distributed")
+    from evvt_mj.sweep.executors import Dask
+    out = tmp_path / "new" / "o"
+    with pytest.raises(ValueError, match="cannot connect"):
+        run_sweep(load_spec(tomllib.loads(QUICK)), out,
+                  executor=Dask(address="tcp://127.0.0.1:9", timeout_s=1))
+    assert list(tmp_path.iterdir()) == []
+    (tmp_path / "kept").mkdir()
+    with pytest.raises(ValueError, match="cannot connect"):
+        run_sweep(load_spec(tomllib.loads(QUICK)), tmp_path / "kept",
+                  executor=Dask(address="tcp://127.0.0.1:9", timeout_s=1))
+    assert list((tmp_path / "kept").iterdir()) == []

@@ -9,7 +9,7 @@ import pytest
 
 from evvt_mj.sweep.driver import run_sweep
 from evvt_mj.sweep.spec import load_spec
-from evvt_mj.sweep.store import SweepStore
+from evvt_mj.sweep.store import SweepStore, sweep_files
 
 SPEC = {"base": {"preset": "paper"}, "run": {"controller": "occ", "duration": 0.05},
         "axes": {"rpm": [1500, 3000, 6000]}}
@@ -70,7 +70,7 @@ def test_a_changed_spec_is_refused_unless_fresh(tmp_path):
     assert "holds a sweep of another spec" in msg and "[axes]" in msg and "--fresh" in msg
     (tmp_path / "runs.jsonl").write_text('{"run_id": "x"}\n')
     (tmp_path / "mine.txt").write_text("keep")
-    SweepStore(tmp_path, other, fresh=True)
+    SweepStore(tmp_path, other, fresh=True, keep_others=True)
     assert not (tmp_path / "runs.jsonl").exists() and (tmp_path / "mine.txt").exists()
     assert json.loads((tmp_path / "sweep.json").read_text())["fingerprint"] == other.fingerprint()
     stray = tmp_path / "stray"
@@ -109,3 +109,80 @@ def test_run_sweep_resumes_without_rerunning(tmp_path):
     res = run_sweep(SPEC, tmp_path, executor=Counting(), figures=False)
     assert res.ran == 0 and len(calls) == 4
     assert "3 ok" in (tmp_path / "summary.md").read_text()
+
+
+# -- --fresh removes exactly a sweep's files ------------------------------------------------
+
+def _a_finished_sweep(out):
+    """A sweep's folder as a finished sweep leaves it (figures drawn), with a temporary
+    file a kill left behind."""
+    res = run_sweep({**SPEC, "axes": {"rpm": [1500, 3000]}}, out)
+    assert res.paths["figures"]
+    (out / ".summary.md.part.abcd1234.md").write_text("torn")
+    (out / "figures" / ".lines_rise_s.png.part.abcd_123.png").write_text("torn")
+    return res
+
+
+def test_sweep_files_knows_a_sweeps_files_by_name(tmp_path):
+    _a_finished_sweep(tmp_path)
+    (tmp_path / "notes.txt").write_text("mine")
+    (tmp_path / "figures" / "mine.png").write_text("mine")
+    (tmp_path / "figures" / "heatmap_not_a_metric.png").write_text("mine")
+    (tmp_path / "results.csv.bak").write_text("mine")
+    (tmp_path / "data").mkdir()
+    mine, other = sweep_files(tmp_path)
+    names = {str(p.relative_to(tmp_path)) for p in mine}
+    assert {"sweep.json", "runs.jsonl", "results.csv", "summary.md",
+            ".summary.md.part.abcd1234.md",
+            "figures/.lines_rise_s.png.part.abcd_123.png"} <= names
+    assert {n for n in names if n.startswith("figures/") and ".part." not in n} == {
+        f"figures/{p.name}" for p in (tmp_path / "figures").iterdir()
+        if p.name not in ("mine.png", "heatmap_not_a_metric.png") and ".part." not in p.name}
+    assert sorted(str(p.relative_to(tmp_path)) for p in other) == [
+        "data", "figures/heatmap_not_a_metric.png", "figures/mine.png", "notes.txt",
+        "results.csv.bak"]
+    assert ".evvt.lock" not in names                 # the lock is never removed
+
+
+def test_fresh_refuses_a_folder_with_a_users_files_and_names_them(tmp_path):
+    """A folder with no sweep, only the user's files (--fresh once removed
+    figures/ with the user's mine.png in it)."""
+    (tmp_path / "figures").mkdir()
+    (tmp_path / "figures" / "mine.png").write_bytes(b"mine")
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError) as e:
+        SweepStore(tmp_path, load_spec(SPEC), fresh=True)
+    msg = str(e.value)
+    assert "figures/mine.png, notes.txt" in msg and "--keep-other-files" in msg
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == [
+        "figures", "figures/mine.png", "notes.txt"]                 # nothing written
+    SweepStore(tmp_path, load_spec(SPEC), fresh=True, keep_others=True)
+    assert (tmp_path / "figures" / "mine.png").read_bytes() == b"mine"
+    assert (tmp_path / "notes.txt").read_text() == "mine"
+
+
+def test_fresh_removes_every_file_a_sweep_wrote_and_nothing_else(tmp_path):
+    _a_finished_sweep(tmp_path)
+    (tmp_path / "notes.txt").write_text("mine")
+    (tmp_path / "figures" / "mine.png").write_bytes(b"mine")
+    SweepStore(tmp_path, load_spec(SPEC), fresh=True, keep_others=True)
+    left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))
+    assert left == [".evvt.lock", "figures", "figures/mine.png", "notes.txt", "sweep.json"]
+    assert json.loads((tmp_path / "sweep.json").read_text())["runs"] == 3    # the new spec's
+
+
+def test_fresh_on_a_sweeps_own_folder_leaves_no_empty_figures_folder(tmp_path):
+    _a_finished_sweep(tmp_path)
+    SweepStore(tmp_path, load_spec(SPEC), fresh=True)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".evvt.lock", "sweep.json"]
+
+
+@pytest.mark.parametrize("name", ["results.csv", "summary.md", "figures/lines_rise_s.png"])
+def test_a_new_sweep_does_not_overwrite_a_file_of_a_sweeps_name(tmp_path, name):
+    """No sweep.json: a results.csv (summary.md, a figure) there is not a sweep's; the
+    sweep would overwrite it."""
+    (tmp_path / name).parent.mkdir(exist_ok=True)
+    (tmp_path / name).write_text("mine")
+    with pytest.raises(ValueError, match=f"has {name} but no sweep.json"):
+        SweepStore(tmp_path, load_spec(SPEC))
+    assert (tmp_path / name).read_text() == "mine" and not (tmp_path / "sweep.json").exists()

@@ -1,6 +1,9 @@
 # evvt_mj.cli.reproduce: `evvt reproduce sim-study | bench | drivetrain | all`.
 """``evvt reproduce STUDY --out DIR``: :mod:`evvt_mj.studies` into a folder, with a
-progress bar on a terminal and progress lines otherwise."""
+progress bar on a terminal and progress lines otherwise.  The study holds the folder's
+lock (:class:`evvt_mj.fileio.FolderLock`, the file ``DIR/.evvt.lock``) while it runs, so
+a second one into the same folder is refused at once (exit 2); it removes nothing, and
+overwrites only the files of its own names."""
 from __future__ import annotations
 
 __all__ = ["STUDIES", "add_parser", "run"]
@@ -46,8 +49,13 @@ def run(a) -> int:
     outs = Outputs()
     outs.add("--out", a.out, folder=True)
     outs.check()
-    outs.make_folders()
-    with LogBar(f"reproduce {a.study}", quiet=a.quiet) as log:
+    from ..fileio import FolderLock
+    # one study at a time in a folder: two would interleave their files (each file is
+    # whole, renamed into place, but the folder would hold a mix of two runs)
+    with FolderLock(a.out, what=f"evvt reproduce {a.study}", flag="--out") as lock, \
+            LogBar(f"reproduce {a.study}", quiet=a.quiet) as log:
+        if lock.created:
+            print(f"created folder {lock.created[0]}")
         if a.study == "sim-study":
             from ..studies.simstudy import reproduce
             res = reproduce(a.out, plant=a.plant or "mujoco", log=log)

@@ -3,13 +3,20 @@
 local processes (default), serially (``--workers 1``) or on dask (``--scheduler``,
 ``--dask-local``), into ``DIR``: ``runs.jsonl`` (a line per run as it ends),
 ``results.csv``, ``summary.md`` and ``figures/``.  A rerun resumes; ``--fresh`` starts
-over.  Exit 0 when every run is ok, 1 when any failed (one line; their errors are in
-results.csv), 2 for a bad spec or option."""
+over, removing the sweep's own files and nothing else.  One sweep at a time runs in a
+folder (a lock file, ``.evvt.lock``); a spec of more than ``--max-runs`` runs (100,000)
+is refused before anything is built.  Exit 0 when every run is ok, 1 when any failed
+(one line; their errors are in results.csv), 2 for a bad spec or option, a refused
+folder or size; nothing is written then."""
 from __future__ import annotations
 
 import sys
 
 from ._common import positive_int
+
+#: ``--max-runs``' default (:data:`evvt_mj.sweep.driver.MAX_RUNS`, kept equal by a test:
+#: this module does not import the driver to build its parser).
+MAX_RUNS = 100_000
 
 __all__ = ["add_parser", "run"]
 
@@ -36,7 +43,16 @@ def add_parser(add) -> None:
     g.add_argument("--dask-local", type=positive_int, metavar="N",
                    help="start a dask LocalCluster of N worker processes (one thread each)")
     s.add_argument("--fresh", action="store_true",
-                   help="start over: remove a previous sweep's files from DIR")
+                   help="start over: remove a previous sweep's files from DIR (sweep.json, "
+                        "runs.jsonl, results.csv, summary.md, the figures a sweep draws, by "
+                        "name) and nothing else; refused if DIR holds other files, unless "
+                        "--keep-other-files")
+    s.add_argument("--keep-other-files", action="store_true",
+                   help="with --fresh: DIR may hold files no sweep writes; leave them")
+    s.add_argument("--max-runs", type=positive_int, default=MAX_RUNS, metavar="N",
+                   help="refuse a spec of more runs than N, before anything is built (a "
+                        "typo in an axis); the refusal estimates the time and disk it "
+                        "would take")
     s.add_argument("--no-figures", action="store_true", help="skip the figures (matplotlib)")
     s.add_argument("--quiet", action="store_true", help="no progress bar, no lines but errors")
     s.set_defaults(func=run)
@@ -54,17 +70,19 @@ def run(a) -> int:
     if "numpy" not in sys.modules:        # one BLAS thread here too (the serial path)
         os.environ.update(BLAS_ENV)
     from ..progress import Bar
-    from ..sweep.driver import run_sweep
+    from ..sweep.driver import check_size, run_sweep
     from ..sweep.executors import make_executor
     from ..sweep.spec import load_spec
     from ._outputs import Outputs
     spec = load_spec(a.spec)
+    if a.keep_other_files and not a.fresh:
+        raise ValueError("--keep-other-files: only with --fresh (a sweep without it removes "
+                         "nothing)")
     outs = Outputs()
     outs.add("--out", a.out, folder=True)
     outs.check()
-    if not a.quiet:
-        outs.make_folders()
     ex = make_executor(a.workers, a.scheduler, a.dask_local)
+    check_size(spec, a.max_runs, ex.workers or 1, f"on {ex.describe()}")
     n = len(spec)
     if not a.quiet:
         print(f"evvt sweep: {n} runs ({spec.n_points} grid point{'s' if spec.n_points != 1 else ''}"
@@ -83,7 +101,12 @@ def run(a) -> int:
 
     try:
         res = run_sweep(spec, a.out, executor=ex, fresh=a.fresh, progress=progress,
-                        figures=not a.no_figures)
+                        figures=not a.no_figures, max_runs=a.max_runs,
+                        keep_others=a.keep_other_files,
+                        say=None if a.quiet else print)
+    except ValueError:
+        bar.close()
+        raise
     except RuntimeError as e:
         bar.close()
         print(f"evvt sweep: error: {' '.join(str(e).split())}", file=sys.stderr)

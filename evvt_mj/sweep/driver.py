@@ -4,13 +4,100 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 from .spec import SweepSpec, load_spec
 from .store import SweepStore
 
-__all__ = ["SweepResult", "run_sweep"]
+__all__ = ["SweepResult", "run_sweep", "MAX_RUNS", "STEP_COST_S", "estimate", "check_size"]
+
+#: Most runs a sweep runs unless it is allowed more (``max_runs``, ``--max-runs``).  At the
+#: calibration map's 2 s runs (0.3 s each here on a quiet machine, 0.6 s on a busy one)
+#: 100,000 runs are 8-17 core-hours, a night on a 2-core laptop, and about 120 MB of
+#: runs.jsonl: the most that is still one command's work on one machine.  More is a job
+#: for a cluster, and a spec that asks for it is more often a typo in an axis.
+MAX_RUNS = 100_000
+#: Wall time of one physics step of a closed-loop run [s], the 5 ms control loop and its
+#: guards included: 7.5-8.4 us measured on the 2-core development machine (a 2.0 GHz
+#: Xeon), quiet, with the calibration map's runs (0.30-0.34 s for 40,000 steps); about
+#: twice that when the other core is busy.  For the size guard's estimate only.
+STEP_COST_S = 8e-6
+#: Bytes of runs.jsonl per run (1.1-1.3 kB measured on the example sweeps).
+LINE_BYTES = 1200
+
+
+def _first(spec: SweepSpec, key: str, default=None):
+    if key in spec.axes:
+        return spec.axes[key][0]
+    if key in spec.run:
+        return spec.run[key]
+    return spec.base.get(key, default)
+
+
+def _default(cls_name: str, name: str) -> float:
+    from .. import params as P
+    return next(f.default for f in fields(getattr(P, cls_name)) if f.name == name)
+
+
+def estimate(spec: SweepSpec, workers: int = 1) -> dict:
+    """What a sweep costs, from its first run's length and :data:`STEP_COST_S`, without
+    building its runs.
+
+    Returns
+    -------
+    dict
+        ``runs``; ``run_s`` the first run's simulated length [s]; ``steps`` its physics
+        steps; ``seconds`` the estimated wall time on ``workers`` workers [s] (runs x
+        steps x STEP_COST_S / workers); ``bytes`` of runs.jsonl.
+    """
+    from .runs import default_duration_s, make_reference
+    rpm = _first(spec, "rpm") or _first(spec, "engine.rpm") or _default("EngineParams", "rpm")
+    duration = _first(spec, "duration")
+    if duration is None:
+        ref = make_reference(_first(spec, "reference", "transition"), _first(spec, "amplitude"),
+                             _first(spec, "centre"), _first(spec, "frequency"))
+        duration = default_duration_s(ref, rpm)
+    dt = _first(spec, "solver.timestep") or _default("SolverParams", "timestep")
+    n = len(spec)
+    steps = round(duration / dt)
+    return {"runs": n, "run_s": float(duration), "steps": steps,
+            "seconds": n * steps * STEP_COST_S / max(1, workers), "bytes": n * LINE_BYTES}
+
+
+def _span(seconds: float) -> str:
+    for unit, size in (("years", 365.25 * 86400), ("days", 86400), ("hours", 3600),
+                       ("minutes", 60)):
+        if seconds >= 2 * size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds:.3g} s"
+
+
+def _bytes(n: float) -> str:
+    for unit, size in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if n >= size:
+            return f"{n / size:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+def check_size(spec: SweepSpec, max_runs: int | None = MAX_RUNS, workers: int = 1,
+               where: str = "on 1 worker") -> None:
+    """ValueError if ``spec`` has more than ``max_runs`` runs (None: no limit), with the
+    count, the estimate (:func:`estimate`) and the option that allows it.  Nothing is
+    built: it takes the spec's axes' lengths and its first run."""
+    n = len(spec)
+    if max_runs is None or n <= max_runs:
+        return
+    e = estimate(spec, workers)
+    shape = " x ".join(str(len(v)) for v in spec.axes.values()) or "1"
+    raise ValueError(
+        f"{spec.source}: {n} runs ({shape} grid points"
+        + (f" x {spec.samples} samples" if spec.samples else "")
+        + f") is more than --max-runs {max_runs}: at {e['steps']} physics steps a run "
+        f"({e['run_s']:g} s simulated) and about {STEP_COST_S * 1e6:g} us a step as measured "
+        f"on a 2-core 2.0 GHz Xeon, it would take about {_span(e['seconds'])} {where} and "
+        f"write about {_bytes(e['bytes'])} of runs.jsonl; check the axes and samples, or "
+        f"pass --max-runs {n} to run it")
 
 
 @dataclass
@@ -51,7 +138,8 @@ class SweepResult:
 
 
 def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
-              figures: bool = True) -> SweepResult:
+              figures: bool = True, max_runs: int | None = MAX_RUNS,
+              keep_others: bool = False, say=None) -> SweepResult:
     """Run every run of ``spec`` not yet finished in ``out``.
 
     Parameters
@@ -59,19 +147,28 @@ def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
     spec : SweepSpec, path or mapping
         A checked spec, or what :func:`~evvt_mj.sweep.spec.load_spec` reads.
     out : path
-        The sweep's folder (:mod:`evvt_mj.sweep.store`).
+        The sweep's folder (:mod:`evvt_mj.sweep.store`), created if missing.
     executor : optional
         :class:`~evvt_mj.sweep.executors.Serial` (the default),
         :class:`~evvt_mj.sweep.executors.LocalProcesses` or
         :class:`~evvt_mj.sweep.executors.Dask`.
     fresh : bool
-        Start over: remove a previous sweep's files from ``out``.
+        Start over: remove a previous sweep's files from ``out`` (those a sweep writes,
+        by name: :func:`~evvt_mj.sweep.store.sweep_files`).
     progress : callable, optional
         ``progress(done, total, failures, eta_s)`` after every finished run (and once
         before the first, with the runs already done); ``eta_s`` None until a run of
         this session has finished.
     figures : bool
         Draw the figures (matplotlib) besides summary.md.
+    max_runs : int or None
+        Refuse a spec of more runs (:func:`check_size`; default :data:`MAX_RUNS`; None:
+        no limit).
+    keep_others : bool
+        With ``fresh``: leave the files in ``out`` that no sweep writes (without it they
+        refuse ``fresh``).
+    say : callable, optional
+        ``say(line)`` for ``created folder X`` when ``out`` is created.
 
     Returns
     -------
@@ -80,13 +177,46 @@ def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
     Raises
     ------
     ValueError
-        A bad spec, or ``out`` holds a sweep of another spec.
+        A bad or too large spec, a scheduler that cannot be reached, ``out`` holding a
+        sweep of another spec or (with ``fresh``) files that are not a sweep's, or
+        another process's sweep running in ``out``
+        (:class:`~evvt_mj.fileio.FolderBusy`).  Nothing is written then.
+
+    Notes
+    -----
+    The order keeps a refused sweep from writing anything: the size, then the executor
+    then the folder's lock (:class:`~evvt_mj.fileio.FolderLock`, held to the end, so one
+    sweep at a time runs in a folder; a killed sweep's lock goes with its process), then
+    the executor (a dask scheduler is connected to here), then the folder's contents; if
+    any refuses, the lock file and the folders the lock created are removed again.
     """
+    from ..fileio import FolderLock
     from .executors import Serial
     spec = spec if isinstance(spec, SweepSpec) else load_spec(spec)
     ex = Serial() if executor is None else executor
+    check_size(spec, max_runs, getattr(ex, "workers", None) or 1,
+               f"on {ex.describe()}" if hasattr(ex, "describe") else "")
+    start, stop = getattr(ex, "start", None), getattr(ex, "close", None)
+    lock = FolderLock(out, what="a sweep", flag="--out").acquire()
+    try:
+        try:
+            if start:
+                start()
+            store = SweepStore(out, spec, fresh=fresh, keep_others=keep_others)
+        except BaseException:
+            lock.release(remove=True)               # refused: leave the folder as it was
+            raise
+        if say and lock.created:
+            say(f"created folder {lock.created[0]}")
+        return _run(spec, ex, store, progress, figures)
+    finally:
+        lock.release()
+        if stop:
+            stop()
+
+
+def _run(spec, ex, store, progress, figures) -> SweepResult:
     runs = spec.runs()
-    store = SweepStore(out, spec, fresh=fresh)
     records = store.load(r.run_id for r in runs)
     by_id = {r.run_id: r for r in runs}
     todo = [r for r in runs if r.run_id not in records]

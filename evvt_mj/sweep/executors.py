@@ -47,6 +47,12 @@ class Serial:
     def describe(self) -> str:
         return "serial (this process)"
 
+    def start(self) -> None:
+        """Nothing to start (see :meth:`Dask.start`)."""
+
+    def close(self) -> None:
+        """Nothing to stop."""
+
     def map(self, tasks):
         with one_thread():
             for t in tasks:
@@ -71,6 +77,12 @@ class LocalProcesses:
 
     def describe(self) -> str:
         return f"{self.workers} local worker processes"
+
+    def start(self) -> None:
+        """Nothing to start: the pool starts in :meth:`map` (see :meth:`Dask.start`)."""
+
+    def close(self) -> None:
+        """Nothing to stop: the pool ends with :meth:`map`."""
 
     def map(self, tasks):
         import multiprocessing
@@ -106,11 +118,13 @@ def _dask_task(task: dict) -> dict:
 
 class Dask:
     """A dask.distributed cluster: ``address`` of a running scheduler, or a
-    ``LocalCluster`` of ``local_workers`` processes."""
+    ``LocalCluster`` of ``local_workers`` processes; ``timeout_s`` [s]: how long to try
+    to connect to ``address``."""
 
     name = "dask"
 
-    def __init__(self, address: str | None = None, local_workers: int | None = None):
+    def __init__(self, address: str | None = None, local_workers: int | None = None,
+                 timeout_s: float = 20.0):
         if (address is None) == (local_workers is None):
             raise ValueError("Dask: give exactly one of address and local_workers")
         if local_workers is not None and (isinstance(local_workers, bool) or
@@ -123,29 +137,52 @@ class Dask:
                              "'evvt-mj[cluster]' (or dask[distributed])") from None
         self.address, self.local_workers = address, local_workers
         self.workers = local_workers
+        self.timeout_s = float(timeout_s)
+        self._client = self._cluster = None
 
     def describe(self) -> str:
         if self.address:
-            return f"dask scheduler {self.address} ({self.workers} worker threads)"
+            return (f"dask scheduler {self.address}" if self.workers is None else
+                    f"dask scheduler {self.address} ({self.workers} worker threads)")
         return f"dask LocalCluster of {self.local_workers} worker processes"
 
-    def map(self, tasks):
+    def start(self) -> None:
+        """Connect to the scheduler (or start the LocalCluster) now, before the sweep
+        writes anything, so that a refused address leaves nothing behind; ValueError if
+        it cannot connect.  :meth:`map` starts it if it is not started."""
+        if getattr(self, "_client", None) is not None:
+            return
         import dask
-        from distributed import Client, LocalCluster, as_completed
-        cluster = None
+        from distributed import Client, LocalCluster
+        self._cluster = None
         if self.address is None:
             # no dashboard, so no use for the workers' statistical profiler (a stack sample
             # every 10 ms, taken under the GIL from the thread that runs the closed loop)
             with dask.config.set({"distributed.worker.profile.enabled": False}):
-                cluster = LocalCluster(n_workers=self.local_workers, threads_per_worker=1,
-                                       processes=True, dashboard_address=None,
-                                       env=dict(BLAS_ENV))
-            client = Client(cluster)
+                self._cluster = LocalCluster(n_workers=self.local_workers,
+                                             threads_per_worker=1, processes=True,
+                                             dashboard_address=None, env=dict(BLAS_ENV))
+            self._client = Client(self._cluster)
         else:
             try:
-                client = Client(self.address, timeout="20s")
+                self._client = Client(self.address, timeout=f"{self.timeout_s:g}s")
             except OSError as e:
+                self._client = None
                 raise ValueError(f"--scheduler {self.address}: cannot connect: {e}") from None
+
+    def close(self) -> None:
+        """Disconnect (and stop the LocalCluster it started)."""
+        client, cluster = getattr(self, "_client", None), getattr(self, "_cluster", None)
+        self._client = self._cluster = None
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+    def map(self, tasks):
+        from distributed import as_completed
+        self.start()
+        client = self._client
         try:
             nthreads = sum(client.nthreads().values()) or 1
             self.workers = nthreads
@@ -163,9 +200,7 @@ class Dask:
                     ac.add(submit(nxt))
                 yield rec
         finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            self.close()
 
 
 def make_executor(workers: int | None = None, scheduler: str | None = None,

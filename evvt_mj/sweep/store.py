@@ -3,7 +3,8 @@
 
 * ``sweep.json``: the spec's normalised content and fingerprint, written (atomically)
   when the sweep starts; a later sweep into the folder must have the same fingerprint
-  (or start over with ``fresh``).
+  (or start over with ``fresh``).  A new sweep is refused in a folder that holds any of
+  the files below without a ``sweep.json`` (they would be overwritten: not a sweep's).
 * ``runs.jsonl``: one JSON line per finished run, appended as the run ends, flushed and
   fsync'ed, so a kill loses at most the run in flight.  On resume the lines are read
   back; a torn last line (a kill mid-write), a line of a run the spec does not have and
@@ -15,22 +16,75 @@
   (:mod:`evvt_mj.sweep.metrics`), ``warnings``, ``status``, ``error``.  Numbers are
   written in their shortest round-tripping form, so the file is the same byte for byte
   whatever executor ran the runs.
+* ``summary.md`` and ``figures/KIND_METRIC.png`` (:mod:`evvt_mj.sweep.report`; KIND
+  ``heatmap``, ``lines`` or ``hist``, METRIC one of :data:`~evvt_mj.sweep.metrics.METRICS`
+  or ``cycle_end_error_K_deg``), and ``.evvt.lock`` (:class:`evvt_mj.fileio.FolderLock`).
+
+``fresh`` removes exactly these, by name (and a temporary file of one of them that a
+kill left behind), never a file it does not know: a folder that holds others is refused
+with their names (:func:`sweep_files`), unless ``keep_others`` says to leave them.
 """
 from __future__ import annotations
 
 import csv
 import json
 import os
-import shutil
+import re
 from pathlib import Path
 
-from ..fileio import atomic_write, write_json
+from ..fileio import TEMP_MARK, FolderLock, atomic_write, write_json
 from .metrics import METRICS, cycle_end_columns
 
-__all__ = ["SweepStore", "FILES", "result_columns", "result_row", "csv_value"]
+__all__ = ["SweepStore", "FILES", "FIGURES", "FIGURE_KINDS", "sweep_files", "result_columns",
+           "result_row", "csv_value"]
 
-#: What a sweep writes into its folder (``fresh`` removes these and nothing else).
-FILES = ("sweep.json", "runs.jsonl", "results.csv", "summary.md", "figures")
+#: The files a sweep writes at the top of its folder.
+FILES = ("sweep.json", "runs.jsonl", "results.csv", "summary.md")
+#: The folder of its figures.
+FIGURES = "figures"
+#: The kinds of figure (:mod:`evvt_mj.sweep.report`): ``figures/KIND_METRIC.png``.
+FIGURE_KINDS = ("heatmap", "lines", "hist")
+_CYCLE_END = re.compile(r"cycle_end_error_[0-9]+_deg")
+_TEMP = re.compile(r"\.(?P<target>.+)" + re.escape(TEMP_MARK) + r"[A-Za-z0-9_]{8}(\.[A-Za-z0-9]+)?")
+
+
+def _is_figure(name: str) -> bool:
+    stem, dot, ext = name.rpartition(".")
+    kind, _, metric = stem.partition("_")
+    return (dot == "." and ext == "png" and kind in FIGURE_KINDS
+            and (metric in METRICS or _CYCLE_END.fullmatch(metric) is not None))
+
+
+def _is_own(name: str, own) -> bool:
+    """``name`` is one of ``own`` (a predicate) or a temporary file of one of them."""
+    m = _TEMP.fullmatch(name)
+    return own(m.group("target") if m else name)
+
+
+def sweep_files(out) -> tuple[list[Path], list[Path]]:
+    """(the files of a sweep in folder ``out``, every other file or folder in it), each
+    sorted; the lock file is neither (it is never removed).  A sweep's file is one of
+    :data:`FILES`, ``figures/`` with the figures a sweep draws (by name), or a temporary
+    file of one of them (``.NAME.part.XXXXXXXX``, left by a kill)."""
+    out = Path(out)
+    mine, other = [], []
+    if not out.is_dir():
+        return mine, other
+    for p in sorted(out.iterdir()):
+        if p.name == FolderLock.NAME:
+            continue
+        if p.name == FIGURES and p.is_dir() and not p.is_symlink():
+            for q in sorted(p.iterdir()):
+                (mine if q.is_file() and _is_own(q.name, _is_figure) else other).append(q)
+            continue
+        (mine if p.is_file() and _is_own(p.name, FILES.__contains__) else other).append(p)
+    return mine, other
+
+
+def _names(paths, out: Path, most: int = 8) -> str:
+    names = [str(p.relative_to(out)) + ("/" if p.is_dir() else "") for p in paths]
+    more = len(names) - most
+    return ", ".join(names[:most]) + (f" and {more} more" if more > 0 else "")
 
 
 def csv_value(v) -> str:
@@ -55,26 +109,44 @@ class SweepStore:
         Created if missing.
     spec : SweepSpec
     fresh : bool
-        Remove a previous sweep's files (:data:`FILES`) first, whatever its spec.
+        Remove a previous sweep's files (:func:`sweep_files`) first, whatever its spec;
+        nothing else.
+    keep_others : bool
+        With ``fresh``: the folder may hold files no sweep writes; they are left as they
+        are.  Without it such files refuse ``fresh`` (they may be the user's, in a folder
+        named by mistake).
 
     Raises
     ------
     ValueError
         The folder holds a sweep of another spec (and ``fresh`` is not set), or sweep
-        files without the ``sweep.json`` that says whose they are.
+        files without the ``sweep.json`` that says whose they are, or ``fresh`` meets
+        files that are not a sweep's (and ``keep_others`` is not set).
+
+    Notes
+    -----
+    The store does not lock the folder: :func:`~evvt_mj.sweep.driver.run_sweep` holds
+    its :class:`~evvt_mj.fileio.FolderLock` around it.
     """
 
-    def __init__(self, out, spec, fresh: bool = False):
+    def __init__(self, out, spec, fresh: bool = False, keep_others: bool = False):
         self.out = Path(out)
         self.spec = spec
         self.out.mkdir(parents=True, exist_ok=True)
+        mine, other = sweep_files(self.out)
         if fresh:
-            for name in FILES:
-                p = self.out / name
-                if p.is_dir():
-                    shutil.rmtree(p)
-                elif p.exists():
-                    p.unlink()
+            if other and not keep_others:
+                raise ValueError(
+                    f"--out {self.out}: --fresh removes a sweep's files, and this folder also "
+                    f"holds {len(other)} that no sweep writes ({_names(other, self.out)}); move "
+                    "them, choose another --out, or add --keep-other-files to remove only the "
+                    "sweep's files and leave them")
+            for p in mine:
+                p.unlink()
+            fig = self.out / FIGURES
+            if fig.is_dir() and not any(fig.iterdir()):
+                fig.rmdir()
+            mine = []
         meta = self.out / "sweep.json"
         if meta.exists():
             try:
@@ -89,10 +161,12 @@ class SweepStore:
                     f"fingerprint {fp[:12]}; this spec {spec.fingerprint()[:12]}, "
                     f"{_difference(old.get('spec'), spec.document())}); rerun with --fresh to "
                     "start over there, or choose another --out")
-        elif (self.out / "runs.jsonl").exists():
-            raise ValueError(f"--out {self.out}: has runs.jsonl but no sweep.json saying which "
-                             "spec it belongs to; use --fresh to start over there, or another folder")
         else:
+            found = [p for p in mine if not _TEMP.fullmatch(p.name)]
+            if found:
+                raise ValueError(f"--out {self.out}: has {_names(found, self.out)} but no "
+                                 "sweep.json saying which spec they belong to; use --fresh to "
+                                 "start over there, or another folder")
             write_json(meta, {"fingerprint": spec.fingerprint(), "source": spec.source,
                               "runs": len(spec), "spec": spec.document()})
         self._f = None
