@@ -5,7 +5,7 @@ The extension reads mjData's layout (the mesh losses read the constraint solve's
 so it is compiled against the headers the ``mujoco`` package ships
 (``mujoco/include/mujoco/*.h``, in the mujoco-core wheel; a build requirement in
 pyproject.toml).  It does not link libmujoco: it calls no mj_ function.  At import,
-evvt_mj.native refuses an extension built with headers of another MuJoCo version than the
+evvt_mj.mjmodel.native refuses an extension built with headers of another MuJoCo version than the
 one installed.
 """
 import importlib.util
@@ -34,7 +34,7 @@ def mujoco_include() -> str:
     without importing it (the build environment need not load its library)."""
     spec = importlib.util.find_spec("mujoco")
     if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("building evvt_mj._native needs the MuJoCo headers of the mujoco "
+        raise RuntimeError("building evvt_mj.mjmodel._native needs the MuJoCo headers of the mujoco "
                            "package (mujoco-core): pip install 'mujoco-core>=4.0,<4.1'")
     for loc in spec.submodule_search_locations:
         inc = Path(loc) / "include"
@@ -45,7 +45,7 @@ def mujoco_include() -> str:
 
 
 setup(
-    ext_modules=[Extension("evvt_mj._native", ["evvt_mj/_native.c"],
+    ext_modules=[Extension("evvt_mj.mjmodel._native", ["evvt_mj/mjmodel/_native.c"],
                            include_dirs=[mujoco_include()],
                            extra_compile_args=["-O2"], libraries=["m"])],
     cmdclass={"build_py": BuildPyWithModel},

@@ -2,14 +2,21 @@
 """evvt_mj: a planetary EVVT actuator after Ren & Zhu (ASME JDSMC 2014) as a MuJoCo
 multibody model, its analytic twin, and a simulator.
 
-Data flows one way: parameters (:mod:`evvt_mj.params`, presets :mod:`evvt_mj.presets`)
--> model (:mod:`evvt_mj.model`) -> simulation (:mod:`evvt_mj.simulator`,
-:mod:`evvt_mj.closedloop`) -> :class:`~evvt_mj.trajectory.Trajectory` -> analysis.
+Data flows one way, and the subpackages are its stages (a test on the import graph keeps
+each from importing a later one):
 
-The package is layered (a test on the import graph keeps it so):
+* :mod:`evvt_mj.params`: the parameters (groups, fields, presets, the TOML file);
+* :mod:`evvt_mj.physics`: the formulas (oil, cam torque, kinematics, sensor, governor,
+  the analytic twin, the drivetrain beyond the paper); no MuJoCo;
+* :mod:`evvt_mj.mjmodel`: the MuJoCo model and its C callbacks;
+* :mod:`evvt_mj.sim`: the simulator, plants, closed loop, references, trajectory;
+* :mod:`evvt_mj.analysis`: response measures and linear systems;
+* :mod:`evvt_mj.validate`: the physics-vs-analytic checks of ``evvt validate``;
 
-* ``evvt_mj`` itself: the core library named below;
-* :mod:`evvt_mj.ident`: PRBS, q-Markov COVER and the closed-loop identification experiment;
+and above them, each using those below:
+
+* :mod:`evvt_mj.ident`: PRBS, q-Markov COVER, the closed-loop identification experiment
+  and the model's own linearisation;
 * :mod:`evvt_mj.render`: figures, offscreen animation, the interactive viewer;
 * :mod:`evvt_mj.studies`: the reproduction of the paper's studies (its tables as data);
 * :mod:`evvt_mj.sweep`: calibration maps and Monte Carlo over closed-loop runs, on local
@@ -34,37 +41,41 @@ __version__ = "0.1.0"
 #: public name -> the module that defines it
 _EXPORTS = {
     # parameters and presets
-    "EVVTParams": "params", "GearParams": "params", "MotorParams": "params",
-    "GovernorParams": "params", "EngineParams": "params", "CamLoadParams": "params",
-    "OilParams": "params", "SolverParams": "params", "SensorParams": "params",
-    "paper": "presets", "bench": "presets", "PRESETS": "presets",
-    "load_toml": "paramfile", "dump_toml": "paramfile",
+    "EVVTParams": "params.groups", "GearParams": "params.groups",
+    "MotorParams": "params.groups", "GovernorParams": "params.groups",
+    "EngineParams": "params.groups", "CamLoadParams": "params.groups",
+    "OilParams": "params.groups", "SolverParams": "params.groups",
+    "SensorParams": "params.groups",
+    "paper": "params.presets", "bench": "params.presets", "PRESETS": "params.presets",
+    "load_toml": "params.paramfile", "dump_toml": "params.paramfile",
     # model and simulation
-    "build_model": "model", "export_model": "model", "model_path": "model",
-    "Simulator": "simulator", "rpm_to_ring_speed": "simulator",
-    "Trajectory": "trajectory",
-    "run_closed_loop": "closedloop", "ClosedLoopRun": "closedloop",
-    "MujocoPlant": "plants", "AnalyticPlant": "plants", "CamSensor": "sensor",
+    "build_model": "mjmodel.build", "export_model": "mjmodel.build",
+    "model_path": "mjmodel.build",
+    "Simulator": "sim.simulator", "rpm_to_ring_speed": "sim.simulator",
+    "Trajectory": "sim.trajectory",
+    "run_closed_loop": "sim.closedloop", "ClosedLoopRun": "sim.closedloop",
+    "MujocoPlant": "sim.plants", "AnalyticPlant": "sim.plants", "CamSensor": "physics.sensor",
     # references (crank angle and engine cycles)
-    "Reference": "references", "Step": "references", "Square": "references",
-    "Sine": "references", "Samples": "references", "Ramps": "references",
-    "transition": "references", "bench_transition": "references",
-    # the analytic twin and its checks
-    "analytic": None, "validate": None, "lti": None,
+    "Reference": "sim.references", "Step": "sim.references", "Square": "sim.references",
+    "Sine": "sim.references", "Samples": "sim.references", "Ramps": "sim.references",
+    "transition": "sim.references", "bench_transition": "sim.references",
 }
+#: public module names -> the module
+_MODULES = {"analytic": "physics.analytic", "validate": "validate", "lti": "analysis.lti"}
 
-__all__ = sorted(_EXPORTS) + ["__version__"]
+__all__ = sorted([*_EXPORTS, *_MODULES]) + ["__version__"]
 
 
 def __getattr__(name):
-    if name not in _EXPORTS:
+    if name in _MODULES:
+        value = _import_module(f".{_MODULES[name]}", __name__)
+    elif name in _EXPORTS:
+        value = getattr(_import_module(f".{_EXPORTS[name]}", __name__), name)
+    else:
         raise AttributeError(f"module 'evvt_mj' has no attribute {name!r}")
-    where = _EXPORTS[name]
-    value = (_import_module(f".{name}", __name__) if where is None
-             else getattr(_import_module(f".{where}", __name__), name))
     globals()[name] = value
     return value
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+    return sorted(set(globals()) | set(_EXPORTS) | set(_MODULES))

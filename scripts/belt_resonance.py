@@ -6,18 +6,18 @@ Issue 14's drivetrain study (``evvt reproduce drivetrain``): behind belts of 300
 limit 42-45 % of the time), at 1000 rpm they do.  This script tests the candidate
 mechanisms, each with numbers (bench preset throughout):
 
-1. **A resonance?**  The belt mode (:func:`evvt_mj.drivetrain.belt_mode`, with the oil
+1. **A resonance?**  The belt mode (:func:`evvt_mj.physics.drivetrain.belt_mode`, with the oil
    films, the governor's velocity gain and the belt's own damping) against the cam
    torque's harmonics (4 cylinders: orders 4, 8, ... per camshaft turn).
 2. **The governor or the outer loop destabilising the belt?**  The poles of the governed
    gear set with the belt (python-control, the linearised gear set of
-   :func:`evvt_mj.drivetrain.gear_set_matrices` with the governor (35)), and the 5 ms P
+   :func:`evvt_mj.physics.drivetrain.gear_set_matrices` with the governor (35)), and the 5 ms P
    and OCC loops' margins and poles with and without the belt.
-3. **The cam ripple's mean load** (:func:`evvt_mj.drivetrain.ripple_load`): the power the
+3. **The cam ripple's mean load** (:func:`evvt_mj.physics.drivetrain.ripple_load`): the power the
    dampers take out of the ripple, paid by the motor as a mean load.  Formula against
    the simulation (time mean of the applied cam torque over whole camshaft turns, the
    governor holding speed, no outer controller), which damper takes it, and the voltage
-   it needs against the drive's headroom (:func:`evvt_mj.drivetrain.ripple_hold`).
+   it needs against the drive's headroom (:func:`evvt_mj.physics.drivetrain.ripple_hold`).
 4. **Open loop** at the real voltage limit: does the governor alone lose the phase?
 5. **Stiffness thresholds** (formula, and the closed loops at 1 Hz in MuJoCo), and the
    phaser's swing on the ripple (the end stop, the limit at 1000 rpm).
@@ -41,7 +41,7 @@ import numpy as np
 
 
 def _params(k, zeta=None, **over):
-    from evvt_mj.presets import bench
+    from evvt_mj.params.presets import bench
     from evvt_mj.studies.drivetrain import BELT_ZETA, belt_params
     return belt_params(bench(**over), k, BELT_ZETA if zeta is None else zeta)
 
@@ -52,7 +52,7 @@ def _name(k):
 
 # -- 1. the belt mode and the cam harmonics ---------------------------------------
 def mode_and_harmonics(ks):
-    from evvt_mj.drivetrain import belt_mode, cam_harmonics, sun_mobility
+    from evvt_mj.physics.drivetrain import belt_mode, cam_harmonics, sun_mobility
     print("1. The belt mode against the cam torque's harmonics (bench preset)")
     m, c = cam_harmonics(_params(None))
     a = np.abs(c)
@@ -95,7 +95,7 @@ def mode_and_harmonics(ks):
 def phaser_swing(p, rpm):
     """The phaser's (sun - ring) swing on the ripple [crank deg]: (min, max) about its
     mean, the linear model's harmonics summed over one camshaft turn."""
-    from evvt_mj.drivetrain import cam_harmonics, gear_set_matrices, motor_impedance
+    from evvt_mj.physics.drivetrain import cam_harmonics, gear_set_matrices, motor_impedance
     gs = gear_set_matrices(p)
     M, D, S, b, cr, r = (gs[x] for x in ("M", "D", "S", "sun", "carrier", "ring"))
     m, c = cam_harmonics(p)
@@ -117,8 +117,8 @@ def governed_plant(p):
     deg], carrier speed, sun speed: the gear set (drivetrain.gear_set_matrices) with the
     back-EMF on the carrier, closed by the governor (35) (analytic.governor)."""
     import control as ct
-    from evvt_mj.analytic import governor
-    from evvt_mj.drivetrain import gear_set_matrices
+    from evvt_mj.physics.analytic import governor
+    from evvt_mj.physics.drivetrain import gear_set_matrices
     gs = gear_set_matrices(p)
     M, D, S, b = gs["M"], gs["D"].copy(), gs["S"], gs["sun"]
     n, c, dr = len(b), gs["carrier"], gs["drive"]
@@ -141,8 +141,8 @@ def loops(ks):
     import control as ct
     from controllers import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP, DEG_S_PER_BENCH_UNIT
     from controllers.linear import DiscreteTF
-    from evvt_mj.analytic import plant
-    from evvt_mj.lti import frequency_response
+    from evvt_mj.physics.analytic import plant
+    from evvt_mj.analysis.lti import frequency_response
     T = 5e-3
     print("2. The governor and the outer loops with the belt in the plant (linearised)")
     rigid = governed_plant(_params(None))
@@ -191,7 +191,7 @@ def measure_hold(p, rpm, settle_s=1.5, turns=3):
     """Governor holding speed (command = ring speed, no outer loop), phase from 20 crank
     deg: the time mean of the applied cam torque minus T_f over ``turns`` camshaft turns
     after ``settle_s`` [N m], the mean motor voltage [V], the phaser at the end."""
-    from evvt_mj.simulator import Simulator
+    from evvt_mj.sim.simulator import Simulator
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
     sim.run(settle_s, command_deg_s=sim.ring_speed_deg_s(), period_s=5e-3)
@@ -209,9 +209,9 @@ def damper_shares(p, rpm):
     """Shares of the ripple's dissipated power (the formula's harmonics): the sun-ring oil
     film, the other films, the belt's damper, the motor (governor + bearing), the drive's
     servo; and their sum against sum |T_m|^2/2 Re Y (a check)."""
-    from evvt_mj.drivetrain import (cam_harmonics, gear_set_damping_matrix, gear_set_matrices,
+    from evvt_mj.physics.drivetrain import (cam_harmonics, gear_set_damping_matrix, gear_set_matrices,
                                     motor_impedance, sun_mobility)
-    from evvt_mj.oil import gear_set_damping
+    from evvt_mj.physics.oil import gear_set_damping
     gs = gear_set_matrices(p)
     M, D, S, b, c, r, dr = (gs[x] for x in ("M", "D", "S", "sun", "carrier", "ring", "drive"))
     D2 = gear_set_damping_matrix(p)
@@ -240,7 +240,7 @@ def damper_shares(p, rpm):
 
 
 def ripple_load_check(cases):
-    from evvt_mj.drivetrain import ripple_hold
+    from evvt_mj.physics.drivetrain import ripple_hold
     print("3. The cam ripple's mean load: (1/w0) sum |T_m|^2/2 Re Y(j m w0) "
           "(drivetrain.ripple_load) against MuJoCo")
     print("   (governor holding speed, no outer loop; the time mean of the applied cam torque "
@@ -275,7 +275,7 @@ def ripple_load_check(cases):
 
 
 def headroom_table(ks):
-    from evvt_mj.drivetrain import ripple_hold
+    from evvt_mj.physics.drivetrain import ripple_hold
     print("   The voltage that holds the phase against T_f + the ripple's load vs the drive's "
           "limit (drivetrain.ripple_hold; R/K k = "
           f"{_params(None).motor.resistance / _params(None).motor.torque_constant * 3:.3f} V per N m):")
@@ -297,8 +297,8 @@ def headroom_table(ks):
 
 # -- 4. open loop at the real limit -------------------------------------------------------
 def open_loop(cases, duration_s=3.0):
-    from evvt_mj.health import SimulationError
-    from evvt_mj.simulator import Simulator
+    from evvt_mj.sim.health import SimulationError
+    from evvt_mj.sim.simulator import Simulator
     print(f"4. Open loop: the governor alone holding speed (no outer controller) for "
           f"{duration_s:g} s, real voltage limit")
     print("   belt | rpm | time at the voltage limit [%] | at the retard stop [%] | phaser "
@@ -331,8 +331,8 @@ def open_loop(cases, duration_s=3.0):
 # -- 5. thresholds --------------------------------------------------------------------------
 def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
     from scipy.optimize import brentq
-    from evvt_mj.drivetrain import ripple_hold
-    from evvt_mj.health import SimulationError
+    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.sim.health import SimulationError
     from evvt_mj.studies.benchstudy import sine_response
     print("5. Stiffness thresholds (belt damping ratio 0.05)")
     f = lambda lk: ripple_hold(_params(10 ** lk), 1500)["headroom_v"]
@@ -357,7 +357,7 @@ def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
             lo, hi = phaser_swing(_params(k), rpm)
             print(f"   {rpm} rpm, belt {_name(k):>6}: " + "; ".join(cells)
                   + f"; phaser swing on the ripple {lo:+.1f} .. {hi:+.1f} crank deg", flush=True)
-    from evvt_mj.drivetrain import static_twist
+    from evvt_mj.physics.drivetrain import static_twist
     print("   At 1000 rpm a second limit: the phaser's own swing on the ripple.  Table 6's "
           "sinusoid takes the timing down to 10 crank deg, the phaser to 10 - 2 x the belt's "
           "static twist (2 x deg of (nr/ns) T_f / k) + the swing's low end:")
@@ -379,7 +379,7 @@ def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
 
 # -- 6. belt damping -----------------------------------------------------------------------
 def belt_damping(ks, zetas, sim_cases):
-    from evvt_mj.drivetrain import ripple_hold
+    from evvt_mj.physics.drivetrain import ripple_hold
     from evvt_mj.studies.benchstudy import sine_response
     print("6. Belt damping: the 1500 rpm headroom [mV] (formula) against the belt's own "
           "damping ratio (c = 2 zeta sqrt(k J))")
@@ -393,7 +393,7 @@ def belt_damping(ks, zetas, sim_cases):
                 continue
             cells.append(f"{1e3 * ripple_hold(p, 1500)['headroom_v']:+.1f}")
         print(f"   {k:>6g} | " + " | ".join(cells))
-    from evvt_mj.drivetrain import belt_max_timestep
+    from evvt_mj.physics.drivetrain import belt_max_timestep
     for k, z in sim_cases:
         p = _params(k, zeta=z)
         dt = min(p.solver.timestep, belt_max_timestep(p))
@@ -411,7 +411,7 @@ def belt_damping(ks, zetas, sim_cases):
 
 # -- 7. interventions: remove the cause, the loop comes back ------------------------------
 def interventions(k=300.0, rpm=1500):
-    from evvt_mj.drivetrain import ripple_hold
+    from evvt_mj.physics.drivetrain import ripple_hold
     from evvt_mj.studies.benchstudy import sine_response
     print(f"7. Interventions at 1500 rpm behind {k:g} N m/rad (P and OCC at 1 Hz): take the "
           "mechanism away, one piece at a time")

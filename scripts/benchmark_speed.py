@@ -5,7 +5,7 @@ things compared are timed in turn, round after round, and each figure is the lea
 its rounds (the least disturbed by other work on the machine); in-process figures are
 the thread's CPU time (wall time beside it), which a busy machine disturbs less.
 
-* closed loop: :func:`evvt_mj.closedloop.run_closed_loop` (OCC (42) + ff (37) with the
+* closed loop: :func:`evvt_mj.sim.closedloop.run_closed_loop` (OCC (42) + ff (37) with the
   CLI's default ff tau 0, the Sec. 4 transition, paper preset, 1500 rpm, 0.4 s) on an
   already compiled MuJoCo plant (its reset and the whole loop; the model's compile is
   timed apart), against bare ``mujoco.mj_step(m, d, nstep=N)`` of the same compiled model
@@ -19,9 +19,9 @@ the thread's CPU time (wall time beside it), which a busy machine disturbs less.
   stages enabled against disabled (``opt.disableflags``), and whether the two states are
   bit-identical after the run;
 * analytic plant: the Fig. 5 cam torque of one camshaft angle in numpy
-  (:func:`evvt_mj.camtorque.cam_torque`, what the analytic plant called) against the C
-  function of the extension (:func:`evvt_mj.native.cam_torque_c`, and
-  :class:`evvt_mj.native.CamTorque` where it exists: what the plant calls now), and a
+  (:func:`evvt_mj.physics.camtorque.cam_torque`, what the analytic plant called) against the C
+  function of the extension (:func:`evvt_mj.mjmodel.native.cam_torque_c`, and
+  :class:`evvt_mj.mjmodel.native.CamTorque` where it exists: what the plant calls now), and a
   whole analytic-plant closed loop;
 * BLAS threads: three serial closed loops in a fresh process with OpenBLAS's default
   threads and with ``OPENBLAS_NUM_THREADS=1`` (wall and CPU time).
@@ -106,10 +106,10 @@ def closed_loop(repeats, duration):
     import mujoco
 
     import controllers
-    import evvt_mj.closedloop as cl
+    import evvt_mj.sim.closedloop as cl
     from evvt_mj import paper, transition
-    from evvt_mj.plants import make_plant
-    from evvt_mj.simulator import UD_CMD
+    from evvt_mj.sim.plants import make_plant
+    from evvt_mj.sim.simulator import UD_CMD
 
     p = paper()
     plant = make_plant("mujoco", p)
@@ -254,14 +254,14 @@ def analytic(repeats, duration):
 
     import controllers
     from evvt_mj import paper, run_closed_loop, transition
-    from evvt_mj.camtorque import c_arguments, cam_torque
-    from evvt_mj.native import cam_torque_c
+    from evvt_mj.physics.camtorque import c_arguments, cam_torque
+    from evvt_mj.mjmodel.native import cam_torque_c
 
     p = paper()
     cam, lobes = c_arguments(p.cam)
     angles = [float(a) for a in np.linspace(0.0, 720.0, 2001)]
     try:
-        from evvt_mj.native import CamTorque            # what the analytic plant calls
+        from evvt_mj.mjmodel.native import CamTorque            # what the analytic plant calls
         bound = CamTorque(cam, lobes)
     except ImportError:                                 # older checkouts
         bound = None

@@ -47,7 +47,7 @@ def sweep(spec, out, *args):
 
 def steps_per_run(spec, out):
     """(physics steps, seconds) of each ok run of a finished sweep."""
-    from evvt_mj.params import SolverParams
+    from evvt_mj.params.groups import SolverParams
     from evvt_mj.sweep.spec import load_spec
     s = load_spec(spec)
     by_id = {r.run_id: r for r in s.runs()}

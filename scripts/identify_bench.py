@@ -6,7 +6,8 @@ import sys
 import numpy as np
 
 from controllers import DEG_S_PER_BENCH_UNIT
-from evvt_mj import analytic, bench
+from evvt_mj import bench
+from evvt_mj.physics import analytic
 from evvt_mj.ident.experiment import identify_experiment, run_experiment
 
 

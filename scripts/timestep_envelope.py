@@ -39,7 +39,7 @@ CONTROLLER = {"paper": "occ", "bench": "occ-bench"}
 
 
 def params_for(preset, temp, dt):
-    from evvt_mj.presets import PRESETS
+    from evvt_mj.params.presets import PRESETS
     return PRESETS[preset]().replace(oil__grade="5W-20", oil__temperature_c=temp,
                                      solver__timestep=dt)
 
@@ -49,14 +49,14 @@ def phase_after(preset, temp, rpm, loop, dt, duration):
     import numpy as np
     p = params_for(preset, temp, dt)
     if loop == "open":
-        from evvt_mj.simulator import Simulator
+        from evvt_mj.sim.simulator import Simulator
         sim = Simulator(p)
         sim.reset(phase_deg=PHASE0, rpm=rpm)
         tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s(), period_s=5e-3)
     else:
         from controllers import make
-        from evvt_mj.closedloop import run_closed_loop
-        from evvt_mj.references import Reference
+        from evvt_mj.sim.closedloop import run_closed_loop
+        from evvt_mj.sim.references import Reference
         run = run_closed_loop(make(CONTROLLER[preset]), Reference(initial_deg=PHASE0), params=p,
                               rpm=rpm, duration_s=duration)
         tr = run.trajectory
@@ -77,7 +77,7 @@ def point(args):
 
 
 def main(argv=None):
-    from evvt_mj.params import SolverParams
+    from evvt_mj.params.groups import SolverParams
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dt", type=float, default=SolverParams().timestep)
     ap.add_argument("--duration", type=float, default=1.0)
@@ -98,7 +98,7 @@ def main(argv=None):
             res = pool.map(point, grid, chunksize=1)
     else:
         res = [point(g) for g in grid]
-    from evvt_mj.params import GearParams
+    from evvt_mj.params.groups import GearParams
     stop = GearParams().phasing_range_deg
     print(f"dt = {a.dt:g} s vs dt/2, {a.duration:g} s, cam load on, 5W-20, phase from "
           f"{PHASE0:g} crank deg; bar |difference| <= {a.tol:g} crank deg")

@@ -1,6 +1,6 @@
 import pytest
 
-from evvt_mj.presets import paper
+from evvt_mj.params.presets import paper
 
 
 @pytest.fixture(scope="session")

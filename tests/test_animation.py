@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from evvt_mj.render.animation import Animator, animate, caption, joint_angles
-from evvt_mj.presets import paper
-from evvt_mj.simulator import Simulator
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.simulator import Simulator
 
 
 @pytest.fixture(scope="module")

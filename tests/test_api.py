@@ -11,12 +11,11 @@ import evvt_mj
 @pytest.mark.parametrize("name", [n for n in evvt_mj.__all__ if n != "__version__"])
 def test_public_name_is_the_modules_own(name):
     import importlib
-    where = evvt_mj._EXPORTS[name]
     obj = getattr(evvt_mj, name)
-    if where is None:
-        assert obj is importlib.import_module(f"evvt_mj.{name}")
+    if name in evvt_mj._MODULES:                 # a module: evvt_mj.analytic, .lti, .validate
+        assert obj is importlib.import_module(f"evvt_mj.{evvt_mj._MODULES[name]}")
     else:
-        assert obj is getattr(importlib.import_module(f"evvt_mj.{where}"), name)
+        assert obj is getattr(importlib.import_module(f"evvt_mj.{evvt_mj._EXPORTS[name]}"), name)
 
 
 def test_unknown_name_is_an_attribute_error():

@@ -5,12 +5,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.model import build_model
-from evvt_mj.presets import bench, paper
+from evvt_mj.sim.closedloop import run_closed_loop
+from evvt_mj.mjmodel.build import build_model
+from evvt_mj.params.presets import bench, paper
 from evvt_mj.render.animation import Animator, caption, joint_angles
-from evvt_mj.simulator import Simulator
-from evvt_mj.trajectory import BELT_COLUMNS
+from evvt_mj.sim.simulator import Simulator
+from evvt_mj.sim.trajectory import BELT_COLUMNS
 
 
 def test_the_pulley_is_visual_only_and_only_behind_a_belt():
@@ -34,7 +34,7 @@ def test_belt_runs_record_the_phaser_and_rigid_runs_do_not():
     the timing minus twice the belt's twist; the rigid drive's trajectories keep their
     columns."""
     from controllers import bench_p
-    from evvt_mj.references import Reference
+    from evvt_mj.sim.references import Reference
     p = bench(belt__stiffness=1000.0, belt__damping=0.05)
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=1500)

@@ -1,16 +1,16 @@
-"""The cam ripple's mean load behind a belt (issue 14; evvt_mj.drivetrain.ripple_load):
+"""The cam ripple's mean load behind a belt (issue 14; evvt_mj.physics.drivetrain.ripple_load):
 why Table 6's loops fail behind a soft belt at 1500 rpm (scripts/belt_resonance.py)."""
 import math
 
 import numpy as np
 import pytest
 
-from evvt_mj import drivetrain
-from evvt_mj.analytic import disturbance_loop
-from evvt_mj.camtorque import cam_torque_mean
-from evvt_mj.lti import frequency_response
-from evvt_mj.presets import bench, paper
-from evvt_mj.simulator import Simulator
+from evvt_mj.physics import drivetrain
+from evvt_mj.physics.analytic import disturbance_loop
+from evvt_mj.physics.camtorque import cam_torque_mean
+from evvt_mj.analysis.lti import frequency_response
+from evvt_mj.params.presets import bench, paper
+from evvt_mj.sim.simulator import Simulator
 from evvt_mj.studies.drivetrain import belt_params
 
 

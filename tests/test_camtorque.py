@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from evvt_mj.camtorque import (c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg,
+from evvt_mj.physics.camtorque import (c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg,
                                step_interval)
-from evvt_mj.native import cam_torque_c, cam_torque_mean_c
-from evvt_mj.params import CamLoadParams
+from evvt_mj.mjmodel.native import cam_torque_c, cam_torque_mean_c
+from evvt_mj.params.groups import CamLoadParams
 
 
 @settings(max_examples=200, deadline=None)
@@ -100,7 +100,7 @@ def test_mean_tends_to_point_value_and_zero_sweep():
 def test_simulator_applies_the_step_mean():
     """The stored cam torque (userdata[6]) is the mean over one step's sweep (sun speed x
     dt) centred on the current camshaft angle, and it is the force on the sun."""
-    from evvt_mj.simulator import Simulator
+    from evvt_mj.sim.simulator import Simulator
     sim = Simulator()
     sim.reset(phase_deg=20.0, rpm=3000.0)
     sim.step(37)
@@ -119,9 +119,9 @@ def test_simulator_applies_the_step_mean():
 def test_bound_c_cam_torque_agrees_with_numpy_on_a_dense_grid(preset):
     """The analytic plant's cam torque (the C point formula, arrays bound once) is the
     numpy formula of Fig. 5 at every angle, lobe edges and both rotations included."""
-    from evvt_mj import presets
-    from evvt_mj.camtorque import c_arguments, lobe_centres_deg
-    from evvt_mj.native import CamTorque
+    from evvt_mj.params import presets
+    from evvt_mj.physics.camtorque import c_arguments, lobe_centres_deg
+    from evvt_mj.mjmodel.native import CamTorque
     cam = presets.PRESETS[preset]().cam
     f = CamTorque(*c_arguments(cam))
     edges = np.concatenate([lobe_centres_deg(cam) + s * cam.lobe_duration_deg / 2
@@ -133,6 +133,6 @@ def test_bound_c_cam_torque_agrees_with_numpy_on_a_dense_grid(preset):
 
 
 def test_bound_c_cam_torque_refuses_bad_arrays():
-    from evvt_mj.native import CamTorque
+    from evvt_mj.mjmodel.native import CamTorque
     with pytest.raises(ValueError, match="5 numbers"):
         CamTorque([1.0, 2.0], [0.0])

@@ -425,8 +425,8 @@ def test_bad_arguments_exit_2_in_a_subprocess():
 
 
 def test_params_dump_stdout_and_file(tmp_path, capsys):
-    from evvt_mj.paramfile import load_toml
-    from evvt_mj.presets import bench
+    from evvt_mj.params.paramfile import load_toml
+    from evvt_mj.params.presets import bench
     assert main(["params", "--dump"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("# EVVT model parameters: the paper preset") and "[motor]" in out
@@ -594,8 +594,8 @@ def test_animate_simulates_and_renders_with_the_options(tmp_path, monkeypatch, c
 
 
 def test_simulate_npz_then_animate_from(tmp_path, monkeypatch, capsys):
-    from evvt_mj.params import EVVTParams
-    from evvt_mj.presets import bench
+    from evvt_mj.params.groups import EVVTParams
+    from evvt_mj.params.presets import bench
     js, npz = tmp_path / "s.json", tmp_path / "s.npz"
     assert main(["simulate", "--controller", "p-bench", "--plant", "analytic", "--duration", "0.1",
                  "--samples-per-cycle", "8", "--json", str(js), "--npz", str(npz)]) == 0
@@ -707,7 +707,7 @@ def test_paper_preset_cold_oil_same_from_options_and_from_a_file(tmp_path):
 
 def test_validate_envelope_prints_the_operating_point(monkeypatch, capsys, tmp_path):
     from evvt_mj import validate
-    from evvt_mj.presets import paper
+    from evvt_mj.params.presets import paper
     monkeypatch.setattr(validate.envelope, "envelope_points",
                         lambda: iter([("paper 30/60/15 x3 1500 rpm", paper(), 1500.0)]))
     js = tmp_path / "v.json"

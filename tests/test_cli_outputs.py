@@ -61,7 +61,7 @@ def test_second_output_failing_leaves_nothing_behind(tmp_path, monkeypatch, caps
     """--json and --npz checked fine, then the NPZ fails while it is written: exit 1, one
     line naming the path, and neither file (nor a temporary one, nor the folder made for
     them) is left."""
-    from evvt_mj.trajectory import Trajectory
+    from evvt_mj.sim.trajectory import Trajectory
 
     def full(self, path):
         raise OSError(28, "No space left on device")

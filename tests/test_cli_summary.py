@@ -1,12 +1,12 @@
 """`evvt simulate`: default run lengths that fit the reference, a summary line per kind of
-reference (from evvt_mj.sweep.metrics, computed there only), a too-short run said so, and
+reference (from evvt_mj.sim.metrics, computed there only), a too-short run said so, and
 the plot's time axis named after the reference."""
 import numpy as np
 import pytest
 
 from evvt_mj.cli import main
-from evvt_mj.references import CYCLE_DEG, Sine, Square, Step, transition
-from evvt_mj.sweep.runs import default_duration_s, setup_run
+from evvt_mj.sim.references import CYCLE_DEG, Sine, Square, Step, transition
+from evvt_mj.sim.runs import default_duration_s, setup_run
 
 ANALYTIC = ["--plant", "analytic", "--no-cam-load"]
 
@@ -60,8 +60,8 @@ def test_summary_of_a_transition_lists_cycle_ends_and_their_rms(capsys):
 
 
 def test_summary_of_a_sine_is_its_amplitude_ratio_lag_and_rms(capsys):
-    from evvt_mj.closedloop import run_closed_loop
-    from evvt_mj.sweep.metrics import run_metrics
+    from evvt_mj.sim.closedloop import run_closed_loop
+    from evvt_mj.sim.metrics import run_metrics
     (line,) = _summary(capsys, "--reference", "sine", "--frequency", "2")
     assert "cycle-end" not in line
     s = setup_run({"reference": "sine", "frequency": 2.0, "plant": "analytic",

@@ -6,8 +6,8 @@ import pytest
 
 import controllers as C
 from evvt_mj import paper
-from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.references import transition
+from evvt_mj.sim.closedloop import run_closed_loop
+from evvt_mj.sim.references import transition
 from evvt_mj.studies.simstudy import CELLS, CONTROLLERS, DEFAULT, make_controller, reproduce
 
 

@@ -1,13 +1,14 @@
 """The belt drive (issue 14): the gear set's (ring, carrier) mass matrix and the belt's
-torsional mode (evvt_mj.drivetrain) against the compiled MuJoCo model."""
+torsional mode (evvt_mj.physics.drivetrain) against the compiled MuJoCo model."""
 import math
 
 import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj import drivetrain, paper
-from evvt_mj.model import build_model
+from evvt_mj import paper
+from evvt_mj.physics import drivetrain
+from evvt_mj.mjmodel.build import build_model
 
 
 def _constrained_motions(m, d):
@@ -117,7 +118,7 @@ def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
     sensor sees): the drivetrain study's subject."""
     import controllers
     from evvt_mj import transition
-    from evvt_mj.closedloop import run_closed_loop
+    from evvt_mj.sim.closedloop import run_closed_loop
     runs = [run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(),
                             paper(cam__enabled=False, **kw), rpm=1500.0)
             for kw in ({}, {"belt__stiffness": 2e3, "belt__damping": 0.1},

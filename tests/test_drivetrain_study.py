@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from evvt_mj import drivetrain
-from evvt_mj.presets import bench
+from evvt_mj.physics import drivetrain
+from evvt_mj.params.presets import bench
 from evvt_mj.studies import drivetrain as study
 
 
@@ -59,7 +59,7 @@ def test_report_says_a_failed_run():
 def test_cli_turns_a_failed_simulation_into_one_line_and_status_1(monkeypatch, capsys):
     """A SimulationError out of any command: one line saying the run failed, status 1."""
     import evvt_mj.cli as C
-    from evvt_mj.health import SimulationError
+    from evvt_mj.sim.health import SimulationError
 
     def boom(a):
         raise SimulationError("the cam phase passed an end stop", 0.085, {"phase_deg": 45.6})

@@ -3,16 +3,16 @@ bad values refused by field, Hz references at other engine speeds, square waves 
 first period, the sample-and-hold reference, the DiscreteTF structure checks, every preset
 passing its overrides on, and the PRBS's documented all-ones start.  Each kills mutants
 that survived the fast tests (mutmut 3.10 on controllers/ {base, feedforward, linear,
-presets, units}, evvt_mj/references.py and evvt_mj/ident/prbs.py: 902 / 1121 before)."""
+presets, units}, evvt_mj/sim/references.py and evvt_mj/ident/prbs.py: 902 / 1121 before)."""
 import control as ct
 import numpy as np
 import pytest
 
 import controllers as c
-from evvt_mj import references as R
+from evvt_mj.sim import references as R
 
 
-# --- evvt_mj/references.py -------------------------------------------------------------
+# --- evvt_mj/sim/references.py -------------------------------------------------------------
 
 @pytest.mark.parametrize("make, field", [
     (lambda: R.Step(initial_deg=float("nan")), "reference.initial_deg"),

@@ -1,4 +1,4 @@
-"""Presets that hold over their stated envelope (evvt_mj.presets.ENVELOPES): with the cam
+"""Presets that hold over their stated envelope (evvt_mj.params.presets.ENVELOPES): with the cam
 load on and each preset's own controller, a phase held at 20 crank deg stays within 1 deg
 for 2 s at every grid point inside; and the bench preset's known conflict below it."""
 import numpy as np
@@ -6,8 +6,8 @@ import pytest
 
 import controllers
 from evvt_mj import bench, paper, run_closed_loop
-from evvt_mj.presets import ENVELOPES, in_envelope
-from evvt_mj.references import Step
+from evvt_mj.params.presets import ENVELOPES, in_envelope
+from evvt_mj.sim.references import Step
 
 PRESET = {"paper": (paper, "occ"), "bench": (bench, "occ-bench")}
 RPMS = (600.0, 1000.0, 1480.0, 1500.0, 2000.0, 3000.0, 4500.0, 6000.0)

@@ -1,4 +1,4 @@
-"""The governor (35) on the dcmotor, stepped as leapfrog wants (evvt_mj/governor.py, "Time
+"""The governor (35) on the dcmotor, stepped as leapfrog wants (evvt_mj/physics/governor.py, "Time
 stepping"): its velocity gain acts on the speed at each step's instant and a command
 change acts from its instant, so T(s) and (40) converge at second order in dt."""
 import math
@@ -7,10 +7,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj import analytic
-from evvt_mj.governor import max_timestep, motor_controller
-from evvt_mj.presets import bench, paper
-from evvt_mj.simulator import Simulator
+from evvt_mj.physics import analytic
+from evvt_mj.physics.governor import max_timestep, motor_controller
+from evvt_mj.params.presets import bench, paper
+from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import check_governor_loop
 
 
@@ -92,7 +92,7 @@ def test_beyond_the_bound_the_explicit_scheme_oscillates():
     """Why the bound: with the check bypassed, a speed step at 3x the bound (lam dt = 1.5,
     past the explicit scheme's limit of 1) leaves the carrier speed jumping by rad/s from
     step to step after 50 ms (the voltage limit bounds it), while at the bound it settles."""
-    import evvt_mj.simulator as S
+    import evvt_mj.sim.simulator as S
     p = paper(cam__enabled=False)
     jumps = []
     for f in (1.0, 3.0):

@@ -3,8 +3,8 @@ analytic twin share (issue 15, item 1): a shared error moves both sides of a
 model-vs-twin row together, so these checks start from the raw numbers instead (tooth
 counts, module, density, journal geometry, the printed (33)-(34)).
 
-Each number below is written out from the parameter defaults (evvt_mj/params.py) and the
-paper; only the oil's viscosity is taken from :func:`evvt_mj.oil.dynamic_viscosity`,
+Each number below is written out from the parameter defaults (evvt_mj/params/groups.py) and the
+paper; only the oil's viscosity is taken from :func:`evvt_mj.physics.oil.dynamic_viscosity`,
 which tests/test_oil.py holds against the worked numbers of the oil notes.
 """
 import math
@@ -12,12 +12,12 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj import analytic, oil
-from evvt_mj.camtorque import c_arguments, cam_torque
-from evvt_mj.native import cam_torque_c
-from evvt_mj.params import CamLoadParams
-from evvt_mj.presets import paper
-from evvt_mj.simulator import Simulator
+from evvt_mj.physics import analytic, oil
+from evvt_mj.physics.camtorque import c_arguments, cam_torque
+from evvt_mj.mjmodel.native import cam_torque_c
+from evvt_mj.params.groups import CamLoadParams
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate.gearset import _carrier_motion
 
 # -- the gear set of Table 1 by hand ---------------------------------------------------------
@@ -132,8 +132,8 @@ def test_cam_torque_by_hand(angle, torque):
 def test_speed_conversions_by_hand():
     """1500 rpm: the crank turns 1500 x 360 / 60 = 9000 deg/s, an engine cycle (720 deg)
     takes 80 ms, the ring at half crank speed 1500 x 2 pi / 60 / 2 = 78.54 rad/s."""
-    from evvt_mj.references import crank_rate_deg_s, cycle_seconds
-    from evvt_mj.simulator import rpm_to_ring_speed
+    from evvt_mj.sim.references import crank_rate_deg_s, cycle_seconds
+    from evvt_mj.sim.simulator import rpm_to_ring_speed
     assert crank_rate_deg_s(1500.0) == pytest.approx(9000.0, rel=1e-15)
     assert cycle_seconds(1500.0) == pytest.approx(0.08, rel=1e-15)
     assert rpm_to_ring_speed(1500.0) == pytest.approx(78.53981634, rel=1e-9)
@@ -156,7 +156,7 @@ def test_bench_voltage_slope_is_the_hold_voltages_slope():
     per rad/s of ring speed.  Measured on the model: the motor voltage (R I + K w from
     MuJoCo's motor torque) of a held phase at 2000 and 3000 rpm, cam load off, differs
     by the slope x the ring speed difference (measured 1e-7 V relative)."""
-    from evvt_mj.presets import bench, bench_voltage_slope
+    from evvt_mj.params.presets import bench, bench_voltage_slope
     p = bench(cam__enabled=False)
     K, R = p.motor.torque_constant, p.motor.resistance
     volts = []

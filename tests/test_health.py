@@ -11,9 +11,9 @@ import pytest
 
 import controllers
 from evvt_mj import Simulator, paper, run_closed_loop, transition
-from evvt_mj.health import (COMMAND_LIMIT_DEG_S, STOP_BREACH_DEG, Health, SimulationError,
+from evvt_mj.sim.health import (COMMAND_LIMIT_DEG_S, STOP_BREACH_DEG, Health, SimulationError,
                             health_warnings)
-from evvt_mj.plants import AnalyticPlant
+from evvt_mj.sim.plants import AnalyticPlant
 
 
 @pytest.fixture
@@ -79,7 +79,7 @@ def test_time_must_advance_by_the_steps_taken(sim):
 def test_mujoco_writes_no_log_file_in_the_working_folder(tmp_path):
     code = ("import logging, evvt_mj\n"
             "from evvt_mj import Simulator, paper\n"
-            "from evvt_mj.health import SimulationError\n"
+            "from evvt_mj.sim.health import SimulationError\n"
             "seen = []\n"
             "logging.getLogger('evvt_mj.mujoco').addHandler(logging.Handler())\n"
             "logging.getLogger('evvt_mj.mujoco').handlers[0].emit = seen.append\n"
@@ -134,7 +134,7 @@ def test_analytic_twin_divergence_raises():
 # -- health ----------------------------------------------------------------------------------
 
 def test_health_of_a_normal_run():
-    from evvt_mj.references import Step
+    from evvt_mj.sim.references import Step
     run = run_closed_loop(controllers.make("occ"), Step(initial_deg=10.0, amplitude_deg=20.0),
                           paper(), rpm=1500.0, duration_s=0.6)
     h = run.health
@@ -159,7 +159,7 @@ def test_the_sec4_transition_touches_the_retard_stop():
 def test_health_of_a_run_against_a_stop_and_the_limit():
     """A reference beyond the range: the phase sits on the advance stop and the motor at its
     voltage limit for most of the run; both show, and the warnings say so."""
-    from evvt_mj.references import Step
+    from evvt_mj.sim.references import Step
     run = run_closed_loop(controllers.make("occ"), Step(initial_deg=30.0, amplitude_deg=30.0),
                           paper(), rpm=1500.0, duration_s=1.0)
     h = run.health

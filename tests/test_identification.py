@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from controllers import DEG_S_PER_BENCH_UNIT
-from evvt_mj import analytic
+from evvt_mj.physics import analytic
 from evvt_mj.ident.experiment import (d2c_tustin, describe_tf, identify_experiment,
                                     prbs_reference, run_experiment)
-from evvt_mj.presets import bench
+from evvt_mj.params.presets import bench
 
 
 @pytest.fixture(scope="module")

@@ -1,12 +1,12 @@
-"""The planetary speed relations of evvt_mj.kinematics, eqs. (1), (2), (5), (9), each
+"""The planetary speed relations of evvt_mj.physics.kinematics, eqs. (1), (2), (5), (9), each
 against a hand calculation from the tooth counts and against the MuJoCo model's own
 constrained motion (two independent sides)."""
 import numpy as np
 import pytest
 
-from evvt_mj import kinematics as K
-from evvt_mj.presets import paper
-from evvt_mj.simulator import Simulator
+from evvt_mj.physics import kinematics as K
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.simulator import Simulator
 
 
 # -- by hand: 30/60/15 teeth ------------------------------------------------------------------

@@ -1,10 +1,24 @@
 """The house rules of the layout, read from the source (ast), not from what happens to be
-imported at run time:
+imported at run time.  The core is a pipeline of subpackages, each importing only the
+stages before it:
 
-* the core library (``evvt_mj`` outside its subpackages) imports none of
-  ``evvt_mj.ident``, ``evvt_mj.render``, ``evvt_mj.studies``, ``evvt_mj.sweep``,
-  ``evvt_mj.cli``, nor ``controllers`` (the closed loop takes any object with the
-  controller interface);
+* ``evvt_mj.params`` (the schema, presets, the file) imports no later stage, no MuJoCo;
+* ``evvt_mj.physics`` (the formulas) imports no MuJoCo and of the parameters only the
+  schema (``params.groups``, ``params.fields``: the presets are solved with physics);
+* ``evvt_mj.mjmodel`` (the MuJoCo model, the C callbacks) imports neither ``sim`` nor
+  anything later;
+* ``evvt_mj.sim`` (simulator, plants, closed loop) imports neither ``validate`` nor
+  anything above the core;
+* ``evvt_mj.analysis`` (response measures, linear systems: plain arrays and
+  python-control) imports nothing of the core and no MuJoCo, so every stage may use it;
+* ``evvt_mj.validate`` imports nothing above the core;
+* the root modules (``fileio``, ``progress``, ``_gl``) import none of the subpackages;
+* no core stage imports ``controllers`` (the closed loop takes any object with the
+  controller interface), but for the run builder ``evvt_mj.sim.runs``, where a
+  controller's name becomes an object;
+
+and above the core:
+
 * ``evvt_mj.ident`` imports none of render, studies, sweep, cli;
 * ``evvt_mj.render`` imports none of studies, sweep, cli;
 * ``evvt_mj.studies`` imports neither the sweep nor the cli;
@@ -25,9 +39,21 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("evvt_mj", "controllers")
-#: layer -> layers (or top-level packages) it must not import
+#: The core's stages, in pipeline order, and the layers above it.
+CORE = ("params", "physics", "mjmodel", "sim", "analysis", "validate")
+ABOVE = ("ident", "render", "studies", "sweep", "cli")
+SUBPACKAGES = CORE + ABOVE
+#: layer -> layers, top-level packages or dotted modules it must not import
 FORBIDDEN = {
-    "core": {"ident", "render", "studies", "sweep", "cli", "controllers"},
+    "root": set(SUBPACKAGES) | {"controllers"},
+    "params": {"mjmodel", "sim", "analysis", "validate", *ABOVE, "controllers", "mujoco"},
+    "physics": {"evvt_mj.params.presets", "evvt_mj.params.paramfile", "mjmodel", "sim",
+                "validate", *ABOVE, "controllers", "mujoco"},
+    "mjmodel": {"sim", "analysis", "validate", *ABOVE, "controllers"},
+    "sim": {"validate", *ABOVE, "controllers"},
+    "analysis": {"params", "physics", "mjmodel", "sim", "validate", *ABOVE, "controllers",
+                 "mujoco"},
+    "validate": {*ABOVE, "controllers"},
     "ident": {"render", "studies", "sweep", "cli"},
     "render": {"studies", "sweep", "cli"},
     "studies": {"sweep", "cli"},
@@ -35,7 +61,9 @@ FORBIDDEN = {
     "cli": set(),
     "controllers": {"evvt_mj", "mujoco"},
 }
-SUBPACKAGES = ("ident", "render", "studies", "sweep", "cli")
+#: module -> what it may import although its layer may not: the run builder, where a
+#: controller's name becomes an object (the one core module that names controllers)
+EXCEPTIONS = {"evvt_mj.sim.runs": {"controllers"}}
 
 
 def module_name(root: Path, path: Path) -> str:
@@ -51,7 +79,7 @@ def layer(module: str) -> str:
         return "controllers"
     if parts[0] != "evvt_mj":
         return parts[0]                      # a third-party package
-    return parts[1] if len(parts) > 1 and parts[1] in SUBPACKAGES else "core"
+    return parts[1] if len(parts) > 1 and parts[1] in SUBPACKAGES else "root"
 
 
 def _resolve(module: str, is_package: bool, level: int, name: str | None) -> str:
@@ -96,7 +124,11 @@ def violations(g: dict[str, set[str]]) -> list[str]:
         banned = FORBIDDEN[layer(mod)]
         for d in sorted(deps):
             top = d.split(".")[0]
-            if layer(d) in banned or top in banned:
+            dotted = any(b.startswith("evvt_mj.") and (d == b or d.startswith(b + "."))
+                         for b in banned)
+            if top in EXCEPTIONS.get(mod, ()):
+                continue
+            if layer(d) in banned or top in banned or dotted:
                 out.append(f"{mod} ({layer(mod)}) imports {d} ({layer(d)})")
     return out
 
@@ -152,13 +184,24 @@ def test_every_layer_is_present():
     imports between them (lazy ones included)."""
     g = graph(ROOT)
     layers = {layer(m) for m in g}
-    assert layers == {"core", "ident", "render", "studies", "sweep", "cli", "controllers"}
+    assert layers == {"root", *SUBPACKAGES, "controllers"}
     assert "evvt_mj.render.animation" in g["evvt_mj.cli.animate"]        # import_module("...")
     assert "evvt_mj.studies.simstudy" in g["evvt_mj.cli.reproduce"]      # inside run()
-    assert "evvt_mj.analytic" in g["evvt_mj.presets"]
-    assert "evvt_mj.sweep.runs" in g["evvt_mj.cli._run"]                 # runs built once
+    assert "evvt_mj.physics.analytic" in g["evvt_mj.params.presets"]
+    assert "evvt_mj.sim.runs" in g["evvt_mj.cli._run"]                 # runs built once
     assert "evvt_mj.render.sweepfigures" in g["evvt_mj.sweep.report"]
-    assert "evvt_mj.presets" not in g["evvt_mj.analytic"]
+    assert "evvt_mj.params.presets" not in g["evvt_mj.physics.analytic"]
+    assert "evvt_mj.params.groups" in g["evvt_mj.physics.analytic"]
+    assert "mujoco" in g["evvt_mj.mjmodel.build"] and "mujoco" in g["evvt_mj.sim.simulator"]
+
+
+def test_at_most_twelve_modules_at_the_root():
+    """The root holds the package's entry (``__init__``) and what every stage shares
+    (``fileio``, ``progress``, ``_gl``); everything else is in a subpackage."""
+    root = sorted(p.name for p in (ROOT / "evvt_mj").iterdir() if p.suffix in (".py", ".c"))
+    assert len(root) <= 12, root
+    subpackages = {p.name for p in (ROOT / "evvt_mj").iterdir() if (p / "__init__.py").exists()}
+    assert subpackages == set(SUBPACKAGES)
 
 
 # -- the checker itself, on small made-up trees ------------------------------------------------
@@ -175,14 +218,40 @@ def _tree(tmp_path, files: dict[str, str]) -> Path:
 
 
 @pytest.mark.parametrize("files, expected", [
-    ({"evvt_mj/closedloop.py": "def f():\n    import controllers\n"},
-     "evvt_mj.closedloop (core) imports controllers (controllers)"),
-    ({"evvt_mj/model.py": "from .studies import simstudy\n",
+    ({"evvt_mj/sim/closedloop.py": "def f():\n    import controllers\n"},
+     "evvt_mj.sim.closedloop (sim) imports controllers (controllers)"),
+    ({"evvt_mj/mjmodel/build.py": "from ..studies import simstudy\n",
       "evvt_mj/studies/__init__.py": "", "evvt_mj/studies/simstudy.py": ""},
-     "evvt_mj.model (core) imports evvt_mj.studies.simstudy (studies)"),
-    ({"evvt_mj/model.py": "def f():\n    from .render.figures import save\n",
+     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.studies.simstudy (studies)"),
+    ({"evvt_mj/mjmodel/build.py": "def f():\n    from ..render.figures import save\n",
       "evvt_mj/render/__init__.py": "", "evvt_mj/render/figures.py": ""},
-     "evvt_mj.model (core) imports evvt_mj.render.figures (render)"),
+     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.render.figures (render)"),
+    ({"evvt_mj/physics/oil.py": "import mujoco\n"},
+     "evvt_mj.physics.oil (physics) imports mujoco (mujoco)"),
+    ({"evvt_mj/physics/oil.py": "def f():\n    from ..params.presets import paper\n",
+      "evvt_mj/params/__init__.py": "", "evvt_mj/params/presets.py": ""},
+     "evvt_mj.physics.oil (physics) imports evvt_mj.params.presets (params)"),
+    ({"evvt_mj/physics/oil.py": "from ..sim import simulator\n",
+      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/simulator.py": ""},
+     "evvt_mj.physics.oil (physics) imports evvt_mj.sim.simulator (sim)"),
+    ({"evvt_mj/mjmodel/build.py": "from ..sim.simulator import Simulator\n",
+      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/simulator.py": ""},
+     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.sim.simulator (sim)"),
+    ({"evvt_mj/analysis/lti.py": "from ..mjmodel import build\n",
+      "evvt_mj/mjmodel/__init__.py": "", "evvt_mj/mjmodel/build.py": ""},
+     "evvt_mj.analysis.lti (analysis) imports evvt_mj.mjmodel.build (mjmodel)"),
+    ({"evvt_mj/analysis/lti.py": "from ..params.groups import EVVTParams\n",
+      "evvt_mj/params/__init__.py": "", "evvt_mj/params/groups.py": ""},
+     "evvt_mj.analysis.lti (analysis) imports evvt_mj.params.groups (params)"),
+    ({"evvt_mj/params/groups.py": "from ..sim import health\n",
+      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/health.py": ""},
+     "evvt_mj.params.groups (params) imports evvt_mj.sim.health (sim)"),
+    ({"evvt_mj/sim/closedloop.py": "from ..validate import rows\n",
+      "evvt_mj/validate/__init__.py": "", "evvt_mj/validate/rows.py": ""},
+     "evvt_mj.sim.closedloop (sim) imports evvt_mj.validate.rows (validate)"),
+    ({"evvt_mj/fileio.py": "from .sim import trajectory\n",
+      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/trajectory.py": ""},
+     "evvt_mj.fileio (root) imports evvt_mj.sim.trajectory (sim)"),
     ({"evvt_mj/studies/__init__.py": "", "evvt_mj/cli/__init__.py": "",
       "evvt_mj/studies/x.py": "from ..cli import main\n"},
      "evvt_mj.studies.x (studies) imports evvt_mj.cli (cli)"),
@@ -201,10 +270,10 @@ def _tree(tmp_path, files: dict[str, str]) -> Path:
      "evvt_mj.render.r (render) imports evvt_mj.sweep.spec (sweep)"),
     ({"controllers/pd.py": "import mujoco\n"}, "controllers.pd (controllers) imports mujoco (mujoco)"),
     ({"controllers/pd.py": "from evvt_mj.params import EVVTParams\n"},
-     "controllers.pd (controllers) imports evvt_mj.params (core)"),
-    ({"evvt_mj/sim.py": "import importlib\nimportlib.import_module('evvt_mj.cli.view')\n",
+     "controllers.pd (controllers) imports evvt_mj.params (params)"),
+    ({"evvt_mj/sim/x.py": "import importlib\nimportlib.import_module('evvt_mj.cli.view')\n",
       "evvt_mj/cli/__init__.py": "", "evvt_mj/cli/view.py": ""},
-     "evvt_mj.sim (core) imports evvt_mj.cli.view (cli)"),
+     "evvt_mj.sim.x (sim) imports evvt_mj.cli.view (cli)"),
 ])
 def test_checker_sees_a_forbidden_import(tmp_path, files, expected):
     assert expected in violations(graph(_tree(tmp_path, files)))
@@ -212,18 +281,33 @@ def test_checker_sees_a_forbidden_import(tmp_path, files, expected):
 
 def test_checker_allows_the_permitted_directions(tmp_path):
     root = _tree(tmp_path, {
-        "evvt_mj/params.py": "", "evvt_mj/studies/__init__.py": "",
+        "evvt_mj/params/__init__.py": "", "evvt_mj/params/groups.py": "",
+        "evvt_mj/params/presets.py": "from ..physics import analytic\n",
+        "evvt_mj/physics/__init__.py": "",
+        "evvt_mj/physics/analytic.py": "from ..params.groups import EVVTParams\nimport numpy\n"
+                                       "from ..analysis import lti\n",
+        "evvt_mj/analysis/__init__.py": "", "evvt_mj/analysis/lti.py": "import control\n",
+        "evvt_mj/mjmodel/__init__.py": "",
+        "evvt_mj/mjmodel/build.py": "import mujoco\nfrom ..physics import analytic\n"
+                                    "from ..params.presets import paper\n",
+        "evvt_mj/sim/__init__.py": "",
+        "evvt_mj/sim/simulator.py": "from ..mjmodel import build\nfrom ..fileio import x\n",
+        "evvt_mj/validate/__init__.py": "from ..sim import simulator\n",
+        "evvt_mj/studies/__init__.py": "",
         "evvt_mj/studies/s.py": "from ..params import X\nfrom controllers import pd\n",
         "evvt_mj/render/__init__.py": "", "evvt_mj/render/f.py": "",
         "evvt_mj/sweep/__init__.py": "",
         "evvt_mj/sweep/w.py": "from ..params import X\nfrom ..render import f\nfrom controllers import pd\n",
         "evvt_mj/cli/__init__.py": "from ..studies import s\nfrom ..sweep import w\n",
+        "evvt_mj/fileio.py": "",
         "controllers/pd.py": "import numpy\n"})
     assert violations(graph(root)) == []
 
 
 def test_checker_finds_a_cycle_through_a_lazy_import(tmp_path):
-    root = _tree(tmp_path, {"evvt_mj/params.py": "from .analytic import f\n",
-                            "evvt_mj/analytic.py": "def g():\n    from . import params\n",
-                            "evvt_mj/oil.py": "from . import params\n"})
-    assert cycles(graph(root)) == [["evvt_mj.analytic", "evvt_mj.params"]]
+    root = _tree(tmp_path, {"evvt_mj/params/__init__.py": "",
+                            "evvt_mj/params/groups.py": "from ..physics.analytic import f\n",
+                            "evvt_mj/physics/__init__.py": "",
+                            "evvt_mj/physics/analytic.py": "def g():\n    from ..params import groups\n",
+                            "evvt_mj/physics/oil.py": "from ..params import groups\n"})
+    assert cycles(graph(root)) == [["evvt_mj.params.groups", "evvt_mj.physics.analytic"]]

@@ -33,7 +33,7 @@ def test_linearisation_matches_eq40_paper_preset(paper_lin):
     # 6 joint angles and speeds, integral, filter, error, held command, 6 speeds before
     assert paper_lin.reduced.nstates == 4 and paper_lin.full.nstates == 22
     # the slow poles to 4 digits; the fast governor pole (-1439 rad/s) is stepped at second
-    # order (lam dt = 0.068 per physics step; evvt_mj.governor, "Time stepping"): measured
+    # order (lam dt = 0.068 per physics step; evvt_mj.physics.governor, "Time stepping"): measured
     # -1436 rad/s, 0.2 % off (exact under the former zero-order-hold scheme)
     s, sr = np.sort(paper_lin.poles_s.real), np.sort(c.reference_poles_s.real)
     assert np.allclose(s[1:], sr[1:], rtol=1e-4, atol=1e-6)       # -15.9, -0.098, 0 rad/s

@@ -1,5 +1,5 @@
 """Mesh losses (issue 14, gears.mesh_efficiency): Modelica's LossyGear per mesh in the
-carrier frame, built on MuJoCo's tendon dry friction (evvt_mj/_native.c mesh_loss()).
+carrier frame, built on MuJoCo's tendon dry friction (evvt_mj/mjmodel/_native.c mesh_loss()).
 The validate rows (motor torque, power balance, stiction) run in tests/test_validate.py;
 here the formulas by hand, the model's structure, the tooth forces per mesh, the
 timestepping rules and the guards."""
@@ -13,17 +13,19 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj import drivetrain, native, paper
-from evvt_mj.health import SimulationError
-from evvt_mj.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
-from evvt_mj.model import build_model
-from evvt_mj.simulator import Simulator
+from evvt_mj import paper
+from evvt_mj.mjmodel import native
+from evvt_mj.physics import drivetrain
+from evvt_mj.sim.health import SimulationError
+from evvt_mj.mjmodel.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
+from evvt_mj.mjmodel.build import build_model
+from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import losses
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-# -- the basic-ratio formulas (evvt_mj.drivetrain), by hand -----------------------------------
+# -- the basic-ratio formulas (evvt_mj.physics.drivetrain), by hand -----------------------------------
 def test_lossless_carrier_torque_is_k_tcam():
     """eta = 1: Tc = k Tcam, the carrier load of eqs. (13)-(14), either way."""
     p = paper()
@@ -294,7 +296,7 @@ def test_loss_rows_are_stiffened():
     """The compiled lossy model's loss tendons have their invweight0 scaled (a stiffer
     friction impedance than MJCF allows: the held phase creeps 100x less); the exported
     XML stays MuJoCo's own."""
-    from evvt_mj.model import build_spec
+    from evvt_mj.mjmodel.build import build_spec
     p = paper(gears__mesh_efficiency=0.97)
     plain = build_spec(p, teeth=False).compile()
     m = build_model(p, teeth=False)

@@ -1,5 +1,5 @@
 """Gear backlash and mesh stiffness (issue 14): the model's meshes of each kind, the
-analytic expectations of evvt_mj.drivetrain against the compiled model, and the validate
+analytic expectations of evvt_mj.physics.drivetrain against the compiled model, and the validate
 rows (play 2 b / rs, static deflection F / k)."""
 import math
 
@@ -7,9 +7,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj import drivetrain, paper
-from evvt_mj.model import ModelIndex, build_model
-from evvt_mj.simulator import Simulator
+from evvt_mj import paper
+from evvt_mj.physics import drivetrain
+from evvt_mj.mjmodel.build import ModelIndex, build_model
+from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import meshes
 
 ELASTIC = dict(gears__mesh_stiffness=1e8, gears__mesh_damping=100.0, solver__timestep=2.5e-6)
@@ -112,7 +113,7 @@ def test_reset_puts_the_meshes_on_their_loaded_flanks(kind):
         extra.update(ELASTIC)
     sim = Simulator(paper(**extra))
     sim.reset(phase_deg=20.0, rpm=1500.0)
-    from evvt_mj.camtorque import cam_torque
+    from evvt_mj.physics.camtorque import cam_torque
     load = float(cam_torque(math.degrees(2 * sim.data.qpos[sim.idx.sun_qpos]), sim.params.cam))
     want = drivetrain.mesh_offsets(sim.params, load)
     for a, b in sim.idx.mesh_tendon:

@@ -5,8 +5,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj.model import build_model, build_spec, export_model, model_path
-from evvt_mj.presets import paper
+from evvt_mj.mjmodel.build import build_model, build_spec, export_model, model_path
+from evvt_mj.params.presets import paper
 
 
 def test_xml_loads_on_its_own_and_steps_without_warnings():

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from evvt_mj import oil
+from evvt_mj.physics import oil
 
 
 @pytest.mark.parametrize("grade, temp, mpas, rel", [

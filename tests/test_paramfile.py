@@ -4,9 +4,9 @@ from dataclasses import fields
 
 import pytest
 
-from evvt_mj.paramfile import dump_toml, field_docs, load_toml, toml_preset
-from evvt_mj.params import _GROUPS, EVVTParams
-from evvt_mj.presets import PRESETS, bench, paper
+from evvt_mj.params.paramfile import dump_toml, field_docs, load_toml, toml_preset
+from evvt_mj.params.groups import _GROUPS, EVVTParams
+from evvt_mj.params.presets import PRESETS, bench, paper
 
 
 # --- EVVTParams.from_dict ------------------------------------------------------------
@@ -122,7 +122,7 @@ def test_missing_file_is_a_value_error(tmp_path):
 def test_dump_header_lists_changes_from_the_preset():
     text = dump_toml(bench(oil__temperature_c=90.0, sensor__slots=8), "bench")
     head = " ".join(line[2:] for line in text.splitlines()[:3])
-    assert "the bench preset (evvt_mj.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
+    assert "the bench preset (evvt_mj.params.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
     with pytest.raises(ValueError, match="preset_name"):
         dump_toml(paper(), "race")
 
@@ -131,7 +131,7 @@ def test_every_field_has_its_own_comment_with_its_unit():
     """Issue 13: one comment per field (not "Planet pin journal [m]." for three), a unit
     in brackets on every numeric field, the bounds on an ``Allowed:`` line, and the paper
     cited (never the restatement "SPEC.md", which is not in the repository)."""
-    from evvt_mj._validation import field_bounds
+    from evvt_mj.params.fields import field_bounds
     text = dump_toml(paper(), "paper")
     assert "SPEC" not in text
     lines = text.splitlines()

@@ -4,10 +4,10 @@ import math
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from evvt_mj import analytic
-from evvt_mj.params import (CamLoadParams, EVVTParams, GearParams, MotorParams, OilParams,
+from evvt_mj.physics import analytic
+from evvt_mj.params.groups import (CamLoadParams, EVVTParams, GearParams, MotorParams, OilParams,
                             SolverParams)
-from evvt_mj.presets import paper
+from evvt_mj.params.presets import paper
 
 
 @pytest.mark.parametrize("kw, field, rule", [
@@ -73,7 +73,7 @@ def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
     """Oil overrides act on the paper preset (they used to be cancelled by the motor
     solve, and cold oil failed it): the same parameters as the preset with the oil
     replaced, which is what a parameter file gives."""
-    from evvt_mj.analytic import mechanical_damping, reflected_damping
+    from evvt_mj.physics.analytic import mechanical_damping, reflected_damping
     p = paper(oil__grade=grade, oil__temperature_c=temp)
     assert p == paper().replace(oil__grade=grade, oil__temperature_c=temp)
     assert p.motor == paper().motor
@@ -94,9 +94,9 @@ def test_paper_preset_error_names_what_exceeds():
 import numpy as np                                      # noqa: E402
 from dataclasses import fields                          # noqa: E402
 
-from evvt_mj._validation import field_bounds            # noqa: E402
-from evvt_mj.params import _GROUPS                      # noqa: E402
-from evvt_mj.presets import PAPER_SOLVED, bench, bench_voltage_slope   # noqa: E402
+from evvt_mj.params.fields import field_bounds            # noqa: E402
+from evvt_mj.params.groups import _GROUPS                      # noqa: E402
+from evvt_mj.params.presets import PAPER_SOLVED, bench, bench_voltage_slope   # noqa: E402
 
 ALL_FIELDS = [(g, cls, f) for g, cls in _GROUPS.items() for f in fields(cls)]
 BOUNDED = [(g, cls, f) for g, cls, f in ALL_FIELDS if field_bounds(f) is not None]
@@ -201,14 +201,15 @@ def test_a_value_within_the_bounds_passes_the_bound_rule(data):
 def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
     """The bounds refuse nothing the presets, the envelopes or the example sweeps use."""
     from pathlib import Path
-    from evvt_mj.presets import ENVELOPES
+    from evvt_mj.params.presets import ENVELOPES
     from evvt_mj.sweep.spec import load_spec
     for make in (paper, bench):
         for region in ENVELOPES["paper"] + ENVELOPES["bench"]:
             for rpm in region["rpm"]:
                 for t in region["temperature_c"]:
                     make(engine__rpm=rpm, oil__temperature_c=t)
-    from evvt_mj.sweep.runs import RUN_OPTIONS, _table, setup_run
+    from evvt_mj.sim.runs import RUN_OPTIONS, setup_run
+    from evvt_mj.sweep.runs import _table
     specs = sorted(Path(__file__).parent.parent.glob("examples/sweeps/*.toml"))
     assert len(specs) >= 2
     for path in specs:
@@ -227,8 +228,8 @@ def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
 def test_a_gear_set_the_checks_accept_compiles_in_mujoco(module, face, density, ns, np_):
     """What the gear checks accept, MuJoCo's compiler accepts (it refuses bodies of mass
     or inertia below 1e-15; the checks keep 1e-12)."""
-    from evvt_mj.model import build_model
-    from evvt_mj.params import EVVTParams
+    from evvt_mj.mjmodel.build import build_model
+    from evvt_mj.params.groups import EVVTParams
     try:
         g = GearParams(module=module, face_width=face, density=density, sun_teeth=ns,
                        planet_teeth=np_, ring_teeth=ns + 2 * np_, n_planets=1)

@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj import drivetrain
-from evvt_mj.presets import paper
+from evvt_mj.physics import drivetrain
+from evvt_mj.params.presets import paper
 from evvt_mj.render.animation import _captioner, joint_angles
-from evvt_mj.simulator import Simulator
-from evvt_mj.trajectory import PLAY_COLUMNS
+from evvt_mj.sim.simulator import Simulator
+from evvt_mj.sim.trajectory import PLAY_COLUMNS
 
 
 def test_play_is_recorded_only_with_moving_meshes():

@@ -1,9 +1,9 @@
-"""References of evvt_mj.references: shapes in crank angle, valid at any rpm."""
+"""References of evvt_mj.sim.references: shapes in crank angle, valid at any rpm."""
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from evvt_mj import references as R
+from evvt_mj.sim import references as R
 
 
 def test_transition_sec4_shape():

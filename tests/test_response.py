@@ -1,4 +1,4 @@
-"""evvt_mj.response on signals whose answer is known: fit_ringdown, and settling_time
+"""evvt_mj.analysis.response on signals whose answer is known: fit_ringdown, and settling_time
 pinned to the sample (hand-made signals, and a closed-loop step pinned to the cam sensor
 event at which the measured phase enters its 2 % band for good)."""
 import math
@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.response import fit_ringdown, settling_time
+from evvt_mj.analysis.response import fit_ringdown, settling_time
 
 
 @pytest.mark.parametrize("w, zeta", [(2600.0, 0.04), (1300.0, 0.08), (50.0, 0.01)])
@@ -112,8 +112,8 @@ STEP_RUN_S = 1.0
 
 @pytest.fixture(scope="module")
 def step_run():
-    from evvt_mj.closedloop import run_closed_loop
-    from evvt_mj.sweep.runs import setup_run
+    from evvt_mj.sim.closedloop import run_closed_loop
+    from evvt_mj.sim.runs import setup_run
     s = setup_run({"controller": "occ", "reference": "step", "duration": STEP_RUN_S}, "paper")
     run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
                           duration_s=s.duration)
@@ -121,12 +121,12 @@ def step_run():
 
 
 def test_step_run_settling_time_is_the_sensor_event_entering_the_band(step_run):
-    """The sweep's ``settling_s`` (:func:`evvt_mj.sweep.metrics.run_metrics`, from the
+    """The sweep's ``settling_s`` (:func:`evvt_mj.sim.metrics.run_metrics`, from the
     sensor's events: time, measured phase) of a short occ step on the paper preset is the
     time of the event after the last one outside the 2 % band, minus the step's time,
     exactly; found here by a plain loop over the events."""
-    from evvt_mj.references import crank_rate_deg_s
-    from evvt_mj.sweep.metrics import run_metrics
+    from evvt_mj.sim.references import crank_rate_deg_s
+    from evvt_mj.sim.metrics import run_metrics
     s, run = step_run
     ref = s.reference
     t_step = ref.start_crank_deg / crank_rate_deg_s(s.rpm)

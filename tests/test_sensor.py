@@ -3,11 +3,11 @@ import numpy as np
 import pytest
 
 from evvt_mj import paper
-from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.references import Step
-from evvt_mj.sensor import CamSensor, crossings
-from evvt_mj.simulator import Simulator
-from evvt_mj.params import SensorParams
+from evvt_mj.sim.closedloop import run_closed_loop
+from evvt_mj.sim.references import Step
+from evvt_mj.physics.sensor import CamSensor, crossings
+from evvt_mj.sim.simulator import Simulator
+from evvt_mj.params.groups import SensorParams
 
 import controllers as C
 

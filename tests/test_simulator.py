@@ -5,11 +5,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj import native
-from evvt_mj.camtorque import cam_torque_mean, step_interval
-from evvt_mj.presets import paper
-from evvt_mj.simulator import Simulator
-from evvt_mj.trajectory import COLUMNS, Trajectory
+from evvt_mj.mjmodel import native
+from evvt_mj.physics.camtorque import cam_torque_mean, step_interval
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.simulator import Simulator
+from evvt_mj.sim.trajectory import COLUMNS, Trajectory
 
 
 @pytest.fixture(scope="module")
@@ -129,7 +129,7 @@ def test_governor_saturates_at_the_voltage_limit():
 
 
 def test_anti_windup_holds_the_integral_at_the_limit():
-    """Conditional integration (anti_windup, evvt_mj/_native.c): while the drive is at its
+    """Conditional integration (anti_windup, evvt_mj/mjmodel/_native.c): while the drive is at its
     limit and the speed error pushes further, the governor's integral does not grow; the
     same run without it winds the integral up by 0.048 rad in 30 ms."""
     grown = {}
@@ -189,7 +189,7 @@ def test_dampers_act_on_the_speed_at_the_instant():
     (dampers 360x the paper preset's): measured 6.5e-7 N m of 3.6 N m (second order in dt);
     bound 6.5e-6.  Dampers on the half-step speed (first order) are off by D dt/2 a,
     6.8e-5 here."""
-    from evvt_mj.presets import bench
+    from evvt_mj.params.presets import bench
     s = Simulator(bench(oil__temperature_c=-20.0, cam__enabled=False))
     s.reset(phase_deg=20.0, rpm=1500.0)
     s.set_command(s.ring_speed_deg_s() + 30.0)
@@ -209,7 +209,7 @@ def test_governor_without_integral_action_runs():
     "Singular matrix".  Without integral action nothing supplies the hold voltage, so
     the carrier lags the ring by V / kp and the phase runs to the retard stop, which the
     run's health records."""
-    from evvt_mj.presets import paper
+    from evvt_mj.params.presets import paper
     sim = Simulator(paper(governor__ki=0.0))
     sim.reset(phase_deg=20.0, rpm=1500.0)
     tr = sim.run(0.2, command_deg_s=sim.ring_speed_deg_s())
@@ -226,7 +226,7 @@ def test_a_second_thread_is_refused_while_one_drives_the_simulator():
     crashed the process); afterwards the other thread may drive it.  No sleeps: the
     holder waits on an event."""
     import threading
-    from evvt_mj._threads import ConcurrentUseError
+    from evvt_mj.sim.threads import ConcurrentUseError
     sim = Simulator(paper(cam__enabled=False))
     inside, done = threading.Event(), threading.Event()
 

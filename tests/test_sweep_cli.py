@@ -159,7 +159,7 @@ def test_calibration_map_example_reduced(tmp_path):
 
 
 def test_tolerance_monte_carlo_example_reduced(tmp_path):
-    from evvt_mj.presets import paper
+    from evvt_mj.params.presets import paper
     doc = _example("tolerance_mc.toml")
     full = load_spec(doc)
     assert len(full) == 200 and sorted(full.distributions) == [

@@ -1,5 +1,5 @@
-"""One run of a sweep (evvt_mj.sweep.runs.run_one) and its metrics (evvt_mj.sweep.metrics,
-evvt_mj.response): the run is `evvt simulate`'s run, the metrics measure what they say."""
+"""One run of a sweep (evvt_mj.sim.runs.run_one) and its metrics (evvt_mj.sim.metrics,
+evvt_mj.analysis.response): the run is `evvt simulate`'s run, the metrics measure what they say."""
 from __future__ import annotations
 
 import json
@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from evvt_mj.cli import main
-from evvt_mj.references import Sine, Step
-from evvt_mj.response import overshoot, rise_time, settling_time
-from evvt_mj.sweep.metrics import METRICS, run_metrics
+from evvt_mj.sim.references import Sine, Step
+from evvt_mj.analysis.response import overshoot, rise_time, settling_time
+from evvt_mj.sim.metrics import METRICS, run_metrics
 from evvt_mj.sweep.runs import run_one
 from evvt_mj.sweep.spec import load_spec
 
@@ -108,7 +108,7 @@ def test_run_one_is_evvt_simulate_with_options_and_with_parameters(tmp_path):
 
 
 def test_a_relative_sample_scales_the_value_the_run_would_have():
-    from evvt_mj.presets import paper
+    from evvt_mj.params.presets import paper
     rec = run_one({"run_id": "x", "preset": "paper", "params": {}, "run": {"duration": 0.1},
                    "scale": {"motor.resistance": 1.02, "motor.rotor_inertia": 0.97}})
     p = paper()

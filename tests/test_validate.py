@@ -107,8 +107,8 @@ def test_each_check_sits_below_half_its_bar():
 def test_check_detects_a_wrong_model():
     """A check that cannot fail is no check: a model with a wrong rotor inertia fails
     the Ge comparison."""
-    from evvt_mj import analytic
-    from evvt_mj.presets import paper
+    from evvt_mj.physics import analytic
+    from evvt_mj.params.presets import paper
     p = paper()
     wrong = p.replace(motor__rotor_inertia=p.motor.rotor_inertia * 1.1)
     assert analytic.Ge(wrong).poles()[0] != pytest.approx(analytic.Ge(p).poles()[0], rel=1e-3)
@@ -120,7 +120,7 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     """`evvt validate --envelope` on one point (the grid itself takes a minute): every row
     names its point, and the checks run on that point's preset, gears and rpm."""
     from evvt_mj import validate as V
-    from evvt_mj.presets import bench
+    from evvt_mj.params.presets import bench
     p = bench(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24)
     monkeypatch.setattr(V.envelope, "envelope_points",
                         lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
@@ -130,7 +130,7 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     assert rows and all(r.point == "bench 24/72/24 x3 6000 rpm" for r in rows)
     assert any("6000 rpm" in r.quantity for r in rows if r.check == "eq. (1) Willis")
     jg = [r for r in rows if r.check == "eq. (14) Jgears"]
-    from evvt_mj import analytic
+    from evvt_mj.physics import analytic
     assert len(jg) == 1 and jg[0].reference == analytic.reflected_inertia(p)
 
 

@@ -9,9 +9,9 @@ import pytest
 
 from controllers import presets
 from evvt_mj.render import viewer
-from evvt_mj.closedloop import run_closed_loop
-from evvt_mj.presets import paper
-from evvt_mj.references import transition
+from evvt_mj.sim.closedloop import run_closed_loop
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.references import transition
 
 
 class FakeViewer:
@@ -45,7 +45,7 @@ def _loop(teeth=False, **kw):
 
 
 def test_control_loop_matches_run_closed_loop():
-    """Stepping period by period is the loop of evvt_mj.closedloop: same phase, same
+    """Stepping period by period is the loop of evvt_mj.sim.closedloop: same phase, same
     commands (the reference starts after one cycle; 20 periods = 0.1 s cross it)."""
     n = 20
     loop = _loop()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python
-"""Fit the bench preset (evvt_mj.presets.bench) to the paper's bench data; print the values.
+"""Fit the bench preset (evvt_mj.params.presets.bench) to the paper's bench data; print the values.
 
 Two stages, repeated until the values settle (issue 4, item 0 and item 6):
 
@@ -16,7 +16,7 @@ Two stages, repeated until the values settle (issue 4, item 0 and item 6):
 
 Run:  python tools/fit_bench_preset.py   (about two minutes; a maintainer tool, not an
 example: the examples in scripts/ are short and run by tests)
-Copy the printed values into evvt_mj/params.py and controllers/units.py.
+Copy the printed values into evvt_mj/params/groups.py and controllers/units.py.
 """
 from __future__ import annotations
 
@@ -27,10 +27,10 @@ import control as ct
 import numpy as np
 from scipy.optimize import least_squares
 
-from evvt_mj import analytic
+from evvt_mj.physics import analytic
 from evvt_mj.studies.benchdata import TABLE6_HZ, gevvt_56, table6_columns
 from evvt_mj.studies.oilstudy import calibrate
-from evvt_mj.presets import bench
+from evvt_mj.params.presets import bench
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 
 W6 = 2 * np.pi * np.array(TABLE6_HZ)

@@ -22,7 +22,7 @@ Subcommands:
   animate     render a closed-loop run, or a saved .npz, offscreen to MP4/GIF
   view        the closed loop live in MuJoCo's viewer (needs a display)
 
-Every command that builds a model takes ``--params FILE`` (evvt_mj.paramfile): the file
+Every command that builds a model takes ``--params FILE`` (evvt_mj.params.paramfile): the file
 is applied on top of ``--preset`` and explicit options override it.  Bad option values
 and output paths that cannot be written (checked before the run: an existing folder, a
 read-only location, a parent that cannot be created) exit with status 2 and a one-line
@@ -127,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"evvt {a.cmd}: error: {one_line(os_error_text(e))}", file=sys.stderr)
         return 1
     except RuntimeError as e:            # a simulation that went wrong: say so, status 1
-        from ..health import SimulationError
+        from ..sim.health import SimulationError
         if not isinstance(e, SimulationError):
             raise
         print(f"evvt {a.cmd}: the run failed: {one_line(e)}", file=sys.stderr)

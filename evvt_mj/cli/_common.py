@@ -8,7 +8,7 @@ import argparse
 import math
 import re
 
-from ..params import SolverParams
+from ..params.groups import SolverParams
 
 __all__ = ["PARAMS_HELP", "Parser", "Help", "TopHelp", "positive_float", "int_range",
            "positive_int", "gear_args", "PARAM_OPTIONS", "params_from_args", "one_line",
@@ -113,11 +113,11 @@ def params_from_args(a, preset: str | None = None, **extra):
     preset re-solves its motor for gear changes, and applies oil on top of the solve);
     with one, the file is read on top of the
     preset and they replace its values as they are."""
-    from ..presets import PRESETS
+    from ..params.presets import PRESETS
     file = getattr(a, "params", None)
     name = getattr(a, "preset", None)
     if file:
-        from ..paramfile import load_toml, toml_preset
+        from ..params.paramfile import load_toml, toml_preset
         name = name or toml_preset(file)
     name = name or preset or "paper"
     kw = {}

@@ -1,6 +1,6 @@
 # evvt_mj.cli._run: the options of one closed-loop run, shared by simulate, animate and view.
 """Options of one closed-loop run (controller, reference, parameters) and their
-translation into the objects of :func:`evvt_mj.closedloop.run_closed_loop`."""
+translation into the objects of :func:`evvt_mj.sim.closedloop.run_closed_loop`."""
 from __future__ import annotations
 
 import argparse
@@ -8,7 +8,7 @@ import math
 import sys
 from types import SimpleNamespace
 
-from ..sweep.runs import BENCH_LAWS, REFERENCES, RUN_DEFAULTS, RUN_PARAMS
+from ..sim.runs import BENCH_LAWS, REFERENCES, RUN_DEFAULTS, RUN_PARAMS
 from ._common import PARAMS_HELP, one_line, positive_float, positive_int
 
 __all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
@@ -24,7 +24,7 @@ RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params"
                ("sensor_offset", "--sensor-offset"), ("noise", "--noise"), ("seed", "--seed"),
                ("oil", "--oil"), ("oil_temp", "--oil-temp"), ("duration", "--duration"))
 
-#: The default run length, as --help says it (evvt_mj.sweep.runs.default_duration_s).
+#: The default run length, as --help says it (evvt_mj.sim.runs.default_duration_s).
 DURATION_HELP = ("run length [s] (default: the 1-cycle hold, then 4 engine cycles for a "
                  "transition, 4 cycles or 1.5 s for a step, whichever is longer, and for a "
                  "square wave or sine a whole number of periods, at least 2 and at least 4 "
@@ -92,22 +92,22 @@ def given_run_options(a) -> list[str]:
 
 def reference_from_args(a):
     """The reference object of ``--reference`` with its amplitude, centre and frequency."""
-    from ..sweep.runs import make_reference
+    from ..sim.runs import make_reference
     return make_reference(a.reference, a.amplitude, a.centre, a.frequency)
 
 
 def controller_from_args(a):
     """The controller preset of ``--controller`` (with ``--ff-tau`` where it applies)."""
-    from ..sweep.runs import make_controller
+    from ..sim.runs import make_controller
     return make_controller(a.controller, a.ff_tau)
 
 
 def run_setup(a, cmd: str):
     """Controller, reference, parameters, preset, rpm and plant of the run options ``a``
-    (:func:`evvt_mj.sweep.runs.setup_run`; their defaults filled into ``a``); prints its
+    (:func:`evvt_mj.sim.runs.setup_run`; their defaults filled into ``a``); prints its
     warnings (a law on the other preset's plant, a point outside the preset's envelope)
     on stderr."""
-    from ..sweep.runs import setup_run
+    from ..sim.runs import setup_run
     options = {dest: getattr(a, dest, None) for dest, _ in RUN_OPTIONS}
     s = setup_run({k: v for k, v in options.items() if k not in ("preset", "params")},
                   preset=getattr(a, "preset", None), params_file=getattr(a, "params", None))
@@ -121,8 +121,8 @@ def run_setup(a, cmd: str):
 
 def simulate_run(a, cmd: str):
     """(setup, run) of the run options, or (setup, None) after printing a divergence."""
-    from ..closedloop import run_closed_loop
-    from ..health import SimulationError
+    from ..sim.closedloop import run_closed_loop
+    from ..sim.health import SimulationError
     s = run_setup(a, cmd)
     try:
         run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
@@ -142,7 +142,7 @@ def simulate_run(a, cmd: str):
 
 
 def health_line(health: dict) -> str:
-    """The run's health (:meth:`evvt_mj.health.Health.summary`) on one line."""
+    """The run's health (:meth:`evvt_mj.sim.health.Health.summary`) on one line."""
     def pct(v):
         return "n/a" if v is None else f"{100 * v:.1f} %"
     cur = health.get("peak_motor_current_a")
@@ -161,7 +161,7 @@ def _s(x, fmt=".3g", unit=" s") -> str:
 
 def summary_lines(run, reference) -> list[str]:
     """What a run shows, by the kind of its reference, from
-    :func:`evvt_mj.sweep.metrics.run_metrics` (each metric computed there only):
+    :func:`evvt_mj.sim.metrics.run_metrics` (each metric computed there only):
 
     * a transition: the cycle-end errors (Tables 2-3), their RMS and the worst;
     * a step: 10-90 % rise, overshoot and 2 % settling of the measured phase, the final
@@ -172,8 +172,8 @@ def summary_lines(run, reference) -> list[str]:
       ends (just before the last edge);
 
     and, where a run is too short for its metrics, how long it would have to be."""
-    from ..references import Ramps, Sine, Square, Step, crank_rate_deg_s
-    from ..sweep.metrics import run_metrics, sine_periods
+    from ..sim.references import Ramps, Sine, Square, Step, crank_rate_deg_s
+    from ..sim.metrics import run_metrics, sine_periods
     m = run_metrics(run, reference)
     rpm = float(run.meta["rpm"])
     w = crank_rate_deg_s(rpm)

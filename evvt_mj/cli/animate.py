@@ -60,8 +60,8 @@ def default_slowmo(t_s) -> float:
 def load_npz(path):
     """(trajectory, params) of a saved run (``evvt simulate --npz``); ValueError
     ``--from PATH: what is wrong`` for a file that is not one."""
-    from ..params import EVVTParams
-    from ..trajectory import Trajectory
+    from ..params.groups import EVVTParams
+    from ..sim.trajectory import Trajectory
     try:
         tr = Trajectory.from_npz(path)
     except OSError as e:

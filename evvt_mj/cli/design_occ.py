@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 import sys
 
-from ..health import SimulationError
+from ..sim.health import SimulationError
 from ._common import PARAMS_HELP, fmt_root, int_range, params_from_args, positive_float
 from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 
@@ -60,7 +60,7 @@ def _identified_plant(a):
     """(plant ready for the design, identification doc) from the Table 5 experiment, or
     (None, None) after printing a divergence."""
     from ..ident.experiment import SAMPLE_S, design_plant
-    from ..lti import describe_tf
+    from ..analysis.lti import describe_tf
     from .identify import identify_with_progress
     rpm = 1500.0 if a.rpm is None else a.rpm
     order = 13 if a.prbs_order is None else a.prbs_order
@@ -88,7 +88,7 @@ def _identified_plant(a):
 def run(a) -> int:
     import numpy as np
     from controllers.occ import occ_design
-    from ..lti import clean_tf, describe_tf
+    from ..analysis.lti import clean_tf, describe_tf
     from ..studies import occstudy as S
     for opt, val in (("--rpm", a.rpm), ("--prbs-order", a.prbs_order), ("--params", a.params)):
         if val is not None and a.plant != "identified":

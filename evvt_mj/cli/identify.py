@@ -4,7 +4,7 @@ its poles printed beside the preset's analytic plant and eq. (56)."""
 from __future__ import annotations
 
 
-from ..health import SimulationError
+from ..sim.health import SimulationError
 from ._common import (PARAMS_HELP, as_option, fmt_root, int_range, params_from_args,
                       positive_float, positive_int)
 from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
@@ -80,8 +80,8 @@ def identify_with_progress(params, preset: str, plant: str, rpm: float, order: i
 def run(a) -> int:
     import numpy as np
     from controllers.units import DEG_S_PER_BENCH_UNIT
-    from .. import analytic
-    from ..lti import d2c_tustin, describe_tf
+    from ..physics import analytic
+    from ..analysis.lti import d2c_tustin, describe_tf
     from ..studies.benchdata import gevvt_56
     outs = Outputs()
     outs.add("--json", a.json)

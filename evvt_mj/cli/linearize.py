@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from ..health import SimulationError
+from ..sim.health import SimulationError
 from ._common import PARAMS_HELP, as_option, fmt_root, params_from_args, positive_float
 from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 

@@ -21,7 +21,7 @@ def add_parser(add) -> None:
 
 
 def run(a) -> int:
-    from ..model import export_model
+    from ..mjmodel.build import export_model
     outs = Outputs()
     outs.add("--export", a.export)
     outs.check()

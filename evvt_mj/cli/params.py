@@ -1,6 +1,6 @@
 # evvt_mj.cli.params: `evvt params --dump`, a preset's parameters as commented TOML.
 """``evvt params [--dump PATH]``: every parameter group as a ``[group]`` table
-(:func:`evvt_mj.paramfile.dump_toml`), to stdout, or to PATH."""
+(:func:`evvt_mj.params.paramfile.dump_toml`), to stdout, or to PATH."""
 from __future__ import annotations
 
 import sys
@@ -28,7 +28,7 @@ def add_parser(add) -> None:
 
 
 def run(a) -> int:
-    from ..paramfile import dump_toml
+    from ..params.paramfile import dump_toml
     to_file = a.dump not in (None, "-")
     outs = Outputs()
     outs.add("--dump", a.dump if to_file else None)

@@ -1,5 +1,5 @@
 # evvt_mj.cli.simulate: `evvt simulate`, one closed-loop run to JSON, CSV, NPZ and a plot.
-"""``evvt simulate``: one run of :func:`evvt_mj.closedloop.run_closed_loop` with the run
+"""``evvt simulate``: one run of :func:`evvt_mj.sim.closedloop.run_closed_loop` with the run
 options of :mod:`evvt_mj.cli._run`: a summary on stdout (by the kind of reference) and,
 if asked, JSON, CSV, NPZ and a plot, checked before the run and written together at its
 end (:mod:`evvt_mj.cli._outputs`)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sys
 
-from ..health import SimulationError
+from ..sim.health import SimulationError
 from ._common import positive_float
 from ._run import run_args, run_setup
 

@@ -1,7 +1,7 @@
 # evvt_mj.ident.linearize: the MuJoCo model's own linearisation, u -> phase, against eq. (40).
 """Linearisation of the physics model: carrier speed command [deg/s] -> cam phase [crank
 deg], taken from the MuJoCo model by central finite differences of its step map, and its
-comparison with eq. (40) (:func:`evvt_mj.analytic.plant`) discretised the same way.
+comparison with eq. (40) (:func:`evvt_mj.physics.analytic.plant`) discretised the same way.
 
 Method (:func:`linearize`).
 
@@ -12,7 +12,7 @@ Method (:func:`linearize`).
   trajectory is one time-invariant model.
 * State x = (qpos [rad], qvel [rad/s] of every joint: ring, carrier, planets, sun) and
   the governor's dynamic entries of ``mjData.userdata`` advanced by the C control
-  callback (evvt_mj/_native.c): the speed-error integral [rad] (UD_INT), the derivative
+  callback (evvt_mj/mjmodel/_native.c): the speed-error integral [rad] (UD_INT), the derivative
   filter state [rad/s] (UD_FILT), the speed error at the last update [rad/s]
   (UD_ERR), the command held over the last physics step [rad/s] (UD_UHELD: a command
   change is split over the kick at its instant) and the speeds of the step before
@@ -50,7 +50,7 @@ largest.  ``control.minreal`` would need slycot, which the project does not requ
 Agreement with (40) (measured at the default dt 5e-5 s, 600-3000 rpm, phases 10-40 crank
 deg): paper preset 1.35e-4 dB and 1.7e-3 deg, bench preset against its own analytic plant
 3.9e-4 dB and 4e-5 deg; the slow poles agree to 4 digits, the fast governor pole is
--1436 against -1439 rad/s (stepped at second order, :mod:`evvt_mj.governor`), and the
+-1436 against -1439 rad/s (stepped at second order, :mod:`evvt_mj.physics.governor`), and the
 integrator gain is 6 (paper 6.00003, bench 6.00000).  Before the time stepping was made
 consistent with MuJoCo's leapfrog scheme, a command change acted half a physics step
 early: 0.037 dB and 0.36 deg, a phase lead of dt/2 that halved with dt.
@@ -63,7 +63,7 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
-from ..lti import response_difference
+from ..analysis.lti import response_difference
 from .reduction import balanced_truncation
 
 __all__ = ["FD_STEPS", "Z_NEAR_ZERO", "STOP_CLEARANCE_DEG", "BAR_DB", "BAR_DEG", "LinearModel", "Comparison",
@@ -195,9 +195,9 @@ class Comparison:
 
 
 def analytic_discrete(params, period_s: float = 5e-3) -> ct.StateSpace:
-    """Eq. (40), :func:`evvt_mj.analytic.plant`, discretised with a zero-order hold at
+    """Eq. (40), :func:`evvt_mj.physics.analytic.plant`, discretised with a zero-order hold at
     ``period_s`` [s]: u [deg/s] -> phase [crank deg]."""
-    from .. import analytic
+    from ..physics import analytic
     return ct.c2d(ct.ss(analytic.plant(params)), period_s, "zoh")
 
 
@@ -248,7 +248,7 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     Parameters
     ----------
     params : EVVTParams, optional
-        Default :func:`evvt_mj.presets.paper`.  Linearised with ``cam.enabled = False``;
+        Default :func:`evvt_mj.params.presets.paper`.  Linearised with ``cam.enabled = False``;
         the governor must be enabled (u is its speed command).
     rpm : float
         Engine speed [rpm] held (ring at half crank speed).
@@ -279,8 +279,8 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
         stop; the drive voltage at its limit (the anti-windup flag set) in any evaluation.
     """
     import mujoco
-    from ..presets import paper
-    from ..simulator import (UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV,
+    from ..params.presets import paper
+    from ..sim.simulator import (UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV,
                              Simulator)
     p0 = paper() if params is None else params
     if not p0.governor.enabled:

@@ -10,9 +10,9 @@ the sun and the ring is the sun-ring angle in camshaft degrees: half the phase i
 degrees.  Behind a belt (``belt.stiffness`` > 0) the crank drive's pulley, a dark disc
 behind the ring with its own red marker on the rim, turns with the crank: its marker
 lines up with the ring's at zero twist, and the angle between them is the belt's twist
-(from the trajectory's ``phaser_deg`` column, :data:`evvt_mj.trajectory.BELT_COLUMNS`).
+(from the trajectory's ``phaser_deg`` column, :data:`evvt_mj.sim.trajectory.BELT_COLUMNS`).
 With gear backlash (``gears.backlash`` > 0) the sun sits in the meshes' play (the
-trajectory's ``play_deg``, :data:`evvt_mj.trajectory.PLAY_COLUMNS`): it is drawn at its
+trajectory's ``play_deg``, :data:`evvt_mj.sim.trajectory.PLAY_COLUMNS`): it is drawn at its
 true angle, too small to see (0.5 cam deg for 0.1 mm on Table 1's gears), so the caption
 adds a gauge of where the sun is in the play, from lagging its rigid-mesh angle by the
 play's half (left) to leading it by as much (right): a reversal's lost motion is the dot
@@ -25,7 +25,7 @@ view, a plot of phase against reference and of the carrier-minus-ring speed [deg
 background is white like the plot's, so the frame has no black margins.
 
 The joint angles come from the trajectory's crank angle and phase by the gear
-kinematics (eqs. (1), (3), (9); :func:`evvt_mj.model.home_state`), so any saved run
+kinematics (eqs. (1), (3), (9); :func:`evvt_mj.mjmodel.build.home_state`), so any saved run
 (``Trajectory.to_npz``) can be animated without simulating again.
 
 The OpenGL backend is chosen when ``evvt_mj`` is imported (``evvt_mj._gl``: EGL, else
@@ -43,8 +43,8 @@ import numpy as np
 
 from .. import _gl
 from ..fileio import publish, temp_file
-from ..params import EVVTParams
-from ..presets import paper
+from ..params.groups import EVVTParams
+from ..params.presets import paper
 
 __all__ = ["FRAMES", "BACKGROUND", "CAPTION_LINES", "AnimationResult", "joint_angles",
            "Animator", "caption", "animate", "check_trajectory"]
@@ -94,17 +94,17 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
 
     Behind a belt ``phase_deg`` is the timing (sun against the crank drive) and
     ``phaser_deg`` the phaser's own angle (sun - ring, the trajectory's column of
-    :data:`evvt_mj.trajectory.BELT_COLUMNS`): the gear set takes the phaser's angle and
+    :data:`evvt_mj.sim.trajectory.BELT_COLUMNS`): the gear set takes the phaser's angle and
     the crank drive's pulley lags the ring by the belt's twist, (phase - phaser) / 2
     [cam deg].  Without ``phaser_deg`` the twist is drawn as 0.
 
     ``play_deg`` (meshes with play or stiffness: the trajectory's column of
-    :data:`evvt_mj.trajectory.PLAY_COLUMNS`, the sun's offset 2 sigma from its rigid-mesh
+    :data:`evvt_mj.sim.trajectory.PLAY_COLUMNS`, the sun's offset 2 sigma from its rigid-mesh
     angle [crank deg]) turns the sun by sigma against the gear set at the same phase, the
     carrier back by sigma / k, and the planets by half the offset each way
-    (x_sp = -x_pr = sigma rs / 2, :mod:`evvt_mj.drivetrain`).
+    (x_sp = -x_pr = sigma rs / 2, :mod:`evvt_mj.physics.drivetrain`).
     """
-    from ..model import home_state
+    from ..mjmodel.build import home_state
 
     if frame not in FRAMES:
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
@@ -143,7 +143,7 @@ class Animator:
         _gl.require()
         import mujoco
 
-        from ..model import build_spec
+        from ..mjmodel.build import build_spec
 
         self.params = paper() if params is None else params
         for name, v in (("width", width), ("height", height)):
@@ -343,7 +343,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
 
     Parameters
     ----------
-    trajectory : evvt_mj.trajectory.Trajectory
+    trajectory : evvt_mj.sim.trajectory.Trajectory
         Any run (``Simulator.run``, ``run_closed_loop(...).trajectory``,
         ``Trajectory.from_npz``): needs ``t_s``, ``crank_deg`` and ``phase_deg``.
     out : path

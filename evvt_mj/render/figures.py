@@ -240,7 +240,7 @@ def phase_tracking(runs: dict, title: str, path, show_measured: bool = False) ->
     (Figs. 6-7), with the carrier speed command minus ring speed below.
 
     ``runs`` maps a label (a controller name: its colour) to an
-    :class:`evvt_mj.closedloop.ClosedLoopRun`; ``show_measured`` adds the sensor's
+    :class:`evvt_mj.sim.closedloop.ClosedLoopRun`; ``show_measured`` adds the sensor's
     samples."""
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(DOUBLE_COLUMN, 4.2), sharex=True,
                                  gridspec_kw={"height_ratios": [3, 1.3]})
@@ -363,7 +363,7 @@ def bode_models(systems: dict, omega, title: str, path, mag_unit: str) -> Path:
     paper equation ("(5..." or "printed") as "paper", the others as "preset".  Each
     phase after the first is shifted by the multiple of 360 deg closest to the first's.
     ``mag_unit`` names the model's unit in the magnitude label."""
-    from ..lti import frequency_response
+    from ..analysis.lti import frequency_response
     curves, first = [], None
     for i, (label, model) in enumerate(systems.items()):
         role = "ours" if i == 0 else ("paper" if "(5" in label or "printed" in label else "preset")

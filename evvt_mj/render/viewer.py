@@ -2,8 +2,8 @@
 """``evvt view``: a controller running the EVVT model in real time in
 ``mujoco.viewer.launch_passive``.
 
-:class:`ControlLoop` is the loop of :func:`evvt_mj.closedloop.run_closed_loop` one
-control period at a time on the MuJoCo model (:class:`evvt_mj.simulator.Simulator`,
+:class:`ControlLoop` is the loop of :func:`evvt_mj.sim.closedloop.run_closed_loop` one
+control period at a time on the MuJoCo model (:class:`evvt_mj.sim.simulator.Simulator`,
 cam load included): at every instant t = k T the new sensor slot events are measured,
 the controller gets the reference at the current crank angle and the latest
 measurement, and its command is held while the physics advances to (k + 1) T.
@@ -39,7 +39,7 @@ class ControlLoop:
     controller : controllers.Controller
         ``period_s`` [s], ``reset(...)`` and ``update(reference_deg, measured_deg,
         ring_speed_deg_s) -> carrier speed command [deg/s]``.
-    reference : evvt_mj.references.Reference
+    reference : evvt_mj.sim.references.Reference
         Phase reference [crank deg] as a function of crank angle.
     params : EVVTParams
         Model parameters (sensor, cam load, oil ...).
@@ -60,8 +60,8 @@ class ControlLoop:
 
     def __init__(self, controller, reference, params, rpm: float = 1500.0,
                  teeth: bool = True, initial_phase_deg: float | None = None):
-        from ..plants import MujocoPlant
-        from ..sensor import CamSensor
+        from ..sim.plants import MujocoPlant
+        from ..physics.sensor import CamSensor
         period = float(getattr(controller, "period_s", 0.0) or 0.0)
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")
@@ -101,7 +101,7 @@ class ControlLoop:
 
     def step(self) -> None:
         """One control period: measure, command, advance to the next control instant."""
-        from ..closedloop import control_instant
+        from ..sim.closedloop import control_instant
 
         with self.plant.running():
             self.measured_deg, self.reference_deg, self.command_deg_s = control_instant(

@@ -11,9 +11,9 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from .. import analytic
+from ..physics import analytic
 from .benchdata import RISE_TIMES_S, gevvt_56
-from ..presets import bench
+from ..params.presets import bench
 
 __all__ = ["figures"]
 

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import drivetrain
-from ..health import SimulationError
-from ..presets import bench, paper
+from ..physics import drivetrain
+from ..sim.health import SimulationError
+from ..params.presets import bench, paper
 from . import simstudy
 from .benchdata import RISE_TIMES_S
 
@@ -29,7 +29,7 @@ __all__ = ["MESH_VARIANTS", "EFFICIENCIES", "CALIBRATION_EFFICIENCY", "tables23_
 #: (label, overrides) of the Tables 2-3 runs: no play (the paper's), plays of 0.05-0.5 mm
 #: per mesh (automotive gears of module 1.5: 0.03-0.2 mm), steel-like mesh stiffness
 #: (1.1e8 N/m for 8 mm of face, ISO 6336) with and without play.  The elastic meshes
-#: need dt below their fastest mode (evvt_mj.drivetrain.mesh_max_timestep: 3.6e-6 s).
+#: need dt below their fastest mode (evvt_mj.physics.drivetrain.mesh_max_timestep: 3.6e-6 s).
 _ELASTIC = {"gears__mesh_stiffness": 1e8, "gears__mesh_damping": 100.0,
             "solver__timestep": 2.5e-6}
 MESH_VARIANTS = (
@@ -103,7 +103,7 @@ def oil_loss_calibration(efficiency: float = CALIBRATION_EFFICIENCY, log=print) 
     drag multiplier and the voltage limit fitted to Sec. 7.4's two rise times) with meshes
     of ``efficiency`` [-], beside the preset's own (lossless) values.  The voltage bracket
     is widened to 1.3 x the hold voltage (the losses need more voltage to rise)."""
-    from ..presets import BENCH_DRAG_SCALE, BENCH_VOLTAGE_LIMIT
+    from ..params.presets import BENCH_DRAG_SCALE, BENCH_VOLTAGE_LIMIT
     from .oilstudy import calibrate, hold_voltage
     p = bench(gears__mesh_efficiency=efficiency)
     hold = hold_voltage(p)

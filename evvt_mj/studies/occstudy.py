@@ -31,10 +31,10 @@ from scipy.optimize import minimize_scalar
 from controllers.occ import OCCResult, closed_loop_covariance, lqg, occ_design
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, PAPER_OCC_DEN, PAPER_OCC_NUM
 
-from .. import lti
-from ..analytic import plant_ss
+from ..analysis import lti
+from ..physics.analytic import plant_ss
 from .benchdata import CP_57, DEN_56, NUM_56
-from ..presets import paper
+from ..params.presets import paper
 
 __all__ = ["PAPER_WEIGHTS", "BENCH_WEIGHTS", "BENCH_NUM_56", "BENCH_DEN_56", "BENCH_CP_57",
            "PLANT_40_PRINTED", "FIT_OMEGA", "OCC_EXPONENT", "OCC_TOL", "OCCFit", "paper_plant_40", "bench_plant_56",
@@ -178,7 +178,7 @@ def bench_target_tf() -> ct.TransferFunction:
 
 
 def bode_difference(sys, target, omega=None):
-    """:func:`evvt_mj.lti.bode_difference` (max dB, max deg) over ``omega`` [rad/s],
+    """:func:`evvt_mj.analysis.lti.bode_difference` (max dB, max deg) over ``omega`` [rad/s],
     default :data:`FIT_OMEGA`."""
     return lti.bode_difference(sys, target, FIT_OMEGA if omega is None else omega)
 

@@ -3,14 +3,14 @@
 
 The bench test: 1500 rpm, 25 C, the OCC (59), a 20 crank-deg advance step; 10-90 %
 rise time 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.  Here oil grade and
-temperature enter the model only through the viscosity (ASTM D341, ``evvt_mj.oil``)
+temperature enter the model only through the viscosity (ASTM D341, ``evvt_mj.physics.oil``)
 and the Petroff films of the gear set; the motor's voltage limit caps its speed.
 
 * :func:`step_test` runs one step and measures it (rise time, the motor-minus-ring
   speed while the drive is at its voltage limit).
 * :func:`calibrate` fits the oil drag multiplier and the voltage limit to the two rise
-  times (the bench preset's :data:`evvt_mj.presets.BENCH_DRAG_SCALE` and
-  :data:`~evvt_mj.presets.BENCH_VOLTAGE_LIMIT` come from it).
+  times (the bench preset's :data:`evvt_mj.params.presets.BENCH_DRAG_SCALE` and
+  :data:`~evvt_mj.params.presets.BENCH_VOLTAGE_LIMIT` come from it).
 * :func:`temperature_sweep` predicts, without re-calibrating, the rise time against
   oil temperature for several grades.
 """
@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .benchdata import RISE_TIMES_S
-from ..closedloop import run_closed_loop
-from ..params import EVVTParams
-from ..presets import bench
-from ..references import CYCLE_DEG, Step, crank_rate_deg_s
-from ..response import rise_time
+from ..sim.closedloop import run_closed_loop
+from ..params.groups import EVVTParams
+from ..params.presets import bench
+from ..sim.references import CYCLE_DEG, Step, crank_rate_deg_s
+from ..analysis.response import rise_time
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
@@ -56,7 +56,7 @@ class StepResult:
         voltage limit [-] (with the cam ripple, the limit is hit at the torque peaks).
     final_deg : float
         Phase at the end of the run [crank deg].
-    run : evvt_mj.closedloop.ClosedLoopRun
+    run : evvt_mj.sim.closedloop.ClosedLoopRun
     """
 
     rise_s: float
@@ -109,7 +109,7 @@ def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=
     rise = rise_time(ev[:, 0], ev[:, 2], initial_deg, initial_deg + amplitude_deg, t0)
     d = tr.carrier_speed_rad_s - tr.ring_speed_rad_s
     v = np.abs(tr.motor_voltage_v)
-    from ..simulator import rpm_to_ring_speed
+    from ..sim.simulator import rpm_to_ring_speed
     vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(rpm))
     at_limit = (tr.t_s >= t0) & (v >= vmax * (1 - 1e-4))
     dt = float(tr.t_s[1] - tr.t_s[0])
@@ -236,9 +236,9 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
 
 def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
     """Drive voltage [V] that holds the phase at ``rpm`` against the mean cam torque
-    (:func:`evvt_mj.governor.hold_voltage` at the ring's speed)."""
-    from .. import governor
-    from ..simulator import rpm_to_ring_speed
+    (:func:`evvt_mj.physics.governor.hold_voltage` at the ring's speed)."""
+    from ..physics import governor
+    from ..sim.simulator import rpm_to_ring_speed
 
     load = p.cam.friction_torque if p.cam.enabled else 0.0
     return governor.hold_voltage(p, rpm_to_ring_speed(rpm), load)
@@ -255,7 +255,7 @@ def temperature_sweep(params: EVVTParams | None = None, grades=SWEEP_GRADES,
         ``temperatures_c`` and, per grade, a list of results (``rise_s``,
         ``saturation_speed_rpm``, ``viscosity_mpa_s``) in temperature order.
     """
-    from ..oil import dynamic_viscosity
+    from ..physics.oil import dynamic_viscosity
 
     p0 = bench() if params is None else params
     out = {"temperatures_c": [float(t) for t in temperatures_c], "grades": {}}

@@ -32,9 +32,9 @@ def showcase_run():
     """(trajectory, params) of the animated run (see :data:`ANIMATION`)."""
     from controllers import presets
 
-    from ..closedloop import run_closed_loop
-    from ..presets import paper
-    from ..references import transition
+    from ..sim.closedloop import run_closed_loop
+    from ..params.presets import paper
+    from ..sim.references import transition
     p = paper()
     run = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,
                           duration_s=SHOWCASE_S)

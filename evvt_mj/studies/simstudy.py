@@ -19,11 +19,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..closedloop import run_closed_loop
+from ..sim.closedloop import run_closed_loop
 from ..fileio import atomic_write
-from ..params import EVVTParams
-from ..presets import paper
-from ..references import transition
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.references import transition
 
 __all__ = ["TABLE2", "TABLE3", "CELLS", "CONTROLLERS", "Reading", "DEFAULT", "AS_PRINTED",
            "READINGS", "make_controller", "run_cells", "rms_difference", "claims", "reproduce"]
@@ -276,7 +276,7 @@ def _report(res, ours, evidence) -> str:
              "phase lags the retard).\n")
     L.append("## Set-up\n")
     L.append("- Reference: 42.5 -> 2.5 crank deg, 20, 13.33 and 6.67 deg in cycles 1-3 "
-             "(`evvt_mj.references.transition`), after one engine cycle of hold.\n"
+             "(`evvt_mj.sim.references.transition`), after one engine cycle of hold.\n"
              "- Plant: (33)-(35) on the MuJoCo model (paper preset), cam torque of Fig. 5 with our "
              "estimated magnitudes (1 N m friction, 2.5 N m lobe sinusoid, 2 N m preload steps, "
              "4 cylinders, intake and exhaust) unless the reading turns it off.\n"

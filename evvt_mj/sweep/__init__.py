@@ -4,9 +4,9 @@
 A spec (TOML, :mod:`evvt_mj.sweep.spec`) names a preset and parameters (``[base]``),
 ``evvt simulate``'s run options (``[run]``), a grid (``[axes]``) and optional Monte
 Carlo samples (``[monte_carlo]``).  Each run is a pure, seeded function of its resolved
-spec (:func:`evvt_mj.sweep.runs.run_one`, built exactly as ``evvt simulate`` builds its
+spec (:func:`evvt_mj.sim.runs.run_one`, built exactly as ``evvt simulate`` builds its
 run) with a stable id (a hash of that spec), and yields metrics
-(:mod:`evvt_mj.sweep.metrics`: cycle-end errors, rise / overshoot / settling, amplitude
+(:mod:`evvt_mj.sim.metrics`: cycle-end errors, rise / overshoot / settling, amplitude
 ratio and lag, peak voltage and current, electrical energy, health).
 
 Nothing is lost (:mod:`evvt_mj.sweep.store`): each finished run is a line of
@@ -30,7 +30,8 @@ _EXPORTS = {
     "run_sweep": "driver", "SweepResult": "driver",
     "Serial": "executors", "LocalProcesses": "executors", "Dask": "executors",
     "make_executor": "executors", "default_workers": "executors",
-    "run_one": "runs", "setup_run": "runs", "run_metrics": "metrics", "METRICS": "metrics",
+    "run_one": "runs", "setup_run": "..sim.runs", "run_metrics": "..sim.metrics",
+    "METRICS": "..sim.metrics",
     "SweepStore": "store", "write_report": "report",
 }
 
@@ -40,6 +41,8 @@ __all__ = sorted(_EXPORTS)
 def __getattr__(name):
     if name not in _EXPORTS:
         raise AttributeError(f"module 'evvt_mj.sweep' has no attribute {name!r}")
-    value = getattr(_import_module(f".{_EXPORTS[name]}", __name__), name)
+    where = _EXPORTS[name]
+    value = getattr(_import_module(where if where.startswith(".") else f".{where}", __name__),
+                    name)
     globals()[name] = value
     return value

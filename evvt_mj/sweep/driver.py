@@ -36,7 +36,7 @@ def _first(spec: SweepSpec, key: str, default=None):
 
 
 def _default(cls_name: str, name: str) -> float:
-    from .. import params as P
+    from ..params import groups as P
     return next(f.default for f in fields(getattr(P, cls_name)) if f.name == name)
 
 
@@ -51,7 +51,7 @@ def estimate(spec: SweepSpec, workers: int = 1) -> dict:
         steps; ``seconds`` the estimated wall time on ``workers`` workers [s] (runs x
         steps x STEP_COST_S / workers); ``bytes`` of runs.jsonl.
     """
-    from .runs import default_duration_s, make_reference
+    from ..sim.runs import default_duration_s, make_reference
     rpm = _first(spec, "rpm") or _first(spec, "engine.rpm") or _default("EngineParams", "rpm")
     duration = _first(spec, "duration")
     if duration is None:

@@ -1,5 +1,5 @@
 # evvt_mj.sweep.executors: where a sweep's runs execute (serial, local processes, dask).
-"""Executors: each maps :func:`evvt_mj.sweep.runs.run_one` over the runs' tasks and
+"""Executors: each maps :func:`evvt_mj.sim.runs.run_one` over the runs' tasks and
 yields the records as runs finish (in any order; the driver orders them).
 
 * :class:`Serial`: one after another in this process (BLAS at one thread for the

@@ -18,7 +18,7 @@ import math
 from pathlib import Path
 
 from ..fileio import atomic_write
-from .metrics import METRICS
+from ..sim.metrics import METRICS
 
 __all__ = ["default_metrics", "write_report", "metric_label"]
 

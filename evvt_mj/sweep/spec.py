@@ -44,8 +44,8 @@ import json
 import math
 from dataclasses import dataclass, field, fields
 
-from ..paramfile import read_toml
-from .runs import OPTION_PARAMS, PRESET_NAMES, RUN_OPTIONS, check_option, option_name
+from ..params.paramfile import read_toml
+from ..sim.runs import OPTION_PARAMS, PRESET_NAMES, RUN_OPTIONS, check_option, option_name
 
 __all__ = ["SweepSpec", "RunSpec", "load_spec", "run_id", "canonical", "TABLES"]
 
@@ -77,7 +77,7 @@ class RunSpec:
     resolved: dict         # preset, params, scale, run: what the run is a function of
 
     def task(self) -> dict:
-        """What :func:`evvt_mj.sweep.runs.run_one` takes."""
+        """What :func:`evvt_mj.sim.runs.run_one` takes."""
         return {"run_id": self.run_id, **self.resolved}
 
 
@@ -94,7 +94,7 @@ def _flat(table: dict, prefix: str = "") -> dict:
 
 
 def _groups():
-    from ..params import _GROUPS
+    from ..params.groups import _GROUPS
     return _GROUPS
 
 
@@ -112,7 +112,7 @@ def _param_field(where: str, key: str):
 
 
 def _param_value(where: str, key: str, v):
-    from .._validation import typed
+    from ..params.fields import typed
     f = _param_field(where, key)
     if isinstance(v, (dict, list)):
         raise ValueError(f"{where}.{key} = {v!r}: must be a single value (a number, string "
@@ -277,7 +277,7 @@ def _distribution(where: str, key: str, d) -> dict:
 
 
 def _report(src, t: dict) -> dict:
-    from .metrics import METRICS
+    from ..sim.metrics import METRICS
     for k in t:
         if k not in _REPORT_KEYS:
             raise ValueError(f"{src}: report.{k}: unknown key; one of {list(_REPORT_KEYS)}")

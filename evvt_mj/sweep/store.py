@@ -13,11 +13,11 @@
 * ``results.csv``: one row per run in the spec's order, written atomically at the end
   (:func:`evvt_mj.fileio.atomic_write`): ``run_id``, one column per axis, ``sample``
   and one column per sampled parameter (the value the run used), the metrics
-  (:mod:`evvt_mj.sweep.metrics`), ``warnings``, ``status``, ``error``.  Numbers are
+  (:mod:`evvt_mj.sim.metrics`), ``warnings``, ``status``, ``error``.  Numbers are
   written in their shortest round-tripping form, so the file is the same byte for byte
   whatever executor ran the runs.
 * ``summary.md`` and ``figures/KIND_METRIC.png`` (:mod:`evvt_mj.sweep.report`; KIND
-  ``heatmap``, ``lines`` or ``hist``, METRIC one of :data:`~evvt_mj.sweep.metrics.METRICS`
+  ``heatmap``, ``lines`` or ``hist``, METRIC one of :data:`~evvt_mj.sim.metrics.METRICS`
   or ``cycle_end_error_K_deg``), and ``.evvt.lock`` (:class:`evvt_mj.fileio.FolderLock`).
 
 ``fresh`` removes exactly these, by name (and a temporary file of one of them that a
@@ -33,7 +33,7 @@ import re
 from pathlib import Path
 
 from ..fileio import TEMP_MARK, FolderLock, atomic_write, write_json
-from .metrics import METRICS, cycle_end_columns
+from ..sim.metrics import METRICS, cycle_end_columns
 
 __all__ = ["SweepStore", "FILES", "FIGURES", "FIGURE_KINDS", "sweep_files", "result_columns",
            "result_row", "csv_value"]

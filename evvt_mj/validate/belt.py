@@ -1,13 +1,13 @@
 # evvt_mj.validate.belt: the belt drive (beyond the paper).
-"""The ring's torsional mode on a compliant belt against :mod:`evvt_mj.drivetrain`."""
+"""The ring's torsional mode on a compliant belt against :mod:`evvt_mj.physics.drivetrain`."""
 from __future__ import annotations
 
 import numpy as np
 
-from .. import drivetrain
-from ..params import EVVTParams
-from ..presets import paper
-from ..simulator import Simulator
+from ..physics import drivetrain
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.simulator import Simulator
 from .rows import Row, _rel
 
 __all__ = ["belt_ringdown", "check_belt_mode"]
@@ -17,8 +17,8 @@ __all__ = ["belt_ringdown", "check_belt_mode"]
 def belt_ringdown(p: EVVTParams, torque_nm: float = 1.0, duration=0.1, rpm=1500.0) -> dict:
     """The belt's twist (ring - crank drive [cam rad]) after a step of ``torque_nm`` [N m]
     loading the sun, governor on, cam profile off: its fitted natural frequency, damping
-    ratio and level (:func:`evvt_mj.response.fit_ringdown`) over ``duration`` [s]."""
-    from ..response import fit_ringdown
+    ratio and level (:func:`evvt_mj.analysis.response.fit_ringdown`) over ``duration`` [s]."""
+    from ..analysis.response import fit_ringdown
     p = p.replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
@@ -38,7 +38,7 @@ def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, to
                     tol_twist=3e-3) -> list[Row]:
     """A compliant belt (``belt.stiffness`` > 0, beyond the paper): the ring's torsional
     mode on the belt after a 1 N m load step on the sun, fitted from the model's twist,
-    against :func:`evvt_mj.drivetrain.belt_mode` (the two-inertia formula from the gear
+    against :func:`evvt_mj.physics.drivetrain.belt_mode` (the two-inertia formula from the gear
     set's hand kinematics, the dampers projected on the mode), and the twist's level
     against the static (nr/ns) T / k.  Paper preset, 1500 rpm, governor on.
 

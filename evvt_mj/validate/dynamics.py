@@ -6,10 +6,10 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from .. import analytic
-from ..params import EVVTParams
-from ..presets import paper
-from ..simulator import Simulator
+from ..physics import analytic
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.simulator import Simulator
 from .rows import SIG_TOL, Row, _abs, _per_s, _phasing, _rel, _sig
 
 __all__ = ["check_paper_transfer_functions", "check_open_loop_steps",
@@ -82,7 +82,7 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=5e-4,
     implicit Euler on the carrier speed): a time constant longer by dt/2, a relative
     error of dt / (2 tau) / e = 4.5e-5 at the response's knee (tau = 0.205 s).  The
     steps themselves enter the first kick as the mean of the old and new input
-    (:meth:`evvt_mj.simulator.Simulator.set_voltage`); applied whole, they added a
+    (:meth:`evvt_mj.sim.simulator.Simulator.set_voltage`); applied whole, they added a
     first-order error (the row measured 1.25e-4, over the envelope at most 2.9e-4, bench
     at 6000 rpm, and 3.8e-3 on the bench preset at -20 C).  Now at most 5.1e-5 over the
     envelope's points and the bench and paper presets at -20 and 110 C (bench, -20 C,

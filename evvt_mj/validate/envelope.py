@@ -3,8 +3,8 @@
 presets x two gear sets x three engine speeds."""
 from __future__ import annotations
 
-from .. import analytic
-from ..simulator import Simulator
+from ..physics import analytic
+from ..sim.simulator import Simulator
 from .dynamics import check_governor_loop, check_open_loop_steps, check_timestep_convergence
 from .gearset import (JGEARS_TOL, check_mesh_violation, check_phase_integral, check_tooth_forces,
                       check_willis, reflected_inertia_from_model)
@@ -24,7 +24,7 @@ ENVELOPE_RPMS = (600.0, 1500.0, 6000.0)
 def envelope_points():
     """The operating points of ``evvt validate --envelope``: (label, parameters, rpm) for
     both presets x :data:`ENVELOPE_GEARS` x :data:`ENVELOPE_RPMS`."""
-    from ..presets import PRESETS
+    from ..params.presets import PRESETS
     for preset in ("paper", "bench"):
         for glabel, gkw in ENVELOPE_GEARS.items():
             p = PRESETS[preset](**gkw)

@@ -8,10 +8,10 @@ import math
 import mujoco
 import numpy as np
 
-from .. import analytic, kinematics
-from ..params import EVVTParams
-from ..presets import paper
-from ..simulator import Simulator
+from ..physics import analytic, kinematics
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.simulator import Simulator
 from .rows import Row, _abs, _phasing, _rel
 
 __all__ = ["check_willis", "check_phase_integral", "check_reflected_inertia",
@@ -172,15 +172,15 @@ def reflected_damping_from_model(sim: Simulator) -> float:
 def check_reflected_damping(tol=1e-9) -> list[Row]:
     """B of eq. (16), motor bearings plus the oil films reflected to the carrier: the
     simulator's damping matrix on the model's own constrained motion against
-    :func:`evvt_mj.analytic.mechanical_damping`, for the gear sets of
+    :func:`evvt_mj.physics.analytic.mechanical_damping`, for the gear sets of
     :func:`check_reflected_inertia` (paper preset) and the bench preset at -20 C.  The
-    coefficients of each film are shared (:func:`evvt_mj.oil.gear_set_damping`; a hand
+    coefficients of each film are shared (:func:`evvt_mj.physics.oil.gear_set_damping`; a hand
     Petroff calculation in tests/test_oil.py checks them), the ratios they are reflected
     by are not.  Reference: the formula; model: the damping matrix; error: relative to the
     formula.  Measured at most 4e-16 (round-off); bar 1e-9.  A
     dropped film (the carrier bearing, 3.5e-4 of the carrier's B + K^2/R) moved the
     open-loop steps by less than their bar."""
-    from ..presets import bench
+    from ..params.presets import bench
     rows = []
     cases = [(label, paper(**kw)) for label, kw in _GEAR_CASES]
     cases.append(("bench, 5W-20 at -20 C", bench(oil__temperature_c=-20.0)))

@@ -1,11 +1,11 @@
 # evvt_mj.validate.losses: the lossy meshes (gears.mesh_efficiency, beyond the paper).
-"""The meshes' losses (Modelica's ``LossyGear`` per mesh, evvt_mj/_native.c ``mesh_loss()``)
-against :mod:`evvt_mj.drivetrain`'s basic-ratio formulas: the motor torque that moves the
+"""The meshes' losses (Modelica's ``LossyGear`` per mesh, evvt_mj/mjmodel/_native.c ``mesh_loss()``)
+against :mod:`evvt_mj.physics.drivetrain`'s basic-ratio formulas: the motor torque that moves the
 phase at a constant rate against a constant sun load, the power balance, and the stiction
 band of a held phase.
 
 Every run: paper preset, cam profile off and a constant load on the sun
-(:meth:`~evvt_mj.simulator.Simulator.set_cam_torque_extra`), governor off: the motor at a
+(:meth:`~evvt_mj.sim.simulator.Simulator.set_cam_torque_extra`), governor off: the motor at a
 constant voltage is a torque source with its back-EMF damping, so the speeds settle to a
 steady state (time constant J / (K^2 / R) = 0.22 s) and nothing in the loop is still
 moving when the run is measured.
@@ -17,11 +17,11 @@ import math
 import mujoco
 import numpy as np
 
-from .. import drivetrain
-from ..meshloss import LOSS_TENDON
-from ..params import EVVTParams
-from ..presets import paper
-from ..simulator import Simulator
+from ..physics import drivetrain
+from ..mjmodel.meshloss import LOSS_TENDON
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.simulator import Simulator
 from .rows import Row, _abs, _rel
 
 __all__ = ["lossy_params", "steady_phasing", "breakaway_formula", "breakaway_load",
@@ -65,7 +65,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
                    window_s: float = 0.3) -> dict:
     """Phase at a constant rate against a constant sun load, and measure the steady state.
 
-    The motor's voltage is set for :func:`evvt_mj.drivetrain.lossy_carrier_torque` at the
+    The motor's voltage is set for :func:`evvt_mj.physics.drivetrain.lossy_carrier_torque` at the
     carrier speed that phases at ``phase_rate_deg_s`` [crank deg/s] (> 0 advancing; the
     model settles where its own torque balance puts it); after ``settle_s`` every physics
     step of ``window_s`` is accounted for.  The powers use the step's forces (those of its
@@ -87,7 +87,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
         dissipation), ``dke`` (kinetic energy gained), ``dpe`` (energy stored in the springs
         of elastic meshes: minus their work), ``loss`` = input - output - dampers - dke - dpe
         (the balance's mesh loss), ``expected`` (the integral of
-        :func:`evvt_mj.drivetrain.mesh_loss_power` over
+        :func:`evvt_mj.physics.drivetrain.mesh_loss_power` over
         the steps), ``friction`` (the friction rows' own dissipation).
     """
     g = p.gears
@@ -211,7 +211,7 @@ def hold_creep(p: EVVTParams, direction: float, fraction: float = 0.9, rpm: floa
     from the lossless hold to the breakaway load in ``direction``: its mean rate over
     ``window_s`` after ``settle_s``.  MuJoCo's dry friction is soft (the friction row's
     force is -(J a - aref) / R in its sticking zone, aref = -b v): a stuck row under force
-    f slips at R f / b (see :data:`evvt_mj.meshloss.LOSS_INVWEIGHT_SCALE`)."""
+    f slips at R f / b (see :data:`evvt_mj.mjmodel.meshloss.LOSS_INVWEIGHT_SCALE`)."""
     g = p.gears
     tc = g.k * LOAD_NM
     hold = tc / g.k
@@ -230,7 +230,7 @@ _DIRS = ((1.0, "advancing (the motor drives the train)"),
 def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]:
     """The motor torque that phases at a constant rate against a constant 1 N m sun load,
     oil films and motor bearing damping off, against the basic-ratio formula
-    :func:`evvt_mj.drivetrain.lossy_carrier_torque` (Tc = -Ts (1 + eta0^(+-1) nr/ns)), for
+    :func:`evvt_mj.physics.drivetrain.lossy_carrier_torque` (Tc = -Ts (1 + eta0^(+-1) nr/ns)), for
     each mesh efficiency, advancing and retarding at ``rate_deg_s`` crank deg/s
     (1500 rpm).  Error: relative to the formula.  Measured (dt 5e-5 s) 3.6e-8 / 3.9e-8
     (eta 0.97, advancing / retarding) and 2.7e-8 / 4.8e-8 (0.8): what is left of the
@@ -254,7 +254,7 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
     steady phasing against a 1 N m sun load, input (motor and ring drive) - output (into
     the sun load) - the dampers' dissipation - the kinetic energy gained (the mesh loss
     the balance leaves) against the LossyGear loss, the integral of
-    :func:`evvt_mj.drivetrain.mesh_loss_power` ((1 - eta0) of the driving end's
+    :func:`evvt_mj.physics.drivetrain.mesh_loss_power` ((1 - eta0) of the driving end's
     carrier-frame power), each efficiency, advancing and retarding (both directions of
     the carrier-frame power flow).  Error: relative to the expected loss.  At 300 rpm: the
     ring drive's kinetic energy (1000 kg m^2 at half crank speed, 1.2e5 J here, 3e6 J at

@@ -1,8 +1,8 @@
 # evvt_mj.validate.meshes: gear backlash and mesh stiffness (beyond the paper).
-"""The meshes' play and stiffness against :mod:`evvt_mj.drivetrain`.
+"""The meshes' play and stiffness against :mod:`evvt_mj.physics.drivetrain`.
 
 Each run uses the paper preset at 1500 rpm with the cam profile off (a known torque on the
-sun instead, :meth:`~evvt_mj.simulator.Simulator.set_cam_torque_extra`) and the governor
+sun instead, :meth:`~evvt_mj.sim.simulator.Simulator.set_cam_torque_extra`) and the governor
 holding or moving the carrier.  The quantity measured is the sun's offset from its
 kinematic position, sigma = (th_s - th_r) - k (th_c - th_r) [cam rad]: 0 on rigid
 meshes, (x_sp - x_pr) / rs with play or compliance (drivetrain module docstring), free of
@@ -14,10 +14,10 @@ import math
 
 import numpy as np
 
-from .. import drivetrain
-from ..params import EVVTParams
-from ..presets import paper
-from ..simulator import Simulator
+from ..physics import drivetrain
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from ..sim.simulator import Simulator
 from .rows import Row, _rel
 
 __all__ = ["sun_offset", "torque_reversal", "phase_reversal", "static_deflection",
@@ -26,7 +26,7 @@ __all__ = ["sun_offset", "torque_reversal", "phase_reversal", "static_deflection
 
 def sun_offset(sim: Simulator) -> float:
     """The sun's offset sigma from its kinematic position [cam rad] (module docstring;
-    :meth:`~evvt_mj.readings.Readings.play_deg` in crank degrees)."""
+    :meth:`~evvt_mj.sim.readings.Readings.play_deg` in crank degrees)."""
     return math.radians(sim.play_deg()) / 2.0
 
 
@@ -101,7 +101,7 @@ def static_deflection(p: EVVTParams, torque_nm: float = 1.0, hold=0.05, rpm=1500
 
 def check_backlash(backlash=1e-4, tol_dead=3e-4, tol_jump=2e-7, tol_lost=5e-3) -> list[Row]:
     """Gear backlash (``gears.backlash`` b, rigid flanks; beyond the paper): the sun's
-    free play 2 b / rs (:func:`evvt_mj.drivetrain.backlash_play`) against (a) the jump of
+    free play 2 b / rs (:func:`evvt_mj.physics.drivetrain.backlash_play`) against (a) the jump of
     sigma when a 1 N m torque on the sun reverses (the dead zone), (b) a phase reversal's
     lost motion: sigma's jump when the carrier's phase rate reverses, and the phase lost
     against the same run without play.
@@ -135,7 +135,7 @@ def check_mesh_stiffness(stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6,
                          tol=1e-8) -> list[Row]:
     """Mesh stiffness (``gears.mesh_stiffness`` k; beyond the paper): the static
     deflection of each mesh under a steady 1 N m on the sun, x_sp = -x_pr = -(b/2 + F/k)
-    with F = T / (N rs) (:func:`evvt_mj.drivetrain.mesh_offsets`), without and with play,
+    with F = T / (N rs) (:func:`evvt_mj.physics.drivetrain.mesh_offsets`), without and with play,
     and the sun's offset (x_sp - x_pr) / rs.
 
     Measured (k = 1e8 N/m, c = 100 N s/m, dt 2.5e-6 s): 1.0e-9 relative without play,

@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from ..params import EVVTParams
+from ..params.groups import EVVTParams
 
 __all__ = ["Row", "KINDS", "SIG_TOL"]
 

@@ -1,0 +1,7 @@
+# evvt_mj.mjmodel: the MuJoCo model and its C callbacks.
+"""The MuJoCo side of the plant: the MJCF builder (:mod:`~evvt_mj.mjmodel.build`:
+``models/evvt.xml`` re-sized for any parameters with ``MjSpec``), the mesh losses' model
+parts (:mod:`~evvt_mj.mjmodel.meshloss`) and the per-physics-step C callbacks (governor,
+cam torque, dampers, sensor events, mesh losses: ``_native``, loaded by
+:mod:`~evvt_mj.mjmodel.native`).
+"""

@@ -1,0 +1,317 @@
+# evvt_mj.mjmodel.native: install and remove the C callbacks (governor, cam torque, dampers, losses).
+"""The per-physics-step callbacks, compiled C in ``evvt_mj.mjmodel._native``.
+
+MuJoCo's callbacks are process-global.  The C functions look up the ``mjData`` they
+are called with in a registry, so any number of simulators can be installed at once
+(sequentially or from several threads) without touching each other's data.  A
+simulator is registered only while it steps (:class:`Installed`); the global
+callbacks are set while at least one simulator is registered and cleared after the
+last one leaves.  A foreign callback already installed by other code is never
+overwritten: installing raises :class:`CallbackConflict` instead.
+"""
+from __future__ import annotations
+
+import ctypes
+import threading
+
+import numpy as np
+
+__all__ = ["CallbackConflict", "Installed", "MeshLosses", "lib", "registered_count",
+           "cam_torque_c", "cam_torque_mean_c", "CamTorque", "userdata_size", "loss_base"]
+
+
+class CallbackConflict(RuntimeError):
+    """Another MuJoCo callback is installed in this process."""
+
+
+def _load():
+    try:
+        from . import _native
+    except ImportError as exc:  # pragma: no cover - broken install
+        raise ImportError("evvt_mj.mjmodel._native (the C callbacks) is not built: reinstall with "
+                          "'pip install -e .' on a machine with a C compiler") from exc
+    so = ctypes.CDLL(_native.__file__)
+    so.evvt_header_version.restype = ctypes.c_int
+    import mujoco
+    built, running = int(so.evvt_header_version()), int(mujoco.mj_version())
+    if built != running:
+        raise ImportError(
+            f"evvt_mj.mjmodel._native was compiled against the headers of MuJoCo {_version(built)} but "
+            f"mujoco {_version(running)} is installed (the callbacks read mjData's layout, "
+            "which changes between releases): reinstall evvt-mj against the installed mujoco, "
+            "pip install --no-build-isolation --force-reinstall --no-deps -e .")
+    P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
+    so.evvt_register.argtypes = [P] * 5 + [I] + [P] * 3 + [P, P, I, I, I, P, P, I, P, D]
+    so.evvt_register.restype = I
+    so.evvt_unregister.argtypes = [P]
+    so.evvt_unregister.restype = I
+    so.evvt_registered.restype = I
+    so.evvt_cam_torque_eval.argtypes = [P, P, I, D]
+    so.evvt_cam_torque_eval.restype = D
+    so.evvt_cam_torque_mean_eval.argtypes = [P, P, I, D, D]
+    so.evvt_cam_torque_mean_eval.restype = D
+    so.evvt_set_losses.argtypes = [P, D, I, P, P]
+    so.evvt_set_losses.restype = I
+    so.evvt_loss_size.argtypes = [I]
+    so.evvt_loss_size.restype = I
+    return so
+
+
+def _version(v: int) -> str:
+    """MuJoCo's version number (mj_version(), mjVERSION_HEADER: 4000001) as 4.0.1."""
+    return f"{v // 1000000}.{v // 1000 % 1000}.{v % 1000}"
+
+
+lib = _load()
+_lock = threading.Lock()
+_CB = ("control", "passive")
+_FN = {"control": lib.evvt_control, "passive": lib.evvt_passive, "sensor": lib.evvt_sensor}
+#: registered simulators that use each callback (a callback is set while its count is > 0)
+_users = {kind: 0 for kind in _FN}
+
+
+def _addr(fn):
+    return ctypes.cast(fn, ctypes.c_void_p).value
+
+
+def _current(kind):
+    import mujoco
+    cb = getattr(mujoco, f"get_mjcb_{kind}")()
+    if cb is None:
+        return None
+    try:
+        return ctypes.cast(cb, ctypes.c_void_p).value
+    except (TypeError, ctypes.ArgumentError):
+        return cb       # a Python callable
+
+
+def registered_count() -> int:
+    """Number of mjData currently registered with the C callbacks."""
+    return int(lib.evvt_registered())
+
+
+def _ptr(a: np.ndarray) -> int:
+    return a.ctypes.data
+
+
+#: mjData.userdata entries the C callbacks use before the dampers' speed history
+#: (layout in evvt_mj/mjmodel/_native.c).
+USERDATA_BASE = 144
+#: Largest number of degrees of freedom the C dampers take (EVVT_MAX_NV in _native.c).
+MAX_NV = 32
+
+
+#: Largest number of gear meshes with losses (EVVT_MAX_MESH in _native.c).
+MAX_MESH = 32
+#: Mesh kinds as the C callbacks number them (MESH_RIGID, MESH_PLAY, MESH_ELASTIC).
+MESH_KINDS = {"rigid": 0, "play": 1, "elastic": 2}
+
+
+def userdata_size(nv: int, loss_meshes: int = 0) -> int:
+    """mjData.userdata entries the C callbacks need for a model with ``nv`` degrees of
+    freedom: the governor, cam and sensor state, then two speeds per degree of freedom
+    (the dampers' history), then, with ``loss_meshes`` > 0 lossy meshes, the loss block
+    (each mesh's forces of the last two solves, evvt_mj/mjmodel/_native.c)."""
+    n = USERDATA_BASE + 2 * int(nv)
+    return n + (int(lib.evvt_loss_size(int(loss_meshes))) if loss_meshes else 0)
+
+
+def loss_base(nv: int) -> int:
+    """First userdata entry of the loss block (after the dampers' history)."""
+    return USERDATA_BASE + 2 * int(nv)
+
+
+#: Entries of the loss block, from :func:`loss_base` (LOSS_* in _native.c): the time of the
+#: newest stored solve and its flag, the one before, the count of friction rows not found.
+LOSS_TCUR, LOSS_OKCUR, LOSS_TPREV, LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD = range(6)
+
+
+class MeshLosses:
+    """The lossy meshes of one model, as :meth:`Installed` hands them to C.
+
+    Parameters
+    ----------
+    eta : float
+        Efficiency of each mesh [-], in (0, 1).
+    meshes : sequence of dict
+        Per mesh: ``kind`` ("rigid", "play", "elastic"), ``eq`` (its equality id, rigid;
+        else -1), ``tendon`` (the mesh tendon id), ``loss`` (the id of its member A's loss
+        tendon; meshes with the same one share its friction row),
+        ``sensor_adr`` (sensordata address of its tooth_force sensor, -1: none), ``lo``,
+        ``hi`` (the play's limit range or the spring's dead band [m]), ``k`` [N/m], ``c``
+        [N s/m] (the elastic mesh's spring and damper), ``coef`` (dof -> coefficient of the
+        mesh tendon, at most 4).
+    """
+
+    def __init__(self, eta: float, meshes):
+        self.eta = float(eta)
+        if not 0.0 < self.eta < 1.0:
+            raise ValueError(f"eta = {eta!r}: must be in (0, 1) (1 is lossless: no MeshLosses)")
+        meshes = list(meshes)
+        if not 1 <= len(meshes) <= MAX_MESH:
+            raise ValueError(f"{len(meshes)} lossy meshes: the C callbacks take 1 .. {MAX_MESH}")
+        ints, dbl = [], []
+        for g in meshes:
+            coef = list(g["coef"].items())
+            if len(coef) > 4:
+                raise ValueError(f"mesh tendon {g['tendon']}: {len(coef)} joints, at most 4")
+            coef += [(0, 0.0)] * (4 - len(coef))
+            ints += [MESH_KINDS[g["kind"]], int(g["eq"]), int(g["tendon"]), int(g["loss"]),
+                     int(g["sensor_adr"]), len(g["coef"])] + [int(j) for j, _ in coef]
+            dbl += [float(g["lo"]), float(g["hi"]), float(g["k"]), float(g["c"])] + \
+                [float(c) for _, c in coef]
+        self.n = len(meshes)
+        self._ints = np.ascontiguousarray(ints, dtype=np.intc)
+        self._dbl = np.ascontiguousarray(dbl, dtype=np.float64)
+
+
+class Installed:
+    """Context manager: register one simulator's mjData with the C callbacks.
+
+    Parameters
+    ----------
+    data : mujoco.MjData
+    model : mujoco.MjModel
+        Its ``opt.timestep`` is read at every registration (the cam torque's step mean
+        uses it).
+    clock_adr : int
+        sensordata address of the model's ``clock`` sensor: the governor reads the time
+        there (position-stage sensors are computed before mjcb_control).
+    idx : sequence of int
+        sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl, ring qpos.
+    gov : sequence of float
+        kp, ki, kd, tau, vmax, vel_frac, ff_gain, explicit_gain
+        (:class:`evvt_mj.physics.governor.MotorController`).
+    gov_on, anti_windup, cam_on : bool
+    cam : sequence of float
+        friction, amplitude, preload, duration [crank deg], cam angle offset [crank deg].
+    lobes : sequence of float
+        Lobe centre lines [crank deg of camshaft angle].
+    sensor_pitch_deg : float
+        Cam position sensor slot pitch [crank deg of camshaft angle] = 720 / slots;
+        0 disables the event detection.  The angle of slot 0 is state, in userdata[7].
+    damping : (nv, nv) array, optional
+        Damping matrix [N m s/rad in generalised coordinates] the passive callback applies
+        (the model's dampers, taken out of the compiled model; see ``dampers()`` in
+        evvt_mj/mjmodel/_native.c); default none.
+    losses : MeshLosses, optional
+        The lossy meshes (``gears.mesh_efficiency`` < 1): the sensor callback reads their
+        tooth forces, the control callback sets their friction (``mesh_loss()`` in
+        evvt_mj/mjmodel/_native.c); default none (and the sensor callback is not used).
+    """
+
+    def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
+                 lobes, sensor_pitch_deg: float = 0.0, damping=None,
+                 losses: MeshLosses | None = None):
+        self._data = data
+        self._model = model
+        self._clock = int(clock_adr)
+        self._idx = np.ascontiguousarray(idx, dtype=np.intc)
+        self._gov = np.ascontiguousarray(gov, dtype=np.float64)
+        self._cam = np.ascontiguousarray(cam, dtype=np.float64)
+        self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
+        self._sensor = np.array([float(sensor_pitch_deg)], dtype=np.float64)
+        self._flags = (int(gov_on), int(anti_windup), int(cam_on))
+        nv = int(model.nv)
+        if nv > MAX_NV:
+            raise ValueError(f"model.nv = {nv}: the C callbacks take at most {MAX_NV} degrees "
+                             "of freedom")
+        dm = np.zeros((nv, nv)) if damping is None else np.asarray(damping, dtype=np.float64)
+        if dm.shape != (nv, nv) or not np.all(np.isfinite(dm)):
+            raise ValueError(f"damping: must be a finite ({nv}, {nv}) matrix, got shape {dm.shape}")
+        self._damp = np.ascontiguousarray(dm)
+        self._losses = losses
+        self._kinds = _CB + (("sensor",) if losses is not None else ())
+        self.active = False
+
+    def __enter__(self):
+        import mujoco
+        d = self._data
+        need = userdata_size(self._model.nv, self._losses.n if self._losses else 0)
+        if len(d.userdata) < need:
+            raise RuntimeError(f"nuserdata = {len(d.userdata)}: the model must reserve at "
+                               f"least {need} userdata entries (evvt_mj.mjmodel.build.userdata_size)")
+        with _lock:
+            for kind in self._kinds:
+                cur = _current(kind)
+                if cur is not None and cur != _addr(_FN[kind]):
+                    raise CallbackConflict(
+                        f"mjcb_{kind} is already set to {cur!r} by other code in this process; "
+                        f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))")
+            rc = lib.evvt_register(
+                ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
+                _ptr(self._damp), int(self._model.nv), _ptr(d.ctrl), _ptr(d.userdata),
+                _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
+                _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
+                len(self._lobes), _ptr(self._sensor), float(self._model.opt.timestep))
+            if rc == -2:
+                raise RuntimeError("this MjData is already being stepped by another simulator")
+            if rc < 0:
+                raise RuntimeError(f"evvt_mj C callback registry refused the simulator (code {rc})")
+            if self._losses is not None:
+                ls = self._losses
+                rc = lib.evvt_set_losses(ctypes.c_void_p(d._address), ls.eta, ls.n,
+                                         _ptr(ls._ints), _ptr(ls._dbl))
+                if rc < 0:
+                    lib.evvt_unregister(ctypes.c_void_p(d._address))
+                    raise RuntimeError(f"evvt_mj C callbacks refused the mesh losses (code {rc})")
+            for kind in self._kinds:
+                if _users[kind] == 0:
+                    getattr(mujoco, f"set_mjcb_{kind}")(_FN[kind])
+                _users[kind] += 1
+            self.active = True
+        return self
+
+    def __exit__(self, *exc):
+        import mujoco
+        with _lock:
+            lib.evvt_unregister(ctypes.c_void_p(self._data._address))
+            if not self.active:
+                return False
+            self.active = False
+            for kind in self._kinds:
+                _users[kind] -= 1
+                if _users[kind] == 0:
+                    getattr(mujoco, f"set_mjcb_{kind}")(None)
+        return False
+
+
+def cam_torque_c(cam, lobes, angle_deg: float) -> float:
+    """Evaluate the C cam torque (the point formula of Fig. 5) at one camshaft angle."""
+    c = np.ascontiguousarray(cam, dtype=np.float64)
+    lb = np.ascontiguousarray(lobes, dtype=np.float64)
+    return float(lib.evvt_cam_torque_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg)))
+
+
+def cam_torque_mean_c(cam, lobes, angle_deg: float, sweep_deg: float) -> float:
+    """The C step mean: the cam torque's mean over camshaft angles ``angle_deg`` ..
+    ``angle_deg + sweep_deg`` [crank deg] (the callback calls it on the step interval
+    centred on the current angle, :func:`evvt_mj.physics.camtorque.step_interval`)."""
+    c = np.ascontiguousarray(cam, dtype=np.float64)
+    lb = np.ascontiguousarray(lobes, dtype=np.float64)
+    return float(lib.evvt_cam_torque_mean_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg),
+                                               float(sweep_deg)))
+
+
+class CamTorque:
+    """The C point formula of Fig. 5 (the callback's own, ``evvt_cam_torque``) bound to
+    one cam: ``CamTorque(cam, lobes)(angle_deg)`` is the torque [N m] at a camshaft angle
+    [crank deg], as :func:`cam_torque_c` but without converting the arrays per call.
+
+    Parameters
+    ----------
+    cam, lobes : sequence of float
+        As :func:`evvt_mj.physics.camtorque.c_arguments` returns them (the offset is unused).
+    """
+
+    def __init__(self, cam, lobes):
+        self._cam = np.ascontiguousarray(cam, dtype=np.float64)
+        self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
+        if self._cam.shape != (5,) or self._lobes.ndim != 1 or len(self._lobes) > 64:
+            raise ValueError(f"cam, lobes = shapes {self._cam.shape}, {self._lobes.shape}: "
+                             "must be 5 numbers and at most 64 lobe centres")
+        self._args = (_ptr(self._cam), _ptr(self._lobes), len(self._lobes))
+        self._f = lib.evvt_cam_torque_eval
+
+    def __call__(self, angle_deg: float) -> float:
+        return self._f(*self._args, angle_deg)

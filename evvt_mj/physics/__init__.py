@@ -1,0 +1,12 @@
+# evvt_mj.physics: the formulas, without MuJoCo.
+"""The physics as formulas: the oil films (:mod:`~evvt_mj.physics.oil`), the cam torque
+of Fig. 5 (:mod:`~evvt_mj.physics.camtorque`), the gear set's kinematics (eqs. (1)-(5),
+:mod:`~evvt_mj.physics.kinematics`), the cam sensor (:mod:`~evvt_mj.physics.sensor`),
+the speed governor (35) (:mod:`~evvt_mj.physics.governor`), the analytic twin (eqs.
+(6)-(40), :mod:`~evvt_mj.physics.analytic`) and the drivetrain beyond the paper (belt,
+meshes, losses, ripple: :mod:`~evvt_mj.physics.drivetrain`).
+
+Each equation is written once here; the MuJoCo model, the simulator, the validation
+and the studies use these.  Nothing here imports MuJoCo (a test keeps it so); the only
+part of the package it uses is the parameter schema.
+"""

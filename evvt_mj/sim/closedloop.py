@@ -1,0 +1,229 @@
+# evvt_mj.sim.closedloop: the multi-rate loop (physics, 5 ms controller, sensor events).
+"""Run a controller (:mod:`controllers`) against a plant (:mod:`evvt_mj.sim.plants`).
+
+Three rates:
+
+* physics: the plant's own step (MuJoCo dt, or the analytic sub-step);
+* sensor: one measurement per slot event (:mod:`evvt_mj.physics.sensor`), N per engine cycle at
+  any speed, found inside the physics step;
+* controller: every ``controller.period_s`` (5 ms in the paper), at t = 0, T, 2T, ...
+  from the start of the run; at each instant it gets the reference at the current crank
+  angle and the latest measurement, and its command is held (zero-order hold) until
+  the next instant.  The first sensor event comes ``params.sensor.offset_deg`` crank
+  degrees after the start (the alignment parameter); before it the loop uses the
+  initial phase, quantised.
+
+Besides the per-period samples the loop records the true phase exactly at the end of
+every engine cycle after the reference starts (the plant is advanced to that instant):
+``cycle_end_error_deg`` = phase - reference there, the sign of Tables 2-3 (positive =
+the phase lags a retard).
+
+A run that goes wrong raises :class:`evvt_mj.sim.health.SimulationError` (the plants' guards,
+and a controller command that is not finite or beyond
+:data:`evvt_mj.sim.health.COMMAND_LIMIT_DEG_S`); a run that completes carries its health
+(:attr:`ClosedLoopRun.health`: time at the end stops and the voltage limit, peak current,
+mesh violation, the reference's extent).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .health import SimulationError, check_command
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from .plants import make_plant
+from .references import CYCLE_DEG, Reference, crank_rate_deg_s
+from ..physics.sensor import CamSensor
+from .trajectory import COLUMNS, Trajectory
+
+__all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant"]
+
+
+def control_instant(controller, reference, plant, sensor, measured_deg: float, rpm: float,
+                    events: list | None = None):
+    """One control instant: measure the sensor events since the last one, then ask the
+    controller for its command (reference at the plant's crank angle, the latest
+    measurement) and hold it on the plant.
+
+    Returns (measured_deg, reference_deg, command_deg_s); appends (t, true phase,
+    measurement) of each event to ``events`` if given.
+    """
+    for te, ph in plant.sensor_events():
+        measured_deg = sensor.measure(ph)
+        if events is not None:
+            events.append((te, ph, measured_deg))
+    r = float(reference(plant.crank_deg(), rpm))
+    u = controller.update(r, measured_deg, plant.ring_speed_deg_s())
+    try:
+        u = check_command("the controller's command", u)
+    except ValueError as e:
+        raise SimulationError("controller fault", plant.time, {"phase_deg": plant.phase_deg(),
+                              "reference_deg": r, "measured_deg": measured_deg},
+                              detail=str(e)) from None
+    plant.set_command(u)
+    return measured_deg, r, u
+
+
+@dataclass
+class ClosedLoopRun:
+    """Result of :func:`run_closed_loop`.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        One row per controller instant (the state when the command is computed, and that
+        command), columns of :data:`evvt_mj.sim.trajectory.COLUMNS` plus ``measured_deg``
+        (the measurement the controller used) [crank deg].
+    events : ndarray, shape (n, 3)
+        Sensor events: time [s], true phase [crank deg], measurement [crank deg].
+    cycle_ends : ndarray, shape (m, 4)
+        At the end of each engine cycle after the reference starts: time [s],
+        reference [crank deg], phase [crank deg], error = phase - reference [crank deg].
+    meta : dict
+        Plant, rpm, controller and reference descriptions, parameters, ``health``
+        (:meth:`evvt_mj.sim.health.Health.summary`) and ``reference_range_deg`` (the least
+        and largest reference of the run [crank deg]).
+    """
+
+    trajectory: Trajectory
+    events: np.ndarray
+    cycle_ends: np.ndarray
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def cycle_end_error_deg(self) -> np.ndarray:
+        return self.cycle_ends[:, 3]
+
+    @property
+    def health(self) -> dict:
+        """The run's health summary (:meth:`evvt_mj.sim.health.Health.summary`)."""
+        return self.meta["health"]
+
+    def health_warnings(self) -> list[str]:
+        """One-line warnings (:func:`evvt_mj.sim.health.health_warnings`): time at an end stop
+        or at the voltage limit, a reference outside the phasing range."""
+        from .health import health_warnings
+        return health_warnings(self.meta["health"], tuple(self.meta["reference_range_deg"]),
+                               self.meta["params"]["gears"]["phasing_range_deg"])
+
+    def to_dict(self) -> dict:
+        """Plain-JSON form (lists), the keys of ``evvt simulate --json``: the
+        trajectory's columns under their own names (:data:`evvt_mj.sim.trajectory.COLUMNS`,
+        the unit in the name: ``t_s`` [s], ``command_deg_s`` [deg/s (carrier speed)],
+        ``*_deg`` [crank deg]), as in its CSV and NPZ."""
+        tr = self.trajectory
+        return {
+            "t_s": tr.t_s.tolist(), "reference_deg": tr.reference_deg.tolist(),
+            "phase_deg": tr.phase_deg.tolist(), "measured_deg": tr.measured_deg.tolist(),
+            "command_deg_s": tr.command_deg_s.tolist(), "crank_deg": tr.crank_deg.tolist(),
+            "events": {"t_s": self.events[:, 0].tolist(),
+                       "phase_deg": self.events[:, 1].tolist(),
+                       "measured_deg": self.events[:, 2].tolist()},
+            "cycle_end_t_s": self.cycle_ends[:, 0].tolist(),
+            "cycle_end_reference_deg": self.cycle_ends[:, 1].tolist(),
+            "cycle_end_phase_deg": self.cycle_ends[:, 2].tolist(),
+            "cycle_end_error_deg": self.cycle_ends[:, 3].tolist(),
+            **self.meta,
+        }
+
+
+def run_closed_loop(controller, reference: Reference, params: EVVTParams | None = None,
+                    rpm: float = 1500.0, plant: str = "mujoco", cycles: int = 4,
+                    duration_s: float | None = None,
+                    initial_phase_deg: float | None = None) -> ClosedLoopRun:
+    """Close the loop of ``controller`` around a plant and record it.
+
+    Parameters
+    ----------
+    controller : controllers.Controller
+        Anything with ``period_s`` [s], ``reset(reference_deg, measured_deg,
+        ring_speed_deg_s)`` and ``update(...) -> carrier speed command [deg/s]``.
+    reference : evvt_mj.sim.references.Reference
+        Phase reference [crank deg] as a function of crank angle.
+    params : EVVTParams, optional
+        Model parameters (sensor, cam load, oil ...); default the paper preset.
+    rpm : float
+        Engine speed [rpm], held constant.
+    plant : {'mujoco', 'analytic'}
+    cycles : int
+        Engine cycles after the reference starts; sets the default duration and the
+        number of cycle-end errors (4, as Tables 2-3).
+    duration_s : float, optional
+        Run length [s]; default to the end of ``cycles`` cycles after the start.
+    initial_phase_deg : float, optional
+        Held phase at the start [crank deg]; default the reference's initial value.
+
+    Raises
+    ------
+    SimulationError
+        The plant's guards (MuJoCo warnings, time, end stops, ring speed; for the
+        analytic twin a phase far outside the range) or a faulty controller command.
+    """
+    p = paper() if params is None else params
+    if not 0.0 < rpm <= 20000:
+        raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+    period = float(getattr(controller, "period_s", 0.0) or 0.0)
+    if not (math.isfinite(period) and period > 0):
+        raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")
+    w = crank_rate_deg_s(rpm)
+    ends_t = np.asarray(reference.cycle_ends(cycles)) / w
+    if duration_s is None:
+        duration_s = float(ends_t[-1]) if len(ends_t) else reference.start_crank_deg / w + CYCLE_DEG / w
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s = {duration_s!r}: must be a finite number > 0")
+    ends_t = ends_t[ends_t <= duration_s + 1e-12]
+    phase0 = float(reference(0.0, rpm)) if initial_phase_deg is None else float(initial_phase_deg)
+
+    pl = make_plant(plant, p)
+    pl.reset(phase0, rpm)
+    sensor = CamSensor(p.sensor)
+    meas = sensor.reset(phase0)
+    n = int(math.floor(duration_s / period + 1e-9))
+    rows = {c: np.full(n + 1, np.nan) for c in list(COLUMNS) + ["measured_deg"]}
+    events, ends = [], []
+    je = 0
+    with pl.running():
+        controller.reset(float(reference(pl.crank_deg(), rpm)), meas, pl.ring_speed_deg_s())
+        for k in range(n + 1):
+            meas, r, u = control_instant(controller, reference, pl, sensor, meas, rpm, events)
+            _record(rows, k, pl, r, u, meas)
+            if k == n:
+                break
+            t_next = (k + 1) * period
+            while je < len(ends_t) and ends_t[je] <= t_next + 1e-12:
+                pl.advance_to(ends_t[je])
+                te = float(ends_t[je])
+                ref_e = float(reference(te * w, rpm))
+                ends.append((te, ref_e, pl.phase_deg(), pl.phase_deg() - ref_e))
+                je += 1
+            pl.advance_to(t_next)
+    # events after the last controller instant (up to the end) are still recorded
+    for te, ph in pl.sensor_events():
+        events.append((te, ph, sensor.measure(ph)))
+    refs = rows["reference_deg"][np.isfinite(rows["reference_deg"])]
+    meta = {"plant": plant, "rpm": float(rpm), "period_s": period,
+            "reference": reference.describe(), "controller": _describe(controller),
+            "initial_phase_deg": phase0, "params": p.as_dict(),
+            "health": pl.health.summary(),
+            "reference_range_deg": [float(refs.min()), float(refs.max())] if len(refs) else [phase0, phase0]}
+    return ClosedLoopRun(Trajectory(rows, meta=meta), np.array(events, dtype=float).reshape(-1, 3),
+                         np.array(ends, dtype=float).reshape(-1, 4), meta)
+
+
+def _record(rows, k, pl, r, u, meas):
+    rows["t_s"][k] = pl.time
+    rows["crank_deg"][k] = pl.crank_deg()
+    rows["phase_deg"][k] = pl.phase_deg()
+    rows["reference_deg"][k] = r
+    rows["command_deg_s"][k] = u
+    rows["measured_deg"][k] = meas
+    for c, v in pl.sample().items():       # a plant's own columns (a belt's) on first use
+        rows.setdefault(c, np.full(len(rows["t_s"]), np.nan))[k] = v
+
+
+def _describe(controller) -> str:
+    d = getattr(controller, "describe", None)
+    return d() if callable(d) else repr(controller)

@@ -1,0 +1,217 @@
+# evvt_mj.sim.health: what makes a run untrustworthy, and a summary of how close each run came.
+"""Guards and health of a simulation run.
+
+A run that went wrong must fail loudly.  :class:`SimulationError` is raised, naming the
+cause, the simulated time and the state, when
+
+* MuJoCo warns (bad control, bad qacc / instability reset, bad qpos or qvel, constraint
+  or contact buffer full, bad inertia): after any of them MuJoCo has changed the state
+  behind our back (zeroed every control for a step, or reset mjData to time 0);
+* simulated time does not advance by exactly the steps taken;
+* the cam phase leaves the phasing range by more than :data:`STOP_BREACH_DEG` (the end
+  stops are stiff constraints: a phase past one means the stop has failed; measured
+  overtravel when a 1e5 deg/s command slams the phase into a stop at 600-6000 rpm is at
+  most 0.02 crank deg);
+* the ring speed leaves its command by more than :data:`RING_SPEED_TOLERANCE` (the
+  paper's ring follows the crank exactly; a ring that cannot means the crank drive or
+  the model has broken);
+* a command is not finite or beyond :data:`COMMAND_LIMIT_DEG_S`.
+
+MuJoCo's warnings are routed through Python (:func:`route_mujoco_warnings`, installed
+when :mod:`evvt_mj.sim.simulator` is imported): they go to the ``evvt_mj.mujoco`` logger,
+and MuJoCo writes no ``MUJOCO_LOG.TXT`` into the working folder.
+
+:class:`Health` accumulates, over a run, what a normal-looking result can hide: the share
+of time at each end stop and at the voltage limit, the peak motor current, the largest
+gear-mesh constraint violation and the largest ring-speed deviation.
+"""
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["SimulationError", "COMMAND_LIMIT_DEG_S", "STOP_BREACH_DEG", "STOP_BAND_DEG",
+           "RING_SPEED_TOLERANCE", "route_mujoco_warnings", "last_mujoco_warning", "mujoco_warnings_since",
+           "mujoco_warning_count",
+           "check_command", "Health", "health_warnings", "STOP_WARN_SHARE",
+           "LIMIT_WARN_SHARE"]
+
+#: Largest carrier speed command accepted [deg/s].  The model represents far more (MuJoCo
+#: rejects a control above 1e10, and the governor passes the command to the dcmotor's
+#: velocity input in rad/s), but no motor reaches this: the paper preset's no-load speed
+#: at its 12 V limit is 600 rad/s = 3.4e4 deg/s.  A command beyond it can only be a
+#: controller fault (MuJoCo's own check, 1e12 deg/s, zeroes every control, the ring drive
+#: included, and the engine stops).
+COMMAND_LIMIT_DEG_S = 1e6
+#: Phase beyond either end stop that means the stop has failed [crank deg].
+STOP_BREACH_DEG = 0.5
+#: A phase within this of an end stop counts as "at the stop" in :class:`Health` [crank deg].
+STOP_BAND_DEG = 0.05
+#: Largest relative deviation of the ring speed from its command [-].
+RING_SPEED_TOLERANCE = 0.05
+#: The command line warns when a run spends more than these shares of its time at an end
+#: stop or at the voltage limit [-].
+STOP_WARN_SHARE = 0.05
+LIMIT_WARN_SHARE = 0.20
+
+_log = logging.getLogger("evvt_mj.mujoco")
+_messages: list = []          # MuJoCo's warnings in this process, oldest first (the last 100)
+_total = [0]                  # how many there were
+
+
+class SimulationError(RuntimeError):
+    """The simulation can no longer be trusted.
+
+    Attributes
+    ----------
+    cause : str
+        What happened (e.g. ``"MuJoCo warning mjWARN_BADCTRL"``).
+    time_s : float
+        Simulated time [s] at which it was seen.
+    state : dict
+        The state then (phase [crank deg], speeds [rad/s], ...).
+    """
+
+    def __init__(self, cause: str, time_s: float, state: dict | None = None,
+                 detail: str | None = None, when: str | None = None):
+        self.cause, self.time_s, self.state, self.detail = cause, float(time_s), state or {}, detail
+        st = ", ".join(f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}"
+                       for k, v in self.state.items())
+        msg = f"{cause} {when or f'at t = {self.time_s:.6g} s'}"
+        if detail:
+            msg += f": {detail}"
+        if st:
+            msg += f" (state: {st})"
+        super().__init__(msg)
+
+
+def _on_warning(message: str) -> None:
+    _messages.append(message)
+    _total[0] += 1
+    del _messages[:-100]
+    _log.warning(message)
+
+
+def route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to the ``evvt_mj.mujoco`` logger instead of stdout and
+    ``MUJOCO_LOG.TXT`` (process-global: it replaces any user warning handler)."""
+    import mujoco
+    mujoco.set_mju_user_warning(_on_warning)
+
+
+def last_mujoco_warning() -> str | None:
+    """The text of MuJoCo's last warning in this process (None if none)."""
+    return _messages[-1] if _messages else None
+
+
+def mujoco_warnings_since(count: int) -> list[str]:
+    """MuJoCo's warning texts after the first ``count`` of this process (see
+    :func:`mujoco_warning_count`)."""
+    return list(_messages[count - _total[0]:]) if count < _total[0] else []
+
+
+def mujoco_warning_count() -> int:
+    """How many MuJoCo warnings this process has seen."""
+    return _total[0]
+
+
+def check_command(name: str, value: float) -> float:
+    """``value`` as a float, or ValueError if it is not finite or beyond
+    :data:`COMMAND_LIMIT_DEG_S` (``name`` names it in the message)."""
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} = {value!r}: must be a finite number")
+    if abs(v) > COMMAND_LIMIT_DEG_S:
+        raise ValueError(f"{name} = {v:.6g} deg/s: beyond +-{COMMAND_LIMIT_DEG_S:g} deg/s, far "
+                         "above any motor's speed (a controller fault?)")
+    return v
+
+
+@dataclass
+class Health:
+    """How close a run came to the edges of the model, sampled at the end of each batch
+    of physics steps (each control period in a closed loop) and weighted by its length.
+
+    ``range_deg`` is the phasing range [crank deg]; ``voltage_limit`` [V] (None: no limit
+    is modelled, e.g. the analytic twin); ``mesh_constraints``: the meshes are constraints
+    whose violation is tracked (False for elastic meshes, ``gears.mesh_stiffness`` > 0,
+    whose deflection is physics: their ``max_mesh_violation_m`` is None)."""
+
+    range_deg: float
+    voltage_limit: float | None = None
+    time_s: float = 0.0
+    at_retard_s: float = 0.0
+    at_advance_s: float = 0.0
+    at_limit_s: float = 0.0
+    peak_current_a: float = 0.0
+    max_mesh_violation_m: float = 0.0
+    max_ring_speed_error: float = 0.0
+    phase_min_deg: float = math.inf
+    phase_max_deg: float = -math.inf
+    notes: list = field(default_factory=list)
+    mesh_constraints: bool = True
+
+    def add(self, dt_s: float, phase_deg: float, voltage_v: float | None = None,
+            current_a: float | None = None, mesh_violation_m: float | None = None,
+            ring_speed_error: float | None = None) -> None:
+        """Account ``dt_s`` [s] of run at this state."""
+        self.time_s += dt_s
+        if phase_deg <= STOP_BAND_DEG:
+            self.at_retard_s += dt_s
+        if phase_deg >= self.range_deg - STOP_BAND_DEG:
+            self.at_advance_s += dt_s
+        self.phase_min_deg = min(self.phase_min_deg, phase_deg)
+        self.phase_max_deg = max(self.phase_max_deg, phase_deg)
+        if self.voltage_limit is not None and voltage_v is not None and \
+                abs(voltage_v) >= self.voltage_limit * (1 - 1e-9):
+            self.at_limit_s += dt_s
+        if current_a is not None:
+            self.peak_current_a = max(self.peak_current_a, abs(current_a))
+        if mesh_violation_m is not None:
+            self.max_mesh_violation_m = max(self.max_mesh_violation_m, mesh_violation_m)
+        if ring_speed_error is not None:
+            self.max_ring_speed_error = max(self.max_ring_speed_error, abs(ring_speed_error))
+
+    def summary(self) -> dict:
+        """Plain numbers (JSON): shares of time [-], peak current [A], mesh violation
+        [m of pitch arc], ring speed error [-], phase extremes [crank deg]; None where the
+        plant does not model the quantity."""
+        T = self.time_s or math.nan
+        return {
+            "time_s": self.time_s,
+            "at_retard_stop_share": self.at_retard_s / T if self.time_s else 0.0,
+            "at_advance_stop_share": self.at_advance_s / T if self.time_s else 0.0,
+            "at_voltage_limit_share": (None if self.voltage_limit is None else
+                                       (self.at_limit_s / T if self.time_s else 0.0)),
+            "peak_motor_current_a": None if self.voltage_limit is None else self.peak_current_a,
+            "max_mesh_violation_m": (None if self.voltage_limit is None or not self.mesh_constraints
+                                     else self.max_mesh_violation_m),
+            "max_ring_speed_error": self.max_ring_speed_error,
+            "phase_min_deg": self.phase_min_deg if self.time_s else None,
+            "phase_max_deg": self.phase_max_deg if self.time_s else None,
+        }
+
+
+def health_warnings(summary: dict, reference_range: tuple | None = None,
+                    range_deg: float | None = None) -> list[str]:
+    """One-line warnings for a run's health ``summary`` (:meth:`Health.summary`): more
+    than :data:`STOP_WARN_SHARE` of the time at an end stop, more than
+    :data:`LIMIT_WARN_SHARE` at the voltage limit, or a reference (min, max) [crank deg]
+    outside the phasing range 0 .. ``range_deg``."""
+    out = []
+    for key, name in (("at_retard_stop_share", "retard"), ("at_advance_stop_share", "advance")):
+        if summary.get(key) and summary[key] > STOP_WARN_SHARE:
+            out.append(f"{100 * summary[key]:.0f} % of the run at the {name} end stop "
+                       f"(> {100 * STOP_WARN_SHARE:.0f} %): the result says more about the stop "
+                       "than about the controller")
+    lim = summary.get("at_voltage_limit_share")
+    if lim is not None and lim > LIMIT_WARN_SHARE:
+        out.append(f"{100 * lim:.0f} % of the run at the motor voltage limit "
+                   f"(> {100 * LIMIT_WARN_SHARE:.0f} %): the motor is saturated")
+    if reference_range is not None and range_deg is not None:
+        lo, hi = reference_range
+        if lo < 0.0 or hi > range_deg:
+            out.append(f"the reference spans {lo:.4g} .. {hi:.4g} crank deg, outside the "
+                       f"phasing range 0 .. {range_deg:g}: the end stops hold the phase there")
+    return out

@@ -1,0 +1,246 @@
+# evvt_mj.sim.plants: the two plants a closed loop can run on (MuJoCo, analytic twin).
+"""Plants for :mod:`evvt_mj.sim.closedloop`, one interface:
+
+``reset(phase_deg, rpm)``, ``set_command(deg_s)``, ``advance_to(t_s)``, ``time``,
+``phase_deg()``, ``crank_deg()``, ``ring_speed_deg_s()``, ``sensor_events()`` (new
+``(t_s, true phase deg)`` slot events), ``sample()`` (the other recorded columns) and
+``running()`` (a context for a block of advances).
+
+* :class:`MujocoPlant` - the multibody model (:class:`evvt_mj.sim.simulator.Simulator`),
+  governor (35) and cam load in C, slot events found inside the physics step.
+* :class:`AnalyticPlant` - the analytic twin: eq. (40) (governor loop T(s) and the
+  phase integrator (5)) plus the cam-torque path Gm / (1 + Ge Kmotor) of (20), from
+  :func:`evvt_mj.physics.analytic.phase_plant_ss`, integrated exactly (zero-order hold) over
+  sub-steps of ``substep_s``; the cam torque of Fig. 5 is evaluated at each sub-step's
+  start (camshaft angle = crank + phase; the C point formula of the extension,
+  :class:`evvt_mj.mjmodel.native.CamTorque`, the one the tests hold against
+  :func:`evvt_mj.physics.camtorque.cam_torque`) and held; slot events by
+  :func:`evvt_mj.physics.sensor.crossings` within each sub-step.
+
+Each plant has ``health`` (:class:`evvt_mj.sim.health.Health`) and raises
+:class:`evvt_mj.sim.health.SimulationError` when its run can no longer be trusted: the
+MuJoCo plant through the simulator's guards; the analytic twin, which has no end stops
+and no voltage limit, when its state is not finite or its phase leaves the phasing range
+by more than a whole range (the actuator cannot be there: the loop is unstable).
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+
+import numpy as np
+
+from ..physics.analytic import phase_plant_ss
+from ..physics.camtorque import c_arguments
+from .health import Health, SimulationError, check_command
+from .orbit import cam_ripple, periodic_orbit
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from .references import CYCLE_DEG, crank_rate_deg_s
+from ..physics.sensor import crossings
+
+__all__ = ["MujocoPlant", "AnalyticPlant", "make_plant", "PLANTS"]
+
+
+class MujocoPlant:
+    """The MuJoCo model as a closed-loop plant."""
+
+    name = "mujoco"
+
+    def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
+        from .simulator import Simulator
+        self.params = paper() if params is None else params
+        self.sim = Simulator(self.params, teeth=teeth)
+        self._dt = float(self.sim.model.opt.timestep)
+        self._steps = 0
+
+    def reset(self, phase_deg: float, rpm: float) -> None:
+        self.sim.reset(phase_deg=phase_deg, rpm=rpm)
+        self._steps = 0
+
+    @property
+    def time(self) -> float:
+        return self._steps * self._dt
+
+    def set_command(self, command_deg_s: float) -> None:
+        self.sim.set_command(command_deg_s)
+
+    def advance_to(self, t_s: float) -> None:
+        """Advance to the physics step nearest ``t_s`` [s]."""
+        n = int(round(t_s / self._dt)) - self._steps
+        if n > 0:
+            self.sim.step(n)
+            self._steps += n
+
+    def running(self):
+        return self.sim.installed()
+
+    @property
+    def health(self) -> Health:
+        return self.sim.health
+
+    def phase_deg(self) -> float:
+        return self.sim.phase_deg()
+
+    def crank_deg(self) -> float:
+        return self.sim.crank_angle_deg()
+
+    def ring_speed_deg_s(self) -> float:
+        """Half the crank speed [deg/s] (the ring's own with a rigid drive; behind a belt
+        the crank drive's, as an engine controller measures it)."""
+        return self.sim.drive_speed_deg_s()
+
+    def sensor_events(self):
+        return self.sim.sensor_events()
+
+    def sample(self) -> dict:
+        s = self.sim
+        out = {"ring_speed_rad_s": s.ring_speed(), "carrier_speed_rad_s": s.carrier_speed(),
+               "sun_speed_rad_s": s.sun_speed(), "motor_voltage_v": s.motor_voltage(),
+               "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}
+        if not self.params.belt.rigid:                # evvt_mj.sim.trajectory.BELT_COLUMNS
+            out["phaser_deg"] = s.phaser_deg()
+        if self.params.gears.mesh_kind != "rigid":    # evvt_mj.sim.trajectory.PLAY_COLUMNS
+            out["play_deg"] = s.play_deg()
+        return out
+
+
+class AnalyticPlant:
+    """The analytic twin (40) + Gm path as a closed-loop plant.
+
+    Parameters
+    ----------
+    params : EVVTParams, optional
+    substep_s : float
+        Integration sub-step [s] (exact ZOH discretisation; sets the cam-torque hold
+        and the event interpolation interval).  Default 1e-4 s.
+    """
+
+    name = "analytic"
+
+    def __init__(self, params: EVVTParams | None = None, substep_s: float = 1e-4):
+        if not (math.isfinite(substep_s) and substep_s > 0):
+            raise ValueError(f"substep_s = {substep_s!r}: must be a finite number > 0")
+        self.params = paper() if params is None else params
+        sys = phase_plant_ss(self.params)
+        self._A, self._B = np.asarray(sys.A), np.asarray(sys.B)
+        self._Cw = np.asarray(sys.C)[1]
+        self._Dw = np.asarray(sys.D)[1]
+        self._h = float(substep_s)
+        self._disc = {}
+        self._pitch = self.params.sensor.pitch_deg
+        from ..mjmodel.native import CamTorque
+        self._cam_torque = CamTorque(*c_arguments(self.params.cam))
+        self.reset(self.params.gears.phasing_range_deg / 2, self.params.engine.rpm)
+
+    def _discrete(self, h):
+        key = round(h, 12)
+        if key not in self._disc:
+            n, m = self._B.shape
+            M = np.zeros((n + m, n + m))
+            M[:n, :n], M[:n, n:] = self._A, self._B
+            import scipy.linalg
+            E = scipy.linalg.expm(M * h)
+            self._disc[key] = (E[:n, :n], E[:n, n:])
+        return self._disc[key]
+
+    def reset(self, phase_deg: float, rpm: float) -> None:
+        if not 0.0 < rpm <= 20000:
+            raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+        self._x = np.zeros(self._A.shape[0])
+        if self.params.cam.enabled:
+            # start on the cam ripple's periodic orbit (evvt_mj.sim.orbit); the phase state
+            # (last) is an integrator outside the loop and starts at 0
+            period = CYCLE_DEG / crank_rate_deg_s(rpm)
+            self._x[:-1] = periodic_orbit(self._A[:-1, :-1], self._B[:-1, 1],
+                                          cam_ripple(self.params, float(phase_deg)), period)
+        self._phase0 = float(phase_deg)
+        self._t = 0.0
+        self._rpm = float(rpm)
+        self._wr = 0.5 * crank_rate_deg_s(rpm)      # ring [deg/s] = half crank speed
+        self._u = self._wr
+        self._slot0 = self._phase0 + self.params.sensor.offset_deg
+        self._events = []
+        self._tcam = self._cam_dev()
+        self.health = Health(self.params.gears.phasing_range_deg, None)
+
+    @property
+    def time(self) -> float:
+        return self._t
+
+    def set_command(self, command_deg_s: float) -> None:
+        self._u = check_command("command_deg_s", command_deg_s)
+
+    def _cam_dev(self):
+        cam = self.params.cam
+        if not cam.enabled:
+            return 0.0
+        # the C formula of the MuJoCo plant's callback (evvt_mj/mjmodel/_native.c), point value
+        return self._cam_torque(self.crank_deg() + self.phase_deg()) - cam.friction_torque
+
+    def advance_to(self, t_s: float) -> None:
+        """Integrate to ``t_s`` [s] in sub-steps of at most ``substep_s``.
+
+        Raises SimulationError if the state is not finite or the phase is more than a
+        whole phasing range outside it."""
+        t_start = self._t
+        while self._t < t_s - 1e-12:
+            h = min(self._h, t_s - self._t)
+            Ad, Bd = self._discrete(h)
+            self._tcam = self._cam_dev()
+            cam0, ph0 = self.crank_deg() + self.phase_deg(), self.phase_deg()
+            self._x = Ad @ self._x + Bd @ np.array([self._u - self._wr, self._tcam])
+            t0 = self._t
+            self._t = t0 + h
+            ph1 = self.phase_deg()
+            for _, a in crossings(cam0, self.crank_deg() + ph1, self._slot0, self._pitch):
+                self._events.append((t0 + a * h, ph0 + a * (ph1 - ph0)))
+        if self._t > t_start:
+            self._check(self._t - t_start)
+
+    def _check(self, dt_s: float) -> None:
+        ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
+        if not np.all(np.isfinite(self._x)):
+            raise SimulationError("the analytic twin's state is not finite", self._t,
+                                  {"phase_deg": ph})
+        if not -rng <= ph <= 2.0 * rng:
+            raise SimulationError("the analytic twin's phase left the phasing range by more "
+                                  "than a whole range (the loop is unstable)", self._t,
+                                  {"phase_deg": ph}, detail=f"range 0 .. {rng:g} crank deg")
+        self.health.add(dt_s, ph)
+
+    def running(self):
+        return contextlib.nullcontext(self)
+
+    def phase_deg(self) -> float:
+        return self._phase0 + float(self._x[-1])
+
+    def crank_deg(self) -> float:
+        return crank_rate_deg_s(self._rpm) * self._t
+
+    def ring_speed_deg_s(self) -> float:
+        return self._wr
+
+    def sensor_events(self):
+        ev, self._events = self._events, []
+        return ev
+
+    def sample(self) -> dict:
+        w = float(self._Cw @ self._x + self._Dw @ np.array([self._u - self._wr, self._tcam]))
+        k = self.params.gears.k
+        wr = math.radians(self._wr)
+        wc = wr + math.radians(w)
+        tc = self._tcam + (self.params.cam.friction_torque if self.params.cam.enabled else 0.0)
+        return {"ring_speed_rad_s": wr, "carrier_speed_rad_s": wc,
+                "sun_speed_rad_s": wr + k * (wc - wr), "motor_voltage_v": math.nan,
+                "motor_current_a": math.nan, "cam_torque_nm": tc}
+
+
+PLANTS = {"mujoco": MujocoPlant, "analytic": AnalyticPlant}
+
+
+def make_plant(name: str, params: EVVTParams | None = None):
+    """A plant by name: 'mujoco' or 'analytic'."""
+    if name not in PLANTS:
+        raise ValueError(f"plant = {name!r}: must be one of {sorted(PLANTS)}")
+    return PLANTS[name](params)

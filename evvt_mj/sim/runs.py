@@ -1,0 +1,283 @@
+# evvt_mj.sim.runs: one closed-loop run from named options, as `evvt simulate` builds it.
+"""The run options of ``evvt simulate`` (controller, reference, sensor, oil, ...) and
+their translation into the objects of :func:`evvt_mj.sim.closedloop.run_closed_loop`.
+
+``evvt simulate``, ``animate`` and ``view`` (:mod:`evvt_mj.cli._run`) and every run of a
+sweep (:func:`evvt_mj.sweep.runs.run_one`) build their runs here, so a sweep's run and
+the ``evvt simulate`` command with the same options are the same run.  It is the one
+module of the core that names controllers (a name becomes a controller here).
+
+This module imports nothing heavy at load time (the controllers, MuJoCo and the presets
+load when a run is built), so a sweep's driver can validate a spec without them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+__all__ = ["REFERENCES", "BENCH_LAWS", "CONTROLLERS", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
+           "RUN_OPTIONS", "RUN_PARAMS", "OPTION_PARAMS", "option_name", "check_option",
+           "make_reference", "make_controller", "default_duration_s", "RunSetup", "setup_run"]
+
+#: Phase references of ``--reference``.
+REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
+#: Controller presets in bench command units, designed for the bench plant (56).
+BENCH_LAWS = ("p-bench", "occ-bench")
+#: The controller presets (the keys of ``controllers.presets.PRESETS``; a test keeps the
+#: two equal: this module names them without importing the controllers).
+CONTROLLERS = ("pd", "pdff", "occ", "p-bench", "occ-bench", "none")
+#: Parameter presets (the keys of ``evvt_mj.params.presets.PRESETS``, kept equal by a test).
+PRESET_NAMES = ("paper", "bench")
+PLANTS = ("mujoco", "analytic")
+#: Defaults of the run options that are not parameters (filled in by :func:`setup_run`).
+RUN_DEFAULTS = {"controller": "occ", "reference": "transition", "plant": "mujoco",
+                "ff_tau": 0.0}
+
+
+def _choice(values):
+    def check(name, v):
+        if not isinstance(v, str) or v not in values:
+            raise ValueError(f"{name} = {v!r}: must be one of {list(values)}")
+        return v
+    return check
+
+
+def _number(name, v, positive=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ValueError(f"{name} = {v!r}: must be a finite number")
+    if positive and not v > 0:
+        raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
+    return float(v)
+
+
+def _positive(name, v):
+    return _number(name, v, positive=True)
+
+
+def _integer(low):
+    def check(name, v):
+        if isinstance(v, bool) or not isinstance(v, int) or v < low:
+            raise ValueError(f"{name} = {v!r}: must be an integer >= {low}")
+        return v
+    return check
+
+
+def _flag(name, v):
+    if not isinstance(v, bool):
+        raise ValueError(f"{name} = {v!r}: must be true or false")
+    return v
+
+
+def _text(name, v):
+    if not isinstance(v, str) or not v:
+        raise ValueError(f"{name} = {v!r}: must be a non-empty string")
+    return v
+
+
+#: Run option (``evvt simulate``'s flag without its dashes) -> (argparse dest, check).
+#: ``--preset`` and ``--params`` are not run options of a sweep: its ``[base]`` table
+#: holds the preset and the parameters.
+RUN_OPTIONS = {
+    "controller": ("controller", _choice(CONTROLLERS)),
+    "rpm": ("rpm", _positive),
+    "samples-per-cycle": ("samples_per_cycle", _integer(1)),
+    "reference": ("reference", _choice(REFERENCES)),
+    "amplitude": ("amplitude", _number),
+    "centre": ("centre", _number),
+    "frequency": ("frequency", _positive),
+    "plant": ("plant", _choice(PLANTS)),
+    "no-cam-load": ("no_cam_load", _flag),
+    "ff-tau": ("ff_tau", _number),
+    "sensor-offset": ("sensor_offset", _number),
+    "noise": ("noise", _number),
+    "seed": ("seed", _integer(0)),
+    "oil": ("oil", _text),
+    "oil-temp": ("oil_temp", _number),
+    "duration": ("duration", _positive),
+}
+#: Run option dest -> ``group__field`` of the parameters it overrides (only when given).
+RUN_PARAMS = (("rpm", "engine__rpm"), ("samples_per_cycle", "sensor__slots"),
+              ("sensor_offset", "sensor__offset_deg"), ("noise", "sensor__noise_deg"),
+              ("seed", "sensor__seed"), ("oil", "oil__grade"), ("oil_temp", "oil__temperature_c"))
+#: Run option -> the dotted parameter it sets (a spec may not set both).
+OPTION_PARAMS = {"rpm": "engine.rpm", "samples-per-cycle": "sensor.slots",
+                 "sensor-offset": "sensor.offset_deg", "noise": "sensor.noise_deg",
+                 "seed": "sensor.seed", "oil": "oil.grade", "oil-temp": "oil.temperature_c",
+                 "no-cam-load": "cam.enabled"}
+
+
+def option_name(key: str) -> str | None:
+    """The run option named ``key`` (``oil-temp``, also ``oil_temp`` or ``--oil-temp``),
+    or None if it names none."""
+    k = key.lstrip("-").replace("_", "-")
+    return k if k in RUN_OPTIONS else None
+
+
+def check_option(name: str, value, where: str = "run"):
+    """``value`` checked for run option ``name`` (a number as float, ...); ValueError
+    ``where.name = value: rule`` otherwise."""
+    return RUN_OPTIONS[name][1](f"{where}.{name}", value)
+
+
+def make_reference(reference: str = "transition", amplitude: float | None = None,
+                   centre: float | None = None, frequency: float | None = None):
+    """The reference of ``--reference`` with its amplitude and centre [crank deg] and
+    frequency [Hz] (None: the reference's default, as ``evvt simulate --help`` says)."""
+    from . import references as R
+    amp = amplitude
+    if reference == "transition":
+        return R.transition(initial_deg=42.5 if centre is None else centre,
+                            change_deg=-40.0 if amp is None else amp)
+    if reference == "bench-transition":
+        return R.bench_transition(initial_deg=5.0 if centre is None else centre,
+                                  change_deg=20.0 if amp is None else amp)
+    if reference == "step":
+        return R.Step(initial_deg=10.0 if centre is None else centre,
+                      amplitude_deg=20.0 if amp is None else amp)
+    if reference not in ("square", "sine"):
+        raise ValueError(f"reference = {reference!r}: must be one of {list(REFERENCES)}")
+    kw = {"frequency_hz": frequency, "period_cycles": None} if frequency else {}
+    cls = R.Square if reference == "square" else R.Sine
+    return cls(initial_deg=20.0 if centre is None else centre,
+               amplitude_deg=10.0 if amp is None else amp, **kw)
+
+
+def make_controller(name: str = "occ", ff_tau: float = 0.0):
+    """The controller preset ``name`` (``--ff-tau`` [s] where it applies: pdff, occ)."""
+    from controllers import presets
+    kw = {"ff_tau_s": ff_tau} if name in ("pdff", "occ") else {}
+    return presets.make(name, **kw)
+
+
+#: Engine cycles after its start that a transition runs by default (Tables 2-3 read 4).
+DEFAULT_CYCLES = 4
+#: Least time after a step that a step runs by default [s] (the bench's rise is 0.3 s,
+#: p-bench (60) settles within 2 % in 0.94 s).
+STEP_SETTLE_S = 1.5
+#: Whole periods that a square wave or sinusoid runs by default (the amplitude ratio and
+#: lag are fitted over the second half of them: evvt_mj.sim.metrics).
+DEFAULT_PERIODS = 2
+
+
+def default_duration_s(reference, rpm: float) -> float:
+    """The default run length [s] of ``reference`` at ``rpm`` [rpm]: the hold before the
+    reference starts, then
+
+    * a transition (any :class:`~evvt_mj.sim.references.Ramps`): 4 engine cycles, whose
+      ends are the cycle-end errors of Tables 2-3;
+    * a step: 4 engine cycles or 1.5 s, whichever is longer (rise, overshoot and 2 %
+      settling);
+    * a square wave or sinusoid: a whole number of periods, at least 2 and at least 4
+      engine cycles (a square wave shows at least 4 edges).
+    """
+    from .references import CYCLE_DEG, Sine, Square, Step, crank_rate_deg_s
+    w = crank_rate_deg_s(rpm)
+    t0 = reference.start_crank_deg / w
+    cycles_s = DEFAULT_CYCLES * CYCLE_DEG / w
+    if isinstance(reference, Step):
+        return t0 + max(cycles_s, STEP_SETTLE_S)
+    if isinstance(reference, (Sine, Square)):
+        from .metrics import sine_periods
+        period_s = sine_periods(reference, rpm, t0)[0]
+        n = max(DEFAULT_PERIODS, math.ceil(cycles_s / period_s - 1e-9))
+        return t0 + n * period_s
+    ends = reference.cycle_ends(DEFAULT_CYCLES)
+    return float(ends[-1]) / w
+
+
+@dataclass
+class RunSetup:
+    """What :func:`setup_run` builds: the objects of one closed-loop run and the
+    warnings about it (a law on the other preset's plant, a point outside the preset's
+    envelope)."""
+
+    controller: object
+    reference: object
+    params: object
+    preset: str
+    rpm: float
+    plant: str
+    duration: float | None
+    options: dict
+    warnings: list = field(default_factory=list)
+
+
+def _params(o: dict, preset: str | None, params_file=None, table=None, source="params"):
+    from ..params.paramfile import apply_table, load_toml, toml_preset
+    from ..params.presets import PRESETS
+    bench_law = o["controller"] in BENCH_LAWS
+    if params_file:
+        preset = preset or toml_preset(params_file)
+    name = preset or ("bench" if bench_law else "paper")
+    extra = {key: o[dest] for dest, key in RUN_PARAMS if o.get(dest) is not None}
+    if o.get("no_cam_load"):
+        extra["cam__enabled"] = False
+    if params_file:
+        p = load_toml(params_file, base=PRESETS[name]())
+    elif table:
+        p = apply_table(table, PRESETS[name](), source)
+    else:
+        return PRESETS[name](**extra), name
+    return (p.replace(**extra) if extra else p), name
+
+
+def setup_run(options: dict, preset: str | None = None, params_file=None, table=None,
+              source: str = "params") -> RunSetup:
+    """Controller, reference, parameters, preset, rpm and plant of one run.
+
+    Parameters
+    ----------
+    options : dict
+        Run options by argparse dest (``controller``, ``rpm`` [rpm], ``oil_temp``
+        [deg C], ``amplitude`` [crank deg], ...); absent or None: the default.
+    preset : {'paper', 'bench'}, optional
+        Default: the parameter file's ``preset`` key, else bench for a bench law
+        (p-bench, occ-bench), else paper.
+    params_file : path, optional
+        A parameter file (``--params``): read on top of the preset, values as written.
+    table : dict, optional
+        ``{group: {field: value}}`` used like the contents of a parameter file (a
+        sweep's parameters); ``source`` names it in errors.
+
+    Returns
+    -------
+    RunSetup
+        The options with their defaults filled in are in ``options``; ``duration`` [s]
+        is ``options["duration"]`` or :func:`default_duration_s` of the reference.
+
+    Notes
+    -----
+    Without a file or table the run options are overrides of the preset function
+    (:func:`evvt_mj.params.presets.paper` applies oil after its motor solve); with one, they
+    replace the values read, as the command line's options override ``--params``.
+    """
+    o = dict(options)
+    for dest, v in RUN_DEFAULTS.items():
+        if o.get(dest) is None:
+            o[dest] = v
+    p, name = _params(o, preset, params_file, table, source)
+    warnings = []
+    bench_law = o["controller"] in BENCH_LAWS
+    if bench_law and name == "paper":
+        warnings.append("(59)/(60) were designed for the bench plant (56), not for the "
+                        "simulation plant (40) of the paper preset; they may not be stable on it "
+                        "(--preset bench is their plant)")
+    elif not bench_law and o["controller"] != "none" and name == "bench":
+        warnings.append(f"{o['controller']} ((39)/(42) with (37)) was designed for the "
+                        "simulation plant (40), not for the bench preset's slower loop; expect "
+                        "large errors (--preset paper is its plant)")
+    from ..params.presets import ENVELOPES, in_envelope
+    if not in_envelope(name, p.engine.rpm, p.oil.temperature_c, p.oil.grade):
+        regions = "; ".join(f"{r['rpm'][0]:g}-{r['rpm'][1]:g} rpm at {r['temperature_c'][0]:g} to "
+                            f"{r['temperature_c'][1]:g} C" for r in ENVELOPES[name])
+        warnings.append(f"{p.engine.rpm:g} rpm with {p.oil.grade} at {p.oil.temperature_c:g} C "
+                        f"is outside the {name} preset's envelope ({regions}, 5W-20), where it "
+                        "holds a phase within 1 deg (evvt_mj.params.presets.ENVELOPES)")
+    reference = make_reference(o["reference"], o.get("amplitude"), o.get("centre"),
+                               o.get("frequency"))
+    duration = o.get("duration")
+    if duration is None:
+        duration = default_duration_s(reference, p.engine.rpm)
+    return RunSetup(controller=make_controller(o["controller"], o["ff_tau"]),
+                    reference=reference, params=p, preset=name, rpm=p.engine.rpm,
+                    plant=o["plant"], duration=duration, options=o, warnings=warnings)

@@ -1,0 +1,511 @@
+# evvt_mj.sim.simulator: reset, advance and record the MuJoCo EVVT model.
+"""The simulator core.
+
+Units of the public API follow the paper: cam phase in crank degrees, engine speed in
+rpm, the carrier speed command in degrees per second (the unit in which (40) maps the
+command to crank-degree phase).  Shaft speeds are reported in rad/s, torques in N m.
+
+Per physics step nothing runs in Python: the governor (35) is MuJoCo's dcmotor plus the
+C control callback, the cam torque the C passive callback, the oil damping native joint
+and tendon damping, the ring drive a native velocity servo.  Python acts once per
+control period (``mj_step(m, d, nstep=k)`` between updates).
+
+After every batch of steps the guards of :mod:`evvt_mj.sim.health` run: a MuJoCo warning,
+time that did not advance by the steps taken, a phase past an end stop or a ring that
+lost its speed raises :class:`~evvt_mj.sim.health.SimulationError`; and the run's
+:class:`~evvt_mj.sim.health.Health` (time at the stops and the voltage limit, peak current,
+mesh violation) is accumulated (``Simulator.health``, ``Trajectory.meta["health"]``).
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+from typing import Callable
+
+import mujoco
+import numpy as np
+
+from ..physics.camtorque import c_arguments, cam_torque
+from ..physics.drivetrain import belt_max_timestep, belt_mode, mesh_max_timestep, mesh_offsets, static_twist
+from ..physics.governor import hold_integral, max_timestep, motor_controller
+from .guards import MUJOCO_WARNINGS, Guards
+from .health import (Health, check_command, mujoco_warning_count,
+                     route_mujoco_warnings)
+from .orbit import governor_hold_state
+from ..mjmodel.meshloss import mesh_losses
+from ..mjmodel.build import ModelIndex, build_model, damping_matrix, home_state
+from ..mjmodel.native import Installed, loss_base
+from .threads import OneThread, exclusive
+from ..params.groups import EVVTParams
+from ..params.presets import paper
+from .readings import Readings
+from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
+
+__all__ = ["Simulator", "rpm_to_ring_speed"]
+
+# userdata layout shared with evvt_mj/mjmodel/_native.c
+UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
+UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
+EVENT_RING = 64
+UD_UHELD = UD_SBUF + 2 * EVENT_RING     # the command held over the last physics step
+UD_VT, UD_VOK, UD_VPREV = UD_UHELD + 1, UD_UHELD + 2, UD_UHELD + 3   # the speed history
+
+route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
+
+
+def rpm_to_ring_speed(rpm: float) -> float:
+    """Ring speed [rad/s] at an engine speed [rpm]: half crank speed (Sec. 2.1)."""
+    return rpm * 2.0 * math.pi / 60.0 / 2.0
+
+
+class Simulator(Readings, Guards):
+    """One EVVT model and its state (the named accessors: :class:`evvt_mj.sim.readings.Readings`;
+    the guards after each batch of steps: :class:`evvt_mj.sim.guards.Guards`).
+
+    Thread rule: one Simulator is driven by one thread at a time.  :meth:`reset`,
+    :meth:`forward`, :meth:`step`, :meth:`advance`, :meth:`run`, :meth:`installed` and
+    :meth:`set_engine_speed` called while another thread is inside one of them raise
+    :class:`evvt_mj.sim.threads.ConcurrentUseError` (a RuntimeError) instead of corrupting
+    the shared mjData; give each thread its own Simulator (they run in parallel).
+
+    Parameters
+    ----------
+    params : EVVTParams, optional
+        Default :func:`evvt_mj.params.presets.paper`.
+    teeth : bool
+        Build visual teeth (no effect on the physics).
+
+    Examples
+    --------
+    >>> sim = Simulator()
+    >>> sim.reset(phase_deg=10.0, rpm=1500.0)
+    >>> traj = sim.run(1.0, command_deg_s=sim.ring_speed_deg_s() + 5.0)
+    """
+
+    def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
+        self._one_thread = OneThread("Simulator")
+        self.params = paper() if params is None else params
+        dmax = max_timestep(self.params)
+        if self.params.solver.timestep > dmax:
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmax:.3g} s "
+                "for these parameters (the governor's velocity gain and the dampers are "
+                "applied explicitly; (kdm + B) dt / J must stay <= 0.5, evvt_mj.physics.governor."
+                "max_timestep)")
+        dbelt = belt_max_timestep(self.params)
+        if self.params.solver.timestep > dbelt:
+            mode = belt_mode(self.params)
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dbelt:.3g} s "
+                f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
+                f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
+                "evvt_mj.physics.drivetrain.belt_max_timestep)")
+        dmesh = mesh_max_timestep(self.params)
+        if self.params.solver.timestep > dmesh:
+            raise ValueError(
+                f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmesh:.3g} s "
+                f"for gears.mesh_stiffness = {self.params.gears.mesh_stiffness:g} N/m and "
+                f"mesh_damping = {self.params.gears.mesh_damping:g} N s/m (the gear set's "
+                "fastest mode on the mesh springs needs omega dt <= 0.5; "
+                "evvt_mj.physics.drivetrain.mesh_max_timestep)")
+        self.model = build_model(self.params, teeth=teeth)
+        self.data = mujoco.MjData(self.model)
+        self.idx = ModelIndex.of(self.model)
+        m, p = self.model, self.params
+        self._ctl = motor_controller(p)
+        self._dt = float(m.opt.timestep)
+        self._clock = int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "time")])
+        belt = not p.belt.rigid
+        self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
+                      for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
+                                "motor_torque") + (("timing", "crank_angle") if belt else ())}
+        self._mesh_tendons = np.array([t for pair in self.idx.mesh_tendon for t in pair],
+                                      dtype=int)
+        # the ring servo's time constant [s]: after a speed change, its error decays so
+        self._ring_tau = float(m.dof_armature[self.idx.drive_dof]) / p.engine.ring_servo_gain
+        self._ring_settled_at = 0.0
+        self._vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm))
+        self.health = Health(p.gears.phasing_range_deg, self._vmax,
+                             mesh_constraints=p.gears.mesh_kind != "elastic")
+        # views into mjData kept for the guards (stable for the mjData's lifetime; the
+        # warning stats are live views, each d.warning access would build them anew)
+        self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
+        self._length0 = m.tendon_length0[self._mesh_tendons].copy()
+        # the guard's mesh violation: the tendon's distance from 0 (rigid) or beyond the
+        # play (play); an elastic mesh's deflection is physics, not a violation
+        self._mesh_pairs = [(int(j), float(l0)) for j, l0 in zip(self._mesh_tendons, self._length0)]
+        self._mesh_free = 0.5 * p.gears.backlash
+        if p.gears.mesh_kind == "elastic":
+            self._mesh_pairs = []
+        # numpy views of mjData's arrays, made once: each ``self.data.sensordata`` access
+        # builds a new array object, a cost paid on every accessor call otherwise
+        d = self.data
+        self._sd, self._ud, self._ctrl, self._ten = d.sensordata, d.userdata, d.ctrl, d.ten_length
+        self._qv, self._qa = d.qvel, d.qacc
+        s = self._sens
+        self._a_phase, self._a_ring_angle, self._a_ring = s["phase"], s["ring_angle"], s["ring_speed"]
+        self._a_stops = s["phase"]          # sun - ring: the phaser between its end stops
+        if belt:                            # phase and crank angle against the crank
+            self._a_phase, self._a_ring_angle = s["timing"], s["crank_angle"]
+        self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
+                                                        s["motor_torque"])
+        # the model's dampers move into the C passive callback (second-order explicit
+        # damping, evvt_mj/mjmodel/_native.c dampers()): their matrix, then none left in the model
+        self._losses = mesh_losses(m, p)                    # None when lossless
+        self.damping_matrix = damping_matrix(m)
+        m.dof_damping[:] = 0.0
+        m.tendon_damping[:] = 0.0
+        g = p.governor
+        cam, lobes = c_arguments(p.cam)
+        self._install = Installed(
+            self.data, self.model, self._clock,
+            idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
+                 self.idx.motor_ctrl + 1, self.idx.drive_qpos],
+            gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
+                 self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
+            gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
+            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
+            damping=self.damping_matrix, losses=self._losses)
+        self._loss_at = loss_base(m.nv) if self._losses else -1
+        self._tooth_adr = (np.array([[int(m.sensor_adr[mujoco.mj_name2id(
+            m, mujoco.mjtObj.mjOBJ_SENSOR, f"tooth_force_{k}_{i}")])
+            for k in ("sun_planet", "planet_ring")] for i in range(p.gears.n_planets)])
+            if self._losses else None)
+        self._events_read = 0
+        self._changes = {}       # inputs changed since the last step (see _set_input)
+        self.reset()
+
+    # -- state ------------------------------------------------------------------
+    @exclusive
+    def reset(self, phase_deg: float | None = None, rpm: float | None = None) -> None:
+        """Put the actuator in a held state.
+
+        Parameters
+        ----------
+        phase_deg : float, optional
+            Cam phase [crank deg], within the phasing range; default mid-range.
+        rpm : float, optional
+            Engine speed [rpm]; default ``params.engine.rpm``.  The ring turns at half
+            this speed and the carrier with it; the governor's integral is preloaded so
+            that it holds that speed against the mean cam torque.
+        """
+        p = self.params
+        rng = p.gears.phasing_range_deg
+        phase = rng / 2 if phase_deg is None else float(phase_deg)
+        rpm = p.engine.rpm if rpm is None else float(rpm)
+        if not 0.0 <= phase <= rng:
+            raise ValueError(f"phase_deg = {phase!r}: must be within the phasing range 0 .. {rng} crank deg")
+        if not 0.0 < rpm <= 20000:
+            raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        twist = self._belt_twist()                        # [cam rad], 0 when rigid
+        # the meshes on their loaded flanks, deflected by the cam torque at the start
+        # (drivetrain.mesh_offsets; their modes are fast, they follow the load): the sun
+        # turns by (x_sp - x_pr) / rs on the carrier, each planet by x_pr / rp
+        qpos, qvel = home_state(p, phase - 2.0 * math.degrees(twist), rpm)
+        if p.gears.mesh_kind != "rigid" and p.cam.enabled:
+            load = float(cam_torque(math.degrees(2.0 * (qpos["sun"] + twist)), p.cam))
+            x_sp, x_pr = mesh_offsets(p, load)
+            dsun = (x_sp - x_pr) / p.gears.sun_radius
+            qpos, qvel = home_state(p, phase - 2.0 * math.degrees(twist + dsun), rpm)
+            qpos["sun"] += dsun
+            for i in range(p.gears.n_planets):
+                qpos[f"planet_{i}"] += x_pr / p.gears.planet_radius
+        for name in qpos:                                 # the gear set turned by it
+            if name in ("ring", "carrier", "sun"):
+                qpos[name] += twist
+        orbit = governor_hold_state(p, phase, rpm)        # on the cam ripple's orbit
+        dc = orbit["delta_rad_s"]
+        qvel["carrier"] += dc
+        qvel["sun"] += p.gears.k * dc
+        for i in range(p.gears.n_planets):
+            qvel[f"planet_{i}"] -= (p.gears.ring_teeth / p.gears.planet_teeth) * dc
+        for name, q in qpos.items():
+            j = m.joint(name)
+            d.qpos[m.jnt_qposadr[j.id]] = q
+            d.qvel[m.jnt_dofadr[j.id]] = qvel[name]
+        wr = rpm_to_ring_speed(rpm)
+        d.ctrl[self.idx.ring_ctrl] = wr
+        self._rpm = rpm
+        ud = d.userdata
+        ud[:] = 0.0
+        mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
+        if p.governor.enabled:
+            ud[UD_CMD] = ud[UD_UHELD] = wr
+            ud[UD_INT] = hold_integral(p, wr, mean_load) + orbit["integral_rad"]
+            ud[UD_FILT] = orbit["filter_rad_s"]
+            ud[UD_ERR] = -dc
+        else:
+            K, R = p.motor.torque_constant, p.motor.resistance
+            d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (p.motor.damping * wr + p.gears.k * mean_load)
+        # cam position sensor: slot 0 passes sensor.offset_deg crank deg after the start
+        # at the held phase (camshaft angle = crank angle + phase, crank 0 at reset)
+        ud[UD_SLOT0] = phase + p.sensor.offset_deg
+        self._events_read = 0
+        self._changes = {}       # inputs changed since the last step (see _set_input)
+        self.reference_deg = math.nan
+        self._ring_settled_at = 0.0
+        self._set_voltage_limit(rpm)
+        self.health = Health(p.gears.phasing_range_deg, self._vmax,
+                             mesh_constraints=p.gears.mesh_kind != "elastic")
+        self.forward()
+        # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
+        # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
+        # and each step's kick is the force at t_k.  The held state above is v(0); start
+        # the integration from v(-dt/2) = v(0) - (dt/2) a(0), a(0) the acceleration at the
+        # start (the cam torque's, mainly).  Otherwise the first kick adds an impulse
+        # (dt/2) T(0) that the soft governor loops carry for a second: a first-order
+        # error in every later phase (bench preset, 1500 rpm, 110 C, open loop with the
+        # governor off: 0.022 crank deg between dt = 1e-4 and 5e-5 after 50 ms, 0.0007
+        # with it).
+        # The C callbacks extrapolate the speed at each step's instant from the last two
+        # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
+        # gives v(0).
+        d, nv = self.data, self.model.nv
+        a0 = d.qacc.copy()
+        d.qvel[:] -= 0.5 * self._dt * a0
+        d.userdata[UD_VPREV:UD_VPREV + nv] = d.qvel - self._dt * a0
+        d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
+        self.forward()
+
+    def _belt_twist(self) -> float:
+        """The belt's static twist under the mean cam torque [cam rad]
+        (:func:`evvt_mj.physics.drivetrain.static_twist`; 0 with a rigid drive)."""
+        p = self.params
+        return static_twist(p, p.cam.friction_torque) if p.cam.enabled else 0.0
+
+    @exclusive
+    def forward(self) -> None:
+        """mj_forward with the callbacks installed: every recorded quantity (governor
+        state, cam torque, forces) then refers to the current time."""
+        with self.installed():
+            mujoco.mj_forward(self.model, self.data)
+
+    @contextlib.contextmanager
+    def installed(self):
+        """Keep this simulator's C callbacks installed for a block of calls (nested use
+        is free); they are removed on exit, also on error.  Holds the thread rule."""
+        with self._one_thread:
+            if self._install.active:
+                yield self
+                return
+            with self._install:
+                yield self
+
+    # -- inputs ------------------------------------------------------------------
+    def set_command(self, command_deg_s: float) -> None:
+        """Carrier speed command [deg/s] for the governor (35) (held until changed).
+
+        Raises ValueError if it is not finite or beyond
+        :data:`evvt_mj.sim.health.COMMAND_LIMIT_DEG_S` (1e6 deg/s)."""
+        if not self.params.governor.enabled:
+            raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
+        u = check_command("command_deg_s", command_deg_s)
+        self._ud[UD_CMD] = math.radians(u)
+
+    def set_voltage(self, volts: float) -> None:
+        """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
+
+        Raises ValueError if it is not finite."""
+        if self.params.governor.enabled:
+            raise RuntimeError("governor.enabled is True: command the speed with set_command()")
+        v = float(volts)
+        if not math.isfinite(v):
+            raise ValueError(f"volts = {volts!r}: must be a finite number")
+        self._set_input("voltage", self.data.ctrl, self.idx.motor_ctrl, v)
+
+    def _set_input(self, key, array, i, value: float) -> None:
+        """Change an input held from now on (zero-order hold from this instant).
+
+        MuJoCo's semi-implicit Euler is the leapfrog scheme: the next step's kick stands
+        for the force over the interval from half a step before this instant to half a
+        step after, so an input that changes now enters that kick as the mean of the old
+        and the new value, and every later kick with the new one (as the speed command
+        does in the C callback, userdata[141]).  The mean is written now; :meth:`step`
+        writes the new value after the first step."""
+        held = self._changes[key][2] if key in self._changes else float(array[i])
+        if value == held:
+            self._changes.pop(key, None)
+            array[i] = value
+            return
+        self._changes[key] = (array, i, held, value)
+        array[i] = 0.5 * (held + value)
+
+    @exclusive
+    def set_engine_speed(self, rpm: float) -> None:
+        """Engine speed [rpm]: the ring is driven at half this speed."""
+        if not 0.0 < rpm <= 20000:
+            raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
+        self._rpm = float(rpm)
+        self.data.ctrl[self.idx.ring_ctrl] = rpm_to_ring_speed(rpm)
+        self._ring_settled_at = self.data.time + 10.0 * self._ring_tau
+        self._set_voltage_limit(rpm)
+
+    def _set_voltage_limit(self, rpm: float) -> None:
+        """The drive's voltage limit at ``rpm`` (``motor.voltage_limit_slope``): into the
+        dcmotor (its Vmax, or the ctrl range in voltage mode), the callback's anti-windup
+        and the health account.  Nothing changes with a fixed supply (slope 0)."""
+        mo = self.params.motor
+        if mo.voltage_limit_slope == 0.0:
+            return
+        v = mo.drive_voltage_limit(rpm_to_ring_speed(rpm))
+        m, mid = self.model, self.idx.motor_id
+        if self.params.governor.enabled:
+            m.actuator_gainprm[mid, 7] = v            # dcmotor controller Vmax
+        else:
+            m.actuator_ctrlrange[mid] = (-v, v)
+        self._vmax = v
+        self.health.voltage_limit = v
+        self._install._gov[4] = v                     # the callback's anti-windup bound
+        if self._install.active:                      # re-register to pass it to C
+            self._install.__exit__(None, None, None)
+            self._install.__enter__()
+
+    def set_cam_torque_extra(self, torque_nm: float) -> None:
+        """A constant extra torque [N m] loading the sun from this instant on (test input
+        for Gm, eq. (20)); applied as a native generalised force, outside the cam
+        profile (its first step takes the mean of the old and new torque, as
+        :meth:`set_voltage`)."""
+        t = float(torque_nm)
+        if not math.isfinite(t):
+            raise ValueError(f"torque_nm = {torque_nm!r}: must be a finite number")
+        self._set_input("cam_extra", self.data.qfrc_applied, self.idx.sun_dof, -t)
+
+    # -- stepping ---------------------------------------------------------------
+    @exclusive
+    def step(self, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
+        quantities (one mj_forward) and run the guards (:meth:`check`).
+
+        Raises
+        ------
+        SimulationError
+            The run can no longer be trusted (see :mod:`evvt_mj.sim.health`).
+        """
+        if nstep < 0:
+            raise ValueError(f"nstep = {nstep!r}: must be >= 0")
+        if not self._install.active:
+            with self._install:
+                return self.step(nstep)
+        m, d = self.model, self.data
+        t0, mark = float(d.time), mujoco_warning_count()
+        if nstep and self._changes:                   # inputs changed at this instant
+            mujoco.mj_step(m, d)                      # their first kick: the mean
+            for array, i, _, value in self._changes.values():
+                array[i] = value
+            self._changes.clear()
+            if nstep > 1:
+                mujoco.mj_step(m, d, nstep=int(nstep) - 1)
+        elif nstep:
+            mujoco.mj_step(m, d, nstep=int(nstep))
+        mujoco.mj_forward(m, d)
+        if nstep:
+            self.check(t0, int(nstep), mark)
+
+    def advance(self, duration_s: float) -> None:
+        """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
+        self.step(self.steps_in(duration_s))
+
+    def steps_in(self, duration_s: float) -> int:
+        """Whole physics steps in ``duration_s`` [s]."""
+        if duration_s < 0:
+            raise ValueError(f"duration_s = {duration_s!r}: must be >= 0")
+        return int(round(duration_s / self.model.opt.timestep))
+
+    def run(self, duration_s: float, command_deg_s: float | Callable | None = None,
+            voltage_v: float | Callable | None = None, period_s: float = 5e-3,
+            reference_deg: Callable | None = None) -> Trajectory:
+        """Run for ``duration_s`` [s], updating the input every ``period_s`` [s] with a
+        zero-order hold, and record one sample per period (plus the initial state).
+
+        ``command_deg_s`` (governor on) or ``voltage_v`` (governor off) is a constant or
+        a function ``f(t_s, sim)``; ``reference_deg`` an optional function of time that
+        is recorded alongside.  ``meta["health"]`` of the trajectory is
+        :meth:`evvt_mj.sim.health.Health.summary` since the last :meth:`reset`.
+
+        Raises
+        ------
+        SimulationError
+            From :meth:`check`, after any batch of steps.
+        ValueError
+            A non-finite or out-of-bound command (:meth:`set_command`).
+        """
+        k = self.steps_in(period_s)
+        if k < 1:
+            raise ValueError(f"period_s = {period_s!r}: shorter than the timestep")
+        n = self.steps_in(duration_s) // k
+        cols = {c: np.empty(n + 1) for c in COLUMNS}
+        if not self.params.belt.rigid:
+            cols.update({c: np.empty(n + 1) for c in BELT_COLUMNS})
+        if self.params.gears.mesh_kind != "rigid":
+            cols.update({c: np.empty(n + 1) for c in PLAY_COLUMNS})
+        with self.installed():
+            self._record(cols, 0, reference_deg)
+            for i in range(n):
+                t = self.data.time
+                if command_deg_s is not None:
+                    self.set_command(command_deg_s(t, self) if callable(command_deg_s) else command_deg_s)
+                if voltage_v is not None:
+                    self.set_voltage(voltage_v(t, self) if callable(voltage_v) else voltage_v)
+                self.step(k)
+                self._record(cols, i + 1, reference_deg)
+        return Trajectory(cols, meta={"params": self.params.as_dict(), "period_s": period_s,
+                                      "timestep_s": self.model.opt.timestep,
+                                      "health": self.health.summary()})
+
+    def _record(self, cols, i, reference):
+        cols["t_s"][i] = self.data.time
+        cols["crank_deg"][i] = self.crank_angle_deg()
+        cols["phase_deg"][i] = self.phase_deg()
+        cols["reference_deg"][i] = reference(self.data.time) if reference else math.nan
+        cols["ring_speed_rad_s"][i] = self.ring_speed()
+        cols["carrier_speed_rad_s"][i] = self.carrier_speed()
+        cols["sun_speed_rad_s"][i] = self.sun_speed()
+        cols["command_deg_s"][i] = (math.degrees(self.data.userdata[UD_CMD])
+                                    if self.params.governor.enabled else math.nan)
+        cols["motor_voltage_v"][i] = self.motor_voltage()
+        cols["motor_current_a"][i] = self.motor_current()
+        cols["cam_torque_nm"][i] = self.cam_torque()
+        if "phaser_deg" in cols:
+            cols["phaser_deg"][i] = self.phaser_deg()
+        if "play_deg" in cols:
+            cols["play_deg"][i] = self.play_deg()
+
+    def sensor_events(self) -> list[tuple[float, float]]:
+        """Cam-sensor slot events since the last call (or the reset), oldest first.
+
+        Each is ``(time [s], true cam phase [crank deg])`` at the instant a slot of the
+        ``params.sensor.slots``-slot disc passed, located inside its physics step by the
+        control callback (evvt_mj/mjmodel/_native.c); quantisation and noise are applied by
+        :class:`evvt_mj.physics.sensor.CamSensor`.  Raises RuntimeError if more than 64 events
+        were left unread (the C ring would have overwritten some).
+        """
+        ud = self._ud
+        n = int(ud[UD_SN])
+        new = n - self._events_read
+        if new > EVENT_RING:
+            raise RuntimeError(f"sensor: {new} slot events since the last read exceed the "
+                               f"ring of {EVENT_RING}; read sensor_events() more often")
+        out = []
+        for j in range(self._events_read, n):
+            k = UD_SBUF + 2 * (j % EVENT_RING)
+            out.append((float(ud[k]), float(ud[k + 1])))
+        self._events_read = n
+        return out
+
+    # -- named accessors: evvt_mj.sim.readings.Readings; the cam torque needs the userdata layout
+
+    def cam_torque(self) -> float:
+        """Cam torque load on the sun [N m] applied from the current state: the mean of
+        Fig. 5's profile over one physics step's camshaft angles centred on the current
+        angle (width: the current sun speed x dt,
+        :func:`evvt_mj.physics.camtorque.step_interval`), i.e. the force MuJoCo applies over the
+        coming step."""
+        if not self.params.cam.enabled:
+            return 0.0
+        return float(self._ud[UD_CAM])
+
+    def cam_torque_profile(self, cam_angle_deg):
+        """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""
+        return cam_torque(cam_angle_deg, self.params.cam)
