@@ -6,18 +6,18 @@ Issue 14's drivetrain study (``evvt reproduce drivetrain``): behind belts of 300
 limit 42-45 % of the time), at 1000 rpm they do.  This script tests the candidate
 mechanisms, each with numbers (bench preset throughout):
 
-1. **A resonance?**  The belt mode (:func:`evvt_mj.physics.drivetrain.belt_mode`, with the oil
+1. **A resonance?**  The belt mode (:func:`evvt_mj.physics.belt.belt_mode`, with the oil
    films, the governor's velocity gain and the belt's own damping) against the cam
    torque's harmonics (4 cylinders: orders 4, 8, ... per camshaft turn).
 2. **The governor or the outer loop destabilising the belt?**  The poles of the governed
    gear set with the belt (python-control, the linearised gear set of
-   :func:`evvt_mj.physics.drivetrain.gear_set_matrices` with the governor (35)), and the 5 ms P
+   :func:`evvt_mj.physics.gearset.gear_set_matrices` with the governor (35)), and the 5 ms P
    and OCC loops' margins and poles with and without the belt.
-3. **The cam ripple's mean load** (:func:`evvt_mj.physics.drivetrain.ripple_load`): the power the
+3. **The cam ripple's mean load** (:func:`evvt_mj.physics.ripple.ripple_load`): the power the
    dampers take out of the ripple, paid by the motor as a mean load.  Formula against
    the simulation (time mean of the applied cam torque over whole camshaft turns, the
    governor holding speed, no outer controller), which damper takes it, and the voltage
-   it needs against the drive's headroom (:func:`evvt_mj.physics.drivetrain.ripple_hold`).
+   it needs against the drive's headroom (:func:`evvt_mj.physics.ripple.ripple_hold`).
 4. **Open loop** at the real voltage limit: does the governor alone lose the phase?
 5. **Stiffness thresholds** (formula, and the closed loops at 1 Hz in MuJoCo), and the
    phaser's swing on the ripple (the end stop, the limit at 1000 rpm).
@@ -52,7 +52,8 @@ def _name(k):
 
 # -- 1. the belt mode and the cam harmonics ---------------------------------------
 def mode_and_harmonics(ks):
-    from evvt_mj.physics.drivetrain import belt_mode, cam_harmonics, sun_mobility
+    from evvt_mj.physics.belt import belt_mode
+    from evvt_mj.physics.ripple import cam_harmonics, sun_mobility
     print("1. The belt mode against the cam torque's harmonics (bench preset)")
     m, c = cam_harmonics(_params(None))
     a = np.abs(c)
@@ -95,7 +96,8 @@ def mode_and_harmonics(ks):
 def phaser_swing(p, rpm):
     """The phaser's (sun - ring) swing on the ripple [crank deg]: (min, max) about its
     mean, the linear model's harmonics summed over one camshaft turn."""
-    from evvt_mj.physics.drivetrain import cam_harmonics, gear_set_matrices, motor_impedance
+    from evvt_mj.physics.gearset import gear_set_matrices
+    from evvt_mj.physics.ripple import cam_harmonics, motor_impedance
     gs = gear_set_matrices(p)
     M, D, S, b, cr, r = (gs[x] for x in ("M", "D", "S", "sun", "carrier", "ring"))
     m, c = cam_harmonics(p)
@@ -118,7 +120,7 @@ def governed_plant(p):
     back-EMF on the carrier, closed by the governor (35) (analytic.governor)."""
     import control as ct
     from evvt_mj.physics.analytic import governor
-    from evvt_mj.physics.drivetrain import gear_set_matrices
+    from evvt_mj.physics.gearset import gear_set_matrices
     gs = gear_set_matrices(p)
     M, D, S, b = gs["M"], gs["D"].copy(), gs["S"], gs["sun"]
     n, c, dr = len(b), gs["carrier"], gs["drive"]
@@ -209,8 +211,8 @@ def damper_shares(p, rpm):
     """Shares of the ripple's dissipated power (the formula's harmonics): the sun-ring oil
     film, the other films, the belt's damper, the motor (governor + bearing), the drive's
     servo; and their sum against sum |T_m|^2/2 Re Y (a check)."""
-    from evvt_mj.physics.drivetrain import (cam_harmonics, gear_set_damping_matrix, gear_set_matrices,
-                                    motor_impedance, sun_mobility)
+    from evvt_mj.physics.gearset import gear_set_damping_matrix, gear_set_matrices
+    from evvt_mj.physics.ripple import cam_harmonics, motor_impedance, sun_mobility
     from evvt_mj.physics.oil import gear_set_damping
     gs = gear_set_matrices(p)
     M, D, S, b, c, r, dr = (gs[x] for x in ("M", "D", "S", "sun", "carrier", "ring", "drive"))
@@ -240,7 +242,7 @@ def damper_shares(p, rpm):
 
 
 def ripple_load_check(cases):
-    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.physics.ripple import ripple_hold
     print("3. The cam ripple's mean load: (1/w0) sum |T_m|^2/2 Re Y(j m w0) "
           "(drivetrain.ripple_load) against MuJoCo")
     print("   (governor holding speed, no outer loop; the time mean of the applied cam torque "
@@ -275,7 +277,7 @@ def ripple_load_check(cases):
 
 
 def headroom_table(ks):
-    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.physics.ripple import ripple_hold
     print("   The voltage that holds the phase against T_f + the ripple's load vs the drive's "
           "limit (drivetrain.ripple_hold; R/K k = "
           f"{_params(None).motor.resistance / _params(None).motor.torque_constant * 3:.3f} V per N m):")
@@ -331,7 +333,7 @@ def open_loop(cases, duration_s=3.0):
 # -- 5. thresholds --------------------------------------------------------------------------
 def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
     from scipy.optimize import brentq
-    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.physics.ripple import ripple_hold
     from evvt_mj.sim.health import SimulationError
     from evvt_mj.studies.benchstudy import sine_response
     print("5. Stiffness thresholds (belt damping ratio 0.05)")
@@ -357,7 +359,7 @@ def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
             lo, hi = phaser_swing(_params(k), rpm)
             print(f"   {rpm} rpm, belt {_name(k):>6}: " + "; ".join(cells)
                   + f"; phaser swing on the ripple {lo:+.1f} .. {hi:+.1f} crank deg", flush=True)
-    from evvt_mj.physics.drivetrain import static_twist
+    from evvt_mj.physics.belt import static_twist
     print("   At 1000 rpm a second limit: the phaser's own swing on the ripple.  Table 6's "
           "sinusoid takes the timing down to 10 crank deg, the phaser to 10 - 2 x the belt's "
           "static twist (2 x deg of (nr/ns) T_f / k) + the swing's low end:")
@@ -379,7 +381,7 @@ def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
 
 # -- 6. belt damping -----------------------------------------------------------------------
 def belt_damping(ks, zetas, sim_cases):
-    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.physics.ripple import ripple_hold
     from evvt_mj.studies.benchstudy import sine_response
     print("6. Belt damping: the 1500 rpm headroom [mV] (formula) against the belt's own "
           "damping ratio (c = 2 zeta sqrt(k J))")
@@ -393,7 +395,7 @@ def belt_damping(ks, zetas, sim_cases):
                 continue
             cells.append(f"{1e3 * ripple_hold(p, 1500)['headroom_v']:+.1f}")
         print(f"   {k:>6g} | " + " | ".join(cells))
-    from evvt_mj.physics.drivetrain import belt_max_timestep
+    from evvt_mj.physics.belt import belt_max_timestep
     for k, z in sim_cases:
         p = _params(k, zeta=z)
         dt = min(p.solver.timestep, belt_max_timestep(p))
@@ -411,7 +413,7 @@ def belt_damping(ks, zetas, sim_cases):
 
 # -- 7. interventions: remove the cause, the loop comes back ------------------------------
 def interventions(k=300.0, rpm=1500):
-    from evvt_mj.physics.drivetrain import ripple_hold
+    from evvt_mj.physics.ripple import ripple_hold
     from evvt_mj.studies.benchstudy import sine_response
     print(f"7. Interventions at 1500 rpm behind {k:g} N m/rad (P and OCC at 1 Hz): take the "
           "mechanism away, one piece at a time")

@@ -1,11 +1,11 @@
-"""The cam ripple's mean load behind a belt (issue 14; evvt_mj.physics.drivetrain.ripple_load):
+"""The cam ripple's mean load behind a belt (issue 14; evvt_mj.physics.ripple.ripple_load):
 why Table 6's loops fail behind a soft belt at 1500 rpm (scripts/belt_resonance.py)."""
 import math
 
 import numpy as np
 import pytest
 
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics import ripple
 from evvt_mj.physics.analytic import disturbance_loop
 from evvt_mj.physics.camtorque import cam_torque_mean
 from evvt_mj.analysis.lti import frequency_response
@@ -18,13 +18,13 @@ def test_cam_harmonics_rebuild_fig5_and_are_multiples_of_the_firing_order():
     """T(x) = T_f + Re sum T_m exp(i m 2 pi x / 720) gives back the binned profile (the
     Nyquist bin left out: measured 3.5e-3 N m at a preload step); 4 cylinders: orders 4 k."""
     p = bench()
-    m, c = drivetrain.cam_harmonics(p)
+    m, c = ripple.cam_harmonics(p)
     n, w = 4096, 720.0 / 4096
     x = np.arange(n) * w
     rebuilt = p.cam.friction_torque + np.real(np.exp(1j * np.outer(2 * np.pi * x / 720, m)) @ c)
     assert np.max(np.abs(rebuilt - cam_torque_mean(x, w, p.cam))) < 0.035
     assert set(m % 4) == {0} and abs(c[0]) == pytest.approx(6.546, abs=1e-3)
-    assert len(drivetrain.cam_harmonics(p.replace(cam__enabled=False))[0]) == 0
+    assert len(ripple.cam_harmonics(p.replace(cam__enabled=False))[0]) == 0
 
 
 @pytest.mark.parametrize("preset", [bench, paper])
@@ -36,7 +36,7 @@ def test_rigid_sun_mobility_is_eq_20_through_the_governor(preset):
     p = preset()
     w = np.logspace(0, 4, 200)
     want = -p.gears.k * frequency_response(disturbance_loop(p), w)
-    assert np.max(np.abs(drivetrain.sun_mobility(p, w) / want - 1)) < 4e-4
+    assert np.max(np.abs(ripple.sun_mobility(p, w) / want - 1)) < 4e-4
 
 
 def test_sun_mobility_is_passive_and_a_stiff_belt_is_the_rigid_drive():
@@ -44,11 +44,11 @@ def test_sun_mobility_is_passive_and_a_stiff_belt_is_the_rigid_drive():
     the rigid drive's below 100 rad/s (measured 5.2e-5 bench, 5.5e-4 paper)."""
     w = np.logspace(0, 4, 200)
     for k in (None, 300.0, 3000.0):
-        assert drivetrain.sun_mobility(belt_params(bench(), k), w).real.min() > 0
+        assert ripple.sun_mobility(belt_params(bench(), k), w).real.min() > 0
     lo = np.logspace(0, 2, 50)
     for p in (bench(), paper()):
-        stiff = drivetrain.sun_mobility(belt_params(p, 1e7, zeta=0.0), lo)
-        assert np.max(np.abs(stiff / drivetrain.sun_mobility(p, lo) - 1)) < 5e-3
+        stiff = ripple.sun_mobility(belt_params(p, 1e7, zeta=0.0), lo)
+        assert np.max(np.abs(stiff / ripple.sun_mobility(p, lo) - 1)) < 5e-3
 
 
 def _mean_cam_load(p, rpm, settle_s=1.0, turns=2):
@@ -72,25 +72,25 @@ def _mean_cam_load(p, rpm, settle_s=1.0, turns=2):
     (3000.0, 1000, None, 5.7e-2),        # measured 5.7e-3 (0.023 N m)
 ])
 def test_ripple_load_is_mujocos_mean_cam_torque(k, rpm, limit, tol):
-    """<T> - T_f = (1/w0) sum |T_m|^2 / 2 Re Y(j m w0) (drivetrain.ripple_load) against
+    """<T> - T_f = (1/w0) sum |T_m|^2 / 2 Re Y(j m w0) (ripple.ripple_load) against
     the time mean of the cam torque MuJoCo applies while the governor holds the phase."""
     p = belt_params(bench(), k)
     if limit is not None:
         p = p.replace(motor__voltage_limit=limit)
-    want = drivetrain.ripple_load(p, rpm)
+    want = ripple.ripple_load(p, rpm)
     assert _mean_cam_load(p, rpm) / want - 1 == pytest.approx(0.0, abs=tol)
 
 
 def test_ripple_hold_says_which_belt_loses_the_phase_at_1500_rpm():
-    """drivetrain.ripple_hold: behind 300 N m/rad the hold needs 61 mV more than the bench
+    """ripple.ripple_hold: behind 300 N m/rad the hold needs 61 mV more than the bench
     drive's limit at 1500 rpm, behind 3000 it keeps 8.7 mV; MuJoCo, the governor alone
     for 1 s: the first reaches the voltage limit and slides to the retard stop, the
     second never touches the limit and holds within 4 crank deg."""
     lost, held = belt_params(bench(), 300.0), belt_params(bench(), 3000.0)
-    h_lost, h_held = drivetrain.ripple_hold(lost, 1500), drivetrain.ripple_hold(held, 1500)
+    h_lost, h_held = ripple.ripple_hold(lost, 1500), ripple.ripple_hold(held, 1500)
     assert h_lost["headroom_v"] == pytest.approx(-0.0610, abs=5e-4)
     assert h_held["headroom_v"] == pytest.approx(0.0087, abs=5e-4)
-    assert drivetrain.ripple_hold(lost, 1000)["headroom_v"] > 0.5       # 0.52 V at 1000 rpm
+    assert ripple.ripple_hold(lost, 1000)["headroom_v"] > 0.5       # 0.52 V at 1000 rpm
     for p, lost_it in ((lost, True), (held, False)):
         sim = Simulator(p)
         sim.reset(phase_deg=20.0, rpm=1500)
@@ -106,7 +106,7 @@ def test_hold_voltage_with_the_ripple_load_is_the_motor_share_of_it():
     """The extra hold voltage is (R/K) k x the ripple load (the carrier carries k times the
     sun's torque at rest, eqs. (8)-(11))."""
     p = belt_params(bench(), 1000.0)
-    h = drivetrain.ripple_hold(p, 1500)
+    h = ripple.ripple_hold(p, 1500)
     mo = p.motor
     extra = h["hold_voltage_v"] - h["friction_hold_voltage_v"]
     assert extra == pytest.approx(mo.resistance / mo.torque_constant * p.gears.k

@@ -1,5 +1,5 @@
 """The belt drive (issue 14): the gear set's (ring, carrier) mass matrix and the belt's
-torsional mode (evvt_mj.physics.drivetrain) against the compiled MuJoCo model."""
+torsional mode (evvt_mj.physics.belt, .gearset) against the compiled MuJoCo model."""
 import math
 
 import mujoco
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from evvt_mj import paper
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics import belt, gearset
 from evvt_mj.mjmodel.build import build_model
 
 
@@ -44,13 +44,13 @@ def test_ring_carrier_mass_matrix_is_the_models(gears):
     for j in range(2):
         mujoco.mj_mulM(m, d, MV[:, j], V[:, j])
     got = V.T @ MV
-    want = drivetrain.ring_carrier_mass_matrix(p)
+    want = gearset.ring_carrier_mass_matrix(p)
     assert np.max(np.abs(got / want - 1)) < 1e-9, (got, want)
 
 
 def test_rigid_drive_has_no_belt_mode():
     p = paper()
-    assert drivetrain.belt_mode(p) is None and drivetrain.belt_max_timestep(p) == math.inf
+    assert belt.belt_mode(p) is None and belt.belt_max_timestep(p) == math.inf
     m = build_model(p, teeth=False)
     assert m.nv == 6 and mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "crank") == -1
 
@@ -74,7 +74,7 @@ def test_belt_mode_sees_a_wrong_inertia():
     """The fitted frequency is the model's, not the formula's: with the ring's drive
     inertia left on the ring (the rigid model's 1000 kg m^2), the formula is 1800x off."""
     p = paper(belt__stiffness=2e3)
-    wrong = drivetrain.ring_carrier_mass_matrix(p, ring_drive=True)
+    wrong = gearset.ring_carrier_mass_matrix(p, ring_drive=True)
     fit = __import__("evvt_mj.validate", fromlist=["belt_ringdown"]).belt_ringdown(p)
     assert fit["omega_rad_s"] > 100 * math.sqrt(2e3 / wrong[0, 0])
 

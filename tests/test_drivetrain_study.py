@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics.belt import belt_mode
 from evvt_mj.params.presets import bench
 from evvt_mj.studies import drivetrain as study
 
@@ -12,7 +12,7 @@ def test_belt_params_give_the_belt_its_damping_ratio():
     """c = 2 zeta sqrt(k J): the belt alone gives the ring's mode the ratio asked for (the
     mode's ratio is that plus the oil films' share)."""
     p = study.belt_params(bench(), 3000.0, zeta=0.05)
-    m = drivetrain.belt_mode(p)
+    m = belt_mode(p)
     own = p.belt.damping / (2 * m["inertia_kg_m2"] * m["omega_rad_s"])
     assert own == pytest.approx(0.05, rel=1e-12) and m["zeta"] > 0.05
     assert study.belt_params(bench(), None) == bench()
@@ -27,7 +27,7 @@ def test_a_stiff_belt_leaves_table6_at_1000_rpm_as_the_rigid_drive():
     assert rigid["stiffness"] is None and belt["stiffness"] == 3000.0
     assert abs(belt["mag"] - rigid["mag"]) < 0.02
     assert belt["paper_mag"] == 1.35 and belt["stops_share"] == 0.0
-    assert belt["mode_hz"] == pytest.approx(drivetrain.belt_mode(study.belt_params(bench(), 3000.0))["frequency_hz"])
+    assert belt["mode_hz"] == pytest.approx(belt_mode(study.belt_params(bench(), 3000.0))["frequency_hz"])
 
 
 def test_report_is_made_from_the_rows():

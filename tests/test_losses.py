@@ -15,7 +15,8 @@ import pytest
 
 from evvt_mj import paper
 from evvt_mj.mjmodel import native
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics import losses as loss_formulas
+from evvt_mj.physics import meshes
 from evvt_mj.sim.health import SimulationError
 from evvt_mj.mjmodel.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
 from evvt_mj.mjmodel.build import build_model
@@ -25,12 +26,12 @@ from evvt_mj.validate import losses
 ROOT = Path(__file__).resolve().parents[1]
 
 
-# -- the basic-ratio formulas (evvt_mj.physics.drivetrain), by hand -----------------------------------
+# -- the basic-ratio formulas (evvt_mj.physics.losses), by hand ----------------------------
 def test_lossless_carrier_torque_is_k_tcam():
     """eta = 1: Tc = k Tcam, the carrier load of eqs. (13)-(14), either way."""
     p = paper()
     for d in (1.0, -1.0):
-        assert drivetrain.lossy_carrier_torque(p, -1.5, d) == pytest.approx(3.0 * 1.5, rel=1e-15)
+        assert loss_formulas.lossy_carrier_torque(p, -1.5, d) == pytest.approx(3.0 * 1.5, rel=1e-15)
 
 
 def test_lossy_torques_by_hand():
@@ -38,15 +39,15 @@ def test_lossy_torques_by_hand():
     drives the train, Tr = (nr/ns) Ts / eta0, Tc = 1 + 2 / 0.81 = 3.4691; retarding, the
     load drives it, Tr = eta0 (nr/ns) Ts, Tc = 1 + 2 x 0.81 = 2.62."""
     p = paper(gears__mesh_efficiency=0.9)
-    assert drivetrain.train_efficiency(p) == pytest.approx(0.81, rel=1e-15)
-    assert drivetrain.lossy_ring_torque(p, -1.0, 1.0) == pytest.approx(-2.0 / 0.81, rel=1e-14)
-    assert drivetrain.lossy_ring_torque(p, -1.0, -1.0) == pytest.approx(-1.62, rel=1e-14)
-    assert drivetrain.lossy_carrier_torque(p, -1.0, 1.0) == pytest.approx(1 + 2 / 0.81, rel=1e-14)
-    assert drivetrain.lossy_carrier_torque(p, -1.0, -1.0) == pytest.approx(2.62, rel=1e-14)
+    assert loss_formulas.train_efficiency(p) == pytest.approx(0.81, rel=1e-15)
+    assert loss_formulas.lossy_ring_torque(p, -1.0, 1.0) == pytest.approx(-2.0 / 0.81, rel=1e-14)
+    assert loss_formulas.lossy_ring_torque(p, -1.0, -1.0) == pytest.approx(-1.62, rel=1e-14)
+    assert loss_formulas.lossy_carrier_torque(p, -1.0, 1.0) == pytest.approx(1 + 2 / 0.81, rel=1e-14)
+    assert loss_formulas.lossy_carrier_torque(p, -1.0, -1.0) == pytest.approx(2.62, rel=1e-14)
     # a torque along the rotation on the sun (Ts > 0) drives it when advancing
-    assert drivetrain.sun_drives(1.0, 1.0) and not drivetrain.sun_drives(-1.0, 1.0)
+    assert loss_formulas.sun_drives(1.0, 1.0) and not loss_formulas.sun_drives(-1.0, 1.0)
     with pytest.raises(ValueError, match="direction"):
-        drivetrain.sun_drives(1.0, 0.0)
+        loss_formulas.sun_drives(1.0, 0.0)
 
 
 @pytest.mark.parametrize("ts, ws", [(-1.0, 0.1), (-1.0, -0.1), (2.0, 0.3), (2.0, -0.3)])
@@ -58,10 +59,10 @@ def test_loss_is_the_power_the_train_takes_in(ts, ws):
     p = paper(gears__mesh_efficiency=0.93)
     g = p.gears
     rho = -g.ring_teeth / g.sun_teeth
-    tr = drivetrain.lossy_ring_torque(p, ts, ws)
+    tr = loss_formulas.lossy_ring_torque(p, ts, ws)
     taken = ts * ws + tr * ws / rho
     assert taken > 0
-    assert drivetrain.mesh_loss_power(p, ts, ws) == pytest.approx(taken, rel=1e-13)
+    assert loss_formulas.mesh_loss_power(p, ts, ws) == pytest.approx(taken, rel=1e-13)
 
 
 # -- the model -----------------------------------------------------------------------------------
@@ -136,7 +137,7 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
     sim.reset(phase_deg=22.5 - 10 * direction, rpm=1500.0)
     sim.set_cam_torque_extra(1.0)
     wc = sim.ring_speed() + math.radians(10 * direction / (2 * g.k))
-    sim.set_voltage(losses._voltage(sim, wc, drivetrain.lossy_carrier_torque(p, -1.0, direction)))
+    sim.set_voltage(losses._voltage(sim, wc, loss_formulas.lossy_carrier_torque(p, -1.0, direction)))
     sim.advance(0.6)
     f = np.abs(sim.tooth_forces())
     sun = 1.0 / (g.n_planets * g.sun_radius)
@@ -158,9 +159,9 @@ def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
           {"gears__mesh_stiffness": 1e7, "gears__mesh_damping": 20.0, "gears__backlash": 5e-5})
     p = losses.lossy_params(0.8, dampers=False).replace(**kw)
     assert p.gears.mesh_kind == kind
-    p = p.replace(solver__timestep=min(p.solver.timestep, drivetrain.mesh_max_timestep(p)))
+    p = p.replace(solver__timestep=min(p.solver.timestep, meshes.mesh_max_timestep(p)))
     r = losses.steady_phasing(p, 10.0 * direction, settle_s=1.5, window_s=0.05)
-    tc = drivetrain.lossy_carrier_torque(p, r["sun_torque_nm"], direction)
+    tc = loss_formulas.lossy_carrier_torque(p, r["sun_torque_nm"], direction)
     assert r["motor_torque_nm"] == pytest.approx(tc, rel=5e-5)
     assert r["friction"] == pytest.approx(r["expected"], rel=1e-7)
 

@@ -1,5 +1,5 @@
 """Gear backlash and mesh stiffness (issue 14): the model's meshes of each kind, the
-analytic expectations of evvt_mj.physics.drivetrain against the compiled model, and the validate
+analytic expectations of evvt_mj.physics.meshes and .gearset against the compiled model, and the validate
 rows (play 2 b / rs, static deflection F / k)."""
 import math
 
@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from evvt_mj import paper
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics import gearset
+from evvt_mj.physics import meshes as mesh_formulas
 from evvt_mj.mjmodel.build import ModelIndex, build_model
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import meshes
@@ -38,7 +39,7 @@ def test_gear_set_mass_matrix_is_the_models(extra):
         full[:, j] = col
     dof = [int(m.jnt_dofadr[m.joint(n).id]) for n in _joint_order(p)]
     got = full[np.ix_(dof, dof)]
-    want = drivetrain.gear_set_mass_matrix(p)
+    want = gearset.gear_set_mass_matrix(p)
     scale = np.abs(want).max(axis=1, keepdims=True)
     assert np.max(np.abs(got - want) / scale) < 1e-12, (got, want)
 
@@ -56,7 +57,7 @@ def test_mesh_directions_are_the_model_tendons():
             c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
         return c[dof]
     got = [row(t) for pair in idx.mesh_tendon for t in pair]
-    for a, b in zip(got, drivetrain.mesh_directions(p)):
+    for a, b in zip(got, mesh_formulas.mesh_directions(p)):
         assert np.array_equal(a, b)
 
 
@@ -85,7 +86,7 @@ def test_mesh_timestep_is_refused_above_the_fastest_mode():
     """The fastest mode of the paper gear set on 1e8 N/m meshes is 1.4e5 rad/s (a planet
     between its two meshes); omega dt <= 0.5 gives 3.57e-6 s."""
     p = paper(gears__mesh_stiffness=1e8)
-    dmax = drivetrain.mesh_max_timestep(p)
+    dmax = mesh_formulas.mesh_max_timestep(p)
     assert 3.5e-6 < dmax < 3.6e-6
     g = p.gears
     planet = math.sqrt(2 * 1e8 * g.planet_radius ** 2 / g.planet_mass_props[1])
@@ -94,7 +95,7 @@ def test_mesh_timestep_is_refused_above_the_fastest_mode():
                                          r"for gears\.mesh_stiffness = 1e\+08"):
         Simulator(p)
     Simulator(p.replace(solver__timestep=3.5e-6))
-    assert drivetrain.mesh_max_timestep(paper(gears__backlash=1e-4)) == math.inf
+    assert mesh_formulas.mesh_max_timestep(paper(gears__backlash=1e-4)) == math.inf
 
 
 def test_mesh_damping_needs_a_stiffness_and_play_fits_the_pitch():
@@ -107,7 +108,7 @@ def test_mesh_damping_needs_a_stiffness_and_play_fits_the_pitch():
 @pytest.mark.parametrize("kind", ["play", "elastic"])
 def test_reset_puts_the_meshes_on_their_loaded_flanks(kind):
     """The reset's held state has each mesh where the cam torque at the start puts it
-    (drivetrain.mesh_offsets), so a run starts without the sun crossing its play."""
+    (mesh_formulas.mesh_offsets), so a run starts without the sun crossing its play."""
     extra = {"gears__backlash": 1e-4}
     if kind == "elastic":
         extra.update(ELASTIC)
@@ -115,7 +116,7 @@ def test_reset_puts_the_meshes_on_their_loaded_flanks(kind):
     sim.reset(phase_deg=20.0, rpm=1500.0)
     from evvt_mj.physics.camtorque import cam_torque
     load = float(cam_torque(math.degrees(2 * sim.data.qpos[sim.idx.sun_qpos]), sim.params.cam))
-    want = drivetrain.mesh_offsets(sim.params, load)
+    want = mesh_formulas.mesh_offsets(sim.params, load)
     for a, b in sim.idx.mesh_tendon:
         assert sim.data.ten_length[a] == pytest.approx(want[0], rel=1e-9)
         assert sim.data.ten_length[b] == pytest.approx(want[1], rel=1e-9)
@@ -153,7 +154,7 @@ def test_no_play_no_dead_zone():
     """Without play only the rigid meshes' compliance moves the sun: 2.4e-7 cam rad at a
     1 N m reversal, 2.7e-5 of a 0.1 mm play (the dead-zone row's error)."""
     span = meshes.torque_reversal(paper())["span"]
-    assert abs(span) < 1e-4 * drivetrain.backlash_play(paper(gears__backlash=1e-4))
+    assert abs(span) < 1e-4 * mesh_formulas.backlash_play(paper(gears__backlash=1e-4))
 
 
 def test_mesh_stiffness_rows_pass():

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.physics import drivetrain
+from evvt_mj.physics import meshes
 from evvt_mj.params.presets import paper
 from evvt_mj.render.animation import _captioner, joint_angles
 from evvt_mj.sim.simulator import Simulator
@@ -18,7 +18,7 @@ def test_play_is_recorded_only_with_moving_meshes():
     sim = Simulator(paper(gears__backlash=2e-4))
     sim.reset(rpm=1500.0)
     tr = sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
-    half = math.degrees(drivetrain.backlash_play(sim.params)) * 2.0 / 2.0     # crank deg
+    half = math.degrees(meshes.backlash_play(sim.params)) * 2.0 / 2.0     # crank deg
     assert set(PLAY_COLUMNS) <= set(tr.data)
     play = np.asarray(tr.data["play_deg"])
     assert np.max(np.abs(play)) < 1.3 * half and np.ptp(play) > 1.5 * half   # both flanks

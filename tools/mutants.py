@@ -357,7 +357,7 @@ MUTANTS = (
        "if (d->nisland > 0) d->iefc_frictionloss", "if (0) d->iefc_frictionloss",
        "tests/test_losses.py::test_constraint_islands_see_the_friction_bounds",
        "the bounds not written to the constraint islands' copy the solver reads"),
-    _m("drive-lossy-exponent", "evvt_mj/physics/drivetrain.py",
+    _m("drive-lossy-exponent", "evvt_mj/physics/losses.py",
        "f = e0 if sun_drives(sun_torque_nm, direction) else 1.0 / e0",
        "f = 1.0 / e0 if sun_drives(sun_torque_nm, direction) else e0",
        "tests/test_losses.py::test_lossy_torques_by_hand",

@@ -3,7 +3,7 @@
 
 Each mesh loses (1 - eta) of the power it transmits, Modelica's ``LossyGear`` in the carrier
 frame: the physics and the friction bound are in evvt_mj/mjmodel/_native.c (``mesh_loss()``), the
-analytic expectations in :mod:`evvt_mj.physics.drivetrain` (``lossy_carrier_torque``), the checks in
+analytic expectations in :mod:`evvt_mj.physics.losses` (``lossy_carrier_torque``), the checks in
 :mod:`evvt_mj.validate.losses`.  Nothing here is used when ``mesh_efficiency`` is 1.
 """
 from __future__ import annotations

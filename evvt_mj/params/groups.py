@@ -72,13 +72,13 @@ class GearParams:
     backlash : float
         Total play of each mesh [m of pitch-circle arc]; 0 (the default) is the paper's
         mesh without play.  Beyond the paper: the sun's free play against the carrier and
-        ring is 2 b / rs [cam rad] (:func:`evvt_mj.physics.drivetrain.backlash_play`).
+        ring is 2 b / rs [cam rad] (:func:`evvt_mj.physics.meshes.backlash_play`).
     mesh_stiffness : float
         Tooth stiffness of each mesh along the pitch line [N/m]; 0 (the default) is the
         rigid mesh (a near-rigid constraint).  With a stiffness the mesh is a spring (and
         ``mesh_damping``) outside its backlash, as Modelica's ``ElastoBacklash``; its
         modes must be resolved by the physics step (the simulator refuses dt above
-        :func:`evvt_mj.physics.drivetrain.mesh_max_timestep`).  Spur gears of steel: about
+        :func:`evvt_mj.physics.meshes.mesh_max_timestep`).  Spur gears of steel: about
         1.4e10 N/m per metre of face width (ISO 6336's c'), 1.1e8 N/m for 8 mm.
     mesh_damping : float
         Viscous damping of each mesh along the pitch line [N s/m] (needs a stiffness);
@@ -88,7 +88,7 @@ class GearParams:
         loses (1 - eta) of the power it transmits, as Modelica's ``LossyGear``, counted
         in the carrier frame: a dry friction bounded by (1 - eta) x the driving member's
         tooth force, so the driven member gets eta of the driver's power whichever way
-        it flows, and a held phase sticks (:func:`evvt_mj.physics.drivetrain.lossy_carrier_torque`;
+        it flows, and a held phase sticks (:func:`evvt_mj.physics.losses.lossy_carrier_torque`;
         the model: :mod:`evvt_mj.mjmodel.meshloss`).
     """
 
@@ -352,8 +352,8 @@ class BeltParams:
 
     A timing belt of EA 1e5-3e5 N with a 0.3 m span on a 60 mm cam pulley radius gives
     k = EA r^2 / L, about 1200-3600 N m/rad per span.  The ring's torsional mode on the belt (see
-    :func:`evvt_mj.physics.drivetrain.belt_mode`) must be resolved by the physics step: the
-    simulator refuses dt above 0.5 / omega (:func:`evvt_mj.physics.drivetrain.belt_max_timestep`).
+    :func:`evvt_mj.physics.belt.belt_mode`) must be resolved by the physics step: the
+    simulator refuses dt above 0.5 / omega (:func:`evvt_mj.physics.belt.belt_max_timestep`).
     """
 
     stiffness: float = bounded(0.0, 0.0, 1e7, unit="N m/rad", why=(

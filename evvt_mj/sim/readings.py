@@ -57,8 +57,8 @@ class Readings:
     def play_deg(self) -> float:
         """The sun's offset from its rigid-mesh angle [crank deg of phase]: 2 sigma,
         sigma = (sun - ring) - k (carrier - ring) [cam rad] = (x_sp - x_pr) / rs, the
-        meshes' coordinates (:mod:`evvt_mj.physics.drivetrain`).  In the play it lies within
-        +-(360/pi) b / rs (the play 2 b / rs in all, :func:`evvt_mj.physics.drivetrain.backlash_play`);
+        meshes' coordinates (:mod:`evvt_mj.physics.meshes`).  In the play it lies within
+        +-(360/pi) b / rs (the play 2 b / rs in all, :func:`evvt_mj.physics.meshes.backlash_play`);
         0 up to the rigid meshes' compliance."""
         q, i = self.data.qpos, self.idx
         ring = q[i.ring_qpos]

@@ -26,7 +26,8 @@ import mujoco
 import numpy as np
 
 from ..physics.camtorque import c_arguments, cam_torque
-from ..physics.drivetrain import belt_max_timestep, belt_mode, mesh_max_timestep, mesh_offsets, static_twist
+from ..physics.belt import belt_max_timestep, belt_mode, static_twist
+from ..physics.meshes import mesh_max_timestep, mesh_offsets
 from ..physics.governor import hold_integral, max_timestep, motor_controller
 from .guards import MUJOCO_WARNINGS, Guards
 from .health import (Health, check_command, mujoco_warning_count,
@@ -99,7 +100,7 @@ class Simulator(Readings, Guards):
                 f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dbelt:.3g} s "
                 f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
                 f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
-                "evvt_mj.physics.drivetrain.belt_max_timestep)")
+                "evvt_mj.physics.belt.belt_max_timestep)")
         dmesh = mesh_max_timestep(self.params)
         if self.params.solver.timestep > dmesh:
             raise ValueError(
@@ -107,7 +108,7 @@ class Simulator(Readings, Guards):
                 f"for gears.mesh_stiffness = {self.params.gears.mesh_stiffness:g} N/m and "
                 f"mesh_damping = {self.params.gears.mesh_damping:g} N s/m (the gear set's "
                 "fastest mode on the mesh springs needs omega dt <= 0.5; "
-                "evvt_mj.physics.drivetrain.mesh_max_timestep)")
+                "evvt_mj.physics.meshes.mesh_max_timestep)")
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -271,7 +272,7 @@ class Simulator(Readings, Guards):
 
     def _belt_twist(self) -> float:
         """The belt's static twist under the mean cam torque [cam rad]
-        (:func:`evvt_mj.physics.drivetrain.static_twist`; 0 with a rigid drive)."""
+        (:func:`evvt_mj.physics.belt.static_twist`; 0 with a rigid drive)."""
         p = self.params
         return static_twist(p, p.cam.friction_torque) if p.cam.enabled else 0.0
 

@@ -23,7 +23,8 @@ import math
 import time
 from pathlib import Path
 
-from ..physics.drivetrain import belt_mode, ripple_hold
+from ..physics.belt import belt_mode
+from ..physics.ripple import ripple_hold
 from ..fileio import atomic_write, write_json
 from ..sim.health import SimulationError
 from ..params.presets import bench, paper
@@ -48,7 +49,7 @@ FREQS_HZ = (0.8, 1.0, 1.5)
 def belt_params(base, stiffness: float | None, zeta: float = BELT_ZETA):
     """``base`` behind a belt of ``stiffness`` [N m/rad] whose damping gives the ring's
     mode the damping ratio ``zeta`` by itself, c = 2 zeta sqrt(k J) (J the mode's inertia,
-    :func:`evvt_mj.physics.drivetrain.belt_mode`); ``base`` itself for None (rigid)."""
+    :func:`evvt_mj.physics.belt.belt_mode`); ``base`` itself for None (rigid)."""
     if stiffness is None:
         return base
     J = belt_mode(base.replace(belt__stiffness=stiffness))["inertia_kg_m2"]
@@ -67,7 +68,7 @@ def table6_rows(stiffnesses=(None,) + STIFFNESSES, rpms=(1000, 1500), freqs=FREQ
     paper's, the run's health (shares of time at the stops and the voltage limit, phase
     extremes [crank deg]), the belt mode [Hz] and the drive's headroom [mV] over the
     voltage that holds the phase against the cam ripple's mean load
-    (:func:`evvt_mj.physics.drivetrain.ripple_hold`; below 0 the motor cannot hold it)."""
+    (:func:`evvt_mj.physics.ripple.ripple_hold`; below 0 the motor cannot hold it)."""
     rows = []
     for k in stiffnesses:
         p = belt_params(bench(), k)

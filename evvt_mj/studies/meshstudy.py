@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..physics import drivetrain
+from ..physics import meshes
 from ..sim.health import SimulationError
 from ..params.presets import bench, paper
 from . import simstudy
@@ -29,7 +29,7 @@ __all__ = ["MESH_VARIANTS", "EFFICIENCIES", "CALIBRATION_EFFICIENCY", "tables23_
 #: (label, overrides) of the Tables 2-3 runs: no play (the paper's), plays of 0.05-0.5 mm
 #: per mesh (automotive gears of module 1.5: 0.03-0.2 mm), steel-like mesh stiffness
 #: (1.1e8 N/m for 8 mm of face, ISO 6336) with and without play.  The elastic meshes
-#: need dt below their fastest mode (evvt_mj.physics.drivetrain.mesh_max_timestep: 3.6e-6 s).
+#: need dt below their fastest mode (evvt_mj.physics.meshes.mesh_max_timestep: 3.6e-6 s).
 _ELASTIC = {"gears__mesh_stiffness": 1e8, "gears__mesh_damping": 100.0,
             "solver__timestep": 2.5e-6}
 MESH_VARIANTS = (
@@ -62,7 +62,7 @@ def tables23_mesh_rows(variants=MESH_VARIANTS, log=print) -> list[dict]:
             rows.append({**head, "failed": " ".join(str(e).split())})
             log(f"Tables 2-3, {label}: FAILED ({e})")
             continue
-        mode = drivetrain.mesh_fastest_mode(paper(**kw))
+        mode = meshes.mesh_fastest_mode(paper(**kw))
         row = {**head, "rms_all_deg": simstudy.rms_difference(ours),
                # the meshes' fastest mode [Hz] (None: rigid flanks)
                "mesh_mode_hz": None if mode is None else mode / (2 * np.pi),

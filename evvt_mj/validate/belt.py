@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..physics import drivetrain
+from ..physics import belt
 from ..params.groups import EVVTParams
 from ..params.presets import paper
 from ..sim.simulator import Simulator
@@ -38,7 +38,7 @@ def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, to
                     tol_twist=3e-3) -> list[Row]:
     """A compliant belt (``belt.stiffness`` > 0, beyond the paper): the ring's torsional
     mode on the belt after a 1 N m load step on the sun, fitted from the model's twist,
-    against :func:`evvt_mj.physics.drivetrain.belt_mode` (the two-inertia formula from the gear
+    against :func:`evvt_mj.physics.belt.belt_mode` (the two-inertia formula from the gear
     set's hand kinematics, the dampers projected on the mode), and the twist's level
     against the static (nr/ns) T / k.  Paper preset, 1500 rpm, governor on.
 
@@ -49,9 +49,9 @@ def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, to
     rows = []
     for k in stiffnesses:
         p = paper(belt__stiffness=k, belt__damping=damping)
-        mode = drivetrain.belt_mode(p)
+        mode = belt.belt_mode(p)
         fit = belt_ringdown(p)
-        static = drivetrain.static_twist(p, 1.0)
+        static = belt.static_twist(p, 1.0)
         kk = f"belt {k:g} N m/rad, {damping:g} N m s/rad"
         rows += [_rel("belt mode", f"natural frequency, {kk}", mode["omega_rad_s"],
                       fit["omega_rad_s"], mode["omega_rad_s"], tol_freq, "rad/s"),

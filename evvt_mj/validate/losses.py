@@ -17,7 +17,7 @@ import math
 import mujoco
 import numpy as np
 
-from ..physics import drivetrain
+from ..physics import losses
 from ..mjmodel.meshloss import LOSS_TENDON
 from ..params.groups import EVVTParams
 from ..params.presets import paper
@@ -65,7 +65,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
                    window_s: float = 0.3) -> dict:
     """Phase at a constant rate against a constant sun load, and measure the steady state.
 
-    The motor's voltage is set for :func:`evvt_mj.physics.drivetrain.lossy_carrier_torque` at the
+    The motor's voltage is set for :func:`evvt_mj.physics.losses.lossy_carrier_torque` at the
     carrier speed that phases at ``phase_rate_deg_s`` [crank deg/s] (> 0 advancing; the
     model settles where its own torque balance puts it); after ``settle_s`` every physics
     step of ``window_s`` is accounted for.  The powers use the step's forces (those of its
@@ -87,7 +87,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
         dissipation), ``dke`` (kinetic energy gained), ``dpe`` (energy stored in the springs
         of elastic meshes: minus their work), ``loss`` = input - output - dampers - dke - dpe
         (the balance's mesh loss), ``expected`` (the integral of
-        :func:`evvt_mj.physics.drivetrain.mesh_loss_power` over
+        :func:`evvt_mj.physics.losses.mesh_loss_power` over
         the steps), ``friction`` (the friction rows' own dissipation).
     """
     g = p.gears
@@ -100,7 +100,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     sim.reset(phase_deg=start, rpm=rpm)
     sim.set_cam_torque_extra(load_nm)
     wc = sim.ring_speed() + math.radians(phase_rate_deg_s / (2 * g.k))   # (5): 2 k crank deg
-    tc = drivetrain.lossy_carrier_torque(p, -load_nm, phase_rate_deg_s)
+    tc = losses.lossy_carrier_torque(p, -load_nm, phase_rate_deg_s)
     sim.set_voltage(_voltage(sim, wc, tc))
     m, d, ix = sim.model, sim.data, sim.idx
     dt = float(m.opt.timestep)
@@ -138,7 +138,7 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
             w[i] = (d.actuator_force[ix.motor_id], qx[ix.sun_dof] + qp[ix.sun_dof] - qs[ix.sun_dof],
                     v[ix.sun_dof] - v[ix.carrier_dof], d.efc_force[rows[1]] @ (jrows @ v))
         e["friction"] = -dt * float(w[:, 3].sum())
-        e["expected"] = dt * sum(drivetrain.mesh_loss_power(p, a, b) for a, b in w[:, 1:3])
+        e["expected"] = dt * sum(losses.mesh_loss_power(p, a, b) for a, b in w[:, 1:3])
         tm, ts, wsc = w[:, 0], w[:, 1], w[:, 2]
         mujoco.mj_forward(m, d)
         sim.check(t0, n)
@@ -165,7 +165,7 @@ def breakaway_formula(p: EVVTParams, motor_torque_nm: float, direction: float) -
     in ``direction`` (> 0 advancing): Tc = lossy_carrier_torque(p, -L, direction) solved
     for L (Tc is linear in the load): advancing below L = Tc / (1 + nr / (ns eta0)),
     retarding above L = Tc / (1 + eta0 nr / ns); between them the phase sticks."""
-    return motor_torque_nm / drivetrain.lossy_carrier_torque(p, -1.0, direction)
+    return motor_torque_nm / losses.lossy_carrier_torque(p, -1.0, direction)
 
 
 def breakaway_load(p: EVVTParams, direction: float, rpm: float = 1500.0,
@@ -230,7 +230,7 @@ _DIRS = ((1.0, "advancing (the motor drives the train)"),
 def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]:
     """The motor torque that phases at a constant rate against a constant 1 N m sun load,
     oil films and motor bearing damping off, against the basic-ratio formula
-    :func:`evvt_mj.physics.drivetrain.lossy_carrier_torque` (Tc = -Ts (1 + eta0^(+-1) nr/ns)), for
+    :func:`evvt_mj.physics.losses.lossy_carrier_torque` (Tc = -Ts (1 + eta0^(+-1) nr/ns)), for
     each mesh efficiency, advancing and retarding at ``rate_deg_s`` crank deg/s
     (1500 rpm).  Error: relative to the formula.  Measured (dt 5e-5 s) 3.6e-8 / 3.9e-8
     (eta 0.97, advancing / retarding) and 2.7e-8 / 4.8e-8 (0.8): what is left of the
@@ -240,7 +240,7 @@ def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]
         p = lossy_params(eta, dampers=False)
         for d, what in _DIRS:
             r = steady_phasing(p, d * rate_deg_s, rpm=1500.0)
-            ref = drivetrain.lossy_carrier_torque(p, r["sun_torque_nm"], d)
+            ref = losses.lossy_carrier_torque(p, r["sun_torque_nm"], d)
             rows.append(_rel("mesh losses: torque", f"motor torque, eta {eta:g}, {what}, "
                              f"{r['phase_rate_deg_s']:.3g} crank deg/s, sun load "
                              f"{-r['sun_torque_nm']:.3g} N m", ref, r["motor_torque_nm"], ref,
@@ -254,7 +254,7 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
     steady phasing against a 1 N m sun load, input (motor and ring drive) - output (into
     the sun load) - the dampers' dissipation - the kinetic energy gained (the mesh loss
     the balance leaves) against the LossyGear loss, the integral of
-    :func:`evvt_mj.physics.drivetrain.mesh_loss_power` ((1 - eta0) of the driving end's
+    :func:`evvt_mj.physics.losses.mesh_loss_power` ((1 - eta0) of the driving end's
     carrier-frame power), each efficiency, advancing and retarding (both directions of
     the carrier-frame power flow).  Error: relative to the expected loss.  At 300 rpm: the
     ring drive's kinetic energy (1000 kg m^2 at half crank speed, 1.2e5 J here, 3e6 J at

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ..physics import drivetrain
+from ..physics import meshes
 from ..params.groups import EVVTParams
 from ..params.presets import paper
 from ..sim.simulator import Simulator
@@ -101,7 +101,7 @@ def static_deflection(p: EVVTParams, torque_nm: float = 1.0, hold=0.05, rpm=1500
 
 def check_backlash(backlash=1e-4, tol_dead=3e-4, tol_jump=2e-7, tol_lost=5e-3) -> list[Row]:
     """Gear backlash (``gears.backlash`` b, rigid flanks; beyond the paper): the sun's
-    free play 2 b / rs (:func:`evvt_mj.physics.drivetrain.backlash_play`) against (a) the jump of
+    free play 2 b / rs (:func:`evvt_mj.physics.meshes.backlash_play`) against (a) the jump of
     sigma when a 1 N m torque on the sun reverses (the dead zone), (b) a phase reversal's
     lost motion: sigma's jump when the carrier's phase rate reverses, and the phase lost
     against the same run without play.
@@ -113,7 +113,7 @@ def check_backlash(backlash=1e-4, tol_dead=3e-4, tol_jump=2e-7, tol_lost=5e-3) -
     vanish while the play is crossed), so this one also holds the governor's response."""
     p0 = paper()
     p = paper(gears__backlash=backlash)
-    play = drivetrain.backlash_play(p)
+    play = meshes.backlash_play(p)
     bb = f"b = {1e3 * backlash:g} mm"
     tr = torque_reversal(p)
     pr = phase_reversal(p)
@@ -135,7 +135,7 @@ def check_mesh_stiffness(stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6,
                          tol=1e-8) -> list[Row]:
     """Mesh stiffness (``gears.mesh_stiffness`` k; beyond the paper): the static
     deflection of each mesh under a steady 1 N m on the sun, x_sp = -x_pr = -(b/2 + F/k)
-    with F = T / (N rs) (:func:`evvt_mj.physics.drivetrain.mesh_offsets`), without and with play,
+    with F = T / (N rs) (:func:`evvt_mj.physics.meshes.mesh_offsets`), without and with play,
     and the sun's offset (x_sp - x_pr) / rs.
 
     Measured (k = 1e8 N/m, c = 100 N s/m, dt 2.5e-6 s): 1.0e-9 relative without play,
@@ -144,7 +144,7 @@ def check_mesh_stiffness(stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6,
     for b in (0.0, backlash):
         p = paper(gears__mesh_stiffness=stiffness, gears__mesh_damping=damping,
                   gears__backlash=b, solver__timestep=dt)
-        x_sp, x_pr = drivetrain.mesh_offsets(p, 1.0)
+        x_sp, x_pr = meshes.mesh_offsets(p, 1.0)
         sigma = (x_sp - x_pr) / p.gears.sun_radius
         got = static_deflection(p)
         kk = f"k = {stiffness:g} N/m, b = {1e3 * b:g} mm"
