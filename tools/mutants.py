@@ -362,7 +362,7 @@ MUTANTS = (
        "f = 1.0 / e0 if sun_drives(sun_torque_nm, direction) else e0",
        "tests/test_losses.py::test_lossy_torques_by_hand",
        "the basic-ratio exponent's sign from the wrong power flow"),
-    # -- metrics and verdicts (issue 21: not pinned exactly before) ---------------------------
+    # -- metrics and verdicts -------------------------------------------------------------------
     _m("metric-settling-one-sample-early", "evvt_mj/analysis/response.py",
        "k = 0 if len(i) == 0 else int(i[-1]) + 1", "k = 0 if len(i) == 0 else int(i[-1])",
        "tests/test_response.py",
