@@ -1,12 +1,15 @@
 """Build step that pyproject.toml cannot express: the C callback extension and the
 copy of models/evvt.xml into the package (so a non-editable install finds it).
 
-The extension reads mjData's layout (the mesh losses read the constraint solve's arrays),
-so it is compiled against the headers the ``mujoco`` package ships
-(``mujoco/include/mujoco/*.h``, in the mujoco-core wheel; a build requirement in
-pyproject.toml).  It does not link libmujoco: it calls no mj_ function.  At import,
-evvt_mj.mjmodel.native refuses an extension built with headers of another MuJoCo version than the
-one installed.
+The extension is the C core (evvt_mj/mjmodel/csrc/*.c, plain C with its header
+evvt_core.h) plus a module file that only gives CPython its entry point
+(evvt_mj/mjmodel/_native.c); the core's sources and headers are also package data, for
+a build that compiles them again.  The core reads mjData's layout (the mesh losses read
+the constraint solve's arrays), so it is compiled against the headers the ``mujoco``
+package ships (``mujoco/include/mujoco/*.h``, in the mujoco-core wheel; a build
+requirement in pyproject.toml).  It does not link libmujoco: it calls no mj_ function.
+At import, evvt_mj.mjmodel.native refuses an extension built with headers of another
+MuJoCo version than the one installed.
 """
 import importlib.util
 import shutil
@@ -44,9 +47,17 @@ def mujoco_include() -> str:
                        " this mujoco package ships no headers")
 
 
+#: the C core: plain C, no Python (evvt_mj/mjmodel/csrc/evvt_core.h)
+CORE = "evvt_mj/mjmodel/csrc"
+_HERE = Path(__file__).resolve().parent
+CORE_SOURCES = sorted(p.relative_to(_HERE).as_posix() for p in (_HERE / CORE).glob("*.c"))
+CORE_HEADERS = sorted(p.relative_to(_HERE).as_posix() for p in (_HERE / CORE).glob("*.h"))
+if not CORE_SOURCES:
+    raise RuntimeError(f"no C sources under {_HERE / CORE}")
+
 setup(
-    ext_modules=[Extension("evvt_mj.mjmodel._native", ["evvt_mj/mjmodel/_native.c"],
-                           include_dirs=[mujoco_include()],
+    ext_modules=[Extension("evvt_mj.mjmodel._native", ["evvt_mj/mjmodel/_native.c", *CORE_SOURCES],
+                           include_dirs=[CORE, mujoco_include()], depends=CORE_HEADERS,
                            extra_compile_args=["-O2"], libraries=["m"])],
     cmdclass={"build_py": BuildPyWithModel},
 )

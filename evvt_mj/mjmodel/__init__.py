@@ -2,6 +2,7 @@
 """The MuJoCo side of the plant: the MJCF builder (:mod:`~evvt_mj.mjmodel.build`:
 ``models/evvt.xml`` re-sized for any parameters with ``MjSpec``), the mesh losses' model
 parts (:mod:`~evvt_mj.mjmodel.meshloss`) and the per-physics-step C callbacks (governor,
-cam torque, dampers, sensor events, mesh losses: ``_native``, loaded by
+cam torque, dampers, sensor events, mesh losses: the plain C core in ``csrc/``, its API and
+userdata layout in ``csrc/evvt_core.h``, built as ``_native`` and loaded by
 :mod:`~evvt_mj.mjmodel.native`).
 """

@@ -2,7 +2,7 @@
 """What :mod:`evvt_mj.mjmodel.build` adds for lossy meshes, and what the C callbacks take.
 
 Each mesh loses (1 - eta) of the power it transmits, Modelica's ``LossyGear`` in the carrier
-frame: the physics and the friction bound are in evvt_mj/mjmodel/_native.c (``mesh_loss()``), the
+frame: the physics and the friction bound are in evvt_mj/mjmodel/csrc/losses.c (``evvt_mesh_loss()``), the
 analytic expectations in :mod:`evvt_mj.physics.drivetrain` (``lossy_carrier_torque``), the checks in
 :mod:`evvt_mj.validate.losses`.  Nothing here is used when ``mesh_efficiency`` is 1.
 """
@@ -20,14 +20,14 @@ __all__ = ["LOSS_PLACEHOLDER_N", "LOSS_TENDON", "LOSS_INVWEIGHT_SCALE", "add_los
 
 #: frictionloss [N] of a loss tendon in the compiled model: only so that MuJoCo makes its
 #: friction row (it makes one for frictionloss > 0); the C control callback sets the real
-#: bound each step (evvt_mj/mjmodel/_native.c mesh_loss()).  Negligible without the callbacks (the
+#: bound each step (evvt_mj/mjmodel/csrc/losses.c evvt_mesh_loss()).  Negligible without the callbacks (the
 #: exported model run on its own is lossless to 1e-9 N).
 LOSS_PLACEHOLDER_N = 1e-9
 
 
 def add_losses(spec, p, timeconst) -> None:
     """The mesh losses (``gears.mesh_efficiency`` < 1, Modelica's ``LossyGear`` per mesh;
-    evvt_mj/mjmodel/_native.c ``mesh_loss()``): the fixed tendons ``loss_sun`` = rs (th_s - th_c) and
+    evvt_mj/mjmodel/csrc/losses.c ``evvt_mesh_loss()``): the fixed tendons ``loss_sun`` = rs (th_s - th_c) and
     ``loss_ring`` = -rr (th_r - th_c) [m of pitch arc relative to the carrier], member A of
     every sun-planet and of every planet-ring mesh (those joints' part of the mesh tendons),
     each with MuJoCo's dry friction (a placeholder bound; the control callback sets the sum

@@ -22,7 +22,7 @@ profile amplitude A ~ 2.5 N m; camshaft bearing and follower friction about 1 N 
 Valve-event timing: intake centre line 110 crank deg after gas-exchange TDC (470 deg
 after firing TDC), exhaust 110 deg before it (250 deg), 240 deg durations.
 
-Per physics step the callback (evvt_mj/mjmodel/_native.c) applies the profile's exact mean over
+Per physics step the callback (evvt_mj/mjmodel/csrc/camtorque.c) applies the profile's exact mean over
 one step's camshaft-angle interval, :func:`cam_torque_mean`: the integral of the
 sinusoid in closed form and the preload steps split at their event angles (both in one
 antiderivative per lobe, 720-periodic since each lobe has zero mean).  The interval is

@@ -28,7 +28,7 @@ positions - the phase - when every force is the force at t_k:
   half-step speeds, 1.5 v_k - 0.5 v_(k-1) (the C callbacks keep that history in
   userdata).  So the dcmotor keeps no velocity gain of its own (kd = 0): the callback
   applies all of kdm (u_vel - wc) through ff, and the model's dampers are taken out of
-  the compiled model and applied by the passive callback (evvt_mj/mjmodel/_native.c dampers()).
+  the compiled model and applied by the passive callback (evvt_mj/mjmodel/csrc/dampers.c).
   Left to MuJoCo, either would be implicit Euler on the speed after the step (first
   order), and MuJoCo applies that implicit correction after the constraint solve, so on
   the light gears tied by constraints it scatters the gear train's speeds every step.

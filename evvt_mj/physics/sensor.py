@@ -12,7 +12,7 @@ Measured value = true phase at the event + optional Gaussian noise, rounded to
 ``resolution_deg``.
 
 Where the events are found: for the MuJoCo plant, inside each physics step by the C
-control callback (evvt_mj/mjmodel/_native.c, linear interpolation of the camshaft angle between
+control callback (evvt_mj/mjmodel/csrc/sensor.c, linear interpolation of the camshaft angle between
 the step's end points); for the analytic plant, by :func:`crossings` below inside each
 integration sub-step.  Both use the same rule; the tests hold them together.
 The measurement before the first event is the initial phase, quantised (a held

@@ -175,7 +175,7 @@ class AnalyticPlant:
         cam = self.params.cam
         if not cam.enabled:
             return 0.0
-        # the C formula of the MuJoCo plant's callback (evvt_mj/mjmodel/_native.c), point value
+        # the C formula of the MuJoCo plant's callback (evvt_mj/mjmodel/csrc/camtorque.c), point value
         return self._cam_torque(self.crank_deg() + self.phase_deg()) - cam.friction_torque
 
     def advance_to(self, t_s: float) -> None:

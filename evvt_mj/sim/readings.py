@@ -136,7 +136,7 @@ class Readings:
         distance beyond the play).  The normal tooth force of eqs. (8)-(11) is this /
         cos(pressure angle).  With mesh losses (``gears.mesh_efficiency`` < 1) it is the
         force the driving member puts through the teeth, the model's ``tooth_force_*``
-        sensors (evvt_mj/mjmodel/_native.c ``mesh_loss()``)."""
+        sensors (evvt_mj/mjmodel/csrc/losses.c ``evvt_mesh_loss()``)."""
         if self._tooth_adr is not None:
             return self._sd[self._tooth_adr].astype(float)
         d, g = self.data, self.params.gears

@@ -1,5 +1,5 @@
 # evvt_mj.validate.losses: the lossy meshes (gears.mesh_efficiency, beyond the paper).
-"""The meshes' losses (Modelica's ``LossyGear`` per mesh, evvt_mj/mjmodel/_native.c ``mesh_loss()``)
+"""The meshes' losses (Modelica's ``LossyGear`` per mesh, evvt_mj/mjmodel/csrc/losses.c ``evvt_mesh_loss()``)
 against :mod:`evvt_mj.physics.drivetrain`'s basic-ratio formulas: the motor torque that moves the
 phase at a constant rate against a constant sun load, the power balance, and the stiction
 band of a held phase.

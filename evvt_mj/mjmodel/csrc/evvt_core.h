@@ -1,0 +1,175 @@
+/* evvt_core.h: the per-physics-step physics of the EVVT model, plain C (no Python).
+ *
+ * MuJoCo callbacks are process-global function pointers.  These functions look up the
+ * mjData they are called with in a small registry (registry.c), so several simulators
+ * (one mjData each) can share them; an mjData that is not registered is left untouched.
+ * The caller (evvt_mj.mjmodel.native from Python, or a C program) registers raw pointers
+ * into the arrays of each mjData (stable for the mjData's lifetime) and the indices the
+ * callbacks use (evvt_register), then sets MuJoCo's callbacks (evvt_install_callbacks).
+ *
+ *   evvt_control  (mjcb_control): the mesh losses' friction bounds (losses.c), the cam
+ *                  position sensor's slot events (sensor.c), the speed governor, eq. (35),
+ *                  realised through the dcmotor's on-board controller (governor.c; see
+ *                  evvt_mj/physics/governor.py).
+ *   evvt_passive  (mjcb_passive): the speed history and the model's dampers (dampers.c),
+ *                  and the cam torque load on the sun, Fig. 5 / eq. (8), applied as its
+ *                  exact mean over the camshaft-angle interval of one physics step centred
+ *                  on the current angle (camtorque.c).
+ *   evvt_sensor   (mjcb_sensor, acceleration stage; mesh losses only): each mesh's tooth
+ *                  force out of the constraint solve just done (losses.c).
+ *
+ * The callbacks read mjData's layout (the mesh losses read the constraint solve's efc_*
+ * arrays, which live in the arena and move every step), hence the MuJoCo headers; the
+ * core calls no mj_ function and so needs no libmujoco to link.  Only
+ * evvt_install_callbacks / evvt_remove_callbacks below (inline, compiled where they are
+ * used) set MuJoCo's global callback pointers: a program calling them links libmujoco.
+ *
+ * The state the callbacks keep between steps lives in mjData.userdata (part of MuJoCo's
+ * physics state, saved and restored with it); its layout is the enums below, the one
+ * definition of it (the Python side reads it from the compiled core, evvt_layout_*).
+ */
+#ifndef EVVT_CORE_H
+#define EVVT_CORE_H
+
+#include <mujoco/mujoco.h>   /* mjModel / mjData layout, mjVERSION_HEADER, mjcb_* */
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- limits ------------------------------------------------------------------------ */
+#define EVVT_MAX_SLOTS 64    /* mjData the registry holds at once */
+#define EVVT_MAX_LOBES 64    /* cam lobes (Fig. 5 events per camshaft turn) */
+#define EVVT_EVENT_RING 64   /* cam sensor events kept in userdata (a ring) */
+#define EVVT_MAX_NV 32       /* degrees of freedom the dampers take */
+#define EVVT_MAX_MESH 32     /* gear meshes with losses */
+#define EVVT_MESH_COEF 4     /* joints of one mesh tendon */
+/* numbers per mesh evvt_set_losses() takes: ints kind, eq, tendon, loss, sensor_adr,
+   ncoef, dof[EVVT_MESH_COEF]; doubles lo, hi, k, c, coef[EVVT_MESH_COEF] */
+#define EVVT_MESH_NINT (6 + EVVT_MESH_COEF)
+#define EVVT_MESH_NDBL (4 + EVVT_MESH_COEF)
+
+/* ---- mjData.userdata ---------------------------------------------------------------
+   The governor state (governor.c), the cam torque (camtorque.c), the cam position
+   sensor (sensor.c: an N-slot disc on the camshaft; an event when a slot passes, i.e.
+   when the camshaft angle in crank degrees crosses slot 0 + j 720/N), the speed history
+   (dampers.c); then, only with mesh losses, the loss block (losses.c). */
+enum {
+  EVVT_UD_CMD = 0,  /* speed command u [rad/s] */
+  EVVT_UD_INT,      /* integral of the speed error [rad] */
+  EVVT_UD_FILT,     /* derivative filter state [rad/s] */
+  EVVT_UD_ERR,      /* speed error at the last update [rad/s] */
+  EVVT_UD_TIME,     /* time of the last update [s] */
+  EVVT_UD_HOLD,     /* anti-windup hold flag */
+  EVVT_UD_CAM,      /* cam torque applied over the coming physics step [N m]: the step
+                       mean of Fig. 5's profile, written at every mj_forward */
+  EVVT_UD_SLOT0,    /* camshaft angle of sensor slot 0 [crank deg] (set at reset) */
+  EVVT_UD_ST,       /* sensor: time at the previous call [s] */
+  EVVT_UD_SCAM,     /* sensor: camshaft angle then [crank deg] */
+  EVVT_UD_SPH,      /* sensor: cam phase then [crank deg] */
+  EVVT_UD_SOK,      /* sensor: 1 once ST, SCAM, SPH are valid (0 after a reset) */
+  EVVT_UD_SN,       /* sensor: number of events so far */
+  EVVT_UD_SBUF,     /* sensor: event (n mod EVVT_EVENT_RING) at SBUF + 2 n: its time
+                       [s], then its phase [crank deg] */
+  EVVT_UD_UHELD = EVVT_UD_SBUF + 2 * EVVT_EVENT_RING,
+                    /* the speed command held over the last physics step [rad/s] (the
+                       governor's speed error over that step uses it) */
+  EVVT_UD_VT,       /* time of the dampers' last new step [s] */
+  EVVT_UD_VOK,      /* 1 once VPREV holds a history (0 after a reset) */
+  EVVT_UD_VPREV,    /* nv speeds of the step before, then nv of this step [rad/s] */
+  EVVT_UD_BASE = EVVT_UD_VPREV  /* entries before the speed history */
+};
+
+/* The loss block, from evvt_loss_base(nv) = EVVT_UD_BASE + 2 nv: the time of the newest
+   stored solve [s] and 1 if it is valid, the same of the one before, a count of solves
+   whose friction rows or bounds were missing; then per mesh F, f [N] of the newest solve,
+   then of the one before (losses.c). */
+enum {
+  EVVT_LOSS_TCUR = 0,
+  EVVT_LOSS_OKCUR,
+  EVVT_LOSS_TPREV,
+  EVVT_LOSS_OKPREV,
+  EVVT_LOSS_MISSING,
+  EVVT_LOSS_HEAD,         /* first per-mesh entry */
+  EVVT_LOSS_PER_MESH = 4  /* entries per mesh: F, f now and before */
+};
+
+/* how a mesh is built (GearParams.mesh_kind): a tendon equality, a two-sided tendon limit
+   (the play), a tendon spring and damper (with a dead band of the play) */
+enum { EVVT_MESH_RIGID = 0, EVVT_MESH_PLAY = 1, EVVT_MESH_ELASTIC = 2 };
+
+/* ---- sizes (layout.c) -------------------------------------------------------------- */
+/* userdata entries the callbacks need for nv degrees of freedom and nmesh lossy meshes */
+int evvt_userdata_size(int nv, int nmesh);
+/* first userdata entry of the loss block */
+int evvt_loss_base(int nv);
+/* userdata entries the loss block takes for nmesh meshes */
+int evvt_loss_size(int nmesh);
+/* the MuJoCo version whose headers the core was compiled with (mjData's layout) */
+int evvt_header_version(void);
+/* the constants of this header as a table: count, then name and value of entry i */
+int evvt_layout_count(void);
+const char* evvt_layout_name(int i);
+int evvt_layout_value(int i);
+
+/* ---- the registry (registry.c, losses.c) ------------------------------------------- */
+/* Register one mjData.  qpos, qvel, qfrc (qfrc_passive), ctrl, udata (userdata): its
+   arrays; time: where the time is read (the clock sensor's sensordata entry:
+   position-stage sensors are computed before mjcb_control); damp: the nv x nv damping
+   matrix [N m s/rad] (row-major) the passive callback applies;
+   idx = sun qpos, sun dof, carrier dof, motor vel ctrl, motor ff ctrl, ring qpos;
+   gov = kp, ki, kd, tau, vmax, vel_frac, ff_gain, explicit_gain (volts per rad/s,
+   explicit_gain in N m s/rad); cam = friction, amplitude, preload [N m], duration, cam
+   angle offset [crank deg]; lobes: nlobe lobe centre lines [crank deg of camshaft angle];
+   sensor = slot pitch [crank deg of camshaft angle], 0: no slot events; dt the physics
+   step [s].  Returns the registry slot, or -1 if the registry is full, -2 if the mjData
+   is already registered, -3 if there are too many lobes, -4 if dt <= 0, -5 if
+   nv > EVVT_MAX_NV. */
+int evvt_register(const void* data, double* qpos, double* qvel, double* qfrc,
+                  const double* damp, int nv, double* ctrl,
+                  double* udata, const double* time, const int* idx, const double* gov,
+                  int gov_on, int anti_windup, int cam_on, const double* cam,
+                  const double* lobes, int nlobe, const double* sensor, double dt);
+/* Turn on the mesh losses of a registered mjData (after evvt_register): EVVT_MESH_NINT
+   ints and EVVT_MESH_NDBL doubles per mesh (see EVVT_MESH_NINT; loss: the loss tendon of
+   its member A, meshes with one loss tendon share its friction row).  Returns 0, or -1 if
+   the mjData is not registered, -2 if nmesh is outside 1..EVVT_MAX_MESH, -3 if a mesh has
+   more than EVVT_MESH_COEF joints or an unknown kind, -4 if eta is not in (0, 1). */
+int evvt_set_losses(const void* data, double eta, int nmesh, const int* ints,
+                    const double* dbl);
+/* Remove one mjData; 1 if it was registered, else 0. */
+int evvt_unregister(const void* data);
+/* number of mjData registered */
+int evvt_registered(void);
+
+/* ---- the callbacks (callbacks.c) --------------------------------------------------- */
+void evvt_control(const mjModel* m, mjData* d);
+void evvt_passive(const mjModel* m, mjData* d);
+void evvt_sensor(const mjModel* m, mjData* d, int stage);
+
+/* MuJoCo's global callbacks set to the core's (the sensor callback only when mesh losses
+   are used) and cleared again.  Inline: only a program that calls them needs libmujoco. */
+static inline void evvt_install_callbacks(int losses) {
+  mjcb_control = evvt_control;
+  mjcb_passive = evvt_passive;
+  if (losses) mjcb_sensor = evvt_sensor;
+}
+
+static inline void evvt_remove_callbacks(void) {
+  mjcb_control = 0;
+  mjcb_passive = 0;
+  mjcb_sensor = 0;
+}
+
+/* ---- the cam torque for tests (camtorque.c): the callback's code path -------------- */
+/* Fig. 5 at `angle` [crank deg of camshaft angle] (cam, lobes as evvt_register takes them,
+   the offset unused); the mean over angle .. angle + sweep */
+double evvt_cam_torque_eval(const double* cam, const double* lobes, int nlobe, double angle);
+double evvt_cam_torque_mean_eval(const double* cam, const double* lobes, int nlobe,
+                                 double angle, double sweep);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* EVVT_CORE_H */
