@@ -109,7 +109,7 @@ def closed_loop(repeats, duration):
     import evvt_mj.sim.closedloop as cl
     from evvt_mj import paper, transition
     from evvt_mj.sim.plants import make_plant
-    from evvt_mj.sim.simulator import UD_CMD
+    from evvt_mj.mjmodel.native import UD_CMD
 
     p = paper()
     plant = make_plant("mujoco", p)

@@ -98,7 +98,7 @@ def test_mean_tends_to_point_value_and_zero_sweep():
 
 
 def test_simulator_applies_the_step_mean():
-    """The stored cam torque (userdata[6]) is the mean over one step's sweep (sun speed x
+    """The stored cam torque (userdata UD_CAM) is the mean over one step's sweep (sun speed x
     dt) centred on the current camshaft angle, and it is the force on the sun."""
     from evvt_mj.sim.simulator import Simulator
     sim = Simulator()

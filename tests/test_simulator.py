@@ -129,20 +129,20 @@ def test_governor_saturates_at_the_voltage_limit():
 
 
 def test_anti_windup_holds_the_integral_at_the_limit():
-    """Conditional integration (anti_windup, evvt_mj/mjmodel/_native.c): while the drive is at its
-    limit and the speed error pushes further, the governor's integral does not grow; the
-    same run without it winds the integral up by 0.048 rad in 30 ms."""
+    """Conditional integration (anti_windup, evvt_mj/mjmodel/csrc/governor.c): while the
+    drive is at its limit and the speed error pushes further, the governor's integral does
+    not grow; the same run without it winds the integral up by 0.048 rad in 30 ms."""
     grown = {}
     for aw in (True, False):
         p = paper(motor__voltage_limit=1.75, cam__enabled=False, governor__anti_windup=aw)
         s = Simulator(p)
         s.reset(phase_deg=5.0)
-        i0 = float(s.data.userdata[1])
+        i0 = float(s.data.userdata[native.UD_INT])
         tr = s.run(0.03, command_deg_s=s.ring_speed_deg_s() + 100.0, period_s=1e-3)
         K, R = p.motor.torque_constant, p.motor.resistance
         v = R * tr.motor_current_a + K * tr.carrier_speed_rad_s
         assert np.all(v[1:] >= 1.75 - 1e-3)                    # saturated the whole run
-        grown[aw] = float(s.data.userdata[1]) - i0
+        grown[aw] = float(s.data.userdata[native.UD_INT]) - i0
     assert grown[True] == 0.0
     assert grown[False] > 0.04
 

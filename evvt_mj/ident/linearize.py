@@ -12,8 +12,8 @@ Method (:func:`linearize`).
   trajectory is one time-invariant model.
 * State x = (qpos [rad], qvel [rad/s] of every joint: ring, carrier, planets, sun) and
   the governor's dynamic entries of ``mjData.userdata`` advanced by the C control
-  callback (evvt_mj/mjmodel/_native.c): the speed-error integral [rad] (UD_INT), the derivative
-  filter state [rad/s] (UD_FILT), the speed error at the last update [rad/s]
+  callback (evvt_mj/mjmodel/csrc/governor.c): the speed-error integral [rad] (UD_INT), the
+  derivative filter state [rad/s] (UD_FILT), the speed error at the last update [rad/s]
   (UD_ERR), the command held over the last physics step [rad/s] (UD_UHELD: a command
   change is split over the kick at its instant) and the speeds of the step before
   [rad/s] (UD_VPREV: the history from which the C callbacks extrapolate the dampers' and
@@ -280,8 +280,8 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     """
     import mujoco
     from ..params.presets import paper
-    from ..sim.simulator import (UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV,
-                             Simulator)
+    from ..mjmodel.native import UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV
+    from ..sim.simulator import Simulator
     p0 = paper() if params is None else params
     if not p0.governor.enabled:
         raise ValueError("governor.enabled = False: the linearisation's input is the "

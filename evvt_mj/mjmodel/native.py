@@ -1,5 +1,12 @@
 # evvt_mj.mjmodel.native: install and remove the C callbacks (governor, cam torque, dampers, losses).
-"""The per-physics-step callbacks, compiled C in ``evvt_mj.mjmodel._native``.
+"""The per-physics-step callbacks: the C core (``evvt_mj/mjmodel/csrc``, its API and
+``mjData.userdata`` layout in ``evvt_core.h``), compiled as ``evvt_mj.mjmodel._native``
+and called through ctypes.
+
+The userdata layout and the core's limits are read from the compiled core
+(:data:`LAYOUT`, the header's constants by name); the module's constants (``UD_*``,
+``LOSS_*``, ``MAX_NV``, ...) are those values, named as in the header without its
+``EVVT_`` prefix.
 
 MuJoCo's callbacks are process-global.  The C functions look up the ``mjData`` they
 are called with in a registry, so any number of simulators can be installed at once
@@ -13,11 +20,13 @@ from __future__ import annotations
 
 import ctypes
 import threading
+from pathlib import Path
 
 import numpy as np
 
 __all__ = ["CallbackConflict", "Installed", "MeshLosses", "lib", "registered_count",
-           "cam_torque_c", "cam_torque_mean_c", "CamTorque", "userdata_size", "loss_base"]
+           "cam_torque_c", "cam_torque_mean_c", "CamTorque", "userdata_size", "loss_base",
+           "LAYOUT", "CORE_DIR"]
 
 
 class CallbackConflict(RuntimeError):
@@ -54,6 +63,15 @@ def _load():
     so.evvt_set_losses.restype = I
     so.evvt_loss_size.argtypes = [I]
     so.evvt_loss_size.restype = I
+    so.evvt_loss_base.argtypes = [I]
+    so.evvt_loss_base.restype = I
+    so.evvt_userdata_size.argtypes = [I, I]
+    so.evvt_userdata_size.restype = I
+    so.evvt_layout_count.restype = I
+    so.evvt_layout_name.argtypes = [I]
+    so.evvt_layout_name.restype = ctypes.c_char_p
+    so.evvt_layout_value.argtypes = [I]
+    so.evvt_layout_value.restype = I
     return so
 
 
@@ -63,6 +81,57 @@ def _version(v: int) -> str:
 
 
 lib = _load()
+#: The C core's sources and headers (evvt_core.h: the API and the userdata layout), shipped
+#: with the package for builds that compile them again.
+CORE_DIR = Path(__file__).resolve().parent / "csrc"
+#: evvt_core.h's constants, as the compiled core reports them: name -> value.
+LAYOUT: dict[str, int] = {lib.evvt_layout_name(i).decode(): int(lib.evvt_layout_value(i))
+                          for i in range(int(lib.evvt_layout_count()))}
+
+
+def _c(name: str) -> int:
+    """The header's constant ``EVVT_<name>``."""
+    try:
+        return LAYOUT["EVVT_" + name]
+    except KeyError:
+        raise ImportError(f"evvt_mj.mjmodel._native reports no EVVT_{name} (its layout "
+                          f"table: {sorted(LAYOUT)}): rebuild the extension") from None
+
+
+#: mjData.userdata entries (EVVT_UD_* in evvt_core.h): the governor state (the command,
+#: the error's integral, the derivative filter, the last error, its time, the anti-windup
+#: hold flag), the cam torque over the coming step, the angle of sensor slot 0, the cam
+#: sensor's last call (time, camshaft angle, phase, valid flag), its event count and ring,
+#: the command held over the last step, the speed history (time, valid flag, speeds).
+UD_CMD, UD_INT, UD_FILT, UD_ERR = _c("UD_CMD"), _c("UD_INT"), _c("UD_FILT"), _c("UD_ERR")
+UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = _c("UD_TIME"), _c("UD_HOLD"), _c("UD_CAM"), _c("UD_SLOT0")
+UD_ST, UD_SCAM, UD_SPH, UD_SOK = _c("UD_ST"), _c("UD_SCAM"), _c("UD_SPH"), _c("UD_SOK")
+UD_SN, UD_SBUF, UD_UHELD = _c("UD_SN"), _c("UD_SBUF"), _c("UD_UHELD")
+UD_VT, UD_VOK, UD_VPREV = _c("UD_VT"), _c("UD_VOK"), _c("UD_VPREV")
+#: userdata entries before the dampers' speed history.
+UD_BASE = _c("UD_BASE")
+#: Cam sensor events the userdata ring holds (a read must come before it wraps).
+EVENT_RING = _c("EVENT_RING")
+#: Largest number of degrees of freedom the C dampers take.
+MAX_NV = _c("MAX_NV")
+#: Largest number of gear meshes with losses.
+MAX_MESH = _c("MAX_MESH")
+#: Largest number of cam lobes.
+MAX_LOBES = _c("MAX_LOBES")
+#: Simulators (mjData) the C registry holds at once.
+MAX_SLOTS = _c("MAX_SLOTS")
+#: Joints of one mesh tendon, at most; ints and doubles per mesh handed to the core.
+MESH_COEF, MESH_NINT, MESH_NDBL = _c("MESH_COEF"), _c("MESH_NINT"), _c("MESH_NDBL")
+#: Mesh kinds as the C core numbers them, and by ``GearParams.mesh_kind``.
+MESH_RIGID, MESH_PLAY, MESH_ELASTIC = _c("MESH_RIGID"), _c("MESH_PLAY"), _c("MESH_ELASTIC")
+MESH_KINDS = {"rigid": MESH_RIGID, "play": MESH_PLAY, "elastic": MESH_ELASTIC}
+#: Entries of the loss block, from :func:`loss_base`: the time of the newest stored solve
+#: and its flag, the one before, the count of friction rows not found, the first per-mesh
+#: entry; the entries per mesh.
+LOSS_TCUR, LOSS_OKCUR, LOSS_TPREV = _c("LOSS_TCUR"), _c("LOSS_OKCUR"), _c("LOSS_TPREV")
+LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD = _c("LOSS_OKPREV"), _c("LOSS_MISSING"), _c("LOSS_HEAD")
+LOSS_PER_MESH = _c("LOSS_PER_MESH")
+
 _lock = threading.Lock()
 _CB = ("control", "passive")
 _FN = {"control": lib.evvt_control, "passive": lib.evvt_passive, "sensor": lib.evvt_sensor}
@@ -94,36 +163,17 @@ def _ptr(a: np.ndarray) -> int:
     return a.ctypes.data
 
 
-#: mjData.userdata entries the C callbacks use before the dampers' speed history
-#: (layout in evvt_mj/mjmodel/_native.c).
-USERDATA_BASE = 144
-#: Largest number of degrees of freedom the C dampers take (EVVT_MAX_NV in _native.c).
-MAX_NV = 32
-
-
-#: Largest number of gear meshes with losses (EVVT_MAX_MESH in _native.c).
-MAX_MESH = 32
-#: Mesh kinds as the C callbacks number them (MESH_RIGID, MESH_PLAY, MESH_ELASTIC).
-MESH_KINDS = {"rigid": 0, "play": 1, "elastic": 2}
-
-
 def userdata_size(nv: int, loss_meshes: int = 0) -> int:
     """mjData.userdata entries the C callbacks need for a model with ``nv`` degrees of
     freedom: the governor, cam and sensor state, then two speeds per degree of freedom
     (the dampers' history), then, with ``loss_meshes`` > 0 lossy meshes, the loss block
-    (each mesh's forces of the last two solves, evvt_mj/mjmodel/_native.c)."""
-    n = USERDATA_BASE + 2 * int(nv)
-    return n + (int(lib.evvt_loss_size(int(loss_meshes))) if loss_meshes else 0)
+    (each mesh's forces of the last two solves, evvt_mj/mjmodel/csrc/losses.c)."""
+    return int(lib.evvt_userdata_size(int(nv), max(int(loss_meshes), 0)))
 
 
 def loss_base(nv: int) -> int:
     """First userdata entry of the loss block (after the dampers' history)."""
-    return USERDATA_BASE + 2 * int(nv)
-
-
-#: Entries of the loss block, from :func:`loss_base` (LOSS_* in _native.c): the time of the
-#: newest stored solve and its flag, the one before, the count of friction rows not found.
-LOSS_TCUR, LOSS_OKCUR, LOSS_TPREV, LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD = range(6)
+    return int(lib.evvt_loss_base(int(nv)))
 
 
 class MeshLosses:
@@ -140,7 +190,7 @@ class MeshLosses:
         ``sensor_adr`` (sensordata address of its tooth_force sensor, -1: none), ``lo``,
         ``hi`` (the play's limit range or the spring's dead band [m]), ``k`` [N/m], ``c``
         [N s/m] (the elastic mesh's spring and damper), ``coef`` (dof -> coefficient of the
-        mesh tendon, at most 4).
+        mesh tendon, at most :data:`MESH_COEF`).
     """
 
     def __init__(self, eta: float, meshes):
@@ -153,14 +203,16 @@ class MeshLosses:
         ints, dbl = [], []
         for g in meshes:
             coef = list(g["coef"].items())
-            if len(coef) > 4:
-                raise ValueError(f"mesh tendon {g['tendon']}: {len(coef)} joints, at most 4")
-            coef += [(0, 0.0)] * (4 - len(coef))
+            if len(coef) > MESH_COEF:
+                raise ValueError(f"mesh tendon {g['tendon']}: {len(coef)} joints, at most "
+                                 f"{MESH_COEF}")
+            coef += [(0, 0.0)] * (MESH_COEF - len(coef))
             ints += [MESH_KINDS[g["kind"]], int(g["eq"]), int(g["tendon"]), int(g["loss"]),
                      int(g["sensor_adr"]), len(g["coef"])] + [int(j) for j, _ in coef]
             dbl += [float(g["lo"]), float(g["hi"]), float(g["k"]), float(g["c"])] + \
                 [float(c) for _, c in coef]
         self.n = len(meshes)
+        assert len(ints) == MESH_NINT * self.n and len(dbl) == MESH_NDBL * self.n
         self._ints = np.ascontiguousarray(ints, dtype=np.intc)
         self._dbl = np.ascontiguousarray(dbl, dtype=np.float64)
 
@@ -189,15 +241,16 @@ class Installed:
         Lobe centre lines [crank deg of camshaft angle].
     sensor_pitch_deg : float
         Cam position sensor slot pitch [crank deg of camshaft angle] = 720 / slots;
-        0 disables the event detection.  The angle of slot 0 is state, in userdata[7].
+        0 disables the event detection.  The angle of slot 0 is state, in userdata
+        (:data:`UD_SLOT0`).
     damping : (nv, nv) array, optional
         Damping matrix [N m s/rad in generalised coordinates] the passive callback applies
-        (the model's dampers, taken out of the compiled model; see ``dampers()`` in
-        evvt_mj/mjmodel/_native.c); default none.
+        (the model's dampers, taken out of the compiled model; see
+        evvt_mj/mjmodel/csrc/dampers.c); default none.
     losses : MeshLosses, optional
         The lossy meshes (``gears.mesh_efficiency`` < 1): the sensor callback reads their
-        tooth forces, the control callback sets their friction (``mesh_loss()`` in
-        evvt_mj/mjmodel/_native.c); default none (and the sensor callback is not used).
+        tooth forces, the control callback sets their friction
+        (evvt_mj/mjmodel/csrc/losses.c); default none (and the sensor callback is not used).
     """
 
     def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
@@ -307,9 +360,9 @@ class CamTorque:
     def __init__(self, cam, lobes):
         self._cam = np.ascontiguousarray(cam, dtype=np.float64)
         self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
-        if self._cam.shape != (5,) or self._lobes.ndim != 1 or len(self._lobes) > 64:
+        if self._cam.shape != (5,) or self._lobes.ndim != 1 or len(self._lobes) > MAX_LOBES:
             raise ValueError(f"cam, lobes = shapes {self._cam.shape}, {self._lobes.shape}: "
-                             "must be 5 numbers and at most 64 lobe centres")
+                             f"must be 5 numbers and at most {MAX_LOBES} lobe centres")
         self._args = (_ptr(self._cam), _ptr(self._lobes), len(self._lobes))
         self._f = lib.evvt_cam_torque_eval
 

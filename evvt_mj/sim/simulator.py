@@ -34,7 +34,9 @@ from .health import (Health, check_command, mujoco_warning_count,
 from .orbit import governor_hold_state
 from ..mjmodel.meshloss import mesh_losses
 from ..mjmodel.build import ModelIndex, build_model, damping_matrix, home_state
-from ..mjmodel.native import Installed, loss_base
+from ..mjmodel.native import (EVENT_RING, UD_CAM, UD_CMD, UD_ERR, UD_FILT, UD_INT, UD_SBUF,
+                               UD_SLOT0, UD_SN, UD_UHELD, UD_VOK, UD_VPREV, UD_VT, Installed,
+                               loss_base)
 from .threads import OneThread, exclusive
 from ..params.groups import EVVTParams
 from ..params.presets import paper
@@ -42,13 +44,6 @@ from .readings import Readings
 from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
-
-# userdata layout shared with evvt_mj/mjmodel/_native.c
-UD_CMD, UD_INT, UD_FILT, UD_ERR, UD_TIME, UD_HOLD, UD_CAM, UD_SLOT0 = range(8)
-UD_SOK, UD_SN, UD_SBUF = 11, 12, 13
-EVENT_RING = 64
-UD_UHELD = UD_SBUF + 2 * EVENT_RING     # the command held over the last physics step
-UD_VT, UD_VOK, UD_VPREV = UD_UHELD + 1, UD_UHELD + 2, UD_UHELD + 3   # the speed history
 
 route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
 
@@ -150,7 +145,7 @@ class Simulator(Readings, Guards):
         self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
                                                         s["motor_torque"])
         # the model's dampers move into the C passive callback (second-order explicit
-        # damping, evvt_mj/mjmodel/_native.c dampers()): their matrix, then none left in the model
+        # damping, evvt_mj/mjmodel/csrc/dampers.c): their matrix, then none left in the model
         self._losses = mesh_losses(m, p)                    # None when lossless
         self.damping_matrix = damping_matrix(m)
         m.dof_damping[:] = 0.0
@@ -322,7 +317,7 @@ class Simulator(Readings, Guards):
         for the force over the interval from half a step before this instant to half a
         step after, so an input that changes now enters that kick as the mean of the old
         and the new value, and every later kick with the new one (as the speed command
-        does in the C callback, userdata[141]).  The mean is written now; :meth:`step`
+        does in the C callback, userdata UD_UHELD).  The mean is written now; :meth:`step`
         writes the new value after the first step."""
         held = self._changes[key][2] if key in self._changes else float(array[i])
         if value == held:
@@ -477,9 +472,10 @@ class Simulator(Readings, Guards):
 
         Each is ``(time [s], true cam phase [crank deg])`` at the instant a slot of the
         ``params.sensor.slots``-slot disc passed, located inside its physics step by the
-        control callback (evvt_mj/mjmodel/_native.c); quantisation and noise are applied by
-        :class:`evvt_mj.physics.sensor.CamSensor`.  Raises RuntimeError if more than 64 events
-        were left unread (the C ring would have overwritten some).
+        control callback (evvt_mj/mjmodel/csrc/sensor.c); quantisation and noise are applied by
+        :class:`evvt_mj.physics.sensor.CamSensor`.  Raises RuntimeError if more than
+        :data:`~evvt_mj.mjmodel.native.EVENT_RING` (64) events were left unread (the C ring
+        would have overwritten some).
         """
         ud = self._ud
         n = int(ud[UD_SN])
