@@ -1,15 +1,28 @@
 """The C core (evvt_mj/mjmodel/csrc): one definition of the userdata layout, in its header,
-that the Python side reads from the compiled core."""
+that the Python side reads from the compiled core; and the core on its own, compiled into
+a C program with no Python (tests/ccore_run.c) that steps the model as the simulator does."""
 from __future__ import annotations
 
 import ast
+import math
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
+import mujoco
+import numpy as np
+import pytest
+
 from evvt_mj.mjmodel import native
+from evvt_mj.mjmodel.build import export_model
+from evvt_mj.params.presets import paper
+from evvt_mj.sim.simulator import Simulator
 
 ROOT = Path(__file__).resolve().parents[1]
 HEADER = native.CORE_DIR / "evvt_core.h"
+NSTEP = 400
+STEP_DEG_S = 200.0
 
 
 def header_constants(text: str) -> dict[str, int]:
@@ -107,3 +120,119 @@ def test_the_core_is_plain_c():
     for f in files:
         assert "Python.h" not in f.read_text(), f.name
     assert "Python.h" in (ROOT / "evvt_mj" / "mjmodel" / "_native.c").read_text()
+
+
+# -- the core in a C program ------------------------------------------------------------------
+
+def _mujoco_library() -> tuple[Path, Path]:
+    """The include folder and the shared library the mujoco wheel ships."""
+    pkg = Path(mujoco.__file__).resolve().parent
+    libs = sorted(pkg.glob("libmujoco.so.*"))
+    assert (pkg / "include" / "mujoco" / "mujoco.h").is_file() and libs, pkg
+    return pkg / "include", libs[-1]
+
+
+@pytest.fixture(scope="module")
+def program(tmp_path_factory) -> Path:
+    """tests/ccore_run.c compiled with the core's files and linked to libmujoco."""
+    cc = shutil.which("gcc") or shutil.which("cc")
+    assert cc, "no C compiler (gcc or cc) on PATH"
+    inc, lib = _mujoco_library()
+    exe = tmp_path_factory.mktemp("ccore") / "ccore_run"
+    cmd = [cc, "-O2", "-Wall", "-Werror", "-fwrapv", f"-I{native.CORE_DIR}", f"-I{inc}",
+           str(ROOT / "tests" / "ccore_run.c"), *map(str, sorted(native.CORE_DIR.glob("*.c"))),
+           "-o", str(exe), f"-L{lib.parent}", f"-l:{lib.name}", f"-Wl,-rpath,{lib.parent}", "-lm"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return exe
+
+
+def _started(params) -> Simulator:
+    """A simulator in its held state at 20 deg, 3000 rpm (the periodic-orbit reset), with
+    the speed command stepped up by STEP_DEG_S (the phase then moves)."""
+    sim = Simulator(params)
+    sim.reset(phase_deg=20.0, rpm=3000.0)
+    sim.set_command(sim.ring_speed_deg_s() + STEP_DEG_S)
+    return sim
+
+
+def _args(sim: Simulator, path: Path) -> None:
+    """The registration arguments and the start state, as ccore_run reads them."""
+    a = sim.register_arguments()
+    state = np.empty(mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(sim.model, sim.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+    nums = [a["clock_adr"], *a["idx"], *a["gov"], a["gov_on"], a["anti_windup"], a["cam_on"],
+            *a["cam"], len(a["lobes"]), *a["lobes"], a["sensor"], a["dt"], sim.model.nv,
+            *a["damping"].ravel()]
+    ls = a["losses"]
+    nums += [0] if ls is None else [ls["nmesh"], ls["eta"], *ls["ints"], *ls["doubles"]]
+    nums += [len(state), *state]
+    path.write_text(" ".join(repr(float(x)) if isinstance(x, (float, np.floating)) else
+                             str(int(x)) for x in nums) + "\n")
+
+
+def _run(exe: Path, model: Path, args: Path, nstep: int):
+    r = subprocess.run([str(exe), str(model), str(args), str(nstep)], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    phase = np.array([[float(v) for v in ln.split()[1:]] for ln in r.stdout.splitlines()
+                      if ln.startswith("phase ")])
+    (st,) = [ln.split() for ln in r.stdout.splitlines() if ln.startswith("state ")]
+    assert int(st[1]) == len(st) - 2
+    return phase, np.array([float(v) for v in st[2:]])
+
+
+def _simulate(sim: Simulator, nstep: int):
+    """The simulator's own steps: phase (eq. (3) from qpos, as ccore_run prints it) and
+    its phase sensor after each, then the state."""
+    sun, ring = sim.idx.sun_qpos, sim.idx.drive_qpos
+    rows = []
+    for _ in range(nstep):
+        sim.step(1)
+        q = sim.data.qpos
+        rows.append((sim.data.time, (q[sun] - q[ring]) * (360.0 / math.pi), sim.phase_deg()))
+    state = np.empty(mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION))
+    mujoco.mj_getState(sim.model, sim.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
+    return np.array(rows), state
+
+
+@pytest.mark.parametrize("params", [paper(), paper(gears__mesh_efficiency=0.97)],
+                         ids=["paper", "lossy"])
+def test_c_program_steps_the_simulators_model_bit_identically(program, tmp_path, params):
+    """The simulator's compiled model (saved as .mjb: its dampers already moved into the
+    matrix, the loss rows stiffened) and its start state (the periodic-orbit reset), stepped
+    by the C program: every phase and the final state equal to the simulator's bit for bit;
+    the lossy model runs the mesh losses' sensor callback in C too."""
+    sim = _started(params)
+    model, args = tmp_path / "evvt.mjb", tmp_path / "args.txt"
+    mujoco.mj_saveModel(sim.model, str(model), None)
+    _args(sim, args)
+    phase_c, state_c = _run(program, model, args, NSTEP)
+    rows, state_py = _simulate(sim, NSTEP)
+    assert phase_c.shape == (NSTEP, 2)
+    assert np.array_equal(phase_c, rows[:, :2])
+    assert np.array_equal(state_c, state_py)
+    assert np.allclose(rows[:, 1], rows[:, 2], rtol=0, atol=1e-9)     # the phase, eq. (3)
+    assert rows[-1, 1] - rows[0, 1] > 10.0                            # the command step
+    if params.gears.lossy:
+        ud = sim.data.userdata
+        b = native.loss_base(sim.model.nv)
+        assert ud[b + native.LOSS_OKCUR] == 1.0 and ud[b + native.LOSS_MISSING] == 0.0
+
+
+def test_c_program_runs_the_exported_mjcf(program, tmp_path):
+    """The MJCF `evvt model --export` writes, loaded by the C program with the same start:
+    the phase follows the simulator's to within the XML's rounding of the model's numbers."""
+    p = paper()
+    sim = _started(p)
+    xml, args = tmp_path / "evvt.xml", tmp_path / "args.txt"
+    export_model(xml, p, teeth=False)
+    _args(sim, args)
+    phase_c, state_c = _run(program, xml, args, NSTEP)
+    rows, _ = _simulate(sim, NSTEP)
+    assert np.all(np.isfinite(phase_c)) and np.all(np.isfinite(state_c))
+    assert np.array_equal(phase_c[:, 0], rows[:, 0])                  # the same instants
+    assert rows[-1, 1] - rows[0, 1] > 10.0
+    # the MJCF writes the model's numbers to 6 significant digits (masses, radii, qpos0:
+    # relative 1e-6); measured 7.2e-5 crank deg at most over the run
+    assert np.max(np.abs(phase_c[:, 1] - rows[:, 1])) < 1e-3

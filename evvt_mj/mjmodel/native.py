@@ -277,6 +277,23 @@ class Installed:
         self._kinds = _CB + (("sensor",) if losses is not None else ())
         self.active = False
 
+    def register_arguments(self) -> dict:
+        """What ``evvt_register`` and ``evvt_set_losses`` (evvt_core.h) take besides the
+        mjData's arrays, for a C program that registers the same model: ``clock_adr``,
+        ``idx``, ``gov``, ``gov_on``, ``anti_windup``, ``cam_on``, ``cam``, ``lobes``,
+        ``sensor`` (the slot pitch [crank deg]), ``damping`` ((nv, nv) [N m s/rad]), ``dt``
+        [s], and ``losses``: None or ``eta``, ``nmesh``, ``ints``, ``doubles`` (per mesh
+        :data:`MESH_NINT` and :data:`MESH_NDBL`)."""
+        ls = self._losses
+        return {"clock_adr": self._clock, "idx": self._idx.copy(), "gov": self._gov.copy(),
+                "gov_on": self._flags[0], "anti_windup": self._flags[1], "cam_on": self._flags[2],
+                "cam": self._cam.copy(), "lobes": self._lobes.copy(),
+                "sensor": float(self._sensor[0]), "damping": self._damp.copy(),
+                "dt": float(self._model.opt.timestep),
+                "losses": None if ls is None else {"eta": ls.eta, "nmesh": ls.n,
+                                                   "ints": ls._ints.copy(),
+                                                   "doubles": ls._dbl.copy()}}
+
     def __enter__(self):
         import mujoco
         d = self._data

@@ -288,6 +288,13 @@ class Simulator(Readings, Guards):
             with self._install:
                 yield self
 
+    def register_arguments(self) -> dict:
+        """What the C core's ``evvt_register`` and ``evvt_set_losses`` take for this
+        simulator besides the mjData's arrays
+        (:meth:`evvt_mj.mjmodel.native.Installed.register_arguments`): for a C program
+        that steps this model with the same callbacks."""
+        return self._install.register_arguments()
+
     # -- inputs ------------------------------------------------------------------
     def set_command(self, command_deg_s: float) -> None:
         """Carrier speed command [deg/s] for the governor (35) (held until changed).
