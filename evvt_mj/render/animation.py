@@ -102,7 +102,7 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
     :data:`evvt_mj.sim.trajectory.PLAY_COLUMNS`, the sun's offset 2 sigma from its rigid-mesh
     angle [crank deg]) turns the sun by sigma against the gear set at the same phase, the
     carrier back by sigma / k, and the planets by half the offset each way
-    (x_sp = -x_pr = sigma rs / 2, :mod:`evvt_mj.physics.drivetrain`).
+    (x_sp = -x_pr = sigma rs / 2, :mod:`evvt_mj.physics.meshes`).
     """
     from ..mjmodel.build import home_state
 

@@ -1,5 +1,5 @@
 # evvt_mj.validate.belt: the belt drive (beyond the paper).
-"""The ring's torsional mode on a compliant belt against :mod:`evvt_mj.physics.drivetrain`."""
+"""The ring's torsional mode on a compliant belt against :mod:`evvt_mj.physics.belt`."""
 from __future__ import annotations
 
 import numpy as np

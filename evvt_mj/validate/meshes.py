@@ -1,5 +1,5 @@
 # evvt_mj.validate.meshes: gear backlash and mesh stiffness (beyond the paper).
-"""The meshes' play and stiffness against :mod:`evvt_mj.physics.drivetrain`.
+"""The meshes' play and stiffness against :mod:`evvt_mj.physics.meshes`.
 
 Each run uses the paper preset at 1500 rpm with the cam profile off (a known torque on the
 sun instead, :meth:`~evvt_mj.sim.simulator.Simulator.set_cam_torque_extra`) and the governor
