@@ -18,7 +18,9 @@ A :class:`Controller` is called every ``period_s`` seconds (default 5 ms):
 ``update(...)`` returning its carrier speed contribution [deg/s].  Controllers add
 (``PD(7, 0.03) + RingSpeed()``); only a sum that includes :class:`RingSpeed` returns
 the total carrier speed command, feedback parts return a deviation from it.
-:func:`make` builds the paper's presets by name (:data:`PRESETS`).
+:func:`make` builds a controller by name: the paper's (:mod:`controllers.presets`),
+registered in :data:`REGISTRY` (:mod:`controllers.registry`, which :func:`register`
+extends), or a user's own by import path ``MODULE:NAME``.
 
 A user-written controller::
 
@@ -28,15 +30,18 @@ A user-written controller::
     class Bang(Controller):
         def update(self, reference_deg, measured_deg, ring_speed_deg_s):
             return ring_speed_deg_s + 30.0 * np.sign(reference_deg - measured_deg)
+
+saved as ``bang.py``, it runs as ``evvt simulate --controller bang:Bang``.
 """
 from .base import DEFAULT_PERIOD_S, Controller, Sum, error
 from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, ReferenceSlope, RingSpeed
 from .linear import PD, DiscreteTF, Proportional, check_method, filtered_derivative
 from .presets import (
     BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP, PAPER_OCC_DEN, PAPER_OCC_NUM, PAPER_PD_FF_KD,
-    PAPER_PD_FF_KP, PAPER_PD_KD, PAPER_PD_KP, PRESETS, bench_occ, bench_p, hold, make,
-    paper_occ_ff, paper_pd, paper_pd_ff,
+    PAPER_PD_FF_KP, PAPER_PD_KD, PAPER_PD_KP, bench_occ, bench_p, hold, paper_occ_ff, paper_pd,
+    paper_pd_ff,
 )
+from .registry import REGISTRY, Entry, make, register
 from .units import DEG_S_PER_BENCH_UNIT, DEG_S_PER_KRPM, deg_s_to_krpm, engine_rpm_to_ring_deg_s, krpm_to_deg_s
 
 __all__ = [
@@ -44,7 +49,8 @@ __all__ = [
     "RingSpeed", "ReferenceSlope", "Feedforward", "PAPER_FF_GAIN", "PAPER_FF_TAU_S",
     "DiscreteTF", "PD", "Proportional", "check_method", "filtered_derivative",
     "DEG_S_PER_BENCH_UNIT", "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_krpm", "engine_rpm_to_ring_deg_s",
-    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold", "PRESETS", "make",
+    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold",
+    "REGISTRY", "Entry", "register", "make",
     "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
     "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
 ]

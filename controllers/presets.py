@@ -1,15 +1,13 @@
-# controllers.presets: the paper's controllers, ready to run, by name.
+# controllers.presets: the paper's controllers, ready to run, as factory functions.
 """The controllers of Ren & Zhu (2014), each built by a function with keyword overrides.
 
 Simulation study (plant (40), Table 2 columns): :func:`paper_pd`, :func:`paper_pd_ff`,
 :func:`paper_occ_ff`.  Bench (plant (56)): :func:`bench_p`, :func:`bench_occ`.
 No feedback: :func:`hold`.  Every preset includes the ring speed, so it returns the
-total carrier speed command [deg/s].  :data:`PRESETS` maps short names to the
-functions and :func:`make` builds one by name.
+total carrier speed command [deg/s].  Their names (``pd``, ``occ-bench``, ...) are in
+:data:`controllers.registry.REGISTRY`, and :func:`controllers.make` builds one by name.
 """
 from __future__ import annotations
-
-import inspect
 
 from .base import DEFAULT_PERIOD_S, Controller
 from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, RingSpeed
@@ -17,7 +15,7 @@ from .linear import PD, DiscreteTF, Proportional
 from .units import DEG_S_PER_BENCH_UNIT
 
 __all__ = [
-    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold", "PRESETS", "make",
+    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold",
     "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
     "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_ID_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
 ]
@@ -174,44 +172,3 @@ def hold(*, period_s: float = DEFAULT_PERIOD_S) -> Controller:
         Total carrier speed command [deg/s] = ring speed.
     """
     return RingSpeed(period_s)
-
-
-#: Short name -> preset function.
-PRESETS = {
-    "pd": paper_pd,
-    "pdff": paper_pd_ff,
-    "occ": paper_occ_ff,
-    "p-bench": bench_p,
-    "occ-bench": bench_occ,
-    "none": hold,
-}
-
-
-def make(name: str, **overrides) -> Controller:
-    """Build the preset ``name`` with keyword ``overrides``.
-
-    Parameters
-    ----------
-    name : str
-        One of the keys of :data:`PRESETS`.
-    **overrides
-        Keyword arguments of that preset function (e.g. ``period_s``).
-
-    Returns
-    -------
-    Controller
-
-    Raises
-    ------
-    ValueError
-        Unknown name (the message lists the allowed ones) or an option the preset
-        does not take (the message lists its options).
-    """
-    if name not in PRESETS:
-        raise ValueError(f"name = {name!r}: unknown controller preset; one of {list(PRESETS)}")
-    fn = PRESETS[name]
-    options = list(inspect.signature(fn).parameters)
-    for key, value in overrides.items():
-        if key not in options:
-            raise ValueError(f"{key} = {value!r}: not an option of preset {name!r}; options: {options}")
-    return fn(**overrides)

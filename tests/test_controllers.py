@@ -190,7 +190,7 @@ def test_krpm_round_trip(x):
 # --- presets ---------------------------------------------------------------------------
 
 def test_presets_build_and_return_total_command():
-    for name in c.PRESETS:
+    for name in c.REGISTRY:
         ctrl = c.make(name, period_s=T)
         ctrl.reset(0.0, 0.0, 4500.0)
         assert ctrl.update(0.0, 0.0, 4500.0) == pytest.approx(4500.0)  # zero error -> ring speed
@@ -206,8 +206,127 @@ def test_make_errors_name_allowed_keys():
         c.make("pid")
     for key in ["pd", "pdff", "occ", "p-bench", "occ-bench", "none"]:
         assert repr(key) in str(info.value)
-    with pytest.raises(ValueError, match="method = 'zoh': not an option of preset 'none'"):
+    with pytest.raises(ValueError, match="method = 'zoh': not an option of controller 'none'"):
         c.make("none", method="zoh")
+
+
+# --- the registry, and a user's own controller by import path -------------------------
+
+def test_registry_entries_name_factory_unit_family_colour():
+    from controllers import registry
+    assert list(c.REGISTRY) == ["pd", "pdff", "occ", "p-bench", "occ-bench", "none"]
+    assert {n: e.family for n, e in c.REGISTRY.items()} == {
+        "pd": "paper", "pdff": "paper", "occ": "paper", "p-bench": "bench",
+        "occ-bench": "bench", "none": "none"}
+    assert {n for n, e in c.REGISTRY.items() if e.unit == registry.BENCH_UNIT} == {
+        "p-bench", "occ-bench"}
+    assert {e.unit for e in c.REGISTRY.values()} <= set(registry.UNITS)
+    assert f"{c.DEG_S_PER_BENCH_UNIT:g} deg/s" in registry.UNITS[registry.BENCH_UNIT]
+    for name, e in c.REGISTRY.items():
+        assert e.name == name and e.help and "\n" not in e.help
+        assert "period_s" in e.options and isinstance(e.make(), c.Controller)
+    assert c.REGISTRY["pdff"].factory is c.paper_pd_ff and c.REGISTRY["none"].color is None
+    assert [n for n, e in c.REGISTRY.items() if "ff_tau_s" in e.options] == ["pdff", "occ"]
+
+
+def test_register_adds_a_name_and_checks_its_entry(monkeypatch):
+    from controllers import registry
+    monkeypatch.setattr(registry, "REGISTRY", dict(registry.REGISTRY))
+    e = c.register("pd2", lambda period_s=T: c.paper_pd(kp=14.0, period_s=period_s),
+                   "PD 14+0.03s", family="paper")
+    assert registry.REGISTRY["pd2"] is e and registry.names()[-1] == "pd2"
+    assert c.make("pd2").parts[0].kp == 14.0 and c.make("pd2", period_s=0.01).period_s == 0.01
+    for kw, needle in [
+        (dict(name="pd2"), "name = 'pd2': already registered"),
+        (dict(name="a:b"), "name = 'a:b': must be a non-empty string without ':'"),
+        (dict(name=""), "name = '': must be a non-empty string"),
+        (dict(factory=3), "factory = 3: must be callable"),
+        (dict(help="two\nlines"), "help = 'two\\nlines': must be one non-empty line"),
+        (dict(unit="rpm"), "unit = 'rpm': must be one of ['deg/s', 'bench unit']"),
+        (dict(family="sim"), "family = 'sim': must be one of ['paper', 'bench', 'none'] or None"),
+    ]:
+        args = {"name": "x", "factory": c.hold, "help": "h", **kw}
+        with pytest.raises(ValueError) as info:
+            c.register(args.pop("name"), args.pop("factory"), args.pop("help"), **args)
+        assert str(info.value).startswith(needle), info.value
+    c.register("pd2", c.paper_pd, "PD again", replace=True)
+    assert registry.REGISTRY["pd2"].help == "PD again"
+
+
+def _same_commands(a, b, n=50):
+    refs = 10.0 + 5.0 * np.sin(np.arange(n) * 0.3)
+    meas = np.cos(np.arange(n) * 0.2)
+    return np.array_equal(run(a, refs, meas, 4500.0), run(b, refs, meas, 4500.0))
+
+
+def test_a_controller_by_import_path(own_controller):
+    from controllers import registry
+    for path in ("myctl:make", "myctl:PDLike", "myctl:Factories.pd"):
+        e = registry.get(path)
+        assert (e.name, e.family, e.unit, e.color, e.options) == (path, None, "deg/s", None, ())
+        assert _same_commands(c.make(path), c.make("pd")), path
+    assert _same_commands(c.make("myctl:Hold"), c.make("none"))
+    assert c.make("myctl:Hold").period_s == c.DEFAULT_PERIOD_S
+    assert c.make("myctl:make") is not c.make("myctl:make")          # a new one each time
+
+
+class _Duck:
+    """The closed loop's interface without subclassing Controller."""
+
+    period_s = T
+
+    def reset(self, reference_deg, measured_deg, ring_speed_deg_s):
+        pass
+
+    def update(self, reference_deg, measured_deg, ring_speed_deg_s):
+        return ring_speed_deg_s
+
+
+def test_check_controller_asks_for_the_closed_loops_interface():
+    from controllers.registry import check_controller
+    duck = _Duck()
+    assert check_controller(duck) is duck
+    for bad in (3.0, object(), type("NoPeriod", (), {"reset": print, "update": print})()):
+        with pytest.raises(ValueError, match="not a controller .a controller has period_s"):
+            check_controller(bad)
+    for period in (0.0, -T, float("nan"), True, "5e-3"):
+        d = _Duck()
+        d.period_s = period
+        with pytest.raises(ValueError, match="not a controller"):
+            check_controller(d)
+
+
+@pytest.mark.parametrize("path, needle", [
+    ("nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz' (No module named "
+                              "'nosuchmodule_xyz'); it must be importable (installed, or on "
+                              "PYTHONPATH)"),
+    ("broken:make", "importing module 'broken' raised RuntimeError: broken on purpose"),
+    ("myctl:nope", "module 'myctl' has no attribute 'nope'"),
+    ("myctl:Factories.nope", "module 'myctl' has no attribute 'Factories.nope'"),
+    ("myctl:NUMBER", "NUMBER is of type int, not a factory or Controller subclass"),
+    ("myctl:INSTANCE", "INSTANCE is a controller instance; name its factory or class"),
+    ("myctl:not_a_controller", "returned a value of type float, not a controller (a "
+                               "controller has period_s"),
+    ("myctl:needs_args", "calling needs_args() with no arguments raised TypeError"),
+    ("myctl", "must be one of ['pd', 'pdff', 'occ', 'p-bench', 'occ-bench', 'none'] or "
+              "MODULE:NAME"),
+    ("myctl:", "must be one of"),
+    ("my-ctl:make", "must be one of"),
+    ("a:b:c", "must be one of"),
+])
+def test_a_bad_import_path_is_one_line_naming_field_value_and_rule(own_controller, path, needle):
+    from controllers import registry
+    with pytest.raises(ValueError) as info:
+        registry.make(path) if path.count(":") != 1 else registry.get(path, "run.controller").make()
+    msg = str(info.value)
+    field = "name" if path.count(":") != 1 else "run.controller"
+    assert msg.startswith(f"{field} = {path!r}: ") and needle in msg and "\n" not in msg, msg
+
+
+def test_an_import_path_takes_no_options(own_controller):
+    with pytest.raises(ValueError, match=r"^period_s = 0.01: not an option of controller "
+                                         r"'myctl:make'; options: \[\]"):
+        c.make("myctl:make", period_s=0.01)
 
 
 # --- derivative on measurement -------------------------------------------------------

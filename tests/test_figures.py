@@ -135,6 +135,23 @@ def test_controller_colours_are_fixed():
     cols = [F.controller_color(c) for c in ("P", "OCC", "OCC-ID", "PD", "PD w/ ff")]
     assert len(set(cols)) == 5
     assert F.controller_color("nobody", "k") == "k"
+    # the colours every figure has been drawn with, now read from the registry
+    assert F.controller_colors() == {"P": "#1f77b4", "OCC": "#d62728", "OCC-ID": "#2ca02c",
+                                     "PD": "#9467bd", "PD w/ ff": "#ff7f0e",
+                                     "OCC w/ ff": "#d62728"}
+    by_name = {"p-bench": "#1f77b4", "occ-bench": "#d62728", "pd": "#9467bd",
+               "pdff": "#ff7f0e", "occ": "#d62728"}
+    assert {n: F.controller_color(n) for n in by_name} == by_name
+    assert F.controller_color("PDFF") == "#ff7f0e" and F.controller_color("none", "k") == "k"
+    assert F.controller_color("myctl:make", "k") == "k"
+
+
+def test_a_registered_controller_takes_its_colour(monkeypatch):
+    from controllers import registry
+    monkeypatch.setattr(registry, "REGISTRY", dict(registry.REGISTRY))
+    registry.register("mine", registry.REGISTRY["pd"].factory, "mine", color="#123456",
+                      label="Mine")
+    assert F.controller_color("mine") == F.controller_color("Mine") == "#123456"
 
 
 def _fig():

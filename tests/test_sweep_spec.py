@@ -5,7 +5,7 @@ import argparse
 
 import pytest
 
-from evvt_mj.sim.runs import CONTROLLERS, PRESET_NAMES, RUN_OPTIONS
+from evvt_mj.sim.runs import PRESET_NAMES, RUN_OPTIONS
 from evvt_mj.sweep.spec import load_spec, run_id
 
 BASE = {"base": {"preset": "bench"}, "run": {"controller": "occ-bench", "reference": "step"}}
@@ -129,10 +129,9 @@ def test_monte_carlo_draws_are_seeded_bounded_and_the_same_at_every_point():
 
 
 def test_the_names_the_sweep_keeps_match_the_library_and_evvt_simulate():
-    from controllers.presets import PRESETS as CONTROLLER_PRESETS
     from evvt_mj.cli import build_parser
     from evvt_mj.params.presets import PRESETS
-    assert CONTROLLERS == tuple(CONTROLLER_PRESETS) and PRESET_NAMES == tuple(PRESETS)
+    assert PRESET_NAMES == tuple(PRESETS)
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     group = next(g for g in sub.choices["simulate"]._action_groups if g.title.startswith("run"))
     flags = {s.lstrip("-") for a in group._group_actions for s in a.option_strings}

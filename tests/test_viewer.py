@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from controllers import presets
+import controllers
 from evvt_mj.render import viewer
 from evvt_mj.sim.closedloop import run_closed_loop
 from evvt_mj.params.presets import paper
@@ -40,7 +40,7 @@ class FakeViewer:
 
 
 def _loop(teeth=False, **kw):
-    return viewer.ControlLoop(presets.make("occ", ff_tau_s=0.0), transition(), paper(), 1500.0,
+    return viewer.ControlLoop(controllers.make("occ", ff_tau_s=0.0), transition(), paper(), 1500.0,
                               teeth=teeth, **kw)
 
 
@@ -55,7 +55,7 @@ def test_control_loop_matches_run_closed_loop():
         cmd.append(loop.command_deg_s)
         phase.append(loop.phase_deg())
     assert loop.time == pytest.approx(n * 5e-3) and loop.k == n
-    ref = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), paper(), rpm=1500.0,
+    ref = run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), paper(), rpm=1500.0,
                           duration_s=n * 5e-3)
     tr = ref.trajectory
     np.testing.assert_allclose(cmd, tr.command_deg_s[:n], rtol=1e-9, atol=1e-9)

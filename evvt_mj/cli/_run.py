@@ -4,16 +4,17 @@ translation into the objects of :func:`evvt_mj.sim.closedloop.run_closed_loop`."
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import sys
 from types import SimpleNamespace
 
-from ..sim.runs import BENCH_LAWS, REFERENCES, RUN_DEFAULTS, RUN_PARAMS
+from ..sim.runs import REFERENCES, RUN_DEFAULTS, RUN_PARAMS
 from ._common import PARAMS_HELP, one_line, positive_float, positive_int
 
-__all__ = ["REFERENCES", "BENCH_LAWS", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
-           "given_run_options", "reference_from_args", "controller_from_args", "run_setup",
-           "simulate_run", "health_line", "summary_lines"]
+__all__ = ["REFERENCES", "RUN_DEFAULTS", "RUN_OPTIONS", "RUN_PARAMS", "run_args",
+           "controller_help", "controller_name", "given_run_options", "reference_from_args",
+           "controller_from_args", "run_setup", "simulate_run", "health_line", "summary_lines"]
 
 #: Run options (dest, flag) in the order of the help; animate --from takes none of them.
 RUN_OPTIONS = (("controller", "--controller"), ("preset", "--preset"), ("params", "--params"),
@@ -31,24 +32,47 @@ DURATION_HELP = ("run length [s] (default: the 1-cycle hold, then 4 engine cycle
                  "cycles)")
 
 
+def controller_help() -> str:
+    """The help of ``--controller``, from the registry's entries: each name and its help,
+    consecutive entries of one unit joined and that unit said once after them
+    (:data:`controllers.registry.UNITS`), then what a controller named by import path
+    must be."""
+    from controllers import registry
+    items = []
+    for unit, group in itertools.groupby(registry.REGISTRY.values(), key=lambda e: e.unit):
+        texts = [f"{e.name} = {e.help}" for e in group]
+        note = registry.UNITS[unit]
+        items.extend([", ".join(texts) + f" [{note}]"] if note else texts)
+    return "; ".join(items + [registry.CUSTOM_HELP]) + f" (default {RUN_DEFAULTS['controller']})"
+
+
+def controller_name(x: str) -> str:
+    """``--controller``'s type: a registered name, or an import path ``MODULE:NAME``
+    (resolved when the run is built, :func:`evvt_mj.sim.runs.setup_run`)."""
+    from controllers import registry
+    if x in registry.REGISTRY or registry.is_import_path(x):
+        return x
+    choices = ", ".join(repr(n) for n in sorted(registry.REGISTRY))
+    raise argparse.ArgumentTypeError(f"invalid choice: {x!r} (choose from {choices}, or "
+                                     "MODULE:NAME, the import path of your own controller)")
+
+
 def run_args(p: argparse.ArgumentParser, *, plant: bool = True,
              duration_help: str = DURATION_HELP):
     """The options of one closed-loop run (simulate, animate, view).  Every default is
     None here and filled in by :func:`run_setup`, so that explicit options can be told
-    apart (``--params`` files, ``animate --from``)."""
-    from controllers.presets import PRESETS
-    from controllers.units import DEG_S_PER_BENCH_UNIT
+    apart (``--params`` files, ``animate --from``).  The controllers of ``--controller``
+    and its help are the entries of :data:`controllers.registry.REGISTRY`."""
+    from controllers import registry
     g = p.add_argument_group("run (controller, reference, parameters)")
-    g.add_argument("--controller", choices=sorted(PRESETS),
-                   help="pd = 7+0.03s (39); pdff = 1+0.005s + ff (37); occ = (42) + ff; "
-                        "p-bench (60) / occ-bench (59) [bench command units, 1 unit = "
-                        f"{DEG_S_PER_BENCH_UNIT:g} deg/s (carrier speed); the paper's '1000 rpm' "
-                        "label read literally, 6000 deg/s, is wrong: see controllers.units]; "
-                        "none = ring speed only (default occ)")
+    g.add_argument("--controller", type=controller_name,
+                   metavar="{" + ",".join(sorted(registry.REGISTRY)) + ",MODULE:NAME}",
+                   help=controller_help())
+    bench = "/".join(n for n, e in registry.REGISTRY.items() if e.family == "bench")
     g.add_argument("--preset", choices=("paper", "bench"),
                    help="parameter set: paper (Sec. 3.2, plant (40)) or bench (Sec. 5-7, fitted "
                         "to (56) and Table 6) (default: the --params file's preset, else bench "
-                        "for p-bench/occ-bench, else paper)")
+                        f"for {bench}, else paper)")
     g.add_argument("--params", metavar="FILE", help=PARAMS_HELP)
     g.add_argument("--rpm", type=positive_float, metavar="RPM",
                    help="engine speed [rpm] (default: engine.rpm of the parameters, 1500)")
@@ -97,7 +121,7 @@ def reference_from_args(a):
 
 
 def controller_from_args(a):
-    """The controller preset of ``--controller`` (with ``--ff-tau`` where it applies)."""
+    """The controller of ``--controller`` (with ``--ff-tau`` where it applies)."""
     from ..sim.runs import make_controller
     return make_controller(a.controller, a.ff_tau)
 

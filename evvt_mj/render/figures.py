@@ -5,11 +5,12 @@
   figures are made at their printed size (:data:`DOUBLE_COLUMN` = 7 in wide, or
   :data:`SINGLE_COLUMN` = 3.5 in) with 8 pt text, 7 pt ticks and legends and a 9 pt
   title, so they are readable when printed at that size; thin grid; constrained layout.
-* One colour per controller in every figure (:data:`CONTROLLER_COLORS`: P, OCC, OCC-ID
+* One colour per controller in every figure (:func:`controller_color`: P, OCC, OCC-ID
   of the bench study, PD, PD w/ ff, OCC w/ ff of the simulation study; the OCC is red in
-  both); other series (engine speeds, oil grades) take :data:`SERIES_COLORS`.  The
-  reference and the paper's printed values are black dashed, a preset's own model a wide
-  translucent grey band under the curves that follow it.
+  both), the colour of its entry in :data:`controllers.registry.REGISTRY`; other series
+  (engine speeds, oil grades) take :data:`SERIES_COLORS`.  The reference and the
+  paper's printed values are black dashed, a preset's own model a wide translucent grey
+  band under the curves that follow it.
 * Every axis is labelled with its unit; every figure title starts with the paper's
   figure, table or equation number ("Fig. 12: ...", "Table 6: ...", "Eqs. (42), (59): ...").
 * :func:`save` writes atomically, in the format of the extension (PNG at :data:`DPI`
@@ -32,12 +33,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from controllers import registry as _registry  # noqa: E402
+
 from ..fileio import atomic_write  # noqa: E402
 
-__all__ = ["FORMATS", "DPI", "SINGLE_COLUMN", "DOUBLE_COLUMN", "STYLE", "CONTROLLER_COLORS",
-           "SERIES_COLORS", "style", "controller_color", "check_formats", "save",
-           "bode_curve", "phase_tracking", "table6", "bode_comparison", "bode_models", "tracking_grid",
-           "oil_study"]
+__all__ = ["FORMATS", "DPI", "SINGLE_COLUMN", "DOUBLE_COLUMN", "STYLE", "STUDY_COLORS",
+           "SERIES_COLORS", "style", "controller_colors", "controller_color", "check_formats",
+           "save", "bode_curve", "phase_tracking", "table6", "bode_comparison", "bode_models",
+           "tracking_grid", "oil_study"]
 
 #: File formats :func:`save` writes (by the path's extension).
 FORMATS = ("png", "svg", "pdf")
@@ -78,18 +81,10 @@ STYLE = {
     "svg.hashsalt": "evvt_mj",
 }
 
-#: Colour of each controller, the same in every figure (the lower-case names are the
-#: controller presets of ``evvt simulate``).
-CONTROLLER_COLORS = {
-    "P": "#1f77b4",          # bench proportional (60): blue
-    "OCC": "#d62728",        # bench OCC (59): red
-    "OCC-ID": "#2ca02c",     # OCC designed from the identified model: green
-    "PD": "#9467bd",         # simulation PD 7 + 0.03 s: purple
-    "PD w/ ff": "#ff7f0e",   # simulation PD 1 + 0.005 s with (37): orange
-    "OCC w/ ff": "#d62728",  # simulation OCC (42) with (37): red, as every OCC
-}
-_ALIASES = {"p-bench": "P", "occ-bench": "OCC", "pd": "PD", "pdff": "PD w/ ff",
-            "occ": "OCC w/ ff"}
+#: Colours of the studies' controllers that have no registry entry, by label: the bench
+#: study's OCC designed from the identified model (occ-bench's factory with another
+#: K(s)), green.
+STUDY_COLORS = {"OCC-ID": "#2ca02c"}
 #: Colours of series that are not controllers (engine speeds, oil grades).
 SERIES_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#a6761d")
 _REFERENCE = {"color": "k", "ls": "--", "lw": 0.9}
@@ -113,11 +108,20 @@ def _styled(fn):
     return wrapper
 
 
+def controller_colors() -> dict:
+    """Label -> colour of every controller with one: the registry's entries (their
+    ``label`` and ``color``: P, OCC, PD, PD w/ ff, OCC w/ ff) and :data:`STUDY_COLORS`."""
+    entries = _registry.REGISTRY.values()
+    return {**{e.label: e.color for e in entries if e.label and e.color}, **STUDY_COLORS}
+
+
 def controller_color(name: str, default=None):
-    """The colour of controller ``name`` (a label such as "OCC-ID" or "PD w/ ff", or an
-    ``evvt simulate`` preset name such as "pdff"); ``default`` when unknown."""
-    key = _ALIASES.get(str(name).lower(), name)
-    return CONTROLLER_COLORS.get(key, default)
+    """The colour of controller ``name`` (a label such as "OCC-ID" or "PD w/ ff", or a
+    registry name such as "pdff", any case); ``default`` when it has none."""
+    entry = _registry.REGISTRY.get(str(name).lower())
+    if entry is not None and entry.color:
+        return entry.color
+    return controller_colors().get(name, default)
 
 
 # --------------------------------------------------------------------------- saving

@@ -5,27 +5,26 @@ their translation into the objects of :func:`evvt_mj.sim.closedloop.run_closed_l
 ``evvt simulate``, ``animate`` and ``view`` (:mod:`evvt_mj.cli._run`) and every run of a
 sweep (:func:`evvt_mj.sweep.runs.run_one`) build their runs here, so a sweep's run and
 the ``evvt simulate`` command with the same options are the same run.  It is the one
-module of the core that names controllers (a name becomes a controller here).
+module of the core that names controllers: a name of :data:`controllers.registry.REGISTRY`
+or an import path ``MODULE:NAME`` becomes a controller here, and the registry entry's
+family picks the default preset and the warnings of a law on the other preset's plant.
 
-This module imports nothing heavy at load time (the controllers, MuJoCo and the presets
-load when a run is built), so a sweep's driver can validate a spec without them.
+This module imports nothing at load time beyond the standard library (the controllers'
+registry loads when a controller is named, MuJoCo and the presets when a run is built),
+so a sweep's driver can validate a spec without MuJoCo.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["REFERENCES", "BENCH_LAWS", "CONTROLLERS", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
+__all__ = ["REFERENCES", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
            "RUN_OPTIONS", "RUN_PARAMS", "OPTION_PARAMS", "option_name", "check_option",
-           "make_reference", "make_controller", "default_duration_s", "RunSetup", "setup_run"]
+           "make_reference", "controller_entry", "make_controller", "default_duration_s",
+           "RunSetup", "setup_run"]
 
 #: Phase references of ``--reference``.
 REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
-#: Controller presets in bench command units, designed for the bench plant (56).
-BENCH_LAWS = ("p-bench", "occ-bench")
-#: The controller presets (the keys of ``controllers.presets.PRESETS``; a test keeps the
-#: two equal: this module names them without importing the controllers).
-CONTROLLERS = ("pd", "pdff", "occ", "p-bench", "occ-bench", "none")
 #: Parameter presets (the keys of ``evvt_mj.params.presets.PRESETS``, kept equal by a test).
 PRESET_NAMES = ("paper", "bench")
 PLANTS = ("mujoco", "analytic")
@@ -48,6 +47,17 @@ def _number(name, v, positive=False):
     if positive and not v > 0:
         raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
     return float(v)
+
+
+def _controller(name, v):
+    """A controller's name checked: registered, or an import path that resolves to a
+    factory whose result is a controller (built once here, so that a sweep's spec fails
+    in the driver, not in every run)."""
+    from controllers import registry
+    entry = registry.get(v, field=name)
+    if registry.is_import_path(v):
+        entry.make()
+    return v
 
 
 def _positive(name, v):
@@ -78,7 +88,7 @@ def _text(name, v):
 #: ``--preset`` and ``--params`` are not run options of a sweep: its ``[base]`` table
 #: holds the preset and the parameters.
 RUN_OPTIONS = {
-    "controller": ("controller", _choice(CONTROLLERS)),
+    "controller": ("controller", _controller),
     "rpm": ("rpm", _positive),
     "samples-per-cycle": ("samples_per_cycle", _integer(1)),
     "reference": ("reference", _choice(REFERENCES)),
@@ -142,11 +152,21 @@ def make_reference(reference: str = "transition", amplitude: float | None = None
                amplitude_deg=10.0 if amp is None else amp, **kw)
 
 
+def controller_entry(name: str = "occ"):
+    """The :class:`controllers.registry.Entry` of ``--controller name`` (a registered
+    name or ``MODULE:NAME``); ValueError ``controller = name: rule`` otherwise."""
+    from controllers import registry
+    return registry.get(name, field="controller")
+
+
 def make_controller(name: str = "occ", ff_tau: float = 0.0):
-    """The controller preset ``name`` (``--ff-tau`` [s] where it applies: pdff, occ)."""
-    from controllers import presets
-    kw = {"ff_tau_s": ff_tau} if name in ("pdff", "occ") else {}
-    return presets.make(name, **kw)
+    """The controller ``name`` (a registered name or ``MODULE:NAME``), with ``--ff-tau``
+    [s] where its factory takes ``ff_tau_s`` (pdff, occ: the filter of (38))."""
+    return _build(controller_entry(name), ff_tau)
+
+
+def _build(entry, ff_tau: float):
+    return entry.make(**({"ff_tau_s": ff_tau} if "ff_tau_s" in entry.options else {}))
 
 
 #: Engine cycles after its start that a transition runs by default (Tables 2-3 read 4).
@@ -202,10 +222,11 @@ class RunSetup:
     warnings: list = field(default_factory=list)
 
 
-def _params(o: dict, preset: str | None, params_file=None, table=None, source="params"):
+def _params(o: dict, family, preset: str | None, params_file=None, table=None,
+            source="params"):
     from ..params.paramfile import apply_table, load_toml, toml_preset
     from ..params.presets import PRESETS
-    bench_law = o["controller"] in BENCH_LAWS
+    bench_law = family == "bench"
     if params_file:
         preset = preset or toml_preset(params_file)
     name = preset or ("bench" if bench_law else "paper")
@@ -231,8 +252,8 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
         Run options by argparse dest (``controller``, ``rpm`` [rpm], ``oil_temp``
         [deg C], ``amplitude`` [crank deg], ...); absent or None: the default.
     preset : {'paper', 'bench'}, optional
-        Default: the parameter file's ``preset`` key, else bench for a bench law
-        (p-bench, occ-bench), else paper.
+        Default: the parameter file's ``preset`` key, else bench for a controller of the
+        bench family (p-bench, occ-bench: :mod:`controllers.registry`), else paper.
     params_file : path, optional
         A parameter file (``--params``): read on top of the preset, values as written.
     table : dict, optional
@@ -255,14 +276,14 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
     for dest, v in RUN_DEFAULTS.items():
         if o.get(dest) is None:
             o[dest] = v
-    p, name = _params(o, preset, params_file, table, source)
+    entry = controller_entry(o["controller"])
+    p, name = _params(o, entry.family, preset, params_file, table, source)
     warnings = []
-    bench_law = o["controller"] in BENCH_LAWS
-    if bench_law and name == "paper":
+    if entry.family == "bench" and name == "paper":
         warnings.append("(59)/(60) were designed for the bench plant (56), not for the "
                         "simulation plant (40) of the paper preset; they may not be stable on it "
                         "(--preset bench is their plant)")
-    elif not bench_law and o["controller"] != "none" and name == "bench":
+    elif entry.family == "paper" and name == "bench":
         warnings.append(f"{o['controller']} ((39)/(42) with (37)) was designed for the "
                         "simulation plant (40), not for the bench preset's slower loop; expect "
                         "large errors (--preset paper is its plant)")
@@ -278,6 +299,6 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
     duration = o.get("duration")
     if duration is None:
         duration = default_duration_s(reference, p.engine.rpm)
-    return RunSetup(controller=make_controller(o["controller"], o["ff_tau"]),
+    return RunSetup(controller=_build(entry, o["ff_tau"]),
                     reference=reference, params=p, preset=name, rpm=p.engine.rpm,
                     plant=o["plant"], duration=duration, options=o, warnings=warnings)

@@ -30,13 +30,13 @@ ANIMATION = {"width": 640, "height": 480, "fps": 30.0, "slowmo": 5.0, "frame": "
 
 def showcase_run():
     """(trajectory, params) of the animated run (see :data:`ANIMATION`)."""
-    from controllers import presets
+    import controllers
 
     from ..sim.closedloop import run_closed_loop
     from ..params.presets import paper
     from ..sim.references import transition
     p = paper()
-    run = run_closed_loop(presets.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,
+    run = run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,
                           duration_s=SHOWCASE_S)
     return run.trajectory, p
 

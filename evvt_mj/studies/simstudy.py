@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
+from controllers.registry import REGISTRY
 
 from ..sim.closedloop import run_closed_loop
 from ..fileio import atomic_write
@@ -29,7 +30,8 @@ __all__ = ["TABLE2", "TABLE3", "CELLS", "CONTROLLERS", "Reading", "DEFAULT", "AS
            "READINGS", "make_controller", "run_cells", "rms_difference", "claims", "reproduce"]
 
 CONTROLLERS = ("pd", "pdff", "occ")
-LABELS = {"pd": "PD", "pdff": "PD w/ ff", "occ": "OCC w/ ff"}
+#: Their labels in the tables and figures (the registry's: PD, PD w/ ff, OCC w/ ff).
+LABELS = {c: REGISTRY[c].label for c in CONTROLLERS}
 
 #: Table 2 (4 samples/cycle): (rpm, samples) -> controller -> errors at the end of cycles 1-4 [crank deg]
 TABLE2 = {
