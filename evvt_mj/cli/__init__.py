@@ -33,6 +33,11 @@ status 1 when a check fails or the design does not converge (``linearize`` when 
 (40) by more than its bar, ``sweep`` when a run of the sweep failed), ``animate`` and
 ``view`` when nothing can be rendered or displayed.
 
+A controller is a registered name (:data:`controllers.registry.REGISTRY`) or the import
+path ``MODULE:NAME`` of your own (``--controller``, a sweep spec's ``controller``); the
+``evvt`` command finds ``MODULE`` where Python finds modules and, last, in the current
+directory (:func:`current_directory_on_path`), as ``python -m`` does.
+
 Each command is a module of this package (``evvt_mj.cli.simulate`` for ``evvt simulate``)
 with ``add_parser(add)`` and ``run(args) -> exit status``: a thin adapter that parses,
 calls a library or study function, prints and writes.  The options shared by several
@@ -50,7 +55,8 @@ from . import (animate, design_occ, identify, linearize, model, params, reproduc
 from ._common import Help, Parser, TopHelp, one_line
 from ._outputs import OutputError, RunFailed
 
-__all__ = ["main", "build_parser", "COMMANDS", "pin_blas_threads", "BLAS_THREAD_VARS"]
+__all__ = ["main", "build_parser", "COMMANDS", "pin_blas_threads", "BLAS_THREAD_VARS",
+           "current_directory_on_path"]
 
 #: The command modules, in the order of ``evvt --help``.
 COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, sweep,
@@ -96,18 +102,35 @@ def pin_blas_threads(environ=os.environ, modules=sys.modules) -> bool:
     return True
 
 
+def current_directory_on_path(path: list | None = None) -> bool:
+    """Append the current directory to ``path`` (default ``sys.path``) unless it is on
+    it, so that a controller's import path ``MODULE:NAME`` finds a module of the current
+    directory (the console script, unlike ``python -m``, does not put it there).  Last,
+    so that it shadows no installed module; a sweep's local worker processes inherit it
+    (``spawn`` passes ``sys.path``).  Returns True if it appended it."""
+    path = sys.path if path is None else path
+    cwd = os.getcwd()
+    if "" in path or cwd in path:
+        return False
+    path.append(cwd)
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
     """The ``evvt`` command; ``argv`` None reads ``sys.argv`` (the console script and
     ``python -m evvt_mj.cli``).
 
     Only as the process's entry point (``argv`` None) does it change the process's
-    environment: OpenBLAS on one thread (:func:`pin_blas_threads`) and, for a command
-    that does not render, ``MUJOCO_GL=disable`` (:func:`evvt_mj._gl.no_rendering`).  A
+    environment: OpenBLAS on one thread (:func:`pin_blas_threads`), the current directory
+    on ``sys.path`` (:func:`current_directory_on_path`) and, for a command that does not
+    render, ``MUJOCO_GL=disable`` (:func:`evvt_mj._gl.no_rendering`).  A
     program that calls ``main([...])`` keeps its own settings, so that it can still
-    render after, e.g., ``main(["simulate", ...])``.  Returns the exit status."""
+    render after, e.g., ``main(["simulate", ...])``, and its own ``sys.path``.  Returns
+    the exit status."""
     entry = argv is None
     if entry:
         pin_blas_threads()      # before the parser imports numpy (controllers)
+        current_directory_on_path()
     # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
     log = logging.getLogger("evvt_mj.mujoco")
     if not any(isinstance(h, logging.NullHandler) for h in log.handlers):

@@ -13,7 +13,8 @@ yields the records as runs finish (in any order; the driver orders them).
   one thread each (their nannies start them with BLAS_ENV; no dashboard, and no worker
   profiler).  Needs the ``cluster``
   extra (``pip install evvt-mj[cluster]``).  The workers of a remote cluster must have
-  this package installed.
+  this package installed, and the module of a controller named by import path
+  (``MODULE:NAME``) importable.
 
 Every executor runs the same pure function on the same task dicts, so they give the
 same records (bit for bit; the ``seconds`` of each run aside).

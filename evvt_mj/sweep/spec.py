@@ -26,7 +26,11 @@ A spec is a TOML file (or the same mapping in Python) of these tables::
 Parameters (``[base]``, axes, samples) are used as a parameter file's values are (on top
 of the preset, as written); run options override them as ``evvt simulate``'s options
 override ``--params``.  A spec may not give one quantity twice (``rpm`` and
-``"engine.rpm"``, a key in ``[run]`` and ``[axes]``, ...).
+``"engine.rpm"``, a key in ``[run]`` and ``[axes]``, ...).  A ``controller`` (in
+``[run]`` or ``[axes]``) is a name of :data:`controllers.registry.REGISTRY` or the import
+path ``MODULE:NAME`` of a user's own (checked here: imported and built once); the workers
+import it by name, so ``MODULE`` must be importable there too (installed, or on
+``PYTHONPATH``; local worker processes inherit this process's ``sys.path``).
 
 Each run is a resolved spec (preset, parameters, relative scales, run options) and its id
 is a hash of it (:func:`run_id`), so a run's id and result do not depend on where it
