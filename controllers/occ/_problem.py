@@ -16,6 +16,8 @@ import numbers
 import control as ct
 import numpy as np
 
+from ..base import check_positive
+
 _RANK_TOL = 1e-9          # relative singular-value tolerance of the PBH tests
 _BOUNDARY_TOL = 1e-9      # relative distance of an eigenvalue to the stability boundary
 
@@ -184,11 +186,7 @@ def _check_ybar(ybar, ny: int) -> np.ndarray:
     return arr
 
 
-def _positive(name: str, value) -> float:
-    if not isinstance(value, numbers.Real) or isinstance(value, bool) or not math.isfinite(value) \
-            or value <= 0:
-        raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
-    return float(value)
+_positive = check_positive
 
 
 def _vector(name: str, value, size: int, rule: str = "> 0") -> np.ndarray:

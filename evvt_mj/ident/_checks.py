@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..params.fields import check_number
+
 
 def _int_ge(name, v, lo):
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
@@ -16,10 +18,7 @@ def _int_ge(name, v, lo):
 
 
 def _positive(name, v):
-    if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
-            or not np.isfinite(v) or v <= 0:
-        raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
-    return float(v)
+    return check_number(name, v, positive=True)
 
 
 def _signal(name, x):

@@ -17,11 +17,24 @@ import numbers
 from dataclasses import dataclass, field, fields
 
 __all__ = ["fail", "typed", "Bounds", "bounded", "positive", "nonneg", "field_bounds",
-           "check_fields"]
+           "check_fields", "check_number"]
 
 
 def fail(section: str, name: str, value, rule: str):
     raise ValueError(f"{section}.{name} = {value!r}: {rule}")
+
+
+def check_number(name: str, value, positive: bool = False) -> float:
+    """``float(value)`` if ``value`` is a finite real number (a Python or numpy int or
+    float, not a bool) and, with ``positive``, > 0; else ValueError ``"name = value: must
+    be a finite number[ > 0]"``.  The one number check of the arguments that are not
+    parameter fields (run options, references, identification settings)."""
+    if (isinstance(value, bool) or _is_numpy_bool(value) or not isinstance(value, numbers.Real)
+            or not math.isfinite(value)):
+        raise ValueError(f"{name} = {value!r}: must be a finite number" + (" > 0" if positive else ""))
+    if positive and not value > 0:
+        raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
+    return float(value)
 
 
 def _is_numpy_bool(v) -> bool:

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..params.fields import check_number
+
 __all__ = ["Reference", "Ramps", "Step", "Square", "Sine", "Samples", "transition", "bench_transition",
            "CYCLE_DEG", "cycle_seconds", "crank_rate_deg_s"]
 
@@ -43,15 +45,11 @@ def cycle_seconds(rpm: float) -> float:
 
 
 def _finite(name, v):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ValueError(f"{name} = {v!r}: must be a finite number")
-    return float(v)
+    return check_number(name, v)
 
 
 def _positive(name, v):
-    if _finite(name, v) <= 0:
-        raise ValueError(f"{name} = {v!r}: must be > 0")
-    return float(v)
+    return check_number(name, v, positive=True)
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..params.fields import check_number
+
 __all__ = ["REFERENCES", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
            "RUN_OPTIONS", "RUN_PARAMS", "OPTION_PARAMS", "option_name", "check_option",
            "make_reference", "controller_entry", "make_controller", "default_duration_s",
@@ -42,11 +44,7 @@ def _choice(values):
 
 
 def _number(name, v, positive=False):
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ValueError(f"{name} = {v!r}: must be a finite number")
-    if positive and not v > 0:
-        raise ValueError(f"{name} = {v!r}: must be a finite number > 0")
-    return float(v)
+    return check_number(name, v, positive)
 
 
 def _controller(name, v):
