@@ -1,6 +1,6 @@
 """Why does Table 6's closed loop fail behind a soft belt at 1500 rpm and not at 1000 rpm?
 
-Issue 14's drivetrain study (``evvt reproduce drivetrain``): behind belts of 300 and
+The drivetrain study (``evvt reproduce drivetrain``): behind belts of 300 and
 1000 N m/rad (the belt's own damping ratio 0.05) the bench loops ((60) P, (59) OCC) at
 1500 rpm do not follow Table 6's sinusoids (magnitude ~0.003, the motor at its voltage
 limit 42-45 % of the time), at 1000 rpm they do.  This script tests the candidate

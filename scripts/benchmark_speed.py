@@ -1,4 +1,4 @@
-"""Speed ratios of issue 12, all measured in one run of this script on this machine.
+"""The project's speed ratios, all measured in one run of this script on this machine.
 
 Not a timed test: it prints figures and ratios, and says nothing passes or fails.  The
 things compared are timed in turn, round after round, and each figure is the least of

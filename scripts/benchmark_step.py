@@ -2,7 +2,7 @@
 governor on, the simulator's own run loop with a 5 ms command period) against bare
 ``mujoco.mj_step(m, d, nstep=N)`` of the same compiled model without callbacks.
 
-Prints both figures and their ratio (issue 2 target: <= 1.5).  Not a timed test.
+Prints both figures and their ratio (target: <= 1.5).  Not a timed test.
 Usage: python scripts/benchmark_step.py [seconds_simulated]
 """
 import sys

@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Fit the bench preset (evvt_mj.params.presets.bench) to the paper's bench data; print the values.
 
-Two stages, repeated until the values settle (issue 4, item 0 and item 6):
+Two stages, repeated until the values settle:
 
 1. Linear (analytic plant, eq. (40)'s structure with the bench governor): the PI gains
    of the bench's speed governor and the command scale (deg/s (carrier speed) per bench unit)

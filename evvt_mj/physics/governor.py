@@ -46,11 +46,9 @@ positions - the phase - when every force is the force at t_k:
 Measured (scripts/timestep_envelope.py, both presets, 600-6000 rpm, oil -20/25/110 C,
 open and closed loop, phase after 1 s at dt against dt/2): at most 1.3e-3 crank deg at
 dt = 5e-5 s apart from one closed-loop point where the 1/64 deg sensor quantiser flips
-(4.2e-3).  An earlier form of this scheme read the speeds as values at the step instants
-(a zero-order-hold step exact for the fast pole alone, the integral by the trapezoid, ff
-at the step's midpoint): with the cam torque (a force of position) it left first-order
-errors of 0.01-0.04 crank deg on the bench preset, and a command change acted half a
-step early (the (40) row: 1.7e-3 crank deg, now 6e-6).
+(4.2e-3).  Reading the speeds as values at the step instants instead (a zero-order-hold
+step exact for the fast pole alone) is first order with a force of position such as the
+cam torque, and makes a command change act half a step early.
 """
 from __future__ import annotations
 

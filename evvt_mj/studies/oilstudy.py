@@ -31,7 +31,7 @@ from ..analysis.response import rise_time
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
 
-#: Grades and temperatures [deg C] of the prediction (issue 4, item 6).
+#: Grades and temperatures [deg C] of the prediction (Sec. 7.4's oil dependence).
 SWEEP_GRADES = ("0W-20", "5W-20", "5W-30", "SAE 30")
 SWEEP_TEMPERATURES_C = tuple(float(t) for t in range(-10, 111, 10))
 

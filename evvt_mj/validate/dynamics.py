@@ -82,11 +82,10 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=5e-4,
     implicit Euler on the carrier speed): a time constant longer by dt/2, a relative
     error of dt / (2 tau) / e = 4.5e-5 at the response's knee (tau = 0.205 s).  The
     steps themselves enter the first kick as the mean of the old and new input
-    (:meth:`evvt_mj.sim.simulator.Simulator.set_voltage`); applied whole, they added a
-    first-order error (the row measured 1.25e-4, over the envelope at most 2.9e-4, bench
-    at 6000 rpm, and 3.8e-3 on the bench preset at -20 C).  Now at most 5.1e-5 over the
-    envelope's points and the bench and paper presets at -20 and 110 C (bench, -20 C,
-    Gm).  Bar 5e-4, 10x that (it was 1 %, then 3e-3).  The bar cannot see an error in B
+    (:meth:`evvt_mj.sim.simulator.Simulator.set_voltage`); applied whole, they would add a
+    first-order error.  Measured at most 5.1e-5 over the envelope's points and the bench
+    and paper presets at -20 and 110 C (bench, -20 C, Gm).  Bar 5e-4, 10x that.  The bar
+    cannot see an error in B
     below about 0.05 %: :func:`check_reflected_damping` checks the dampers themselves."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
@@ -118,7 +117,7 @@ def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=4e-3,
     time of their largest difference over the run; error: the speed relative to the
     analytic final value, the phase absolute [crank deg].  Measured: T(s) 3.4e-4 (paper,
     1500 rpm; the envelope's largest too), (40) 6.1e-6 crank deg (envelope: 8.1e-6, paper
-    24/72/24 at 6000 rpm); bars 4e-3 and 1e-4 crank deg (were 0.01 and 0.05)."""
+    24/72/24 at 6000 rpm); bars 4e-3 and 1e-4 crank deg."""
     p = (paper() if base is None else base).replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -145,7 +144,7 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=5e-3, rpm: float | Non
     scripts/timestep_envelope.py over the whole operating envelope).
     Reference: the dt/2 run; model: the dt run; error: absolute [crank deg].  Measured
     3.7e-4 crank deg (paper, 1500 rpm); over the envelope at most 5.5e-4 (paper 24/72/24,
-    1500 rpm); bar 5e-3 (was 0.01)."""
+    1500 rpm); bar 5e-3."""
     p = paper() if base is None else base
     dt = p.solver.timestep if dt is None else dt
     out = []

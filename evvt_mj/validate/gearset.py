@@ -35,7 +35,7 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
 
     Measured (dt 5e-5 s): cam off 6.9e-8 (600 rpm) and less; cam on 4.0e-5 / 4.4e-5
     (Willis / planet) at 600 rpm, 1.5e-5 at 3000, 8.8e-6 at 6000; over the envelope the
-    bench preset at 600 rpm, 5.4e-5 / 6.0e-5.  The bar 1e-4 (issue 2's) sits 1.7x above
+    bench preset at 600 rpm, 5.4e-5 / 6.0e-5.  The bar 1e-4 sits 1.7x above
     that worst point, not 10x: the residual is the gear meshes' soft-constraint slip
     under the cam load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt
     and largest at low rpm; it is what keeps dt at 5e-5 s (README, Validation)."""
@@ -131,7 +131,7 @@ def check_reflected_inertia(tol=JGEARS_TOL) -> list[Row]:
     """Jgears of eq. (14) from the model's mass matrix vs the analytic formula, for the
     paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Reference: the
     formula; model: the mass matrix; error: relative to the formula.  Measured 1.2e-14 ..
-    1.1e-13 (round-off; bar 1e-9, was 5e-3)."""
+    1.1e-13 (round-off; bar 1e-9)."""
     rows = []
     for label, kw in _GEAR_CASES:
         p = paper(**kw)
@@ -203,7 +203,7 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
     (13)-(14)), model its left-hand side from the tooth forces [N m]; error: relative to
     that equation's scale over the run (max |Tcam| for (8), max |rp F_sp| for (10), max
     |right-hand side| for (13)-(14)).  (8) and (10) hold to round-off (measured 5.9e-16
-    and 1.0e-15; envelope at most 6.5e-15): bar ``tol_exact`` 1e-13 (was 0.01).
+    and 1.0e-15; envelope at most 6.5e-15): bar ``tol_exact`` 1e-13.
     (13)-(14) leaves out the ring's tiny acceleration and the planets' own spin inertia
     terms the formula folds into Jgears: measured 2.7e-4 (paper, 1500 rpm), envelope at
     most 8.7e-4 (paper 24/72/24, 6000 rpm); bar ``tol`` 0.01."""

@@ -250,7 +250,7 @@ def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]
 
 def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
                               tol=1e-3) -> list[Row]:
-    """The power balance of issue 14, with the oil films and bearings on: over 0.3 s of
+    """The power balance of the lossy meshes, with the oil films and bearings on: over 0.3 s of
     steady phasing against a 1 N m sun load, input (motor and ring drive) - output (into
     the sun load) - the dampers' dissipation - the kinetic energy gained (the mesh loss
     the balance leaves) against the LossyGear loss, the integral of
@@ -263,7 +263,7 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
     rows' own dissipation (not used here) meets the expected loss to 1e-5 (the planet pins'
     oil films take a little power between the two meshes).  Measured (dt 5e-5 s)
     4.6e-5 / 8.3e-5 (eta 0.97, advancing / retarding), 1.3e-5 / 2.4e-5 (0.8); bar 1e-3
-    (12x, and the issue's 1 % with a factor 10 to spare)."""
+    (12x, and 1 % with a factor 10 to spare)."""
     rows = []
     for eta in etas:
         p = lossy_params(eta, dampers=True)
