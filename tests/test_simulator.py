@@ -272,3 +272,70 @@ def test_a_simulator_per_thread_runs_in_parallel_as_it_runs_alone():
     for tr in out:
         assert np.array_equal(tr.phase_deg, alone.phase_deg)
         assert np.array_equal(tr.motor_voltage_v, alone.motor_voltage_v)
+
+
+#: Every public name a Simulator had when its readings and guards were mixins; none may go.
+PUBLIC_API = {
+    "advance", "cam_angle_deg", "cam_torque", "cam_torque_profile", "carrier_speed", "check",
+    "crank_angle_deg", "damping_matrix", "data", "drive_speed", "drive_speed_deg_s",
+    "engine_rpm", "forward", "health", "idx", "installed", "model", "motor_current",
+    "motor_voltage", "params", "phase_deg", "phaser_deg", "play_deg", "reference_deg",
+    "register_arguments", "reset", "ring_speed", "ring_speed_deg_s", "run", "sensor_events",
+    "set_cam_torque_extra", "set_command", "set_engine_speed", "set_voltage", "speed_now",
+    "state", "step", "steps_in", "sun_speed", "time", "tooth_forces"}
+
+
+def test_no_public_name_of_the_simulator_is_gone(sim):
+    names = {n for n in set(dir(Simulator)) | set(vars(sim)) if not n.startswith("_")}
+    assert PUBLIC_API - names == set()
+
+
+def test_readings_and_guards_take_explicit_inputs_not_the_simulator():
+    """Composed, not mixed in: they import no simulator, take none, and read private
+    attributes only of themselves (``self._x``, never ``other._x``)."""
+    import ast
+    import inspect
+    from pathlib import Path
+
+    from evvt_mj.sim import guards, readings
+    assert Simulator.__bases__ == (object,)
+    for mod, cls in ((readings, readings.Readings), (guards, guards.Guards)):
+        path = Path(mod.__file__)
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                assert "simulator" not in (node.module or ""), (path.name, node.lineno)
+            if (isinstance(node, ast.Attribute) and node.attr.startswith("_")
+                    and not node.attr.startswith("__")):
+                assert isinstance(node.value, ast.Name) and node.value.id == "self", \
+                    (path.name, node.lineno, ast.unparse(node))
+        for p in inspect.signature(cls).parameters.values():
+            assert "sim" not in p.name and "Simulator" not in str(p.annotation), (cls, p)
+
+
+def test_the_simulator_answers_with_its_readings_and_guards():
+    """Every named accessor of the Readings is the simulator's too, with the same value,
+    also after an engine-speed change (the drive command they share); the health account
+    is the guards', a new one at each reset."""
+    from evvt_mj.sim.readings import Readings
+    s = Simulator(paper(gears__mesh_efficiency=0.98, belt__stiffness=2e3))   # all readings differ
+    s.reset(phase_deg=20.0)
+    s.set_engine_speed(1800.0)
+    s.run(0.02, command_deg_s=s.ring_speed_deg_s() + 30.0)
+    accessors = [n for n, f in vars(Readings).items() if not n.startswith("_")]
+    assert len(accessors) >= 19 and set(accessors) <= set(dir(Simulator))
+    for name in accessors:
+        if name == "time":
+            assert s.time == s.readings.time == s.data.time
+        elif name == "speed_now":
+            for dof in range(s.model.nv):
+                assert s.speed_now(dof) == s.readings.speed_now(dof)
+        else:
+            a, b = getattr(s, name)(), getattr(s.readings, name)()
+            assert np.array_equal(a, b) if isinstance(a, np.ndarray) else a == b, name
+    assert s.engine_rpm() == 1800.0
+    assert s.tooth_forces().shape == (3, 2) and np.any(s.tooth_forces() != 0.0)
+    h = s.health
+    assert h is s.guards.health and h.summary()["time_s"] == pytest.approx(0.02)
+    s.reset()
+    assert s.health is s.guards.health and s.health is not h
+    assert s.health.summary()["time_s"] == 0.0

@@ -1,18 +1,27 @@
-# evvt_mj.sim.guards: the checks after each batch of physics steps (a Simulator mixin).
+# evvt_mj.sim.guards: the checks after each batch of physics steps, and the health account.
 """The guards a :class:`~evvt_mj.sim.simulator.Simulator` runs after each batch of physics
 steps (:meth:`Guards.check`, called by ``Simulator.step``): a run that went wrong raises
 :class:`~evvt_mj.sim.health.SimulationError` instead of returning a normal-looking result,
-and every batch is accounted in the run's :class:`~evvt_mj.sim.health.Health`.
+and every batch is accounted in the run's :class:`~evvt_mj.sim.health.Health`
+(:attr:`Guards.health`, a new one at each :meth:`Guards.reset`).
 
-A mixin: it reads the simulator's model, data, views and health (set up by
-``Simulator.__init__`` and ``reset``), as :class:`evvt_mj.sim.readings.Readings` does.
+A :class:`Guards` is built from explicit inputs (the compiled model, its data, the
+:class:`~evvt_mj.mjmodel.build.ModelIndex`, the parameters, the
+:class:`~evvt_mj.sim.readings.Readings` of the same data and the simulator's
+:class:`~evvt_mj.sim.readings.DriveCommand`); the simulator composes one
+(``Simulator.guards``).
 """
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
-from .health import RING_SPEED_TOLERANCE, STOP_BREACH_DEG, SimulationError, mujoco_warnings_since
-from ..mjmodel.native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR
+from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
+                     mujoco_warnings_since)
+from .readings import DriveCommand, Readings
+from ..mjmodel.build import ModelIndex
+from ..mjmodel.native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR, loss_base
+from ..params.groups import EVVTParams
 
 __all__ = ["MUJOCO_WARNINGS", "Guards"]
 
@@ -22,7 +31,63 @@ MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
 
 
 class Guards:
-    """The guards of :meth:`check` (mixed into :class:`evvt_mj.sim.simulator.Simulator`)."""
+    """The guards of :meth:`check` and the health account they keep (:attr:`health`).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled EVVT model: its timestep dt [s], the mesh tendons' reference lengths
+        [m], its number of degrees of freedom (where the C core's loss account starts in
+        the userdata).
+    data : mujoco.MjData
+        Its data, read after each batch of steps (MuJoCo's warning counters, time [s],
+        the ring's speed command [rad/s], tendon lengths [m], the loss account).
+    index : ModelIndex
+        The model's joint, actuator and tendon addresses.
+    params : EVVTParams
+        The parameters the model was built from: the phasing range [crank deg], the mesh
+        kind and backlash [m], whether the meshes lose power, whether the belt is rigid.
+    readings : Readings
+        The readings of the same data: phase, drive speed, motor voltage and current, and
+        the state quoted in an error.
+    drive : DriveCommand
+        The simulator's engine-speed command: the voltage limit [V] a new health account
+        starts with, and the time [s] from which the ring servo has settled.
+
+    Attributes
+    ----------
+    health : Health
+        The account of every batch checked since the last :meth:`reset`; its owner is
+        this object (the simulator's ``health`` is this one).
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, index: ModelIndex,
+                 params: EVVTParams, readings: Readings, drive: DriveCommand):
+        p = params
+        self._data, self._params, self._index = data, params, index
+        self._readings, self._drive = readings, drive
+        self._dt = float(model.opt.timestep)
+        # views into mjData (stable for the mjData's lifetime; the warning stats are live
+        # views, each data.warning access would build them anew)
+        self._warning_views = [(data.warning[i], name) for i, name in MUJOCO_WARNINGS]
+        self._ud, self._ctrl, self._ten = data.userdata, data.ctrl, data.ten_length
+        # the mesh violation: the tendon's distance from 0 (rigid) or beyond the play
+        # (play); an elastic mesh's deflection is physics, not a violation
+        tendons = np.array([t for pair in index.mesh_tendon for t in pair], dtype=int)
+        length0 = model.tendon_length0[tendons].copy()
+        self._mesh_pairs = ([] if p.gears.mesh_kind == "elastic" else
+                            [(int(j), float(l0)) for j, l0 in zip(tendons, length0)])
+        self._mesh_free = 0.5 * p.gears.backlash
+        # the C core's loss account (evvt_mj/mjmodel/csrc/losses.c), with lossy meshes
+        self._loss_at = loss_base(model.nv) if p.gears.lossy else -1
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new health account (at the simulator's reset), with the drive
+        command's voltage limit [V] of this instant."""
+        p = self._params
+        self.health = Health(p.gears.phasing_range_deg, self._drive.voltage_limit_v,
+                             mesh_constraints=p.gears.mesh_kind != "elastic")
 
     def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
         """The guards after ``nstep`` steps from time ``t0`` [s], and the health account
@@ -34,14 +99,14 @@ class Guards:
         when the phase is more than :data:`evvt_mj.sim.health.STOP_BREACH_DEG` past an end
         stop, or when the ring speed is off its command by more than
         :data:`evvt_mj.sim.health.RING_SPEED_TOLERANCE` (once the ring servo has settled
-        after a speed change)."""
-        d, dt = self.data, self._dt
+        after a speed change, :attr:`DriveCommand.ring_settled_s`)."""
+        d, dt, r, p = self._data, self._dt, self._readings, self._params
         warned = [name for w, name in self._warning_views if w.number]
         t = d.time
         if warned:
             said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
             raise SimulationError(
-                f"MuJoCo warning {', '.join(warned)}", t0, self.state(),
+                f"MuJoCo warning {', '.join(warned)}", t0, r.state(),
                 when=f"in the {nstep} steps from t = {t0:.6g} s", detail=" / ".join(said) + " (the state below is after MuJoCo's "
                 "reaction: controls zeroed or mjData reset)" if said else
                 "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
@@ -50,20 +115,20 @@ class Guards:
         expected = t0 + nstep * dt
         if not abs(t - expected) <= 0.5 * dt:
             raise SimulationError("simulated time did not advance by the steps taken", t,
-                                  self.state(), detail=f"expected {expected:.9g} s after "
+                                  r.state(), detail=f"expected {expected:.9g} s after "
                                   f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
-        ph, rng = self.phaser_deg(), self.params.gears.phasing_range_deg
+        ph, rng = r.phaser_deg(), p.gears.phasing_range_deg
         if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
-            raise SimulationError("the cam phase passed an end stop", t, self.state(),
+            raise SimulationError("the cam phase passed an end stop", t, r.state(),
                                   detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
                                   f"(+-{STOP_BREACH_DEG:g} allowed)")
-        wr_cmd = float(self._ctrl[self.idx.ring_ctrl])
-        wd = self.drive_speed()
+        wr_cmd = float(self._ctrl[self._index.ring_ctrl])
+        wd = r.drive_speed()
         ring_err = (wd - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
-        settled = t >= self._ring_settled_at
+        settled = t >= self._drive.ring_settled_s
         if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
-            raise SimulationError("the ring lost its commanded speed", t, self.state(),
-                                  detail=f"{'ring' if self.params.belt.rigid else 'crank drive'} "
+            raise SimulationError("the ring lost its commanded speed", t, r.state(),
+                                  detail=f"{'ring' if p.belt.rigid else 'crank drive'} "
                                   f"{wd:.6g} rad/s against "
                                   f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
         ten, mesh, free = self._ten, 0.0, self._mesh_free
@@ -71,7 +136,7 @@ class Guards:
             v = abs(float(ten[j]) - l0) - free
             if v > mesh:
                 mesh = v
-        self.health.add(nstep * dt, ph, self.motor_voltage(), self.motor_current(),
+        self.health.add(nstep * dt, ph, r.motor_voltage(), r.motor_current(),
                         mesh if self._mesh_pairs else None,
                         ring_err if settled else None)
 
@@ -80,10 +145,11 @@ class Guards:
         forces of the current instant were read (else the losses silently stopped)."""
         ud, b = self._ud, self._loss_at
         if ud[b + LOSS_MISSING]:
-            raise SimulationError("a mesh's friction row was missing", t, self.state(),
+            raise SimulationError("a mesh's friction row was missing", t, self._readings.state(),
                                   detail=f"{int(ud[b + LOSS_MISSING])} times the control "
                                   "callback found no frictionloss row of a loss tendon")
         if not (ud[b + LOSS_OKCUR] and ud[b + LOSS_TCUR] == t):
-            raise SimulationError("the mesh losses' tooth forces were not read", t, self.state(),
+            raise SimulationError("the mesh losses' tooth forces were not read", t,
+                                  self._readings.state(),
                                   detail=f"newest at t = {ud[b + LOSS_TCUR]:.9g} s "
                                   "(the sensor callback did not run: sensors disabled?)")

@@ -51,6 +51,7 @@ class MujocoPlant:
         from .simulator import Simulator
         self.params = paper() if params is None else params
         self.sim = Simulator(self.params, teeth=teeth)
+        self._readings = self.sim.readings        # the named accessors, composed by the simulator
         self._dt = float(self.sim.model.opt.timestep)
         self._steps = 0
 
@@ -80,21 +81,21 @@ class MujocoPlant:
         return self.sim.health
 
     def phase_deg(self) -> float:
-        return self.sim.phase_deg()
+        return self._readings.phase_deg()
 
     def crank_deg(self) -> float:
-        return self.sim.crank_angle_deg()
+        return self._readings.crank_angle_deg()
 
     def ring_speed_deg_s(self) -> float:
         """Half the crank speed [deg/s] (the ring's own with a rigid drive; behind a belt
         the crank drive's, as an engine controller measures it)."""
-        return self.sim.drive_speed_deg_s()
+        return self._readings.drive_speed_deg_s()
 
     def sensor_events(self):
         return self.sim.sensor_events()
 
     def sample(self) -> dict:
-        s = self.sim
+        s = self._readings
         out = {"ring_speed_rad_s": s.ring_speed(), "carrier_speed_rad_s": s.carrier_speed(),
                "sun_speed_rad_s": s.sun_speed(), "motor_voltage_v": s.motor_voltage(),
                "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}

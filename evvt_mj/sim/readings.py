@@ -1,26 +1,110 @@
 # evvt_mj.sim.readings: what a simulator's state reads as, in the paper's units.
-"""The named accessors of :class:`evvt_mj.sim.simulator.Simulator` (a mixin).
+"""What a simulator reads from MuJoCo, in the paper's units (:class:`Readings`), and the
+engine-speed command it reads against (:class:`DriveCommand`).
 
-They only read the current ``mjData`` (sensor data, speeds, controls, constraint forces)
-and convert it to the public units: phase and crank angle in crank degrees, speeds in
-rad/s, voltage in V, current in A, tooth forces in N.  The attributes they read
-(``data``, ``params``, ``idx``, the numpy views ``_sd``, ``_qv``, ``_qa``, ``_ctrl``, the
-sensor addresses ``_a_*`` and ``_tooth_adr``, ``_dt``, ``_vmax``, ``_ctl``, ``_rpm``) are set by
-``Simulator.__init__`` and ``reset``; stepping, inputs and guards stay in
-:mod:`evvt_mj.sim.simulator`.
+A :class:`Readings` is built from explicit inputs (the compiled model, its data, the
+:class:`~evvt_mj.mjmodel.build.ModelIndex`, the parameters, the dcmotor mapping and the
+drive command) and only reads the current ``mjData`` (sensor data, speeds, controls,
+constraint forces, the C core's userdata), converting it to the public units: phase and
+crank angle in crank degrees, speeds in rad/s, voltage in V, current in A, torque in N m,
+tooth forces in N.  :class:`evvt_mj.sim.simulator.Simulator` composes one
+(``Simulator.readings``) and answers its named accessors (``sim.phase_deg()``, ...) with
+it; stepping and inputs stay in :mod:`evvt_mj.sim.simulator`, the guards in
+:mod:`evvt_mj.sim.guards`.
 """
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-__all__ = ["Readings"]
+from ..mjmodel.build import ModelIndex
+from ..mjmodel.native import UD_CAM
+from ..params.groups import EVVTParams
+from ..physics.governor import MotorController
+
+__all__ = ["DriveCommand", "Readings"]
+
+
+@dataclass(slots=True)
+class DriveCommand:
+    """The engine speed a simulator commands, and what follows from it.
+
+    One object, owned and written by :class:`evvt_mj.sim.simulator.Simulator` (its
+    ``reset`` and ``set_engine_speed``); :class:`Readings` and
+    :class:`evvt_mj.sim.guards.Guards` are handed it and read it.
+
+    Attributes
+    ----------
+    rpm : float
+        Commanded engine speed [rpm]; the ring (behind a belt, the crank drive) is driven
+        at half of it.
+    voltage_limit_v : float
+        The drive's voltage limit at that speed [V]
+        (:meth:`evvt_mj.params.groups.MotorParams.drive_voltage_limit`).
+    ring_settled_s : float
+        Simulation time [s] from which the ring servo has settled on that speed (ten of its
+        time constants after the last change; 0 after a reset): the ring-speed guard
+        waits for it.
+    """
+
+    rpm: float
+    voltage_limit_v: float
+    ring_settled_s: float = 0.0
 
 
 class Readings:
-    """State -> named quantities (mixed into :class:`~evvt_mj.sim.simulator.Simulator`)."""
+    """State -> named quantities, read from one model's ``mjData``.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The compiled EVVT model (:func:`evvt_mj.mjmodel.build.build_model`): its sensor
+        addresses and its timestep dt [s].
+    data : mujoco.MjData
+        Its data, read at every call (numpy views of its arrays are made once).
+    index : ModelIndex
+        The model's joint, actuator and tendon addresses.
+    params : EVVTParams
+        The parameters the model was built from: gear ratio k [-], motor torque constant
+        K [N m/A] and resistance R [ohm], whether the governor is on, the mesh kind,
+        stiffness [N/m], damping [N s/m] and backlash [m], whether the meshes lose power
+        (then the model has ``tooth_force_*`` sensors), whether the belt is rigid, whether
+        the cam load is on.
+    controller : MotorController
+        The dcmotor mapping of (35) (:func:`evvt_mj.physics.governor.motor_controller`):
+        its own velocity gain ``controller[2]`` [N m s/rad] enters the drive voltage.
+    drive : DriveCommand
+        The engine speed [rpm] and the voltage limit [V] in force, owned by the
+        simulator; read at every call.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, index: ModelIndex,
+                 params: EVVTParams, controller: MotorController, drive: DriveCommand):
+        m, p = model, params
+
+        def adr(name):
+            return int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)])
+
+        self._data, self._params, self._index = data, params, index
+        self._ctl, self._drive = controller, drive
+        self._dt = float(m.opt.timestep)
+        # numpy views of mjData's arrays, made once: each ``data.sensordata`` access builds
+        # a new array object, a cost paid on every accessor call otherwise
+        self._sd, self._ud, self._ctrl = data.sensordata, data.userdata, data.ctrl
+        self._qv, self._qa = data.qvel, data.qacc
+        self._a_phase, self._a_ring_angle = adr("phase"), adr("ring_angle")
+        self._a_stops = self._a_phase       # sun - ring: the phaser between its end stops
+        if not p.belt.rigid:                # phase and crank angle against the crank
+            self._a_phase, self._a_ring_angle = adr("timing"), adr("crank_angle")
+        self._a_carrier, self._a_sun = adr("carrier_speed"), adr("sun_speed")
+        self._a_torque = adr("motor_torque")
+        self._tooth_adr = (np.array([[adr(f"tooth_force_{k}_{i}")
+                                      for k in ("sun_planet", "planet_ring")]
+                                     for i in range(p.gears.n_planets)])
+                           if p.gears.lossy else None)
 
     def state(self) -> dict:
         """The state in a few numbers (for error messages): phase [crank deg], ring,
@@ -37,10 +121,7 @@ class Readings:
     @property
     def time(self) -> float:
         """Simulation time [s]."""
-        return float(self.data.time)
-
-    def _s(self, name):
-        return float(self._sd[self._sens[name]])
+        return float(self._data.time)
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg]: 2 x (sun - ring) angle (eq. (3)), 0 at the retard stop;
@@ -60,9 +141,9 @@ class Readings:
         meshes' coordinates (:mod:`evvt_mj.physics.meshes`).  In the play it lies within
         +-(360/pi) b / rs (the play 2 b / rs in all, :func:`evvt_mj.physics.meshes.backlash_play`);
         0 up to the rigid meshes' compliance."""
-        q, i = self.data.qpos, self.idx
+        q, i = self._data.qpos, self._index
         ring = q[i.ring_qpos]
-        sigma = (q[i.sun_qpos] - ring) - self.params.gears.k * (q[i.carrier_qpos] - ring)
+        sigma = (q[i.sun_qpos] - ring) - self._params.gears.k * (q[i.carrier_qpos] - ring)
         return math.degrees(float(sigma)) * 2.0
 
     def crank_angle_deg(self) -> float:
@@ -74,7 +155,7 @@ class Readings:
         """Speed of the crank drive [rad/s], half the crank speed, at the current
         instant: the ring's with a rigid drive, else the crank body's behind the belt
         (what an engine controller knows from its crank sensor)."""
-        return self.speed_now(self.idx.drive_dof)
+        return self.speed_now(self._index.drive_dof)
 
     def drive_speed_deg_s(self) -> float:
         """:meth:`drive_speed` [deg/s], the unit of the carrier speed command."""
@@ -91,15 +172,15 @@ class Readings:
 
     def ring_speed(self) -> float:
         """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.ring_dof)
+        return self.speed_now(self._index.ring_dof)
 
     def carrier_speed(self) -> float:
         """Carrier (motor shaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.carrier_dof)
+        return self.speed_now(self._index.carrier_dof)
 
     def sun_speed(self) -> float:
         """Sun (camshaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self.idx.sun_dof)
+        return self.speed_now(self._index.sun_dof)
 
     def ring_speed_deg_s(self) -> float:
         """Ring speed [deg/s], the unit of the carrier speed command."""
@@ -107,25 +188,35 @@ class Readings:
 
     def engine_rpm(self) -> float:
         """Commanded engine speed [rpm]."""
-        return self._rpm
+        return self._drive.rpm
 
     def motor_current(self) -> float:
         """Motor current [A] = motor torque / K."""
-        return float(self._sd[self._a_torque]) / self.params.motor.torque_constant
+        return float(self._sd[self._a_torque]) / self._params.motor.torque_constant
 
     def motor_voltage(self) -> float:
         """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
         voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
         voltage clamped (governor off)."""
-        p, ctrl = self.params, self._ctrl
-        K, R, vmax = p.motor.torque_constant, p.motor.resistance, self._vmax
-        c = float(ctrl[self.idx.motor_ctrl])
+        p, ctrl, vmax = self._params, self._ctrl, self._drive.voltage_limit_v
+        K, R = p.motor.torque_constant, p.motor.resistance
+        c = float(ctrl[self._index.motor_ctrl])
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
         kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
-        tau_c = kdm * (c - w) + float(ctrl[self.idx.motor_ctrl + 1])
+        tau_c = kdm * (c - w) + float(ctrl[self._index.motor_ctrl + 1])
         return min(max(R / K * tau_c + K * w, -vmax), vmax)
+
+    def cam_torque(self) -> float:
+        """Cam torque load on the sun [N m] applied from the current state: the mean of
+        Fig. 5's profile over one physics step's camshaft angles centred on the current
+        angle (width: the current sun speed x dt,
+        :func:`evvt_mj.physics.camtorque.step_interval`), i.e. the force MuJoCo applies over the
+        coming step (the C core's userdata slot :data:`~evvt_mj.mjmodel.native.UD_CAM`)."""
+        if not self._params.cam.enabled:
+            return 0.0
+        return float(self._ud[UD_CAM])
 
     def tooth_forces(self) -> np.ndarray:
         """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):
@@ -139,9 +230,9 @@ class Readings:
         sensors (evvt_mj/mjmodel/csrc/losses.c ``evvt_mesh_loss()``)."""
         if self._tooth_adr is not None:
             return self._sd[self._tooth_adr].astype(float)
-        d, g = self.data, self.params.gears
+        d, g = self._data, self._params.gears
         kind = g.mesh_kind
-        tendons = self.idx.mesh_tendon
+        tendons = self._index.mesh_tendon
         out = np.zeros((len(tendons), 2))
         if kind == "elastic":
             half = 0.5 * g.backlash
@@ -155,7 +246,7 @@ class Readings:
         if kind == "rigid":
             ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
                    if d.efc_type[i] == C.mjCNSTR_EQUALITY}
-            for i, (a, b) in enumerate(self.idx.mesh_eq):
+            for i, (a, b) in enumerate(self._index.mesh_eq):
                 out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
             return out
         # play: a limit row's Jacobian is the tendon's at the lower end, its negative at

@@ -10,11 +10,17 @@ C control callback, the cam torque the C passive callback, the oil damping nativ
 and tendon damping, the ring drive a native velocity servo.  Python acts once per
 control period (``mj_step(m, d, nstep=k)`` between updates).
 
-After every batch of steps the guards of :mod:`evvt_mj.sim.health` run: a MuJoCo warning,
-time that did not advance by the steps taken, a phase past an end stop or a ring that
-lost its speed raises :class:`~evvt_mj.sim.health.SimulationError`; and the run's
+The simulator composes two objects built from explicit inputs: its
+:class:`~evvt_mj.sim.readings.Readings` (``Simulator.readings``: what the state reads as
+in these units; the named accessors ``phase_deg()``, ``ring_speed()``, ... answer with it)
+and its :class:`~evvt_mj.sim.guards.Guards` (``Simulator.guards``).  After every batch of
+steps the guards run: a MuJoCo warning, time that did not advance by the steps taken, a
+phase past an end stop or a ring that lost its speed raises
+:class:`~evvt_mj.sim.health.SimulationError`; and the run's
 :class:`~evvt_mj.sim.health.Health` (time at the stops and the voltage limit, peak current,
 mesh violation) is accumulated (``Simulator.health``, ``Trajectory.meta["health"]``).
+Both read the engine-speed command the simulator owns and writes
+(:class:`~evvt_mj.sim.readings.DriveCommand`).
 """
 from __future__ import annotations
 
@@ -29,19 +35,18 @@ from ..physics.camtorque import c_arguments, cam_torque
 from ..physics.belt import belt_max_timestep, belt_mode, static_twist
 from ..physics.meshes import mesh_max_timestep, mesh_offsets
 from ..physics.governor import hold_integral, max_timestep, motor_controller
-from .guards import MUJOCO_WARNINGS, Guards
+from .guards import Guards
 from .health import (Health, check_command, mujoco_warning_count,
                      route_mujoco_warnings)
 from .orbit import governor_hold_state
 from ..mjmodel.meshloss import mesh_losses
 from ..mjmodel.build import ModelIndex, build_model, damping_matrix, home_state
-from ..mjmodel.native import (EVENT_RING, UD_CAM, UD_CMD, UD_ERR, UD_FILT, UD_INT, UD_SBUF,
-                               UD_SLOT0, UD_SN, UD_UHELD, UD_VOK, UD_VPREV, UD_VT, Installed,
-                               loss_base)
+from ..mjmodel.native import (EVENT_RING, UD_CMD, UD_ERR, UD_FILT, UD_INT, UD_SBUF,
+                               UD_SLOT0, UD_SN, UD_UHELD, UD_VOK, UD_VPREV, UD_VT, Installed)
 from .threads import OneThread, exclusive
 from ..params.groups import EVVTParams
 from ..params.presets import paper
-from .readings import Readings
+from .readings import DriveCommand, Readings
 from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
@@ -54,9 +59,15 @@ def rpm_to_ring_speed(rpm: float) -> float:
     return rpm * 2.0 * math.pi / 60.0 / 2.0
 
 
-class Simulator(Readings, Guards):
-    """One EVVT model and its state (the named accessors: :class:`evvt_mj.sim.readings.Readings`;
-    the guards after each batch of steps: :class:`evvt_mj.sim.guards.Guards`).
+class Simulator:
+    """One EVVT model and its state.
+
+    It composes its :attr:`readings` (:class:`evvt_mj.sim.readings.Readings`: the named
+    accessors, which the simulator's own ``phase_deg()``, ``ring_speed()``, ... delegate
+    to) and its :attr:`guards` (:class:`evvt_mj.sim.guards.Guards`: the checks after each
+    batch of steps and the :attr:`health` account), each built from the model, its data,
+    the :class:`~evvt_mj.mjmodel.build.ModelIndex`, the parameters and the engine-speed
+    command (:class:`~evvt_mj.sim.readings.DriveCommand`) that the simulator owns.
 
     Thread rule: one Simulator is driven by one thread at a time.  :meth:`reset`,
     :meth:`forward`, :meth:`step`, :meth:`advance`, :meth:`run`, :meth:`installed` and
@@ -70,6 +81,15 @@ class Simulator(Readings, Guards):
         Default :func:`evvt_mj.params.presets.paper`.
     teeth : bool
         Build visual teeth (no effect on the physics).
+
+    Attributes
+    ----------
+    model, data, idx : mujoco.MjModel, mujoco.MjData, ModelIndex
+        The compiled model, its data and its addresses.
+    readings : Readings
+        What this simulator's data reads as, in the public units.
+    guards : Guards
+        The checks after each batch of steps, and the :attr:`health` account they keep.
 
     Examples
     --------
@@ -111,40 +131,15 @@ class Simulator(Readings, Guards):
         self._ctl = motor_controller(p)
         self._dt = float(m.opt.timestep)
         self._clock = int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, "time")])
-        belt = not p.belt.rigid
-        self._sens = {n: int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, n)])
-                      for n in ("phase", "ring_angle", "ring_speed", "carrier_speed", "sun_speed",
-                                "motor_torque") + (("timing", "crank_angle") if belt else ())}
-        self._mesh_tendons = np.array([t for pair in self.idx.mesh_tendon for t in pair],
-                                      dtype=int)
         # the ring servo's time constant [s]: after a speed change, its error decays so
         self._ring_tau = float(m.dof_armature[self.idx.drive_dof]) / p.engine.ring_servo_gain
-        self._ring_settled_at = 0.0
-        self._vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm))
-        self.health = Health(p.gears.phasing_range_deg, self._vmax,
-                             mesh_constraints=p.gears.mesh_kind != "elastic")
-        # views into mjData kept for the guards (stable for the mjData's lifetime; the
-        # warning stats are live views, each d.warning access would build them anew)
-        self._warning_views = [(self.data.warning[i], name) for i, name in MUJOCO_WARNINGS]
-        self._length0 = m.tendon_length0[self._mesh_tendons].copy()
-        # the guard's mesh violation: the tendon's distance from 0 (rigid) or beyond the
-        # play (play); an elastic mesh's deflection is physics, not a violation
-        self._mesh_pairs = [(int(j), float(l0)) for j, l0 in zip(self._mesh_tendons, self._length0)]
-        self._mesh_free = 0.5 * p.gears.backlash
-        if p.gears.mesh_kind == "elastic":
-            self._mesh_pairs = []
-        # numpy views of mjData's arrays, made once: each ``self.data.sensordata`` access
-        # builds a new array object, a cost paid on every accessor call otherwise
-        d = self.data
-        self._sd, self._ud, self._ctrl, self._ten = d.sensordata, d.userdata, d.ctrl, d.ten_length
-        self._qv, self._qa = d.qvel, d.qacc
-        s = self._sens
-        self._a_phase, self._a_ring_angle, self._a_ring = s["phase"], s["ring_angle"], s["ring_speed"]
-        self._a_stops = s["phase"]          # sun - ring: the phaser between its end stops
-        if belt:                            # phase and crank angle against the crank
-            self._a_phase, self._a_ring_angle = s["timing"], s["crank_angle"]
-        self._a_carrier, self._a_sun, self._a_torque = (s["carrier_speed"], s["sun_speed"],
-                                                        s["motor_torque"])
+        # the engine-speed command, this simulator's to write; its readings and guards read it
+        self._drive = DriveCommand(
+            rpm=p.engine.rpm,
+            voltage_limit_v=p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm)))
+        self.readings = Readings(m, self.data, self.idx, p, self._ctl, self._drive)
+        self.guards = Guards(m, self.data, self.idx, p, self.readings, self._drive)
+        self._ud = self.data.userdata       # a numpy view made once (set_command, sensor_events)
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/mjmodel/csrc/dampers.c): their matrix, then none left in the model
         self._losses = mesh_losses(m, p)                    # None when lossless
@@ -157,16 +152,11 @@ class Simulator(Readings, Guards):
             self.data, self.model, self._clock,
             idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
                  self.idx.motor_ctrl + 1, self.idx.drive_qpos],
-            gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._vmax,
+            gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._drive.voltage_limit_v,
                  self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
             gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
             cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
             damping=self.damping_matrix, losses=self._losses)
-        self._loss_at = loss_base(m.nv) if self._losses else -1
-        self._tooth_adr = (np.array([[int(m.sensor_adr[mujoco.mj_name2id(
-            m, mujoco.mjtObj.mjOBJ_SENSOR, f"tooth_force_{k}_{i}")])
-            for k in ("sun_planet", "planet_ring")] for i in range(p.gears.n_planets)])
-            if self._losses else None)
         self._events_read = 0
         self._changes = {}       # inputs changed since the last step (see _set_input)
         self.reset()
@@ -223,7 +213,7 @@ class Simulator(Readings, Guards):
             d.qvel[m.jnt_dofadr[j.id]] = qvel[name]
         wr = rpm_to_ring_speed(rpm)
         d.ctrl[self.idx.ring_ctrl] = wr
-        self._rpm = rpm
+        self._drive.rpm = rpm
         ud = d.userdata
         ud[:] = 0.0
         mean_load = p.cam.friction_torque if p.cam.enabled else 0.0
@@ -241,10 +231,9 @@ class Simulator(Readings, Guards):
         self._events_read = 0
         self._changes = {}       # inputs changed since the last step (see _set_input)
         self.reference_deg = math.nan
-        self._ring_settled_at = 0.0
+        self._drive.ring_settled_s = 0.0
         self._set_voltage_limit(rpm)
-        self.health = Health(p.gears.phasing_range_deg, self._vmax,
-                             mesh_constraints=p.gears.mesh_kind != "elastic")
+        self.guards.reset()
         self.forward()
         # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
         # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
@@ -340,9 +329,9 @@ class Simulator(Readings, Guards):
         """Engine speed [rpm]: the ring is driven at half this speed."""
         if not 0.0 < rpm <= 20000:
             raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
-        self._rpm = float(rpm)
+        self._drive.rpm = float(rpm)
         self.data.ctrl[self.idx.ring_ctrl] = rpm_to_ring_speed(rpm)
-        self._ring_settled_at = self.data.time + 10.0 * self._ring_tau
+        self._drive.ring_settled_s = self.data.time + 10.0 * self._ring_tau
         self._set_voltage_limit(rpm)
 
     def _set_voltage_limit(self, rpm: float) -> None:
@@ -358,7 +347,7 @@ class Simulator(Readings, Guards):
             m.actuator_gainprm[mid, 7] = v            # dcmotor controller Vmax
         else:
             m.actuator_ctrlrange[mid] = (-v, v)
-        self._vmax = v
+        self._drive.voltage_limit_v = v
         self.health.voltage_limit = v
         self._install._gov[4] = v                     # the callback's anti-windup bound
         if self._install.active:                      # re-register to pass it to C
@@ -379,7 +368,8 @@ class Simulator(Readings, Guards):
     @exclusive
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
-        quantities (one mj_forward) and run the guards (:meth:`check`).
+        quantities (one mj_forward) and run the guards (:meth:`check`,
+        :meth:`evvt_mj.sim.guards.Guards.check`).
 
         Raises
         ------
@@ -404,7 +394,7 @@ class Simulator(Readings, Guards):
             mujoco.mj_step(m, d, nstep=int(nstep))
         mujoco.mj_forward(m, d)
         if nstep:
-            self.check(t0, int(nstep), mark)
+            self.guards.check(t0, int(nstep), mark)
 
     def advance(self, duration_s: float) -> None:
         """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
@@ -458,22 +448,23 @@ class Simulator(Readings, Guards):
                                       "health": self.health.summary()})
 
     def _record(self, cols, i, reference):
+        r = self.readings
         cols["t_s"][i] = self.data.time
-        cols["crank_deg"][i] = self.crank_angle_deg()
-        cols["phase_deg"][i] = self.phase_deg()
+        cols["crank_deg"][i] = r.crank_angle_deg()
+        cols["phase_deg"][i] = r.phase_deg()
         cols["reference_deg"][i] = reference(self.data.time) if reference else math.nan
-        cols["ring_speed_rad_s"][i] = self.ring_speed()
-        cols["carrier_speed_rad_s"][i] = self.carrier_speed()
-        cols["sun_speed_rad_s"][i] = self.sun_speed()
+        cols["ring_speed_rad_s"][i] = r.ring_speed()
+        cols["carrier_speed_rad_s"][i] = r.carrier_speed()
+        cols["sun_speed_rad_s"][i] = r.sun_speed()
         cols["command_deg_s"][i] = (math.degrees(self.data.userdata[UD_CMD])
                                     if self.params.governor.enabled else math.nan)
-        cols["motor_voltage_v"][i] = self.motor_voltage()
-        cols["motor_current_a"][i] = self.motor_current()
-        cols["cam_torque_nm"][i] = self.cam_torque()
+        cols["motor_voltage_v"][i] = r.motor_voltage()
+        cols["motor_current_a"][i] = r.motor_current()
+        cols["cam_torque_nm"][i] = r.cam_torque()
         if "phaser_deg" in cols:
-            cols["phaser_deg"][i] = self.phaser_deg()
+            cols["phaser_deg"][i] = r.phaser_deg()
         if "play_deg" in cols:
-            cols["play_deg"][i] = self.play_deg()
+            cols["play_deg"][i] = r.play_deg()
 
     def sensor_events(self) -> list[tuple[float, float]]:
         """Cam-sensor slot events since the last call (or the reset), oldest first.
@@ -498,17 +489,107 @@ class Simulator(Readings, Guards):
         self._events_read = n
         return out
 
-    # -- named accessors: evvt_mj.sim.readings.Readings; the cam torque needs the userdata layout
+
+    # -- the health account and the guards: evvt_mj.sim.guards.Guards ------------------
+    @property
+    def health(self) -> Health:
+        """The run's health account since the last :meth:`reset`
+        (:attr:`evvt_mj.sim.guards.Guards.health`, kept by :attr:`guards`)."""
+        return self.guards.health
+
+    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
+        """The guards after ``nstep`` steps from time ``t0`` [s]
+        (:meth:`evvt_mj.sim.guards.Guards.check`; :meth:`step` runs them)."""
+        self.guards.check(t0, nstep, warnings_before)
+
+    # -- named accessors: evvt_mj.sim.readings.Readings ---------------------------------
+    @property
+    def time(self) -> float:
+        """Simulation time [s]."""
+        return self.readings.time
+
+    def state(self) -> dict:
+        """The state in a few numbers (:meth:`evvt_mj.sim.readings.Readings.state`)."""
+        return self.readings.state()
+
+    def phase_deg(self) -> float:
+        """Cam phase [crank deg] (:meth:`evvt_mj.sim.readings.Readings.phase_deg`)."""
+        return self.readings.phase_deg()
+
+    def phaser_deg(self) -> float:
+        """The phaser's angle [crank deg] between its end stops
+        (:meth:`evvt_mj.sim.readings.Readings.phaser_deg`)."""
+        return self.readings.phaser_deg()
+
+    def play_deg(self) -> float:
+        """The sun's offset from its rigid-mesh angle [crank deg of phase]
+        (:meth:`evvt_mj.sim.readings.Readings.play_deg`)."""
+        return self.readings.play_deg()
+
+    def crank_angle_deg(self) -> float:
+        """Crank angle [crank deg] (:meth:`evvt_mj.sim.readings.Readings.crank_angle_deg`)."""
+        return self.readings.crank_angle_deg()
+
+    def cam_angle_deg(self) -> float:
+        """Camshaft angle [crank deg] = crank angle + cam phase
+        (:meth:`evvt_mj.sim.readings.Readings.cam_angle_deg`)."""
+        return self.readings.cam_angle_deg()
+
+    def speed_now(self, dof: int) -> float:
+        """Speed [rad/s] of degree of freedom ``dof`` at the current instant
+        (:meth:`evvt_mj.sim.readings.Readings.speed_now`)."""
+        return self.readings.speed_now(dof)
+
+    def drive_speed(self) -> float:
+        """Speed of the crank drive [rad/s], half the crank speed
+        (:meth:`evvt_mj.sim.readings.Readings.drive_speed`)."""
+        return self.readings.drive_speed()
+
+    def drive_speed_deg_s(self) -> float:
+        """:meth:`drive_speed` [deg/s], the unit of the carrier speed command."""
+        return self.readings.drive_speed_deg_s()
+
+    def ring_speed(self) -> float:
+        """Ring speed [rad/s] at the current instant
+        (:meth:`evvt_mj.sim.readings.Readings.ring_speed`)."""
+        return self.readings.ring_speed()
+
+    def ring_speed_deg_s(self) -> float:
+        """Ring speed [deg/s], the unit of the carrier speed command."""
+        return self.readings.ring_speed_deg_s()
+
+    def carrier_speed(self) -> float:
+        """Carrier (motor shaft) speed [rad/s] at the current instant
+        (:meth:`evvt_mj.sim.readings.Readings.carrier_speed`)."""
+        return self.readings.carrier_speed()
+
+    def sun_speed(self) -> float:
+        """Sun (camshaft) speed [rad/s] at the current instant
+        (:meth:`evvt_mj.sim.readings.Readings.sun_speed`)."""
+        return self.readings.sun_speed()
+
+    def engine_rpm(self) -> float:
+        """Commanded engine speed [rpm]."""
+        return self.readings.engine_rpm()
+
+    def motor_current(self) -> float:
+        """Motor current [A] (:meth:`evvt_mj.sim.readings.Readings.motor_current`)."""
+        return self.readings.motor_current()
+
+    def motor_voltage(self) -> float:
+        """Motor terminal voltage [V] applied at the current state
+        (:meth:`evvt_mj.sim.readings.Readings.motor_voltage`)."""
+        return self.readings.motor_voltage()
 
     def cam_torque(self) -> float:
-        """Cam torque load on the sun [N m] applied from the current state: the mean of
-        Fig. 5's profile over one physics step's camshaft angles centred on the current
-        angle (width: the current sun speed x dt,
-        :func:`evvt_mj.physics.camtorque.step_interval`), i.e. the force MuJoCo applies over the
-        coming step."""
-        if not self.params.cam.enabled:
-            return 0.0
-        return float(self._ud[UD_CAM])
+        """Cam torque load on the sun [N m] applied from the current state
+        (:meth:`evvt_mj.sim.readings.Readings.cam_torque`)."""
+        return self.readings.cam_torque()
+
+    def tooth_forces(self) -> np.ndarray:
+        """Tangential tooth forces [N] of every mesh, shape (n_planets, 2)
+        (:meth:`evvt_mj.sim.readings.Readings.tooth_forces`)."""
+        return self.readings.tooth_forces()
 
     def cam_torque_profile(self, cam_angle_deg):
         """The Fig. 5 profile [N m] at camshaft angles [crank deg] (numpy)."""
