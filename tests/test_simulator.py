@@ -339,3 +339,27 @@ def test_the_simulator_answers_with_its_readings_and_guards():
     s.reset()
     assert s.health is s.guards.health and s.health is not h
     assert s.health.summary()["time_s"] == 0.0
+
+
+def test_the_voltage_limit_follows_the_engine_speed_everywhere():
+    """With a speed-dependent supply (the bench preset's ``motor.voltage_limit_slope``) an
+    engine-speed change while installed moves the limit into the callback's anti-windup
+    bound, the dcmotor, the health account and the readings' clamp alike."""
+    from evvt_mj.params.presets import bench
+    from evvt_mj.sim.simulator import rpm_to_ring_speed
+    s = Simulator(bench())
+    mo = s.params.motor
+    assert mo.voltage_limit_slope > 0
+    s.reset(phase_deg=10.0, rpm=2000.0)
+    with s.installed():
+        s.set_command(s.ring_speed_deg_s() + 5e5)             # far beyond the limit
+        s.step(20)
+        v = mo.drive_voltage_limit(rpm_to_ring_speed(2000.0))
+        assert s.motor_voltage() == v
+        s.set_engine_speed(4000.0)
+        s.step(20)
+    v4 = mo.drive_voltage_limit(rpm_to_ring_speed(4000.0))
+    assert v4 > v
+    assert s.motor_voltage() == v4 == s.health.voltage_limit
+    assert s.register_arguments()["gov"][4] == v4
+    assert s.model.actuator_gainprm[s.idx.motor_id, 7] == v4

@@ -294,6 +294,14 @@ class Installed:
                                                    "ints": ls._ints.copy(),
                                                    "doubles": ls._dbl.copy()}}
 
+    def set_voltage_limit(self, volts: float) -> None:
+        """The governor's voltage limit [V] (``gov[4]``, the anti-windup bound) from the next
+        step on; passed to C at once when installed (registered anew)."""
+        self._gov[4] = float(volts)
+        if self.active:
+            self.__exit__(None, None, None)
+            self.__enter__()
+
     def __enter__(self):
         import mujoco
         d = self._data

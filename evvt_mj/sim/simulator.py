@@ -349,10 +349,7 @@ class Simulator:
             m.actuator_ctrlrange[mid] = (-v, v)
         self._drive.voltage_limit_v = v
         self.health.voltage_limit = v
-        self._install._gov[4] = v                     # the callback's anti-windup bound
-        if self._install.active:                      # re-register to pass it to C
-            self._install.__exit__(None, None, None)
-            self._install.__enter__()
+        self._install.set_voltage_limit(v)            # the callback's anti-windup bound
 
     def set_cam_torque_extra(self, torque_nm: float) -> None:
         """A constant extra torque [N m] loading the sun from this instant on (test input
