@@ -11,7 +11,7 @@
 from __future__ import annotations
 
 from .base import DEFAULT_PERIOD_S, Controller, Sum, check_finite
-from .linear import DiscreteTF, filtered_derivative
+from .linear import DiscreteTF
 
 __all__ = ["RingSpeed", "ReferenceSlope", "Feedforward", "PAPER_FF_GAIN", "PAPER_FF_TAU_S"]
 
@@ -64,8 +64,8 @@ class ReferenceSlope(Controller):
                  period_s: float = DEFAULT_PERIOD_S, method: str = "tustin"):
         super().__init__(period_s)
         self.gain = check_finite("gain", gain)
-        self.discrete_tf = DiscreteTF(filtered_derivative(tau_s, self.period_s), self.period_s,
-                                      method, gain=self.gain, name="eq. (38)")
+        self.discrete_tf = DiscreteTF.from_law(("derivative", tau_s, self.period_s), self.period_s,
+                                               method, gain=self.gain, name="eq. (38)")
         self.tau_s = float(tau_s)
         self.method = self.discrete_tf.method
 

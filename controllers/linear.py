@@ -6,15 +6,25 @@ the control period with a chosen method and realised as a discrete state-space
 system; nothing here re-implements a discretisation rule.  Inputs are phase errors
 e = reference - measured [crank deg]; outputs are carrier speed command deviations
 [deg/s] (add :class:`controllers.RingSpeed` for the total command).
+
+The laws of the built-in presets, as python-control samples and realises them, are a
+table (:mod:`controllers._sampled`, written and checked by :mod:`controllers.sampletable`):
+a law built by its parameters (:meth:`DiscreteTF.from_coefficients`, :class:`PD`,
+:class:`controllers.ReferenceSlope`) whose parameters, method and period are in the table
+is stepped with the table's coefficients, and python-control is imported only when
+another law is sampled or a python-control system of it is asked for.
 """
 from __future__ import annotations
 
 import functools
+import importlib.util
 import math
+import numbers
 import warnings
 
 import numpy as np
 
+from . import _sampled
 from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
 
 
@@ -34,6 +44,8 @@ _DERIVATIVE_ON = ("error", "measurement")
 
 @functools.lru_cache(maxsize=None)
 def _accepted_method(method: str) -> bool:
+    if method in _TABLE_METHODS:            # python-control sampled the table with it
+        return True
     ct = _control()
     try:
         with warnings.catch_warnings(), np.errstate(all="ignore"):
@@ -100,8 +112,83 @@ def _is_static(sys) -> bool:
 def _describe(sys) -> str:
     ct = _control()
     if isinstance(sys, ct.TransferFunction):
-        return f"num {np.asarray(sys.num[0][0]).tolist()} / den {np.asarray(sys.den[0][0]).tolist()}"
+        return _describe_tf(np.asarray(sys.num[0][0]).tolist(), np.asarray(sys.den[0][0]).tolist())
     return f"<{type(sys).__name__} with {sys.nstates} states>"
+
+
+def _describe_tf(num: list, den: list) -> str:
+    return f"num {num} / den {den}"
+
+
+#: The discretisation methods of the table's entries.
+_TABLE_METHODS = frozenset(entry["method"] for entry in _sampled.TABLE.values())
+
+
+def build_law(law: tuple):
+    """The python-control system of a law given by its parameters.
+
+    Parameters
+    ----------
+    law : tuple
+        ``("tf", num, den)``: K(s) = num(s) / den(s), coefficients in descending powers
+        of s (as :meth:`DiscreteTF.from_coefficients`);
+        ``("derivative", tau_s, period_s)``: :func:`filtered_derivative` [1/s];
+        ``("pd", kp, kd, tau_s, period_s, on)``: the law :class:`PD` samples,
+        kp + kd D (``on = "error"``) or kd D (``on = "measurement"``), D the
+        :func:`filtered_derivative` ([deg/s per crank deg], [-], [s], [s]).
+
+    Returns
+    -------
+    control.TransferFunction
+        Continuous, or discrete (dt = period_s) where the derivative is the backward
+        difference (``tau_s == 0``).
+    """
+    kind, *args = law
+    if kind == "tf":
+        num, den = args
+        return _control().tf(list(num), list(den))
+    if kind == "derivative":
+        return filtered_derivative(*args)
+    if kind == "pd":
+        kp, kd, tau_s, period_s, on = args
+        deriv = filtered_derivative(tau_s, period_s)
+        return kp + kd * deriv if on == "error" else kd * deriv
+    raise ValueError(f"law = {law!r}: the kind must be one of ['tf', 'derivative', 'pd']")
+
+
+def _canonical(value):
+    """``value`` with every real number as a float, sequences as tuples; None if it holds
+    anything other than real numbers, strings and sequences of them."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, (tuple, list, np.ndarray)):
+        items = tuple(_canonical(v) for v in value)
+        return None if any(v is None for v in items) else items
+    return None
+
+
+def law_key(law: tuple, method: str, period_s: float) -> str | None:
+    """The table's key of a law sampled with ``method`` at ``period_s`` [s]: the ``repr``
+    of the tuple (law, method, period_s) with every number a float (a float's repr is
+    exact); None if the law holds anything other than numbers and strings."""
+    key = _canonical((tuple(law), method, period_s))
+    return None if key is None else repr(key)
+
+
+@functools.lru_cache(maxsize=1)
+def _slycot_present() -> bool:
+    # python-control realises transfer functions with slycot when it is installed (the
+    # table holds its scipy realisation)
+    return importlib.util.find_spec("slycot") is not None
+
+
+def _table_entry(law: tuple, method: str, period_s: float) -> dict | None:
+    key = law_key(law, method, period_s)
+    if key is None or key not in _sampled.TABLE or _slycot_present():
+        return None
+    return _sampled.TABLE[key]
 
 
 class DiscreteTF(Controller):
@@ -137,6 +224,9 @@ class DiscreteTF(Controller):
         The sampled system (dt = period_s).
     state_space : control.StateSpace
         ``ct.ss(discrete)``, the realisation that is stepped.
+    law : tuple or None
+        The law's parameters (see :func:`build_law`) of one built by :meth:`from_law`;
+        None for one built from a system.
     integrating : bool
         True if the realisation has a pole at z = 1 (|z - 1| < INTEGRATOR_TOL).
 
@@ -150,20 +240,35 @@ class DiscreteTF(Controller):
     def __init__(self, sys, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
                  gain: float = 1.0, name: str | None = None):
         ct = _control()
-        super().__init__(period_s)
-        self.method = check_method(method)
-        self.gain = check_finite("gain", gain)
-        self.name = name
+        self._setup(period_s, method, gain, name)
         if not isinstance(sys, (ct.TransferFunction, ct.StateSpace)):
             raise ValueError(f"sys = {sys!r}: must be a control.TransferFunction or control.StateSpace")
         if sys.ninputs != 1 or sys.noutputs != 1:
             raise ValueError(f"sys = {sys.ninputs} inputs x {sys.noutputs} outputs: must be SISO")
+        self._systems = self._sample_systems(sys)
+        ss = self._systems[2]
+        A, B, C, D = (np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
+        if not all(np.all(np.isfinite(m)) for m in (A, B, C, D)):
+            raise ValueError(f"method = {self.method!r}: sampling sys = {_describe(sys)} gave non-finite "
+                             "coefficients")
+        self._realise(A, B, C, D)
+
+    def _setup(self, period_s, method, gain, name) -> None:
+        Controller.__init__(self, period_s)
+        self.method = check_method(method)
+        self.gain = check_finite("gain", gain)
+        self.name = name
+        self.law = None
+        self._table_tf = None
+
+    def _sample_systems(self, sys) -> tuple:
+        """(continuous or None, discrete, state space) of ``sys``, checked and sampled."""
+        ct = _control()
         if ct.isdtime(sys, strict=True):
             if sys.dt is True or not math.isclose(sys.dt, self.period_s, rel_tol=1e-9):
                 raise ValueError(f"sys.dt = {sys.dt!r}: a discrete sys must have dt = "
                                  f"period_s = {self.period_s!r}")
-            self.continuous = None
-            self.discrete = sys
+            continuous, discrete = None, sys
         else:
             if isinstance(sys, ct.TransferFunction):
                 num = np.trim_zeros(np.asarray(sys.num[0][0], float), "f")
@@ -171,14 +276,11 @@ class DiscreteTF(Controller):
                 if num.size > den.size:
                     raise ValueError(f"sys = {_describe(sys)}: improper (numerator degree > denominator "
                                      "degree); python-control cannot sample it")
-            self.continuous = sys
-            self.discrete = self._sample(sys)
-        self.state_space = ct.ss(self.discrete)
-        A, B, C, D = (np.asarray(m, dtype=float) for m in
-                      (self.state_space.A, self.state_space.B, self.state_space.C, self.state_space.D))
-        if not all(np.all(np.isfinite(m)) for m in (A, B, C, D)):
-            raise ValueError(f"method = {self.method!r}: sampling sys = {_describe(sys)} gave non-finite "
-                             "coefficients")
+            continuous, discrete = sys, self._sample(sys)
+        return continuous, discrete, ct.ss(discrete)
+
+    def _realise(self, A, B, C, D) -> None:
+        """Step the realisation x_{k+1} = A x_k + B u_k, y_k = C x_k + D u_k (float arrays)."""
         self._A, self._b, self._c, self._d = A, B[:, 0], C[0, :], float(D[0, 0])
         n = A.shape[0]
         self.integrating = bool(n and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
@@ -187,6 +289,57 @@ class DiscreteTF(Controller):
         # without numpy's per-call cost
         self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
         self._ax, self._bu = np.empty(n), np.empty(n)       # buffers of step()
+
+    @classmethod
+    def from_law(cls, law: tuple, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
+                 gain: float = 1.0, name: str | None = None) -> "DiscreteTF":
+        """Build the law given by its parameters (see :func:`build_law`), sampled.
+
+        A law whose parameters, ``method`` and ``period_s`` are in the table of the
+        built-in presets (:mod:`controllers._sampled`) is stepped with the table's
+        coefficients, which are python-control's (``ct.ss`` of ``ct.sample_system``, the
+        same as :class:`DiscreteTF` of :func:`build_law`, bit for bit); python-control is
+        then imported only if :attr:`continuous`, :attr:`discrete` or
+        :attr:`state_space` is asked for.  Any other law is sampled by python-control here.
+
+        Parameters
+        ----------
+        law : tuple
+            As for :func:`build_law`.
+        period_s, method, gain, name
+            As for :class:`DiscreteTF`.
+        """
+        entry = _table_entry(law, method, period_s)
+        if entry is None:
+            self = cls(build_law(law), period_s=period_s, method=method, gain=gain, name=name)
+        else:
+            self = cls.__new__(cls)
+            self._setup(period_s, method, gain, name)
+            self._systems = None                # python-control's systems on first use
+            self._table_tf = (entry["num"], entry["den"])
+            self._realise(*(np.array(entry[m], dtype=float) for m in "ABCD"))
+        self.law = tuple(law)
+        return self
+
+    def _lazy_systems(self) -> tuple:
+        if self._systems is None:
+            self._systems = self._sample_systems(build_law(self.law))
+        return self._systems
+
+    @property
+    def continuous(self):
+        """The system as given or built (control.LTI; None if given in discrete time)."""
+        return self._lazy_systems()[0]
+
+    @property
+    def discrete(self):
+        """The sampled system (control.LTI, dt = period_s)."""
+        return self._lazy_systems()[1]
+
+    @property
+    def state_space(self):
+        """``ct.ss(discrete)`` (control.StateSpace), the realisation that is stepped."""
+        return self._lazy_systems()[2]
 
     def _sample(self, sys):
         ct = _control()
@@ -212,8 +365,7 @@ class DiscreteTF(Controller):
         period_s, method, gain, name
             As for :class:`DiscreteTF`.
         """
-        ct = _control()
-        return cls(ct.tf(list(num), list(den)), period_s=period_s, method=method, gain=gain, name=name)
+        return cls.from_law(("tf", num, den), period_s=period_s, method=method, gain=gain, name=name)
 
     @property
     def state(self) -> np.ndarray:
@@ -260,7 +412,8 @@ class DiscreteTF(Controller):
 
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
-        return (f"DiscreteTF({label}{_describe(self.discrete)}, period_s={self.period_s!r}, "
+        sys = _describe_tf(*self._table_tf) if self._systems is None else _describe(self.discrete)
+        return (f"DiscreteTF({label}{sys}, period_s={self.period_s!r}, "
                 f"method={self.method!r}, gain={self.gain!r})")
 
 
@@ -331,9 +484,8 @@ class PD(Controller):
         if on not in _DERIVATIVE_ON:
             raise ValueError(f"on = {on!r}: must be one of {list(_DERIVATIVE_ON)}")
         self.on = on
-        deriv = filtered_derivative(self.tau_s, self.period_s)
-        law = self.kp + self.kd * deriv if on == "error" else self.kd * deriv
-        self.discrete_tf = DiscreteTF(law, self.period_s, self.method, name=f"PD on {on}")
+        self.discrete_tf = DiscreteTF.from_law(("pd", self.kp, self.kd, self.tau_s, self.period_s, on),
+                                               self.period_s, self.method, name=f"PD on {on}")
 
     def _v(self, reference_deg, measured_deg):
         return error(reference_deg, measured_deg) if self.on == "error" else -measured_deg

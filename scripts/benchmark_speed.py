@@ -13,8 +13,9 @@ the thread's CPU time (wall time beside it), which a busy machine disturbs less.
   against the run's own commands replayed with no Python but one write per period
   (the same trajectory: what is left is the loop's Python);
 * start-up: ``python -m evvt_mj.cli --help`` (what the ``evvt`` script runs) against
-  ``python -c "import numpy"``, and the wall time of ``python -m evvt_mj.cli simulate
-  --json ...`` (the default run: the Sec. 4 transition) including interpreter start;
+  ``python -c "import numpy"``, and the wall time of ``python -m evvt_mj.cli simulate``
+  (the default run: the Sec. 4 transition) including interpreter start, against
+  ``python -c "import mujoco, numpy"`` (medians), and with ``--json``;
 * contact and island: stepping the compiled model with MuJoCo's collision and island
   stages enabled against disabled (``opt.disableflags``), and whether the two states are
   bit-identical after the run;
@@ -67,16 +68,26 @@ def run_process(cmd, env=None):
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def processes(cmds, repeats, env=None):
+def processes(cmds, repeats, env=None, walls=None):
     """Least wall and CPU time of each command, the commands interleaved so that they
-    share the machine's load alike."""
+    share the machine's load alike; ``walls``, a list, gets each command's wall times."""
     out = [[math_inf(), math_inf()] for _ in cmds]
+    if walls is not None:
+        walls[:] = [[] for _ in cmds]
     for _ in range(repeats):
         for i, cmd in enumerate(cmds):
             w, c = run_process(cmd, env)
             out[i][0] = min(out[i][0], w)
             out[i][1] = min(out[i][1], c)
+            if walls is not None:
+                walls[i].append(w)
     return out
+
+
+def median(xs):
+    xs = sorted(xs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
 
 
 def math_inf():
@@ -187,21 +198,30 @@ def closed_loop(repeats, duration):
 
 def startup(repeats):
     py = sys.executable
+    walls = []
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "run.json")
-        (numpy_t, numpy_cpu), (help_t, help_cpu), (sim_t, sim_cpu) = processes(
-            [[py, "-c", "import numpy"], [py, "-m", "evvt_mj.cli", "--help"],
-             [py, "-m", "evvt_mj.cli", "simulate", "--json", out]], repeats)
+        (numpy_t, numpy_cpu), (mj_t, mj_cpu), (help_t, help_cpu), (sim_t, sim_cpu), (js_t, js_cpu) = \
+            processes([[py, "-c", "import numpy"], [py, "-c", "import mujoco, numpy"],
+                       [py, "-m", "evvt_mj.cli", "--help"], [py, "-m", "evvt_mj.cli", "simulate"],
+                       [py, "-m", "evvt_mj.cli", "simulate", "--json", out]], repeats, walls=walls)
         doc = json.loads(Path(out).read_text())
         n_rows = len(doc["t_s"] if "t_s" in doc else doc["t"])     # "t" before the one naming
-    section("start-up (fresh interpreter each time)")
+    mj_med, sim_med = median(walls[1]), median(walls[3])
+    section(f"start-up (fresh interpreter each time; least and median of {repeats})")
     print(f'python -c "import numpy"            : {numpy_t:.3f} s wall, {numpy_cpu:.3f} s CPU')
+    print(f'python -c "import mujoco, numpy"    : {mj_t:.3f} s wall, {mj_cpu:.3f} s CPU; '
+          f"median {mj_med:.3f} s")
     print(f"python -m evvt_mj.cli --help        : {help_t:.3f} s wall, {help_cpu:.3f} s CPU")
-    print(f"python -m evvt_mj.cli simulate      : {sim_t:.3f} s wall, {sim_cpu:.3f} s CPU "
-          f"(Sec. 4 transition, {n_rows} control instants, JSON written)")
+    print(f"python -m evvt_mj.cli simulate      : {sim_t:.3f} s wall, {sim_cpu:.3f} s CPU; "
+          f"median {sim_med:.3f} s (the default run: Sec. 4 transition, {n_rows} control instants)")
+    print(f"  the same with --json              : {js_t:.3f} s wall, {js_cpu:.3f} s CPU")
     print(f"RATIO evvt --help / import numpy    : {help_t / numpy_t:.2f}")
+    print(f"RATIO evvt simulate / import mujoco, numpy: {sim_med / mj_med:.2f} (medians), "
+          f"{sim_t / mj_t:.2f} (least)")
     print(f"evvt simulate wall time             : {sim_t:.3f} s")
-    return {"help_over_numpy": help_t / numpy_t, "simulate_s": sim_t}
+    return {"help_over_numpy": help_t / numpy_t, "simulate_over_mujoco": sim_med / mj_med,
+            "simulate_s": sim_t}
 
 
 def contact_island(repeats, duration):

@@ -57,14 +57,16 @@ def test_parser_and_help_import_no_heavy_package():
 
 def test_default_simulate_run_loads_no_opengl(tmp_path):
     """The default `evvt simulate` (OCC (42) + ff on the Sec. 4 transition) renders
-    nothing, so it loads no OpenGL backend (python-control, which the controllers use to
-    sample their laws, still brings matplotlib)."""
+    nothing, so it loads no OpenGL backend; its controller's laws are the table of the
+    presets' sampled laws (controllers._sampled), so it loads neither python-control nor
+    the SciPy and matplotlib modules that python-control brings."""
     out = tmp_path / "run.json"
     code = ("import sys\nimport evvt_mj.cli\n"
             f"sys.argv = ['evvt', 'simulate', '--json', {str(out)!r}]\n"
             "assert evvt_mj.cli.main() == 0\n"
-            "bad = [m for m in ('mujoco.egl', 'mujoco.osmesa', 'mujoco.glfw', 'OpenGL') "
-            "if m in sys.modules]\n"
+            "bad = [m for m in ('mujoco.egl', 'mujoco.osmesa', 'mujoco.glfw', 'OpenGL', "
+            "'control', 'scipy.signal', 'scipy.stats', 'scipy.optimize', 'matplotlib', "
+            "'controllers.occ') if m in sys.modules]\n"
             "assert not bad, bad\n")
     env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "PYOPENGL_PLATFORM")}
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300,

@@ -24,7 +24,8 @@ def test_benchmark_speed_runs(monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
     runpy.run_path(str(SCRIPTS / "benchmark_speed.py"), run_name="__main__")
     out = capsys.readouterr().out
-    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy", "disabled / enabled",
+    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy",
+                  "evvt simulate / import mujoco, numpy", "disabled / enabled",
                   "numpy / C", "replay reproduces the run's phase     : True",
                   "state bit-identical after 1000 steps: True"):
         assert ratio in out, ratio

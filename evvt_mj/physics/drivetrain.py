@@ -341,10 +341,10 @@ def mesh_fastest_mode(p: EVVTParams) -> float | None:
     """The gear set's fastest mode on elastic meshes [rad/s]: the largest generalised
     eigenvalue's root of K = k sum c c^T (:func:`mesh_directions`) against
     :func:`gear_set_mass_matrix`; None for rigid meshes (with or without play)."""
-    from scipy.linalg import eigh
     g = p.gears
     if g.mesh_stiffness == 0.0:
         return None
+    from scipy.linalg import eigh
     S = sum(np.outer(c, c) for c in mesh_directions(p))
     return math.sqrt(float(eigh(g.mesh_stiffness * S, gear_set_mass_matrix(p),
                                 eigvals_only=True)[-1]))
@@ -357,11 +357,11 @@ def mesh_max_timestep(p: EVVTParams) -> float:
     mesh dampers' fastest rate sigma (of C = c_m sum c c^T) sigma dt <= 0.5: both are
     explicit in MuJoCo's leapfrog (as the belt's, :func:`belt_max_timestep`).  Infinite
     for rigid meshes, with or without play (their limits are constraints, implicit)."""
-    from scipy.linalg import eigh
     g = p.gears
     w = mesh_fastest_mode(p)
     if w is None:
         return math.inf
+    from scipy.linalg import eigh
     S = sum(np.outer(c, c) for c in mesh_directions(p))
     sig = (float(eigh(g.mesh_damping * S, gear_set_mass_matrix(p), eigvals_only=True)[-1])
            if g.mesh_damping else 0.0)
