@@ -31,7 +31,7 @@ README = ROOT / "README.md"
 PROSE = {"evvt simulate --controller", "evvt sweep --scheduler", "evvt reproduce bench"}
 #: Commands too slow for the test suite (studies, the identification experiment, the
 #: checks, the sweeps, the OCC designs' bound searches, 15 s each and held by
-#: tests/test_cli.py, a 300-frame animation): run by this script only.
+#: tests/test_cli_design_occ.py, a 300-frame animation): run by this script only.
 SLOW = ("evvt reproduce", "evvt identify", "evvt validate", "evvt sweep", "evvt design-occ",
         "evvt animate --controller")
 
