@@ -35,7 +35,7 @@ def test_reproduce_lines_when_not_a_tty(tmp_path, monkeypatch, capsys):
 
 def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys, fake_animation):
     from pathlib import Path
-    from evvt_mj.studies import benchreport, reproduce_all, simstudy
+    from evvt_mj.studies import benchreport, drivetrain, reproduce_all, simstudy
 
     def study(files, result):
         def run(out, log=print, **kw):
@@ -51,6 +51,12 @@ def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys, fake_anim
     monkeypatch.setattr(benchreport, "reproduce", study(
         ("report.md", "results.json", "table6.png"),
         {"summary": {"rise_ratio": 1.6}, "figures": {"table6": "table6.png"}}))
+    quick_study = study(("report.md", "results.json"), {"quick": True})
+
+    def drive(out, log=print, quick=False):     # its quick form, run for real in
+        assert quick                            # tests/test_drivetrain_study.py
+        return quick_study(out, log)
+    monkeypatch.setattr(drivetrain, "reproduce", drive)
     monkeypatch.setattr(reproduce_all, "showcase_run", lambda: ("trajectory", "params"))
     fake_animation()
     assert main(["reproduce", "all", "--out", str(tmp_path), "--quiet"]) == 0
@@ -66,7 +72,7 @@ def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys, fake_anim
     assert out.splitlines()[0] == f"created folder {tmp_path / 'new'}"
     text = (tmp_path / "index.md").read_text()
     for link in ("(sim-study/report.md)", "(bench/report.md)", "(sim-study/fig6.png)",
-                 "(bench/table6.png)", "(animation.mp4)"):
+                 "(bench/table6.png)", "(animation.mp4)", "(drivetrain/report.md)"):
         assert link in text, link
 
 

@@ -106,3 +106,23 @@ def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     assert play["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + 0.5
     assert play["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
     assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None
+
+
+def test_quick_form_writes_its_report_and_gives_the_index_its_headlines(tmp_path):
+    """`evvt reproduce all`'s drivetrain part, the quick form: Table 6 at 1 Hz only, behind
+    the rigid drive and the quick stiffnesses; every part run, none failed; the index's
+    headlines are read from its rows."""
+    from evvt_mj.studies import reproduce_all
+    out = tmp_path / "drivetrain"
+    res = study.reproduce(out, log=lambda s: None, quick=True)
+    assert res["quick"] is True
+    assert (out / "report.md").stat().st_size > 0 and (out / "results.json").stat().st_size > 0
+    assert {r["freq_hz"] for r in res["table6"]} == {1.0}
+    assert {r["stiffness"] for r in res["table6"]} == {None, *study.QUICK_STIFFNESSES}
+    for part in ("table6", "tables23", "tables23_meshes", "oil_losses"):
+        assert res[part] and not [r for r in res[part] if "failed" in r], part
+    text = "\n".join(reproduce_all._drivetrain_section(tmp_path, res))
+    for headline in ("Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt",
+                     "Tables 2-3, PD column: RMS difference to the paper, paper's meshes",
+                     "Tables 2-3, PD column: the best with a play"):
+        assert headline in text, headline
