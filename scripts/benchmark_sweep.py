@@ -10,9 +10,12 @@ Also prints the cost model of a sweep: time per physics step (from the serial ru
 own times) x steps per run x runs / workers, for 100,000 runs on this machine's N
 workers and on a 64-worker cluster at the parallel efficiency measured here.
 
-Usage: python scripts/benchmark_sweep.py [--spec SPEC] [--workers N] [--no-dask]
+Usage: python scripts/benchmark_sweep.py [--spec SPEC | --small] [--workers N] [--no-dask]
 [--rounds R] (default spec: examples/sweeps/calibration_map.toml, 162 runs; 2 interleaved
-rounds, each mode's best compared: about 8 minutes on 2 cores).  Not a timed test: the numbers depend on what else the machine runs.
+rounds, each mode's best compared: about 8 minutes on 2 cores).  ``--small``: the sweep
+of :data:`SMALL_SPEC`, 8 one-second runs, where a worker's start-up (its imports) weighs
+most: about half a minute.  Not a timed test: the numbers depend on what else the
+machine runs.
 """
 import argparse
 import json
@@ -26,6 +29,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+#: ``--small``: 8 one-second runs of `evvt simulate`'s default run (OCC (42) + feedforward,
+#: the Sec. 4 transition, paper preset, MuJoCo) at 8 engine speeds.
+SMALL_SPEC = """\
+[run]
+duration = 1.0
+[axes]
+rpm = [1000, 1500, 2000, 2500, 3000, 3500, 4000, 4500]
+"""
 
 
 def _cpu():
@@ -69,16 +81,22 @@ def steps_per_run(spec, out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--spec", default=str(ROOT / "examples" / "sweeps" / "calibration_map.toml"))
+    which = ap.add_mutually_exclusive_group()
+    which.add_argument("--spec", default=str(ROOT / "examples" / "sweeps" / "calibration_map.toml"))
+    which.add_argument("--small", action="store_true",
+                       help="the sweep of SMALL_SPEC: 8 one-second runs")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--no-dask", action="store_true", help="skip the dask LocalCluster")
     ap.add_argument("--rounds", type=int, default=2,
                     help="interleaved rounds of every mode; each mode's best is compared")
     a = ap.parse_args(argv)
     from evvt_mj.sweep.spec import load_spec
-    n = len(load_spec(a.spec))
     tmp = Path(tempfile.mkdtemp(prefix="evvt-bench-sweep-"))
     try:
+        if a.small:
+            a.spec = tmp / "small.toml"
+            a.spec.write_text(SMALL_SPEC)
+        n = len(load_spec(a.spec))
         print(f"spec {a.spec}: {n} runs; load average {os.getloadavg()[0]:.2f} at the start")
         modes = [("serial", ["--workers", "1"]), (f"{a.workers} local processes", ["--workers", str(a.workers)])]
         if not a.no_dask:

@@ -88,3 +88,15 @@ def test_belt_resonance_formulas(capsys):
     out = capsys.readouterr().out
     assert "at 1500 rpm below k* = 1096 N m/rad" in out
     assert "   1000 | 0.0865, 1.2572, +570.0 | 0.1171, 1.8288, -1.7" in out
+
+
+def test_benchmark_sweep_small_is_eight_one_second_runs(tmp_path):
+    """`benchmark_sweep.py --small`: 8 one-second runs of `evvt simulate`'s default run."""
+    from evvt_mj.sweep.spec import load_spec
+    mod = runpy.run_path(str(SCRIPTS / "benchmark_sweep.py"), run_name="bench")
+    spec = tmp_path / "small.toml"
+    spec.write_text(mod["SMALL_SPEC"])
+    runs = list(load_spec(spec).runs())
+    assert len(runs) == 8 and len({r.resolved["run"]["rpm"] for r in runs}) == 8
+    assert all(r.resolved["run"]["duration"] == 1.0 for r in runs)
+    assert all(set(r.resolved["run"]) == {"duration", "rpm"} for r in runs)

@@ -73,3 +73,46 @@ def test_executor_choice_and_bad_values():
         LocalProcesses(0)
     with pytest.raises(ValueError, match="local_workers = 0"):
         Dask(local_workers=0)
+
+
+PRELOADED_RUN = """
+import sys
+from evvt_mj.sweep.executors import WORKER_PRELOAD
+for m in WORKER_PRELOAD:
+    __import__(m)
+before = set(sys.modules)
+from evvt_mj.sweep.runs import run_one
+for run in ({"duration": 0.05}, {"controller": "occ-bench", "reference": "step", "duration": 0.05}):
+    rec = run_one({"run_id": "r", "preset": None, "params": {}, "scale": {}, "run": run})
+    assert rec["status"] == "ok", rec
+print(sorted(set(sys.modules) - before))
+"""
+
+
+def test_the_workers_forkserver_imports_every_module_of_a_run():
+    """A local worker forked after WORKER_PRELOAD imports nothing more for a run on
+    MuJoCo (the paper's and the bench's laws), so that no worker pays an import."""
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-c", PRELOADED_RUN], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split("\n")[-2] == "[]", r.stdout
+
+
+@pytest.mark.skipif("forkserver" not in __import__("multiprocessing").get_all_start_methods(),
+                    reason="no forkserver on this platform (the workers are spawned)")
+def test_local_processes_start_their_forkserver_with_one_blas_thread(monkeypatch):
+    import multiprocessing.forkserver as fs
+    import os
+    from evvt_mj.sweep.blas import BLAS_ENV
+    from evvt_mj.sweep.executors import WORKER_PRELOAD
+    seen = {}
+    monkeypatch.setattr(fs, "set_forkserver_preload", lambda names: seen.update(preload=names))
+    monkeypatch.setattr(fs, "ensure_running", lambda: seen.update(
+        env={k: os.environ.get(k) for k in BLAS_ENV}))
+    for k in BLAS_ENV:
+        monkeypatch.delenv(k, raising=False)
+    LocalProcesses(2).start()
+    assert seen == {"preload": ["__main__", *WORKER_PRELOAD], "env": BLAS_ENV}
+    assert not any(k in os.environ for k in BLAS_ENV)          # the driver's own left alone

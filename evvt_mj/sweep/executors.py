@@ -5,9 +5,11 @@ yields the records as runs finish (in any order; the driver orders them).
 * :class:`Serial`: one after another in this process (BLAS at one thread for the
   sweep's duration).
 * :class:`LocalProcesses`: a pool of ``workers`` processes (default: the cores this
-  process may use), started with ``spawn`` and :data:`~evvt_mj.sweep.blas.BLAS_ENV`, so
-  each loads numpy with a one-thread BLAS; at most two tasks per worker are in flight,
-  so a sweep of any size holds few futures.
+  process may use) with :data:`~evvt_mj.sweep.blas.BLAS_ENV`, so each loads numpy with a
+  one-thread BLAS, forked by a ``forkserver`` that imports the run's modules
+  (:data:`WORKER_PRELOAD`) once, while the driver goes on with its own start (``spawn``
+  where there is no forkserver: each worker then imports them itself); at most two tasks
+  per worker are in flight, so a sweep of any size holds few futures.
 * :class:`Dask`: a ``dask.distributed`` cluster: an existing scheduler's ``address``
   (``tcp://host:8786``), or a ``LocalCluster`` of ``local_workers`` worker processes of
   one thread each (their nannies start them with BLAS_ENV; no dashboard, and no worker
@@ -27,7 +29,16 @@ import signal
 from .blas import BLAS_ENV, blas_env, one_thread, pin_blas_threads
 from .runs import run_one
 
-__all__ = ["Serial", "LocalProcesses", "Dask", "default_workers", "make_executor"]
+__all__ = ["Serial", "LocalProcesses", "Dask", "default_workers", "make_executor",
+           "WORKER_PRELOAD"]
+
+#: The modules a run imports (:func:`~evvt_mj.sweep.runs.run_one`: the run builder, the
+#: closed loop, MuJoCo's simulator, the presets, the controllers, SciPy's linalg of the
+#: periodic orbit): the local workers' forkserver imports them before it forks a worker
+#: (a test keeps the list whole).
+WORKER_PRELOAD = ("evvt_mj.sweep.runs", "evvt_mj.sim.runs", "evvt_mj.sim.closedloop",
+                  "evvt_mj.sim.simulator", "evvt_mj.sim.metrics", "evvt_mj.params.presets",
+                  "evvt_mj.params.paramfile", "controllers", "scipy.linalg")
 
 
 def default_workers() -> int:
@@ -65,7 +76,9 @@ def _init_worker():
 
 
 class LocalProcesses:
-    """A pool of ``workers`` local processes (``spawn``, one BLAS thread each)."""
+    """A pool of ``workers`` local processes (one BLAS thread each), forked by a
+    forkserver that has imported :data:`WORKER_PRELOAD`, or started with ``spawn`` where
+    the platform has no forkserver."""
 
     name = "local"
 
@@ -79,19 +92,37 @@ class LocalProcesses:
         return f"{self.workers} local worker processes"
 
     def start(self) -> None:
-        """Nothing to start: the pool starts in :meth:`map` (see :meth:`Dask.start`)."""
+        """Start the forkserver that forks the workers, with :data:`BLAS_ENV`, now: it
+        imports :data:`WORKER_PRELOAD` while the driver prepares the sweep (the pool
+        itself starts in :meth:`map`).  Nothing to start where there is no forkserver."""
+        import multiprocessing
+        if "forkserver" not in multiprocessing.get_all_start_methods():
+            return
+        import multiprocessing.forkserver
+        ctx = multiprocessing.get_context("forkserver")
+        # the main module too (as multiprocessing's default preload): imported there, not
+        # again in each worker
+        ctx.set_forkserver_preload(["__main__", *WORKER_PRELOAD])
+        with blas_env():                    # the server and its workers inherit it
+            multiprocessing.forkserver.ensure_running()
 
     def close(self) -> None:
-        """Nothing to stop: the pool ends with :meth:`map`."""
+        """Nothing to stop: the pool ends with :meth:`map` (the forkserver with this
+        process)."""
+
+    @staticmethod
+    def _context():
+        import multiprocessing
+        methods = multiprocessing.get_all_start_methods()
+        return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
 
     def map(self, tasks):
-        import multiprocessing
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
         it = iter(tasks)
+        self.start()                        # if it was not (a no-op if it runs)
         with blas_env():                    # the workers inherit it, before numpy loads
-            ex = ProcessPoolExecutor(max_workers=self.workers,
-                                     mp_context=multiprocessing.get_context("spawn"),
+            ex = ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context(),
                                      initializer=_init_worker)
             try:
                 pending = {ex.submit(run_one, t) for t in itertools.islice(it, 2 * self.workers)}
