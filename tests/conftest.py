@@ -7,6 +7,25 @@ import pytest
 from evvt_mj.params.presets import paper
 
 
+@pytest.hookimpl(wrapper=True)
+def pytest_cmdline_main(config):
+    """The suite on every core: pytest-xdist's ``-n auto`` unless ``-n`` (or ``--tx``) is
+    given, pytest-xdist is off (``-p no:xdist``) or absent, or this is one of its workers.
+    Each worker is a process of its own (MuJoCo's callbacks are process-global)."""
+    if (config.pluginmanager.hasplugin("xdist") and not hasattr(config, "workerinput")
+            and config.option.numprocesses is None and not config.option.tx):
+        config.option.numprocesses = "auto"
+    return (yield)
+
+
+def pytest_collection_modifyitems(config, items):
+    """On a pytest-xdist worker, the slow tests first (in their order; every worker sorts
+    alike): started early, the longest ones do not leave one worker running alone at the
+    end while the other has nothing left."""
+    if hasattr(config, "workerinput"):
+        items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture(scope="session")
 def paper_params():
     return paper()

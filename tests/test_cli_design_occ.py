@@ -2,9 +2,12 @@
 design for, and --params only with the identified plant."""
 import json
 
+import pytest
+
 from evvt_mj.cli import main
 
 
+@pytest.mark.slow
 def test_design_occ_paper_reproduces_42(tmp_path, capsys):
     js, pn = tmp_path / "occ.json", tmp_path / "occ.png"
     assert main(["design-occ", "--json", str(js), "--plot", str(pn)]) == 0
@@ -38,6 +41,7 @@ def test_design_occ_without_json_prints_the_design(tmp_path, monkeypatch, capsys
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_design_occ_on_a_plant_it_cannot_design_for_is_exit_1(tmp_path, capsys):
     """The short PRBS's identified plant has an uncontrollable unstable mode: the run
     failed (exit 1, what to try), not a bad argument (exit 2); nothing written."""

@@ -7,6 +7,7 @@ import pytest
 from evvt_mj.cli import main
 
 
+@pytest.mark.slow
 def test_identify_short_prbs_on_mujoco(tmp_path, capsys):
     js = tmp_path / "id.json"
     assert main(["identify", "--rpm", "1500", "--prbs-order", "9", "--json", str(js),

@@ -1,6 +1,8 @@
 """`evvt validate`: the rows, the JSON, the exit status and the envelope's operating point."""
 import json
 
+import pytest
+
 from evvt_mj.cli import main
 
 
@@ -29,6 +31,7 @@ def test_validate_fails_with_status_1(monkeypatch):
     assert main(["validate"]) == 1
 
 
+@pytest.mark.slow
 def test_validate_envelope_prints_the_operating_point(monkeypatch, capsys, tmp_path):
     from evvt_mj import validate
     from evvt_mj.params.presets import paper

@@ -87,6 +87,7 @@ def study(tmp_path_factory):
     return out, res
 
 
+@pytest.mark.slow
 def test_sim_study_writes_report_results_and_figures(study):
     out, res = study
     for f in ("report.md", "results.json", "fig6.png", "fig7.png"):
@@ -108,6 +109,7 @@ def _rms(x):
     return float(np.sqrt(np.mean(np.square(x))))
 
 
+@pytest.mark.slow
 def test_paper_claims_by_our_numbers(study):
     """The Sec. 4 claims, re-evaluated here from the pinned cells (rules as the report
     states them) and compared with the study's verdicts: by our numbers one of the four
@@ -129,6 +131,7 @@ def test_paper_claims_by_our_numbers(study):
     assert [c["held"] for c in res["claims"]] == expected
 
 
+@pytest.mark.slow
 def test_sim_study_numbers_are_pinned(study):
     _, res = study
     got = {}

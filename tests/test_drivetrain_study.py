@@ -18,6 +18,7 @@ def test_belt_params_give_the_belt_its_damping_ratio():
     assert study.belt_params(bench(), None) == bench()
 
 
+@pytest.mark.slow
 def test_a_stiff_belt_leaves_table6_at_1000_rpm_as_the_rigid_drive():
     """OCC (59), 1000 rpm, 1 Hz: behind a 3000 N m/rad belt the magnitude is the rigid
     drive's within 0.02 (measured 0.941 against 0.940), far from the paper's 1.35."""
@@ -96,6 +97,7 @@ def test_mesh_report_is_made_from_the_rows():
             "57.8) and a voltage limit of 1.8381 V (1.8271)") in md
 
 
+@pytest.mark.slow
 def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     """Tables 2-3 with a 0.2 mm play per mesh: the phase stands in the play, so the PD
     column's worst fourth-cycle error grows (measured 1.01 against 0.21 crank deg with
@@ -108,6 +110,7 @@ def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None
 
 
+@pytest.mark.slow
 def test_quick_form_writes_its_report_and_gives_the_index_its_headlines(tmp_path):
     """`evvt reproduce all`'s drivetrain part, the quick form: Table 6 at 1 Hz only, behind
     the rigid drive and the quick stiffnesses; every part run, none failed; the index's

@@ -23,11 +23,15 @@ def held_deviation(preset, rpm, temp):
 
 
 def _inside():
+    """The grid points inside each envelope; those off the paper's 1500 rpm are slow (a
+    2 s run each: the fast tier keeps 1500 rpm at every temperature)."""
     pts = []
     for preset in PRESET:
         for rpm in RPMS:
             temps = TEMPS if rpm in (600.0, 1500.0, 2000.0, 6000.0) else (25.0,)
-            pts += [(preset, rpm, t) for t in temps if in_envelope(preset, rpm, t)]
+            pts += [(preset, rpm, t) if rpm == 1500.0 else
+                    pytest.param(preset, rpm, t, marks=pytest.mark.slow)
+                    for t in temps if in_envelope(preset, rpm, t)]
     return pts
 
 

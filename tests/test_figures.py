@@ -49,12 +49,14 @@ def _table6_entries():
     return out
 
 
+@pytest.mark.slow
 def test_table6(tmp_path, titles):
     paths = _paths(tmp_path, "table6")
     _check(paths, F.table6(_table6_entries(), paths))
     assert titles[-1].startswith("Table 6")
 
 
+@pytest.mark.slow
 def test_bode_comparison(tmp_path, titles):
     w = np.logspace(-1, 2, 30)
     s = 1j * w
@@ -76,6 +78,7 @@ def _run(c, t, ref):
     return {"controller": c, "t_s": t, "reference_deg": ref, "phase_deg": ref + 0.5}
 
 
+@pytest.mark.slow
 def test_tracking_grid(tmp_path, titles):
     t = np.linspace(0, 2, 50)
     ref = 20 + 10 * np.sign(np.sin(np.pi * t))
@@ -90,6 +93,7 @@ def test_tracking_grid(tmp_path, titles):
     assert titles[-1].startswith("Fig. 13")
 
 
+@pytest.mark.slow
 def test_oil_study(tmp_path, titles):
     t = np.linspace(0, 1, 40)
     steps = [{"grade": g, "rise_s": r, "trace": {"t_s": t, "phase_deg": 20 * (1 - np.exp(-t / r)),
@@ -119,6 +123,7 @@ class _Run:
         self.cycle_ends = np.array([[0.16, 0.0], [0.24, 0.0]])
 
 
+@pytest.mark.slow
 def test_phase_tracking(tmp_path, titles):
     paths = _paths(tmp_path, "fig6")
     runs = {"PD": _Run(), "PD w/ ff": _Run(), "OCC w/ ff": _Run()}

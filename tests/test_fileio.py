@@ -81,6 +81,7 @@ def test_other_commands_write_under_a_255_byte_name(tmp_path, capsys):
         assert _listing(target.parent) == [target.name]
 
 
+@pytest.mark.slow
 def test_design_occ_writes_under_a_255_byte_name(tmp_path, capsys):
     j, p = tmp_path / _name(255, ".json"), tmp_path / _name(255, ".png", "b")
     code, err = _cli(["design-occ", "--json", str(j), "--plot", str(p)], capsys)

@@ -16,6 +16,7 @@ def exp_1500():
     return run_experiment(bench(), 1500, order=11)
 
 
+@pytest.mark.slow
 def test_experiment_is_multirate_as_table5(exp_1500):
     e = exp_1500
     assert e.output_sample_s == pytest.approx(0.020, rel=1e-3)        # 4 slots at 1500 rpm
@@ -24,6 +25,7 @@ def test_experiment_is_multirate_as_table5(exp_1500):
     assert np.all(np.diff(e.y_index) >= 3) and e.y_index.max() < len(e.u)
 
 
+@pytest.mark.slow
 def test_identified_plant_matches_the_presets_own_transfer_function(exp_1500):
     """Eq. (44) on the identified H recovers the preset's plant ((40) structure with the
     bench governor) within 1 dB / 6 deg over 0.3-30 rad/s, integrator included."""
@@ -40,6 +42,7 @@ def test_identified_plant_matches_the_presets_own_transfer_function(exp_1500):
     assert abs(abs(pair) - abs(own_pair)) / abs(own_pair) < 0.1
 
 
+@pytest.mark.slow
 def test_short_impulse_response_loses_the_integrator(exp_1500):
     """Too few Markov parameters (0.5 s at 5 ms) turn the integrator into slow poles
     away from 0 (here one on the right half-axis) with a finite DC gain: what (56) shows."""

@@ -145,7 +145,7 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
 
 
 @pytest.mark.parametrize("direction", [1.0, -1.0])
-@pytest.mark.parametrize("kind", ["play", "elastic"])
+@pytest.mark.parametrize("kind", ["play", pytest.param("elastic", marks=pytest.mark.slow)])
 def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
     """Meshes with play (the limit row's force) and elastic ones (the spring and damper,
     with play too) lose as rigid ones: the steady motor torque is the basic-ratio formula's

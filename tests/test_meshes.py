@@ -156,6 +156,7 @@ def test_no_play_no_dead_zone():
     assert abs(span) < 1e-4 * drivetrain.backlash_play(paper(gears__backlash=1e-4))
 
 
+@pytest.mark.slow
 def test_mesh_stiffness_rows_pass():
     rows = meshes.check_mesh_stiffness()
     assert len(rows) == 6 and all(r.passed for r in rows), [(r.quantity, r.error) for r in rows]

@@ -220,6 +220,7 @@ def test_scalar_discrete_occ_matches_hand_solution():
     assert loose.J == pytest.approx(scalar_dt(1e-12)["U"], rel=1e-3)
 
 
+@pytest.mark.slow
 def test_two_outputs_one_inactive():
     """Velocity bound loose: its multiplier goes to ~0 and the design is the position-only one."""
     single = occ_design(DI, 1.0, 1.0, 0.01, 1.0, tol=1e-6)
@@ -233,6 +234,7 @@ def test_two_outputs_one_inactive():
     assert res.J == pytest.approx(single.J, rel=1e-5)
 
 
+@pytest.mark.slow
 def test_two_outputs_both_active_kkt():
     res = occ_design(DI2, [1.2, 0.6], 1.0, 0.01, 1.0, M=[[1.0, 0.0]])
     assert res.converged, res.message
@@ -282,6 +284,7 @@ def test_infeasible_discrete_and_at_q_max():
     assert res.status == "infeasible" and res.iterations < 100
 
 
+@pytest.mark.slow
 def test_exponent_behaviour(p40):
     """Measured: n = 1 (default) and 2 converge on plant (40); n = 16 oscillates."""
     w = occstudy.PAPER_WEIGHTS
@@ -363,6 +366,7 @@ def test_closed_loop_covariance_errors():
 
 # --- the paper's controllers ----------------------------------------------------------------
 
+@pytest.mark.slow
 def test_paper_occ_42_reproduced(p40):
     fit = occstudy.paper_occ_fit()
     # measured: ybar = 5.027 crank deg^2, q = 1.893, 0.127 dB and 0.894 deg over 0.1-1000 rad/s
@@ -376,6 +380,7 @@ def test_paper_occ_42_reproduced(p40):
     assert fit.occ.converged and fit.mag_db.shape == fit.omega.shape == fit.target_phase_deg.shape
 
 
+@pytest.mark.slow
 def test_bench_occ_59_reproduced():
     fit = occstudy.bench_occ_fit()
     # measured: ybar = 305.65 crank deg^2, q = 0.01326, 0.289 dB and 2.72 deg
@@ -386,6 +391,7 @@ def test_bench_occ_59_reproduced():
     assert np.any(np.real(ct.poles(occstudy.bench_plant_56())) > 0)
 
 
+@pytest.mark.slow
 def test_occ_module_is_free_of_mujoco_and_evvt():
     code = ("import sys, controllers.occ; "
             "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj')]; "

@@ -367,6 +367,7 @@ def test_periodic_estimate_inverse_prbs_and_errors():
 
 
 # --------------------------------------------------- balanced truncation
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None, derandomize=True)
 @given(stable_systems(max_states=6, max_io=2), st.integers(0, 5))
 def test_balanced_truncation_error_bound(sys, r):

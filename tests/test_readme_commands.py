@@ -24,6 +24,7 @@ def test_the_readme_commands_are_found():
     assert rc.readme_commands(text) == ["evvt x --a 1", "evvt x --a 2"]
 
 
+@pytest.mark.slow
 def test_the_fast_readme_commands_run_as_written(tmp_path):
     fast = [c for c in rc.readme_commands() if not rc.is_slow(c)]
     assert len(fast) >= 7

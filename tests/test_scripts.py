@@ -3,6 +3,8 @@ import runpy
 import sys
 from pathlib import Path
 
+import pytest
+
 SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
 
 
@@ -19,6 +21,7 @@ def test_benchmark_runs(monkeypatch, capsys):
     assert "ratio" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_benchmark_speed_runs(monkeypatch, capsys):
     """The speed benchmark (a script, not a timed test) runs and prints every ratio."""
     monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
@@ -42,6 +45,7 @@ def test_closed_loop(tmp_path, monkeypatch, capsys):
     assert "cycle-end errors" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_identify_bench(monkeypatch, capsys):
     _run(monkeypatch, "identify_bench.py", 10)
     out = capsys.readouterr().out
@@ -54,6 +58,7 @@ def test_design_occ(monkeypatch, capsys):
     assert out.startswith("converged") and "to (42)" in out
 
 
+@pytest.mark.slow
 def test_animate_run(tmp_path, monkeypatch, capsys):
     _run(monkeypatch, "animate_run.py", tmp_path / "a.gif")
     assert (tmp_path / "a.gif").stat().st_size > 0
@@ -70,6 +75,7 @@ def test_timestep_envelope(capsys):
     assert len(row) == 1 and row[0].endswith("pass") and rc == 0
 
 
+@pytest.mark.slow
 def test_benchmark_sweep_runs(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[run]\ncontroller = "occ"\nduration = 0.05\n[axes]\nrpm = [1500, 3000]\n')
@@ -80,6 +86,7 @@ def test_benchmark_sweep_runs(tmp_path, capsys):
     assert "us per physics step" in out and "64-worker dask cluster" in out
 
 
+@pytest.mark.slow
 def test_belt_resonance_formulas(capsys):
     """scripts/belt_resonance.py without MuJoCo runs: the belt mode, the loops' margins and
     the ripple-load thresholds it prints (the full run: python scripts/belt_resonance.py)."""

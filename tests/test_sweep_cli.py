@@ -87,6 +87,7 @@ def test_the_command_line_stays_light():
     assert r.stdout.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_kill_mid_sweep_then_resume_gives_every_run_once(tmp_path, capsys):
     spec = write(tmp_path, '''[base]
 preset = "bench"
@@ -134,6 +135,7 @@ def _example(name):
     return tomllib.loads((EXAMPLES / name).read_text())
 
 
+@pytest.mark.slow
 def test_calibration_map_example_reduced(tmp_path):
     from evvt_mj.studies.benchdata import RISE_TIMES_S
     doc = _example("calibration_map.toml")
@@ -158,6 +160,7 @@ def test_calibration_map_example_reduced(tmp_path):
     assert "heatmap_rise_s.png" in figs and "lines_rise_s.png" in figs and len(figs) == 4
 
 
+@pytest.mark.slow
 def test_tolerance_monte_carlo_example_reduced(tmp_path):
     from evvt_mj.params.presets import paper
     doc = _example("tolerance_mc.toml")
@@ -186,6 +189,7 @@ def test_tolerance_monte_carlo_example_reduced(tmp_path):
 
 # -- misuse: --fresh, two sweeps on one folder, the size guard, a refused scheduler ---------
 
+@pytest.mark.slow
 def test_fresh_on_a_folder_of_the_users_files_is_exit_2_naming_them(tmp_path, capsys):
     spec = write(tmp_path, QUICK)
     out = tmp_path / "o"
@@ -206,6 +210,7 @@ def test_fresh_on_a_folder_of_the_users_files_is_exit_2_naming_them(tmp_path, ca
     assert "--keep-other-files: only with --fresh" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_second_sweep_on_the_same_folder_exits_2_at_once(tmp_path):
     """Two real processes: the second is refused while the first holds the folder's lock,
     naming the lock and the first's process id; the first runs every run once."""
@@ -270,6 +275,7 @@ def test_max_runs_allows_a_sweep_and_its_default_is_the_drivers(tmp_path, capsys
                  "1", "--no-figures", "--quiet"]) == 0
 
 
+@pytest.mark.slow
 def test_a_refused_scheduler_writes_nothing(tmp_path):
     """Nothing listens on the address: ValueError, and neither the folder nor a sweep.json
     (it used to be written before the executor connected)."""

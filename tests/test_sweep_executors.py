@@ -32,6 +32,7 @@ def serial(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_local_processes_give_the_serial_results_bit_for_bit(serial, tmp_path):
     res = run_sweep(SPEC, tmp_path, executor=LocalProcesses(2), figures=False)
     assert res.ran == 8
@@ -39,6 +40,7 @@ def test_local_processes_give_the_serial_results_bit_for_bit(serial, tmp_path):
     assert _records(tmp_path) == _records(serial)
 
 
+@pytest.mark.slow
 def test_a_dask_local_cluster_gives_the_serial_results_bit_for_bit(serial, tmp_path):
     pytest.importorskip("distributed")
     ex = Dask(local_workers=2)

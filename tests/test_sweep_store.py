@@ -123,6 +123,7 @@ def _a_finished_sweep(out):
     return res
 
 
+@pytest.mark.slow
 def test_sweep_files_knows_a_sweeps_files_by_name(tmp_path):
     _a_finished_sweep(tmp_path)
     (tmp_path / "notes.txt").write_text("mine")
@@ -161,6 +162,7 @@ def test_fresh_refuses_a_folder_with_a_users_files_and_names_them(tmp_path):
     assert (tmp_path / "notes.txt").read_text() == "mine"
 
 
+@pytest.mark.slow
 def test_fresh_removes_every_file_a_sweep_wrote_and_nothing_else(tmp_path):
     _a_finished_sweep(tmp_path)
     (tmp_path / "notes.txt").write_text("mine")
@@ -171,6 +173,7 @@ def test_fresh_removes_every_file_a_sweep_wrote_and_nothing_else(tmp_path):
     assert json.loads((tmp_path / "sweep.json").read_text())["runs"] == 3    # the new spec's
 
 
+@pytest.mark.slow
 def test_fresh_on_a_sweeps_own_folder_leaves_no_empty_figures_folder(tmp_path):
     _a_finished_sweep(tmp_path)
     SweepStore(tmp_path, load_spec(SPEC), fresh=True)

@@ -23,7 +23,14 @@ def assert_row_semantics(r):
     assert r.error_unit == (r.unit if r.kind == "abs" else "")
 
 
-@pytest.mark.parametrize("check", v.ALL_CHECKS, ids=lambda c: c.__name__)
+#: The checks of many runs (the meshes' losses: 5-12 s each); the rest, the paper's
+#: checks at 1500 rpm among them (Willis, the phase integral, (33)/(34)/(40), the open-loop
+#: steps against (20), the governor loop against (40)), are in the fast tier.
+SLOW_CHECKS = (v.check_lossy_torque, v.check_lossy_power_balance, v.check_lossy_stiction)
+
+
+@pytest.mark.parametrize("check", [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_CHECKS
+                                   else c for c in v.ALL_CHECKS], ids=lambda c: c.__name__)
 def test_check_passes(check):
     rows = check()
     assert rows, "a check must produce rows"
@@ -93,6 +100,7 @@ def test_tolerances_are_about_ten_times_the_measured_error():
     assert sig["check_lossy_stiction"]["tol_creep"].default == 1e-3
 
 
+@pytest.mark.slow
 def test_each_check_sits_below_half_its_bar():
     """Issue 15: a check above half its bar needs a physics fix or a written reason.
     The checks measured on the default operating point (the same runs as
@@ -116,6 +124,7 @@ def test_check_detects_a_wrong_model():
     assert not all(r.passed for r in rows)
 
 
+@pytest.mark.slow
 def test_envelope_rows_carry_their_operating_point(monkeypatch):
     """`evvt validate --envelope` on one point (the grid itself takes a minute): every row
     names its point, and the checks run on that point's preset, gears and rpm."""
