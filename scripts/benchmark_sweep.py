@@ -45,13 +45,38 @@ def _cpu():
     return r.ru_utime + r.ru_stime
 
 
+def _subreaper() -> bool:
+    """Make this process the reaper of its orphaned descendants (Linux), so that the CPU
+    time of the local workers' forkserver, which outlives the command for a moment, and
+    of the workers it forked counts in RUSAGE_CHILDREN; False where that is not possible."""
+    try:
+        import ctypes
+        return ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0) == 0   # PR_SET_CHILD_SUBREAPER
+    except (OSError, AttributeError):
+        return False
+
+
+def _reap(timeout_s=30.0):
+    """Wait for this process's remaining children (orphans it adopted), at most ``timeout_s``."""
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            time.sleep(0.01)
+
+
 def sweep(spec, out, *args):
     """(wall time [s], CPU time of the command and its processes [s]) of one `evvt sweep`
     (exit 0, or 1 when runs failed)."""
     t0, c0 = time.perf_counter(), _cpu()
     r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "sweep", str(spec), "--out", str(out),
                         "--no-figures", "--quiet", *args], capture_output=True, text=True)
-    dt, cpu = time.perf_counter() - t0, _cpu() - c0
+    dt = time.perf_counter() - t0
+    _reap()
+    cpu = _cpu() - c0
     if r.returncode not in (0, 1):
         raise SystemExit(f"evvt sweep {' '.join(args)} failed ({r.returncode}): {r.stderr.strip()}")
     return dt, cpu
@@ -90,6 +115,8 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=2,
                     help="interleaved rounds of every mode; each mode's best is compared")
     a = ap.parse_args(argv)
+    if not _subreaper():
+        print("(the CPU times leave out the local workers: their forkserver is not reaped here)")
     from evvt_mj.sweep.spec import load_spec
     tmp = Path(tempfile.mkdtemp(prefix="evvt-bench-sweep-"))
     try:
