@@ -18,6 +18,7 @@ def test_belt_params_give_the_belt_its_damping_ratio():
     assert study.belt_params(bench(), None) == bench()
 
 
+@pytest.mark.slow
 def test_a_stiff_belt_leaves_table6_at_1000_rpm_as_the_rigid_drive():
     """OCC (59), 1000 rpm, 1 Hz: behind a 3000 N m/rad belt the magnitude is the rigid
     drive's within 0.02 (measured 0.941 against 0.940), far from the paper's 1.35."""
@@ -96,6 +97,7 @@ def test_mesh_report_is_made_from_the_rows():
             "57.8) and a voltage limit of 1.8381 V (1.8271)") in md
 
 
+@pytest.mark.slow
 def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     """Tables 2-3 with a 0.2 mm play per mesh: the phase stands in the play, so the PD
     column's worst fourth-cycle error grows (measured 1.01 against 0.21 crank deg with
@@ -106,3 +108,24 @@ def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     assert play["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + 0.5
     assert play["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
     assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None
+
+
+@pytest.mark.slow
+def test_quick_form_writes_its_report_and_gives_the_index_its_headlines(tmp_path):
+    """`evvt reproduce all`'s drivetrain part, the quick form: Table 6 at 1 Hz only, behind
+    the rigid drive and the quick stiffnesses; every part run, none failed; the index's
+    headlines are read from its rows."""
+    from evvt_mj.studies import reproduce_all
+    out = tmp_path / "drivetrain"
+    res = study.reproduce(out, log=lambda s: None, quick=True)
+    assert res["quick"] is True
+    assert (out / "report.md").stat().st_size > 0 and (out / "results.json").stat().st_size > 0
+    assert {r["freq_hz"] for r in res["table6"]} == {1.0}
+    assert {r["stiffness"] for r in res["table6"]} == {None, *study.QUICK_STIFFNESSES}
+    for part in ("table6", "tables23", "tables23_meshes", "oil_losses"):
+        assert res[part] and not [r for r in res[part] if "failed" in r], part
+    text = "\n".join(reproduce_all._drivetrain_section(tmp_path, res))
+    for headline in ("Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt",
+                     "Tables 2-3, PD column: RMS difference to the paper, paper's meshes",
+                     "Tables 2-3, PD column: the best with a play"):
+        assert headline in text, headline

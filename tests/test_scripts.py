@@ -3,6 +3,8 @@ import runpy
 import sys
 from pathlib import Path
 
+import pytest
+
 SCRIPTS = Path(__file__).resolve().parents[1] / "scripts"
 
 
@@ -19,12 +21,14 @@ def test_benchmark_runs(monkeypatch, capsys):
     assert "ratio" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_benchmark_speed_runs(monkeypatch, capsys):
     """The speed benchmark (a script, not a timed test) runs and prints every ratio."""
     monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
     runpy.run_path(str(SCRIPTS / "benchmark_speed.py"), run_name="__main__")
     out = capsys.readouterr().out
-    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy", "disabled / enabled",
+    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy",
+                  "evvt simulate / import mujoco, numpy", "disabled / enabled",
                   "numpy / C", "replay reproduces the run's phase     : True",
                   "state bit-identical after 1000 steps: True"):
         assert ratio in out, ratio
@@ -41,6 +45,7 @@ def test_closed_loop(tmp_path, monkeypatch, capsys):
     assert "cycle-end errors" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_identify_bench(monkeypatch, capsys):
     _run(monkeypatch, "identify_bench.py", 10)
     out = capsys.readouterr().out
@@ -53,6 +58,7 @@ def test_design_occ(monkeypatch, capsys):
     assert out.startswith("converged") and "to (42)" in out
 
 
+@pytest.mark.slow
 def test_animate_run(tmp_path, monkeypatch, capsys):
     _run(monkeypatch, "animate_run.py", tmp_path / "a.gif")
     assert (tmp_path / "a.gif").stat().st_size > 0
@@ -69,6 +75,7 @@ def test_timestep_envelope(capsys):
     assert len(row) == 1 and row[0].endswith("pass") and rc == 0
 
 
+@pytest.mark.slow
 def test_benchmark_sweep_runs(tmp_path, capsys):
     spec = tmp_path / "s.toml"
     spec.write_text('[run]\ncontroller = "occ"\nduration = 0.05\n[axes]\nrpm = [1500, 3000]\n')
@@ -79,6 +86,7 @@ def test_benchmark_sweep_runs(tmp_path, capsys):
     assert "us per physics step" in out and "64-worker dask cluster" in out
 
 
+@pytest.mark.slow
 def test_belt_resonance_formulas(capsys):
     """scripts/belt_resonance.py without MuJoCo runs: the belt mode, the loops' margins and
     the ripple-load thresholds it prints (the full run: python scripts/belt_resonance.py)."""
@@ -87,3 +95,15 @@ def test_belt_resonance_formulas(capsys):
     out = capsys.readouterr().out
     assert "at 1500 rpm below k* = 1096 N m/rad" in out
     assert "   1000 | 0.0865, 1.2572, +570.0 | 0.1171, 1.8288, -1.7" in out
+
+
+def test_benchmark_sweep_small_is_eight_one_second_runs(tmp_path):
+    """`benchmark_sweep.py --small`: 8 one-second runs of `evvt simulate`'s default run."""
+    from evvt_mj.sweep.spec import load_spec
+    mod = runpy.run_path(str(SCRIPTS / "benchmark_sweep.py"), run_name="bench")
+    spec = tmp_path / "small.toml"
+    spec.write_text(mod["SMALL_SPEC"])
+    runs = list(load_spec(spec).runs())
+    assert len(runs) == 8 and len({r.resolved["run"]["rpm"] for r in runs}) == 8
+    assert all(r.resolved["run"]["duration"] == 1.0 for r in runs)
+    assert all(set(r.resolved["run"]) == {"duration", "rpm"} for r in runs)
