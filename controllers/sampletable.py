@@ -4,7 +4,7 @@ python-control samples and realises them, written as Python source.
 
 A run with a built-in controller then steps the table's coefficients without importing
 python-control (about 2 s of SciPy and matplotlib at start-up, in every process of a
-sweep).  The table holds the laws of every preset of :data:`controllers.PRESETS` at its
+sweep).  The table holds the laws of every preset of :data:`controllers.registry.REGISTRY` at its
 defaults and, for a preset with a feedforward filter, with ``ff_tau_s = 0`` (the
 backward difference: the command line's ``--ff-tau`` default).  Each entry is computed
 here by :class:`controllers.DiscreteTF` of :func:`controllers.linear.build_law`, the path
@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import presets
+from . import registry
 from .linear import DiscreteTF, build_law, law_key
 
 __all__ = ["preset_laws", "table", "source", "write", "TABLE_PATH"]
@@ -48,12 +48,12 @@ def preset_laws() -> list[tuple]:
     """(law, method, period_s [s]) of every law the built-in presets sample, at their
     defaults and with ``ff_tau_s = 0`` where a preset takes it; sorted by key, no repeats."""
     out = {}
-    for name, fn in presets.PRESETS.items():
+    for name, entry in registry.REGISTRY.items():
         variants = [{}]
-        if "ff_tau_s" in inspect.signature(fn).parameters:
+        if "ff_tau_s" in inspect.signature(entry.factory).parameters:
             variants.append({"ff_tau_s": 0.0})
         for kw in variants:
-            for d in _discrete_tfs(presets.make(name, **kw)):
+            for d in _discrete_tfs(registry.make(name, **kw)):
                 out[law_key(d.law, d.method, d.period_s)] = (d.law, d.method, d.period_s)
     return [out[k] for k in sorted(out)]
 

@@ -100,15 +100,15 @@ def test_rendering_commands_keep_an_opengl_backend():
     assert renders == {"animate", "view", "reproduce"}
 
 
-def test_pin_blas_threads_only_before_numpy_and_unless_the_user_chose():
-    from evvt_mj.cli import pin_blas_threads
+def test_one_blas_thread_env_only_before_numpy_and_unless_the_user_chose():
+    from evvt_mj.cli import one_blas_thread_env
     env = {"PATH": "/usr/bin"}
-    assert pin_blas_threads(env, modules={}) and env["OPENBLAS_NUM_THREADS"] == "1"
+    assert one_blas_thread_env(env, modules={}) and env["OPENBLAS_NUM_THREADS"] == "1"
     for var in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"):
         env = {var: "4"}
-        assert not pin_blas_threads(env, modules={}) and env == {var: "4"}
+        assert not one_blas_thread_env(env, modules={}) and env == {var: "4"}
     env = {}
-    assert not pin_blas_threads(env, modules={"numpy": object()}) and env == {}
+    assert not one_blas_thread_env(env, modules={"numpy": object()}) and env == {}
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads in /proc")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import controllers as c
-from controllers import _sampled, linear, presets, sampletable
+from controllers import _sampled, linear, registry, sampletable
 
 T = c.DEFAULT_PERIOD_S
 FIELDS = ("A", "B", "C", "D", "num", "den")
@@ -17,7 +17,7 @@ def _bits(value) -> bytes:
 
 def _variants():
     out = []
-    for name in presets.PRESETS:
+    for name in registry.REGISTRY:
         out.append((name, {}))
         if name in ("pdff", "occ"):
             out.append((name, {"ff_tau_s": 0.0}))
@@ -57,9 +57,9 @@ def _parts(ctl):
 
 @pytest.mark.parametrize("name, kw", _variants())
 def test_preset_with_table_steps_as_without(name, kw, monkeypatch):
-    fast = presets.make(name, **kw)
+    fast = registry.make(name, **kw)
     monkeypatch.setattr(_sampled, "TABLE", {})
-    slow = presets.make(name, **kw)
+    slow = registry.make(name, **kw)
     assert repr(fast) == repr(slow)
     for a, b in zip(_parts(fast), _parts(slow), strict=True):
         assert a._systems is None and b._systems is not None   # table; python-control
@@ -120,4 +120,4 @@ def test_laws_off_the_table_are_sampled_by_python_control():
 def test_with_slycot_the_table_is_not_used(monkeypatch):
     # python-control realises with slycot when it is installed: not the table's realisation
     monkeypatch.setattr(linear, "_slycot_present", lambda: True)
-    assert presets.make("occ").parts[0]._systems is not None
+    assert registry.make("occ").parts[0]._systems is not None

@@ -55,7 +55,7 @@ from . import (animate, design_occ, identify, linearize, model, params, reproduc
 from ._common import Help, Parser, TopHelp, one_line
 from ._outputs import OutputError, RunFailed
 
-__all__ = ["main", "build_parser", "COMMANDS", "pin_blas_threads", "BLAS_THREAD_VARS",
+__all__ = ["main", "build_parser", "COMMANDS", "one_blas_thread_env", "BLAS_THREAD_VARS",
            "current_directory_on_path"]
 
 #: The command modules, in the order of ``evvt --help``.
@@ -87,7 +87,7 @@ def build_parser() -> Parser:
 BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
 
 
-def pin_blas_threads(environ=os.environ, modules=sys.modules) -> bool:
+def one_blas_thread_env(environ=os.environ, modules=sys.modules) -> bool:
     """Run OpenBLAS (numpy's and SciPy's) on one thread in this process and its children:
     set ``OPENBLAS_NUM_THREADS=1`` unless the user has set a thread count or numpy is
     already loaded (then it would come too late, and the process is not ours to change).
@@ -121,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     ``python -m evvt_mj.cli``).
 
     Only as the process's entry point (``argv`` None) does it change the process's
-    environment: OpenBLAS on one thread (:func:`pin_blas_threads`), the current directory
+    environment: OpenBLAS on one thread (:func:`one_blas_thread_env`), the current directory
     on ``sys.path`` (:func:`current_directory_on_path`) and, for a command that does not
     render, ``MUJOCO_GL=disable`` (:func:`evvt_mj._gl.no_rendering`).  A
     program that calls ``main([...])`` keeps its own settings, so that it can still
@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     the exit status."""
     entry = argv is None
     if entry:
-        pin_blas_threads()      # before the parser imports numpy (controllers)
+        one_blas_thread_env()      # before the parser imports numpy (controllers)
         current_directory_on_path()
     # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
     log = logging.getLogger("evvt_mj.mujoco")
