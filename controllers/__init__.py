@@ -37,12 +37,30 @@ from .base import DEFAULT_PERIOD_S, Controller, Sum, error
 from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, ReferenceSlope, RingSpeed
 from .linear import PD, DiscreteTF, Proportional, check_method, filtered_derivative
 from .presets import (
-    BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP, PAPER_OCC_DEN, PAPER_OCC_NUM, PAPER_PD_FF_KD,
-    PAPER_PD_FF_KP, PAPER_PD_KD, PAPER_PD_KP, bench_occ, bench_p, hold, paper_occ_ff, paper_pd,
+    BENCH_OCC_DEN,
+    BENCH_OCC_NUM,
+    BENCH_P_KP,
+    PAPER_OCC_DEN,
+    PAPER_OCC_NUM,
+    PAPER_PD_FF_KD,
+    PAPER_PD_FF_KP,
+    PAPER_PD_KD,
+    PAPER_PD_KP,
+    bench_occ,
+    bench_p,
+    hold,
+    paper_occ_ff,
+    paper_pd,
     paper_pd_ff,
 )
 from .registry import REGISTRY, Entry, make, register
-from .units import DEG_S_PER_BENCH_UNIT, DEG_S_PER_KRPM, deg_s_to_krpm, engine_rpm_to_ring_deg_s, krpm_to_deg_s
+from .units import (
+    DEG_S_PER_BENCH_UNIT,
+    DEG_S_PER_KRPM,
+    deg_s_to_krpm,
+    engine_rpm_to_ring_deg_s,
+    krpm_to_deg_s,
+)
 
 __all__ = [
     "Controller", "Sum", "error", "DEFAULT_PERIOD_S",

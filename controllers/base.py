@@ -89,7 +89,7 @@ class Controller(abc.ABC):
         """Sample time [s]; :meth:`update` must be called every ``period_s`` seconds."""
         return self._period_s
 
-    def reset(self, reference_deg: float, measured_deg: float, ring_speed_deg_s: float) -> None:
+    def reset(self, reference_deg: float, measured_deg: float, ring_speed_deg_s: float) -> None:  # noqa: B027
         """Put the internal states in steady state before the first :meth:`update`.
 
         Steady state means: filters as if their inputs had been constant for ever at

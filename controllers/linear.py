@@ -21,11 +21,15 @@ import importlib.util
 import math
 import numbers
 import warnings
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import _sampled
 from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
+
+if TYPE_CHECKING:                 # python-control loads only where a law is sampled
+    import control as ct
 
 
 def _control():
@@ -42,7 +46,7 @@ INTEGRATOR_TOL = 1e-9
 _DERIVATIVE_ON = ("error", "measurement")
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _accepted_method(method: str) -> bool:
     if method in _TABLE_METHODS:            # python-control sampled the table with it
         return True
@@ -292,7 +296,7 @@ class DiscreteTF(Controller):
 
     @classmethod
     def from_law(cls, law: tuple, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                 gain: float = 1.0, name: str | None = None) -> "DiscreteTF":
+                 gain: float = 1.0, name: str | None = None) -> DiscreteTF:
         """Build the law given by its parameters (see :func:`build_law`), sampled.
 
         A law whose parameters, ``method`` and ``period_s`` are in the table of the
@@ -355,7 +359,7 @@ class DiscreteTF(Controller):
 
     @classmethod
     def from_coefficients(cls, num, den, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                          gain: float = 1.0, name: str | None = None) -> "DiscreteTF":
+                          gain: float = 1.0, name: str | None = None) -> DiscreteTF:
         """Build from continuous-time polynomial coefficients (highest power of s first).
 
         Parameters

@@ -30,8 +30,8 @@ import importlib
 import inspect
 import math
 import numbers
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from . import presets
 from .base import Controller

@@ -19,8 +19,9 @@ import json
 import math
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable, IO
+from typing import IO
 
 __all__ = ["atomic_write", "publish", "json_safe", "write_json", "temp_file", "name_max",
            "name_too_long", "FolderLock", "FolderBusy", "TEMP_MARK"]
@@ -179,7 +180,7 @@ class FolderLock:
         self.created: list[Path] = []
         self._new_file = False
 
-    def acquire(self) -> "FolderLock":
+    def acquire(self) -> FolderLock:
         import fcntl
         p = self.folder
         while not p.exists() and p != p.parent:
@@ -237,7 +238,7 @@ class FolderLock:
                 except OSError:
                     break
 
-    def __enter__(self) -> "FolderLock":
+    def __enter__(self) -> FolderLock:
         return self.acquire()
 
     def __exit__(self, *exc) -> None:

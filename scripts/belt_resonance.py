@@ -119,6 +119,7 @@ def governed_plant(p):
     deg], carrier speed, sun speed: the gear set (drivetrain.gear_set_matrices) with the
     back-EMF on the carrier, closed by the governor (35) (analytic.governor)."""
     import control as ct
+
     from evvt_mj.physics.analytic import governor
     from evvt_mj.physics.gearset import gear_set_matrices
     gs = gear_set_matrices(p)
@@ -141,10 +142,11 @@ def governed_plant(p):
 
 def loops(ks):
     import control as ct
+
     from controllers import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP, DEG_S_PER_BENCH_UNIT
     from controllers.linear import DiscreteTF
-    from evvt_mj.physics.analytic import plant
     from evvt_mj.analysis.lti import frequency_response
+    from evvt_mj.physics.analytic import plant
     T = 5e-3
     print("2. The governor and the outer loops with the belt in the plant (linearised)")
     rigid = governed_plant(_params(None))
@@ -212,8 +214,8 @@ def damper_shares(p, rpm):
     film, the other films, the belt's damper, the motor (governor + bearing), the drive's
     servo; and their sum against sum |T_m|^2/2 Re Y (a check)."""
     from evvt_mj.physics.gearset import gear_set_damping_matrix, gear_set_matrices
-    from evvt_mj.physics.ripple import cam_harmonics, motor_impedance, sun_mobility
     from evvt_mj.physics.oil import gear_set_damping
+    from evvt_mj.physics.ripple import cam_harmonics, motor_impedance, sun_mobility
     gs = gear_set_matrices(p)
     M, D, S, b, c, r, dr = (gs[x] for x in ("M", "D", "S", "sun", "carrier", "ring", "drive"))
     D2 = gear_set_damping_matrix(p)
@@ -311,7 +313,7 @@ def open_loop(cases, duration_s=3.0):
         sim.reset(phase_deg=20.0, rpm=rpm)
         wr, seen = sim.ring_speed_deg_s(), []
 
-        def hold(t, s):                               # constant command; log the phaser
+        def hold(t, s, wr=wr, seen=seen):             # constant command; log the phaser
             seen.append((t, s.phaser_deg()))
             return wr
         try:
@@ -333,6 +335,7 @@ def open_loop(cases, duration_s=3.0):
 # -- 5. thresholds --------------------------------------------------------------------------
 def thresholds(sim_ks_1500, sim_ks_1000, controllers=("P", "OCC")):
     from scipy.optimize import brentq
+
     from evvt_mj.physics.ripple import ripple_hold
     from evvt_mj.sim.health import SimulationError
     from evvt_mj.studies.benchstudy import sine_response

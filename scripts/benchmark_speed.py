@@ -119,8 +119,8 @@ def closed_loop(repeats, duration):
     import controllers
     import evvt_mj.sim.closedloop as cl
     from evvt_mj import paper, transition
-    from evvt_mj.sim.plants import make_plant
     from evvt_mj.mjmodel.native import UD_CMD
+    from evvt_mj.sim.plants import make_plant
 
     p = paper()
     plant = make_plant("mujoco", p)
@@ -274,14 +274,14 @@ def analytic(repeats, duration):
 
     import controllers
     from evvt_mj import paper, run_closed_loop, transition
-    from evvt_mj.physics.camtorque import c_arguments, cam_torque
     from evvt_mj.mjmodel.native import cam_torque_c
+    from evvt_mj.physics.camtorque import c_arguments, cam_torque
 
     p = paper()
     cam, lobes = c_arguments(p.cam)
     angles = [float(a) for a in np.linspace(0.0, 720.0, 2001)]
     try:
-        from evvt_mj.mjmodel.native import CamTorque            # what the analytic plant calls
+        from evvt_mj.mjmodel.native import CamTorque  # what the analytic plant calls
         bound = CamTorque(cam, lobes)
     except ImportError:                                 # older checkouts
         bound = None

@@ -7,8 +7,8 @@ import numpy as np
 
 from controllers import DEG_S_PER_BENCH_UNIT
 from evvt_mj import bench
-from evvt_mj.physics import analytic
 from evvt_mj.ident.experiment import identify_experiment, run_experiment
+from evvt_mj.physics import analytic
 
 
 def main(prbs_order="11", rpm="1500"):

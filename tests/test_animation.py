@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.render.animation import Animator, animate, caption, joint_angles
 from evvt_mj.params.presets import paper
+from evvt_mj.render.animation import Animator, animate, caption, joint_angles
 from evvt_mj.sim.simulator import Simulator
 
 

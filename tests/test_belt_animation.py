@@ -5,10 +5,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from evvt_mj.sim.closedloop import run_closed_loop
 from evvt_mj.mjmodel.build import build_model
 from evvt_mj.params.presets import bench, paper
 from evvt_mj.render.animation import Animator, caption, joint_angles
+from evvt_mj.sim.closedloop import run_closed_loop
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.sim.trajectory import BELT_COLUMNS
 

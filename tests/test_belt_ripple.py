@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from evvt_mj.analysis.lti import frequency_response
+from evvt_mj.params.presets import bench, paper
 from evvt_mj.physics import ripple
 from evvt_mj.physics.analytic import disturbance_loop
 from evvt_mj.physics.camtorque import cam_torque_mean
-from evvt_mj.analysis.lti import frequency_response
-from evvt_mj.params.presets import bench, paper
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.studies.drivetrain import belt_params
 

@@ -5,14 +5,14 @@ import pytest
 
 from controllers import DEG_S_PER_BENCH_UNIT, bench_p
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
+from evvt_mj.params.presets import bench, paper
 from evvt_mj.physics import analytic
-from evvt_mj.studies.benchdata import DEN_56, RISE_TIMES_S, gevvt_56
 from evvt_mj.sim.closedloop import run_closed_loop
 from evvt_mj.sim.orbit import governor_hold_state
-from evvt_mj.studies.oilstudy import rise_time, step_test
-from evvt_mj.params.presets import bench, paper
 from evvt_mj.sim.plants import make_plant
 from evvt_mj.sim.references import Samples, Step
+from evvt_mj.studies.benchdata import DEN_56, RISE_TIMES_S, gevvt_56
+from evvt_mj.studies.oilstudy import rise_time, step_test
 
 
 @pytest.fixture(scope="module")
@@ -134,6 +134,7 @@ def test_periodic_orbit_is_the_plain_recursion_bit_for_bit(seed):
     """periodic_orbit's batched products and buffers leave every rounding as in
     x <- Ad x + bd T_k: the initial state of every run is unchanged."""
     import scipy.linalg
+
     from evvt_mj.sim.orbit import periodic_orbit
     rng = np.random.default_rng(seed)
     n = 3 + seed

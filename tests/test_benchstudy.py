@@ -5,9 +5,9 @@ import pytest
 
 from controllers import DEG_S_PER_BENCH_UNIT
 from controllers.presets import BENCH_P_KP
+from evvt_mj.params.presets import bench
 from evvt_mj.physics import analytic
 from evvt_mj.studies.benchstudy import fit_sinusoid, make_controller, sine_response, unwrap_lags
-from evvt_mj.params.presets import bench
 
 
 def test_fit_sinusoid_is_exact_on_a_sinusoid():

@@ -1,12 +1,18 @@
 """Cam torque (Fig. 5): the C callback's formula equals the Python one; shape checks."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from evvt_mj.physics.camtorque import (c_arguments, cam_torque, cam_torque_mean, lobe_centres_deg,
-                               step_interval)
 from evvt_mj.mjmodel.native import cam_torque_c, cam_torque_mean_c
 from evvt_mj.params.groups import CamLoadParams
+from evvt_mj.physics.camtorque import (
+    c_arguments,
+    cam_torque,
+    cam_torque_mean,
+    lobe_centres_deg,
+    step_interval,
+)
 
 
 @settings(max_examples=200, deadline=None)
@@ -119,9 +125,9 @@ def test_simulator_applies_the_step_mean():
 def test_bound_c_cam_torque_agrees_with_numpy_on_a_dense_grid(preset):
     """The analytic plant's cam torque (the C point formula, arrays bound once) is the
     numpy formula of Fig. 5 at every angle, lobe edges and both rotations included."""
+    from evvt_mj.mjmodel.native import CamTorque
     from evvt_mj.params import presets
     from evvt_mj.physics.camtorque import c_arguments, lobe_centres_deg
-    from evvt_mj.mjmodel.native import CamTorque
     cam = presets.PRESETS[preset]().cam
     f = CamTorque(*c_arguments(cam))
     edges = np.concatenate([lobe_centres_deg(cam) + s * cam.lobe_duration_deg / 2

@@ -1,7 +1,6 @@
 """CLI outputs: every path checked before the run (exit 2, nothing run or written), all
 written together at the end (nothing left behind when one fails, exit 1 naming the
 path), folders created and said; `animate --from` validates its file."""
-import json
 import os
 from pathlib import Path
 

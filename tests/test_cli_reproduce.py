@@ -34,7 +34,6 @@ def test_reproduce_lines_when_not_a_tty(tmp_path, monkeypatch, capsys):
 
 
 def test_reproduce_all_cli_writes_index(tmp_path, monkeypatch, capsys, fake_animation):
-    from pathlib import Path
     from evvt_mj.studies import benchreport, drivetrain, reproduce_all, simstudy
 
     def study(files, result):

@@ -9,6 +9,7 @@ from evvt_mj.cli import main
 
 def test_simulate_writes_json_csv_plot(tmp_path):
     import json
+
     from evvt_mj.cli import main
     js, cs, pn = tmp_path / "r.json", tmp_path / "r.csv", tmp_path / "r.png"
     rc = main(["simulate", "--controller", "pdff", "--plant", "analytic", "--rpm", "2000",

@@ -15,6 +15,7 @@ def test_view_headless_exit_1(monkeypatch, capsys):
 def test_view_with_a_display_steps_the_loop(monkeypatch, capsys, tmp_path):
     import contextlib
     import types
+
     import mujoco.viewer
     v = types.SimpleNamespace(syncs=0, lock=contextlib.nullcontext)
     v.is_running = lambda: v.syncs < 3

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from evvt_mj import paper
-from evvt_mj.physics import belt, gearset
 from evvt_mj.mjmodel.build import build_model
+from evvt_mj.physics import belt, gearset
 
 
 def _constrained_motions(m, d):

@@ -1,10 +1,9 @@
 """The drivetrain study (evvt reproduce drivetrain): its runs and its report."""
-import math
 
 import pytest
 
-from evvt_mj.physics.belt import belt_mode
 from evvt_mj.params.presets import bench
+from evvt_mj.physics.belt import belt_mode
 from evvt_mj.studies import drivetrain as study
 
 

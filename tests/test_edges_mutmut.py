@@ -11,7 +11,6 @@ import pytest
 import controllers as c
 from evvt_mj.sim import references as R
 
-
 # --- evvt_mj/sim/references.py -------------------------------------------------------------
 
 @pytest.mark.parametrize("make, field", [

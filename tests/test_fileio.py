@@ -12,8 +12,7 @@ from pathlib import Path
 import pytest
 
 from evvt_mj.cli import main
-from evvt_mj.fileio import (TEMP_MARK, FolderBusy, FolderLock, atomic_write, name_max,
-                            temp_file)
+from evvt_mj.fileio import TEMP_MARK, FolderBusy, FolderLock, atomic_write, name_max, temp_file
 
 #: Fast run options: the analytic twin, a short run.
 FAST = ["--plant", "analytic", "--controller", "pd", "--duration", "0.2"]

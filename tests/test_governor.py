@@ -7,9 +7,9 @@ import mujoco
 import numpy as np
 import pytest
 
+from evvt_mj.params.presets import bench, paper
 from evvt_mj.physics import analytic
 from evvt_mj.physics.governor import max_timestep, motor_controller
-from evvt_mj.params.presets import bench, paper
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import check_governor_loop
 

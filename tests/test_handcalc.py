@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.physics import analytic, oil
-from evvt_mj.physics.camtorque import c_arguments, cam_torque
 from evvt_mj.mjmodel.native import cam_torque_c
 from evvt_mj.params.groups import CamLoadParams
 from evvt_mj.params.presets import paper
+from evvt_mj.physics import analytic, oil
+from evvt_mj.physics.camtorque import c_arguments, cam_torque
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate.gearset import _carrier_motion
 

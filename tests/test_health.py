@@ -11,8 +11,13 @@ import pytest
 
 import controllers
 from evvt_mj import Simulator, paper, run_closed_loop, transition
-from evvt_mj.sim.health import (COMMAND_LIMIT_DEG_S, STOP_BREACH_DEG, Health, SimulationError,
-                            health_warnings)
+from evvt_mj.sim.health import (
+    COMMAND_LIMIT_DEG_S,
+    STOP_BREACH_DEG,
+    Health,
+    SimulationError,
+    health_warnings,
+)
 from evvt_mj.sim.plants import AnalyticPlant
 
 

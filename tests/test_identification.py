@@ -4,10 +4,15 @@ import numpy as np
 import pytest
 
 from controllers import DEG_S_PER_BENCH_UNIT
-from evvt_mj.physics import analytic
-from evvt_mj.ident.experiment import (d2c_tustin, describe_tf, identify_experiment,
-                                    prbs_reference, run_experiment)
+from evvt_mj.ident.experiment import (
+    d2c_tustin,
+    describe_tf,
+    identify_experiment,
+    prbs_reference,
+    run_experiment,
+)
 from evvt_mj.params.presets import bench
+from evvt_mj.physics import analytic
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,8 @@ constrained motion (two independent sides)."""
 import numpy as np
 import pytest
 
-from evvt_mj.physics import kinematics as K
 from evvt_mj.params.presets import paper
+from evvt_mj.physics import kinematics as K
 from evvt_mj.sim.simulator import Simulator
 
 

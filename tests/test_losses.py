@@ -15,11 +15,11 @@ import pytest
 
 from evvt_mj import paper
 from evvt_mj.mjmodel import native
+from evvt_mj.mjmodel.build import build_model
+from evvt_mj.mjmodel.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
 from evvt_mj.physics import losses as loss_formulas
 from evvt_mj.physics import meshes
 from evvt_mj.sim.health import SimulationError
-from evvt_mj.mjmodel.meshloss import LOSS_INVWEIGHT_SCALE, LOSS_PLACEHOLDER_N, mesh_losses
-from evvt_mj.mjmodel.build import build_model
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import losses
 

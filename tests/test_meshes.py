@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from evvt_mj import paper
+from evvt_mj.mjmodel.build import ModelIndex, build_model
 from evvt_mj.physics import gearset
 from evvt_mj.physics import meshes as mesh_formulas
-from evvt_mj.mjmodel.build import ModelIndex, build_model
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate import meshes
 

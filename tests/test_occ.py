@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from controllers.occ import (DEFAULT_EXPONENT, OCCError, closed_loop_covariance, lqg, occ_design)
+from controllers.occ import DEFAULT_EXPONENT, OCCError, closed_loop_covariance, lqg, occ_design
 from evvt_mj.studies import occstudy
 
 ROOT = Path(__file__).resolve().parents[1]

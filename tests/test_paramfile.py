@@ -4,10 +4,9 @@ from dataclasses import fields
 
 import pytest
 
-from evvt_mj.params.paramfile import dump_toml, field_docs, load_toml, toml_preset
 from evvt_mj.params.groups import _GROUPS, EVVTParams
+from evvt_mj.params.paramfile import dump_toml, field_docs, load_toml, toml_preset
 from evvt_mj.params.presets import PRESETS, bench, paper
-
 
 # --- EVVTParams.from_dict ------------------------------------------------------------
 

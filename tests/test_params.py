@@ -2,12 +2,19 @@
 import math
 
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from evvt_mj.physics import analytic
-from evvt_mj.params.groups import (CamLoadParams, EVVTParams, GearParams, MotorParams, OilParams,
-                            SolverParams)
+from evvt_mj.params.groups import (
+    CamLoadParams,
+    EVVTParams,
+    GearParams,
+    MotorParams,
+    OilParams,
+    SolverParams,
+)
 from evvt_mj.params.presets import paper
+from evvt_mj.physics import analytic
 
 
 @pytest.mark.parametrize("kw, field, rule", [
@@ -91,12 +98,13 @@ def test_paper_preset_error_names_what_exceeds():
 
 
 # -- types and bounds, checked when a group is made (issue 13) -------------------------------
-import numpy as np                                      # noqa: E402
-from dataclasses import fields                          # noqa: E402
+from dataclasses import fields  # noqa: E402
 
-from evvt_mj.params.fields import field_bounds            # noqa: E402
-from evvt_mj.params.groups import _GROUPS                      # noqa: E402
-from evvt_mj.params.presets import PAPER_SOLVED, bench, bench_voltage_slope   # noqa: E402
+import numpy as np  # noqa: E402
+
+from evvt_mj.params.fields import field_bounds  # noqa: E402
+from evvt_mj.params.groups import _GROUPS  # noqa: E402
+from evvt_mj.params.presets import PAPER_SOLVED, bench, bench_voltage_slope  # noqa: E402
 
 ALL_FIELDS = [(g, cls, f) for g, cls in _GROUPS.items() for f in fields(cls)]
 BOUNDED = [(g, cls, f) for g, cls, f in ALL_FIELDS if field_bounds(f) is not None]
@@ -201,6 +209,7 @@ def test_a_value_within_the_bounds_passes_the_bound_rule(data):
 def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
     """The bounds refuse nothing the presets, the envelopes or the example sweeps use."""
     from pathlib import Path
+
     from evvt_mj.params.presets import ENVELOPES
     from evvt_mj.sweep.spec import load_spec
     for make in (paper, bench):

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from evvt_mj.physics import meshes
 from evvt_mj.params.presets import paper
+from evvt_mj.physics import meshes
 from evvt_mj.render.animation import _captioner, joint_angles
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.sim.trajectory import PLAY_COLUMNS

@@ -6,13 +6,22 @@ import control as ct
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from evvt_mj.ident import (
+    balanced_truncation,
+    covariance_parameters,
+    identify,
+    indirect_closed_loop,
+    markov_from_data,
+    markov_from_periodic,
+    markov_parameters,
+    output_covariance,
+    qmarkov_cover,
+    select_order,
+)
 from evvt_mj.ident.prbs import inverse_prbs, m_sequence
-from evvt_mj.ident import (balanced_truncation, covariance_parameters, identify,
-                           indirect_closed_loop, markov_from_data, markov_from_periodic,
-                           markov_parameters, output_covariance, qmarkov_cover,
-                           select_order)
 
 DT = 0.005                                   # the paper's 5 ms input sample
 
@@ -22,6 +31,7 @@ def _openblas_thread_controls():
     import ctypes
     import glob
     import os
+
     import scipy
     out = []
     for pkg in (np, scipy):

@@ -1,7 +1,8 @@
 """References of evvt_mj.sim.references: shapes in crank angle, valid at any rpm."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from evvt_mj.sim import references as R
 

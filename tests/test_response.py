@@ -125,8 +125,8 @@ def test_step_run_settling_time_is_the_sensor_event_entering_the_band(step_run):
     sensor's events: time, measured phase) of a short occ step on the paper preset is the
     time of the event after the last one outside the 2 % band, minus the step's time,
     exactly; found here by a plain loop over the events."""
-    from evvt_mj.sim.references import crank_rate_deg_s
     from evvt_mj.sim.metrics import run_metrics
+    from evvt_mj.sim.references import crank_rate_deg_s
     s, run = step_run
     ref = s.reference
     t_step = ref.start_crank_deg / crank_rate_deg_s(s.rpm)

@@ -2,14 +2,13 @@
 import numpy as np
 import pytest
 
+import controllers as C
 from evvt_mj import paper
+from evvt_mj.params.groups import SensorParams
+from evvt_mj.physics.sensor import CamSensor, crossings
 from evvt_mj.sim.closedloop import run_closed_loop
 from evvt_mj.sim.references import Step
-from evvt_mj.physics.sensor import CamSensor, crossings
 from evvt_mj.sim.simulator import Simulator
-from evvt_mj.params.groups import SensorParams
-
-import controllers as C
 
 
 @pytest.mark.parametrize("slots", [4, 8, 16])

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from evvt_mj.mjmodel import native
-from evvt_mj.physics.camtorque import cam_torque_mean, step_interval
 from evvt_mj.params.presets import paper
+from evvt_mj.physics.camtorque import cam_torque_mean, step_interval
 from evvt_mj.sim.simulator import Simulator
 from evvt_mj.sim.trajectory import COLUMNS, Trajectory
 
@@ -226,6 +226,7 @@ def test_a_second_thread_is_refused_while_one_drives_the_simulator():
     crashed the process); afterwards the other thread may drive it.  No sleeps: the
     holder waits on an event."""
     import threading
+
     from evvt_mj.sim.threads import ConcurrentUseError
     sim = Simulator(paper(cam__enabled=False))
     inside, done = threading.Event(), threading.Event()

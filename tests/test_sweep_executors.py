@@ -52,7 +52,9 @@ def test_a_dask_local_cluster_gives_the_serial_results_bit_for_bit(serial, tmp_p
 
 def test_workers_pin_blas_to_one_thread(monkeypatch):
     import signal
+
     from threadpoolctl import threadpool_info, threadpool_limits
+
     from evvt_mj.sweep import blas
     from evvt_mj.sweep.executors import _init_worker
     for k in blas.BLAS_ENV:                      # restored after the test
@@ -107,6 +109,7 @@ def test_the_workers_forkserver_imports_every_module_of_a_run():
 def test_local_processes_start_their_forkserver_with_one_blas_thread(monkeypatch):
     import multiprocessing.forkserver as fs
     import os
+
     from evvt_mj.sweep.blas import BLAS_ENV
     from evvt_mj.sweep.executors import WORKER_PRELOAD
     seen = {}

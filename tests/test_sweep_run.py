@@ -9,10 +9,10 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from evvt_mj.cli import main
-from evvt_mj.sim.references import Sine, Step
 from evvt_mj.analysis.response import overshoot, rise_time, settling_time
+from evvt_mj.cli import main
 from evvt_mj.sim.metrics import METRICS, run_metrics
+from evvt_mj.sim.references import Sine, Step
 from evvt_mj.sweep.runs import run_one
 from evvt_mj.sweep.spec import load_spec
 

@@ -115,8 +115,8 @@ def test_each_check_sits_below_half_its_bar():
 def test_check_detects_a_wrong_model():
     """A check that cannot fail is no check: a model with a wrong rotor inertia fails
     the Ge comparison."""
-    from evvt_mj.physics import analytic
     from evvt_mj.params.presets import paper
+    from evvt_mj.physics import analytic
     p = paper()
     wrong = p.replace(motor__rotor_inertia=p.motor.rotor_inertia * 1.1)
     assert analytic.Ge(wrong).poles()[0] != pytest.approx(analytic.Ge(p).poles()[0], rel=1e-3)

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import controllers
+from evvt_mj.params.presets import paper
 from evvt_mj.render import viewer
 from evvt_mj.sim.closedloop import run_closed_loop
-from evvt_mj.params.presets import paper
 from evvt_mj.sim.references import transition
 
 

@@ -27,11 +27,11 @@ import control as ct
 import numpy as np
 from scipy.optimize import least_squares
 
+from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
+from evvt_mj.params.presets import bench
 from evvt_mj.physics import analytic
 from evvt_mj.studies.benchdata import TABLE6_HZ, gevvt_56, table6_columns
 from evvt_mj.studies.oilstudy import calibrate
-from evvt_mj.params.presets import bench
-from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, BENCH_P_KP
 
 W6 = 2 * np.pi * np.array(TABLE6_HZ)
 W_MAG = np.logspace(0, 1, 15)

@@ -55,7 +55,7 @@ class OCCError(RuntimeError):
         The result that would have been returned (``status`` says why).
     """
 
-    def __init__(self, message: str, result: "OCCResult"):
+    def __init__(self, message: str, result: OCCResult):
         super().__init__(message)
         self.result = result
 

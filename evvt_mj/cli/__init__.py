@@ -50,8 +50,19 @@ import os
 import sys
 
 from .. import _gl
-from . import (animate, design_occ, identify, linearize, model, params, reproduce, simulate,
-               sweep, validate, view)
+from . import (
+    animate,
+    design_occ,
+    identify,
+    linearize,
+    model,
+    params,
+    reproduce,
+    simulate,
+    sweep,
+    validate,
+    view,
+)
 from ._common import Help, Parser, TopHelp, one_line
 from ._outputs import OutputError, RunFailed
 

@@ -17,8 +17,8 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 __all__ = ["RunFailed", "OutputError", "Outputs", "ensure_folder", "FIGURE_FORMATS"]
 

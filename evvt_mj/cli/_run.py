@@ -196,8 +196,8 @@ def summary_lines(run, reference) -> list[str]:
       ends (just before the last edge);
 
     and, where a run is too short for its metrics, how long it would have to be."""
-    from ..sim.references import Ramps, Sine, Square, Step, crank_rate_deg_s
     from ..sim.metrics import run_metrics, sine_periods
+    from ..sim.references import Ramps, Sine, Square, Step, crank_rate_deg_s
     m = run_metrics(run, reference)
     rpm = float(run.meta["rpm"])
     w = crank_rate_deg_s(rpm)

@@ -82,7 +82,7 @@ def load_npz(path):
 
 def run(a) -> int:
     import importlib
-    from pathlib import Path
+
     from ..progress import Bar
     outs = Outputs()
     outs.add("--out", a.out, formats=ANIMATION_FORMATS)

@@ -59,8 +59,8 @@ def add_parser(add) -> None:
 def _identified_plant(a):
     """(plant ready for the design, identification doc) from the Table 5 experiment, or
     (None, None) after printing a divergence."""
-    from ..ident.experiment import SAMPLE_S, design_plant
     from ..analysis.lti import describe_tf
+    from ..ident.experiment import SAMPLE_S, design_plant
     from .identify import identify_with_progress
     rpm = 1500.0 if a.rpm is None else a.rpm
     order = 13 if a.prbs_order is None else a.prbs_order
@@ -87,7 +87,9 @@ def _identified_plant(a):
 
 def run(a) -> int:
     import numpy as np
+
     from controllers.occ import occ_design
+
     from ..analysis.lti import clean_tf, describe_tf
     from ..studies import occstudy as S
     for opt, val in (("--rpm", a.rpm), ("--prbs-order", a.prbs_order), ("--params", a.params)):

@@ -3,10 +3,16 @@
 its poles printed beside the preset's analytic plant and eq. (56)."""
 from __future__ import annotations
 
-
 from ..sim.health import SimulationError
-from ._common import (PARAMS_HELP, as_option, fmt_root, int_range, params_from_args,
-                      positive_float, positive_int)
+from ._common import (
+    PARAMS_HELP,
+    as_option,
+    fmt_root,
+    int_range,
+    params_from_args,
+    positive_float,
+    positive_int,
+)
 from ._outputs import FIGURE_FORMATS, Outputs, RunFailed
 
 __all__ = ["add_parser", "run", "identify_with_progress"]
@@ -49,8 +55,8 @@ def identify_with_progress(params, preset: str, plant: str, rpm: float, order: i
 
     Returns (Identified, settings dict with ``wall_s``)."""
     import time
-    from ..ident.experiment import (ID_KP, check_rpm, identify_at, markov_output_count,
-                                    prbs_length_s)
+
+    from ..ident.experiment import ID_KP, check_rpm, identify_at, markov_output_count, prbs_length_s
     from ..progress import Bar
     try:
         check_rpm(rpm)
@@ -79,9 +85,11 @@ def identify_with_progress(params, preset: str, plant: str, rpm: float, order: i
 
 def run(a) -> int:
     import numpy as np
+
     from controllers.units import DEG_S_PER_BENCH_UNIT
-    from ..physics import analytic
+
     from ..analysis.lti import d2c_tustin, describe_tf
+    from ..physics import analytic
     from ..studies.benchdata import gevvt_56
     outs = Outputs()
     outs.add("--json", a.json)

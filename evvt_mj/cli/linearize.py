@@ -49,6 +49,7 @@ def _roots(z):
 
 def run(a) -> int:
     import numpy as np
+
     from ..ident.linearize import compare_with_plant, linearize
     outs = Outputs()
     outs.add("--json", a.json)

@@ -65,8 +65,9 @@ def _clock(s: float) -> str:
 
 
 def run(a) -> int:
-    from ..sweep.blas import BLAS_ENV
     import os
+
+    from ..sweep.blas import BLAS_ENV
     if "numpy" not in sys.modules:        # one BLAS thread here too (the serial path)
         os.environ.update(BLAS_ENV)
     from ..progress import Bar

@@ -26,15 +26,48 @@ Importing the package does not import MuJoCo (q-Markov and PRBS need numpy, scip
 python-control only; the experiment's simulations import MuJoCo when they run).
 """
 from .cover import SV_FLOOR, QMarkovResult, identify, qmarkov_cover, select_order
-from .experiment import (ID_AMPLITUDE_DEG, ID_CENTRE_DEG, ID_KP, ID_MARKOV_OUTPUT, ID_ORDER,
-                         SAMPLE_S, Experiment, Identified, check_rpm, d2c_tustin, describe_tf,
-                         design_plant, identify_at, identify_experiment, markov_output_count,
-                         prbs_length_s, prbs_reference, run_experiment)
-from .linearize import (BAR_DB, BAR_DEG, FD_STEPS, Comparison, LinearModel, analytic_discrete,
-                        compare_with_plant, comparison_omega, continuous_poles,
-                        discrete_response, integrator_gain, linearize)
-from .markov import (TRANSIENTS, covariance_parameters, markov_from_data, markov_from_periodic,
-                     markov_parameters, output_covariance)
+from .experiment import (
+                         ID_AMPLITUDE_DEG,
+                         ID_CENTRE_DEG,
+                         ID_KP,
+                         ID_MARKOV_OUTPUT,
+                         ID_ORDER,
+                         SAMPLE_S,
+                         Experiment,
+                         Identified,
+                         check_rpm,
+                         d2c_tustin,
+                         describe_tf,
+                         design_plant,
+                         identify_at,
+                         identify_experiment,
+                         markov_output_count,
+                         prbs_length_s,
+                         prbs_reference,
+                         run_experiment,
+)
+from .linearize import (
+                         BAR_DB,
+                         BAR_DEG,
+                         FD_STEPS,
+                         Comparison,
+                         LinearModel,
+                         analytic_discrete,
+                         compare_with_plant,
+                         comparison_omega,
+                         continuous_poles,
+                         discrete_response,
+                         integrator_gain,
+                         linearize,
+)
+from .markov import (
+                         TRANSIENTS,
+                         covariance_parameters,
+                         markov_from_data,
+                         markov_from_periodic,
+                         markov_parameters,
+                         output_covariance,
+)
 from .prbs import TAPS, circular_autocorrelation, inverse_prbs, m_sequence
 from .reduction import balanced_truncation, indirect_closed_loop
 

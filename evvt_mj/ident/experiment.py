@@ -36,13 +36,13 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
-from ..sim.closedloop import run_closed_loop
-from ..params.groups import EVVTParams
-from .prbs import inverse_prbs
 from ..analysis.lti import d2c_tustin, describe_tf
-from .cover import identify
-from .reduction import indirect_closed_loop
+from ..params.groups import EVVTParams
+from ..sim.closedloop import run_closed_loop
 from ..sim.references import Samples, crank_rate_deg_s
+from .cover import identify
+from .prbs import inverse_prbs
+from .reduction import indirect_closed_loop
 
 __all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
            "Experiment", "Identified", "prbs_reference", "run_experiment",

@@ -279,8 +279,9 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
         stop; the drive voltage at its limit (the anti-windup flag set) in any evaluation.
     """
     import mujoco
-    from ..params.presets import paper
+
     from ..mjmodel.native import UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV
+    from ..params.presets import paper
     from ..sim.simulator import Simulator
     p0 = paper() if params is None else params
     if not p0.governor.enabled:

@@ -23,12 +23,12 @@ import mujoco
 import numpy as np
 
 from ..fileio import atomic_write
-from ..physics.governor import motor_controller
-from .meshloss import add_losses, stiffen_losses
-from .native import userdata_size
-from ..physics.oil import gear_set_damping
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics.governor import motor_controller
+from ..physics.oil import gear_set_damping
+from .meshloss import add_losses, stiffen_losses
+from .native import userdata_size
 
 __all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex",
            "damping_matrix"]
@@ -372,7 +372,7 @@ class ModelIndex:
     mesh_tendon: tuple = ()  # tendon ids: (sun_planet_i, planet_ring_i) per planet
 
     @classmethod
-    def of(cls, m: mujoco.MjModel) -> "ModelIndex":
+    def of(cls, m: mujoco.MjModel) -> ModelIndex:
         def jid(n):
             return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n)
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from .native import MeshLosses
 from ..params.groups import EVVTParams
+from .native import MeshLosses
 
 __all__ = ["LOSS_PLACEHOLDER_N", "LOSS_TENDON", "LOSS_INVWEIGHT_SCALE", "add_losses",
            "stiffen_losses", "mesh_losses"]

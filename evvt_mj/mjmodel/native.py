@@ -49,7 +49,7 @@ def _load():
             f"mujoco {_version(running)} is installed (the callbacks read mjData's layout, "
             "which changes between releases): reinstall evvt-mj against the installed mujoco, "
             "pip install --no-build-isolation --force-reinstall --no-deps -e .")
-    P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
+    P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double  # noqa: E741 (pointer, int, double)
     so.evvt_register.argtypes = [P] * 5 + [I] + [P] * 3 + [P, P, I, I, I, P, P, I, P, D]
     so.evvt_register.restype = I
     so.evvt_unregister.argtypes = [P]

@@ -20,7 +20,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 
-from .fields import bounded, check_fields, fail as _fail, nonneg, positive
+from .fields import bounded, check_fields, nonneg, positive
+from .fields import fail as _fail
 
 __all__ = [
     "GearParams", "MotorParams", "GovernorParams", "EngineParams", "BeltParams", "CamLoadParams",
@@ -609,7 +610,7 @@ class EVVTParams:
             if not isinstance(v, _GROUPS[f.name]):
                 _fail("params", f.name, v, f"must be a {_GROUPS[f.name].__name__}")
 
-    def replace(self, **groups) -> "EVVTParams":
+    def replace(self, **groups) -> EVVTParams:
         """Copy with whole groups, or fields as ``group__field=value``, replaced.
 
         >>> p = paper().replace(gears__n_planets=1, oil__temperature_c=90.0)
@@ -636,7 +637,7 @@ class EVVTParams:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, d) -> "EVVTParams":
+    def from_dict(cls, d) -> EVVTParams:
         """The inverse of :meth:`as_dict`: ``{group: {field: value}}`` -> EVVTParams.
 
         Groups and fields left out take the dataclass defaults (not a preset's: use

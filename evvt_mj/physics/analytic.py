@@ -7,10 +7,15 @@ to cam phase in crank degrees, with command and speed in one angle unit per seco
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from .oil import gear_set_damping
 from ..params.groups import EVVTParams
+from .oil import gear_set_damping
+
+if TYPE_CHECKING:                 # python-control loads where a transfer function is built
+    import control as ct
 
 __all__ = ["reflected_inertia", "reflected_damping", "total_inertia", "mechanical_damping",
            "Ge", "Gm", "governor", "governor_loop", "disturbance_loop", "plant", "plant_ss",

@@ -52,12 +52,11 @@ cam torque, and makes a command change act half a step early.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-import math
-
-from .analytic import mechanical_damping, total_inertia
 from ..params.groups import EVVTParams
+from .analytic import mechanical_damping, total_inertia
 
 __all__ = ["MotorController", "motor_controller", "hold_voltage", "hold_integral", "max_timestep"]
 

@@ -33,8 +33,8 @@ def motor_impedance(p: EVVTParams, omega_rad_s) -> np.ndarray:
     """The motor's torque on the carrier per carrier speed at a held command
     [N m s/rad, complex], -(torque) / wc: (K/R)(Kmotor(j w) + K) with the governor (35)
     (Lm = 0), K^2/R with the governor off (a held voltage)."""
-    from .analytic import governor
     from ..analysis.lti import frequency_response
+    from .analytic import governor
     w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     K, R = p.motor.torque_constant, p.motor.resistance
     if p.governor.enabled:

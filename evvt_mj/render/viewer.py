@@ -60,8 +60,8 @@ class ControlLoop:
 
     def __init__(self, controller, reference, params, rpm: float = 1500.0,
                  teeth: bool = True, initial_phase_deg: float | None = None):
-        from ..sim.plants import MujocoPlant
         from ..physics.sensor import CamSensor
+        from ..sim.plants import MujocoPlant
         period = float(getattr(controller, "period_s", 0.0) or 0.0)
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")

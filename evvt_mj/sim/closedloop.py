@@ -31,12 +31,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .health import SimulationError, check_command
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics.sensor import CamSensor
+from .health import SimulationError, check_command
 from .plants import make_plant
 from .references import CYCLE_DEG, Reference, crank_rate_deg_s
-from ..physics.sensor import CamSensor
 from .trajectory import COLUMNS, Trajectory
 
 __all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant"]

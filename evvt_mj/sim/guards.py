@@ -16,12 +16,17 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from .health import (RING_SPEED_TOLERANCE, STOP_BREACH_DEG, Health, SimulationError,
-                     mujoco_warnings_since)
-from .readings import DriveCommand, Readings
 from ..mjmodel.build import ModelIndex
 from ..mjmodel.native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR, loss_base
 from ..params.groups import EVVTParams
+from .health import (
+    RING_SPEED_TOLERANCE,
+    STOP_BREACH_DEG,
+    Health,
+    SimulationError,
+    mujoco_warnings_since,
+)
+from .readings import DriveCommand, Readings
 
 __all__ = ["MUJOCO_WARNINGS", "Guards"]
 

@@ -29,8 +29,8 @@ import math
 
 import numpy as np
 
-from .references import CYCLE_DEG, Sine, Step, crank_rate_deg_s
 from ..analysis.response import fit_sinusoid, overshoot, rise_time, settling_time
+from .references import CYCLE_DEG, Sine, Step, crank_rate_deg_s
 
 __all__ = ["METRICS", "HEALTH_KEYS", "cycle_end_columns", "run_metrics", "metric_columns",
            "sine_periods"]

@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
+from ..params.groups import EVVTParams
 from ..physics.analytic import mechanical_damping, total_inertia
 from ..physics.camtorque import cam_torque
 from .health import SimulationError
-from ..params.groups import EVVTParams
 from .references import CYCLE_DEG, crank_rate_deg_s
 
 __all__ = ["periodic_orbit", "cam_ripple", "governor_hold_state"]

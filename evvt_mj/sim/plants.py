@@ -30,14 +30,14 @@ import math
 
 import numpy as np
 
-from ..physics.analytic import phase_plant_ss
-from ..physics.camtorque import c_arguments
-from .health import Health, SimulationError, check_command
-from .orbit import cam_ripple, periodic_orbit
 from ..params.groups import EVVTParams
 from ..params.presets import paper
-from .references import CYCLE_DEG, crank_rate_deg_s
+from ..physics.analytic import phase_plant_ss
+from ..physics.camtorque import c_arguments
 from ..physics.sensor import crossings
+from .health import Health, SimulationError, check_command
+from .orbit import cam_ripple, periodic_orbit
+from .references import CYCLE_DEG, crank_rate_deg_s
 
 __all__ = ["MujocoPlant", "AnalyticPlant", "make_plant", "PLANTS"]
 

@@ -26,27 +26,39 @@ from __future__ import annotations
 
 import contextlib
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
 
-from ..physics.camtorque import c_arguments, cam_torque
-from ..physics.belt import belt_max_timestep, belt_mode, static_twist
-from ..physics.meshes import mesh_max_timestep, mesh_offsets
-from ..physics.governor import hold_integral, max_timestep, motor_controller
-from .guards import Guards
-from .health import (Health, check_command, mujoco_warning_count,
-                     route_mujoco_warnings)
-from .orbit import governor_hold_state
-from ..mjmodel.meshloss import mesh_losses
 from ..mjmodel.build import ModelIndex, build_model, damping_matrix, home_state
-from ..mjmodel.native import (EVENT_RING, UD_CMD, UD_ERR, UD_FILT, UD_INT, UD_SBUF,
-                               UD_SLOT0, UD_SN, UD_UHELD, UD_VOK, UD_VPREV, UD_VT, Installed)
-from .threads import OneThread, exclusive
+from ..mjmodel.meshloss import mesh_losses
+from ..mjmodel.native import (
+    EVENT_RING,
+    UD_CMD,
+    UD_ERR,
+    UD_FILT,
+    UD_INT,
+    UD_SBUF,
+    UD_SLOT0,
+    UD_SN,
+    UD_UHELD,
+    UD_VOK,
+    UD_VPREV,
+    UD_VT,
+    Installed,
+)
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics.belt import belt_max_timestep, belt_mode, static_twist
+from ..physics.camtorque import c_arguments, cam_torque
+from ..physics.governor import hold_integral, max_timestep, motor_controller
+from ..physics.meshes import mesh_max_timestep, mesh_offsets
+from .guards import Guards
+from .health import Health, check_command, mujoco_warning_count, route_mujoco_warnings
+from .orbit import governor_hold_state
 from .readings import DriveCommand, Readings
+from .threads import OneThread, exclusive
 from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]

@@ -85,7 +85,7 @@ class Trajectory:
         return atomic_write(path, write, binary=False)
 
     @classmethod
-    def from_npz(cls, path) -> "Trajectory":
+    def from_npz(cls, path) -> Trajectory:
         """Read a trajectory written by :meth:`to_npz`, checked: a readable .npz (never
         unpickled), every column of :data:`COLUMNS` one-dimensional, numeric and of one
         length, at least one row, ``_meta`` JSON.  ``OSError`` if the file cannot be
@@ -99,7 +99,7 @@ class Trajectory:
             if isinstance(e, (FileNotFoundError, PermissionError, IsADirectoryError)):
                 raise
             raise ValueError(f"{name}: not a readable .npz file ({e})") from None
-        except (ValueError, EOFError, zipfile.BadZipFile) as e:
+        except (ValueError, EOFError, zipfile.BadZipFile):
             raise ValueError(f"{name}: not an .npz file of numeric columns (truncated, or "
                              "another kind of file)") from None
         if not isinstance(z, np.lib.npyio.NpzFile):

@@ -11,9 +11,9 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
+from ..params.presets import bench
 from ..physics import analytic
 from .benchdata import RISE_TIMES_S, gevvt_56
-from ..params.presets import bench
 
 __all__ = ["figures"]
 

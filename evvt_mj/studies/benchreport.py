@@ -28,16 +28,22 @@ import control as ct
 import numpy as np
 
 from ..analysis import lti
-from ..physics import analytic
-from .benchdata import (DEN_56, RISE_TIMES_S, SATURATION_UNITS, TABLE6, TABLE6_HZ,
-                        gevvt_56)
-from .benchfigures import figures
-from .benchsummary import FIGURE_LABELS, headline, summary
-from .benchstudy import CONTROLLERS, run_tasks, table6_tasks, unwrap_lags
 from ..fileio import atomic_write
+from ..params.presets import (
+    BENCH_DRAG_SCALE,
+    BENCH_GOVERNOR_KI,
+    BENCH_GOVERNOR_KP,
+    BENCH_ROTOR_INERTIA,
+    BENCH_VOLTAGE_LIMIT,
+    bench,
+    paper,
+)
+from ..physics import analytic
+from .benchdata import DEN_56, RISE_TIMES_S, SATURATION_UNITS, TABLE6, TABLE6_HZ, gevvt_56
+from .benchfigures import figures
+from .benchstudy import CONTROLLERS, run_tasks, table6_tasks, unwrap_lags
+from .benchsummary import FIGURE_LABELS, headline, summary
 from .oilstudy import SWEEP_GRADES, SWEEP_TEMPERATURES_C
-from ..params.presets import (BENCH_DRAG_SCALE, BENCH_GOVERNOR_KI, BENCH_GOVERNOR_KP,
-                       BENCH_ROTOR_INERTIA, BENCH_VOLTAGE_LIMIT, bench, paper)
 
 __all__ = ["reproduce", "ID_MARKOV"]
 
@@ -94,8 +100,8 @@ def reproduce(out_dir, log=print, workers: int | None = None, prbs_order: int = 
     from controllers import DEG_S_PER_BENCH_UNIT
     from controllers.occ import occ_design
 
-    from ..render.figures import check_formats
     from ..ident.experiment import design_plant
+    from ..render.figures import check_formats
     from .occstudy import BENCH_WEIGHTS, bench_occ_fit, paper_occ_fit
 
     formats = check_formats(formats)          # before the runs, not after
@@ -414,7 +420,7 @@ def _report(r) -> str:
         L.append("|---|---|---|---|---|---|")
         eP, eO, eI = t6.get(f"{rpm} P"), t6.get(f"{rpm} OCC"), t6.get(f"{rpm} OCC-ID")
         for i, hz in enumerate(TABLE6_HZ):
-            def cell(e, k):
+            def cell(e, k, i=i):
                 return f"{e['mag'][i]:.2f}; {e['lag_deg'][i]:.0f}" if e else "-"
             L.append(f"| {hz:g} | {eP['paper_mag'][i]:.2f}; {eP['paper_lag_deg'][i]:.0f} | {cell(eP, 0)} | "
                      f"{eO['paper_mag'][i]:.2f}; {eO['paper_lag_deg'][i]:.0f} | {cell(eO, 0)} | {cell(eI, 0)} |")

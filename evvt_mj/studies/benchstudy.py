@@ -27,11 +27,11 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from .benchdata import TABLE6_HZ
-from ..sim.closedloop import run_closed_loop
-from ..params.presets import PRESETS
-from ..sim.references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
 from ..analysis.response import fit_sinusoid
+from ..params.presets import PRESETS
+from ..sim.closedloop import run_closed_loop
+from ..sim.references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
+from .benchdata import TABLE6_HZ
 
 __all__ = ["CONTROLLERS", "AMPLITUDE_DEG", "CENTRE_DEG", "make_controller", "sine_response",
            "fit_sinusoid", "run_task", "run_tasks", "table6_tasks", "unwrap_lags"]

@@ -23,14 +23,14 @@ import math
 import time
 from pathlib import Path
 
+from ..fileio import atomic_write, write_json
+from ..params.presets import bench, paper
 from ..physics.belt import belt_mode
 from ..physics.ripple import ripple_hold
-from ..fileio import atomic_write, write_json
 from ..sim.health import SimulationError
-from ..params.presets import bench, paper
+from . import meshstudy, simstudy
 from .benchdata import TABLE6, TABLE6_HZ
 from .benchstudy import sine_response
-from . import meshstudy, simstudy
 
 __all__ = ["STIFFNESSES", "QUICK_STIFFNESSES", "BELT_ZETA", "FREQS_HZ", "belt_params",
            "table6_rows", "tables23_rows", "reproduce"]

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..params.presets import bench, paper
 from ..physics import meshes
 from ..sim.health import SimulationError
-from ..params.presets import bench, paper
 from . import simstudy
 from .benchdata import RISE_TIMES_S
 

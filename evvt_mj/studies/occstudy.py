@@ -32,9 +32,9 @@ from controllers.occ import OCCResult, closed_loop_covariance, lqg, occ_design
 from controllers.presets import BENCH_OCC_DEN, BENCH_OCC_NUM, PAPER_OCC_DEN, PAPER_OCC_NUM
 
 from ..analysis import lti
+from ..params.presets import paper
 from ..physics.analytic import plant_ss
 from .benchdata import CP_57, DEN_56, NUM_56
-from ..params.presets import paper
 
 __all__ = ["PAPER_WEIGHTS", "BENCH_WEIGHTS", "BENCH_NUM_56", "BENCH_DEN_56", "BENCH_CP_57",
            "PLANT_40_PRINTED", "FIT_OMEGA", "OCC_EXPONENT", "OCC_TOL", "OCCFit", "paper_plant_40", "bench_plant_56",

@@ -21,12 +21,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .benchdata import RISE_TIMES_S
-from ..sim.closedloop import run_closed_loop
+from ..analysis.response import rise_time
 from ..params.groups import EVVTParams
 from ..params.presets import bench
+from ..sim.closedloop import run_closed_loop
 from ..sim.references import CYCLE_DEG, Step, crank_rate_deg_s
-from ..analysis.response import rise_time
+from .benchdata import RISE_TIMES_S
 
 __all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
            "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]

@@ -32,8 +32,8 @@ def showcase_run():
     """(trajectory, params) of the animated run (see :data:`ANIMATION`)."""
     import controllers
 
-    from ..sim.closedloop import run_closed_loop
     from ..params.presets import paper
+    from ..sim.closedloop import run_closed_loop
     from ..sim.references import transition
     p = paper()
     run = run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0,

@@ -18,12 +18,13 @@ from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
+
 from controllers.registry import REGISTRY
 
-from ..sim.closedloop import run_closed_loop
 from ..fileio import atomic_write
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..sim.closedloop import run_closed_loop
 from ..sim.references import transition
 
 __all__ = ["TABLE2", "TABLE3", "CELLS", "CONTROLLERS", "Reading", "DEFAULT", "AS_PRINTED",

@@ -23,12 +23,24 @@ mesh stiffness), :mod:`~evvt_mj.validate.losses` (the meshes' losses) and
 from __future__ import annotations
 
 from .belt import belt_ringdown, check_belt_mode
-from .dynamics import (check_governor_loop, check_open_loop_steps, check_paper_transfer_functions,
-                       check_timestep_convergence)
+from .dynamics import (
+                       check_governor_loop,
+                       check_open_loop_steps,
+                       check_paper_transfer_functions,
+                       check_timestep_convergence,
+)
 from .envelope import ENVELOPE_GEARS, ENVELOPE_RPMS, envelope_checks, envelope_points
-from .gearset import (JGEARS_TOL, check_mesh_violation, check_phase_integral, check_reflected_damping,
-                      check_reflected_inertia, check_tooth_forces, check_willis,
-                      reflected_damping_from_model, reflected_inertia_from_model)
+from .gearset import (
+                       JGEARS_TOL,
+                       check_mesh_violation,
+                       check_phase_integral,
+                       check_reflected_damping,
+                       check_reflected_inertia,
+                       check_tooth_forces,
+                       check_willis,
+                       reflected_damping_from_model,
+                       reflected_inertia_from_model,
+)
 from .losses import check_lossy_power_balance, check_lossy_stiction, check_lossy_torque
 from .meshes import check_backlash, check_mesh_stiffness
 from .rows import Row

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..physics import belt
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics import belt
 from ..sim.simulator import Simulator
 from .rows import Row, _rel
 

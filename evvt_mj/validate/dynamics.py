@@ -6,9 +6,9 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from ..physics import analytic
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics import analytic
 from ..sim.simulator import Simulator
 from .rows import SIG_TOL, Row, _abs, _per_s, _phasing, _rel, _sig
 

@@ -6,8 +6,14 @@ from __future__ import annotations
 from ..physics import analytic
 from ..sim.simulator import Simulator
 from .dynamics import check_governor_loop, check_open_loop_steps, check_timestep_convergence
-from .gearset import (JGEARS_TOL, check_mesh_violation, check_phase_integral, check_tooth_forces,
-                      check_willis, reflected_inertia_from_model)
+from .gearset import (
+    JGEARS_TOL,
+    check_mesh_violation,
+    check_phase_integral,
+    check_tooth_forces,
+    check_willis,
+    reflected_inertia_from_model,
+)
 from .rows import Row, _rel
 
 __all__ = ["ENVELOPE_GEARS", "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]

@@ -8,9 +8,9 @@ import math
 import mujoco
 import numpy as np
 
-from ..physics import analytic, kinematics
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics import analytic, kinematics
 from ..sim.simulator import Simulator
 from .rows import Row, _abs, _phasing, _rel
 
@@ -91,7 +91,7 @@ def check_phase_integral(duration=10.0, rpm=1500.0, tol=1e-3,
     phase0 = sim.phase_deg()
     with sim.installed():
         k = 50
-        for i in range(n // k):
+        for _ in range(n // k):
             sim.set_command(wr0 + 2.0 * math.sin(math.pi * d.time))
             for _ in range(k):
                 mujoco.mj_step(sim.model, d)

@@ -17,10 +17,10 @@ import math
 import mujoco
 import numpy as np
 
-from ..physics import losses
 from ..mjmodel.meshloss import LOSS_TENDON
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics import losses
 from ..sim.simulator import Simulator
 from .rows import Row, _abs, _rel
 

@@ -14,9 +14,9 @@ import math
 
 import numpy as np
 
-from ..physics import meshes
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics import meshes
 from ..sim.simulator import Simulator
 from .rows import Row, _rel
 
