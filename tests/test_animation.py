@@ -1,4 +1,4 @@
-"""Offscreen animation (issue 5, items 1 and 7): frames, MP4 and GIF, kinematics."""
+"""Offscreen animation: frames, MP4 and GIF, kinematics."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The belt's crank pulley in the model and the animation (issue 14, Deliver 4)."""
+"""The belt's crank pulley in the model and the animation."""
 import math
 
 import mujoco

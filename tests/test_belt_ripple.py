@@ -1,4 +1,4 @@
-"""The cam ripple's mean load behind a belt (issue 14; evvt_mj.physics.ripple.ripple_load):
+"""The cam ripple's mean load behind a belt (evvt_mj.physics.ripple.ripple_load):
 why Table 6's loops fail behind a soft belt at 1500 rpm (scripts/belt_resonance.py)."""
 import math
 

@@ -1,4 +1,4 @@
-"""The bench preset (issue 4, item 0), its oil calibration (item 6) and the ripple orbit."""
+"""The bench preset, its oil calibration and the ripple orbit."""
 import control as ct
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Pieces of the bench report that do not need the simulations (issue 4, item 7)."""
+"""Pieces of the bench report that do not need the simulations."""
 import numpy as np
 import pytest
 

@@ -1,4 +1,4 @@
-"""Sinusoid measurement of Table 6 (issue 4, item 5) against the linear closed loop."""
+"""Sinusoid measurement of Table 6 against the linear closed loop."""
 import control as ct
 import numpy as np
 import pytest

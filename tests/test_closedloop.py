@@ -14,7 +14,7 @@ from evvt_mj.studies.simstudy import CELLS, CONTROLLERS, DEFAULT, make_controlle
 @pytest.mark.parametrize("rpm", [1500.0, 2000.0])
 @pytest.mark.parametrize("slots", [4, 8, 16])
 def test_mujoco_matches_the_analytic_loop_without_cam_load(rpm, slots):
-    # Issue 3 item 4: (40) + the same controller, sensor and schedule; 0.05 crank deg at
+    # (40) + the same controller, sensor and schedule; 0.05 crank deg at
     # every controller sample over the transition, PD, PD+FF and OCC+FF
     p = paper(cam__enabled=False, sensor__slots=slots)
     for name in CONTROLLERS:
@@ -58,12 +58,11 @@ def test_loop_rejects_bad_inputs():
 # Our own Table 2 and 3 numbers (MuJoCo plant, default reading), pinned: a change that
 # moves any of them by more than 0.01 crank deg shows up here.  Regenerate from
 # `evvt reproduce sim-study` results.json when a change is intended, and say why.
-# Re-pinned (issue 11): the cam torque became its exact mean over each physics step and
-# the governor's fast pole is integrated exactly; the cells moved by <= 0.021 deg.
-# Re-pinned again (issue 11, second pass): the time stepping became consistent with
-# MuJoCo's leapfrog (centred cam-torque interval, speeds extrapolated to the step instant
-# for the governor and the dampers, command changes split over their kick, start from
-# v(-dt/2)) and the ring drive stiff (1e7 on 1000 kg m^2); the cells moved by <= 0.012 deg.
+# The numbers are those of the model as it is: the cam torque its exact mean over each
+# physics step, the governor's fast pole integrated exactly, the time stepping consistent
+# with MuJoCo's leapfrog (centred cam-torque interval, speeds extrapolated to the step
+# instant for the governor and the dampers, command changes split over their kick, start
+# from v(-dt/2)) and the ring drive stiff (1e7 on 1000 kg m^2).
 PINNED = {
     (1500, 4, 'pd'): (3.5, 2.71, 1.49, 0.02),
     (1500, 4, 'pdff'): (0.63, -0.35, -0.83, -1.0),

@@ -1,4 +1,4 @@
-"""The belt drive (issue 14): the gear set's (ring, carrier) mass matrix and the belt's
+"""The belt drive: the gear set's (ring, carrier) mass matrix and the belt's
 torsional mode (evvt_mj.physics.belt, .gearset) against the compiled MuJoCo model."""
 import math
 

@@ -1,4 +1,4 @@
-"""Edges of the controllers, references and PRBS that mutmut found untested (issue 15):
+"""Edges of the controllers, references and PRBS that mutmut found untested:
 bad values refused by field, Hz references at other engine speeds, square waves past their
 first period, the sample-and-hold reference, the DiscreteTF structure checks, every preset
 passing its overrides on, and the PRBS's documented all-ones start.  Each kills mutants

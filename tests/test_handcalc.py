@@ -1,5 +1,5 @@
 """Hand calculations from first principles for the code the MuJoCo model and its
-analytic twin share (issue 15, item 1): a shared error moves both sides of a
+analytic twin share: a shared error moves both sides of a
 model-vs-twin row together, so these checks start from the raw numbers instead (tooth
 counts, module, density, journal geometry, the printed (33)-(34)).
 
@@ -128,7 +128,7 @@ def test_cam_torque_by_hand(angle, torque):
     assert HAND[1][1] == pytest.approx(-0.120719, abs=1e-6)
 
 
-# -- public helpers no test called (issue 15, item 4) -----------------------------------
+# -- public helpers no test called -----------------------------------
 def test_speed_conversions_by_hand():
     """1500 rpm: the crank turns 1500 x 360 / 60 = 9000 deg/s, an engine cycle (720 deg)
     takes 80 ms, the ring at half crank speed 1500 x 2 pi / 60 / 2 = 78.54 rad/s."""

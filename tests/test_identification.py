@@ -1,4 +1,4 @@
-"""The Table 5 identification experiment on the bench preset (issue 4, items 2 and 4)."""
+"""The Table 5 identification experiment on the bench preset."""
 import control as ct
 import numpy as np
 import pytest

@@ -21,7 +21,7 @@ def paper_lin():
 
 def test_linearisation_matches_eq40_paper_preset(paper_lin):
     """Eq. (40) (analytic.plant, c2d zoh 5 ms) vs the MuJoCo model's linearisation, paper
-    preset, 0.1-300 rad/s: within 0.5 dB and 3 deg, the issue's bar (measured 1.35e-4 dB,
+    preset, 0.1-300 rad/s: within 0.5 dB and 3 deg, the bar (measured 1.35e-4 dB,
     1.7e-3 deg; before the leapfrog-consistent governor 0.037 dB, 0.36 deg), and within
     10x the measured values, so a drift of the scheme shows."""
     c = compare_with_plant(paper_lin)

@@ -1,4 +1,4 @@
-"""Mesh losses (issue 14, gears.mesh_efficiency): Modelica's LossyGear per mesh in the
+"""Mesh losses (gears.mesh_efficiency): Modelica's LossyGear per mesh in the
 carrier frame, built on MuJoCo's tendon dry friction (evvt_mj/mjmodel/csrc/losses.c evvt_mesh_loss()).
 The validate rows (motor torque, power balance, stiction) run in tests/test_validate.py;
 here the formulas by hand, the model's structure, the tooth forces per mesh, the

@@ -1,4 +1,4 @@
-"""Gear backlash and mesh stiffness (issue 14): the model's meshes of each kind, the
+"""Gear backlash and mesh stiffness: the model's meshes of each kind, the
 analytic expectations of evvt_mj.physics.meshes and .gearset against the compiled model, and the validate
 rows (play 2 b / rs, static deflection F / k)."""
 import math

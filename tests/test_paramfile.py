@@ -127,7 +127,7 @@ def test_dump_header_lists_changes_from_the_preset():
 
 
 def test_every_field_has_its_own_comment_with_its_unit():
-    """Issue 13: one comment per field (not "Planet pin journal [m]." for three), a unit
+    """One comment per field (not "Planet pin journal [m]." for three), a unit
     in brackets on every numeric field, the bounds on an ``Allowed:`` line, and the paper
     cited (never the restatement "SPEC.md", which is not in the repository)."""
     from evvt_mj.params.fields import field_bounds

@@ -97,7 +97,7 @@ def test_paper_preset_error_names_what_exceeds():
         paper(gears__module=0.01)          # 10 mm gears: 1.1 kg m^2 of their own
 
 
-# -- types and bounds, checked when a group is made (issue 13) -------------------------------
+# -- types and bounds, checked when a group is made -------------------------------
 from dataclasses import fields  # noqa: E402
 
 import numpy as np  # noqa: E402

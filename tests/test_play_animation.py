@@ -1,5 +1,5 @@
 """The sun in the meshes' play: recorded (trajectory.PLAY_COLUMNS), drawn at its angle and
-shown on the caption's gauge (issue 14, Deliver 4)."""
+shown on the caption's gauge."""
 import math
 
 import numpy as np

@@ -218,7 +218,7 @@ def test_governor_without_integral_action_runs():
     assert tr.meta["health"]["at_retard_stop_share"] > 0.2
 
 
-# -- the thread rule (issue 13) ------------------------------------------------------------------
+# -- the thread rule ------------------------------------------------------------------
 def test_a_second_thread_is_refused_while_one_drives_the_simulator():
     """One Simulator, one thread at a time: while a thread is inside installed() (as in
     run), another thread's step, reset, run, forward or set_engine_speed raises a

@@ -1,6 +1,6 @@
 """Physics vs analytic: every row of `evvt validate` (each names its equation).
 
-The tolerances are the bar of issue 2 and live in evvt_mj.validate, which the CLI uses
+The tolerances live in evvt_mj.validate, which the CLI uses
 too; these tests fail when any row fails.
 """
 import pytest
@@ -76,9 +76,9 @@ def test_tooth_force_rows_compare_like_with_like():
 
 
 def test_tolerances_are_about_ten_times_the_measured_error():
-    """The bars sit about 10x above what each check measures today (issue 15; each
+    """The bars sit about 10x above what each check measures today (each
     check's docstring gives its measured value): spot-check the defaults, so that a bar
-    is not widened quietly.  Willis (1e-4, issue 2's bar) and mesh compliance (1e-6) sit
+    is not widened quietly.  Willis (1e-4) and mesh compliance (1e-6) sit
     closer, for the reason their docstrings give."""
     import inspect
     sig = {c.__name__: inspect.signature(c).parameters for c in v.ALL_CHECKS}
@@ -102,7 +102,7 @@ def test_tolerances_are_about_ten_times_the_measured_error():
 
 @pytest.mark.slow
 def test_each_check_sits_below_half_its_bar():
-    """Issue 15: a check above half its bar needs a physics fix or a written reason.
+    """A check above half its bar needs a physics fix or a written reason.
     The checks measured on the default operating point (the same runs as
     test_check_passes would repeat, so only the cheap ones here)."""
     rows = (v.check_open_loop_steps() + v.check_governor_loop() + v.check_reflected_inertia()
