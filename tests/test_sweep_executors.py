@@ -116,5 +116,5 @@ def test_local_processes_start_their_forkserver_with_one_blas_thread(monkeypatch
     for k in BLAS_ENV:
         monkeypatch.delenv(k, raising=False)
     LocalProcesses(2).start()
-    assert seen == {"preload": ["__main__", *WORKER_PRELOAD], "env": BLAS_ENV}
+    assert seen == {"preload": list(WORKER_PRELOAD), "env": BLAS_ENV}
     assert not any(k in os.environ for k in BLAS_ENV)          # the driver's own left alone

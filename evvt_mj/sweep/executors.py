@@ -100,9 +100,7 @@ class LocalProcesses:
             return
         import multiprocessing.forkserver
         ctx = multiprocessing.get_context("forkserver")
-        # the main module too (as multiprocessing's default preload): imported there, not
-        # again in each worker
-        ctx.set_forkserver_preload(["__main__", *WORKER_PRELOAD])
+        ctx.set_forkserver_preload(list(WORKER_PRELOAD))
         with blas_env():                    # the server and its workers inherit it
             multiprocessing.forkserver.ensure_running()
 
