@@ -28,7 +28,8 @@ ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 
 #: Inline spans that name an option in a sentence, not a command to run.
-PROSE = {"evvt simulate --controller", "evvt sweep --scheduler", "evvt reproduce bench"}
+PROSE = {"evvt simulate --controller", "evvt sweep --scheduler", "evvt reproduce bench",
+         "evvt sweep --out", "evvt reproduce --out", "evvt sweep --fresh"}
 #: Commands too slow for the test suite (studies, the identification experiment, the
 #: checks, the sweeps, the OCC designs' bound searches, 15 s each and held by
 #: tests/test_cli_design_occ.py, a 300-frame animation): run by this script only.
