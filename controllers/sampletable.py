@@ -111,11 +111,37 @@ def _format(tab: dict) -> str:
 
 
 def write(path: Path = TABLE_PATH) -> Path:
-    """Write :func:`source` to ``path`` (default: the package's ``_sampled.py``)."""
+    """Write :func:`source` to ``path`` (default: the package's ``_sampled.py``), to a
+    temporary file beside it first and then renamed, so a failure leaves the old table."""
+    import os
+    import tempfile
     path = Path(path)
-    path.write_text(source())
+    text = source()
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.part.", suffix=".py", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
     return path
 
 
+def main(argv=None) -> int:
+    """``python -m controllers.sampletable [PATH]``: recompute the table with python-control
+    and write it (default: the package's ``_sampled.py``)."""
+    import argparse
+    ap = argparse.ArgumentParser(prog="python -m controllers.sampletable",
+                                 description="Recompute the built-in presets' sampled laws "
+                                             "with python-control and write the table.")
+    ap.add_argument("path", nargs="?", default=str(TABLE_PATH),
+                    help=f"where to write it (default: {TABLE_PATH})")
+    a = ap.parse_args(argv)
+    print(f"wrote {write(a.path)}")
+    return 0
+
+
 if __name__ == "__main__":
-    print(f"wrote {write(*sys.argv[1:2])}")
+    sys.exit(main())

@@ -121,3 +121,17 @@ def test_with_slycot_the_table_is_not_used(monkeypatch):
     # python-control realises with slycot when it is installed: not the table's realisation
     monkeypatch.setattr(linear, "_slycot_present", lambda: True)
     assert registry.make("occ").parts[0]._systems is not None
+
+
+def test_the_table_tool_takes_help_and_writes_atomically(tmp_path, capsys, monkeypatch):
+    """``--help`` is help, not an output path (it wrote a file named --help); the table goes
+    to a temporary file first."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        sampletable.main(["--help"])
+    assert e.value.code == 0
+    assert not (tmp_path / "--help").exists()
+    out = tmp_path / "t.py"
+    assert sampletable.main([str(out)]) == 0
+    assert out.read_text() == sampletable.source()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.py"]
