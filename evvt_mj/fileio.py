@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import IO
 
 __all__ = ["atomic_write", "publish", "json_safe", "write_json", "temp_file", "name_max",
-           "name_too_long", "FolderLock", "FolderBusy", "TEMP_MARK"]
+           "name_too_long", "temp_target", "FolderLock", "FolderBusy", "TEMP_MARK"]
 
 #: What every temporary file's name holds after its target's name (``.NAME.part.XXXXXXXX``).
 TEMP_MARK = ".part."
@@ -67,6 +67,15 @@ def _temp_prefix_suffix(path: Path, suffix: str | None) -> tuple[str, str]:
             - len(TEMP_MARK) - 1)
     name = os.fsencode(path.name)[:max(room, 1)].decode(errors="ignore") or "_"
     return f".{name}{TEMP_MARK}", suffix
+
+
+def temp_target(name: str) -> str | None:
+    """The target's name (as far as it fits) if ``name`` is one of :func:`temp_file`'s
+    temporary names, else None."""
+    import re
+    m = re.fullmatch(r"\.(.+)" + re.escape(TEMP_MARK) + rf"[a-z0-9_]{{{_RANDOM}}}(\.[^.]+)?",
+                     name)
+    return m.group(1) if m else None
 
 
 def temp_file(path, suffix: str | None = None) -> str:

@@ -12,7 +12,15 @@ from pathlib import Path
 import pytest
 
 from evvt_mj.cli import main
-from evvt_mj.fileio import TEMP_MARK, FolderBusy, FolderLock, atomic_write, name_max, temp_file
+from evvt_mj.fileio import (
+    TEMP_MARK,
+    FolderBusy,
+    FolderLock,
+    atomic_write,
+    name_max,
+    temp_file,
+    temp_target,
+)
 
 #: Fast run options: the analytic twin, a short run.
 FAST = ["--plant", "analytic", "--controller", "pd", "--duration", "0.2"]
@@ -47,6 +55,12 @@ def test_a_temporary_name_fits_and_keeps_the_extension(tmp_path, n, ext, char):
     assert tmp.name[1:].startswith(target.name[:10])       # whose it is, at a glance
     nested = Path(temp_file(tmp))                  # a temporary file of a temporary file
     assert len(os.fsencode(nested.name)) <= 255 and nested.name.endswith(ext)
+
+
+@pytest.mark.parametrize("name", ["results.csv", "summary.md", "lines_rise_s.png", "sweep"])
+def test_a_temporary_name_says_whose_it_is(tmp_path, name):
+    assert temp_target(Path(temp_file(tmp_path / name)).name) == name
+    assert temp_target(name) is None and temp_target(f".{name}.bak") is None
 
 
 def test_atomic_write_takes_a_name_of_255_bytes(tmp_path):

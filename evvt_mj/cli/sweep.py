@@ -102,7 +102,7 @@ def run(a) -> int:
 
     try:
         res = run_sweep(spec, a.out, executor=ex, fresh=a.fresh, progress=progress,
-                        figures=not a.no_figures, max_runs=a.max_runs,
+                        figures=not a.no_figures, max_runs=None,   # checked above
                         keep_others=a.keep_other_files,
                         say=None if a.quiet else print)
     except ValueError:

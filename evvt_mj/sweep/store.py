@@ -32,7 +32,7 @@ import os
 import re
 from pathlib import Path
 
-from ..fileio import TEMP_MARK, FolderLock, atomic_write, write_json
+from ..fileio import FolderLock, atomic_write, temp_target, write_json
 from ..sim.metrics import METRICS, cycle_end_columns
 
 __all__ = ["SweepStore", "FILES", "FIGURES", "FIGURE_KINDS", "sweep_files", "result_columns",
@@ -45,7 +45,6 @@ FIGURES = "figures"
 #: The kinds of figure (:mod:`evvt_mj.sweep.report`): ``figures/KIND_METRIC.png``.
 FIGURE_KINDS = ("heatmap", "lines", "hist")
 _CYCLE_END = re.compile(r"cycle_end_error_[0-9]+_deg")
-_TEMP = re.compile(r"\.(?P<target>.+)" + re.escape(TEMP_MARK) + r"[A-Za-z0-9_]{8}(\.[A-Za-z0-9]+)?")
 
 
 def _is_figure(name: str) -> bool:
@@ -57,8 +56,7 @@ def _is_figure(name: str) -> bool:
 
 def _is_own(name: str, own) -> bool:
     """``name`` is one of ``own`` (a predicate) or a temporary file of one of them."""
-    m = _TEMP.fullmatch(name)
-    return own(m.group("target") if m else name)
+    return own(temp_target(name) or name)
 
 
 def sweep_files(out) -> tuple[list[Path], list[Path]]:
@@ -162,7 +160,7 @@ class SweepStore:
                     f"{_difference(old.get('spec'), spec.document())}); rerun with --fresh to "
                     "start over there, or choose another --out")
         else:
-            found = [p for p in mine if not _TEMP.fullmatch(p.name)]
+            found = [p for p in mine if temp_target(p.name) is None]
             if found:
                 raise ValueError(f"--out {self.out}: has {_names(found, self.out)} but no "
                                  "sweep.json saying which spec they belong to; use --fresh to "
