@@ -11,6 +11,7 @@ requirement in pyproject.toml).  It does not link libmujoco: it calls no mj_ fun
 At import, evvt_mj.mjmodel.native refuses an extension built with headers of another
 MuJoCo version than the one installed.
 """
+
 import importlib.util
 import shutil
 from pathlib import Path
@@ -30,21 +31,23 @@ class BuildPyWithModel(build_py):
         shutil.copyfile(src, dst)
 
 
-
-
 def mujoco_include() -> str:
     """The folder holding ``mujoco/mujoco.h`` of the installed ``mujoco`` package, found
     without importing it (the build environment need not load its library)."""
     spec = importlib.util.find_spec("mujoco")
     if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("building evvt_mj.mjmodel._native needs the MuJoCo headers of the mujoco "
-                           "package (mujoco-core): pip install 'mujoco-core>=4.0,<4.1'")
+        raise RuntimeError(
+            "building evvt_mj.mjmodel._native needs the MuJoCo headers of the mujoco "
+            "package (mujoco-core): pip install 'mujoco-core>=4.0,<4.1'"
+        )
     for loc in spec.submodule_search_locations:
         inc = Path(loc) / "include"
         if (inc / "mujoco" / "mujoco.h").is_file():
             return str(inc)
-    raise RuntimeError(f"no include/mujoco/mujoco.h under {list(spec.submodule_search_locations)}:"
-                       " this mujoco package ships no headers")
+    raise RuntimeError(
+        f"no include/mujoco/mujoco.h under {list(spec.submodule_search_locations)}:"
+        " this mujoco package ships no headers"
+    )
 
 
 #: the C core: plain C, no Python (evvt_mj/mjmodel/csrc/evvt_core.h)
@@ -56,8 +59,15 @@ if not CORE_SOURCES:
     raise RuntimeError(f"no C sources under {_HERE / CORE}")
 
 setup(
-    ext_modules=[Extension("evvt_mj.mjmodel._native", ["evvt_mj/mjmodel/_native.c", *CORE_SOURCES],
-                           include_dirs=[CORE, mujoco_include()], depends=CORE_HEADERS,
-                           extra_compile_args=["-O2"], libraries=["m"])],
+    ext_modules=[
+        Extension(
+            "evvt_mj.mjmodel._native",
+            ["evvt_mj/mjmodel/_native.c", *CORE_SOURCES],
+            include_dirs=[CORE, mujoco_include()],
+            depends=CORE_HEADERS,
+            extra_compile_args=["-O2"],
+            libraries=["m"],
+        )
+    ],
     cmdclass={"build_py": BuildPyWithModel},
 )

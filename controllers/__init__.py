@@ -33,6 +33,7 @@ A user-written controller::
 
 saved as ``bang.py``, it runs as ``evvt simulate --controller bang:Bang``.
 """
+
 from .base import DEFAULT_PERIOD_S, Controller, Sum, error
 from .feedforward import PAPER_FF_GAIN, PAPER_FF_TAU_S, Feedforward, ReferenceSlope, RingSpeed
 from .linear import PD, DiscreteTF, Proportional, check_method, filtered_derivative
@@ -63,12 +64,42 @@ from .units import (
 )
 
 __all__ = [
-    "Controller", "Sum", "error", "DEFAULT_PERIOD_S",
-    "RingSpeed", "ReferenceSlope", "Feedforward", "PAPER_FF_GAIN", "PAPER_FF_TAU_S",
-    "DiscreteTF", "PD", "Proportional", "check_method", "filtered_derivative",
-    "DEG_S_PER_BENCH_UNIT", "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_krpm", "engine_rpm_to_ring_deg_s",
-    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold",
-    "REGISTRY", "Entry", "register", "make",
-    "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
-    "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
+    "Controller",
+    "Sum",
+    "error",
+    "DEFAULT_PERIOD_S",
+    "RingSpeed",
+    "ReferenceSlope",
+    "Feedforward",
+    "PAPER_FF_GAIN",
+    "PAPER_FF_TAU_S",
+    "DiscreteTF",
+    "PD",
+    "Proportional",
+    "check_method",
+    "filtered_derivative",
+    "DEG_S_PER_BENCH_UNIT",
+    "DEG_S_PER_KRPM",
+    "krpm_to_deg_s",
+    "deg_s_to_krpm",
+    "engine_rpm_to_ring_deg_s",
+    "paper_pd",
+    "paper_pd_ff",
+    "paper_occ_ff",
+    "bench_p",
+    "bench_occ",
+    "hold",
+    "REGISTRY",
+    "Entry",
+    "register",
+    "make",
+    "PAPER_PD_KP",
+    "PAPER_PD_KD",
+    "PAPER_PD_FF_KP",
+    "PAPER_PD_FF_KD",
+    "PAPER_OCC_NUM",
+    "PAPER_OCC_DEN",
+    "BENCH_P_KP",
+    "BENCH_OCC_NUM",
+    "BENCH_OCC_DEN",
 ]

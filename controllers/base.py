@@ -11,6 +11,7 @@ engine-speed feedforward of eq. (55)) returns a *total* carrier speed command;
 feedback parts (PD, OCC, ...) return a *deviation* from the ring speed, which is what
 the plant (40) sees as its input (the phase moves with the carrier-ring difference, eq. (36)).
 """
+
 from __future__ import annotations
 
 import abc
@@ -166,7 +167,8 @@ class Sum(Controller):
         for i, p in enumerate(flat):
             if not math.isclose(p.period_s, period, rel_tol=1e-9, abs_tol=0.0):
                 raise ValueError(
-                    f"parts[{i}].period_s = {p.period_s!r}: must equal parts[0].period_s = {period!r}")
+                    f"parts[{i}].period_s = {p.period_s!r}: must equal parts[0].period_s = {period!r}"
+                )
         super().__init__(period)
         self.parts: tuple[Controller, ...] = tuple(flat)
 

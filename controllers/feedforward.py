@@ -8,6 +8,7 @@
   running dhref/dt / 6 deg/s faster than the ring moves the phase at dhref/dt.
 * :class:`Feedforward`: their sum, the whole of eq. (37).
 """
+
 from __future__ import annotations
 
 from .base import DEFAULT_PERIOD_S, Controller, Sum, check_finite
@@ -60,12 +61,22 @@ class ReferenceSlope(Controller):
         The sampled filter, output multiplied by ``gain``.
     """
 
-    def __init__(self, gain: float = PAPER_FF_GAIN, tau_s: float = PAPER_FF_TAU_S,
-                 period_s: float = DEFAULT_PERIOD_S, method: str = "tustin"):
+    def __init__(
+        self,
+        gain: float = PAPER_FF_GAIN,
+        tau_s: float = PAPER_FF_TAU_S,
+        period_s: float = DEFAULT_PERIOD_S,
+        method: str = "tustin",
+    ):
         super().__init__(period_s)
         self.gain = check_finite("gain", gain)
-        self.discrete_tf = DiscreteTF.from_law(("derivative", tau_s, self.period_s), self.period_s,
-                                               method, gain=self.gain, name="eq. (38)")
+        self.discrete_tf = DiscreteTF.from_law(
+            ("derivative", tau_s, self.period_s),
+            self.period_s,
+            method,
+            gain=self.gain,
+            name="eq. (38)",
+        )
         self.tau_s = float(tau_s)
         self.method = self.discrete_tf.method
 
@@ -78,8 +89,10 @@ class ReferenceSlope(Controller):
         return self.discrete_tf.step(reference_deg)
 
     def __repr__(self) -> str:
-        return (f"ReferenceSlope(gain={self.gain!r}, tau_s={self.tau_s!r}, "
-                f"period_s={self.period_s!r}, method={self.method!r})")
+        return (
+            f"ReferenceSlope(gain={self.gain!r}, tau_s={self.tau_s!r}, "
+            f"period_s={self.period_s!r}, method={self.method!r})"
+        )
 
 
 class Feedforward(Sum):
@@ -96,13 +109,20 @@ class Feedforward(Sum):
     ring : RingSpeed
     """
 
-    def __init__(self, gain: float = PAPER_FF_GAIN, tau_s: float = PAPER_FF_TAU_S,
-                 period_s: float = DEFAULT_PERIOD_S, method: str = "tustin"):
+    def __init__(
+        self,
+        gain: float = PAPER_FF_GAIN,
+        tau_s: float = PAPER_FF_TAU_S,
+        period_s: float = DEFAULT_PERIOD_S,
+        method: str = "tustin",
+    ):
         self.slope = ReferenceSlope(gain=gain, tau_s=tau_s, period_s=period_s, method=method)
         self.ring = RingSpeed(period_s)
         super().__init__(self.slope, self.ring)
 
     def __repr__(self) -> str:
         s = self.slope
-        return (f"Feedforward(gain={s.gain!r}, tau_s={s.tau_s!r}, period_s={s.period_s!r}, "
-                f"method={s.method!r})")
+        return (
+            f"Feedforward(gain={s.gain!r}, tau_s={s.tau_s!r}, period_s={s.period_s!r}, "
+            f"method={s.method!r})"
+        )

@@ -14,6 +14,7 @@ a law built by its parameters (:meth:`DiscreteTF.from_coefficients`, :class:`PD`
 is stepped with the table's coefficients, and python-control is imported only when
 another law is sampled or a python-control system of it is asked for.
 """
+
 from __future__ import annotations
 
 import functools
@@ -28,7 +29,7 @@ import numpy as np
 from . import _sampled
 from .base import DEFAULT_PERIOD_S, Controller, check_finite, check_nonneg, check_positive, error
 
-if TYPE_CHECKING:                 # python-control loads only where a law is sampled
+if TYPE_CHECKING:  # python-control loads only where a law is sampled
     import control as ct
 
 
@@ -36,7 +37,9 @@ def _control():
     """python-control, imported where a law is sampled (not when the package loads: the
     command line's parser and --help stay light)."""
     import control
+
     return control
+
 
 __all__ = ["DiscreteTF", "PD", "Proportional", "filtered_derivative"]
 
@@ -48,7 +51,7 @@ _DERIVATIVE_ON = ("error", "measurement")
 
 @functools.cache
 def _accepted_method(method: str) -> bool:
-    if method in _TABLE_METHODS:            # python-control sampled the table with it
+    if method in _TABLE_METHODS:  # python-control sampled the table with it
         return True
     ct = _control()
     try:
@@ -58,7 +61,8 @@ def _accepted_method(method: str) -> bool:
     except (ValueError, TypeError, NotImplementedError) as exc:
         raise ValueError(
             f"method = {method!r}: not a discretisation method python-control's "
-            f"sample_system accepts without further arguments ({exc})") from None
+            f"sample_system accepts without further arguments ({exc})"
+        ) from None
     return True
 
 
@@ -241,20 +245,30 @@ class DiscreteTF(Controller):
     uncancelled pole at z = 1 would be a spurious, unobservable integrator.
     """
 
-    def __init__(self, sys, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                 gain: float = 1.0, name: str | None = None):
+    def __init__(
+        self,
+        sys,
+        period_s: float = DEFAULT_PERIOD_S,
+        method: str = "tustin",
+        gain: float = 1.0,
+        name: str | None = None,
+    ):
         ct = _control()
         self._setup(period_s, method, gain, name)
         if not isinstance(sys, (ct.TransferFunction, ct.StateSpace)):
-            raise ValueError(f"sys = {sys!r}: must be a control.TransferFunction or control.StateSpace")
+            raise ValueError(
+                f"sys = {sys!r}: must be a control.TransferFunction or control.StateSpace"
+            )
         if sys.ninputs != 1 or sys.noutputs != 1:
             raise ValueError(f"sys = {sys.ninputs} inputs x {sys.noutputs} outputs: must be SISO")
         self._systems = self._sample_systems(sys)
         ss = self._systems[2]
         A, B, C, D = (np.asarray(m, dtype=float) for m in (ss.A, ss.B, ss.C, ss.D))
         if not all(np.all(np.isfinite(m)) for m in (A, B, C, D)):
-            raise ValueError(f"method = {self.method!r}: sampling sys = {_describe(sys)} gave non-finite "
-                             "coefficients")
+            raise ValueError(
+                f"method = {self.method!r}: sampling sys = {_describe(sys)} gave non-finite "
+                "coefficients"
+            )
         self._realise(A, B, C, D)
 
     def _setup(self, period_s, method, gain, name) -> None:
@@ -270,16 +284,20 @@ class DiscreteTF(Controller):
         ct = _control()
         if ct.isdtime(sys, strict=True):
             if sys.dt is True or not math.isclose(sys.dt, self.period_s, rel_tol=1e-9):
-                raise ValueError(f"sys.dt = {sys.dt!r}: a discrete sys must have dt = "
-                                 f"period_s = {self.period_s!r}")
+                raise ValueError(
+                    f"sys.dt = {sys.dt!r}: a discrete sys must have dt = "
+                    f"period_s = {self.period_s!r}"
+                )
             continuous, discrete = None, sys
         else:
             if isinstance(sys, ct.TransferFunction):
                 num = np.trim_zeros(np.asarray(sys.num[0][0], float), "f")
                 den = np.trim_zeros(np.asarray(sys.den[0][0], float), "f")
                 if num.size > den.size:
-                    raise ValueError(f"sys = {_describe(sys)}: improper (numerator degree > denominator "
-                                     "degree); python-control cannot sample it")
+                    raise ValueError(
+                        f"sys = {_describe(sys)}: improper (numerator degree > denominator "
+                        "degree); python-control cannot sample it"
+                    )
             continuous, discrete = sys, self._sample(sys)
         return continuous, discrete, ct.ss(discrete)
 
@@ -292,11 +310,17 @@ class DiscreteTF(Controller):
         # one state (the feedforward filter, PD): the same products and sums in floats,
         # without numpy's per-call cost
         self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
-        self._ax, self._bu = np.empty(n), np.empty(n)       # buffers of step()
+        self._ax, self._bu = np.empty(n), np.empty(n)  # buffers of step()
 
     @classmethod
-    def from_law(cls, law: tuple, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                 gain: float = 1.0, name: str | None = None) -> DiscreteTF:
+    def from_law(
+        cls,
+        law: tuple,
+        period_s: float = DEFAULT_PERIOD_S,
+        method: str = "tustin",
+        gain: float = 1.0,
+        name: str | None = None,
+    ) -> DiscreteTF:
         """Build the law given by its parameters (see :func:`build_law`), sampled.
 
         A law whose parameters, ``method`` and ``period_s`` are in the table of the
@@ -319,7 +343,7 @@ class DiscreteTF(Controller):
         else:
             self = cls.__new__(cls)
             self._setup(period_s, method, gain, name)
-            self._systems = None                # python-control's systems on first use
+            self._systems = None  # python-control's systems on first use
             self._table_tf = (entry["num"], entry["den"])
             self._realise(*(np.array(entry[m], dtype=float) for m in "ABCD"))
         self.law = tuple(law)
@@ -353,13 +377,22 @@ class DiscreteTF(Controller):
                 warnings.simplefilter("ignore", RuntimeWarning)
                 out = ct.sample_system(src, self.period_s, method=self.method)
         except ValueError as exc:
-            raise ValueError(f"method = {self.method!r}: python-control cannot sample "
-                             f"sys = {_describe(sys)} with it ({exc})") from None
+            raise ValueError(
+                f"method = {self.method!r}: python-control cannot sample "
+                f"sys = {_describe(sys)} with it ({exc})"
+            ) from None
         return ct.tf(out) if src is not sys else out
 
     @classmethod
-    def from_coefficients(cls, num, den, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                          gain: float = 1.0, name: str | None = None) -> DiscreteTF:
+    def from_coefficients(
+        cls,
+        num,
+        den,
+        period_s: float = DEFAULT_PERIOD_S,
+        method: str = "tustin",
+        gain: float = 1.0,
+        name: str | None = None,
+    ) -> DiscreteTF:
         """Build from continuous-time polynomial coefficients (highest power of s first).
 
         Parameters
@@ -369,7 +402,9 @@ class DiscreteTF(Controller):
         period_s, method, gain, name
             As for :class:`DiscreteTF`.
         """
-        return cls.from_law(("tf", num, den), period_s=period_s, method=method, gain=gain, name=name)
+        return cls.from_law(
+            ("tf", num, den), period_s=period_s, method=method, gain=gain, name=name
+        )
 
     @property
     def state(self) -> np.ndarray:
@@ -417,8 +452,10 @@ class DiscreteTF(Controller):
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
         sys = _describe_tf(*self._table_tf) if self._systems is None else _describe(self.discrete)
-        return (f"DiscreteTF({label}{sys}, period_s={self.period_s!r}, "
-                f"method={self.method!r}, gain={self.gain!r})")
+        return (
+            f"DiscreteTF({label}{sys}, period_s={self.period_s!r}, "
+            f"method={self.method!r}, gain={self.gain!r})"
+        )
 
 
 class Proportional(Controller):
@@ -478,8 +515,15 @@ class PD(Controller):
         The whole PD (on="error") or the derivative term kd D only (on="measurement").
     """
 
-    def __init__(self, kp: float, kd: float, period_s: float = DEFAULT_PERIOD_S,
-                 tau_s: float | None = None, method: str = "tustin", on: str = "error"):
+    def __init__(
+        self,
+        kp: float,
+        kd: float,
+        period_s: float = DEFAULT_PERIOD_S,
+        tau_s: float | None = None,
+        method: str = "tustin",
+        on: str = "error",
+    ):
         super().__init__(period_s)
         self.kp = check_finite("kp", kp)
         self.kd = check_finite("kd", kd)
@@ -488,8 +532,12 @@ class PD(Controller):
         if on not in _DERIVATIVE_ON:
             raise ValueError(f"on = {on!r}: must be one of {list(_DERIVATIVE_ON)}")
         self.on = on
-        self.discrete_tf = DiscreteTF.from_law(("pd", self.kp, self.kd, self.tau_s, self.period_s, on),
-                                               self.period_s, self.method, name=f"PD on {on}")
+        self.discrete_tf = DiscreteTF.from_law(
+            ("pd", self.kp, self.kd, self.tau_s, self.period_s, on),
+            self.period_s,
+            self.method,
+            name=f"PD on {on}",
+        )
 
     def _v(self, reference_deg, measured_deg):
         return error(reference_deg, measured_deg) if self.on == "error" else -measured_deg
@@ -506,5 +554,7 @@ class PD(Controller):
         return out
 
     def __repr__(self) -> str:
-        return (f"PD(kp={self.kp!r}, kd={self.kd!r}, period_s={self.period_s!r}, tau_s={self.tau_s!r}, "
-                f"method={self.method!r}, on={self.on!r})")
+        return (
+            f"PD(kp={self.kp!r}, kd={self.kd!r}, period_s={self.period_s!r}, tau_s={self.tau_s!r}, "
+            f"method={self.method!r}, on={self.on!r})"
+        )

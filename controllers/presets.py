@@ -7,6 +7,7 @@ No feedback: :func:`hold`.  Every preset includes the ring speed, so it returns 
 total carrier speed command [deg/s].  Their names (``pd``, ``occ-bench``, ...) are in
 :data:`controllers.registry.REGISTRY`, and :func:`controllers.make` builds one by name.
 """
+
 from __future__ import annotations
 
 from .base import DEFAULT_PERIOD_S, Controller
@@ -15,9 +16,22 @@ from .linear import PD, DiscreteTF, Proportional
 from .units import DEG_S_PER_BENCH_UNIT
 
 __all__ = [
-    "paper_pd", "paper_pd_ff", "paper_occ_ff", "bench_p", "bench_occ", "hold",
-    "PAPER_PD_KP", "PAPER_PD_KD", "PAPER_PD_FF_KP", "PAPER_PD_FF_KD",
-    "PAPER_OCC_NUM", "PAPER_OCC_DEN", "BENCH_P_KP", "BENCH_ID_KP", "BENCH_OCC_NUM", "BENCH_OCC_DEN",
+    "paper_pd",
+    "paper_pd_ff",
+    "paper_occ_ff",
+    "bench_p",
+    "bench_occ",
+    "hold",
+    "PAPER_PD_KP",
+    "PAPER_PD_KD",
+    "PAPER_PD_FF_KP",
+    "PAPER_PD_FF_KD",
+    "PAPER_OCC_NUM",
+    "PAPER_OCC_DEN",
+    "BENCH_P_KP",
+    "BENCH_ID_KP",
+    "BENCH_OCC_NUM",
+    "BENCH_OCC_DEN",
 ]
 
 #: Eq. (39), Table 2 column "PD" (tuned without feedforward): 7 + 0.03 s.
@@ -36,8 +50,15 @@ BENCH_OCC_NUM = (60.0, 8.5e2, 1e4, 6.7e3)
 BENCH_OCC_DEN = (1.0, 148.0, 6937.0, 8.6e4, 8.2e4)
 
 
-def paper_pd(*, kp: float = PAPER_PD_KP, kd: float = PAPER_PD_KD, period_s: float = DEFAULT_PERIOD_S,
-             tau_s: float | None = None, method: str = "tustin", on: str = "error") -> Controller:
+def paper_pd(
+    *,
+    kp: float = PAPER_PD_KP,
+    kd: float = PAPER_PD_KD,
+    period_s: float = DEFAULT_PERIOD_S,
+    tau_s: float | None = None,
+    method: str = "tustin",
+    on: str = "error",
+) -> Controller:
     """Table 2 "PD": PD 7 + 0.03 s of eq. (39) (tuned without feedforward) + ring speed.
 
     Parameters
@@ -53,10 +74,18 @@ def paper_pd(*, kp: float = PAPER_PD_KP, kd: float = PAPER_PD_KD, period_s: floa
     return PD(kp, kd, period_s=period_s, tau_s=tau_s, method=method, on=on) + RingSpeed(period_s)
 
 
-def paper_pd_ff(*, kp: float = PAPER_PD_FF_KP, kd: float = PAPER_PD_FF_KD,
-                period_s: float = DEFAULT_PERIOD_S, tau_s: float | None = None, method: str = "tustin",
-                on: str = "error", ff_gain: float = PAPER_FF_GAIN, ff_tau_s: float = PAPER_FF_TAU_S,
-                ff_method: str = "tustin") -> Controller:
+def paper_pd_ff(
+    *,
+    kp: float = PAPER_PD_FF_KP,
+    kd: float = PAPER_PD_FF_KD,
+    period_s: float = DEFAULT_PERIOD_S,
+    tau_s: float | None = None,
+    method: str = "tustin",
+    on: str = "error",
+    ff_gain: float = PAPER_FF_GAIN,
+    ff_tau_s: float = PAPER_FF_TAU_S,
+    ff_method: str = "tustin",
+) -> Controller:
     """Table 2 "PD w/ ff": PD 1 + 0.005 s of eq. (39) + the feedforward of eqs. (37)-(38).
 
     Parameters
@@ -71,13 +100,19 @@ def paper_pd_ff(*, kp: float = PAPER_PD_FF_KP, kd: float = PAPER_PD_FF_KD,
     Controller
         Total carrier speed command [deg/s].
     """
-    return (PD(kp, kd, period_s=period_s, tau_s=tau_s, method=method, on=on)
-            + Feedforward(gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method))
+    return PD(kp, kd, period_s=period_s, tau_s=tau_s, method=method, on=on) + Feedforward(
+        gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method
+    )
 
 
-def paper_occ_ff(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-                 ff_gain: float = PAPER_FF_GAIN, ff_tau_s: float = PAPER_FF_TAU_S,
-                 ff_method: str = "tustin") -> Controller:
+def paper_occ_ff(
+    *,
+    period_s: float = DEFAULT_PERIOD_S,
+    method: str = "tustin",
+    ff_gain: float = PAPER_FF_GAIN,
+    ff_tau_s: float = PAPER_FF_TAU_S,
+    ff_method: str = "tustin",
+) -> Controller:
     """Table 2 "OCC w/ ff": the OCC K(s) of eq. (42) + the feedforward of eqs. (37)-(38).
 
     Parameters
@@ -94,13 +129,18 @@ def paper_occ_ff(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
     Controller
         Total carrier speed command [deg/s].
     """
-    occ = DiscreteTF.from_coefficients(PAPER_OCC_NUM, PAPER_OCC_DEN, period_s=period_s, method=method,
-                                       name="eq. (42)")
+    occ = DiscreteTF.from_coefficients(
+        PAPER_OCC_NUM, PAPER_OCC_DEN, period_s=period_s, method=method, name="eq. (42)"
+    )
     return occ + Feedforward(gain=ff_gain, tau_s=ff_tau_s, period_s=period_s, method=ff_method)
 
 
-def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S,
-            unit_deg_s: float = DEG_S_PER_BENCH_UNIT) -> Controller:
+def bench_p(
+    *,
+    kp: float = BENCH_P_KP,
+    period_s: float = DEFAULT_PERIOD_S,
+    unit_deg_s: float = DEG_S_PER_BENCH_UNIT,
+) -> Controller:
     """Bench proportional law of eq. (60), 0.08 [bench unit/deg], + ring speed (eq. (55)).
 
     Parameters
@@ -126,9 +166,14 @@ def bench_p(*, kp: float = BENCH_P_KP, period_s: float = DEFAULT_PERIOD_S,
     return Proportional(kp * unit_deg_s, period_s=period_s) + RingSpeed(period_s)
 
 
-def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
-              unit_deg_s: float = DEG_S_PER_BENCH_UNIT, num=BENCH_OCC_NUM,
-              den=BENCH_OCC_DEN) -> Controller:
+def bench_occ(
+    *,
+    period_s: float = DEFAULT_PERIOD_S,
+    method: str = "tustin",
+    unit_deg_s: float = DEG_S_PER_BENCH_UNIT,
+    num=BENCH_OCC_NUM,
+    den=BENCH_OCC_DEN,
+) -> Controller:
     """Bench OCC K(s) of eq. (59) [bench unit/deg] + ring speed (eq. (55)).
 
     Parameters
@@ -153,8 +198,9 @@ def bench_occ(*, period_s: float = DEFAULT_PERIOD_S, method: str = "tustin",
     A bench law, for the bench preset: see :func:`bench_p`.
     """
     name = "eq. (59)" if (tuple(num), tuple(den)) == (BENCH_OCC_NUM, BENCH_OCC_DEN) else "OCC"
-    occ = DiscreteTF.from_coefficients(num, den, period_s=period_s, method=method,
-                                       gain=unit_deg_s, name=name)
+    occ = DiscreteTF.from_coefficients(
+        num, den, period_s=period_s, method=method, gain=unit_deg_s, name=name
+    )
     return occ + RingSpeed(period_s)
 
 

@@ -24,6 +24,7 @@ must be importable there (installed, or on ``PYTHONPATH``).
 >>> controllers.registry.get("occ-bench").family
 'bench'
 """
+
 from __future__ import annotations
 
 import importlib
@@ -37,8 +38,20 @@ from . import presets
 from .base import Controller
 from .units import DEG_S_PER_BENCH_UNIT
 
-__all__ = ["Entry", "REGISTRY", "FAMILIES", "UNITS", "BENCH_UNIT", "CUSTOM_HELP",
-           "register", "get", "make", "names", "is_import_path", "check_controller"]
+__all__ = [
+    "Entry",
+    "REGISTRY",
+    "FAMILIES",
+    "UNITS",
+    "BENCH_UNIT",
+    "CUSTOM_HELP",
+    "register",
+    "get",
+    "make",
+    "names",
+    "is_import_path",
+    "check_controller",
+]
 
 #: Families of a registered controller: the paper's simulation laws (plant (40), the
 #: paper preset), the bench laws (plant (56), the bench preset), and none (no feedback,
@@ -50,22 +63,28 @@ BENCH_UNIT = "bench unit"
 #: own unit of every command).
 UNITS = {
     "deg/s": "",
-    BENCH_UNIT: (f"bench command units, 1 unit = {DEG_S_PER_BENCH_UNIT:g} deg/s (carrier "
-                 "speed); the paper's '1000 rpm' label read literally, 6000 deg/s, is wrong: "
-                 "see controllers.units"),
+    BENCH_UNIT: (
+        f"bench command units, 1 unit = {DEG_S_PER_BENCH_UNIT:g} deg/s (carrier "
+        "speed); the paper's '1000 rpm' label read literally, 6000 deg/s, is wrong: "
+        "see controllers.units"
+    ),
 }
 #: What a controller named by import path is and must return (the help of every
 #: command line that takes a controller's name).
-CUSTOM_HELP = ("MODULE:NAME = your own controller: a factory or Controller subclass that "
-               "MODULE defines, called with no arguments, returning a controller whose "
-               "update() gives the total carrier speed command [deg/s], ring speed "
-               "included; MODULE must be importable (installed, on PYTHONPATH, or in the "
-               "current directory)")
+CUSTOM_HELP = (
+    "MODULE:NAME = your own controller: a factory or Controller subclass that "
+    "MODULE defines, called with no arguments, returning a controller whose "
+    "update() gives the total carrier speed command [deg/s], ring speed "
+    "included; MODULE must be importable (installed, on PYTHONPATH, or in the "
+    "current directory)"
+)
 
 #: What :func:`check_controller` asks of a controller (the closed loop's interface).
-_INTERFACE = ("a controller has period_s (a finite number > 0 [s]), reset(reference_deg, "
-              "measured_deg, ring_speed_deg_s) and update(...) returning the total carrier "
-              "speed command [deg/s]")
+_INTERFACE = (
+    "a controller has period_s (a finite number > 0 [s]), reset(reference_deg, "
+    "measured_deg, ring_speed_deg_s) and update(...) returning the total carrier "
+    "speed command [deg/s]"
+)
 
 
 @dataclass(frozen=True)
@@ -117,8 +136,10 @@ class Entry:
         options = self.options
         for key, value in overrides.items():
             if key not in options:
-                raise ValueError(f"{key} = {value!r}: not an option of controller "
-                                 f"{self.name!r}; options: {list(options)}")
+                raise ValueError(
+                    f"{key} = {value!r}: not an option of controller "
+                    f"{self.name!r}; options: {list(options)}"
+                )
         return check_controller(self.factory(**overrides), f"{self.name!r}")
 
 
@@ -128,14 +149,24 @@ REGISTRY: dict[str, Entry] = {}
 
 def _check_name(name) -> str:
     if not isinstance(name, str) or not name or ":" in name or name != name.strip():
-        raise ValueError(f"name = {name!r}: must be a non-empty string without ':' or "
-                         "surrounding spaces (MODULE:NAME is an import path)")
+        raise ValueError(
+            f"name = {name!r}: must be a non-empty string without ':' or "
+            "surrounding spaces (MODULE:NAME is an import path)"
+        )
     return name
 
 
-def register(name: str, factory: Callable[..., Controller], help: str, *,
-             unit: str = "deg/s", family: str | None = None, color: str | None = None,
-             label: str | None = None, replace: bool = False) -> Entry:
+def register(
+    name: str,
+    factory: Callable[..., Controller],
+    help: str,
+    *,
+    unit: str = "deg/s",
+    family: str | None = None,
+    color: str | None = None,
+    label: str | None = None,
+    replace: bool = False,
+) -> Entry:
     """Add a named controller to :data:`REGISTRY` (``--controller NAME`` of a command
     line built after it, ``controller = "NAME"`` of a sweep run in this process).
 
@@ -171,8 +202,10 @@ def register(name: str, factory: Callable[..., Controller], help: str, *,
     if name in REGISTRY and not replace:
         raise ValueError(f"name = {name!r}: already registered (replace=True replaces it)")
     if not callable(factory):
-        raise ValueError(f"factory = {factory!r}: must be callable (a function or a "
-                         "Controller subclass returning a controller)")
+        raise ValueError(
+            f"factory = {factory!r}: must be callable (a function or a "
+            "Controller subclass returning a controller)"
+        )
     if not isinstance(help, str) or not help.strip() or "\n" in help:
         raise ValueError(f"help = {help!r}: must be one non-empty line")
     if unit not in UNITS:
@@ -198,8 +231,10 @@ def is_import_path(name) -> bool:
 
 
 def _rule() -> str:
-    return (f"must be one of {list(REGISTRY)} or MODULE:NAME, the import path of a "
-            "controller factory or Controller subclass")
+    return (
+        f"must be one of {list(REGISTRY)} or MODULE:NAME, the import path of a "
+        "controller factory or Controller subclass"
+    )
 
 
 def check_controller(obj, what: str = "the controller"):
@@ -224,11 +259,16 @@ def check_controller(obj, what: str = "the controller"):
         finite number > 0 [s].
     """
     period = getattr(obj, "period_s", None)
-    if (not callable(getattr(obj, "update", None)) or not callable(getattr(obj, "reset", None))
-            or not isinstance(period, numbers.Real) or isinstance(period, bool)
-            or not (math.isfinite(period) and period > 0)):
-        raise ValueError(f"{what} returned a value of type {type(obj).__name__}, not a "
-                         f"controller ({_INTERFACE})")
+    if (
+        not callable(getattr(obj, "update", None))
+        or not callable(getattr(obj, "reset", None))
+        or not isinstance(period, numbers.Real)
+        or isinstance(period, bool)
+        or not (math.isfinite(period) and period > 0)
+    ):
+        raise ValueError(
+            f"{what} returned a value of type {type(obj).__name__}, not a controller ({_INTERFACE})"
+        )
     return obj
 
 
@@ -239,28 +279,34 @@ def _import(path: str, field: str) -> Entry:
     try:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as e:
-        raise ValueError(f"{head}: cannot import module {module_name!r} ({e}); it must be "
-                         "importable (installed, or on PYTHONPATH)") from None
-    except Exception as e:                      # the module's own code failed
-        raise ValueError(f"{head}: importing module {module_name!r} raised "
-                         f"{type(e).__name__}: {e}") from None
+        raise ValueError(
+            f"{head}: cannot import module {module_name!r} ({e}); it must be "
+            "importable (installed, or on PYTHONPATH)"
+        ) from None
+    except Exception as e:  # the module's own code failed
+        raise ValueError(
+            f"{head}: importing module {module_name!r} raised {type(e).__name__}: {e}"
+        ) from None
     obj = module
     for part in attr.split("."):
         if not hasattr(obj, part):
             raise ValueError(f"{head}: module {module_name!r} has no attribute {attr!r}")
         obj = getattr(obj, part)
     if not callable(obj):
-        kind = ("a controller instance; name its factory or class (each run needs a new "
-                "controller)" if callable(getattr(obj, "update", None))
-                else f"of type {type(obj).__name__}, not a factory or Controller subclass")
+        kind = (
+            "a controller instance; name its factory or class (each run needs a new controller)"
+            if callable(getattr(obj, "update", None))
+            else f"of type {type(obj).__name__}, not a factory or Controller subclass"
+        )
         raise ValueError(f"{head}: {attr} is {kind}")
 
     def factory():
         try:
             made = obj()
         except Exception as e:
-            raise ValueError(f"{head}: calling {attr}() with no arguments raised "
-                             f"{type(e).__name__}: {e}") from None
+            raise ValueError(
+                f"{head}: calling {attr}() with no arguments raised {type(e).__name__}: {e}"
+            ) from None
         return check_controller(made, head + ":")
 
     return Entry(path, factory, f"your own controller {path}")
@@ -322,14 +368,30 @@ def make(name: str, **overrides) -> Controller:
     return get(name).make(**overrides)
 
 
-register("pd", presets.paper_pd, "7+0.03s (39)", family="paper", color="#9467bd",
-         label="PD")                                    # purple
-register("pdff", presets.paper_pd_ff, "1+0.005s + ff (37)", family="paper", color="#ff7f0e",
-         label="PD w/ ff")                              # orange
-register("occ", presets.paper_occ_ff, "(42) + ff", family="paper", color="#d62728",
-         label="OCC w/ ff")                             # red, as every OCC
-register("p-bench", presets.bench_p, "(60)", unit=BENCH_UNIT, family="bench",
-         color="#1f77b4", label="P")                    # blue
-register("occ-bench", presets.bench_occ, "(59)", unit=BENCH_UNIT, family="bench",
-         color="#d62728", label="OCC")                  # red
+register(
+    "pd", presets.paper_pd, "7+0.03s (39)", family="paper", color="#9467bd", label="PD"
+)  # purple
+register(
+    "pdff",
+    presets.paper_pd_ff,
+    "1+0.005s + ff (37)",
+    family="paper",
+    color="#ff7f0e",
+    label="PD w/ ff",
+)  # orange
+register(
+    "occ", presets.paper_occ_ff, "(42) + ff", family="paper", color="#d62728", label="OCC w/ ff"
+)  # red, as every OCC
+register(
+    "p-bench", presets.bench_p, "(60)", unit=BENCH_UNIT, family="bench", color="#1f77b4", label="P"
+)  # blue
+register(
+    "occ-bench",
+    presets.bench_occ,
+    "(59)",
+    unit=BENCH_UNIT,
+    family="bench",
+    color="#d62728",
+    label="OCC",
+)  # red
 register("none", presets.hold, "ring speed only", family="none")

@@ -14,6 +14,7 @@ of any other law, so its coefficients are python-control's bit for bit (a float'
 ``python -m controllers.sampletable`` rewrites ``controllers/_sampled.py`` (after a
 preset's parameters change, or python-control, SciPy or NumPy give other bits).
 """
+
 from __future__ import annotations
 
 import inspect
@@ -72,8 +73,14 @@ def table() -> dict:
         d = DiscreteTF(build_law(law), period_s=period_s, method=method)
         ss, tf = d.state_space, d.discrete
         out[law_key(law, method, period_s)] = {
-            "method": method, "A": _floats(ss.A), "B": _floats(ss.B), "C": _floats(ss.C),
-            "D": _floats(ss.D), "num": _floats(tf.num[0][0]), "den": _floats(tf.den[0][0])}
+            "method": method,
+            "A": _floats(ss.A),
+            "B": _floats(ss.B),
+            "C": _floats(ss.C),
+            "D": _floats(ss.D),
+            "num": _floats(tf.num[0][0]),
+            "den": _floats(tf.den[0][0]),
+        }
     return out
 
 
@@ -91,7 +98,8 @@ def source() -> str:
         '"""\n\n'
         "#: the versions the table was computed with\n"
         f"MADE_WITH = {made_with!r}\n\n"
-        f"TABLE = {_format(table())}\n")
+        f"TABLE = {_format(table())}\n"
+    )
 
 
 def _format(tab: dict) -> str:
@@ -115,6 +123,7 @@ def write(path: Path = TABLE_PATH) -> Path:
     temporary file beside it first and then renamed, so a failure leaves the old table."""
     import os
     import tempfile
+
     path = Path(path)
     text = source()
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.part.", suffix=".py", dir=path.parent)
@@ -133,11 +142,18 @@ def main(argv=None) -> int:
     """``python -m controllers.sampletable [PATH]``: recompute the table with python-control
     and write it (default: the package's ``_sampled.py``)."""
     import argparse
-    ap = argparse.ArgumentParser(prog="python -m controllers.sampletable",
-                                 description="Recompute the built-in presets' sampled laws "
-                                             "with python-control and write the table.")
-    ap.add_argument("path", nargs="?", default=str(TABLE_PATH),
-                    help=f"where to write it (default: {TABLE_PATH})")
+
+    ap = argparse.ArgumentParser(
+        prog="python -m controllers.sampletable",
+        description="Recompute the built-in presets' sampled laws "
+        "with python-control and write the table.",
+    )
+    ap.add_argument(
+        "path",
+        nargs="?",
+        default=str(TABLE_PATH),
+        help=f"where to write it (default: {TABLE_PATH})",
+    )
     a = ap.parse_args(argv)
     print(f"wrote {write(a.path)}")
     return 0

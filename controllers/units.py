@@ -16,9 +16,16 @@ carrier, for a unit of 6 to 8 deg/s.  The bench controllers therefore use
 fitted with the bench preset (``evvt_mj.params.bench``; tools/fit_bench_preset.py)
 to Table 6 and to (56).
 """
+
 from __future__ import annotations
 
-__all__ = ["DEG_S_PER_BENCH_UNIT", "DEG_S_PER_KRPM", "krpm_to_deg_s", "deg_s_to_krpm", "engine_rpm_to_ring_deg_s"]
+__all__ = [
+    "DEG_S_PER_BENCH_UNIT",
+    "DEG_S_PER_KRPM",
+    "krpm_to_deg_s",
+    "deg_s_to_krpm",
+    "engine_rpm_to_ring_deg_s",
+]
 
 #: Degrees per second in one 1000 rpm [deg/s per 1000 rpm] (the literal reading).
 DEG_S_PER_KRPM = 1000.0 * 360.0 / 60.0

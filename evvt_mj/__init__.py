@@ -30,35 +30,53 @@ python-control and SciPy load only when a name that needs them is touched).
 >>> import controllers
 >>> run = run_closed_loop(controllers.make("occ"), transition(), paper(), rpm=1500.0)
 """
+
 from importlib import import_module as _import_module
 
 from . import _gl
 
-_gl.select()                # MUJOCO_GL for headless machines, before mujoco is imported
+_gl.select()  # MUJOCO_GL for headless machines, before mujoco is imported
 
 __version__ = "0.1.0"
 
 #: public name -> the module that defines it
 _EXPORTS = {
     # parameters and presets
-    "EVVTParams": "params.groups", "GearParams": "params.groups",
-    "MotorParams": "params.groups", "GovernorParams": "params.groups",
-    "EngineParams": "params.groups", "CamLoadParams": "params.groups",
-    "OilParams": "params.groups", "SolverParams": "params.groups",
+    "EVVTParams": "params.groups",
+    "GearParams": "params.groups",
+    "MotorParams": "params.groups",
+    "GovernorParams": "params.groups",
+    "EngineParams": "params.groups",
+    "CamLoadParams": "params.groups",
+    "OilParams": "params.groups",
+    "SolverParams": "params.groups",
     "SensorParams": "params.groups",
-    "paper": "params.presets", "bench": "params.presets", "PRESETS": "params.presets",
-    "load_toml": "params.paramfile", "dump_toml": "params.paramfile",
+    "paper": "params.presets",
+    "bench": "params.presets",
+    "PRESETS": "params.presets",
+    "load_toml": "params.paramfile",
+    "dump_toml": "params.paramfile",
     # model and simulation
-    "build_model": "mjmodel.build", "export_model": "mjmodel.build",
+    "build_model": "mjmodel.build",
+    "export_model": "mjmodel.build",
     "model_path": "mjmodel.build",
-    "Simulator": "sim.simulator", "rpm_to_ring_speed": "sim.simulator",
+    "Simulator": "sim.simulator",
+    "rpm_to_ring_speed": "sim.simulator",
     "Trajectory": "sim.trajectory",
-    "run_closed_loop": "sim.closedloop", "ClosedLoopRun": "sim.closedloop",
-    "MujocoPlant": "sim.plants", "AnalyticPlant": "sim.plants", "CamSensor": "physics.sensor",
+    "run_closed_loop": "sim.closedloop",
+    "ClosedLoopRun": "sim.closedloop",
+    "MujocoPlant": "sim.plants",
+    "AnalyticPlant": "sim.plants",
+    "CamSensor": "physics.sensor",
     # references (crank angle and engine cycles)
-    "Reference": "sim.references", "Step": "sim.references", "Square": "sim.references",
-    "Sine": "sim.references", "Samples": "sim.references", "Ramps": "sim.references",
-    "transition": "sim.references", "bench_transition": "sim.references",
+    "Reference": "sim.references",
+    "Step": "sim.references",
+    "Square": "sim.references",
+    "Sine": "sim.references",
+    "Samples": "sim.references",
+    "Ramps": "sim.references",
+    "transition": "sim.references",
+    "bench_transition": "sim.references",
 }
 #: public module names -> the module
 _MODULES = {"analytic": "physics.analytic", "validate": "validate", "lti": "analysis.lti"}

@@ -8,6 +8,7 @@ works without a GPU) or, failing that, ``osmesa``.  Nothing is loaded here: the 
 is made from the shared libraries the system can find.  :func:`require` is called by
 the renderer and raises a clear error naming the missing system packages.
 """
+
 from __future__ import annotations
 
 import ctypes.util
@@ -70,12 +71,15 @@ def require() -> str:
     raise RuntimeError(
         "no OpenGL backend for offscreen rendering: no display, and neither libEGL nor "
         f"libOSMesa was found. Install {_PACKAGES['egl']}, or {_PACKAGES['osmesa']}; "
-        "or set MUJOCO_GL yourself")
+        "or set MUJOCO_GL yourself"
+    )
 
 
 def advice() -> str:
     """What to do when a GL context cannot be made (for error messages)."""
     if LATE:
-        return ("mujoco was imported before evvt_mj, so MUJOCO_GL was set too late: "
-                "import evvt_mj first, or run with MUJOCO_GL=egl in the environment")
-    return (f"install {_PACKAGES['egl']}, or {_PACKAGES['osmesa']} with MUJOCO_GL=osmesa")
+        return (
+            "mujoco was imported before evvt_mj, so MUJOCO_GL was set too late: "
+            "import evvt_mj first, or run with MUJOCO_GL=egl in the environment"
+        )
+    return f"install {_PACKAGES['egl']}, or {_PACKAGES['osmesa']} with MUJOCO_GL=osmesa"

@@ -12,6 +12,7 @@ A folder that one process fills over a long run (a sweep, a study) is held with
 :class:`FolderLock`: an OS lock (``flock``) on a file in it, released when the process
 ends however it ends, so a second process on the same folder is refused at once and a
 killed one never blocks its resume."""
+
 from __future__ import annotations
 
 import errno
@@ -23,8 +24,19 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
-__all__ = ["atomic_write", "publish", "json_safe", "write_json", "temp_file", "name_max",
-           "name_too_long", "temp_target", "FolderLock", "FolderBusy", "TEMP_MARK"]
+__all__ = [
+    "atomic_write",
+    "publish",
+    "json_safe",
+    "write_json",
+    "temp_file",
+    "name_max",
+    "name_too_long",
+    "temp_target",
+    "FolderLock",
+    "FolderBusy",
+    "TEMP_MARK",
+]
 
 #: What every temporary file's name holds after its target's name (``.NAME.part.XXXXXXXX``).
 TEMP_MARK = ".part."
@@ -38,7 +50,7 @@ def name_max(folder) -> int:
     """The longest file name [bytes] the file system of ``folder`` (or of its nearest
     existing parent) allows; 255 where it does not say."""
     p = Path(folder)
-    while not os.path.isdir(p) and p != p.parent:     # isdir: False for a name too long
+    while not os.path.isdir(p) and p != p.parent:  # isdir: False for a name too long
         p = p.parent
     try:
         return int(os.pathconf(p, "PC_NAME_MAX"))
@@ -63,9 +75,8 @@ def _temp_prefix_suffix(path: Path, suffix: str | None) -> tuple[str, str]:
     suffix = path.suffix if suffix is None else suffix
     if len(os.fsencode(suffix)) > _MAX_SUFFIX:
         suffix = ""
-    room = (name_max(path.parent) - len(os.fsencode(suffix)) - _RANDOM
-            - len(TEMP_MARK) - 1)
-    name = os.fsencode(path.name)[:max(room, 1)].decode(errors="ignore") or "_"
+    room = name_max(path.parent) - len(os.fsencode(suffix)) - _RANDOM - len(TEMP_MARK) - 1
+    name = os.fsencode(path.name)[: max(room, 1)].decode(errors="ignore") or "_"
     return f".{name}{TEMP_MARK}", suffix
 
 
@@ -73,8 +84,8 @@ def temp_target(name: str) -> str | None:
     """The target's name (as far as it fits) if ``name`` is one of :func:`temp_file`'s
     temporary names, else None."""
     import re
-    m = re.fullmatch(r"\.(.+)" + re.escape(TEMP_MARK) + rf"[a-z0-9_]{{{_RANDOM}}}(\.[^.]+)?",
-                     name)
+
+    m = re.fullmatch(r"\.(.+)" + re.escape(TEMP_MARK) + rf"[a-z0-9_]{{{_RANDOM}}}(\.[^.]+)?", name)
     return m.group(1) if m else None
 
 
@@ -103,8 +114,12 @@ def publish(tmp, path) -> Path:
     return Path(path)
 
 
-def atomic_write(path, write: Callable[[IO], None], binary: bool = False,
-                 check: Callable[[str], None] | None = None) -> Path:
+def atomic_write(
+    path,
+    write: Callable[[IO], None],
+    binary: bool = False,
+    check: Callable[[str], None] | None = None,
+) -> Path:
     """Call ``write(f)`` on a temporary file beside ``path``, optionally ``check(tmp)``
     the written file, then rename it to ``path``.  On any error the temporary file is
     removed and ``path`` is untouched."""
@@ -128,6 +143,7 @@ def json_safe(x):
     """``x`` with numpy scalars and arrays as Python numbers and lists, complex numbers as
     ``[real, imag]`` and non-finite floats as None, so that strict JSON can hold it."""
     import numpy as np
+
     if isinstance(x, dict):
         return {str(k): json_safe(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
@@ -148,8 +164,9 @@ def json_safe(x):
 
 def write_json(path, doc, indent: int | None = 2) -> Path:
     """Write ``doc`` (through :func:`json_safe`) as strict JSON to ``path``, atomically."""
-    return atomic_write(path, lambda f: json.dump(json_safe(doc), f, indent=indent,
-                                                  allow_nan=False))
+    return atomic_write(
+        path, lambda f: json.dump(json_safe(doc), f, indent=indent, allow_nan=False)
+    )
 
 
 class FolderBusy(ValueError):
@@ -191,6 +208,7 @@ class FolderLock:
 
     def acquire(self) -> FolderLock:
         import fcntl
+
         p = self.folder
         while not p.exists() and p != p.parent:
             self.created.insert(0, p)
@@ -205,11 +223,13 @@ class FolderLock:
                 os.close(fd)
                 if e.errno not in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
                     raise
-                raise FolderBusy(f"{self.flag} {self.folder}: {self.what} (process "
-                                 f"{self._owner()}) is running in this folder (it holds the "
-                                 f"lock {self.path}); wait for it to end, or choose another "
-                                 f"{self.flag}") from None
-            try:                                 # the file we locked is still the lock file
+                raise FolderBusy(
+                    f"{self.flag} {self.folder}: {self.what} (process "
+                    f"{self._owner()}) is running in this folder (it holds the "
+                    f"lock {self.path}); wait for it to end, or choose another "
+                    f"{self.flag}"
+                ) from None
+            try:  # the file we locked is still the lock file
                 same = os.fstat(fd).st_ino == os.stat(self.path).st_ino
             except FileNotFoundError:
                 same = False
@@ -235,7 +255,7 @@ class FolderLock:
             return
         if remove and self._new_file:
             try:
-                self.path.unlink()          # still locked: nobody can have taken it
+                self.path.unlink()  # still locked: nobody can have taken it
             except OSError:
                 pass
         os.close(self._fd)

@@ -9,6 +9,7 @@ method is a no-op, so logs and pipes see nothing of it.  :class:`LogBar` adapts 
 :func:`evvt_mj.studies.benchreport.reproduce`): on a terminal, lines carrying ``[i/n]``
 move the bar and the others are printed above it; elsewhere every line is printed as is.
 """
+
 from __future__ import annotations
 
 import os
@@ -24,8 +25,9 @@ __all__ = ["interactive", "Bar", "LogBar"]
 #: process pools), so that a child never inherits the stream's lock mid-write.
 _LOCK = threading.Lock()
 if hasattr(os, "register_at_fork"):
-    os.register_at_fork(before=_LOCK.acquire, after_in_parent=_LOCK.release,
-                        after_in_child=_LOCK.release)
+    os.register_at_fork(
+        before=_LOCK.acquire, after_in_parent=_LOCK.release, after_in_child=_LOCK.release
+    )
 
 #: The elapsed time only: a caller that knows better gives its own ETA in the note (the
 #: sweep's, which counts only the runs of this session, not the resumed ones).
@@ -87,17 +89,32 @@ class Bar:
     ...         bar(k + 1, 3)
     """
 
-    def __init__(self, label: str, total: int | None = None, *, stream=None,
-                 enabled: bool | None = None, quiet: bool = False, spin_s: float | None = None,
-                 min_interval_s: float = 0.1):
+    def __init__(
+        self,
+        label: str,
+        total: int | None = None,
+        *,
+        stream=None,
+        enabled: bool | None = None,
+        quiet: bool = False,
+        spin_s: float | None = None,
+        min_interval_s: float = 0.1,
+    ):
         self.stream = sys.stderr if stream is None else stream
-        self.enabled = (interactive(self.stream, quiet) if enabled is None
-                        else bool(enabled and not quiet))
+        self.enabled = (
+            interactive(self.stream, quiet) if enabled is None else bool(enabled and not quiet)
+        )
         self._closed = False
-        self._t = tqdm(total=total, desc=label, file=self.stream, disable=not self.enabled,
-                       mininterval=float(min_interval_s), leave=True,
-                       bar_format=_COUNTED if total else _SPINNER,
-                       **(_size(self.stream) if self.enabled else {}))
+        self._t = tqdm(
+            total=total,
+            desc=label,
+            file=self.stream,
+            disable=not self.enabled,
+            mininterval=float(min_interval_s),
+            leave=True,
+            bar_format=_COUNTED if total else _SPINNER,
+            **(_size(self.stream) if self.enabled else {}),
+        )
         self._stop = threading.Event()
         self._thread = None
         if spin_s is None and total is None:
@@ -114,8 +131,9 @@ class Bar:
     def total(self) -> int | None:
         return self._t.total
 
-    def update(self, done: int | None = None, total: int | None = None,
-               note: str | None = None) -> None:
+    def update(
+        self, done: int | None = None, total: int | None = None, note: str | None = None
+    ) -> None:
         """Set the count (and total, note) and redraw (at most every ``min_interval_s``;
         the last step always)."""
         if not self.enabled or self._closed:
@@ -181,7 +199,7 @@ class Bar:
             with _LOCK:
                 try:
                     self._t.refresh()
-                except (ValueError, OSError):       # closed stream: stop drawing
+                except (ValueError, OSError):  # closed stream: stop drawing
                     return
 
 
@@ -210,8 +228,7 @@ class LogBar:
 
     _COUNT = re.compile(r"\[(\d+)/(\d+)\]\s*")
 
-    def __init__(self, label: str, quiet: bool = False, stream=None,
-                 enabled: bool | None = None):
+    def __init__(self, label: str, quiet: bool = False, stream=None, enabled: bool | None = None):
         self.quiet = bool(quiet)
         self.bar = Bar(label, None, stream=stream, enabled=enabled, quiet=quiet, spin_s=0.5)
 
@@ -223,7 +240,7 @@ class LogBar:
             return
         m = self._COUNT.search(line)
         if m:
-            self.bar.update(int(m.group(1)), int(m.group(2)), note=line[m.end():].strip())
+            self.bar.update(int(m.group(1)), int(m.group(2)), note=line[m.end() :].strip())
         else:
             self.bar.reset()
             self.bar.write(line)

@@ -1,5 +1,6 @@
 """Headless example: simulate a short phase advance and animate it offscreen (GIF or
 MP4), in the ring's frame so the phase is visible as the sun marker's angle."""
+
 import sys
 
 from evvt_mj import Simulator, paper

@@ -34,6 +34,7 @@ environment sets a thread count, and works on older checkouts of the package too
 Usage: python scripts/benchmark_speed.py [--repeats N] [--quick]
 (``--quick``: fewer repeats and a shorter run, to check that the script works.)
 """
+
 from __future__ import annotations
 
 import argparse
@@ -127,11 +128,12 @@ def closed_loop(repeats, duration):
     real_make = cl.make_plant
 
     def loop():
-        return cl.run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p,
-                                  rpm=1500.0, duration_s=duration)
+        return cl.run_closed_loop(
+            controllers.make("occ", ff_tau_s=0.0), transition(), p, rpm=1500.0, duration_s=duration
+        )
 
     def loop_on_plant():
-        cl.make_plant = lambda name, params=None: plant       # reuse the compiled model
+        cl.make_plant = lambda name, params=None: plant  # reuse the compiled model
         try:
             return loop()
         finally:
@@ -170,30 +172,52 @@ def closed_loop(repeats, duration):
 
     replay()
     same = sim.phase_deg() == run.trajectory.phase_deg[-1]
-    t = interleaved({"loop": loop_on_plant, "with compile": loop, "bare": bare,
-                     "bare callbacks": bare_callbacks, "replay": replay,
-                     "reset": lambda: plant.reset(42.5, 1500.0)}, repeats)
-    section(f"closed loop vs bare mj_step ({n} steps of {m.opt.timestep:g} s, "
-            f"{len(run.trajectory.t_s)} control instants; least of {repeats} interleaved rounds)")
+    t = interleaved(
+        {
+            "loop": loop_on_plant,
+            "with compile": loop,
+            "bare": bare,
+            "bare callbacks": bare_callbacks,
+            "replay": replay,
+            "reset": lambda: plant.reset(42.5, 1500.0),
+        },
+        repeats,
+    )
+    section(
+        f"closed loop vs bare mj_step ({n} steps of {m.opt.timestep:g} s, "
+        f"{len(run.trajectory.t_s)} control instants; least of {repeats} interleaved rounds)"
+    )
     print(f"{'':38s}{'wall':>10s}{'thread CPU':>12s}")
-    rows = (("closed loop on the compiled plant", "loop"),
-            ("  of which the reset (initial state)", "reset"),
-            ("closed loop with the model's compile", "with compile"),
-            ("bare mj_step(nstep=N), no callbacks", "bare"),
-            ("mj_step(nstep=N) with the C callbacks", "bare callbacks"),
-            ("the run's commands replayed in C", "replay"))
+    rows = (
+        ("closed loop on the compiled plant", "loop"),
+        ("  of which the reset (initial state)", "reset"),
+        ("closed loop with the model's compile", "with compile"),
+        ("bare mj_step(nstep=N), no callbacks", "bare"),
+        ("mj_step(nstep=N) with the C callbacks", "bare callbacks"),
+        ("the run's commands replayed in C", "replay"),
+    )
     for label, key in rows:
         print(f"{label:38s}{1e3 * t[key][0]:8.2f} ms{1e3 * t[key][1]:9.2f} ms")
     print(f"replay reproduces the run's phase     : {same}")
     ratio = t["loop"][1] / t["bare"][1]
-    print(f"RATIO closed loop / bare mj_step      : {ratio:.3f} (CPU), "
-          f"{t['loop'][0] / t['bare'][0]:.3f} (wall)")
-    print(f"ratio closed loop / with C callbacks  : {t['loop'][1] / t['bare callbacks'][1]:.3f} (CPU)")
-    print(f"ratio closed loop / replay            : {t['loop'][1] / t['replay'][1]:.3f} (CPU): "
-          f"{1e6 * (t['loop'][1] - t['replay'][1]) / len(commands):.0f} us of Python per period")
-    print(f"ratio with the compile / bare         : {t['with compile'][1] / t['bare'][1]:.3f} (CPU)")
-    return {"closed_loop_over_bare": ratio,
-            "closed_loop_over_replay": t["loop"][1] / t["replay"][1]}
+    print(
+        f"RATIO closed loop / bare mj_step      : {ratio:.3f} (CPU), "
+        f"{t['loop'][0] / t['bare'][0]:.3f} (wall)"
+    )
+    print(
+        f"ratio closed loop / with C callbacks  : {t['loop'][1] / t['bare callbacks'][1]:.3f} (CPU)"
+    )
+    print(
+        f"ratio closed loop / replay            : {t['loop'][1] / t['replay'][1]:.3f} (CPU): "
+        f"{1e6 * (t['loop'][1] - t['replay'][1]) / len(commands):.0f} us of Python per period"
+    )
+    print(
+        f"ratio with the compile / bare         : {t['with compile'][1] / t['bare'][1]:.3f} (CPU)"
+    )
+    return {
+        "closed_loop_over_bare": ratio,
+        "closed_loop_over_replay": t["loop"][1] / t["replay"][1],
+    }
 
 
 def startup(repeats):
@@ -201,27 +225,49 @@ def startup(repeats):
     walls = []
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "run.json")
-        (numpy_t, numpy_cpu), (mj_t, mj_cpu), (help_t, help_cpu), (sim_t, sim_cpu), (js_t, js_cpu) = \
-            processes([[py, "-c", "import numpy"], [py, "-c", "import mujoco, numpy"],
-                       [py, "-m", "evvt_mj.cli", "--help"], [py, "-m", "evvt_mj.cli", "simulate"],
-                       [py, "-m", "evvt_mj.cli", "simulate", "--json", out]], repeats, walls=walls)
+        (
+            (numpy_t, numpy_cpu),
+            (mj_t, mj_cpu),
+            (help_t, help_cpu),
+            (sim_t, sim_cpu),
+            (js_t, js_cpu),
+        ) = processes(
+            [
+                [py, "-c", "import numpy"],
+                [py, "-c", "import mujoco, numpy"],
+                [py, "-m", "evvt_mj.cli", "--help"],
+                [py, "-m", "evvt_mj.cli", "simulate"],
+                [py, "-m", "evvt_mj.cli", "simulate", "--json", out],
+            ],
+            repeats,
+            walls=walls,
+        )
         doc = json.loads(Path(out).read_text())
-        n_rows = len(doc["t_s"] if "t_s" in doc else doc["t"])     # "t" before the one naming
+        n_rows = len(doc["t_s"] if "t_s" in doc else doc["t"])  # "t" before the one naming
     mj_med, sim_med = median(walls[1]), median(walls[3])
     section(f"start-up (fresh interpreter each time; least and median of {repeats})")
     print(f'python -c "import numpy"            : {numpy_t:.3f} s wall, {numpy_cpu:.3f} s CPU')
-    print(f'python -c "import mujoco, numpy"    : {mj_t:.3f} s wall, {mj_cpu:.3f} s CPU; '
-          f"median {mj_med:.3f} s")
+    print(
+        f'python -c "import mujoco, numpy"    : {mj_t:.3f} s wall, {mj_cpu:.3f} s CPU; '
+        f"median {mj_med:.3f} s"
+    )
     print(f"python -m evvt_mj.cli --help        : {help_t:.3f} s wall, {help_cpu:.3f} s CPU")
-    print(f"python -m evvt_mj.cli simulate      : {sim_t:.3f} s wall, {sim_cpu:.3f} s CPU; "
-          f"median {sim_med:.3f} s (the default run: Sec. 4 transition, {n_rows} control instants)")
+    print(
+        f"python -m evvt_mj.cli simulate      : {sim_t:.3f} s wall, {sim_cpu:.3f} s CPU; "
+        f"median {sim_med:.3f} s (the default run: Sec. 4 transition, {n_rows} control instants)"
+    )
     print(f"  the same with --json              : {js_t:.3f} s wall, {js_cpu:.3f} s CPU")
     print(f"RATIO evvt --help / import numpy    : {help_t / numpy_t:.2f}")
-    print(f"RATIO evvt simulate / import mujoco, numpy: {sim_med / mj_med:.2f} (medians), "
-          f"{sim_t / mj_t:.2f} (least)")
+    print(
+        f"RATIO evvt simulate / import mujoco, numpy: {sim_med / mj_med:.2f} (medians), "
+        f"{sim_t / mj_t:.2f} (least)"
+    )
     print(f"evvt simulate wall time             : {sim_t:.3f} s")
-    return {"help_over_numpy": help_t / numpy_t, "simulate_over_mujoco": sim_med / mj_med,
-            "simulate_s": sim_t}
+    return {
+        "help_over_numpy": help_t / numpy_t,
+        "simulate_over_mujoco": sim_med / mj_med,
+        "simulate_s": sim_t,
+    }
 
 
 def contact_island(repeats, duration):
@@ -246,25 +292,33 @@ def contact_island(repeats, duration):
         with sim.installed():
             mujoco.mj_step(m, sim.data, nstep=n)
 
-    t = interleaved({"enabled": lambda: stepped(False), "disabled": lambda: stepped(True)},
-                    repeats)
+    t = interleaved({"enabled": lambda: stepped(False), "disabled": lambda: stepped(True)}, repeats)
     finals = []
     for disabled in (False, True):
         stepped(disabled)
-        finals.append(np.concatenate([sim.data.qpos, sim.data.qvel, sim.data.userdata,
-                                      sim.data.sensordata]).copy())
+        finals.append(
+            np.concatenate(
+                [sim.data.qpos, sim.data.qvel, sim.data.userdata, sim.data.sensordata]
+            ).copy()
+        )
     m.opt.disableflags = saved
     same = finals[0].tobytes() == finals[1].tobytes()
     section(f"contact and island ({n} steps of the held actuator with the C callbacks)")
-    print(f"model's own flags                   : contact "
-          f"{'disabled' if saved & int(bits.mjDSBL_CONTACT) else 'enabled'}, island "
-          f"{'disabled' if saved & int(bits.mjDSBL_ISLAND) else 'enabled'}")
+    print(
+        f"model's own flags                   : contact "
+        f"{'disabled' if saved & int(bits.mjDSBL_CONTACT) else 'enabled'}, island "
+        f"{'disabled' if saved & int(bits.mjDSBL_ISLAND) else 'enabled'}"
+    )
     for key in ("enabled", "disabled"):
-        print(f"contact + island {key:19s}: {1e3 * t[key][0]:8.2f} ms wall, "
-              f"{1e3 * t[key][1]:8.2f} ms CPU")
+        print(
+            f"contact + island {key:19s}: {1e3 * t[key][0]:8.2f} ms wall, "
+            f"{1e3 * t[key][1]:8.2f} ms CPU"
+        )
     ratio = t["disabled"][1] / t["enabled"][1]
-    print(f"RATIO disabled / enabled            : {ratio:.3f} (CPU), "
-          f"{t['disabled'][0] / t['enabled'][0]:.3f} (wall)")
+    print(
+        f"RATIO disabled / enabled            : {ratio:.3f} (CPU), "
+        f"{t['disabled'][0] / t['enabled'][0]:.3f} (wall)"
+    )
     print(f"state bit-identical after {n} steps: {same}")
     return {"disabled_over_enabled": ratio, "identical": same}
 
@@ -282,15 +336,24 @@ def analytic(repeats, duration):
     angles = [float(a) for a in np.linspace(0.0, 720.0, 2001)]
     try:
         from evvt_mj.mjmodel.native import CamTorque  # what the analytic plant calls
+
         bound = CamTorque(cam, lobes)
-    except ImportError:                                 # older checkouts
+    except ImportError:  # older checkouts
         bound = None
-    fns = {"python": lambda: [float(cam_torque(a, p.cam)) for a in angles],
-           "c": lambda: [cam_torque_c(cam, lobes, a) for a in angles]}
+    fns = {
+        "python": lambda: [float(cam_torque(a, p.cam)) for a in angles],
+        "c": lambda: [cam_torque_c(cam, lobes, a) for a in angles],
+    }
     if bound is not None:
         fns["bound"] = lambda: [bound(a) for a in angles]
-    fns["plant"] = lambda: run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), p,
-                                           rpm=1500.0, plant="analytic", duration_s=duration)
+    fns["plant"] = lambda: run_closed_loop(
+        controllers.make("occ", ff_tau_s=0.0),
+        transition(),
+        p,
+        rpm=1500.0,
+        plant="analytic",
+        duration_s=duration,
+    )
     t = interleaved(fns, repeats)
     per = {k: t[k][1] / len(angles) for k in fns if k != "plant"}
     section("analytic plant")
@@ -300,55 +363,78 @@ def analytic(repeats, duration):
         print(f"cam torque, C bound once (CamTorque)      : {1e6 * per['bound']:8.2f} us per angle")
     fastest = per.get("bound", per["c"])
     print(f"RATIO numpy / C                           : {per['python'] / fastest:.1f}")
-    print(f"analytic-plant closed loop ({duration:g} s)     : {1e3 * t['plant'][0]:8.2f} ms wall, "
-          f"{1e3 * t['plant'][1]:8.2f} ms CPU")
+    print(
+        f"analytic-plant closed loop ({duration:g} s)     : {1e3 * t['plant'][0]:8.2f} ms wall, "
+        f"{1e3 * t['plant'][1]:8.2f} ms CPU"
+    )
     return {"cam_python_over_c": per["python"] / fastest, "analytic_run_s": t["plant"][1]}
 
 
 def blas(repeats, duration):
-    code = ("import json, time\nimport controllers\n"
-            "from evvt_mj import paper, run_closed_loop, transition\n"
-            "def run():\n"
-            "    run_closed_loop(controllers.make('occ', ff_tau_s=0.0), transition(), paper(), "
-            f"rpm=1500.0, duration_s={duration!r})\n"
-            "run()\n"
-            "w, c = time.perf_counter(), time.process_time()\n"
-            "for _ in range(3):\n"
-            "    run()\n"
-            "print(json.dumps([time.perf_counter() - w, time.process_time() - c]))\n")
+    code = (
+        "import json, time\nimport controllers\n"
+        "from evvt_mj import paper, run_closed_loop, transition\n"
+        "def run():\n"
+        "    run_closed_loop(controllers.make('occ', ff_tau_s=0.0), transition(), paper(), "
+        f"rpm=1500.0, duration_s={duration!r})\n"
+        "run()\n"
+        "w, c = time.perf_counter(), time.process_time()\n"
+        "for _ in range(3):\n"
+        "    run()\n"
+        "print(json.dumps([time.perf_counter() - w, time.process_time() - c]))\n"
+    )
     env_default = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
     env_one = dict(env_default, OPENBLAS_NUM_THREADS="1")
     res = {}
     for name, env in (("default", env_default), ("one", env_one)):
-        runs = [json.loads(subprocess.run([sys.executable, "-c", code], env=env, check=True,
-                                          capture_output=True, text=True).stdout)
-                for _ in range(repeats)]
-        res[name] = min(runs)                    # the least disturbed wall time
+        runs = [
+            json.loads(
+                subprocess.run(
+                    [sys.executable, "-c", code],
+                    env=env,
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
+            for _ in range(repeats)
+        ]
+        res[name] = min(runs)  # the least disturbed wall time
     section("BLAS threads (3 serial MuJoCo closed loops in a fresh process, after one warm-up)")
     for name, label in (("default", "OpenBLAS default threads"), ("one", "OPENBLAS_NUM_THREADS=1")):
         w, c = res[name]
         print(f"{label:36s}: {w:.3f} s wall, {c:.3f} s CPU, CPU/wall {c / w:.2f}")
-    return {"cpu_per_wall_default": res["default"][1] / res["default"][0],
-            "cpu_per_wall_one": res["one"][1] / res["one"][0]}
+    return {
+        "cpu_per_wall_default": res["default"][1] / res["default"][0],
+        "cpu_per_wall_one": res["one"][1] / res["one"][0],
+    }
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=15,
-                    help="interleaved rounds per in-process figure (default 15; half as many, "
-                         "at least 3, for the figures that start a process)")
+    ap.add_argument(
+        "--repeats",
+        type=int,
+        default=15,
+        help="interleaved rounds per in-process figure (default 15; half as many, "
+        "at least 3, for the figures that start a process)",
+    )
     ap.add_argument("--quick", action="store_true", help="2 repeats, 0.05 s runs: a smoke run")
     a = ap.parse_args(argv)
     repeats = 2 if a.quick else max(1, a.repeats)
     duration = 0.05 if a.quick else 0.4
     pinned = "numpy" not in sys.modules and not any(
-        v in os.environ for v in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS"))
-    if pinned:                              # as the evvt command does (evvt_mj.cli)
+        v in os.environ for v in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+    )
+    if pinned:  # as the evvt command does (evvt_mj.cli)
         os.environ["OPENBLAS_NUM_THREADS"] = "1"
     import evvt_mj
-    print(f"evvt_mj from {Path(evvt_mj.__file__).parent}; {os.cpu_count()} cores, load average "
-          f"{', '.join(f'{x:.2f}' for x in os.getloadavg())}; OPENBLAS_NUM_THREADS="
-          f"{os.environ.get('OPENBLAS_NUM_THREADS')}{' (set here)' if pinned else ''}")
+
+    print(
+        f"evvt_mj from {Path(evvt_mj.__file__).parent}; {os.cpu_count()} cores, load average "
+        f"{', '.join(f'{x:.2f}' for x in os.getloadavg())}; OPENBLAS_NUM_THREADS="
+        f"{os.environ.get('OPENBLAS_NUM_THREADS')}{' (set here)' if pinned else ''}"
+    )
     results = {}
     per_process = max(3, repeats // 2) if not a.quick else 2
     results.update(closed_loop(repeats, duration))

@@ -5,6 +5,7 @@ governor on, the simulator's own run loop with a 5 ms command period) against ba
 Prints both figures and their ratio (target: <= 1.5).  Not a timed test.
 Usage: python scripts/benchmark_step.py [seconds_simulated]
 """
+
 import sys
 import time
 
@@ -40,8 +41,10 @@ def main(seconds=2.0):
     t_ours, t_bare = best_of(ours), best_of(bare)
     us_ours, us_bare = 1e6 * t_ours / n, 1e6 * t_bare / n
     print(f"steps per run        : {n} (dt = {m.opt.timestep:g} s, {seconds:g} s simulated)")
-    print(f"evvt_mj run loop     : {us_ours:.3f} us/step  (cam load + governor callbacks, "
-          f"5 ms command period)")
+    print(
+        f"evvt_mj run loop     : {us_ours:.3f} us/step  (cam load + governor callbacks, "
+        f"5 ms command period)"
+    )
     print(f"bare mj_step(nstep=N): {us_bare:.3f} us/step")
     print(f"ratio                : {us_ours / us_bare:.3f}")
     print(f"real-time factor     : {seconds / t_ours:.1f}x")

@@ -17,6 +17,7 @@ of :data:`SMALL_SPEC`, 8 one-second runs, where a worker's start-up (its imports
 most: about half a minute.  Not a timed test: the numbers depend on what else the
 machine runs.
 """
+
 import argparse
 import json
 import os
@@ -51,7 +52,10 @@ def _subreaper() -> bool:
     of the workers it forked counts in RUSAGE_CHILDREN; False where that is not possible."""
     try:
         import ctypes
-        return ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0) == 0   # PR_SET_CHILD_SUBREAPER
+
+        return (
+            ctypes.CDLL(None, use_errno=True).prctl(36, 1, 0, 0, 0) == 0
+        )  # PR_SET_CHILD_SUBREAPER
     except (OSError, AttributeError):
         return False
 
@@ -72,8 +76,22 @@ def sweep(spec, out, *args):
     """(wall time [s], CPU time of the command and its processes [s]) of one `evvt sweep`
     (exit 0, or 1 when runs failed)."""
     t0, c0 = time.perf_counter(), _cpu()
-    r = subprocess.run([sys.executable, "-m", "evvt_mj.cli", "sweep", str(spec), "--out", str(out),
-                        "--no-figures", "--quiet", *args], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "evvt_mj.cli",
+            "sweep",
+            str(spec),
+            "--out",
+            str(out),
+            "--no-figures",
+            "--quiet",
+            *args,
+        ],
+        capture_output=True,
+        text=True,
+    )
     dt = time.perf_counter() - t0
     _reap()
     cpu = _cpu() - c0
@@ -86,6 +104,7 @@ def steps_per_run(spec, out):
     """(physics steps, seconds) of each ok run of a finished sweep."""
     from evvt_mj.params.groups import SolverParams
     from evvt_mj.sweep.spec import load_spec
+
     s = load_spec(spec)
     by_id = {r.run_id: r for r in s.runs()}
     dt = SolverParams().timestep
@@ -97,7 +116,7 @@ def steps_per_run(spec, out):
         run = by_id[rec["run_id"]].resolved
         p = run["params"]
         dur = run["run"].get("duration")
-        if dur is None:                                 # the references' default: 1 + 4 cycles
+        if dur is None:  # the references' default: 1 + 4 cycles
             rpm = run["run"].get("rpm", p.get("engine.rpm", 1500.0))
             dur = 5 * 720.0 / (6.0 * rpm)
         out_.append((round(dur / dt), rec["seconds"]))
@@ -108,16 +127,22 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     which = ap.add_mutually_exclusive_group()
     which.add_argument("--spec", default=str(ROOT / "examples" / "sweeps" / "calibration_map.toml"))
-    which.add_argument("--small", action="store_true",
-                       help="the sweep of SMALL_SPEC: 8 one-second runs")
+    which.add_argument(
+        "--small", action="store_true", help="the sweep of SMALL_SPEC: 8 one-second runs"
+    )
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--no-dask", action="store_true", help="skip the dask LocalCluster")
-    ap.add_argument("--rounds", type=int, default=2,
-                    help="interleaved rounds of every mode; each mode's best is compared")
+    ap.add_argument(
+        "--rounds",
+        type=int,
+        default=2,
+        help="interleaved rounds of every mode; each mode's best is compared",
+    )
     a = ap.parse_args(argv)
     if not _subreaper():
         print("(the CPU times leave out the local workers: their forkserver is not reaped here)")
     from evvt_mj.sweep.spec import load_spec
+
     tmp = Path(tempfile.mkdtemp(prefix="evvt-bench-sweep-"))
     try:
         if a.small:
@@ -125,39 +150,60 @@ def main(argv=None):
             a.spec.write_text(SMALL_SPEC)
         n = len(load_spec(a.spec))
         print(f"spec {a.spec}: {n} runs; load average {os.getloadavg()[0]:.2f} at the start")
-        modes = [("serial", ["--workers", "1"]), (f"{a.workers} local processes", ["--workers", str(a.workers)])]
+        modes = [
+            ("serial", ["--workers", "1"]),
+            (f"{a.workers} local processes", ["--workers", str(a.workers)]),
+        ]
         if not a.no_dask:
             modes.append((f"dask LocalCluster of {a.workers}", ["--dask-local", str(a.workers)]))
         times, same = {}, True
-        for k in range(a.rounds):                   # interleaved: drift hits every mode alike
+        for k in range(a.rounds):  # interleaved: drift hits every mode alike
             for name, args in modes:
                 out = tmp / f"{name.replace(' ', '_')}_{k}"
                 t, cpu = sweep(a.spec, out, *args)
                 times[name] = min(times.get(name, t), t)
-                per_run = sorted(json.loads(x)["seconds"] for x in
-                                 (out / "runs.jsonl").read_text().splitlines())
-                print(f"round {k + 1} {name:26s}: {t:7.1f} s  ({n / t:.2f} runs/s; CPU {cpu:.0f} s = "
-                      f"{cpu / t:.2f} cores busy; a run's median {per_run[len(per_run) // 2]:.3f} s; "
-                      f"load average {os.getloadavg()[0]:.2f} at its end)")
-                same &= (out / "results.csv").read_bytes() == (tmp / "serial_0" / "results.csv").read_bytes()
+                per_run = sorted(
+                    json.loads(x)["seconds"] for x in (out / "runs.jsonl").read_text().splitlines()
+                )
+                print(
+                    f"round {k + 1} {name:26s}: {t:7.1f} s  ({n / t:.2f} runs/s; CPU {cpu:.0f} s = "
+                    f"{cpu / t:.2f} cores busy; a run's median {per_run[len(per_run) // 2]:.3f} s; "
+                    f"load average {os.getloadavg()[0]:.2f} at its end)"
+                )
+                same &= (out / "results.csv").read_bytes() == (
+                    tmp / "serial_0" / "results.csv"
+                ).read_bytes()
         t_serial = times["serial"]
         for name in list(times)[1:]:
-            print(f"ratio {name:22s}: {t_serial / times[name]:.2f}x serial (best of {a.rounds} each)")
-        print(f"results.csv identical     : {'yes' if same else 'NO'} ({', '.join(times)}, "
-              f"every round)")
+            print(
+                f"ratio {name:22s}: {t_serial / times[name]:.2f}x serial (best of {a.rounds} each)"
+            )
+        print(
+            f"results.csv identical     : {'yes' if same else 'NO'} ({', '.join(times)}, "
+            f"every round)"
+        )
         runs = steps_per_run(a.spec, tmp / "serial_0")
         if runs:
-            per_step = sorted(sec / st for st, sec in runs)       # the median: not the first
-            us, mean_steps = 1e6 * per_step[len(per_step) // 2], sum(st for st, _ in runs) / len(runs)
-            print(f"cost model: {us:.2f} us per physics step (median of the serial runs' own "
-                  f"times, closed loop) x {mean_steps:.0f} steps per run x runs / workers")
+            per_step = sorted(sec / st for st, sec in runs)  # the median: not the first
+            us, mean_steps = (
+                1e6 * per_step[len(per_step) // 2],
+                sum(st for st, _ in runs) / len(runs),
+            )
+            print(
+                f"cost model: {us:.2f} us per physics step (median of the serial runs' own "
+                f"times, closed loop) x {mean_steps:.0f} steps per run x runs / workers"
+            )
             names = list(times)
-            for label, workers, name in ((f"this machine's {a.workers} local workers", a.workers, names[1]),
-                                         ("a 64-worker dask cluster", 64, names[-1])):
+            for label, workers, name in (
+                (f"this machine's {a.workers} local workers", a.workers, names[1]),
+                ("a 64-worker dask cluster", 64, names[-1]),
+            ):
                 eff = t_serial / times[name] / a.workers
                 t = us * 1e-6 * mean_steps * 100_000 / (workers * eff)
-                print(f"  100,000 such runs on {label}: {t / 3600:.2f} h (parallel efficiency "
-                      f"{100 * eff:.0f} %, as measured for {name})")
+                print(
+                    f"  100,000 such runs on {label}: {t / 3600:.2f} h (parallel efficiency "
+                    f"{100 * eff:.0f} %, as measured for {name})"
+                )
         return 0 if same else 1
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -1,5 +1,6 @@
 """Headless example: OCC synthesis (Sec. 3.1) from plant (40) with the weights (41) and
 the output bound that reproduces (42); print the controller and how close it is."""
+
 import sys
 
 import numpy as np
@@ -10,8 +11,10 @@ from evvt_mj.studies.occstudy import PAPER_WEIGHTS, bode_difference, paper_plant
 
 def main(ybar="5.027"):
     res = occ_design(paper_plant_40(), float(ybar), **PAPER_WEIGHTS)
-    print(f"{res.status} after {res.iterations} iterations: q = {float(res.q[0]):.4g}, "
-          f"Y = {float(res.Y[0]):.4g} crank deg^2")
+    print(
+        f"{res.status} after {res.iterations} iterations: q = {float(res.q[0]):.4g}, "
+        f"Y = {float(res.Y[0]):.4g} crank deg^2"
+    )
     num = np.squeeze(res.controller_tf.num[0][0])
     den = np.squeeze(res.controller_tf.den[0][0])
     print("K(s) num:", np.array2string(num, precision=4))

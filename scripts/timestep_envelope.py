@@ -23,9 +23,10 @@ Usage: python scripts/timestep_envelope.py [--dt 1e-4] [--duration 1] [--jobs 2]
 Runs the grid in ``--jobs`` processes, one BLAS thread each.  Exit status 1 if any point
 that holds fails the bar.
 """
+
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")     # before numpy loads
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # before numpy loads
 
 import argparse
 import multiprocessing as mp
@@ -40,16 +41,20 @@ CONTROLLER = {"paper": "occ", "bench": "occ-bench"}
 
 def params_for(preset, temp, dt):
     from evvt_mj.params.presets import PRESETS
-    return PRESETS[preset]().replace(oil__grade="5W-20", oil__temperature_c=temp,
-                                     solver__timestep=dt)
+
+    return PRESETS[preset]().replace(
+        oil__grade="5W-20", oil__temperature_c=temp, solver__timestep=dt
+    )
 
 
 def phase_after(preset, temp, rpm, loop, dt, duration):
     """(phase after ``duration`` [crank deg], min phase, max phase, max |V| / limit)."""
     import numpy as np
+
     p = params_for(preset, temp, dt)
     if loop == "open":
         from evvt_mj.sim.simulator import Simulator
+
         sim = Simulator(p)
         sim.reset(phase_deg=PHASE0, rpm=rpm)
         tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s(), period_s=5e-3)
@@ -57,15 +62,25 @@ def phase_after(preset, temp, rpm, loop, dt, duration):
         from controllers import make
         from evvt_mj.sim.closedloop import run_closed_loop
         from evvt_mj.sim.references import Reference
-        run = run_closed_loop(make(CONTROLLER[preset]), Reference(initial_deg=PHASE0), params=p,
-                              rpm=rpm, duration_s=duration)
+
+        run = run_closed_loop(
+            make(CONTROLLER[preset]),
+            Reference(initial_deg=PHASE0),
+            params=p,
+            rpm=rpm,
+            duration_s=duration,
+        )
         tr = run.trajectory
     ph = np.asarray(tr.phase_deg)
     ph = ph[np.isfinite(ph)]
     v = np.asarray(tr.motor_voltage_v)
     v = v[np.isfinite(v)]
-    return (float(ph[-1]), float(ph.min()), float(ph.max()),
-            float(np.max(np.abs(v))) / p.motor.drive_voltage_limit(rpm * np.pi / 60.0))
+    return (
+        float(ph[-1]),
+        float(ph.min()),
+        float(ph.max()),
+        float(np.max(np.abs(v))) / p.motor.drive_voltage_limit(rpm * np.pi / 60.0),
+    )
 
 
 def point(args):
@@ -78,6 +93,7 @@ def point(args):
 
 def main(argv=None):
     from evvt_mj.params.groups import SolverParams
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dt", type=float, default=SolverParams().timestep)
     ap.add_argument("--duration", type=float, default=1.0)
@@ -89,9 +105,13 @@ def main(argv=None):
     ap.add_argument("--rpms", default=",".join(f"{r:g}" for r in RPMS))
     ap.add_argument("--loops", default="open,closed")
     a = ap.parse_args(argv)
-    grid = [(pr, float(t), float(r), lp, a.dt, a.duration)
-            for pr in a.presets.split(",") for lp in a.loops.split(",")
-            for t in a.temps.split(",") for r in a.rpms.split(",")]
+    grid = [
+        (pr, float(t), float(r), lp, a.dt, a.duration)
+        for pr in a.presets.split(",")
+        for lp in a.loops.split(",")
+        for t in a.temps.split(",")
+        for r in a.rpms.split(",")
+    ]
     t0 = time.perf_counter()
     if a.jobs > 1:
         with mp.get_context("spawn").Pool(a.jobs) as pool:
@@ -99,11 +119,16 @@ def main(argv=None):
     else:
         res = [point(g) for g in grid]
     from evvt_mj.params.groups import GearParams
+
     stop = GearParams().phasing_range_deg
-    print(f"dt = {a.dt:g} s vs dt/2, {a.duration:g} s, cam load on, 5W-20, phase from "
-          f"{PHASE0:g} crank deg; bar |difference| <= {a.tol:g} crank deg")
-    hdr = (f"{'preset':6} {'loop':6} {'oil C':>5} {'rpm':>5} {'phase@dt':>10} {'phase@dt/2':>10} "
-           f"{'diff':>9} {'|V|/lim':>7}  verdict")
+    print(
+        f"dt = {a.dt:g} s vs dt/2, {a.duration:g} s, cam load on, 5W-20, phase from "
+        f"{PHASE0:g} crank deg; bar |difference| <= {a.tol:g} crank deg"
+    )
+    hdr = (
+        f"{'preset':6} {'loop':6} {'oil C':>5} {'rpm':>5} {'phase@dt':>10} {'phase@dt/2':>10} "
+        f"{'diff':>9} {'|V|/lim':>7}  verdict"
+    )
     print(hdr)
     print("-" * len(hdr))
     bad = nohold = 0
@@ -118,9 +143,13 @@ def main(argv=None):
         else:
             verdict = "FAIL"
             bad += 1
-        print(f"{pr:6} {lp:6} {t:5g} {r:5.0f} {pa:10.4f} {pb:10.4f} {diff:9.2e} {vr:7.3f}  {verdict}")
-    print(f"{len(res)} points: {len(res) - bad - nohold} pass, {bad} fail, {nohold} no hold; "
-          f"{time.perf_counter() - t0:.0f} s wall with {a.jobs} processes")
+        print(
+            f"{pr:6} {lp:6} {t:5g} {r:5.0f} {pa:10.4f} {pb:10.4f} {diff:9.2e} {vr:7.3f}  {verdict}"
+        )
+    print(
+        f"{len(res)} points: {len(res) - bad - nohold} pass, {bad} fail, {nohold} no hold; "
+        f"{time.perf_counter() - t0:.0f} s wall with {a.jobs} processes"
+    )
     return 1 if bad else 0
 
 

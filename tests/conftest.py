@@ -12,8 +12,12 @@ def pytest_cmdline_main(config):
     """The suite on every core: pytest-xdist's ``-n auto`` unless ``-n`` (or ``--tx``) is
     given, pytest-xdist is off (``-p no:xdist``) or absent, or this is one of its workers.
     Each worker is a process of its own (MuJoCo's callbacks are process-global)."""
-    if (config.pluginmanager.hasplugin("xdist") and not hasattr(config, "workerinput")
-            and config.option.numprocesses is None and not config.option.tx):
+    if (
+        config.pluginmanager.hasplugin("xdist")
+        and not hasattr(config, "workerinput")
+        and config.option.numprocesses is None
+        and not config.option.tx
+    ):
         config.option.numprocesses = "auto"
     return (yield)
 
@@ -103,6 +107,7 @@ def fake_animation(monkeypatch):
     """``fake_animation(fail=None)`` puts a fake ``evvt_mj.render.animation`` in
     ``sys.modules`` for the test: its ``animate`` records each call in ``calls``, reports
     4 frames of progress and writes ``b"video"`` (or raises ``fail``)."""
+
     def install(fail=None):
         mod = types.ModuleType("evvt_mj.render.animation")
         mod.calls = []
@@ -115,12 +120,15 @@ def fake_animation(monkeypatch):
                 if progress:
                     progress(k + 1, 4)
             Path(out).write_bytes(b"video")
-            return types.SimpleNamespace(path=Path(out), frames=4, render_ms_per_frame=1.5,
-                                         total_s=0.25)
+            return types.SimpleNamespace(
+                path=Path(out), frames=4, render_ms_per_frame=1.5, total_s=0.25
+            )
+
         mod.animate = animate
         mod.check_trajectory = lambda trajectory: None
         monkeypatch.setitem(sys.modules, "evvt_mj.render.animation", mod)
         return mod
+
     return install
 
 

@@ -1,4 +1,5 @@
 """Offscreen animation: frames, MP4 and GIF, kinematics."""
+
 import math
 
 import numpy as np
@@ -20,9 +21,9 @@ def test_frame_is_not_blank_and_changes_with_the_phase(animator):
     f0 = animator.render(0.0, 5.0)
     f1 = animator.render(0.0, 40.0)
     assert f0.shape == (120, 160, 3) and f0.dtype == np.uint8
-    assert f0.std() > 20                                  # a picture, not a flat colour
-    assert np.mean(np.abs(f0.astype(int) - f1)) > 1.0     # the sun and carrier moved
-    np.testing.assert_array_equal(f0, animator.render(720.0, 5.0))   # ring frame: crank-free
+    assert f0.std() > 20  # a picture, not a flat colour
+    assert np.mean(np.abs(f0.astype(int) - f1)) > 1.0  # the sun and carrier moved
+    np.testing.assert_array_equal(f0, animator.render(720.0, 5.0))  # ring frame: crank-free
     assert np.mean(np.abs(animator.render(90.0, 5.0, "world").astype(int) - f0)) > 1.0
 
 
@@ -32,13 +33,15 @@ def test_view_has_a_white_background_not_black_margins(animator):
     f = animator.render(0.0, 20.0).astype(int)
     for col in (f[:, 0], f[:, -1], f[:3, :3].reshape(-1, 3), f[-3:, -3:].reshape(-1, 3)):
         assert col.min() >= 235, col.min()
-    assert (f.max(axis=(0, 2)) > 60).all()           # no black column anywhere
+    assert (f.max(axis=(0, 2)) > 60).all()  # no black column anywhere
 
 
 def test_caption_states_time_speed_phase_and_the_markers_cam_degrees():
-    assert caption(0.2, 15.3, 15.8, 1500.0) == ["t = 0.200 s, engine 1500 rpm",
-                                                "phase 15.3 (ref. 15.8) crank deg",
-                                                "markers 7.7 cam deg apart"]
+    assert caption(0.2, 15.3, 15.8, 1500.0) == [
+        "t = 0.200 s, engine 1500 rpm",
+        "phase 15.3 (ref. 15.8) crank deg",
+        "markers 7.7 cam deg apart",
+    ]
     assert caption(1.0, 20.0, float("nan"), 600.0)[1] == "phase 20.0 crank deg"
 
 
@@ -46,7 +49,7 @@ def test_joint_angles_follow_the_gear_kinematics():
     p = paper()
     q = joint_angles(p, crank_deg=0.0, phase_deg=20.0)
     assert q["ring"] == 0.0
-    assert q["sun"] - q["ring"] == pytest.approx(math.radians(20.0) / 2)      # eq. (3)
+    assert q["sun"] - q["ring"] == pytest.approx(math.radians(20.0) / 2)  # eq. (3)
     assert q["carrier"] - q["ring"] == pytest.approx(math.radians(10.0) / p.gears.k)
     w = joint_angles(p, crank_deg=100.0, phase_deg=20.0, frame="world")
     assert w["ring"] == pytest.approx(math.radians(50.0))
@@ -67,8 +70,15 @@ def test_video_decodes_to_the_asked_number_of_frames(tmp_path, trajectory, ext):
     import imageio.v2 as iio
 
     calls = []
-    res = animate(trajectory, tmp_path / f"run{ext}", width=192, height=144, fps=20.0,
-                  slowmo=2.0, progress=lambda k, n: calls.append((k, n)))
+    res = animate(
+        trajectory,
+        tmp_path / f"run{ext}",
+        width=192,
+        height=144,
+        fps=20.0,
+        slowmo=2.0,
+        progress=lambda k, n: calls.append((k, n)),
+    )
     n = int(math.floor((trajectory.t_s[-1] - trajectory.t_s[0]) * 2.0 * 20.0 + 1e-9)) + 1
     assert res.frames == n and calls[-1] == (n, n)
     if ext == ".mp4":
@@ -103,6 +113,6 @@ def test_frame_at_480x360_has_a_caption_and_no_black_margins(tmp_path, trajector
     f = iio.mimread(res.path)[0][..., :3].astype(int)
     assert f.shape == (360, 480, 3)
     assert (f.max(axis=(0, 2)) > 60).all()
-    assert f[:, 0].min() >= 235 and f[-1, :200].min() >= 235     # white edges of the view
+    assert f[:, 0].min() >= 235 and f[-1, :200].min() >= 235  # white edges of the view
     text = f[:20, :150]
-    assert (text.max(axis=2) < 100).sum() > 50                      # dark caption glyphs
+    assert (text.max(axis=2) < 100).sum() > 50  # dark caption glyphs

@@ -1,4 +1,5 @@
 """The belt's crank pulley in the model and the animation."""
+
 import math
 
 import mujoco
@@ -35,14 +36,16 @@ def test_belt_runs_record_the_phaser_and_rigid_runs_do_not():
     columns."""
     from controllers import bench_p
     from evvt_mj.sim.references import Reference
+
     p = bench(belt__stiffness=1000.0, belt__damping=0.05)
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=1500)
     tr = sim.run(0.02, command_deg_s=sim.ring_speed_deg_s())
     assert set(BELT_COLUMNS) <= set(tr.data)
     assert tr.data["phaser_deg"][-1] == sim.phaser_deg() != sim.phase_deg()
-    run = run_closed_loop(bench_p(), Reference(initial_deg=20.0), params=p, rpm=1500,
-                          duration_s=0.02)
+    run = run_closed_loop(
+        bench_p(), Reference(initial_deg=20.0), params=p, rpm=1500, duration_s=0.02
+    )
     assert np.all(np.isfinite(run.trajectory.data["phaser_deg"]))
     rigid = Simulator(bench())
     rigid.reset(phase_deg=20.0, rpm=1500)
@@ -55,7 +58,7 @@ def test_joint_angles_turn_the_crank_pulley_by_the_twist():
     p = paper(belt__stiffness=300.0)
     q = joint_angles(p, 0.0, 20.0, phaser_deg=14.0)
     assert q["ring"] == 0.0 and q["crank"] == pytest.approx(-math.radians(3.0))
-    assert q["sun"] - q["ring"] == pytest.approx(math.radians(7.0))             # eq. (3)
+    assert q["sun"] - q["ring"] == pytest.approx(math.radians(7.0))  # eq. (3)
     w = joint_angles(p, 100.0, 20.0, frame="world", phaser_deg=14.0)
     assert w["crank"] == pytest.approx(math.radians(50.0))
     assert w["ring"] - w["crank"] == pytest.approx(math.radians(3.0))
@@ -70,7 +73,7 @@ def test_the_twist_moves_only_the_pulley_in_the_frame():
     a = Animator(paper(belt__stiffness=300.0), 200, 200)
     try:
         f0 = a.render(0.0, 20.0, phaser_deg=20.0).astype(int)
-        f1 = a.render(0.0, 30.0, phaser_deg=20.0).astype(int)      # 5 cam deg of twist
+        f1 = a.render(0.0, 30.0, phaser_deg=20.0).astype(int)  # 5 cam deg of twist
     finally:
         a.close()
     moved = np.argwhere(np.abs(f1 - f0).max(axis=2) > 30)

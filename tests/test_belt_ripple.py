@@ -1,5 +1,6 @@
 """The cam ripple's mean load behind a belt (evvt_mj.physics.ripple.ripple_load):
 why Table 6's loops fail behind a soft belt at 1500 rpm (scripts/belt_resonance.py)."""
+
 import math
 
 import numpy as np
@@ -61,16 +62,19 @@ def _mean_cam_load(p, rpm, settle_s=1.0, turns=2):
     t = np.empty(n)
     with sim.installed():
         for i in range(n):
-            t[i] = sim.cam_torque()                  # the torque of the coming step
+            t[i] = sim.cam_torque()  # the torque of the coming step
             sim.step(1)
     return t.mean() - p.cam.friction_torque
 
 
-@pytest.mark.parametrize("k, rpm, limit, tol", [
-    (None, 1500, None, 1.2e-2),          # measured 1.2e-3 (load 2.4e-3 N m)
-    (1000.0, 1500, 3.0, 3.2e-2),         # measured 3.2e-3 (0.117 N m; limit raised to hold)
-    (3000.0, 1000, None, 5.7e-2),        # measured 5.7e-3 (0.023 N m)
-])
+@pytest.mark.parametrize(
+    "k, rpm, limit, tol",
+    [
+        (None, 1500, None, 1.2e-2),  # measured 1.2e-3 (load 2.4e-3 N m)
+        (1000.0, 1500, 3.0, 3.2e-2),  # measured 3.2e-3 (0.117 N m; limit raised to hold)
+        (3000.0, 1000, None, 5.7e-2),  # measured 5.7e-3 (0.023 N m)
+    ],
+)
 def test_ripple_load_is_mujocos_mean_cam_torque(k, rpm, limit, tol):
     """<T> - T_f = (1/w0) sum |T_m|^2 / 2 Re Y(j m w0) (ripple.ripple_load) against
     the time mean of the cam torque MuJoCo applies while the governor holds the phase."""
@@ -90,7 +94,7 @@ def test_ripple_hold_says_which_belt_loses_the_phase_at_1500_rpm():
     h_lost, h_held = ripple.ripple_hold(lost, 1500), ripple.ripple_hold(held, 1500)
     assert h_lost["headroom_v"] == pytest.approx(-0.0610, abs=5e-4)
     assert h_held["headroom_v"] == pytest.approx(0.0087, abs=5e-4)
-    assert ripple.ripple_hold(lost, 1000)["headroom_v"] > 0.5       # 0.52 V at 1000 rpm
+    assert ripple.ripple_hold(lost, 1000)["headroom_v"] > 0.5  # 0.52 V at 1000 rpm
     for p, lost_it in ((lost, True), (held, False)):
         sim = Simulator(p)
         sim.reset(phase_deg=20.0, rpm=1500)
@@ -109,6 +113,7 @@ def test_hold_voltage_with_the_ripple_load_is_the_motor_share_of_it():
     h = ripple.ripple_hold(p, 1500)
     mo = p.motor
     extra = h["hold_voltage_v"] - h["friction_hold_voltage_v"]
-    assert extra == pytest.approx(mo.resistance / mo.torque_constant * p.gears.k
-                                  * h["ripple_load_nm"], rel=1e-12)
+    assert extra == pytest.approx(
+        mo.resistance / mo.torque_constant * p.gears.k * h["ripple_load_nm"], rel=1e-12
+    )
     assert h["limit_v"] == pytest.approx(mo.drive_voltage_limit(1500 * math.pi / 60))

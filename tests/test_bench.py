@@ -1,4 +1,5 @@
 """The bench preset, its oil calibration and the ripple orbit."""
+
 import control as ct
 import numpy as np
 import pytest
@@ -22,7 +23,10 @@ def g_bench():
 
 
 def _laws():
-    return {"(60)": ct.tf([BENCH_P_KP], [1]), "(59)": ct.tf(list(BENCH_OCC_NUM), list(BENCH_OCC_DEN))}
+    return {
+        "(60)": ct.tf([BENCH_P_KP], [1]),
+        "(59)": ct.tf(list(BENCH_OCC_NUM), list(BENCH_OCC_DEN)),
+    }
 
 
 @pytest.mark.parametrize("law", ["(60)", "(59)"])
@@ -31,7 +35,11 @@ def test_bench_laws_are_stable_on_the_bench_preset(g_bench, law):
     assert np.all(np.real(ct.feedback(g_bench * K, 1).poles()) < 0)
     # and sampled: plant zoh at 5 ms, law Tustin, one-sample measurement delay
     Gd = ct.sample_system(g_bench, 0.005, "zoh")
-    Kd = ct.sample_system(ct.ss(K), 0.005, "tustin") if K.nstates else ct.ss([], [], [], [[BENCH_P_KP]], 0.005)
+    Kd = (
+        ct.sample_system(ct.ss(K), 0.005, "tustin")
+        if K.nstates
+        else ct.ss([], [], [], [[BENCH_P_KP]], 0.005)
+    )
     z = ct.tf([1], [1, 0], 0.005)
     assert np.all(np.abs(ct.feedback(Gd * Kd, z).poles()) < 1)
 
@@ -52,14 +60,17 @@ def test_why_no_phaser_matches_56_below_a_few_rad_s(g_bench):
     poles56 = np.roots(DEN_56)
     assert np.all(np.abs(poles56) > 0.2) and np.sum(np.real(poles56) > 0) == 2
     assert np.isfinite(gevvt_56()(0.0)) and abs(gevvt_56()(0.0) - 5785 / 11) < 1e-9
-    assert np.min(np.abs(g_bench.poles())) < 1e-9                  # the integrator of (5)
+    assert np.min(np.abs(g_bench.poles())) < 1e-9  # the integrator of (5)
     d = np.degrees(np.angle(g_bench(0.3j) / gevvt_56()(0.3j)))
     assert 140 < abs(d) < 165
 
 
 def test_bench_governor_is_soft_and_the_motor_is_the_papers():
     p, q = bench(), paper()
-    assert p.motor.resistance == q.motor.resistance and p.motor.torque_constant == q.motor.torque_constant
+    assert (
+        p.motor.resistance == q.motor.resistance
+        and p.motor.torque_constant == q.motor.torque_constant
+    )
     poles = analytic.governor_loop(p).poles()
     assert np.all(np.abs(poles) < 20) and np.all(np.real(poles) < 0)
 
@@ -68,8 +79,12 @@ def test_mujoco_matches_analytic_on_the_bench_preset():
     """MuJoCo vs the analytic twin, P law (60), 5 deg step, no cam load (linear range)."""
     # slots half a control period off the 5 ms grid (22.5 crank deg at 1500 rpm), so that
     # no event sits on a control instant where round-off decides its side
-    p = bench(cam__enabled=False, sensor__resolution_deg=0.0, motor__voltage_limit=12.0,
-              sensor__offset_deg=22.5)
+    p = bench(
+        cam__enabled=False,
+        sensor__resolution_deg=0.0,
+        motor__voltage_limit=12.0,
+        sensor__offset_deg=22.5,
+    )
     ref = Step(initial_deg=15.0, start_cycle=1.0, amplitude_deg=5.0)
     a = run_closed_loop(bench_p(), ref, p, rpm=1500, plant="analytic", duration_s=0.6)
     m = run_closed_loop(bench_p(), ref, p, rpm=1500, plant="mujoco", duration_s=0.6)
@@ -118,7 +133,7 @@ def test_oil_calibration_reproduces_the_rise_times(oil_steps):
 
 def test_samples_reference():
     r = Samples(initial_deg=20.0, start_cycle=1.0, values=(1.0, -1.0, 2.0), sample_s=0.01)
-    w = 9000.0                                  # crank deg/s at 1500 rpm
+    w = 9000.0  # crank deg/s at 1500 rpm
     t = np.array([0.0, 0.079, 0.08, 0.0899, 0.09, 0.105, 0.2])
     np.testing.assert_allclose(r(t * w, 1500), [20, 20, 20, 21, 19, 22, 20])
     assert r.duration_s == pytest.approx(0.03)
@@ -136,6 +151,7 @@ def test_periodic_orbit_is_the_plain_recursion_bit_for_bit(seed):
     import scipy.linalg
 
     from evvt_mj.sim.orbit import periodic_orbit
+
     rng = np.random.default_rng(seed)
     n = 3 + seed
     A = rng.standard_normal((n, n)) - 3.0 * np.eye(n)

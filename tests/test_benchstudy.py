@@ -1,4 +1,5 @@
 """Sinusoid measurement of Table 6 against the linear closed loop."""
+
 import control as ct
 import numpy as np
 import pytest

@@ -1,6 +1,7 @@
 """The C core (evvt_mj/mjmodel/csrc): one definition of the userdata layout, in its header,
 that the Python side reads from the compiled core; and the core on its own, compiled into
 a C program with no Python (tests/ccore_run.c) that steps the model as the simulator does."""
+
 from __future__ import annotations
 
 import ast
@@ -72,13 +73,17 @@ def test_the_extension_reports_the_header_layout():
     assert want["EVVT_UD_BASE"] == want["EVVT_UD_VPREV"] == 144
     for name, v in native.LAYOUT.items():
         assert name.startswith("EVVT_")
-        assert getattr(native, name[len("EVVT_"):]) == v, name
+        assert getattr(native, name[len("EVVT_") :]) == v, name
     assert native.loss_base(6) == want["EVVT_UD_BASE"] + 12
-    assert native.userdata_size(6, 3) == native.loss_base(6) + want["EVVT_LOSS_HEAD"] + 3 * \
-        want["EVVT_LOSS_PER_MESH"]
-    assert native.MESH_KINDS == {"rigid": want["EVVT_MESH_RIGID"],
-                                 "play": want["EVVT_MESH_PLAY"],
-                                 "elastic": want["EVVT_MESH_ELASTIC"]}
+    assert (
+        native.userdata_size(6, 3)
+        == native.loss_base(6) + want["EVVT_LOSS_HEAD"] + 3 * want["EVVT_LOSS_PER_MESH"]
+    )
+    assert native.MESH_KINDS == {
+        "rigid": want["EVVT_MESH_RIGID"],
+        "play": want["EVVT_MESH_PLAY"],
+        "elastic": want["EVVT_MESH_ELASTIC"],
+    }
 
 
 def _python_files():
@@ -89,7 +94,7 @@ def _python_files():
 def test_python_takes_every_slot_from_the_core():
     """The layout names Python imports from evvt_mj.mjmodel.native or reads off it exist
     there and are the core's; no Python indexes userdata with a literal number."""
-    layout = {n[len("EVVT_"):] for n in native.LAYOUT}
+    layout = {n[len("EVVT_") :] for n in native.LAYOUT}
     slot = re.compile(r"(UD|LOSS|MAX|MESH|EVENT)_[A-Z0-9_]+$")
     used, literal = set(), []
     for path in _python_files():
@@ -97,15 +102,22 @@ def test_python_takes_every_slot_from_the_core():
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and (node.module or "").endswith("mjmodel.native"):
                 used |= {a.name for a in node.names if slot.match(a.name)}
-            elif (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
-                  and node.value.id == "native" and slot.match(node.attr)):
+            elif (
+                isinstance(node, ast.Attribute)
+                and isinstance(node.value, ast.Name)
+                and node.value.id == "native"
+                and slot.match(node.attr)
+            ):
                 used.add(node.attr)
             elif isinstance(node, ast.Subscript):
                 base = node.value
                 name = base.attr if isinstance(base, ast.Attribute) else getattr(base, "id", "")
                 idx = node.slice
-                if (name in ("userdata", "ud", "_ud") and isinstance(idx, ast.Constant)
-                        and isinstance(idx.value, int)):
+                if (
+                    name in ("userdata", "ud", "_ud")
+                    and isinstance(idx, ast.Constant)
+                    and isinstance(idx.value, int)
+                ):
                     literal.append(f"{path.relative_to(ROOT)}:{node.lineno}")
     assert {"UD_CMD", "UD_INT", "UD_VPREV", "LOSS_MISSING", "EVENT_RING"} <= used
     assert used - {"MESH_KINDS"} <= layout, used - layout
@@ -115,14 +127,23 @@ def test_python_takes_every_slot_from_the_core():
 def test_the_core_is_plain_c():
     """The core's files include no Python header; only the extension's module file does."""
     files = sorted(native.CORE_DIR.glob("*.[ch]"))
-    assert {f.name for f in files} >= {"evvt_core.h", "governor.c", "camtorque.c", "dampers.c",
-                                       "sensor.c", "losses.c", "registry.c", "callbacks.c"}
+    assert {f.name for f in files} >= {
+        "evvt_core.h",
+        "governor.c",
+        "camtorque.c",
+        "dampers.c",
+        "sensor.c",
+        "losses.c",
+        "registry.c",
+        "callbacks.c",
+    }
     for f in files:
         assert "Python.h" not in f.read_text(), f.name
     assert "Python.h" in (ROOT / "evvt_mj" / "mjmodel" / "_native.c").read_text()
 
 
 # -- the core in a C program ------------------------------------------------------------------
+
 
 def _mujoco_library() -> tuple[Path, Path]:
     """The include folder and the shared library the mujoco wheel ships."""
@@ -139,9 +160,23 @@ def program(tmp_path_factory) -> Path:
     assert cc, "no C compiler (gcc or cc) on PATH"
     inc, lib = _mujoco_library()
     exe = tmp_path_factory.mktemp("ccore") / "ccore_run"
-    cmd = [cc, "-O2", "-Wall", "-Werror", "-fwrapv", f"-I{native.CORE_DIR}", f"-I{inc}",
-           str(ROOT / "tests" / "ccore_run.c"), *map(str, sorted(native.CORE_DIR.glob("*.c"))),
-           "-o", str(exe), f"-L{lib.parent}", f"-l:{lib.name}", f"-Wl,-rpath,{lib.parent}", "-lm"]
+    cmd = [
+        cc,
+        "-O2",
+        "-Wall",
+        "-Werror",
+        "-fwrapv",
+        f"-I{native.CORE_DIR}",
+        f"-I{inc}",
+        str(ROOT / "tests" / "ccore_run.c"),
+        *map(str, sorted(native.CORE_DIR.glob("*.c"))),
+        "-o",
+        str(exe),
+        f"-L{lib.parent}",
+        f"-l:{lib.name}",
+        f"-Wl,-rpath,{lib.parent}",
+        "-lm",
+    ]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     return exe
@@ -161,22 +196,44 @@ def _args(sim: Simulator, path: Path) -> None:
     a = sim.register_arguments()
     state = np.empty(mujoco.mj_stateSize(sim.model, mujoco.mjtState.mjSTATE_INTEGRATION))
     mujoco.mj_getState(sim.model, sim.data, state, mujoco.mjtState.mjSTATE_INTEGRATION)
-    nums = [a["clock_adr"], *a["idx"], *a["gov"], a["gov_on"], a["anti_windup"], a["cam_on"],
-            *a["cam"], len(a["lobes"]), *a["lobes"], a["sensor"], a["dt"], sim.model.nv,
-            *a["damping"].ravel()]
+    nums = [
+        a["clock_adr"],
+        *a["idx"],
+        *a["gov"],
+        a["gov_on"],
+        a["anti_windup"],
+        a["cam_on"],
+        *a["cam"],
+        len(a["lobes"]),
+        *a["lobes"],
+        a["sensor"],
+        a["dt"],
+        sim.model.nv,
+        *a["damping"].ravel(),
+    ]
     ls = a["losses"]
     nums += [0] if ls is None else [ls["nmesh"], ls["eta"], *ls["ints"], *ls["doubles"]]
     nums += [len(state), *state]
-    path.write_text(" ".join(repr(float(x)) if isinstance(x, (float, np.floating)) else
-                             str(int(x)) for x in nums) + "\n")
+    path.write_text(
+        " ".join(
+            repr(float(x)) if isinstance(x, (float, np.floating)) else str(int(x)) for x in nums
+        )
+        + "\n"
+    )
 
 
 def _run(exe: Path, model: Path, args: Path, nstep: int):
-    r = subprocess.run([str(exe), str(model), str(args), str(nstep)], capture_output=True,
-                       text=True, timeout=120)
+    r = subprocess.run(
+        [str(exe), str(model), str(args), str(nstep)], capture_output=True, text=True, timeout=120
+    )
     assert r.returncode == 0, r.stderr
-    phase = np.array([[float(v) for v in ln.split()[1:]] for ln in r.stdout.splitlines()
-                      if ln.startswith("phase ")])
+    phase = np.array(
+        [
+            [float(v) for v in ln.split()[1:]]
+            for ln in r.stdout.splitlines()
+            if ln.startswith("phase ")
+        ]
+    )
     (st,) = [ln.split() for ln in r.stdout.splitlines() if ln.startswith("state ")]
     assert int(st[1]) == len(st) - 2
     return phase, np.array([float(v) for v in st[2:]])
@@ -196,8 +253,9 @@ def _simulate(sim: Simulator, nstep: int):
     return np.array(rows), state
 
 
-@pytest.mark.parametrize("params", [paper(), paper(gears__mesh_efficiency=0.97)],
-                         ids=["paper", "lossy"])
+@pytest.mark.parametrize(
+    "params", [paper(), paper(gears__mesh_efficiency=0.97)], ids=["paper", "lossy"]
+)
 def test_c_program_steps_the_simulators_model_bit_identically(program, tmp_path, params):
     """The simulator's compiled model (saved as .mjb: its dampers already moved into the
     matrix, the loss rows stiffened) and its start state (the periodic-orbit reset), stepped
@@ -212,8 +270,8 @@ def test_c_program_steps_the_simulators_model_bit_identically(program, tmp_path,
     assert phase_c.shape == (NSTEP, 2)
     assert np.array_equal(phase_c, rows[:, :2])
     assert np.array_equal(state_c, state_py)
-    assert np.allclose(rows[:, 1], rows[:, 2], rtol=0, atol=1e-9)     # the phase, eq. (3)
-    assert rows[-1, 1] - rows[0, 1] > 10.0                            # the command step
+    assert np.allclose(rows[:, 1], rows[:, 2], rtol=0, atol=1e-9)  # the phase, eq. (3)
+    assert rows[-1, 1] - rows[0, 1] > 10.0  # the command step
     if params.gears.lossy:
         ud = sim.data.userdata
         b = native.loss_base(sim.model.nv)
@@ -231,7 +289,7 @@ def test_c_program_runs_the_exported_mjcf(program, tmp_path):
     phase_c, state_c = _run(program, xml, args, NSTEP)
     rows, _ = _simulate(sim, NSTEP)
     assert np.all(np.isfinite(phase_c)) and np.all(np.isfinite(state_c))
-    assert np.array_equal(phase_c[:, 0], rows[:, 0])                  # the same instants
+    assert np.array_equal(phase_c[:, 0], rows[:, 0])  # the same instants
     assert rows[-1, 1] - rows[0, 1] > 10.0
     # the MJCF writes the model's numbers to 6 significant digits (masses, radii, qpos0:
     # relative 1e-6); measured 7.2e-5 crank deg at most over the run

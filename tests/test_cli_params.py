@@ -1,10 +1,12 @@
 """`evvt params`: a preset or a partial file dumped as TOML."""
+
 from evvt_mj.cli import main
 
 
 def test_params_dump_stdout_and_file(tmp_path, capsys):
     from evvt_mj.params.paramfile import load_toml
     from evvt_mj.params.presets import bench
+
     assert main(["params", "--dump"]) == 0
     out = capsys.readouterr().out
     assert out.startswith("# EVVT model parameters: the paper preset") and "[motor]" in out

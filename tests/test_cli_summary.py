@@ -1,6 +1,7 @@
 """`evvt simulate`: default run lengths that fit the reference, a summary line per kind of
 reference (from evvt_mj.sim.metrics, computed there only), a too-short run said so, and
 the plot's time axis named after the reference."""
+
 import numpy as np
 import pytest
 
@@ -22,21 +23,21 @@ def test_default_length_of_a_transition_is_the_closed_loops_own(rpm):
 
 @pytest.mark.parametrize("freq, periods", [(1.0, 2), (0.2, 2), (10.0, 4), (2.0, 2)])
 def test_default_length_of_a_sine_is_whole_periods_at_least_2(freq, periods):
-    t0 = 720.0 / 9000.0                              # 1 cycle at 1500 rpm
+    t0 = 720.0 / 9000.0  # 1 cycle at 1500 rpm
     d = default_duration_s(Sine(frequency_hz=freq, period_cycles=None), 1500.0)
     n = (d - t0) * freq
     assert n == pytest.approx(round(n), abs=1e-9) and round(n) == periods
-    assert d - t0 >= 4 * 0.08 - 1e-12                # at least the 4 cycles of a transition
+    assert d - t0 >= 4 * 0.08 - 1e-12  # at least the 4 cycles of a transition
 
 
 def test_default_length_of_a_square_wave_shows_several_edges():
-    ref = Square()                                   # 25 engine cycles a period
+    ref = Square()  # 25 engine cycles a period
     d = default_duration_s(ref, 1500.0)
     period = 25 * CYCLE_DEG / 9000.0
     assert d == pytest.approx(0.08 + 2 * period)
     t = np.linspace(0.0, d, 20001)[:-1]
     edges = np.count_nonzero(np.diff(ref.at_time(t, 1500.0)) != 0)
-    assert edges == 4                                 # was 1 in the 0.4 s default
+    assert edges == 4  # was 1 in the 0.4 s default
 
 
 def test_default_length_of_a_step_covers_rise_and_settling():
@@ -62,12 +63,16 @@ def test_summary_of_a_transition_lists_cycle_ends_and_their_rms(capsys):
 def test_summary_of_a_sine_is_its_amplitude_ratio_lag_and_rms(capsys):
     from evvt_mj.sim.closedloop import run_closed_loop
     from evvt_mj.sim.metrics import run_metrics
+
     (line,) = _summary(capsys, "--reference", "sine", "--frequency", "2")
     assert "cycle-end" not in line
-    s = setup_run({"reference": "sine", "frequency": 2.0, "plant": "analytic",
-                   "no_cam_load": True})
-    m = run_metrics(run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm,
-                                    plant="analytic", duration_s=s.duration), s.reference)
+    s = setup_run({"reference": "sine", "frequency": 2.0, "plant": "analytic", "no_cam_load": True})
+    m = run_metrics(
+        run_closed_loop(
+            s.controller, s.reference, s.params, rpm=s.rpm, plant="analytic", duration_s=s.duration
+        ),
+        s.reference,
+    )
     assert f"amplitude ratio {m['amplitude_ratio']:.3g}" in line
     assert f"lag {m['lag_deg']:.3g} deg" in line and f"({m['lag_s']:.3g} s)" in line
     assert f"tracking error RMS {m['tracking_error_rms_deg']:.3g} crank deg" in line
@@ -87,19 +92,32 @@ def test_summary_of_a_square_wave_counts_its_edges(capsys):
     assert line.startswith("square wave 0.5 Hz, 4 edges in the run: tracking error RMS")
     # the run ends on an edge: the error shown is where the last plateau ends, not the jump
     import re
-    err = float(re.search(r"end of the last plateau \(t = [0-9.]+ s\) ([-+0-9.e]+) crank deg",
-                          line).group(1))
+
+    err = float(
+        re.search(r"end of the last plateau \(t = [0-9.]+ s\) ([-+0-9.e]+) crank deg", line).group(
+            1
+        )
+    )
     assert abs(err) < 2.0, line
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--duration", "0.1"], "no cycle-end errors: the run (0.1 s) ends before the first engine "
-                            "cycle after the reference's start ends (0.16 s at 1500 rpm); give "
-                            "--duration 0.16 or more"),
-    (["--duration", "0.05"], "the run (0.05 s) ends before the reference starts (0.08 s"),
-    (["--reference", "sine", "--duration", "1.5"], "sine 1 Hz: no amplitude ratio or lag"),
-    (["--reference", "step", "--duration", "0.09"], "no 10-90 % rise by the end of the run (0.09 s)"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (
+            ["--duration", "0.1"],
+            "no cycle-end errors: the run (0.1 s) ends before the first engine "
+            "cycle after the reference's start ends (0.16 s at 1500 rpm); give "
+            "--duration 0.16 or more",
+        ),
+        (["--duration", "0.05"], "the run (0.05 s) ends before the reference starts (0.08 s"),
+        (["--reference", "sine", "--duration", "1.5"], "sine 1 Hz: no amplitude ratio or lag"),
+        (
+            ["--reference", "step", "--duration", "0.09"],
+            "no 10-90 % rise by the end of the run (0.09 s)",
+        ),
+    ],
+)
 def test_a_run_too_short_for_its_summary_says_so(args, needle, capsys):
     (line,) = _summary(capsys, *args)
     assert needle in line, line
@@ -107,27 +125,47 @@ def test_a_run_too_short_for_its_summary_says_so(args, needle, capsys):
         assert "give --duration 2.08 or more" in line and "has 1" in line
 
 
-@pytest.mark.parametrize("ref, kind", [
-    ("Ramps", "transition"), ("Step", "step"), ("Sine", "sinusoid"), ("Square", "square wave"),
-    ("Samples", "sequence")])
+@pytest.mark.parametrize(
+    "ref, kind",
+    [
+        ("Ramps", "transition"),
+        ("Step", "step"),
+        ("Sine", "sinusoid"),
+        ("Square", "square wave"),
+        ("Samples", "sequence"),
+    ],
+)
 def test_plot_time_axis_names_the_reference(ref, kind, tmp_path, monkeypatch):
     from evvt_mj.render import figures as F
+
     labels = []
 
     def save(fig, path):
         labels.append(fig.axes[-1].get_xlabel())
         import matplotlib.pyplot as plt
+
         plt.close(fig)
         return path
+
     monkeypatch.setattr(F, "save", save)
 
     class Run:
         def __init__(self):
             t = np.linspace(0, 0.4, 81)
-            self.trajectory = type("T", (), dict(
-                t_s=t, reference_deg=0 * t, phase_deg=0 * t, measured_deg=0 * t,
-                command_deg_s=0 * t, ring_speed_rad_s=0 * t))()
+            self.trajectory = type(
+                "T",
+                (),
+                dict(
+                    t_s=t,
+                    reference_deg=0 * t,
+                    phase_deg=0 * t,
+                    measured_deg=0 * t,
+                    command_deg_s=0 * t,
+                    ring_speed_rad_s=0 * t,
+                ),
+            )()
             self.meta = {"reference": {"type": ref, "start_cycle": 1.0}, "rpm": 1500.0}
             self.cycle_ends = np.zeros((0, 4))
+
     F.phase_tracking({"pd": Run()}, "t", tmp_path / "p.png")
     assert labels == [f"time from the start of the {kind} [ms]"]

@@ -1,4 +1,5 @@
 """The multi-rate closed loop on both plants, and the simulation study (Sec. 4)."""
+
 import json
 
 import numpy as np
@@ -18,8 +19,10 @@ def test_mujoco_matches_the_analytic_loop_without_cam_load(rpm, slots):
     # every controller sample over the transition, PD, PD+FF and OCC+FF
     p = paper(cam__enabled=False, sensor__slots=slots)
     for name in CONTROLLERS:
-        runs = [run_closed_loop(make_controller(name, DEFAULT), transition(), p, rpm=rpm,
-                                plant=plant) for plant in ("mujoco", "analytic")]
+        runs = [
+            run_closed_loop(make_controller(name, DEFAULT), transition(), p, rpm=rpm, plant=plant)
+            for plant in ("mujoco", "analytic")
+        ]
         a, b = (r.trajectory.phase_deg for r in runs)
         assert len(a) == len(b) > 40
         assert np.max(np.abs(a - b)) < 0.05, (name, np.max(np.abs(a - b)))
@@ -41,12 +44,13 @@ def test_user_controller_in_a_few_lines():
             return ring_speed_deg_s + 30.0 * np.sign(reference_deg - measured_deg)
 
     run = run_closed_loop(Bang(), transition(), paper(), rpm=1500.0, plant="analytic")
-    assert run.trajectory.phase_deg[-1] < 42.5 - 5.0          # it retards
+    assert run.trajectory.phase_deg[-1] < 42.5 - 5.0  # it retards
 
 
 def test_loop_rejects_bad_inputs():
     class NoPeriod:
         period_s = 0.0
+
     with pytest.raises(ValueError, match="controller.period_s"):
         run_closed_loop(NoPeriod(), transition(), plant="analytic")
     with pytest.raises(ValueError, match="plant"):
@@ -64,18 +68,18 @@ def test_loop_rejects_bad_inputs():
 # instant for the governor and the dampers, command changes split over their kick, start
 # from v(-dt/2)) and the ring drive stiff (1e7 on 1000 kg m^2).
 PINNED = {
-    (1500, 4, 'pd'): (3.5, 2.71, 1.49, 0.02),
-    (1500, 4, 'pdff'): (0.63, -0.35, -0.83, -1.0),
-    (1500, 4, 'occ'): (0.55, -0.75, -1.13, -1.1),
-    (2000, 4, 'pd'): (5.21, 3.84, 2.05, 0.02),
-    (2000, 4, 'pdff'): (1.35, 0.21, -0.6, -1.11),
-    (2000, 4, 'occ'): (1.42, -0.19, -1.02, -1.38),
-    (2000, 8, 'pd'): (6.73, 5.16, 2.32, 0.1),
-    (2000, 8, 'pdff'): (1.8, 0.84, -0.04, -0.69),
-    (2000, 8, 'occ'): (1.8, 0.64, -0.32, -0.9),
-    (2000, 16, 'pd'): (7.2, 5.37, 2.68, 0.21),
-    (2000, 16, 'pdff'): (2.01, 1.1, 0.25, -0.47),
-    (2000, 16, 'occ'): (2.03, 0.93, 0.0, -0.66),
+    (1500, 4, "pd"): (3.5, 2.71, 1.49, 0.02),
+    (1500, 4, "pdff"): (0.63, -0.35, -0.83, -1.0),
+    (1500, 4, "occ"): (0.55, -0.75, -1.13, -1.1),
+    (2000, 4, "pd"): (5.21, 3.84, 2.05, 0.02),
+    (2000, 4, "pdff"): (1.35, 0.21, -0.6, -1.11),
+    (2000, 4, "occ"): (1.42, -0.19, -1.02, -1.38),
+    (2000, 8, "pd"): (6.73, 5.16, 2.32, 0.1),
+    (2000, 8, "pdff"): (1.8, 0.84, -0.04, -0.69),
+    (2000, 8, "occ"): (1.8, 0.64, -0.32, -0.9),
+    (2000, 16, "pd"): (7.2, 5.37, 2.68, 0.21),
+    (2000, 16, "pdff"): (2.01, 1.1, 0.25, -0.47),
+    (2000, 16, "occ"): (2.03, 0.93, 0.0, -0.66),
 }
 
 
@@ -95,7 +99,9 @@ def test_sim_study_writes_report_results_and_figures(study):
     assert len(doc["cells"]) == 48
     report = (out / "report.md").read_text()
     # every cell of Tables 2 and 3 beside ours
-    rows = [ln for ln in report.splitlines() if ln.startswith("| 1500 |") or ln.startswith("| 2000 |")]
+    rows = [
+        ln for ln in report.splitlines() if ln.startswith("| 1500 |") or ln.startswith("| 2000 |")
+    ]
     assert len(rows) == 16
     # the claims table prints each verdict the study computed (not just the words)
     for c in res["claims"]:
@@ -123,8 +129,10 @@ def test_paper_claims_by_our_numbers(study):
     grows = all(_rms(PINNED[(2000, 4, c)]) > _rms(PINNED[(1500, 4, c)]) for c in C)
     rate = {c: [_rms(PINNED[(2000, n, c)]) for n in (4, 8, 16)] for c in C}
     eight = all(v[1] < v[0] and abs(v[1] - v[2]) <= 0.5 * abs(v[0] - v[1]) for v in rate.values())
-    four = (rate["occ"][0] - rate["occ"][2] <= 0.3
-            and max(abs(x) for x in PINNED[(2000, 4, "occ")]) <= 1.0)
+    four = (
+        rate["occ"][0] - rate["occ"][2] <= 0.3
+        and max(abs(x) for x in PINNED[(2000, 4, "occ")]) <= 1.0
+    )
     expected = [min(overall, key=overall.get) == "occ", grows, eight, four]
     assert expected == [False, True, False, False]
     assert [c["held"] for c in res["claims"]] == expected
@@ -135,7 +143,9 @@ def test_sim_study_numbers_are_pinned(study):
     _, res = study
     got = {}
     for c in res["cells"]:
-        got.setdefault((c["rpm"], c["samples_per_cycle"], c["controller"]), []).append(c["ours_deg"])
+        got.setdefault((c["rpm"], c["samples_per_cycle"], c["controller"]), []).append(
+            c["ours_deg"]
+        )
     assert set(got) == set(PINNED)
     for k, v in PINNED.items():
         assert np.allclose(got[k], v, atol=0.011), (k, got[k], v)

@@ -1,6 +1,7 @@
 """Tests of the controllers package: discretisation against python-control, steady-state
 reset, feedforward (37)-(38), composition, bench unit conversion, presets, validation, and
 independence from MuJoCo."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -38,6 +39,7 @@ def step(ctrl):
 
 # --- DiscreteTF / PD against python-control ------------------------------------------
 
+
 @pytest.mark.parametrize("method", ["tustin", "zoh"])
 def test_occ42_step_equals_python_control(method):
     d = c.DiscreteTF(K42, period_s=T, method=method)
@@ -55,7 +57,9 @@ def test_filtered_pd_step_equals_python_control(method):
     kp, kd, tau = 7.0, 0.03, 0.01
     y = step(c.PD(kp, kd, period_s=T, tau_s=tau, method=method))
     sampled = ct.sample_system(kp + kd * s / (tau * s + 1), T, method)
-    np.testing.assert_allclose(y, ct.step_response(sampled, timepts=TIMES).outputs, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(
+        y, ct.step_response(sampled, timepts=TIMES).outputs, rtol=0, atol=1e-9
+    )
 
 
 def test_pd_backward_difference_by_hand():
@@ -63,14 +67,18 @@ def test_pd_backward_difference_by_hand():
     e = [0.5, 1.0, -1.0, 2.0, 2.0]
     y = run(c.PD(kp, kd, period_s=dt, tau_s=0), np.array(e))
     prev = [e[0]] + e[:-1]  # reset: e_{-1} = e_0, no kick
-    np.testing.assert_allclose(y, [kp * ek + kd * (ek - ep) / dt for ek, ep in zip(e, prev)], atol=1e-12)
+    np.testing.assert_allclose(
+        y, [kp * ek + kd * (ek - ep) / dt for ek, ep in zip(e, prev)], atol=1e-12
+    )
 
 
 @few
 @given(st.lists(finite, min_size=2, max_size=20))
 def test_default_tau_tustin_is_backward_difference(errors):
     e = np.array(errors)
-    np.testing.assert_allclose(run(c.PD(7, 0.03), e), run(c.PD(7, 0.03, tau_s=0), e), rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(
+        run(c.PD(7, 0.03), e), run(c.PD(7, 0.03, tau_s=0), e), rtol=1e-9, atol=1e-6
+    )
 
 
 def test_already_discrete_system_is_not_resampled():
@@ -99,8 +107,12 @@ def test_reset_gives_constant_output_for_held_error(ref, meas):
     for d in (OCC_TUSTIN, OCC_ZOH):
         y = run(d, np.full(50, ref), np.full(50, meas))
         np.testing.assert_allclose(y, ct.dcgain(K42) * e0, rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(run(c.PD(7, 0.03, tau_s=0.01), np.full(5, ref), np.full(5, meas)), 7 * e0,
-                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        run(c.PD(7, 0.03, tau_s=0.01), np.full(5, ref), np.full(5, meas)),
+        7 * e0,
+        rtol=1e-9,
+        atol=1e-9,
+    )
     np.testing.assert_allclose(run(c.ReferenceSlope(), np.full(5, ref)), 0.0, atol=1e-9)
 
 
@@ -109,10 +121,13 @@ def test_integrator_resets_to_zero_state():
     assert d.integrating
     d.reset(2.0, 0.0, 0.0)
     assert np.all(d.state == 0)
-    assert d.update(2.0, 0.0, 0.0) == pytest.approx(T / 2 * 2.0)  # Tustin: first output D e0, D = T/2
+    assert d.update(2.0, 0.0, 0.0) == pytest.approx(
+        T / 2 * 2.0
+    )  # Tustin: first output D e0, D = T/2
 
 
 # --- feedforward (37)-(38) -------------------------------------------------------------
+
 
 @pytest.mark.parametrize("r0", [0.0, 12.5])
 def test_reference_slope_on_ramp(r0):
@@ -136,6 +151,7 @@ def test_feedforward_adds_ring_speed():
 
 
 # --- composition ---------------------------------------------------------------------
+
 
 def test_sum_adds_and_flattens():
     total = c.Proportional(2.0) + c.Proportional(3.0) + c.RingSpeed()
@@ -166,6 +182,7 @@ def test_user_controller():
 
 # --- bench units -----------------------------------------------------------------------
 
+
 def test_bench_p_in_deg_s():
     assert c.DEG_S_PER_KRPM == 6000.0
     u = c.DEG_S_PER_BENCH_UNIT
@@ -176,8 +193,9 @@ def test_bench_p_in_deg_s():
 def test_bench_occ_output_times_the_bench_unit():
     e = np.sin(TIMES * 7)
     y = run(c.bench_occ(), e, ring=0.0)
-    np.testing.assert_allclose(y, c.DEG_S_PER_BENCH_UNIT * run(c.DiscreteTF(K59, period_s=T), e),
-                               rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(
+        y, c.DEG_S_PER_BENCH_UNIT * run(c.DiscreteTF(K59, period_s=T), e), rtol=1e-12, atol=1e-9
+    )
 
 
 @few
@@ -188,6 +206,7 @@ def test_krpm_round_trip(x):
 
 
 # --- presets ---------------------------------------------------------------------------
+
 
 def test_presets_build_and_return_total_command():
     for name in c.REGISTRY:
@@ -212,14 +231,23 @@ def test_make_errors_name_allowed_keys():
 
 # --- the registry, and a user's own controller by import path -------------------------
 
+
 def test_registry_entries_name_factory_unit_family_colour():
     from controllers import registry
+
     assert list(c.REGISTRY) == ["pd", "pdff", "occ", "p-bench", "occ-bench", "none"]
     assert {n: e.family for n, e in c.REGISTRY.items()} == {
-        "pd": "paper", "pdff": "paper", "occ": "paper", "p-bench": "bench",
-        "occ-bench": "bench", "none": "none"}
+        "pd": "paper",
+        "pdff": "paper",
+        "occ": "paper",
+        "p-bench": "bench",
+        "occ-bench": "bench",
+        "none": "none",
+    }
     assert {n for n, e in c.REGISTRY.items() if e.unit == registry.BENCH_UNIT} == {
-        "p-bench", "occ-bench"}
+        "p-bench",
+        "occ-bench",
+    }
     assert {e.unit for e in c.REGISTRY.values()} <= set(registry.UNITS)
     assert f"{c.DEG_S_PER_BENCH_UNIT:g} deg/s" in registry.UNITS[registry.BENCH_UNIT]
     for name, e in c.REGISTRY.items():
@@ -231,9 +259,14 @@ def test_registry_entries_name_factory_unit_family_colour():
 
 def test_register_adds_a_name_and_checks_its_entry(monkeypatch):
     from controllers import registry
+
     monkeypatch.setattr(registry, "REGISTRY", dict(registry.REGISTRY))
-    e = c.register("pd2", lambda period_s=T: c.paper_pd(kp=14.0, period_s=period_s),
-                   "PD 14+0.03s", family="paper")
+    e = c.register(
+        "pd2",
+        lambda period_s=T: c.paper_pd(kp=14.0, period_s=period_s),
+        "PD 14+0.03s",
+        family="paper",
+    )
     assert registry.REGISTRY["pd2"] is e and registry.names()[-1] == "pd2"
     assert c.make("pd2").parts[0].kp == 14.0 and c.make("pd2", period_s=0.01).period_s == 0.01
     for kw, needle in [
@@ -261,13 +294,14 @@ def _same_commands(a, b, n=50):
 
 def test_a_controller_by_import_path(own_controller):
     from controllers import registry
+
     for path in ("myctl:make", "myctl:PDLike", "myctl:Factories.pd"):
         e = registry.get(path)
         assert (e.name, e.family, e.unit, e.color, e.options) == (path, None, "deg/s", None, ())
         assert _same_commands(c.make(path), c.make("pd")), path
     assert _same_commands(c.make("myctl:Hold"), c.make("none"))
     assert c.make("myctl:Hold").period_s == c.DEFAULT_PERIOD_S
-    assert c.make("myctl:make") is not c.make("myctl:make")          # a new one each time
+    assert c.make("myctl:make") is not c.make("myctl:make")  # a new one each time
 
 
 class _Duck:
@@ -284,6 +318,7 @@ class _Duck:
 
 def test_check_controller_asks_for_the_closed_loops_interface():
     from controllers.registry import check_controller
+
     duck = _Duck()
     assert check_controller(duck) is duck
     for bad in (3.0, object(), type("NoPeriod", (), {"reset": print, "update": print})()):
@@ -296,26 +331,37 @@ def test_check_controller_asks_for_the_closed_loops_interface():
             check_controller(d)
 
 
-@pytest.mark.parametrize("path, needle", [
-    ("nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz' (No module named "
-                              "'nosuchmodule_xyz'); it must be importable (installed, or on "
-                              "PYTHONPATH)"),
-    ("broken:make", "importing module 'broken' raised RuntimeError: broken on purpose"),
-    ("myctl:nope", "module 'myctl' has no attribute 'nope'"),
-    ("myctl:Factories.nope", "module 'myctl' has no attribute 'Factories.nope'"),
-    ("myctl:NUMBER", "NUMBER is of type int, not a factory or Controller subclass"),
-    ("myctl:INSTANCE", "INSTANCE is a controller instance; name its factory or class"),
-    ("myctl:not_a_controller", "returned a value of type float, not a controller (a "
-                               "controller has period_s"),
-    ("myctl:needs_args", "calling needs_args() with no arguments raised TypeError"),
-    ("myctl", "must be one of ['pd', 'pdff', 'occ', 'p-bench', 'occ-bench', 'none'] or "
-              "MODULE:NAME"),
-    ("myctl:", "must be one of"),
-    ("my-ctl:make", "must be one of"),
-    ("a:b:c", "must be one of"),
-])
+@pytest.mark.parametrize(
+    "path, needle",
+    [
+        (
+            "nosuchmodule_xyz:make",
+            "cannot import module 'nosuchmodule_xyz' (No module named "
+            "'nosuchmodule_xyz'); it must be importable (installed, or on "
+            "PYTHONPATH)",
+        ),
+        ("broken:make", "importing module 'broken' raised RuntimeError: broken on purpose"),
+        ("myctl:nope", "module 'myctl' has no attribute 'nope'"),
+        ("myctl:Factories.nope", "module 'myctl' has no attribute 'Factories.nope'"),
+        ("myctl:NUMBER", "NUMBER is of type int, not a factory or Controller subclass"),
+        ("myctl:INSTANCE", "INSTANCE is a controller instance; name its factory or class"),
+        (
+            "myctl:not_a_controller",
+            "returned a value of type float, not a controller (a controller has period_s",
+        ),
+        ("myctl:needs_args", "calling needs_args() with no arguments raised TypeError"),
+        (
+            "myctl",
+            "must be one of ['pd', 'pdff', 'occ', 'p-bench', 'occ-bench', 'none'] or MODULE:NAME",
+        ),
+        ("myctl:", "must be one of"),
+        ("my-ctl:make", "must be one of"),
+        ("a:b:c", "must be one of"),
+    ],
+)
 def test_a_bad_import_path_is_one_line_naming_field_value_and_rule(own_controller, path, needle):
     from controllers import registry
+
     with pytest.raises(ValueError) as info:
         registry.make(path) if path.count(":") != 1 else registry.get(path, "run.controller").make()
     msg = str(info.value)
@@ -324,12 +370,16 @@ def test_a_bad_import_path_is_one_line_naming_field_value_and_rule(own_controlle
 
 
 def test_an_import_path_takes_no_options(own_controller):
-    with pytest.raises(ValueError, match=r"^period_s = 0.01: not an option of controller "
-                                         r"'myctl:make'; options: \[\]"):
+    with pytest.raises(
+        ValueError,
+        match=r"^period_s = 0.01: not an option of controller "
+        r"'myctl:make'; options: \[\]",
+    ):
         c.make("myctl:make", period_s=0.01)
 
 
 # --- derivative on measurement -------------------------------------------------------
+
 
 def test_derivative_on_measurement_has_no_kick():
     refs = np.r_[np.zeros(3), np.ones(5)]
@@ -344,43 +394,59 @@ def test_derivative_on_measurement_has_no_kick():
 
 # --- validation ----------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("bad", [0.0, -1e-3, float("nan"), float("inf"), "5ms", True])
-@pytest.mark.parametrize("make_ctrl", [
-    lambda p: c.PD(1, 0.1, period_s=p), lambda p: c.DiscreteTF(K42, period_s=p),
-    lambda p: c.RingSpeed(period_s=p), lambda p: c.ReferenceSlope(period_s=p),
-    lambda p: c.Proportional(1.0, period_s=p), lambda p: c.make("occ", period_s=p),
-])
+@pytest.mark.parametrize(
+    "make_ctrl",
+    [
+        lambda p: c.PD(1, 0.1, period_s=p),
+        lambda p: c.DiscreteTF(K42, period_s=p),
+        lambda p: c.RingSpeed(period_s=p),
+        lambda p: c.ReferenceSlope(period_s=p),
+        lambda p: c.Proportional(1.0, period_s=p),
+        lambda p: c.make("occ", period_s=p),
+    ],
+)
 def test_bad_period(make_ctrl, bad):
     with pytest.raises(ValueError, match="period_s = "):
         make_ctrl(bad)
 
 
-@pytest.mark.parametrize("build, field", [
-    (lambda: c.PD(1, 0.1, tau_s=-0.01), "tau_s = -0.01"),
-    (lambda: c.ReferenceSlope(tau_s=-1), "tau_s = -1"),
-    (lambda: c.PD(1, 0.1, method="bogus"), "method = 'bogus'"),
-    (lambda: c.DiscreteTF(K42, method="gbt"), "method = 'gbt'"),
-    (lambda: c.Feedforward(method=3), "method = 3"),
-    (lambda: c.PD(1, 0.1, on="bogus"), "on = 'bogus'"),
-    (lambda: c.PD(float("nan"), 0.1), "kp = nan"),
-    (lambda: c.DiscreteTF(K42, gain=float("inf")), "gain = inf"),
-    (lambda: c.DiscreteTF(ct.tf([0.03, 7], [1])), "sys = .*improper"),
-    (lambda: c.DiscreteTF([1, 2]), "sys = "),
-    (lambda: c.DiscreteTF(ct.sample_system(K42, 0.01)), "sys.dt = 0.01"),
-    (lambda: c.PD(1, 0.1, tau_s=0.01, method="matched", on="measurement"), "method = 'matched'"),
-    (lambda: c.PD(1, 0.1, tau_s=0.01, method="impulse"), "method = 'impulse'"),
-])
+@pytest.mark.parametrize(
+    "build, field",
+    [
+        (lambda: c.PD(1, 0.1, tau_s=-0.01), "tau_s = -0.01"),
+        (lambda: c.ReferenceSlope(tau_s=-1), "tau_s = -1"),
+        (lambda: c.PD(1, 0.1, method="bogus"), "method = 'bogus'"),
+        (lambda: c.DiscreteTF(K42, method="gbt"), "method = 'gbt'"),
+        (lambda: c.Feedforward(method=3), "method = 3"),
+        (lambda: c.PD(1, 0.1, on="bogus"), "on = 'bogus'"),
+        (lambda: c.PD(float("nan"), 0.1), "kp = nan"),
+        (lambda: c.DiscreteTF(K42, gain=float("inf")), "gain = inf"),
+        (lambda: c.DiscreteTF(ct.tf([0.03, 7], [1])), "sys = .*improper"),
+        (lambda: c.DiscreteTF([1, 2]), "sys = "),
+        (lambda: c.DiscreteTF(ct.sample_system(K42, 0.01)), "sys.dt = 0.01"),
+        (
+            lambda: c.PD(1, 0.1, tau_s=0.01, method="matched", on="measurement"),
+            "method = 'matched'",
+        ),
+        (lambda: c.PD(1, 0.1, tau_s=0.01, method="impulse"), "method = 'impulse'"),
+    ],
+)
 def test_bad_inputs_name_the_field(build, field):
     with pytest.raises(ValueError, match=field):
         build()
 
 
-@pytest.mark.parametrize("make_tf", [
-    lambda: c.PD(7.0, 0.03, period_s=T).discrete_tf,                       # one state
-    lambda: c.PD(1.0, 0.005, period_s=T, tau_s=0.0).discrete_tf,
-    lambda: c.ReferenceSlope(tau_s=0.05, period_s=T).discrete_tf,
-    lambda: c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T),
-])
+@pytest.mark.parametrize(
+    "make_tf",
+    [
+        lambda: c.PD(7.0, 0.03, period_s=T).discrete_tf,  # one state
+        lambda: c.PD(1.0, 0.005, period_s=T, tau_s=0.0).discrete_tf,
+        lambda: c.ReferenceSlope(tau_s=0.05, period_s=T).discrete_tf,
+        lambda: c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T),
+    ],
+)
 def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
     """y = C x + D u, x <- A x + B u, as numpy evaluates it, for any state count."""
     d = make_tf()
@@ -397,12 +463,17 @@ def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
 
 # --- independence from MuJoCo ----------------------------------------------------------
 
+
 def test_import_without_mujoco_or_evvt_mj():
-    code = ("import sys; sys.modules['mujoco'] = None; sys.modules['evvt_mj'] = None\n"
-            "import controllers\n"
-            "k = controllers.make('occ'); k.reset(0, 0, 0); k.update(1, 0, 0)\n"
-            "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj') and sys.modules[m]]\n"
-            "assert not bad, bad\n")
+    code = (
+        "import sys; sys.modules['mujoco'] = None; sys.modules['evvt_mj'] = None\n"
+        "import controllers\n"
+        "k = controllers.make('occ'); k.reset(0, 0, 0); k.update(1, 0, 0)\n"
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj') and sys.modules[m]]\n"
+        "assert not bad, bad\n"
+    )
     root = Path(__file__).resolve().parents[1]
-    out = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=60)
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, timeout=60
+    )
     assert out.returncode == 0, out.stderr

@@ -1,5 +1,6 @@
 """The belt drive: the gear set's (ring, carrier) mass matrix and the belt's
 torsional mode (evvt_mj.physics.belt, .gearset) against the compiled MuJoCo model."""
+
 import math
 
 import mujoco
@@ -30,8 +31,18 @@ def _constrained_motions(m, d):
     return np.array(V).T
 
 
-@pytest.mark.parametrize("gears", [{}, {"gears__sun_teeth": 24, "gears__ring_teeth": 72,
-                                        "gears__planet_teeth": 24, "gears__n_planets": 1}])
+@pytest.mark.parametrize(
+    "gears",
+    [
+        {},
+        {
+            "gears__sun_teeth": 24,
+            "gears__ring_teeth": 72,
+            "gears__planet_teeth": 24,
+            "gears__n_planets": 1,
+        },
+    ],
+)
 def test_ring_carrier_mass_matrix_is_the_models(gears):
     """The hand kinematics (Willis, the planet relation, the planets' orbit) give the
     same 2 x 2 mass matrix as MuJoCo's own on the constrained motions (measured: 1e-16
@@ -65,6 +76,7 @@ def test_belt_mode_rows_pass_and_name_their_belt():
     model against the two-inertia formula (measured 1.5e-4 / 5.8e-4 in frequency, 1.7e-3
     / 6.5e-3 in damping ratio), and the static twist (3.5e-4)."""
     from evvt_mj.validate import check_belt_mode
+
     rows = check_belt_mode()
     assert len(rows) == 6 and all(r.passed for r in rows), [(r.quantity, r.error) for r in rows]
     assert all("N m/rad" in r.quantity for r in rows)
@@ -85,8 +97,10 @@ def test_belt_phase_is_against_the_crank_and_starts_at_its_static_twist():
     under the mean cam torque, so a held run does not ring (twist stays within 2 % of
     (nr/ns) T_friction / k over 20 ms with the cam profile off)."""
     from evvt_mj import Simulator
-    p = paper(belt__stiffness=2e3, belt__damping=0.05, cam__lobe_amplitude=0.0,
-              cam__preload_torque=0.0)
+
+    p = paper(
+        belt__stiffness=2e3, belt__damping=0.05, cam__lobe_amplitude=0.0, cam__preload_torque=0.0
+    )
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=1500.0)
     assert sim.phase_deg() == pytest.approx(20.0, abs=1e-9)
@@ -98,14 +112,18 @@ def test_belt_phase_is_against_the_crank_and_starts_at_its_static_twist():
         for _ in range(40):
             sim.step(10)
             tw.append(sim.data.qpos[qr] - sim.data.qpos[qd])
-            assert sim.phase_deg() == pytest.approx(sim.phaser_deg() + 2 * math.degrees(tw[-1]),
-                                                    abs=1e-9)
+            assert sim.phase_deg() == pytest.approx(
+                sim.phaser_deg() + 2 * math.degrees(tw[-1]), abs=1e-9
+            )
     assert np.max(np.abs(np.array(tw) / static - 1)) < 0.02
 
 
 def test_belt_refuses_a_timestep_its_mode_cannot_take():
     from evvt_mj import Simulator
-    with pytest.raises(ValueError, match=r"solver\.timestep = 5e-05: must be <= .* belt\.stiffness = 1e\+06"):
+
+    with pytest.raises(
+        ValueError, match=r"solver\.timestep = 5e-05: must be <= .* belt\.stiffness = 1e\+06"
+    ):
         Simulator(paper(belt__stiffness=1e6))
 
 
@@ -119,10 +137,20 @@ def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
     import controllers
     from evvt_mj import transition
     from evvt_mj.sim.closedloop import run_closed_loop
-    runs = [run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(),
-                            paper(cam__enabled=False, **kw), rpm=1500.0)
-            for kw in ({}, {"belt__stiffness": 2e3, "belt__damping": 0.1},
-                       {"belt__stiffness": 1e4, "belt__damping": 0.1})]
+
+    runs = [
+        run_closed_loop(
+            controllers.make("occ", ff_tau_s=0.0),
+            transition(),
+            paper(cam__enabled=False, **kw),
+            rpm=1500.0,
+        )
+        for kw in (
+            {},
+            {"belt__stiffness": 2e3, "belt__damping": 0.1},
+            {"belt__stiffness": 1e4, "belt__damping": 0.1},
+        )
+    ]
     rigid = runs[0].cycle_end_error_deg
     assert len(rigid) == 4
     for r in runs[1:]:

@@ -21,36 +21,89 @@ def test_belt_params_give_the_belt_its_damping_ratio():
 def test_a_stiff_belt_leaves_table6_at_1000_rpm_as_the_rigid_drive():
     """OCC (59), 1000 rpm, 1 Hz: behind a 3000 N m/rad belt the magnitude is the rigid
     drive's within 0.02 (measured 0.941 against 0.940), far from the paper's 1.35."""
-    rows = study.table6_rows(stiffnesses=(None, 3000.0), rpms=(1000,), freqs=(1.0,),
-                             controllers=("OCC",), log=lambda s: None)
+    rows = study.table6_rows(
+        stiffnesses=(None, 3000.0),
+        rpms=(1000,),
+        freqs=(1.0,),
+        controllers=("OCC",),
+        log=lambda s: None,
+    )
     rigid, belt = rows
     assert rigid["stiffness"] is None and belt["stiffness"] == 3000.0
     assert abs(belt["mag"] - rigid["mag"]) < 0.02
     assert belt["paper_mag"] == 1.35 and belt["stops_share"] == 0.0
-    assert belt["mode_hz"] == pytest.approx(belt_mode(study.belt_params(bench(), 3000.0))["frequency_hz"])
+    assert belt["mode_hz"] == pytest.approx(
+        belt_mode(study.belt_params(bench(), 3000.0))["frequency_hz"]
+    )
 
 
 def test_report_is_made_from_the_rows():
-    row = {"stiffness": 1000.0, "damping": 0.05, "mode_hz": 293.0, "rpm": 1000, "controller": "P",
-           "freq_hz": 1.0, "mag": 0.893, "lag_deg": 79.5, "offset_deg": -0.006, "paper_mag": 1.33,
-           "paper_lag_deg": 94, "stops_share": 0.0, "limit_share": 0.0, "phase_min_deg": 9.8,
-           "phase_max_deg": 30.1}
-    lost = dict(row, rpm=1500, offset_deg=-16.9, paper_mag=0.95, mag=0.003, limit_share=0.43,
-                hold_headroom_mv=-1.7)
-    t23 = [{"stiffness": None, "damping": 0.0, "mode_hz": None, "rms_all_deg": 0.96,
-            "rms_pd_deg": 1.5, "rms_pdff_deg": 0.5, "rms_occ_deg": 0.4}]
+    row = {
+        "stiffness": 1000.0,
+        "damping": 0.05,
+        "mode_hz": 293.0,
+        "rpm": 1000,
+        "controller": "P",
+        "freq_hz": 1.0,
+        "mag": 0.893,
+        "lag_deg": 79.5,
+        "offset_deg": -0.006,
+        "paper_mag": 1.33,
+        "paper_lag_deg": 94,
+        "stops_share": 0.0,
+        "limit_share": 0.0,
+        "phase_min_deg": 9.8,
+        "phase_max_deg": 30.1,
+    }
+    lost = dict(
+        row,
+        rpm=1500,
+        offset_deg=-16.9,
+        paper_mag=0.95,
+        mag=0.003,
+        limit_share=0.43,
+        hold_headroom_mv=-1.7,
+    )
+    t23 = [
+        {
+            "stiffness": None,
+            "damping": 0.0,
+            "mode_hz": None,
+            "rms_all_deg": 0.96,
+            "rms_pd_deg": 1.5,
+            "rms_pdff_deg": 0.5,
+            "rms_occ_deg": 0.4,
+        }
+    ]
     md = study.report_markdown([row, lost], t23)
     assert "largest magnitude behind a belt is 0.893 (P, 1000 N m/rad); the paper's is 1.33" in md
-    assert ("did not follow the sinusoid (magnitude below 0.1) behind 1000 N m/rad at 1500 rpm: "
-            "the motor at its voltage limit 43-43 % of the time") in md
+    assert (
+        "did not follow the sinusoid (magnitude below 0.1) behind 1000 N m/rad at 1500 rpm: "
+        "the motor at its voltage limit 43-43 % of the time"
+    ) in md
     assert "leaves the drive -1.7 to -1.7 mV of headroom there" in md
     assert "| rigid | - | 0.96 | 1.50 | 0.50 | 0.40 |" in md
 
 
 def test_report_says_a_failed_run():
-    failed = {"stiffness": 300.0, "damping": 0.03, "mode_hz": 160.0, "rpm": 1500, "controller": "P",
-              "freq_hz": 1.0, "paper_mag": 0.95, "failed": "the cam phase passed an end stop at t = 0.085 s"}
-    t23 = [{"stiffness": 300.0, "damping": 0.03, "mode_hz": 160.0, "failed": "the cam phase passed an end stop"}]
+    failed = {
+        "stiffness": 300.0,
+        "damping": 0.03,
+        "mode_hz": 160.0,
+        "rpm": 1500,
+        "controller": "P",
+        "freq_hz": 1.0,
+        "paper_mag": 0.95,
+        "failed": "the cam phase passed an end stop at t = 0.085 s",
+    }
+    t23 = [
+        {
+            "stiffness": 300.0,
+            "damping": 0.03,
+            "mode_hz": 160.0,
+            "failed": "the cam phase passed an end stop",
+        }
+    ]
     md = study.report_markdown([failed], t23)
     assert "FAILED: the cam phase passed an end stop at t = 0.085 s" in md
     assert "2 run(s) failed" in md
@@ -63,28 +116,58 @@ def test_cli_turns_a_failed_simulation_into_one_line_and_status_1(monkeypatch, c
 
     def boom(a):
         raise SimulationError("the cam phase passed an end stop", 0.085, {"phase_deg": 45.6})
+
     parser = C.build_parser()
     parser._subparsers._group_actions[0].choices["simulate"].set_defaults(func=boom)
     monkeypatch.setattr(C, "build_parser", lambda: parser)
     assert C.main(["simulate"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("evvt simulate: the run failed: the cam phase passed")
+    assert len(err) == 1 and err[0].startswith(
+        "evvt simulate: the run failed: the cam phase passed"
+    )
 
 
 def test_mesh_report_is_made_from_the_rows():
     from evvt_mj.studies import meshstudy
-    base = {"rms_all_deg": 1.5, "rms_pdff_deg": 0.9, "rms_occ_deg": 0.6,
-            "paper_pd_cycle4_max_deg": 0.2, "mesh_mode_hz": None}
-    t23 = [dict(base, variant="rigid, no play", overrides={}, rms_pd_deg=2.44, pd_cycle4_max_deg=0.21),
-           dict(base, variant="play 0.3 mm", overrides={"gears__backlash": 3e-4}, rms_pd_deg=1.78,
-                pd_cycle4_max_deg=1.7),
-           dict(base, variant="1e8 N/m, no play", overrides={"gears__mesh_stiffness": 1e8},
-                rms_pd_deg=2.438, pd_cycle4_max_deg=0.21, mesh_mode_hz=22300.0),
-           {"variant": "play 0.5 mm", "overrides": {"gears__backlash": 5e-4}, "failed": "end stop"}]
-    oil = [{"efficiency": 0.97, "grade": "5W-20", "paper_rise_s": 0.3, "rise_s": 0.31},
-           {"efficiency": 0.97, "grade": "SAE 30", "paper_rise_s": 0.48, "failed": "stop"}]
-    cal = {"efficiency": 0.97, "lossless_drag_scale": 57.7732, "lossless_voltage_limit": 1.82712,
-           "drag_scale": 109.74, "voltage_limit": 1.83811, "rise_s": {"5W-20": 0.299, "SAE 30": 0.479}}
+
+    base = {
+        "rms_all_deg": 1.5,
+        "rms_pdff_deg": 0.9,
+        "rms_occ_deg": 0.6,
+        "paper_pd_cycle4_max_deg": 0.2,
+        "mesh_mode_hz": None,
+    }
+    t23 = [
+        dict(base, variant="rigid, no play", overrides={}, rms_pd_deg=2.44, pd_cycle4_max_deg=0.21),
+        dict(
+            base,
+            variant="play 0.3 mm",
+            overrides={"gears__backlash": 3e-4},
+            rms_pd_deg=1.78,
+            pd_cycle4_max_deg=1.7,
+        ),
+        dict(
+            base,
+            variant="1e8 N/m, no play",
+            overrides={"gears__mesh_stiffness": 1e8},
+            rms_pd_deg=2.438,
+            pd_cycle4_max_deg=0.21,
+            mesh_mode_hz=22300.0,
+        ),
+        {"variant": "play 0.5 mm", "overrides": {"gears__backlash": 5e-4}, "failed": "end stop"},
+    ]
+    oil = [
+        {"efficiency": 0.97, "grade": "5W-20", "paper_rise_s": 0.3, "rise_s": 0.31},
+        {"efficiency": 0.97, "grade": "SAE 30", "paper_rise_s": 0.48, "failed": "stop"},
+    ]
+    cal = {
+        "efficiency": 0.97,
+        "lossless_drag_scale": 57.7732,
+        "lossless_voltage_limit": 1.82712,
+        "drag_scale": 109.74,
+        "voltage_limit": 1.83811,
+        "rise_s": {"5W-20": 0.299, "SAE 30": 0.479},
+    }
     md = "\n".join(meshstudy.report_lines(t23, oil, cal))
     assert "| play 0.3 mm | 1.50 | 1.78 | 0.90 | 0.60 | 1.70 |" in md
     assert "2.44 crank deg with the paper's meshes and 1.78 at best with play (play 0.3 mm)" in md
@@ -92,8 +175,10 @@ def test_mesh_report_is_made_from_the_rows():
     assert "changes the PD column's RMS by -0.002 crank deg" in md and "(22 kHz)" in md
     assert "| play 0.5 mm | FAILED: end stop |" in md
     assert "| 0.97 | 5W-20 | 0.310 | 0.3 |" in md and "| 0.97 | SAE 30 | FAILED: stop | |" in md
-    assert ("(5W-20 0.299 s, SAE 30 0.479 s) need an oil drag multiplier of 109.7 (lossless: "
-            "57.8) and a voltage limit of 1.8381 V (1.8271)") in md
+    assert (
+        "(5W-20 0.299 s, SAE 30 0.479 s) need an oil drag multiplier of 109.7 (lossless: "
+        "57.8) and a voltage limit of 1.8381 V (1.8271)"
+    ) in md
 
 
 @pytest.mark.slow
@@ -102,8 +187,10 @@ def test_a_play_shows_in_the_pd_columns_fourth_cycle():
     column's worst fourth-cycle error grows (measured 1.01 against 0.21 crank deg with
     the paper's meshes) while its RMS difference to the paper falls (1.89 against 2.44)."""
     from evvt_mj.studies import meshstudy
+
     rigid, play = meshstudy.tables23_mesh_rows(
-        variants=(("rigid", {}), ("play 0.2 mm", {"gears__backlash": 2e-4})), log=lambda s: None)
+        variants=(("rigid", {}), ("play 0.2 mm", {"gears__backlash": 2e-4})), log=lambda s: None
+    )
     assert play["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + 0.5
     assert play["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
     assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None
@@ -115,6 +202,7 @@ def test_quick_form_writes_its_report_and_gives_the_index_its_headlines(tmp_path
     the rigid drive and the quick stiffnesses; every part run, none failed; the index's
     headlines are read from its rows."""
     from evvt_mj.studies import reproduce_all
+
     out = tmp_path / "drivetrain"
     res = study.reproduce(out, log=lambda s: None, quick=True)
     assert res["quick"] is True
@@ -124,7 +212,9 @@ def test_quick_form_writes_its_report_and_gives_the_index_its_headlines(tmp_path
     for part in ("table6", "tables23", "tables23_meshes", "oil_losses"):
         assert res[part] and not [r for r in res[part] if "failed" in r], part
     text = "\n".join(reproduce_all._drivetrain_section(tmp_path, res))
-    for headline in ("Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt",
-                     "Tables 2-3, PD column: RMS difference to the paper, paper's meshes",
-                     "Tables 2-3, PD column: the best with a play"):
+    for headline in (
+        "Table 6 at 1000 rpm, 1 Hz: largest magnitude behind a belt",
+        "Tables 2-3, PD column: RMS difference to the paper, paper's meshes",
+        "Tables 2-3, PD column: the best with a play",
+    ):
         assert headline in text, headline

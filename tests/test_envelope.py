@@ -1,6 +1,7 @@
 """Presets that hold over their stated envelope (evvt_mj.params.presets.ENVELOPES): with the cam
 load on and each preset's own controller, a phase held at 20 crank deg stays within 1 deg
 for 2 s at every grid point inside; and the bench preset's known conflict below it."""
+
 import numpy as np
 import pytest
 
@@ -12,13 +13,19 @@ from evvt_mj.sim.references import Step
 PRESET = {"paper": (paper, "occ"), "bench": (bench, "occ-bench")}
 RPMS = (600.0, 1000.0, 1480.0, 1500.0, 2000.0, 3000.0, 4500.0, 6000.0)
 TEMPS = (-20.0, 25.0, 110.0)
-HOLD = Step(initial_deg=20.0, amplitude_deg=0.0, start_cycle=1e6)      # no step: a hold
+HOLD = Step(initial_deg=20.0, amplitude_deg=0.0, start_cycle=1e6)  # no step: a hold
 
 
 def held_deviation(preset, rpm, temp):
     make, ctl = PRESET[preset]
-    run = run_closed_loop(controllers.make(ctl), HOLD, make(oil__temperature_c=temp), rpm=rpm,
-                          duration_s=2.0, initial_phase_deg=20.0)
+    run = run_closed_loop(
+        controllers.make(ctl),
+        HOLD,
+        make(oil__temperature_c=temp),
+        rpm=rpm,
+        duration_s=2.0,
+        initial_phase_deg=20.0,
+    )
     return float(np.max(np.abs(run.trajectory.phase_deg - 20.0))), run
 
 
@@ -29,9 +36,13 @@ def _inside():
     for preset in PRESET:
         for rpm in RPMS:
             temps = TEMPS if rpm in (600.0, 1500.0, 2000.0, 6000.0) else (25.0,)
-            pts += [(preset, rpm, t) if rpm == 1500.0 else
-                    pytest.param(preset, rpm, t, marks=pytest.mark.slow)
-                    for t in temps if in_envelope(preset, rpm, t)]
+            pts += [
+                (preset, rpm, t)
+                if rpm == 1500.0
+                else pytest.param(preset, rpm, t, marks=pytest.mark.slow)
+                for t in temps
+                if in_envelope(preset, rpm, t)
+            ]
     return pts
 
 
@@ -60,4 +71,4 @@ def test_bench_preset_below_its_envelope_the_conflict(rpm, at_least):
     dev, run = held_deviation("bench", rpm, 25.0)
     assert dev > at_least
     meas = np.max(np.abs(run.trajectory.measured_deg - 20.0))
-    assert meas < dev / 2          # the 4-slot sensor samples at fixed camshaft angles
+    assert meas < dev / 2  # the 4-slot sensor samples at fixed camshaft angles

@@ -1,5 +1,6 @@
 """evvt_mj.render.figures: every figure function writes PNG, SVG and PDF from small synthetic
 inputs with the paper's number in its title; save() is atomic and checks the extension."""
+
 import numpy as np
 import pytest
 
@@ -33,7 +34,7 @@ def _check(paths, returned):
     assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in paths[1].read_bytes()[:2000]
     assert paths[2].read_bytes()[:5] == b"%PDF-"
-    assert not [p for p in paths[0].parent.iterdir() if ".part." in p.name]   # no temporary
+    assert not [p for p in paths[0].parent.iterdir() if ".part." in p.name]  # no temporary
 
 
 def _table6_entries():
@@ -41,10 +42,13 @@ def _table6_entries():
     out = {}
     for rpm in (1000, 1500):
         for c in ("P", "OCC", "OCC-ID"):
-            out[f"{rpm} {c}"] = {"hz": hz, "mag": [1.0, 0.98, 1.2, 0.7],
-                                 "lag_deg": [5.0, 20.0, 90.0, 200.0],
-                                 "paper_mag": [1.0, 0.97, 1.3, 0.7],
-                                 "paper_lag_deg": [6.0, 21.0, 94.0, 202.0]}
+            out[f"{rpm} {c}"] = {
+                "hz": hz,
+                "mag": [1.0, 0.98, 1.2, 0.7],
+                "lag_deg": [5.0, 20.0, 90.0, 200.0],
+                "paper_mag": [1.0, 0.97, 1.3, 0.7],
+                "paper_lag_deg": [6.0, 21.0, 94.0, 202.0],
+            }
     out["rms P"] = {"mag": 0.01, "lag_deg": 2.0}
     return out
 
@@ -60,15 +64,24 @@ def test_table6(tmp_path, titles):
 def test_bode_comparison(tmp_path, titles):
     w = np.logspace(-1, 2, 30)
     s = 1j * w
-    curves = [F.bode_curve("(56), paper", w, 10 / (s + 1), role="paper"),
-              F.bode_curve("preset", w, 10 / (s + 1.1), role="preset"),
-              F.bode_curve("identified", w, 9 / (s + 0.9), ls=":")]
+    curves = [
+        F.bode_curve("(56), paper", w, 10 / (s + 1), role="paper"),
+        F.bode_curve("preset", w, 10 / (s + 1.1), role="preset"),
+        F.bode_curve("identified", w, 9 / (s + 0.9), ls=":"),
+    ]
     paths = _paths(tmp_path, "bode1")
-    _check(paths, F.bode_comparison([{"curves": curves}], "Eqs. (44), (56): test", paths,
-                                    legend="below"))
+    _check(
+        paths,
+        F.bode_comparison([{"curves": curves}], "Eqs. (44), (56): test", paths, legend="below"),
+    )
     assert titles[-1].startswith("Eqs. (44), (56)")
-    occ = {"title": "(59)", "curves": [dict(curves[0], label="printed (59)"),
-                                       dict(curves[2], label="designed", controller="OCC")]}
+    occ = {
+        "title": "(59)",
+        "curves": [
+            dict(curves[0], label="printed (59)"),
+            dict(curves[2], label="designed", controller="OCC"),
+        ],
+    }
     paths = _paths(tmp_path, "bode2")
     _check(paths, F.bode_comparison([occ, occ], "Eqs. (42), (59): test", paths))
     assert "(42)" in titles[-1] and "(59)" in titles[-1]
@@ -82,25 +95,39 @@ def _run(c, t, ref):
 def test_tracking_grid(tmp_path, titles):
     t = np.linspace(0, 2, 50)
     ref = 20 + 10 * np.sign(np.sin(np.pi * t))
-    panels = [{"title": f"{rpm} rpm", "runs": [_run(c, t, ref) for c in ("P", "OCC", "OCC-ID")]}
-              for rpm in (1000, 1500)]
+    panels = [
+        {"title": f"{rpm} rpm", "runs": [_run(c, t, ref) for c in ("P", "OCC", "OCC-ID")]}
+        for rpm in (1000, 1500)
+    ]
     paths = _paths(tmp_path, "fig11")
     _check(paths, F.tracking_grid(panels, "Fig. 11: test", paths))
     assert titles[-1].startswith("Fig. 11")
     paths = _paths(tmp_path, "fig13")
-    _check(paths, F.tracking_grid(panels * 2 + panels[:1], "Fig. 13: test", paths,
-                                  relative_time=True))
+    _check(
+        paths, F.tracking_grid(panels * 2 + panels[:1], "Fig. 13: test", paths, relative_time=True)
+    )
     assert titles[-1].startswith("Fig. 13")
 
 
 @pytest.mark.slow
 def test_oil_study(tmp_path, titles):
     t = np.linspace(0, 1, 40)
-    steps = [{"grade": g, "rise_s": r, "trace": {"t_s": t, "phase_deg": 20 * (1 - np.exp(-t / r)),
-                                                 "speed_diff_rad_s": np.exp(-t / r)}}
-             for g, r in (("5W-20", 0.3), ("SAE 30", 0.48))]
-    sweep = {g: [{"temperature_c": T, "rise_s": 0.3 * np.exp(-T / 50)} for T in (25.0, 90.0)]
-             for g in ("0W-20", "5W-20", "SAE 30")}
+    steps = [
+        {
+            "grade": g,
+            "rise_s": r,
+            "trace": {
+                "t_s": t,
+                "phase_deg": 20 * (1 - np.exp(-t / r)),
+                "speed_diff_rad_s": np.exp(-t / r),
+            },
+        }
+        for g, r in (("5W-20", 0.3), ("SAE 30", 0.48))
+    ]
+    sweep = {
+        g: [{"temperature_c": T, "rise_s": 0.3 * np.exp(-T / 50)} for T in (25.0, 90.0)]
+        for g in ("0W-20", "5W-20", "SAE 30")
+    }
     paths = _paths(tmp_path, "oil")
     _check(paths, F.oil_study(steps, sweep, paths, paper_rise_s={"5W-20": 0.3, "SAE 30": 0.48}))
     assert titles[-1].startswith("Fig. 15")
@@ -129,7 +156,7 @@ def test_phase_tracking(tmp_path, titles):
     runs = {"PD": _Run(), "PD w/ ff": _Run(), "OCC w/ ff": _Run()}
     _check(paths, F.phase_tracking(runs, "Fig. 6: test", paths))
     assert titles[-1].startswith("Fig. 6")
-    one = tmp_path / "one.png"                     # the `evvt simulate --plot` call
+    one = tmp_path / "one.png"  # the `evvt simulate --plot` call
     assert F.phase_tracking({"pdff": _Run()}, "pdff, test", one, show_measured=True) == one
     assert one.stat().st_size > 1000
 
@@ -141,11 +168,21 @@ def test_controller_colours_are_fixed():
     assert len(set(cols)) == 5
     assert F.controller_color("nobody", "k") == "k"
     # the colours every figure has been drawn with, now read from the registry
-    assert F.controller_colors() == {"P": "#1f77b4", "OCC": "#d62728", "OCC-ID": "#2ca02c",
-                                     "PD": "#9467bd", "PD w/ ff": "#ff7f0e",
-                                     "OCC w/ ff": "#d62728"}
-    by_name = {"p-bench": "#1f77b4", "occ-bench": "#d62728", "pd": "#9467bd",
-               "pdff": "#ff7f0e", "occ": "#d62728"}
+    assert F.controller_colors() == {
+        "P": "#1f77b4",
+        "OCC": "#d62728",
+        "OCC-ID": "#2ca02c",
+        "PD": "#9467bd",
+        "PD w/ ff": "#ff7f0e",
+        "OCC w/ ff": "#d62728",
+    }
+    by_name = {
+        "p-bench": "#1f77b4",
+        "occ-bench": "#d62728",
+        "pd": "#9467bd",
+        "pdff": "#ff7f0e",
+        "occ": "#d62728",
+    }
     assert {n: F.controller_color(n) for n in by_name} == by_name
     assert F.controller_color("PDFF") == "#ff7f0e" and F.controller_color("none", "k") == "k"
     assert F.controller_color("myctl:make", "k") == "k"
@@ -153,9 +190,11 @@ def test_controller_colours_are_fixed():
 
 def test_a_registered_controller_takes_its_colour(monkeypatch):
     from controllers import registry
+
     monkeypatch.setattr(registry, "REGISTRY", dict(registry.REGISTRY))
-    registry.register("mine", registry.REGISTRY["pd"].factory, "mine", color="#123456",
-                      label="Mine")
+    registry.register(
+        "mine", registry.REGISTRY["pd"].factory, "mine", color="#123456", label="Mine"
+    )
     assert F.controller_color("mine") == F.controller_color("Mine") == "#123456"
 
 
@@ -169,8 +208,8 @@ def test_save_rejects_an_unknown_extension_before_writing(tmp_path):
     fig = _fig()
     with pytest.raises(ValueError, match=r"'\.jpg'.*\.png, \.svg, \.pdf"):
         F.save(fig, [tmp_path / "a.png", tmp_path / "a.jpg"])
-    assert list(tmp_path.iterdir()) == []          # not even the valid one
-    assert not F.plt.fignum_exists(fig.number)     # closed anyway
+    assert list(tmp_path.iterdir()) == []  # not even the valid one
+    assert not F.plt.fignum_exists(fig.number)  # closed anyway
 
 
 def test_save_is_atomic_on_error(tmp_path, monkeypatch):
@@ -220,8 +259,7 @@ def test_tracking_grid_draws_the_engine_cycle_mean_bold_over_the_faint_raw_trace
     t = np.arange(0.0, 2.0, 1e-3)
     ref = 20 + 5 * np.sin(2 * np.pi * 0.2 * t)
     ripple = 0.5 * np.sin(2 * np.pi * 4 * t * rpm / 120.0)
-    run = {"controller": "P", "rpm": rpm, "t_s": t, "reference_deg": ref,
-           "phase_deg": ref + ripple}
+    run = {"controller": "P", "rpm": rpm, "t_s": t, "reference_deg": ref, "phase_deg": ref + ripple}
     F.tracking_grid([{"title": "x", "runs": [run]}], "Fig. 13: test", "x.png", ncols=1)
     ax = drawn[-1].axes[0]
     faint = [ln for ln in ax.get_lines() if ln.get_alpha() == 0.3]
@@ -230,8 +268,8 @@ def test_tracking_grid_draws_the_engine_cycle_mean_bold_over_the_faint_raw_trace
     y = bold[0].get_ydata()
     ok = np.isfinite(y)
     assert ok.mean() > 0.9
-    assert np.max(np.abs(y[ok] - ref[ok])) < 0.01           # the ripple averaged out
-    assert np.ptp(faint[0].get_ydata() - ref) > 0.9          # the raw keeps it
+    assert np.max(np.abs(y[ok] - ref[ok])) < 0.01  # the ripple averaged out
+    assert np.ptp(faint[0].get_ydata() - ref) > 0.9  # the raw keeps it
     assert bold[0].get_zorder() >= faint[0].get_zorder()
     labels = [t.get_text() for t in drawn[-1].legends[0].get_texts()]
     assert "P (engine-cycle mean; raw faint)" in labels
@@ -242,8 +280,10 @@ def test_bode_preset_is_a_band_under_the_curves_that_follow_it(drawn):
     so identified curves on top of it leave it visible on both sides."""
     w = np.logspace(-1, 2, 30)
     s = 1j * w
-    curves = [F.bode_curve("preset", w, 10 / (s + 1), role="preset"),
-              F.bode_curve("identified", w, 10 / (s + 1))]
+    curves = [
+        F.bode_curve("preset", w, 10 / (s + 1), role="preset"),
+        F.bode_curve("identified", w, 10 / (s + 1)),
+    ]
     F.bode_comparison([{"curves": curves}], "Eqs. (44), (56): test", "x.png")
     pre, ident = drawn[-1].axes[0].get_lines()[:2]
     assert pre.get_linewidth() >= 4 * ident.get_linewidth()

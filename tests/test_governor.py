@@ -1,6 +1,7 @@
 """The governor (35) on the dcmotor, stepped as leapfrog wants (evvt_mj/physics/governor.py, "Time
 stepping"): its velocity gain acts on the speed at each step's instant and a command
 change acts from its instant, so T(s) and (40) converge at second order in dt."""
+
 import math
 
 import mujoco
@@ -16,6 +17,7 @@ from evvt_mj.validate import check_governor_loop
 
 def _rows(dt, monkeypatch):
     import evvt_mj.validate.dynamics as v
+
     monkeypatch.setattr(v, "paper", lambda **kw: paper(solver__timestep=dt, **kw))
     return check_governor_loop()
 
@@ -93,6 +95,7 @@ def test_beyond_the_bound_the_explicit_scheme_oscillates():
     past the explicit scheme's limit of 1) leaves the carrier speed jumping by rad/s from
     step to step after 50 ms (the voltage limit bounds it), while at the bound it settles."""
     import evvt_mj.sim.simulator as S
+
     p = paper(cam__enabled=False)
     jumps = []
     for f in (1.0, 3.0):

@@ -7,6 +7,7 @@ Each number below is written out from the parameter defaults (evvt_mj/params/gro
 paper; only the oil's viscosity is taken from :func:`evvt_mj.physics.oil.dynamic_viscosity`,
 which tests/test_oil.py holds against the worked numbers of the oil notes.
 """
+
 import math
 
 import numpy as np
@@ -21,9 +22,9 @@ from evvt_mj.sim.simulator import Simulator
 from evvt_mj.validate.gearset import _carrier_motion
 
 # -- the gear set of Table 1 by hand ---------------------------------------------------------
-MODULE, FACE, RHO = 1.5e-3, 8e-3, 7850.0          # m, m, kg/m^3 (steel)
-RS, RP = MODULE * 30 / 2, MODULE * 15 / 2          # pitch radii 22.5 mm, 11.25 mm
-A = RS + RP                                        # centre distance 33.75 mm
+MODULE, FACE, RHO = 1.5e-3, 8e-3, 7850.0  # m, m, kg/m^3 (steel)
+RS, RP = MODULE * 30 / 2, MODULE * 15 / 2  # pitch radii 22.5 mm, 11.25 mm
+A = RS + RP  # centre distance 33.75 mm
 
 
 def _disc(r, w):
@@ -32,13 +33,13 @@ def _disc(r, w):
     return m, 0.5 * m * r * r
 
 
-M_SUN, J_SUN = _disc(RS, FACE)                     # 0.09988 kg, 2.528e-5 kg m^2
-M_PL, J_PL = _disc(RP, FACE)                       # 0.02497 kg, 1.580e-6 kg m^2
-_, J_PLATE = _disc(RS + 2 * RP, 4e-3)              # carrier plate r 45 mm, 4 mm: 2.023e-4
+M_SUN, J_SUN = _disc(RS, FACE)  # 0.09988 kg, 2.528e-5 kg m^2
+M_PL, J_PL = _disc(RP, FACE)  # 0.02497 kg, 1.580e-6 kg m^2
+_, J_PLATE = _disc(RS + 2 * RP, 4e-3)  # carrier plate r 45 mm, 4 mm: 2.023e-4
 # Ring held, carrier at 1 rad/s: the sun turns at k = (60 + 30)/30 = 3 rad/s (eq. (7)),
 # each planet spins at 1 - 60/15 = -3 rad/s absolute (eq. (9)) while its centre moves at
 # A x 1 m/s.  Kinetic energy x 2 at unit speed:
-J_GEARS = 3.0 ** 2 * J_SUN + 3 * ((-3.0) ** 2 * J_PL + M_PL * A ** 2)     # 3.5553e-4
+J_GEARS = 3.0**2 * J_SUN + 3 * ((-3.0) ** 2 * J_PL + M_PL * A**2)  # 3.5553e-4
 
 
 def test_reflected_inertia_by_hand():
@@ -64,16 +65,17 @@ def test_paper_motor_solve_by_hand_and_the_models_inertia():
     assert p.motor.resistance == pytest.approx(R, rel=1e-12)
     assert p.motor.rotor_inertia == pytest.approx(0.12 - J_PLATE - J_GEARS, rel=1e-12)
     mu = oil.dynamic_viscosity("5W-20", 25.0)
-    b_pin = 2 * math.pi * mu * 4e-3 ** 3 * 8e-3 / 10e-6
-    b_nose = 2 * math.pi * mu * 20e-3 ** 3 * 10e-3 / 30e-6
-    b_car = 2 * math.pi * mu * 10e-3 ** 3 * 8e-3 / 20e-6
-    b_oil = 3 * 4.0 ** 2 * b_pin + 3.0 ** 2 * b_nose + b_car
-    assert b_oil / 0.6 == pytest.approx(0.023, abs=5e-4)          # "2.3 % of B" (paper())
+    b_pin = 2 * math.pi * mu * 4e-3**3 * 8e-3 / 10e-6
+    b_nose = 2 * math.pi * mu * 20e-3**3 * 10e-3 / 30e-6
+    b_car = 2 * math.pi * mu * 10e-3**3 * 8e-3 / 20e-6
+    b_oil = 3 * 4.0**2 * b_pin + 3.0**2 * b_nose + b_car
+    assert b_oil / 0.6 == pytest.approx(0.023, abs=5e-4)  # "2.3 % of B" (paper())
     assert p.motor.damping == pytest.approx(0.6 - K * K / R - b_oil, rel=1e-12)
     sim = Simulator(p)
     v = _carrier_motion(sim)
     Mv = np.zeros(sim.model.nv)
     import mujoco
+
     mujoco.mj_mulM(sim.model, sim.data, Mv, v)
     assert float(v @ Mv) == pytest.approx(0.12, rel=1e-12)
     # the model's dampers at unit carrier speed: the bearings plus the films by hand
@@ -89,10 +91,12 @@ def test_petroff_one_pin_journal_by_hand(grade, temp):
     b = 2 * math.pi * mu * (4e-3) ** 3 * 8e-3 / 10e-6
     films = oil.gear_set_damping(paper(oil__grade=grade, oil__temperature_c=temp).oil)
     assert films["pin"] == pytest.approx(b, rel=1e-12)
-    assert films["sun_ring"] == pytest.approx(2 * math.pi * mu * 20e-3 ** 3 * 10e-3 / 30e-6,
-                                              rel=1e-12)
-    assert films["carrier_ring"] == pytest.approx(2 * math.pi * mu * 10e-3 ** 3 * 8e-3 / 20e-6,
-                                                  rel=1e-12)
+    assert films["sun_ring"] == pytest.approx(
+        2 * math.pi * mu * 20e-3**3 * 10e-3 / 30e-6, rel=1e-12
+    )
+    assert films["carrier_ring"] == pytest.approx(
+        2 * math.pi * mu * 10e-3**3 * 8e-3 / 20e-6, rel=1e-12
+    )
     if grade == "5W-20":
         assert b == pytest.approx(2.665e-5, rel=1e-3)
 
@@ -106,8 +110,10 @@ HAND = [
     # x = 30: intake 110 (f = 1/6), exhaust 70 (f = 1/3), intake 650 (f = 220/240 = 11/12)
     (30.0, 1.0 + (2.5 * S60 + 2.0) + (2.5 * S60 + 2.0) + (2.5 * math.sin(math.radians(330)) - 2.0)),
     # x = 100: intake 110 (f = 110/240), exhaust 70 (f = 150/240)
-    (100.0, 1.0 + (2.5 * math.sin(math.radians(165)) + 2.0)
-     + (2.5 * math.sin(math.radians(225)) - 2.0)),
+    (
+        100.0,
+        1.0 + (2.5 * math.sin(math.radians(165)) + 2.0) + (2.5 * math.sin(math.radians(225)) - 2.0),
+    ),
     # x = 0: the four events that cover it cancel in pairs: friction alone
     (0.0, 1.0),
 ]
@@ -134,6 +140,7 @@ def test_speed_conversions_by_hand():
     takes 80 ms, the ring at half crank speed 1500 x 2 pi / 60 / 2 = 78.54 rad/s."""
     from evvt_mj.sim.references import crank_rate_deg_s, cycle_seconds
     from evvt_mj.sim.simulator import rpm_to_ring_speed
+
     assert crank_rate_deg_s(1500.0) == pytest.approx(9000.0, rel=1e-15)
     assert cycle_seconds(1500.0) == pytest.approx(0.08, rel=1e-15)
     assert rpm_to_ring_speed(1500.0) == pytest.approx(78.53981634, rel=1e-9)
@@ -148,7 +155,7 @@ def test_walther_constants_by_hand():
     b = (y40 - y100) / math.log10(373.15 / 313.15)
     a = y40 + b * math.log10(313.15)
     assert oil.walther_constants("5W-20") == pytest.approx((a, b), rel=1e-12)
-    assert (a, b) == pytest.approx((8.4053, 3.2761), abs=1e-4)   # values by hand, 4 decimals
+    assert (a, b) == pytest.approx((8.4053, 3.2761), abs=1e-4)  # values by hand, 4 decimals
 
 
 def test_bench_voltage_slope_is_the_hold_voltages_slope():
@@ -157,6 +164,7 @@ def test_bench_voltage_slope_is_the_hold_voltages_slope():
     MuJoCo's motor torque) of a held phase at 2000 and 3000 rpm, cam load off, differs
     by the slope x the ring speed difference (measured 1e-7 V relative)."""
     from evvt_mj.params.presets import bench, bench_voltage_slope
+
     p = bench(cam__enabled=False)
     K, R = p.motor.torque_constant, p.motor.resistance
     volts = []

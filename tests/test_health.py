@@ -1,6 +1,7 @@
 """Faults that used to give plausible wrong results: each is provoked and must raise
 (issue: "a run that went wrong must fail loudly"), and the health summary must show how
 close a normal run came to the model's edges."""
+
 import json
 import math
 import subprocess
@@ -41,6 +42,7 @@ class Const(controllers.Controller):
 
 # -- commands ----------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf, 1e12, -2 * COMMAND_LIMIT_DEG_S])
 def test_bad_command_is_refused_before_it_reaches_mujoco(sim, bad):
     with pytest.raises(ValueError, match="command_deg_s"):
@@ -59,8 +61,9 @@ def test_controller_fault_stops_the_closed_loop():
 
 # -- MuJoCo's own warnings -----------------------------------------------------------------------
 
+
 def test_bad_control_warning_raises(sim):
-    sim.data.ctrl[sim.idx.ring_ctrl] = 1e12          # behind the simulator's back
+    sim.data.ctrl[sim.idx.ring_ctrl] = 1e12  # behind the simulator's back
     with pytest.raises(SimulationError, match="mjWARN_BADCTRL") as e:
         sim.step(10)
     assert "phase_deg" in e.value.state and e.value.time_s == pytest.approx(0.0)
@@ -76,28 +79,31 @@ def test_instability_reset_raises():
 
 def test_time_must_advance_by_the_steps_taken(sim):
     sim.step(20)
-    sim.check(0.0, 20)                             # 20 steps from t = 0: consistent
+    sim.check(0.0, 20)  # 20 steps from t = 0: consistent
     with pytest.raises(SimulationError, match="did not advance"):
-        sim.check(1.0, 20)                         # as if MuJoCo had reset mid-batch
+        sim.check(1.0, 20)  # as if MuJoCo had reset mid-batch
 
 
 def test_mujoco_writes_no_log_file_in_the_working_folder(tmp_path):
-    code = ("import logging, evvt_mj\n"
-            "from evvt_mj import Simulator, paper\n"
-            "from evvt_mj.sim.health import SimulationError\n"
-            "seen = []\n"
-            "logging.getLogger('evvt_mj.mujoco').addHandler(logging.Handler())\n"
-            "logging.getLogger('evvt_mj.mujoco').handlers[0].emit = seen.append\n"
-            "s = Simulator(paper()); s.reset(phase_deg=20.0, rpm=1500.0)\n"
-            "s.data.ctrl[s.idx.ring_ctrl] = 1e12\n"
-            "try:\n    s.step(5)\nexcept SimulationError:\n    print('raised', len(seen))\n")
+    code = (
+        "import logging, evvt_mj\n"
+        "from evvt_mj import Simulator, paper\n"
+        "from evvt_mj.sim.health import SimulationError\n"
+        "seen = []\n"
+        "logging.getLogger('evvt_mj.mujoco').addHandler(logging.Handler())\n"
+        "logging.getLogger('evvt_mj.mujoco').handlers[0].emit = seen.append\n"
+        "s = Simulator(paper()); s.reset(phase_deg=20.0, rpm=1500.0)\n"
+        "s.data.ctrl[s.idx.ring_ctrl] = 1e12\n"
+        "try:\n    s.step(5)\nexcept SimulationError:\n    print('raised', len(seen))\n"
+    )
     r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "raised 1"
-    assert list(tmp_path.iterdir()) == []           # no MUJOCO_LOG.TXT
+    assert list(tmp_path.iterdir()) == []  # no MUJOCO_LOG.TXT
 
 
 # -- physical checks -------------------------------------------------------------------------
+
 
 def test_end_stop_breach_raises():
     """Stops made soft (time constant 0.5 s) let a 1e5 deg/s command push the phase well past
@@ -129,19 +135,28 @@ def test_ring_that_loses_its_speed_raises():
 
 def test_analytic_twin_divergence_raises():
     """The twin has no stops: an unstable loop used to run to |phase| 1e4 deg first."""
+
     class Unstable(controllers.Controller):
         def update(self, reference_deg, measured_deg, ring_speed_deg_s):
             return ring_speed_deg_s - 200.0 * (reference_deg - measured_deg)
+
     with pytest.raises(SimulationError, match="left the phasing range"):
         run_closed_loop(Unstable(), transition(), paper(), rpm=1500.0, plant="analytic")
 
 
 # -- health ----------------------------------------------------------------------------------
 
+
 def test_health_of_a_normal_run():
     from evvt_mj.sim.references import Step
-    run = run_closed_loop(controllers.make("occ"), Step(initial_deg=10.0, amplitude_deg=20.0),
-                          paper(), rpm=1500.0, duration_s=0.6)
+
+    run = run_closed_loop(
+        controllers.make("occ"),
+        Step(initial_deg=10.0, amplitude_deg=20.0),
+        paper(),
+        rpm=1500.0,
+        duration_s=0.6,
+    )
     h = run.health
     assert h["at_retard_stop_share"] == 0 and h["at_advance_stop_share"] == 0
     assert h["at_voltage_limit_share"] == 0
@@ -150,7 +165,7 @@ def test_health_of_a_normal_run():
     assert h["max_ring_speed_error"] < 1e-3
     assert h["time_s"] == pytest.approx(run.trajectory.t_s[-1], abs=1e-9)
     assert run.health_warnings() == []
-    json.dumps(run.to_dict())                           # the JSON carries it
+    json.dumps(run.to_dict())  # the JSON carries it
 
 
 def test_the_sec4_transition_touches_the_retard_stop():
@@ -165,8 +180,14 @@ def test_health_of_a_run_against_a_stop_and_the_limit():
     """A reference beyond the range: the phase sits on the advance stop and the motor at its
     voltage limit for most of the run; both show, and the warnings say so."""
     from evvt_mj.sim.references import Step
-    run = run_closed_loop(controllers.make("occ"), Step(initial_deg=30.0, amplitude_deg=30.0),
-                          paper(), rpm=1500.0, duration_s=1.0)
+
+    run = run_closed_loop(
+        controllers.make("occ"),
+        Step(initial_deg=30.0, amplitude_deg=30.0),
+        paper(),
+        rpm=1500.0,
+        duration_s=1.0,
+    )
     h = run.health
     assert h["at_advance_stop_share"] > 0.5
     w = run.health_warnings()

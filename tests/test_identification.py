@@ -1,4 +1,5 @@
 """The Table 5 identification experiment on the bench preset."""
+
 import control as ct
 import numpy as np
 import pytest
@@ -24,8 +25,8 @@ def exp_1500():
 @pytest.mark.slow
 def test_experiment_is_multirate_as_table5(exp_1500):
     e = exp_1500
-    assert e.output_sample_s == pytest.approx(0.020, rel=1e-3)        # 4 slots at 1500 rpm
-    assert len(e.u) == 2 * (2 ** 11 - 1)
+    assert e.output_sample_s == pytest.approx(0.020, rel=1e-3)  # 4 slots at 1500 rpm
+    assert len(e.u) == 2 * (2**11 - 1)
     assert abs(np.mean(e.u)) < 1e-12 and np.max(np.abs(e.u)) == pytest.approx(10.0)
     assert np.all(np.diff(e.y_index) >= 3) and e.y_index.max() < len(e.u)
 
@@ -41,7 +42,7 @@ def test_identified_plant_matches_the_presets_own_transfer_function(exp_1500):
     assert np.max(np.abs(20 * np.log10(np.abs(ratio)))) < 1.0
     assert np.max(np.abs(np.degrees(np.angle(ratio)))) < 6.0
     poles = np.array([complex(*p) for p in describe_tf(r.plant)["poles"]])
-    assert np.min(np.abs(poles)) < 0.05                                  # the integrator of (5)
+    assert np.min(np.abs(poles)) < 0.05  # the integrator of (5)
     pair = poles[np.abs(poles.imag) > 1][0]
     own_pair = [p for p in own.poles() if abs(p.imag) > 1][0]
     assert abs(abs(pair) - abs(own_pair)) / abs(own_pair) < 0.1
@@ -51,7 +52,7 @@ def test_identified_plant_matches_the_presets_own_transfer_function(exp_1500):
 def test_short_impulse_response_loses_the_integrator(exp_1500):
     """Too few Markov parameters (0.5 s at 5 ms) turn the integrator into slow poles
     away from 0 (here one on the right half-axis) with a finite DC gain: what (56) shows."""
-    r = identify_experiment(exp_1500, order=4, n_markov_output=25)     # 100 at 5 ms
+    r = identify_experiment(exp_1500, order=4, n_markov_output=25)  # 100 at 5 ms
     poles = np.array([complex(*p) for p in describe_tf(r.plant)["poles"]])
     slow = poles[np.abs(poles) < 1.0]
     assert len(slow) >= 1 and np.min(np.abs(slow)) > 0.1
@@ -76,11 +77,12 @@ def test_experiment_defaults_are_table5():
     hold as the paper's data (evvt_mj.studies.benchdata): the two must agree."""
     from evvt_mj.ident import experiment as E
     from evvt_mj.studies.benchdata import TABLE5
+
     for row in TABLE5.values():
         assert row["input_sample_s"] == E.SAMPLE_S
         assert row["prbs_order"] == E.ID_ORDER
         assert row["markov"] == E.ID_MARKOV_OUTPUT
         assert row["order"] == 4
-    assert E.prbs_length_s() == pytest.approx(81.91)        # Table 5 prints 81.88 s
+    assert E.prbs_length_s() == pytest.approx(81.91)  # Table 5 prints 81.88 s
     with pytest.raises(ValueError, match=r"^rpm = 1234: one engine cycle"):
         E.check_rpm(1234.0)

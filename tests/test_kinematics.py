@@ -1,6 +1,7 @@
 """The planetary speed relations of evvt_mj.physics.kinematics, eqs. (1), (2), (5), (9), each
 against a hand calculation from the tooth counts and against the MuJoCo model's own
 constrained motion (two independent sides)."""
+
 import numpy as np
 import pytest
 
@@ -46,9 +47,9 @@ def test_phase_from_speeds_integrates_exactly_for_linear_speeds():
     """The trapezoidal rule is exact for speeds linear in time."""
     t = np.linspace(0.0, 2.0, 41)
     wr = np.full_like(t, 78.5)
-    wc = 78.5 + 0.01 * t                             # carrier speeding up linearly
+    wc = 78.5 + 0.01 * t  # carrier speeding up linearly
     ph = K.phase_from_speeds_deg(t, wr, wc, phase0_deg=10.0)
-    want = 10.0 + np.degrees(6.0 * 0.01 * t ** 2 / 2.0)
+    want = 10.0 + np.degrees(6.0 * 0.01 * t**2 / 2.0)
     assert np.allclose(ph, want, rtol=0, atol=1e-12)
 
 
@@ -63,18 +64,26 @@ def test_relations_hold_on_the_mujoco_model():
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=1500.0)
     dt = p.solver.timestep
-    tr = sim.run(0.3, command_deg_s=lambda t, s: s.ring_speed_deg_s() + 20.0 * np.sin(8 * t),
-                 period_s=dt)
+    tr = sim.run(
+        0.3, command_deg_s=lambda t, s: s.ring_speed_deg_s() + 20.0 * np.sin(8 * t), period_s=dt
+    )
     wr, wc, ws = tr.ring_speed_rad_s, tr.carrier_speed_rad_s, tr.sun_speed_rad_s
     g = p.gears
     assert np.max(np.abs(ws - K.sun_speed(wr, wc, g.sun_teeth, g.ring_teeth))) < 3e-9 * wr[0]
     ph = K.phase_from_speeds_deg(tr.t_s, wr, wc, tr.phase_deg[0], g.sun_teeth, g.ring_teeth)
     assert np.max(np.abs(ph - tr.phase_deg)) < 1e-3
     assert tr.phase_deg.max() < p.gears.phasing_range_deg - 5.0
-    assert np.ptp(tr.phase_deg) > 1.0                # the run does move the phase
+    assert np.ptp(tr.phase_deg) > 1.0  # the run does move the phase
     d = sim.data
     wp = float(d.cvel[sim.model.body("planet_0").id][2])
-    assert wp == pytest.approx(float(K.planet_speed(float(d.cvel[sim.model.body("carrier").id][2]),
-                                                    float(d.cvel[sim.model.body("sun").id][2]),
-                                                    g.sun_teeth, g.planet_teeth)),
-                               abs=2e-10 * wr[0])
+    assert wp == pytest.approx(
+        float(
+            K.planet_speed(
+                float(d.cvel[sim.model.body("carrier").id][2]),
+                float(d.cvel[sim.model.body("sun").id][2]),
+                g.sun_teeth,
+                g.planet_teeth,
+            )
+        ),
+        abs=2e-10 * wr[0],
+    )

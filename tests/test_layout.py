@@ -30,6 +30,7 @@ and above the core:
 Every import counts wherever it stands (module level or inside a function), and so does
 ``importlib.import_module("...")`` with a literal name.
 """
+
 from __future__ import annotations
 
 import ast
@@ -47,12 +48,28 @@ SUBPACKAGES = CORE + ABOVE
 FORBIDDEN = {
     "root": set(SUBPACKAGES) | {"controllers"},
     "params": {"mjmodel", "sim", "analysis", "validate", *ABOVE, "controllers", "mujoco"},
-    "physics": {"evvt_mj.params.presets", "evvt_mj.params.paramfile", "mjmodel", "sim",
-                "validate", *ABOVE, "controllers", "mujoco"},
+    "physics": {
+        "evvt_mj.params.presets",
+        "evvt_mj.params.paramfile",
+        "mjmodel",
+        "sim",
+        "validate",
+        *ABOVE,
+        "controllers",
+        "mujoco",
+    },
     "mjmodel": {"sim", "analysis", "validate", *ABOVE, "controllers"},
     "sim": {"validate", *ABOVE, "controllers"},
-    "analysis": {"params", "physics", "mjmodel", "sim", "validate", *ABOVE, "controllers",
-                 "mujoco"},
+    "analysis": {
+        "params",
+        "physics",
+        "mjmodel",
+        "sim",
+        "validate",
+        *ABOVE,
+        "controllers",
+        "mujoco",
+    },
     "validate": {*ABOVE, "controllers"},
     "ident": {"render", "studies", "sweep", "cli"},
     "render": {"studies", "sweep", "cli"},
@@ -78,14 +95,14 @@ def layer(module: str) -> str:
     if parts[0] == "controllers":
         return "controllers"
     if parts[0] != "evvt_mj":
-        return parts[0]                      # a third-party package
+        return parts[0]  # a third-party package
     return parts[1] if len(parts) > 1 and parts[1] in SUBPACKAGES else "root"
 
 
 def _resolve(module: str, is_package: bool, level: int, name: str | None) -> str:
     base = module.split(".") if is_package else module.split(".")[:-1]
     if level > 1:
-        base = base[:len(base) - (level - 1)]
+        base = base[: len(base) - (level - 1)]
     return ".".join(base + ([name] if name else []))
 
 
@@ -99,14 +116,21 @@ def imports_of(root: Path, path: Path, known: set[str]) -> set[str]:
         if isinstance(node, ast.Import):
             out.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
-            src = (_resolve(mod, path.name == "__init__.py", node.level, node.module)
-                   if node.level else node.module)
+            src = (
+                _resolve(mod, path.name == "__init__.py", node.level, node.module)
+                if node.level
+                else node.module
+            )
             subs = {f"{src}.{a.name}" for a in node.names} & known
             out.update(subs or {src})
             if subs and src in known and len(subs) < len(node.names):
                 out.add(src)
-        elif (isinstance(node, ast.Call) and getattr(node.func, "attr", getattr(node.func, "id", ""))
-              == "import_module" and node.args and isinstance(node.args[0], ast.Constant)):
+        elif (
+            isinstance(node, ast.Call)
+            and getattr(node.func, "attr", getattr(node.func, "id", "")) == "import_module"
+            and node.args
+            and isinstance(node.args[0], ast.Constant)
+        ):
             out.add(node.args[0].value)
     out.discard(mod)
     return out
@@ -124,8 +148,9 @@ def violations(g: dict[str, set[str]]) -> list[str]:
         banned = FORBIDDEN[layer(mod)]
         for d in sorted(deps):
             top = d.split(".")[0]
-            dotted = any(b.startswith("evvt_mj.") and (d == b or d.startswith(b + "."))
-                         for b in banned)
+            dotted = any(
+                b.startswith("evvt_mj.") and (d == b or d.startswith(b + ".")) for b in banned
+            )
             if top in EXCEPTIONS.get(mod, ()):
                 continue
             if layer(d) in banned or top in banned or dotted:
@@ -171,6 +196,7 @@ def cycles(g: dict[str, set[str]]) -> list[list[str]]:
 
 # -- the rules on this repository -------------------------------------------------------------
 
+
 def test_layers_import_only_downwards():
     assert violations(graph(ROOT)) == []
 
@@ -185,10 +211,10 @@ def test_every_layer_is_present():
     g = graph(ROOT)
     layers = {layer(m) for m in g}
     assert layers == {"root", *SUBPACKAGES, "controllers"}
-    assert "evvt_mj.render.animation" in g["evvt_mj.cli.animate"]        # import_module("...")
-    assert "evvt_mj.studies.simstudy" in g["evvt_mj.cli.reproduce"]      # inside run()
+    assert "evvt_mj.render.animation" in g["evvt_mj.cli.animate"]  # import_module("...")
+    assert "evvt_mj.studies.simstudy" in g["evvt_mj.cli.reproduce"]  # inside run()
     assert "evvt_mj.physics.analytic" in g["evvt_mj.params.presets"]
-    assert "evvt_mj.sim.runs" in g["evvt_mj.cli._run"]                 # runs built once
+    assert "evvt_mj.sim.runs" in g["evvt_mj.cli._run"]  # runs built once
     assert "evvt_mj.render.sweepfigures" in g["evvt_mj.sweep.report"]
     assert "evvt_mj.params.presets" not in g["evvt_mj.physics.analytic"]
     assert "evvt_mj.params.groups" in g["evvt_mj.physics.analytic"]
@@ -206,6 +232,7 @@ def test_at_most_twelve_modules_at_the_root():
 
 # -- the checker itself, on small made-up trees ------------------------------------------------
 
+
 def _tree(tmp_path, files: dict[str, str]) -> Path:
     for name, text in files.items():
         p = tmp_path / name
@@ -217,97 +244,203 @@ def _tree(tmp_path, files: dict[str, str]) -> Path:
     return tmp_path
 
 
-@pytest.mark.parametrize("files, expected", [
-    ({"evvt_mj/sim/closedloop.py": "def f():\n    import controllers\n"},
-     "evvt_mj.sim.closedloop (sim) imports controllers (controllers)"),
-    ({"evvt_mj/mjmodel/build.py": "from ..studies import simstudy\n",
-      "evvt_mj/studies/__init__.py": "", "evvt_mj/studies/simstudy.py": ""},
-     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.studies.simstudy (studies)"),
-    ({"evvt_mj/mjmodel/build.py": "def f():\n    from ..render.figures import save\n",
-      "evvt_mj/render/__init__.py": "", "evvt_mj/render/figures.py": ""},
-     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.render.figures (render)"),
-    ({"evvt_mj/physics/oil.py": "import mujoco\n"},
-     "evvt_mj.physics.oil (physics) imports mujoco (mujoco)"),
-    ({"evvt_mj/physics/oil.py": "def f():\n    from ..params.presets import paper\n",
-      "evvt_mj/params/__init__.py": "", "evvt_mj/params/presets.py": ""},
-     "evvt_mj.physics.oil (physics) imports evvt_mj.params.presets (params)"),
-    ({"evvt_mj/physics/oil.py": "from ..sim import simulator\n",
-      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/simulator.py": ""},
-     "evvt_mj.physics.oil (physics) imports evvt_mj.sim.simulator (sim)"),
-    ({"evvt_mj/mjmodel/build.py": "from ..sim.simulator import Simulator\n",
-      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/simulator.py": ""},
-     "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.sim.simulator (sim)"),
-    ({"evvt_mj/analysis/lti.py": "from ..mjmodel import build\n",
-      "evvt_mj/mjmodel/__init__.py": "", "evvt_mj/mjmodel/build.py": ""},
-     "evvt_mj.analysis.lti (analysis) imports evvt_mj.mjmodel.build (mjmodel)"),
-    ({"evvt_mj/analysis/lti.py": "from ..params.groups import EVVTParams\n",
-      "evvt_mj/params/__init__.py": "", "evvt_mj/params/groups.py": ""},
-     "evvt_mj.analysis.lti (analysis) imports evvt_mj.params.groups (params)"),
-    ({"evvt_mj/params/groups.py": "from ..sim import health\n",
-      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/health.py": ""},
-     "evvt_mj.params.groups (params) imports evvt_mj.sim.health (sim)"),
-    ({"evvt_mj/sim/closedloop.py": "from ..validate import rows\n",
-      "evvt_mj/validate/__init__.py": "", "evvt_mj/validate/rows.py": ""},
-     "evvt_mj.sim.closedloop (sim) imports evvt_mj.validate.rows (validate)"),
-    ({"evvt_mj/fileio.py": "from .sim import trajectory\n",
-      "evvt_mj/sim/__init__.py": "", "evvt_mj/sim/trajectory.py": ""},
-     "evvt_mj.fileio (root) imports evvt_mj.sim.trajectory (sim)"),
-    ({"evvt_mj/studies/__init__.py": "", "evvt_mj/cli/__init__.py": "",
-      "evvt_mj/studies/x.py": "from ..cli import main\n"},
-     "evvt_mj.studies.x (studies) imports evvt_mj.cli (cli)"),
-    ({"evvt_mj/ident/__init__.py": "", "evvt_mj/ident/e.py": "import evvt_mj.render.a\n",
-      "evvt_mj/render/__init__.py": "", "evvt_mj/render/a.py": ""},
-     "evvt_mj.ident.e (ident) imports evvt_mj.render.a (render)"),
-    ({"evvt_mj/studies/__init__.py": "", "evvt_mj/sweep/__init__.py": "",
-      "evvt_mj/studies/x.py": "from ..sweep import run_sweep\n"},
-     "evvt_mj.studies.x (studies) imports evvt_mj.sweep (sweep)"),
-    ({"evvt_mj/sweep/__init__.py": "", "evvt_mj/sweep/s.py": "from ..studies import simstudy\n",
-      "evvt_mj/studies/__init__.py": "", "evvt_mj/studies/simstudy.py": ""},
-     "evvt_mj.sweep.s (sweep) imports evvt_mj.studies.simstudy (studies)"),
-    ({"evvt_mj/render/__init__.py": "", "evvt_mj/sweep/__init__.py": "",
-      "evvt_mj/render/r.py": "def f():\n    import evvt_mj.sweep.spec\n",
-      "evvt_mj/sweep/spec.py": ""},
-     "evvt_mj.render.r (render) imports evvt_mj.sweep.spec (sweep)"),
-    ({"controllers/pd.py": "import mujoco\n"}, "controllers.pd (controllers) imports mujoco (mujoco)"),
-    ({"controllers/pd.py": "from evvt_mj.params import EVVTParams\n"},
-     "controllers.pd (controllers) imports evvt_mj.params (params)"),
-    ({"evvt_mj/sim/x.py": "import importlib\nimportlib.import_module('evvt_mj.cli.view')\n",
-      "evvt_mj/cli/__init__.py": "", "evvt_mj/cli/view.py": ""},
-     "evvt_mj.sim.x (sim) imports evvt_mj.cli.view (cli)"),
-])
+@pytest.mark.parametrize(
+    "files, expected",
+    [
+        (
+            {"evvt_mj/sim/closedloop.py": "def f():\n    import controllers\n"},
+            "evvt_mj.sim.closedloop (sim) imports controllers (controllers)",
+        ),
+        (
+            {
+                "evvt_mj/mjmodel/build.py": "from ..studies import simstudy\n",
+                "evvt_mj/studies/__init__.py": "",
+                "evvt_mj/studies/simstudy.py": "",
+            },
+            "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.studies.simstudy (studies)",
+        ),
+        (
+            {
+                "evvt_mj/mjmodel/build.py": "def f():\n    from ..render.figures import save\n",
+                "evvt_mj/render/__init__.py": "",
+                "evvt_mj/render/figures.py": "",
+            },
+            "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.render.figures (render)",
+        ),
+        (
+            {"evvt_mj/physics/oil.py": "import mujoco\n"},
+            "evvt_mj.physics.oil (physics) imports mujoco (mujoco)",
+        ),
+        (
+            {
+                "evvt_mj/physics/oil.py": "def f():\n    from ..params.presets import paper\n",
+                "evvt_mj/params/__init__.py": "",
+                "evvt_mj/params/presets.py": "",
+            },
+            "evvt_mj.physics.oil (physics) imports evvt_mj.params.presets (params)",
+        ),
+        (
+            {
+                "evvt_mj/physics/oil.py": "from ..sim import simulator\n",
+                "evvt_mj/sim/__init__.py": "",
+                "evvt_mj/sim/simulator.py": "",
+            },
+            "evvt_mj.physics.oil (physics) imports evvt_mj.sim.simulator (sim)",
+        ),
+        (
+            {
+                "evvt_mj/mjmodel/build.py": "from ..sim.simulator import Simulator\n",
+                "evvt_mj/sim/__init__.py": "",
+                "evvt_mj/sim/simulator.py": "",
+            },
+            "evvt_mj.mjmodel.build (mjmodel) imports evvt_mj.sim.simulator (sim)",
+        ),
+        (
+            {
+                "evvt_mj/analysis/lti.py": "from ..mjmodel import build\n",
+                "evvt_mj/mjmodel/__init__.py": "",
+                "evvt_mj/mjmodel/build.py": "",
+            },
+            "evvt_mj.analysis.lti (analysis) imports evvt_mj.mjmodel.build (mjmodel)",
+        ),
+        (
+            {
+                "evvt_mj/analysis/lti.py": "from ..params.groups import EVVTParams\n",
+                "evvt_mj/params/__init__.py": "",
+                "evvt_mj/params/groups.py": "",
+            },
+            "evvt_mj.analysis.lti (analysis) imports evvt_mj.params.groups (params)",
+        ),
+        (
+            {
+                "evvt_mj/params/groups.py": "from ..sim import health\n",
+                "evvt_mj/sim/__init__.py": "",
+                "evvt_mj/sim/health.py": "",
+            },
+            "evvt_mj.params.groups (params) imports evvt_mj.sim.health (sim)",
+        ),
+        (
+            {
+                "evvt_mj/sim/closedloop.py": "from ..validate import rows\n",
+                "evvt_mj/validate/__init__.py": "",
+                "evvt_mj/validate/rows.py": "",
+            },
+            "evvt_mj.sim.closedloop (sim) imports evvt_mj.validate.rows (validate)",
+        ),
+        (
+            {
+                "evvt_mj/fileio.py": "from .sim import trajectory\n",
+                "evvt_mj/sim/__init__.py": "",
+                "evvt_mj/sim/trajectory.py": "",
+            },
+            "evvt_mj.fileio (root) imports evvt_mj.sim.trajectory (sim)",
+        ),
+        (
+            {
+                "evvt_mj/studies/__init__.py": "",
+                "evvt_mj/cli/__init__.py": "",
+                "evvt_mj/studies/x.py": "from ..cli import main\n",
+            },
+            "evvt_mj.studies.x (studies) imports evvt_mj.cli (cli)",
+        ),
+        (
+            {
+                "evvt_mj/ident/__init__.py": "",
+                "evvt_mj/ident/e.py": "import evvt_mj.render.a\n",
+                "evvt_mj/render/__init__.py": "",
+                "evvt_mj/render/a.py": "",
+            },
+            "evvt_mj.ident.e (ident) imports evvt_mj.render.a (render)",
+        ),
+        (
+            {
+                "evvt_mj/studies/__init__.py": "",
+                "evvt_mj/sweep/__init__.py": "",
+                "evvt_mj/studies/x.py": "from ..sweep import run_sweep\n",
+            },
+            "evvt_mj.studies.x (studies) imports evvt_mj.sweep (sweep)",
+        ),
+        (
+            {
+                "evvt_mj/sweep/__init__.py": "",
+                "evvt_mj/sweep/s.py": "from ..studies import simstudy\n",
+                "evvt_mj/studies/__init__.py": "",
+                "evvt_mj/studies/simstudy.py": "",
+            },
+            "evvt_mj.sweep.s (sweep) imports evvt_mj.studies.simstudy (studies)",
+        ),
+        (
+            {
+                "evvt_mj/render/__init__.py": "",
+                "evvt_mj/sweep/__init__.py": "",
+                "evvt_mj/render/r.py": "def f():\n    import evvt_mj.sweep.spec\n",
+                "evvt_mj/sweep/spec.py": "",
+            },
+            "evvt_mj.render.r (render) imports evvt_mj.sweep.spec (sweep)",
+        ),
+        (
+            {"controllers/pd.py": "import mujoco\n"},
+            "controllers.pd (controllers) imports mujoco (mujoco)",
+        ),
+        (
+            {"controllers/pd.py": "from evvt_mj.params import EVVTParams\n"},
+            "controllers.pd (controllers) imports evvt_mj.params (params)",
+        ),
+        (
+            {
+                "evvt_mj/sim/x.py": "import importlib\nimportlib.import_module('evvt_mj.cli.view')\n",
+                "evvt_mj/cli/__init__.py": "",
+                "evvt_mj/cli/view.py": "",
+            },
+            "evvt_mj.sim.x (sim) imports evvt_mj.cli.view (cli)",
+        ),
+    ],
+)
 def test_checker_sees_a_forbidden_import(tmp_path, files, expected):
     assert expected in violations(graph(_tree(tmp_path, files)))
 
 
 def test_checker_allows_the_permitted_directions(tmp_path):
-    root = _tree(tmp_path, {
-        "evvt_mj/params/__init__.py": "", "evvt_mj/params/groups.py": "",
-        "evvt_mj/params/presets.py": "from ..physics import analytic\n",
-        "evvt_mj/physics/__init__.py": "",
-        "evvt_mj/physics/analytic.py": "from ..params.groups import EVVTParams\nimport numpy\n"
-                                       "from ..analysis import lti\n",
-        "evvt_mj/analysis/__init__.py": "", "evvt_mj/analysis/lti.py": "import control\n",
-        "evvt_mj/mjmodel/__init__.py": "",
-        "evvt_mj/mjmodel/build.py": "import mujoco\nfrom ..physics import analytic\n"
-                                    "from ..params.presets import paper\n",
-        "evvt_mj/sim/__init__.py": "",
-        "evvt_mj/sim/simulator.py": "from ..mjmodel import build\nfrom ..fileio import x\n",
-        "evvt_mj/validate/__init__.py": "from ..sim import simulator\n",
-        "evvt_mj/studies/__init__.py": "",
-        "evvt_mj/studies/s.py": "from ..params import X\nfrom controllers import pd\n",
-        "evvt_mj/render/__init__.py": "", "evvt_mj/render/f.py": "",
-        "evvt_mj/sweep/__init__.py": "",
-        "evvt_mj/sweep/w.py": "from ..params import X\nfrom ..render import f\nfrom controllers import pd\n",
-        "evvt_mj/cli/__init__.py": "from ..studies import s\nfrom ..sweep import w\n",
-        "evvt_mj/fileio.py": "",
-        "controllers/pd.py": "import numpy\n"})
+    root = _tree(
+        tmp_path,
+        {
+            "evvt_mj/params/__init__.py": "",
+            "evvt_mj/params/groups.py": "",
+            "evvt_mj/params/presets.py": "from ..physics import analytic\n",
+            "evvt_mj/physics/__init__.py": "",
+            "evvt_mj/physics/analytic.py": "from ..params.groups import EVVTParams\nimport numpy\n"
+            "from ..analysis import lti\n",
+            "evvt_mj/analysis/__init__.py": "",
+            "evvt_mj/analysis/lti.py": "import control\n",
+            "evvt_mj/mjmodel/__init__.py": "",
+            "evvt_mj/mjmodel/build.py": "import mujoco\nfrom ..physics import analytic\n"
+            "from ..params.presets import paper\n",
+            "evvt_mj/sim/__init__.py": "",
+            "evvt_mj/sim/simulator.py": "from ..mjmodel import build\nfrom ..fileio import x\n",
+            "evvt_mj/validate/__init__.py": "from ..sim import simulator\n",
+            "evvt_mj/studies/__init__.py": "",
+            "evvt_mj/studies/s.py": "from ..params import X\nfrom controllers import pd\n",
+            "evvt_mj/render/__init__.py": "",
+            "evvt_mj/render/f.py": "",
+            "evvt_mj/sweep/__init__.py": "",
+            "evvt_mj/sweep/w.py": "from ..params import X\nfrom ..render import f\nfrom controllers import pd\n",
+            "evvt_mj/cli/__init__.py": "from ..studies import s\nfrom ..sweep import w\n",
+            "evvt_mj/fileio.py": "",
+            "controllers/pd.py": "import numpy\n",
+        },
+    )
     assert violations(graph(root)) == []
 
 
 def test_checker_finds_a_cycle_through_a_lazy_import(tmp_path):
-    root = _tree(tmp_path, {"evvt_mj/params/__init__.py": "",
-                            "evvt_mj/params/groups.py": "from ..physics.analytic import f\n",
-                            "evvt_mj/physics/__init__.py": "",
-                            "evvt_mj/physics/analytic.py": "def g():\n    from ..params import groups\n",
-                            "evvt_mj/physics/oil.py": "from ..params import groups\n"})
+    root = _tree(
+        tmp_path,
+        {
+            "evvt_mj/params/__init__.py": "",
+            "evvt_mj/params/groups.py": "from ..physics.analytic import f\n",
+            "evvt_mj/physics/__init__.py": "",
+            "evvt_mj/physics/analytic.py": "def g():\n    from ..params import groups\n",
+            "evvt_mj/physics/oil.py": "from ..params import groups\n",
+        },
+    )
     assert cycles(graph(root)) == [["evvt_mj.params.groups", "evvt_mj.physics.analytic"]]

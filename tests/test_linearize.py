@@ -1,5 +1,6 @@
 """The MuJoCo model's own linearisation u [deg/s] -> phase [crank deg] (evvt_mj.ident.linearize)
 against eq. (40) discretised with the same zero-order hold, and `evvt linearize`."""
+
 import json
 
 import numpy as np
@@ -36,8 +37,8 @@ def test_linearisation_matches_eq40_paper_preset(paper_lin):
     # order (lam dt = 0.068 per physics step; evvt_mj.physics.governor, "Time stepping"): measured
     # -1436 rad/s, 0.2 % off (exact under the former zero-order-hold scheme)
     s, sr = np.sort(paper_lin.poles_s.real), np.sort(c.reference_poles_s.real)
-    assert np.allclose(s[1:], sr[1:], rtol=1e-4, atol=1e-6)       # -15.9, -0.098, 0 rad/s
-    assert s[0] == pytest.approx(sr[0], rel=0.01)                   # -1439 rad/s
+    assert np.allclose(s[1:], sr[1:], rtol=1e-4, atol=1e-6)  # -15.9, -0.098, 0 rad/s
+    assert s[0] == pytest.approx(sr[0], rel=0.01)  # -1439 rad/s
 
 
 def test_integrator_gain_is_2k_eq40(paper_lin):
@@ -55,7 +56,7 @@ def test_bench_preset_against_its_own_analytic_plant():
     assert c.max_db <= 0.5 and c.max_deg <= 3.0
     assert c.max_db <= 4e-3 and c.max_deg <= 5e-4
     assert lin.integrator[1] == pytest.approx(6.0, rel=GAIN_RTOL)
-    assert lin.reduced.nstates == 3          # integral-only governor: no filter mode
+    assert lin.reduced.nstates == 3  # integral-only governor: no filter mode
 
 
 def test_linearize_rejects_bad_operating_points():
@@ -82,8 +83,16 @@ def test_cli_linearize_json(tmp_path, capsys):
     assert "units" in doc and "poles_z" in doc and "eq40" in doc
 
 
-@pytest.mark.parametrize("args", [["--rpm", "0"], ["--phase", "50"], ["--phase", "-1"],
-                                  ["--period", "0.00502"], ["--preset", "nope"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--rpm", "0"],
+        ["--phase", "50"],
+        ["--phase", "-1"],
+        ["--period", "0.00502"],
+        ["--preset", "nope"],
+    ],
+)
 def test_cli_linearize_bad_arguments_exit_2(args, capsys):
     with pytest.raises(SystemExit) as e:
         code = main(["linearize", *args])
@@ -95,29 +104,45 @@ def test_cli_linearize_bad_arguments_exit_2(args, capsys):
 
 # -- the verdict: both bars must hold ------------------------------------------------------
 
+
 def _comparison(max_db, max_deg, **bars):
     """A :class:`~evvt_mj.ident.linearize.Comparison` with the given largest differences
     [dB], [deg] (and bars, default 0.5 dB and 3 deg); the responses are placeholders."""
     from evvt_mj.ident import Comparison
+
     w = np.array([0.1, 1.0, 300.0])
     h = np.ones(3, dtype=complex)
     z = np.array([1.0, 0.9995, 0.92, 7.6e-4])
-    return Comparison(omega=w, identified=h, reference=h, max_db=max_db, max_deg=max_deg,
-                      at_db=1.0, at_deg=300.0, reduced_max_db=max_db, reduced_max_deg=max_deg,
-                      reference_sys=None, reference_poles_z=z,
-                      reference_poles_s=np.array([0.0, -0.098, -15.9, -1439.0]),
-                      reference_integrator_gain=6.0, **bars)
+    return Comparison(
+        omega=w,
+        identified=h,
+        reference=h,
+        max_db=max_db,
+        max_deg=max_deg,
+        at_db=1.0,
+        at_deg=300.0,
+        reduced_max_db=max_db,
+        reduced_max_deg=max_deg,
+        reference_sys=None,
+        reference_poles_z=z,
+        reference_poles_s=np.array([0.0, -0.098, -15.9, -1439.0]),
+        reference_integrator_gain=6.0,
+        **bars,
+    )
 
 
-@pytest.mark.parametrize("max_db, max_deg, passes", [
-    (1.35e-4, 1.7e-3, True),       # both within (the paper preset's measured figures)
-    (0.5, 3.0, True),              # both on their bar: the bars are inclusive
-    (0.75, 1.25, False),           # magnitude misses, phase within
-    (0.25, 4.5, False),            # magnitude within, phase misses
-    (0.75, 4.5, False),            # both miss
-    (0.5000001, 3.0, False),       # just over either bar
-    (0.5, 3.0000001, False),
-])
+@pytest.mark.parametrize(
+    "max_db, max_deg, passes",
+    [
+        (1.35e-4, 1.7e-3, True),  # both within (the paper preset's measured figures)
+        (0.5, 3.0, True),  # both on their bar: the bars are inclusive
+        (0.75, 1.25, False),  # magnitude misses, phase within
+        (0.25, 4.5, False),  # magnitude within, phase misses
+        (0.75, 4.5, False),  # both miss
+        (0.5000001, 3.0, False),  # just over either bar
+        (0.5, 3.0000001, False),
+    ],
+)
 def test_comparison_passes_only_within_both_bars(max_db, max_deg, passes):
     c = _comparison(max_db, max_deg)
     assert (c.bar_db, c.bar_deg) == (BAR_DB, BAR_DEG) == (0.5, 3.0)
@@ -136,29 +161,54 @@ def _fake_linearisation():
     """What `evvt linearize` reads of a LinearModel (the paper preset's figures at
     1500 rpm, rounded), without the 2 s of finite differences."""
     from types import SimpleNamespace
+
     return SimpleNamespace(
-        phase_deg=22.5, period_s=5e-3, physics_steps=100, timestep_s=5e-5,
-        full=SimpleNamespace(nstates=22), reduced=SimpleNamespace(nstates=4),
+        phase_deg=22.5,
+        period_s=5e-3,
+        physics_steps=100,
+        timestep_s=5e-5,
+        full=SimpleNamespace(nstates=22),
+        reduced=SimpleNamespace(nstates=4),
         integrator=(complex(0.999999998), 6.00003),
         poles_z=np.array([0.999999998, 0.9995, 0.9236, 7.6e-4]),
-        poles_s=np.array([-4.7e-7, -0.0983, -15.9, -1436.0]))
+        poles_s=np.array([-4.7e-7, -0.0983, -15.9, -1436.0]),
+    )
 
 
-@pytest.mark.parametrize("max_db, max_deg, code, message", [
-    (0.25, 1.25, 0, None),
-    (0.75, 1.25, 1, "evvt linearize: the linearisation differs from (40) by 0.75 dB, 1.25 deg "
-                    "(bar 0.5 dB, 3 deg)"),
-    (0.25, 4.5, 1, "evvt linearize: the linearisation differs from (40) by 0.25 dB, 4.5 deg "
-                   "(bar 0.5 dB, 3 deg)"),
-    (0.75, 4.5, 1, "evvt linearize: the linearisation differs from (40) by 0.75 dB, 4.5 deg "
-                   "(bar 0.5 dB, 3 deg)"),
-])
+@pytest.mark.parametrize(
+    "max_db, max_deg, code, message",
+    [
+        (0.25, 1.25, 0, None),
+        (
+            0.75,
+            1.25,
+            1,
+            "evvt linearize: the linearisation differs from (40) by 0.75 dB, 1.25 deg "
+            "(bar 0.5 dB, 3 deg)",
+        ),
+        (
+            0.25,
+            4.5,
+            1,
+            "evvt linearize: the linearisation differs from (40) by 0.25 dB, 4.5 deg "
+            "(bar 0.5 dB, 3 deg)",
+        ),
+        (
+            0.75,
+            4.5,
+            1,
+            "evvt linearize: the linearisation differs from (40) by 0.75 dB, 4.5 deg "
+            "(bar 0.5 dB, 3 deg)",
+        ),
+    ],
+)
 def test_cli_linearize_verdict_and_exit_status(monkeypatch, capsys, max_db, max_deg, code, message):
     """`evvt linearize` says pass and exits 0 only if both bars hold; otherwise FAIL on
     stdout, exit 1 and one line on stderr naming both figures and both bars.  The
     linearisation and the comparison are fakes (the verdict is all that is tested)."""
     import importlib
-    mod = importlib.import_module("evvt_mj.ident.linearize")   # the module, not the function
+
+    mod = importlib.import_module("evvt_mj.ident.linearize")  # the module, not the function
     lin = _fake_linearisation()
     calls = []
 
@@ -177,9 +227,10 @@ def test_cli_linearize_verdict_and_exit_status(monkeypatch, capsys, max_db, max_
     out, err = capsys.readouterr()
     verdict = [ln for ln in out.splitlines() if ln.startswith("against (40)")]
     assert len(verdict) == 1
-    assert verdict[0].endswith(f"max {max_db:.3g} dB (at 1 rad/s), max {max_deg:.3g} deg "
-                               f"(at 300 rad/s); bar 0.5 dB, 3 deg: "
-                               + ("pass" if code == 0 else "FAIL"))
+    assert verdict[0].endswith(
+        f"max {max_db:.3g} dB (at 1 rad/s), max {max_deg:.3g} deg "
+        f"(at 300 rad/s); bar 0.5 dB, 3 deg: " + ("pass" if code == 0 else "FAIL")
+    )
     if message is None:
         assert err == "" and "FAIL" not in out
     else:

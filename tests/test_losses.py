@@ -3,6 +3,7 @@ carrier frame, built on MuJoCo's tendon dry friction (evvt_mj/mjmodel/csrc/losse
 The validate rows (motor torque, power balance, stiction) run in tests/test_validate.py;
 here the formulas by hand, the model's structure, the tooth forces per mesh, the
 timestepping rules and the guards."""
+
 import ast
 import math
 import subprocess
@@ -42,7 +43,9 @@ def test_lossy_torques_by_hand():
     assert loss_formulas.train_efficiency(p) == pytest.approx(0.81, rel=1e-15)
     assert loss_formulas.lossy_ring_torque(p, -1.0, 1.0) == pytest.approx(-2.0 / 0.81, rel=1e-14)
     assert loss_formulas.lossy_ring_torque(p, -1.0, -1.0) == pytest.approx(-1.62, rel=1e-14)
-    assert loss_formulas.lossy_carrier_torque(p, -1.0, 1.0) == pytest.approx(1 + 2 / 0.81, rel=1e-14)
+    assert loss_formulas.lossy_carrier_torque(p, -1.0, 1.0) == pytest.approx(
+        1 + 2 / 0.81, rel=1e-14
+    )
     assert loss_formulas.lossy_carrier_torque(p, -1.0, -1.0) == pytest.approx(2.62, rel=1e-14)
     # a torque along the rotation on the sun (Ts > 0) drives it when advancing
     assert loss_formulas.sun_drives(1.0, 1.0) and not loss_formulas.sun_drives(-1.0, 1.0)
@@ -87,8 +90,10 @@ def test_lossy_model_has_loss_tendons_and_a_sensor_per_mesh():
     g = p.gears
     m = build_model(p, teeth=False)
     dof = {n: int(m.jnt_dofadr[m.joint(n).id]) for n in ("sun", "carrier", "ring")}
-    for name, want in (("loss_sun", {"sun": g.sun_radius, "carrier": -g.sun_radius}),
-                       ("loss_ring", {"ring": -g.ring_radius, "carrier": g.ring_radius})):
+    for name, want in (
+        ("loss_sun", {"sun": g.sun_radius, "carrier": -g.sun_radius}),
+        ("loss_ring", {"ring": -g.ring_radius, "carrier": g.ring_radius}),
+    ):
         t = m.tendon(name)
         row = losses._fixed_tendon_row(m, name)
         assert {n: row[dof[n]] for n in want} == pytest.approx(want, rel=1e-15)
@@ -137,11 +142,13 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
     sim.reset(phase_deg=22.5 - 10 * direction, rpm=1500.0)
     sim.set_cam_torque_extra(1.0)
     wc = sim.ring_speed() + math.radians(10 * direction / (2 * g.k))
-    sim.set_voltage(losses._voltage(sim, wc, loss_formulas.lossy_carrier_torque(p, -1.0, direction)))
+    sim.set_voltage(
+        losses._voltage(sim, wc, loss_formulas.lossy_carrier_torque(p, -1.0, direction))
+    )
     sim.advance(0.6)
     f = np.abs(sim.tooth_forces())
     sun = 1.0 / (g.n_planets * g.sun_radius)
-    want = (sun / eta, sun / eta ** 2) if direction > 0 else (sun, eta * sun)
+    want = (sun / eta, sun / eta**2) if direction > 0 else (sun, eta * sun)
     assert np.max(np.abs(f / np.array(want) - 1)) < 1e-5, (f, want)
 
 
@@ -155,8 +162,11 @@ def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
     and 6.7e-9; bars 5e-5 and 1e-7).  The elastic case retarding has the sun, a member A,
     drive its mesh: with the spring force of the previous solve its friction fed the
     mesh's mode a step late (a stick-slip cycle); the current one keeps it steady."""
-    kw = ({"gears__backlash": 1e-4} if kind == "play" else
-          {"gears__mesh_stiffness": 1e7, "gears__mesh_damping": 20.0, "gears__backlash": 5e-5})
+    kw = (
+        {"gears__backlash": 1e-4}
+        if kind == "play"
+        else {"gears__mesh_stiffness": 1e7, "gears__mesh_damping": 20.0, "gears__backlash": 5e-5}
+    )
     p = losses.lossy_params(0.8, dampers=False).replace(**kw)
     assert p.gears.mesh_kind == kind
     p = p.replace(solver__timestep=min(p.solver.timestep, meshes.mesh_max_timestep(p)))
@@ -207,13 +217,14 @@ def test_constraint_islands_see_the_friction_bounds():
         sim.set_command(sim.ring_speed_deg_s() + 30.0)
         sim.step(400)
         assert sim.data.nisland == (1 if islands else 0)
-        out.append(_state(sim)[:2 * sim.model.nv])
+        out.append(_state(sim)[: 2 * sim.model.nv])
     assert np.array_equal(out[0], out[1])
 
 
 def test_losses_change_the_run_and_are_off_at_eta_1():
     """The losses act (a run at eta 0.97 differs from the lossless one) and a lossless
     simulator next to a lossy one is unaffected by the sensor callback the lossy one sets."""
+
     def run(eta, other=None):
         sim = Simulator(paper(gears__mesh_efficiency=eta))
         sim.reset(phase_deg=10.0, rpm=1500.0)
@@ -224,6 +235,7 @@ def test_losses_change_the_run_and_are_off_at_eta_1():
             with other.installed():
                 sim.step(400)
         return sim.phase_deg()
+
     lossy = Simulator(paper(gears__mesh_efficiency=0.97))
     lossless = run(1.0)
     assert run(1.0, other=lossy) == lossless
@@ -247,8 +259,10 @@ def test_a_foreign_sensor_callback_is_not_overwritten():
     """Another mjcb_sensor in the process: a lossy simulator refuses to install (a
     lossless one does not need it and runs)."""
     import ctypes
+
     foreign = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)(
-        lambda m, d, stage: None)
+        lambda m, d, stage: None
+    )
     mujoco.set_mjcb_sensor(foreign)
     try:
         with pytest.raises(native.CallbackConflict, match="mjcb_sensor"):
@@ -278,7 +292,9 @@ def test_extension_refuses_other_mujoco_headers(monkeypatch):
     """An extension compiled against another MuJoCo's headers (mjData's layout) is refused
     at import with what to do."""
     monkeypatch.setattr(mujoco, "mj_version", lambda: 4000999)
-    with pytest.raises(ImportError, match=r"headers of MuJoCo 4\.0\.1 but mujoco 4\.0\.999 .*reinstall"):
+    with pytest.raises(
+        ImportError, match=r"headers of MuJoCo 4\.0\.1 but mujoco 4\.0\.999 .*reinstall"
+    ):
         native._load()
 
 
@@ -287,8 +303,11 @@ def test_setup_finds_the_headers_without_importing_mujoco():
     system's spec only: mujoco is not imported (a build need not load its library)."""
     tree = ast.parse((ROOT / "setup.py").read_text())
     fn = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "mujoco_include")
-    code = ("import importlib.util, sys\nfrom pathlib import Path\n" + ast.unparse(fn)
-            + "\ninc = mujoco_include()\nprint(inc)\nassert 'mujoco' not in sys.modules\n")
+    code = (
+        "import importlib.util, sys\nfrom pathlib import Path\n"
+        + ast.unparse(fn)
+        + "\ninc = mujoco_include()\nprint(inc)\nassert 'mujoco' not in sys.modules\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert (Path(out.stdout.strip()) / "mujoco" / "mujoco.h").is_file()
 
@@ -298,6 +317,7 @@ def test_loss_rows_are_stiffened():
     friction impedance than MJCF allows: the held phase creeps 100x less); the exported
     XML stays MuJoCo's own."""
     from evvt_mj.mjmodel.build import build_spec
+
     p = paper(gears__mesh_efficiency=0.97)
     plain = build_spec(p, teeth=False).compile()
     m = build_model(p, teeth=False)

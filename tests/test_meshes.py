@@ -1,6 +1,7 @@
 """Gear backlash and mesh stiffness: the model's meshes of each kind, the
 analytic expectations of evvt_mj.physics.meshes and .gearset against the compiled model, and the validate
 rows (play 2 b / rs, static deflection F / k)."""
+
 import math
 
 import mujoco
@@ -21,9 +22,19 @@ def _joint_order(p):
     return ["ring", "carrier", "sun"] + [f"planet_{i}" for i in range(p.gears.n_planets)]
 
 
-@pytest.mark.parametrize("extra", [{}, {"belt__stiffness": 2e3},
-                                   {"gears__sun_teeth": 24, "gears__ring_teeth": 72,
-                                    "gears__planet_teeth": 24, "gears__n_planets": 1}])
+@pytest.mark.parametrize(
+    "extra",
+    [
+        {},
+        {"belt__stiffness": 2e3},
+        {
+            "gears__sun_teeth": 24,
+            "gears__ring_teeth": 72,
+            "gears__planet_teeth": 24,
+            "gears__n_planets": 1,
+        },
+    ],
+)
 def test_gear_set_mass_matrix_is_the_models(extra):
     """The hand mass matrix (planets' hinges relative to the carrier, their orbit at
     a = rs + rp, the drive's inertia on a rigid ring) equals MuJoCo's (1e-15 relative)."""
@@ -45,17 +56,17 @@ def test_gear_set_mass_matrix_is_the_models(extra):
 
 
 def test_mesh_directions_are_the_model_tendons():
-    p = paper(gears__n_planets=2, gears__sun_teeth=30, gears__ring_teeth=60,
-              gears__planet_teeth=15)
+    p = paper(gears__n_planets=2, gears__sun_teeth=30, gears__ring_teeth=60, gears__planet_teeth=15)
     m = build_model(p, teeth=False)
     idx = ModelIndex.of(m)
     dof = [int(m.jnt_dofadr[m.joint(n).id]) for n in _joint_order(p)]
 
-    def row(t):             # a fixed tendon's coefficients, from its wraps
+    def row(t):  # a fixed tendon's coefficients, from its wraps
         c = np.zeros(m.nv)
         for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
             c[m.jnt_dofadr[m.wrap_objid[w]]] += m.wrap_prm[w]
         return c[dof]
+
     got = [row(t) for pair in idx.mesh_tendon for t in pair]
     for a, b in zip(got, mesh_formulas.mesh_directions(p)):
         assert np.array_equal(a, b)
@@ -71,7 +82,9 @@ def test_each_mesh_kind_builds_its_own_constraint():
         ids = [t for pair in ModelIndex.of(m).mesh_tendon for t in pair]
         assert len(ids) == 6 and min(ids) >= 0
         if m is play:
-            assert np.all(m.tendon_limited[ids]) and np.allclose(m.tendon_range[ids], [-b / 2, b / 2])
+            assert np.all(m.tendon_limited[ids]) and np.allclose(
+                m.tendon_range[ids], [-b / 2, b / 2]
+            )
             assert np.all(m.tendon_stiffness[ids] == 0)
         elif m is elastic:
             assert not np.any(m.tendon_limited[ids])
@@ -89,10 +102,13 @@ def test_mesh_timestep_is_refused_above_the_fastest_mode():
     dmax = mesh_formulas.mesh_max_timestep(p)
     assert 3.5e-6 < dmax < 3.6e-6
     g = p.gears
-    planet = math.sqrt(2 * 1e8 * g.planet_radius ** 2 / g.planet_mass_props[1])
-    assert planet < 0.5 / dmax < 1.2 * planet     # the planet's mode bounds it from below
-    with pytest.raises(ValueError, match=r"solver\.timestep = 5e-05: must be <= 3\.57e-06 s "
-                                         r"for gears\.mesh_stiffness = 1e\+08"):
+    planet = math.sqrt(2 * 1e8 * g.planet_radius**2 / g.planet_mass_props[1])
+    assert planet < 0.5 / dmax < 1.2 * planet  # the planet's mode bounds it from below
+    with pytest.raises(
+        ValueError,
+        match=r"solver\.timestep = 5e-05: must be <= 3\.57e-06 s "
+        r"for gears\.mesh_stiffness = 1e\+08",
+    ):
         Simulator(p)
     Simulator(p.replace(solver__timestep=3.5e-6))
     assert mesh_formulas.mesh_max_timestep(paper(gears__backlash=1e-4)) == math.inf
@@ -115,6 +131,7 @@ def test_reset_puts_the_meshes_on_their_loaded_flanks(kind):
     sim = Simulator(paper(**extra))
     sim.reset(phase_deg=20.0, rpm=1500.0)
     from evvt_mj.physics.camtorque import cam_torque
+
     load = float(cam_torque(math.degrees(2 * sim.data.qpos[sim.idx.sun_qpos]), sim.params.cam))
     want = mesh_formulas.mesh_offsets(sim.params, load)
     for a, b in sim.idx.mesh_tendon:
@@ -123,8 +140,9 @@ def test_reset_puts_the_meshes_on_their_loaded_flanks(kind):
     assert sim.phase_deg() == pytest.approx(20.0, abs=1e-12)
 
 
-@pytest.mark.parametrize("extra", [{}, {"gears__backlash": 1e-4}, ELASTIC,
-                                   dict(ELASTIC, gears__backlash=1e-4)])
+@pytest.mark.parametrize(
+    "extra", [{}, {"gears__backlash": 1e-4}, ELASTIC, dict(ELASTIC, gears__backlash=1e-4)]
+)
 def test_tooth_forces_of_every_kind_carry_a_steady_load(extra):
     """Under a steady 1 N m on the sun (the cam reduced to its friction), every mesh
     kind carries F = T / (N rs) at each sun-planet mesh and -F at each planet-ring mesh,

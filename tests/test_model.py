@@ -1,4 +1,5 @@
 """Model file and builder: loads on its own, the builder edits it faithfully, export."""
+
 import math
 
 import mujoco
@@ -32,17 +33,34 @@ def test_builder_matches_the_xml_for_the_paper_preset():
     b = build_model(paper(), teeth=False)
     for attr in ("nbody", "njnt", "neq", "ntendon", "nu", "nsensor"):
         assert getattr(a, attr) == getattr(b, attr), attr
-    for attr in ("body_mass", "dof_armature", "dof_damping", "tendon_damping", "eq_solref",
-                 "actuator_gainprm", "body_pos", "body_quat", "qpos0", "key_qpos",
-                 "wrap_prm"):
-        np.testing.assert_allclose(getattr(a, attr), getattr(b, attr), rtol=5e-3, atol=1e-8,
-                                   err_msg=attr)
+    for attr in (
+        "body_mass",
+        "dof_armature",
+        "dof_damping",
+        "tendon_damping",
+        "eq_solref",
+        "actuator_gainprm",
+        "body_pos",
+        "body_quat",
+        "qpos0",
+        "key_qpos",
+        "wrap_prm",
+    ):
+        np.testing.assert_allclose(
+            getattr(a, attr), getattr(b, attr), rtol=5e-3, atol=1e-8, err_msg=attr
+        )
     assert a.opt.timestep == b.opt.timestep
 
 
-@pytest.mark.parametrize("kw", [dict(), dict(gears__sun_teeth=24, gears__ring_teeth=72,
-                                             gears__planet_teeth=24),
-                                dict(gears__n_planets=1), dict(gears__n_planets=5)])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        dict(),
+        dict(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24),
+        dict(gears__n_planets=1),
+        dict(gears__n_planets=5),
+    ],
+)
 def test_initial_configuration_is_home_clear_of_the_stops(kw):
     """qpos0 = the home keyframe at mid-range phase, with every mesh at zero offset; the
     joint refs and turned body frames leave the pose of a joint value unchanged."""
@@ -52,9 +70,13 @@ def test_initial_configuration_is_home_clear_of_the_stops(kw):
     mujoco.mj_forward(m, d)
     np.testing.assert_allclose(m.qpos0, m.key_qpos[0], atol=1e-12)
     assert 2 * math.degrees(d.sensor("phase").data[0]) == pytest.approx(
-        p.gears.phasing_range_deg / 2, abs=1e-9)
-    np.testing.assert_allclose(d.ten_length[[m.tendon(f"mesh_sun_planet_{i}").id
-                                             for i in range(p.gears.n_planets)]], 0, atol=1e-12)
+        p.gears.phasing_range_deg / 2, abs=1e-9
+    )
+    np.testing.assert_allclose(
+        d.ten_length[[m.tendon(f"mesh_sun_planet_{i}").id for i in range(p.gears.n_planets)]],
+        0,
+        atol=1e-12,
+    )
     # the same joint values give the same world poses as a model without refs
     spec = build_spec(p, teeth=False)
     for j in spec.joints:
@@ -70,9 +92,15 @@ def test_initial_configuration_is_home_clear_of_the_stops(kw):
     np.testing.assert_allclose(d.xmat, dp.xmat, atol=1e-12)
 
 
-@pytest.mark.parametrize("kw", [dict(), dict(gears__sun_teeth=24, gears__ring_teeth=72,
-                                             gears__planet_teeth=24),
-                                dict(gears__n_planets=1), dict(gears__n_planets=5)])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        dict(),
+        dict(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24),
+        dict(gears__n_planets=1),
+        dict(gears__n_planets=5),
+    ],
+)
 def test_any_planet_count_and_teeth(kw):
     p = paper(**kw)
     m = build_model(p)
@@ -85,8 +113,10 @@ def test_any_planet_count_and_teeth(kw):
 
 
 def test_export_roundtrip(tmp_path):
-    out = export_model(tmp_path / "sub" / "evvt_24.xml",
-                       paper(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24))
+    out = export_model(
+        tmp_path / "sub" / "evvt_24.xml",
+        paper(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24),
+    )
     m = mujoco.MjModel.from_xml_path(str(out))
     assert m.neq == 6
     assert sorted(p.name for p in (tmp_path / "sub").iterdir()) == ["evvt_24.xml"]

@@ -1,5 +1,6 @@
 """tools/mutants.py stays runnable: every mutant's text occurs exactly once in its file
 (the tool stops at the first that does not; code that moves must take its mutant along)."""
+
 import importlib.util
 import sys
 from pathlib import Path

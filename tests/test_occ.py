@@ -5,6 +5,7 @@ integrator), covariance against an independent Kronecker-product solve, the LQG 
 identity, OCC constraint satisfaction and KKT conditions, an inactive constraint,
 infeasibility, input validation, and the reproduction of the paper's K(s) (42) / (59).
 """
+
 import math
 import subprocess
 import sys
@@ -25,9 +26,9 @@ SQ2 = math.sqrt(2.0)
 A_DI = np.array([[0.0, 1.0], [0.0, 0.0]])
 B_DI = np.array([[0.0], [1.0]])
 DI = ct.ss(A_DI, B_DI, [[1.0, 0.0]], 0)
-DI2 = ct.ss(A_DI, B_DI, np.eye(2), 0)          # two performance outputs: position, velocity
+DI2 = ct.ss(A_DI, B_DI, np.eye(2), 0)  # two performance outputs: position, velocity
 T_DI = 0.1
-DI_DT = ct.ss([[1.0, T_DI], [0.0, 1.0]], [[T_DI ** 2 / 2], [T_DI]], [[1.0, 0.0]], 0, T_DI)
+DI_DT = ct.ss([[1.0, T_DI], [0.0, 1.0]], [[T_DI**2 / 2], [T_DI]], [[1.0, 0.0]], 0, T_DI)
 
 
 @pytest.fixture(scope="module")
@@ -54,14 +55,15 @@ def kron_covariance(Acl, Q, discrete):
 
 # --- LQG against closed forms ----------------------------------------------------------
 
+
 def scalar_ct(q, a=0.5, b=2.0, R=0.5, W=2.0, V=0.1):
     """Hand-solved scalar LQG (c = d = 1): gains, Riccati solutions and covariances."""
-    P = R * (a + math.sqrt(a * a + b * b * q / R)) / b ** 2
+    P = R * (a + math.sqrt(a * a + b * b * q / R)) / b**2
     G = -b * P / R
     S = V * (a + math.sqrt(a * a + W / V))
     F = S / V
-    xhat = F ** 2 * V / (-2.0 * (a + b * G))
-    return dict(P=P, G=G, S=S, F=F, Y=S + xhat, U=G ** 2 * xhat)
+    xhat = F**2 * V / (-2.0 * (a + b * G))
+    return dict(P=P, G=G, S=S, F=F, Y=S + xhat, U=G**2 * xhat)
 
 
 def scalar_dt(q, a=1.2, b=0.5, R=1.0, W=0.5, V=0.2):
@@ -72,8 +74,8 @@ def scalar_dt(q, a=1.2, b=0.5, R=1.0, W=0.5, V=0.2):
     k = V * (1 - a * a) - W
     S = (-k + math.sqrt(k * k + 4 * W * V)) / 2
     F = a * S / (V + S)
-    xhat = F ** 2 * (S + V) / (1 - (a + b * G) ** 2)
-    return dict(P=P, G=G, S=S, F=F, Y=S + xhat, U=G ** 2 * xhat)
+    xhat = F**2 * (S + V) / (1 - (a + b * G) ** 2)
+    return dict(P=P, G=G, S=S, F=F, Y=S + xhat, U=G**2 * xhat)
 
 
 def test_scalar_continuous_lqg_matches_hand_solution():
@@ -105,10 +107,10 @@ def test_scalar_discrete_lqg_matches_hand_solution():
 def test_double_integrator_lqg_matches_hand_solution():
     q, w, v = 4.0, 1.0, 0.01
     des = lqg(DI, q, 1.0, w, v)
-    P = [[SQ2 * q ** 0.75, q ** 0.5], [q ** 0.5, SQ2 * q ** 0.25]]
-    s1, s2, s3 = SQ2 * v ** 0.75 * w ** 0.25, math.sqrt(w * v), SQ2 * v ** 0.25 * w ** 0.75
+    P = [[SQ2 * q**0.75, q**0.5], [q**0.5, SQ2 * q**0.25]]
+    s1, s2, s3 = SQ2 * v**0.75 * w**0.25, math.sqrt(w * v), SQ2 * v**0.25 * w**0.75
     np.testing.assert_allclose(des.P, P, rtol=1e-10)
-    np.testing.assert_allclose(des.G, [[-q ** 0.5, -SQ2 * q ** 0.25]], rtol=1e-10)
+    np.testing.assert_allclose(des.G, [[-(q**0.5), -SQ2 * q**0.25]], rtol=1e-10)
     np.testing.assert_allclose(des.S, [[s1, s2], [s2, s3]], rtol=1e-10)
     np.testing.assert_allclose(des.F, [[s1 / v], [s2 / v]], rtol=1e-10)
     # sign convention: controller_ss acts on e = r - z, measurement_ss on z
@@ -121,7 +123,9 @@ def test_double_integrator_lqg_matches_hand_solution():
 def test_covariance_matches_kronecker_solution(plant):
     des = lqg(plant, 2.0, 1.0, 1.0, 0.01)
     cov = closed_loop_covariance(plant, des.controller_ss, 1.0, 0.01)
-    Dcl = np.block([[B_DI if plant.dt == 0 else plant.B, np.zeros((2, 1))], [np.zeros((2, 1)), des.F]])
+    Dcl = np.block(
+        [[B_DI if plant.dt == 0 else plant.B, np.zeros((2, 1))], [np.zeros((2, 1)), des.F]]
+    )
     X = kron_covariance(cov.A_cl, Dcl @ np.diag([1.0, 0.01]) @ Dcl.T, bool(plant.dt))
     np.testing.assert_allclose(cov.X, X, rtol=1e-8, atol=1e-12)
     same = closed_loop_covariance(plant, des.measurement_ss, 1.0, 0.01, feedback="measurement")
@@ -130,6 +134,7 @@ def test_covariance_matches_kronecker_solution(plant):
 
 
 # --- OCC: constraints, KKT, closed forms -------------------------------------------------
+
 
 def test_occ_scalar_continuous_hits_the_bound_at_the_hand_solved_q():
     plant = ct.ss([[0.5]], [[2.0]], [[1.0]], 0)
@@ -157,7 +162,7 @@ def test_occ_paper_plant_constraint_active_and_lqg(p40, occ40):
     assert np.real(res.controller_tf(0.0)) > 0
     assert np.all(np.real(ct.poles(res.controller_ss)) < 0)
     with pytest.raises(ValueError):
-        res.q[0] = 1.0                                       # frozen arrays
+        res.q[0] = 1.0  # frozen arrays
 
 
 def test_occ_kkt_stationarity_paper_plant(p40, occ40):
@@ -201,7 +206,7 @@ def test_occ_discrete_time():
     des = lqg(DI_DT, res.q, 1.0, 1.0, 0.01)
     assert res.J + res.q[0] * res.Y[0] == pytest.approx(des.lqg_cost, rel=1e-8)
     lag = des.lqg_cost
-    for factor in (0.9, 1.1):           # neighbouring LQG in the q-family: Lagrangian not lower
+    for factor in (0.9, 1.1):  # neighbouring LQG in the q-family: Lagrangian not lower
         other = lqg(DI_DT, res.q * factor, 1.0, 1.0, 0.01)
         cov = closed_loop_covariance(DI_DT, other.controller_ss, 1.0, 0.01)
         assert cov.U.item() + res.q[0] * cov.Y.item() >= lag * (1 - 1e-12)
@@ -224,11 +229,11 @@ def test_scalar_discrete_occ_matches_hand_solution():
 def test_two_outputs_one_inactive():
     """Velocity bound loose: its multiplier goes to ~0 and the design is the position-only one."""
     single = occ_design(DI, 1.0, 1.0, 0.01, 1.0, tol=1e-6)
-    v2 = float(single.covariance.X[1, 1])      # velocity variance of the position-only design
+    v2 = float(single.covariance.X[1, 1])  # velocity variance of the position-only design
     res = occ_design(DI2, [1.0, 2.0 * v2], 1.0, 0.01, 1.0, M=[[1.0, 0.0]], tol=1e-6)
     assert res.converged, res.message
     assert abs(res.Y[0] - 1.0) <= 1e-6 and res.Y[1] < 2.0 * v2
-    assert res.q[1] * 2.0 * v2 <= 1e-6 * res.J                 # negligible multiplier
+    assert res.q[1] * 2.0 * v2 <= 1e-6 * res.J  # negligible multiplier
     assert res.q[1] < 1e-5 * res.q[0]
     assert res.q[0] == pytest.approx(single.q[0], rel=1e-4)
     assert res.J == pytest.approx(single.J, rel=1e-5)
@@ -256,7 +261,7 @@ def test_two_outputs_both_active_kkt():
 
 
 def test_zero_controller_when_open_loop_meets_the_bound():
-    plant = ct.ss([[-1.0]], [[1.0]], [[1.0]], 0)          # open-loop variance Wp / 2 = 0.5
+    plant = ct.ss([[-1.0]], [[1.0]], [[1.0]], 0)  # open-loop variance Wp / 2 = 0.5
     res = occ_design(plant, 1.0, 1.0, 0.01, 1.0)
     assert res.converged and res.J == 0 and res.q[0] == 0 and res.lqg is None
     assert res.Y[0] == pytest.approx(0.5)
@@ -265,9 +270,10 @@ def test_zero_controller_when_open_loop_meets_the_bound():
 
 # --- infeasibility and iteration behaviour --------------------------------------------------
 
+
 def test_infeasible_bound_is_reported_quickly(p40):
     w = occstudy.PAPER_WEIGHTS
-    res = occ_design(p40, 0.5, w["Wp"], w["V"], w["R"])       # the floor is ~0.78 deg^2
+    res = occ_design(p40, 0.5, w["Wp"], w["V"], w["R"])  # the floor is ~0.78 deg^2
     assert res.status == "infeasible" and not res.converged
     assert res.iterations <= 30
     assert "ybar = 0.5" in res.message and "infeasible" in res.message
@@ -300,22 +306,25 @@ def test_exponent_behaviour(p40):
 GOOD = dict(ybar=1.0, Wp=1.0, V=0.01, R=1.0)
 
 
-@pytest.mark.parametrize("change, match", [
-    (dict(ybar=-1.0), "ybar = -1.0: must be a finite number > 0"),
-    (dict(ybar=[1.0, 2.0]), "ybar has 2 entries: must have 1"),
-    (dict(ybar=float("nan")), "ybar = nan"),
-    (dict(ybar=[-2.0]), "ybar[0] = -2.0: must be a finite number > 0"),
-    (dict(Wp=0.0), "Wp = 0.0: must be > 0"),
-    (dict(V=-0.01), "V = -0.01: must be > 0"),
-    (dict(R=[[1.0, 2.0], [2.0, 1.0]]), "R has shape"),
-    (dict(D=[[1.0, 0.0, 0.0]]), "D has shape"),
-    (dict(Cy=[[1.0, 0.0, 0.0]]), "Cy has shape"),
-    (dict(exponent=0.0), "exponent = 0.0: must be a finite number > 0"),
-    (dict(tol=2.0), "tol = 2.0: must be < 1"),
-    (dict(max_iter=0), "max_iter = 0: must be an integer >= 1"),
-    (dict(q0=-1.0), "q0"),
-    (dict(q0=1.0, q_max=0.5), "q_max"),
-])
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        (dict(ybar=-1.0), "ybar = -1.0: must be a finite number > 0"),
+        (dict(ybar=[1.0, 2.0]), "ybar has 2 entries: must have 1"),
+        (dict(ybar=float("nan")), "ybar = nan"),
+        (dict(ybar=[-2.0]), "ybar[0] = -2.0: must be a finite number > 0"),
+        (dict(Wp=0.0), "Wp = 0.0: must be > 0"),
+        (dict(V=-0.01), "V = -0.01: must be > 0"),
+        (dict(R=[[1.0, 2.0], [2.0, 1.0]]), "R has shape"),
+        (dict(D=[[1.0, 0.0, 0.0]]), "D has shape"),
+        (dict(Cy=[[1.0, 0.0, 0.0]]), "Cy has shape"),
+        (dict(exponent=0.0), "exponent = 0.0: must be a finite number > 0"),
+        (dict(tol=2.0), "tol = 2.0: must be < 1"),
+        (dict(max_iter=0), "max_iter = 0: must be an integer >= 1"),
+        (dict(q0=-1.0), "q0"),
+        (dict(q0=1.0, q_max=0.5), "q_max"),
+    ],
+)
 def test_occ_validation(change, match):
     kwargs = {**GOOD, **change}
     with pytest.raises(ValueError, match=match.replace("[", r"\[").replace("(", r"\(")):
@@ -335,12 +344,18 @@ def test_weight_matrix_must_be_positive_definite():
         occ_design(plant, 1.0, 1.0, 0.01, [[1.0, 2.0], [2.0, 1.0]], D=B_DI)
 
 
-@pytest.mark.parametrize("plant, match", [
-    (ct.ss([[1.0, 0.0], [0.0, -1.0]], [[0.0], [1.0]], [[1.0, 1.0]], 0), "plant.B: .*not stabilisable"),
-    (ct.ss([[1.0, 0.0], [0.0, -1.0]], [[1.0], [1.0]], [[0.0, 1.0]], 0), "M: .*not detectable"),
-    (ct.ss([[-1.0]], [[1.0]], [[1.0]], [[1.0]]), "plant.D = "),
-    ("not a plant", "plant = 'not a plant'"),
-])
+@pytest.mark.parametrize(
+    "plant, match",
+    [
+        (
+            ct.ss([[1.0, 0.0], [0.0, -1.0]], [[0.0], [1.0]], [[1.0, 1.0]], 0),
+            "plant.B: .*not stabilisable",
+        ),
+        (ct.ss([[1.0, 0.0], [0.0, -1.0]], [[1.0], [1.0]], [[0.0, 1.0]], 0), "M: .*not detectable"),
+        (ct.ss([[-1.0]], [[1.0]], [[1.0]], [[1.0]]), "plant.D = "),
+        ("not a plant", "plant = 'not a plant'"),
+    ],
+)
 def test_structural_errors(plant, match):
     with pytest.raises(ValueError, match=match):
         occ_design(plant, 1.0, 1.0, 0.01, 1.0)
@@ -366,6 +381,7 @@ def test_closed_loop_covariance_errors():
 
 # --- the paper's controllers ----------------------------------------------------------------
 
+
 @pytest.mark.slow
 def test_paper_occ_42_reproduced(p40):
     fit = occstudy.paper_occ_fit()
@@ -387,13 +403,15 @@ def test_bench_occ_59_reproduced():
     assert fit.max_mag_db < 0.32
     assert fit.max_phase_deg < 3.0
     assert 295.0 < fit.ybar < 315.0
-    assert fit.closed_loop_stable            # the plant (56) itself is unstable (0.19 +- 0.17j)
+    assert fit.closed_loop_stable  # the plant (56) itself is unstable (0.19 +- 0.17j)
     assert np.any(np.real(ct.poles(occstudy.bench_plant_56())) > 0)
 
 
 @pytest.mark.slow
 def test_occ_module_is_free_of_mujoco_and_evvt():
-    code = ("import sys, controllers.occ; "
-            "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj')]; "
-            "assert not bad, bad")
+    code = (
+        "import sys, controllers.occ; "
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('mujoco', 'evvt_mj')]; "
+        "assert not bad, bad"
+    )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, timeout=60)

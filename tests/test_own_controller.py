@@ -1,6 +1,7 @@
 """A user's own controller, defined outside the package (``myctl.py`` of the
 ``own_controller`` fixture, conftest.py), named by import path ``MODULE:NAME`` on the
 command line and in sweep specs; and the registry that drives ``--controller``."""
+
 from __future__ import annotations
 
 import csv
@@ -22,8 +23,10 @@ FAST = ["--plant", "analytic", "--duration", "0.3"]
 
 def _simulate(tmp_path, controller, *extra, name="run"):
     npz, js = tmp_path / f"{name}.npz", tmp_path / f"{name}.json"
-    assert main(["simulate", "--controller", controller, "--npz", str(npz), "--json", str(js),
-                 *extra]) == 0
+    assert (
+        main(["simulate", "--controller", controller, "--npz", str(npz), "--json", str(js), *extra])
+        == 0
+    )
     return np.load(npz), json.loads(js.read_text())
 
 
@@ -55,14 +58,17 @@ def test_an_own_controller_has_no_family_so_no_plant_warning(own_controller, tmp
     assert "designed for" not in capsys.readouterr().err and doc["preset"] == "bench"
 
 
-@pytest.mark.parametrize("path, needle", [
-    ("nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz'"),
-    ("broken:make", "importing module 'broken' raised RuntimeError: broken on purpose"),
-    ("myctl:nope", "module 'myctl' has no attribute 'nope'"),
-    ("myctl:NUMBER", "NUMBER is of type int, not a factory or Controller subclass"),
-    ("myctl:not_a_controller", "returned a value of type float, not a controller"),
-    ("myctl:needs_args", "calling needs_args() with no arguments raised TypeError"),
-])
+@pytest.mark.parametrize(
+    "path, needle",
+    [
+        ("nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz'"),
+        ("broken:make", "importing module 'broken' raised RuntimeError: broken on purpose"),
+        ("myctl:nope", "module 'myctl' has no attribute 'nope'"),
+        ("myctl:NUMBER", "NUMBER is of type int, not a factory or Controller subclass"),
+        ("myctl:not_a_controller", "returned a value of type float, not a controller"),
+        ("myctl:needs_args", "calling needs_args() with no arguments raised TypeError"),
+    ],
+)
 def test_a_bad_own_controller_is_one_line_exit_2(own_controller, tmp_path, capsys, path, needle):
     js = tmp_path / "x.json"
     assert main(["simulate", "--controller", path, *FAST, "--json", str(js)]) == 2
@@ -90,6 +96,7 @@ def _help(capsys) -> str:
 
 def test_the_registry_drives_the_choices_and_help(monkeypatch, tmp_path, capsys):
     from controllers import registry
+
     monkeypatch.setenv("COLUMNS", "1000")
     out = _help(capsys)
     for name, e in registry.REGISTRY.items():
@@ -100,15 +107,20 @@ def test_the_registry_drives_the_choices_and_help(monkeypatch, tmp_path, capsys)
     assert "(default occ)" in out
 
     monkeypatch.setattr(registry, "REGISTRY", dict(registry.REGISTRY))
-    registry.register("mine", registry.REGISTRY["occ-bench"].factory, "my bench OCC",
-                      unit=registry.BENCH_UNIT, family="bench")
+    registry.register(
+        "mine",
+        registry.REGISTRY["occ-bench"].factory,
+        "my bench OCC",
+        unit=registry.BENCH_UNIT,
+        family="bench",
+    )
     out = _help(capsys)
     assert "mine = my bench OCC [bench command units" in out
     assert "{mine,none,occ,occ-bench,p-bench,pd,pdff,MODULE:NAME}" in out
     assert "else bench for p-bench/occ-bench/mine, else paper" in out
     js = tmp_path / "m.json"
     assert main(["simulate", "--controller", "mine", *FAST, "--json", str(js)]) == 0
-    assert json.loads(js.read_text())["preset"] == "bench"       # the bench family's preset
+    assert json.loads(js.read_text())["preset"] == "bench"  # the bench family's preset
 
 
 def _env(**extra):
@@ -116,26 +128,36 @@ def _env(**extra):
     return {**env, **extra}
 
 
-def test_the_evvt_command_imports_it_from_pythonpath_or_the_current_directory(own_controller,
-                                                                              tmp_path):
+def test_the_evvt_command_imports_it_from_pythonpath_or_the_current_directory(
+    own_controller, tmp_path
+):
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     cmd = [EVVT, "simulate", "--controller", "myctl:make", *FAST, "--json", "r.json"]
-    r = subprocess.run(cmd, cwd=elsewhere, env=_env(PYTHONPATH=str(own_controller)),
-                       capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        cmd,
+        cwd=elsewhere,
+        env=_env(PYTHONPATH=str(own_controller)),
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert json.loads((elsewhere / "r.json").read_text())["controller_name"] == "myctl:make"
-    r = subprocess.run(cmd, cwd=own_controller, env=_env(), capture_output=True, text=True,
-                       timeout=300)                             # the current directory
+    r = subprocess.run(
+        cmd, cwd=own_controller, env=_env(), capture_output=True, text=True, timeout=300
+    )  # the current directory
     assert r.returncode == 0, r.stderr
-    r = subprocess.run(cmd, cwd=elsewhere, env=_env(), capture_output=True, text=True,
-                       timeout=300)                             # not importable there
+    r = subprocess.run(
+        cmd, cwd=elsewhere, env=_env(), capture_output=True, text=True, timeout=300
+    )  # not importable there
     err = r.stderr.strip().splitlines()
     assert r.returncode == 2 and len(err) == 1 and "cannot import module 'myctl'" in err[0]
 
 
 def test_current_directory_on_path_appends_it_once(tmp_path, monkeypatch):
     from evvt_mj.cli import current_directory_on_path
+
     monkeypatch.chdir(tmp_path)
     path = ["/somewhere"]
     assert current_directory_on_path(path) and path == ["/somewhere", str(tmp_path)]
@@ -145,9 +167,9 @@ def test_current_directory_on_path_appends_it_once(tmp_path, monkeypatch):
 
 # --- sweeps -------------------------------------------------------------------------------
 
+
 def _spec(**run):
-    return {"base": {"preset": "paper"},
-            "run": {"plant": "analytic", "duration": 0.05, **run}}
+    return {"base": {"preset": "paper"}, "run": {"plant": "analytic", "duration": 0.05, **run}}
 
 
 def test_a_spec_takes_an_import_path_in_run_and_axes(own_controller):
@@ -156,21 +178,31 @@ def test_a_spec_takes_an_import_path_in_run_and_axes(own_controller):
     s = load_spec({**_spec(), "axes": {"controller": ["pd", "myctl:make"]}})
     ids = [r.run_id for r in s.runs()]
     assert [r.resolved["run"]["controller"] for r in s.runs()] == ["pd", "myctl:make"]
-    assert len(set(ids)) == 2                       # the import path is part of the run's id
+    assert len(set(ids)) == 2  # the import path is part of the run's id
 
 
-@pytest.mark.parametrize("table, path, needle", [
-    ("run", "myctl:nope", "module 'myctl' has no attribute 'nope'"),
-    ("run", "nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz'"),
-    ("axes", "myctl:not_a_controller", "returned a value of type float, not a controller"),
-    ("axes", "myctl:INSTANCE", "INSTANCE is a controller instance"),
-    ("axes", "myctl", "must be one of ['pd', 'pdff', 'occ', 'p-bench', 'occ-bench', 'none'] "
-                      "or MODULE:NAME"),
-])
-def test_a_bad_import_path_in_a_spec_names_table_value_and_rule(own_controller, table, path,
-                                                               needle):
-    doc = (_spec(controller=path) if table == "run"
-           else {**_spec(), "axes": {"controller": ["pd", path]}})
+@pytest.mark.parametrize(
+    "table, path, needle",
+    [
+        ("run", "myctl:nope", "module 'myctl' has no attribute 'nope'"),
+        ("run", "nosuchmodule_xyz:make", "cannot import module 'nosuchmodule_xyz'"),
+        ("axes", "myctl:not_a_controller", "returned a value of type float, not a controller"),
+        ("axes", "myctl:INSTANCE", "INSTANCE is a controller instance"),
+        (
+            "axes",
+            "myctl",
+            "must be one of ['pd', 'pdff', 'occ', 'p-bench', 'occ-bench', 'none'] or MODULE:NAME",
+        ),
+    ],
+)
+def test_a_bad_import_path_in_a_spec_names_table_value_and_rule(
+    own_controller, table, path, needle
+):
+    doc = (
+        _spec(controller=path)
+        if table == "run"
+        else {**_spec(), "axes": {"controller": ["pd", path]}}
+    )
     with pytest.raises(ValueError) as info:
         load_spec(doc)
     msg = str(info.value)
@@ -182,19 +214,31 @@ def test_a_sweep_on_two_local_processes_imports_it_in_the_workers(own_controller
     """`evvt sweep --workers 2` with the module on PYTHONPATH: the workers import it by
     name, and its runs equal the built-in's."""
     spec = tmp_path / "s.toml"
-    spec.write_text('[base]\npreset = "paper"\n[run]\nplant = "analytic"\nduration = 0.2\n'
-                    '[axes]\ncontroller = ["pd", "myctl:make"]\nrpm = [1500, 3000]\n')
+    spec.write_text(
+        '[base]\npreset = "paper"\n[run]\nplant = "analytic"\nduration = 0.2\n'
+        '[axes]\ncontroller = ["pd", "myctl:make"]\nrpm = [1500, 3000]\n'
+    )
     out = tmp_path / "o"
-    r = subprocess.run([EVVT, "sweep", str(spec), "--out", str(out), "--workers", "2",
-                        "--no-figures"], cwd=tmp_path, env=_env(PYTHONPATH=str(own_controller)),
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [EVVT, "sweep", str(spec), "--out", str(out), "--workers", "2", "--no-figures"],
+        cwd=tmp_path,
+        env=_env(PYTHONPATH=str(own_controller)),
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     with open(out / "results.csv") as f:
         rows = list(csv.DictReader(f))
     assert [(x["controller"], x["status"]) for x in rows] == [
-        ("pd", "ok"), ("pd", "ok"), ("myctl:make", "ok"), ("myctl:make", "ok")]
+        ("pd", "ok"),
+        ("pd", "ok"),
+        ("myctl:make", "ok"),
+        ("myctl:make", "ok"),
+    ]
 
     def same(row):
         return {k: v for k, v in row.items() if k not in ("run_id", "controller")}
+
     assert same(rows[0]) == same(rows[2]) and same(rows[1]) == same(rows[3])
     assert rows[0]["rpm"] != rows[1]["rpm"]

@@ -1,4 +1,5 @@
 """Parameter files: EVVTParams.from_dict, the commented TOML dump and its loader."""
+
 import tomllib
 from dataclasses import fields
 
@@ -10,6 +11,7 @@ from evvt_mj.params.presets import PRESETS, bench, paper
 
 # --- EVVTParams.from_dict ------------------------------------------------------------
 
+
 @pytest.mark.parametrize("preset", sorted(PRESETS))
 def test_from_dict_inverts_as_dict(preset):
     p = PRESETS[preset]()
@@ -18,21 +20,24 @@ def test_from_dict_inverts_as_dict(preset):
 
 def test_from_dict_missing_groups_and_fields_take_defaults():
     p = EVVTParams.from_dict({"engine": {"rpm": 2000}, "sensor": {}})
-    assert p.engine.rpm == 2000.0 and isinstance(p.engine.rpm, float)    # int -> float
+    assert p.engine.rpm == 2000.0 and isinstance(p.engine.rpm, float)  # int -> float
     assert p.engine.ring_servo_gain == EVVTParams().engine.ring_servo_gain
     assert p.gears == EVVTParams().gears and p.sensor == EVVTParams().sensor
 
 
-@pytest.mark.parametrize("d, message", [
-    ({"motor": {"resistence": 1.0}}, "motor.resistence: unknown field; one of ["),
-    ({"gear": {}}, "params.gear: unknown parameter group; one of ["),
-    ({"motor": {"resistance": -1.0}}, "motor.resistance = -1.0: must be a finite number > 0"),
-    ({"motor": {"resistance": "1"}}, "motor.resistance = '1': must be a number"),
-    ({"gears": {"sun_teeth": 30.0}}, "gears.sun_teeth = 30.0: must be an integer"),
-    ({"cam": {"enabled": 1}}, "cam.enabled = 1: must be true or false"),
-    ({"oil": {"grade": 5}}, "oil.grade = 5: must be a string"),
-    ({"motor": 3}, "params.motor = 3: must be a mapping"),
-])
+@pytest.mark.parametrize(
+    "d, message",
+    [
+        ({"motor": {"resistence": 1.0}}, "motor.resistence: unknown field; one of ["),
+        ({"gear": {}}, "params.gear: unknown parameter group; one of ["),
+        ({"motor": {"resistance": -1.0}}, "motor.resistance = -1.0: must be a finite number > 0"),
+        ({"motor": {"resistance": "1"}}, "motor.resistance = '1': must be a number"),
+        ({"gears": {"sun_teeth": 30.0}}, "gears.sun_teeth = 30.0: must be an integer"),
+        ({"cam": {"enabled": 1}}, "cam.enabled = 1: must be true or false"),
+        ({"oil": {"grade": 5}}, "oil.grade = 5: must be a string"),
+        ({"motor": 3}, "params.motor = 3: must be a mapping"),
+    ],
+)
 def test_from_dict_errors_name_the_field(d, message):
     with pytest.raises(ValueError) as e:
         EVVTParams.from_dict(d)
@@ -41,6 +46,7 @@ def test_from_dict_errors_name_the_field(d, message):
 
 # --- TOML --------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("preset", sorted(PRESETS))
 def test_dump_load_round_trip(preset, tmp_path):
     p = PRESETS[preset]()
@@ -48,7 +54,7 @@ def test_dump_load_round_trip(preset, tmp_path):
     f.write_text(dump_toml(p, preset))
     assert load_toml(f) == p
     assert toml_preset(f) == preset
-    assert load_toml(f, base=PRESETS[sorted(set(PRESETS) - {preset})[0]]()) == p   # complete
+    assert load_toml(f, base=PRESETS[sorted(set(PRESETS) - {preset})[0]]()) == p  # complete
 
 
 def test_dump_without_preset_round_trips_on_any_base(tmp_path):
@@ -69,9 +75,12 @@ def test_dump_comments_every_field_with_its_unit():
     for g, cls in _GROUPS.items():
         assert f"[{g}]" in lines and set(doc[g]) == {f.name for f in fields(cls)}
         for f in fields(cls):
-            i = next(k for k, line in enumerate(lines) if line.startswith(f"{f.name} = ")
-                     and k > lines.index(f"[{g}]"))
-            assert lines[i - 1].startswith("# "), (g, f.name)         # a comment above
+            i = next(
+                k
+                for k, line in enumerate(lines)
+                if line.startswith(f"{f.name} = ") and k > lines.index(f"[{g}]")
+            )
+            assert lines[i - 1].startswith("# "), (g, f.name)  # a comment above
 
 
 @pytest.mark.parametrize("cls", list(_GROUPS.values()), ids=list(_GROUPS))
@@ -93,16 +102,19 @@ def test_partial_file_overrides_only_its_fields(tmp_path):
     assert load_toml(g) == paper().replace(engine__rpm=2500.0)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("[motor]\nresistance = -1.0\n", "motor.resistance = -1.0: must be a finite number > 0"),
-    ("[motor]\nresistence = 1.0\n", "motor.resistence: unknown field; one of ["),
-    ("[motr]\nresistance = 1.0\n", "motr: unknown key; one of ['preset', 'gears'"),
-    ("motor = 1\n", "motor = 1: must be a table ([motor])"),
-    ('preset = "race"\n', "preset = 'race': must be one of ['bench', 'paper']"),
-    ("[gears]\nring_teeth = 61\n", "gears.ring_teeth = 61: assembly condition"),
-    ("[oil]\ngrade = 'SAE 99'\n", "oil.grade = 'SAE 99': must be one of"),
-    ("[motor\n", "not valid TOML: "),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("[motor]\nresistance = -1.0\n", "motor.resistance = -1.0: must be a finite number > 0"),
+        ("[motor]\nresistence = 1.0\n", "motor.resistence: unknown field; one of ["),
+        ("[motr]\nresistance = 1.0\n", "motr: unknown key; one of ['preset', 'gears'"),
+        ("motor = 1\n", "motor = 1: must be a table ([motor])"),
+        ('preset = "race"\n', "preset = 'race': must be one of ['bench', 'paper']"),
+        ("[gears]\nring_teeth = 61\n", "gears.ring_teeth = 61: assembly condition"),
+        ("[oil]\ngrade = 'SAE 99'\n", "oil.grade = 'SAE 99': must be one of"),
+        ("[motor\n", "not valid TOML: "),
+    ],
+)
 def test_bad_file_names_file_key_and_value(text, message, tmp_path):
     f = tmp_path / "params.toml"
     f.write_text(text)
@@ -121,7 +133,10 @@ def test_missing_file_is_a_value_error(tmp_path):
 def test_dump_header_lists_changes_from_the_preset():
     text = dump_toml(bench(oil__temperature_c=90.0, sensor__slots=8), "bench")
     head = " ".join(line[2:] for line in text.splitlines()[:3])
-    assert "the bench preset (evvt_mj.params.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots" in head
+    assert (
+        "the bench preset (evvt_mj.params.presets.bench()) with 2 changes: oil.temperature_c, sensor.slots"
+        in head
+    )
     with pytest.raises(ValueError, match="preset_name"):
         dump_toml(paper(), "race")
 
@@ -131,6 +146,7 @@ def test_every_field_has_its_own_comment_with_its_unit():
     in brackets on every numeric field, the bounds on an ``Allowed:`` line, and the paper
     cited (never the restatement "SPEC.md", which is not in the repository)."""
     from evvt_mj.params.fields import field_bounds
+
     text = dump_toml(paper(), "paper")
     assert "SPEC" not in text
     lines = text.splitlines()
@@ -140,7 +156,7 @@ def test_every_field_has_its_own_comment_with_its_unit():
         for f in fields(cls):
             i = next(k for k in range(start, len(lines)) if lines[k].startswith(f"{f.name} = "))
             j = i
-            while lines[j - 1].startswith("#"):        # up to the previous field's line
+            while lines[j - 1].startswith("#"):  # up to the previous field's line
                 j -= 1
             block = lines[j:i]
             allowed = [b for b in block if b.startswith("# Allowed:")]

@@ -1,4 +1,5 @@
 """Parameter validation: a bad value names the field, the value and the rule."""
+
 import math
 
 import pytest
@@ -17,13 +18,16 @@ from evvt_mj.params.presets import paper
 from evvt_mj.physics import analytic
 
 
-@pytest.mark.parametrize("kw, field, rule", [
-    (dict(ring_teeth=59), "gears.ring_teeth", "nr = ns + 2 np"),
-    (dict(n_planets=4), "gears.n_planets", "(ns + nr) / N integer"),
-    (dict(n_planets=9), "gears.n_planets", "overlap"),
-    (dict(module=-1.0), "gears.module", "in [0.0001, 0.1] m"),
-    (dict(sun_teeth=2.5), "gears.sun_teeth", "integer"),
-])
+@pytest.mark.parametrize(
+    "kw, field, rule",
+    [
+        (dict(ring_teeth=59), "gears.ring_teeth", "nr = ns + 2 np"),
+        (dict(n_planets=4), "gears.n_planets", "(ns + nr) / N integer"),
+        (dict(n_planets=9), "gears.n_planets", "overlap"),
+        (dict(module=-1.0), "gears.module", "in [0.0001, 0.1] m"),
+        (dict(sun_teeth=2.5), "gears.sun_teeth", "integer"),
+    ],
+)
 def test_gear_errors(kw, field, rule):
     with pytest.raises(ValueError) as e:
         GearParams(**kw)
@@ -31,14 +35,17 @@ def test_gear_errors(kw, field, rule):
     assert msg.startswith(field) and rule in msg and repr(list(kw.values())[0]) in msg
 
 
-@pytest.mark.parametrize("cls, kw, field", [
-    (MotorParams, dict(resistance=0.0), "motor.resistance"),
-    (MotorParams, dict(rotor_inertia=-1.0), "motor.rotor_inertia"),
-    (SolverParams, dict(timestep=0.0), "solver.timestep"),
-    (SolverParams, dict(timestep=math.nan), "solver.timestep"),
-    (OilParams, dict(grade="SAE 99"), "oil.grade"),
-    (CamLoadParams, dict(lobe_duration_deg=800.0), "cam.lobe_duration_deg"),
-])
+@pytest.mark.parametrize(
+    "cls, kw, field",
+    [
+        (MotorParams, dict(resistance=0.0), "motor.resistance"),
+        (MotorParams, dict(rotor_inertia=-1.0), "motor.rotor_inertia"),
+        (SolverParams, dict(timestep=0.0), "solver.timestep"),
+        (SolverParams, dict(timestep=math.nan), "solver.timestep"),
+        (OilParams, dict(grade="SAE 99"), "oil.grade"),
+        (CamLoadParams, dict(lobe_duration_deg=800.0), "cam.lobe_duration_deg"),
+    ],
+)
 def test_other_errors(cls, kw, field):
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         cls(**kw)
@@ -81,12 +88,13 @@ def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
     solve, and cold oil failed it): the same parameters as the preset with the oil
     replaced, which is what a parameter file gives."""
     from evvt_mj.physics.analytic import mechanical_damping, reflected_damping
+
     p = paper(oil__grade=grade, oil__temperature_c=temp)
     assert p == paper().replace(oil__grade=grade, oil__temperature_c=temp)
     assert p.motor == paper().motor
     ref = paper()
     K, R = ref.motor.torque_constant, ref.motor.resistance
-    assert mechanical_damping(ref) + K * K / R == pytest.approx(0.6, rel=1e-12)   # (33)-(34)
+    assert mechanical_damping(ref) + K * K / R == pytest.approx(0.6, rel=1e-12)  # (33)-(34)
     extra = reflected_damping(p) - reflected_damping(ref)
     assert mechanical_damping(p) + K * K / R == pytest.approx(0.6 + extra, rel=1e-12)
     assert (extra > 0) == (temp < 25.0)
@@ -94,7 +102,7 @@ def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
 
 def test_paper_preset_error_names_what_exceeds():
     with pytest.raises(ValueError, match=r"^paper preset: gears: .* exceed the J = 0.12"):
-        paper(gears__module=0.01)          # 10 mm gears: 1.1 kg m^2 of their own
+        paper(gears__module=0.01)  # 10 mm gears: 1.1 kg m^2 of their own
 
 
 # -- types and bounds, checked when a group is made -------------------------------
@@ -125,7 +133,7 @@ def test_numpy_scalars_are_taken_as_python_values(g, cls, f):
     v = getattr(cls(), f.name)
     to_numpy = {"int": np.int64, "float": np.float64, "bool": np.bool_}.get(f.type)
     if to_numpy is None:
-        return                                          # str: no numpy form
+        return  # str: no numpy form
     made = cls(**{f.name: to_numpy(v)})
     got = getattr(made, f.name)
     assert type(got) is type(v) and got == v and made == cls()
@@ -168,10 +176,14 @@ def _outside(data, b, kind):
         step = data.draw(st.integers(1, 10**6))
         return int(edge) - step if side == "lo" else int(edge) + step
     if side == "lo":
-        return data.draw(st.floats(max_value=edge, exclude_max=not is_open, allow_nan=False,
-                                   allow_infinity=False))
-    return data.draw(st.floats(min_value=edge, exclude_min=not is_open, allow_nan=False,
-                               allow_infinity=False))
+        return data.draw(
+            st.floats(
+                max_value=edge, exclude_max=not is_open, allow_nan=False, allow_infinity=False
+            )
+        )
+    return data.draw(
+        st.floats(min_value=edge, exclude_min=not is_open, allow_nan=False, allow_infinity=False)
+    )
 
 
 @settings(max_examples=200)
@@ -196,8 +208,17 @@ def test_a_value_within_the_bounds_passes_the_bound_rule(data):
     if f.type == "int":
         v = data.draw(st.integers(int(b.lo), int(b.hi) if b.hi is not None else int(b.lo) + 1000))
     else:
-        v = data.draw(st.floats(b.lo, b.hi, exclude_min=b.lo_open, exclude_max=b.hi_open,
-                                allow_nan=False, allow_infinity=False, allow_subnormal=False))
+        v = data.draw(
+            st.floats(
+                b.lo,
+                b.hi,
+                exclude_min=b.lo_open,
+                exclude_max=b.hi_open,
+                allow_nan=False,
+                allow_infinity=False,
+                allow_subnormal=False,
+            )
+        )
     try:
         made = cls(**{f.name: v})
     except ValueError as e:
@@ -212,6 +233,7 @@ def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
 
     from evvt_mj.params.presets import ENVELOPES
     from evvt_mj.sweep.spec import load_spec
+
     for make in (paper, bench):
         for region in ENVELOPES["paper"] + ENVELOPES["bench"]:
             for rpm in region["rpm"]:
@@ -219,29 +241,49 @@ def test_the_presets_and_the_example_sweeps_are_within_the_bounds():
                     make(engine__rpm=rpm, oil__temperature_c=t)
     from evvt_mj.sim.runs import RUN_OPTIONS, setup_run
     from evvt_mj.sweep.runs import _table
+
     specs = sorted(Path(__file__).parent.parent.glob("examples/sweeps/*.toml"))
     assert len(specs) >= 2
     for path in specs:
-        for r in load_spec(path).runs():             # every run's parameters, as run_one
+        for r in load_spec(path).runs():  # every run's parameters, as run_one
             spec = r.resolved
             options = {RUN_OPTIONS[k][0]: v for k, v in spec.get("run", {}).items()}
             s = setup_run(options, spec.get("preset"), table=_table(spec.get("params", {})))
-            s.params.replace(**{f"{k.replace('.', '__')}": getattr(
-                getattr(s.params, k.split(".")[0]), k.split(".")[1]) * v
-                for k, v in (spec.get("scale") or {}).items()})
+            s.params.replace(
+                **{
+                    f"{k.replace('.', '__')}": getattr(
+                        getattr(s.params, k.split(".")[0]), k.split(".")[1]
+                    )
+                    * v
+                    for k, v in (spec.get("scale") or {}).items()
+                }
+            )
 
 
 @settings(max_examples=15)
-@given(module=st.floats(1e-4, 4e-3), face=st.floats(1e-4, 0.02), density=st.floats(100, 25000),
-       ns=st.integers(4, 40), np_=st.integers(4, 30))
+@given(
+    module=st.floats(1e-4, 4e-3),
+    face=st.floats(1e-4, 0.02),
+    density=st.floats(100, 25000),
+    ns=st.integers(4, 40),
+    np_=st.integers(4, 30),
+)
 def test_a_gear_set_the_checks_accept_compiles_in_mujoco(module, face, density, ns, np_):
     """What the gear checks accept, MuJoCo's compiler accepts (it refuses bodies of mass
     or inertia below 1e-15; the checks keep 1e-12)."""
     from evvt_mj.mjmodel.build import build_model
     from evvt_mj.params.groups import EVVTParams
+
     try:
-        g = GearParams(module=module, face_width=face, density=density, sun_teeth=ns,
-                       planet_teeth=np_, ring_teeth=ns + 2 * np_, n_planets=1)
+        g = GearParams(
+            module=module,
+            face_width=face,
+            density=density,
+            sun_teeth=ns,
+            planet_teeth=np_,
+            ring_teeth=ns + 2 * np_,
+            n_planets=1,
+        )
     except ValueError as e:
         assert str(e).startswith("gears.")
         return
@@ -249,10 +291,20 @@ def test_a_gear_set_the_checks_accept_compiles_in_mujoco(module, face, density, 
 
 
 def test_the_body_inertia_floor_names_the_gear_size():
-    with pytest.raises(ValueError, match=r"^gears\.module = 0\.0002: .*planet's mass or inertia"
-                                         r" is .* below 1e-12"):
-        GearParams(module=2e-4, density=100.0, face_width=1e-4, sun_teeth=40, planet_teeth=4,
-                   ring_teeth=48, n_planets=1)
+    with pytest.raises(
+        ValueError,
+        match=r"^gears\.module = 0\.0002: .*planet's mass or inertia"
+        r" is .* below 1e-12",
+    ):
+        GearParams(
+            module=2e-4,
+            density=100.0,
+            face_width=1e-4,
+            sun_teeth=40,
+            planet_teeth=4,
+            ring_teeth=48,
+            n_planets=1,
+        )
 
 
 # -- fields a preset solves --------------------------------------------------------------------
@@ -263,7 +315,7 @@ def test_paper_refuses_an_override_of_a_field_it_solves(name):
     msg = str(e.value)
     assert msg.startswith(f"paper preset: motor.{name} = 0.5: solved by the preset from ")
     assert f"paper().replace(motor__{name}=0.5)" in msg
-    assert getattr(paper().replace(**{f"motor__{name}": 0.5}).motor, name) == 0.5   # the way out
+    assert getattr(paper().replace(**{f"motor__{name}": 0.5}).motor, name) == 0.5  # the way out
 
 
 def test_paper_honours_a_resistance_and_solves_the_torque_constant():
@@ -274,8 +326,11 @@ def test_paper_honours_a_resistance_and_solves_the_torque_constant():
     assert R == 5e-4 and K == pytest.approx(27 * 5e-4, rel=1e-12)
     assert analytic.total_inertia(p) == pytest.approx(0.12, rel=1e-12)
     assert analytic.mechanical_damping(p) + K * K / R == pytest.approx(0.6, rel=1e-12)
-    with pytest.raises(ValueError, match=r"^paper preset: motor\.resistance = .* and motor\."
-                                         r"torque_constant = .*give only one"):
+    with pytest.raises(
+        ValueError,
+        match=r"^paper preset: motor\.resistance = .* and motor\."
+        r"torque_constant = .*give only one",
+    ):
         paper(motor__resistance=5e-4, motor__torque_constant=0.01)
     with pytest.raises(ValueError, match=r"^paper preset: motor = MotorParams"):
         paper(motor=MotorParams())
@@ -285,6 +340,6 @@ def test_bench_resolves_its_voltage_slope_around_motor_overrides():
     p = bench(motor__damping=0.06)
     assert p.motor.damping == 0.06 and p.motor.voltage_limit_slope == bench_voltage_slope(p)
     assert p.motor.voltage_limit_slope != bench().motor.voltage_limit_slope
-    q = bench(motor__damping=0.06, motor__voltage_limit_slope=0.0)     # given: as written
+    q = bench(motor__damping=0.06, motor__voltage_limit_slope=0.0)  # given: as written
     assert q.motor.voltage_limit_slope == 0.0
-    assert bench(motor__rotor_inertia=0.2).motor.rotor_inertia == 0.2   # fitted: as written
+    assert bench(motor__rotor_inertia=0.2).motor.rotor_inertia == 0.2  # fitted: as written

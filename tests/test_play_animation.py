@@ -1,5 +1,6 @@
 """The sun in the meshes' play: recorded (trajectory.PLAY_COLUMNS), drawn at its angle and
 shown on the caption's gauge."""
+
 import math
 
 import numpy as np
@@ -18,10 +19,10 @@ def test_play_is_recorded_only_with_moving_meshes():
     sim = Simulator(paper(gears__backlash=2e-4))
     sim.reset(rpm=1500.0)
     tr = sim.run(0.1, command_deg_s=sim.ring_speed_deg_s())
-    half = math.degrees(meshes.backlash_play(sim.params)) * 2.0 / 2.0     # crank deg
+    half = math.degrees(meshes.backlash_play(sim.params)) * 2.0 / 2.0  # crank deg
     assert set(PLAY_COLUMNS) <= set(tr.data)
     play = np.asarray(tr.data["play_deg"])
-    assert np.max(np.abs(play)) < 1.3 * half and np.ptp(play) > 1.5 * half   # both flanks
+    assert np.max(np.abs(play)) < 1.3 * half and np.ptp(play) > 1.5 * half  # both flanks
     rigid = Simulator(paper()).run(0.01, command_deg_s=None)
     assert "play_deg" not in rigid.data
 
@@ -51,10 +52,10 @@ def _dot_x(strip):
 def test_the_gauge_shows_where_the_sun_is():
     h0, plain = _captioner(352, 480)
     h1, draw = _captioner(352, 480, play=True)
-    assert h1 > h0                                  # one more row for the gauge
+    assert h1 > h0  # one more row for the gauge
     lines = ["t = 0.1 s", "phase 20.0 crank deg", "markers 10.0 cam deg apart"]
     left, mid, right = (_dot_x(draw(lines, g)) for g in (-1.0, 0.0, 1.0))
     assert left < mid < right and mid - left == pytest.approx(right - mid, abs=1.5)
-    assert _dot_x(draw(lines, 5.0)) == pytest.approx(right, abs=0.5)    # clipped at a flank
-    im = plain(lines)                               # no gauge without play
+    assert _dot_x(draw(lines, 5.0)) == pytest.approx(right, abs=0.5)  # clipped at a flank
+    im = plain(lines)  # no gauge without play
     assert not np.any((im[..., 0] > 200) & (im[..., 1] < 60) & (im[..., 2] < 60))

@@ -1,6 +1,7 @@
 """Progress bars (tqdm): drawn on a terminal only, silent otherwise and when quiet;
 LogBar keeps plain lines off a terminal.  No test waits on the clock: the refresh
 thread is checked by the redraws it makes, waited for on an event."""
+
 import io
 import threading
 
@@ -22,7 +23,7 @@ def test_bar_silent_when_not_a_tty(capsys):
     with Bar("work", total=5, stream=s) as bar:
         for k in range(5):
             bar(k + 1, 5)
-        bar.write("a line")               # still printed, to stdout
+        bar.write("a line")  # still printed, to stdout
     assert s.getvalue() == "" and not bar.enabled
     assert capsys.readouterr().out == "a line\n"
 
@@ -43,7 +44,7 @@ def test_bar_draws_count_and_note_on_a_tty_and_closes_once():
     assert "frames" in out and "4/4" in out and "100%" in out and "failures 0, ETA 0:00" in out
     assert out.endswith("\n") and out.count("\n") == 1
     assert bar.done == 4 and bar.total == 4
-    bar.close()                                   # idempotent: no second line end
+    bar.close()  # idempotent: no second line end
     assert s.getvalue() == out
 
 
@@ -68,6 +69,7 @@ def test_refresh_thread_redraws_during_one_long_call(monkeypatch):
         if sum(calls) >= 3:
             seen.set()
         return real(*a, **k)
+
     bar._t.refresh = refresh
     assert seen.wait(60.0)
     bar.close()
@@ -89,7 +91,7 @@ def test_logbar_counts_move_the_bar_on_a_tty(capsys):
         log("  [1/2] step a: 1.0 s")
         log("  [2/2] step b: 1.0 s")
     out = capsys.readouterr().out
-    assert out == "bench: 2 runs\n"               # the counted lines became the bar
+    assert out == "bench: 2 runs\n"  # the counted lines became the bar
     assert "2/2" in s.getvalue() and "100%" in s.getvalue() and "step b" in s.getvalue()
 
 

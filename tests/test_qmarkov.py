@@ -1,5 +1,6 @@
 """q-Markov COVER identification, multirate regression and indirect closed-loop
 identification (eqs. (43)-(44), (53)-(54), Table 5)."""
+
 import math
 
 import control as ct
@@ -23,7 +24,7 @@ from evvt_mj.ident import (
 )
 from evvt_mj.ident.prbs import inverse_prbs, m_sequence
 
-DT = 0.005                                   # the paper's 5 ms input sample
+DT = 0.005  # the paper's 5 ms input sample
 
 
 def _openblas_thread_controls():
@@ -33,6 +34,7 @@ def _openblas_thread_controls():
     import os
 
     import scipy
+
     out = []
     for pkg in (np, scipy):
         libs = os.path.join(os.path.dirname(pkg.__file__), os.pardir, pkg.__name__ + ".libs")
@@ -41,8 +43,12 @@ def _openblas_thread_controls():
                 lib = ctypes.CDLL(path)
             except OSError:
                 continue
-            for pre, suf in (("scipy_openblas_", "64_"), ("scipy_openblas_", ""),
-                             ("openblas_", "64_"), ("openblas_", "")):
+            for pre, suf in (
+                ("scipy_openblas_", "64_"),
+                ("scipy_openblas_", ""),
+                ("openblas_", "64_"),
+                ("openblas_", ""),
+            ):
                 get = getattr(lib, f"{pre}get_num_threads{suf}", None)
                 put = getattr(lib, f"{pre}set_num_threads{suf}", None)
                 if get is not None and put is not None:
@@ -64,6 +70,8 @@ def _one_blas_thread():
     yield
     for (_, put), n in zip(controls, saved):
         put(n)
+
+
 few = settings(max_examples=25, deadline=None, derandomize=True)
 
 
@@ -80,7 +88,7 @@ def tf_ss(num, poles):
 # 200 samples and 200 Markov parameters capture it exactly).
 G4 = tf_ss(0.05 * np.real(np.poly([0.5, -0.7])), pair(0.88, 0.6) + pair(0.85, 1.5))
 H4 = markov_parameters(G4, 400)
-F = np.linspace(0.5, 90.0, 400)             # band [Hz]; Nyquist is 100 Hz
+F = np.linspace(0.5, 90.0, 400)  # band [Hz]; Nyquist is 100 Hz
 Z = np.exp(2j * np.pi * F * DT)
 
 
@@ -122,8 +130,8 @@ def test_markov_parameters_definition():
 
 def test_select_order_rule():
     assert select_order([1.0, 0.5, 1e-10, 1e-11]) == 2
-    assert select_order([1.0, 0.1, 0.01, 0.001]) == 1              # equal gaps: smallest n
-    assert select_order([1.0, 0.5, 0.4, 1e-12, 0.0, -1e-3]) == 3   # negatives -> floor
+    assert select_order([1.0, 0.1, 0.01, 0.001]) == 1  # equal gaps: smallest n
+    assert select_order([1.0, 0.5, 0.4, 1e-12, 0.0, -1e-3]) == 3  # negatives -> floor
     assert select_order([1.0, 1e-3, 1e-4, 1e-12], max_order=2) == 1
     with pytest.raises(ValueError, match="singular_values"):
         select_order([1.0])
@@ -139,7 +147,7 @@ def test_exact_recovery_noise_free(name):
     res = identify(u, y, DT, n_markov=200)
     assert res.order == 4 and res.order_rule == "gap" and res.method == "cover"
     assert res.sys.dt == DT
-    assert pole_error(res.sys, G4) < 1e-8                  # measured ~1e-13
+    assert pole_error(res.sys, G4) < 1e-8  # measured ~1e-13
     scale = np.abs(H4).max()
     assert np.abs(res.markov[:20] - H4[:20]).max() < 1e-8 * scale
     assert np.abs(markov_parameters(res.sys, 20) - H4[:20]).max() < 1e-8 * scale
@@ -149,7 +157,7 @@ def test_exact_recovery_noise_free(name):
 
 
 @pytest.mark.parametrize("name", ["white", "inverse_prbs"])
-@pytest.mark.parametrize("step", [4, 6])   # 20 ms / 30 ms output with a 5 ms input
+@pytest.mark.parametrize("step", [4, 6])  # 20 ms / 30 ms output with a 5 ms input
 def test_multirate_exact_recovery(name, step):
     u = inputs(name)
     y = sim(G4, u)
@@ -184,23 +192,26 @@ def test_transient_options():
     rng = np.random.default_rng(11)
     u_all = rng.standard_normal(6000)
     y_all = sim(G4, u_all)
-    u, y = u_all[3000:], y_all[3000:]          # a window that does not start at rest
+    u, y = u_all[3000:], y_all[3000:]  # a window that does not start at rest
     scale = np.abs(H4).max()
     H_skip = markov_from_data(u, y, 300, transient="skip")
     assert np.abs(H_skip[:20] - H4[:20]).max() < 1e-8 * scale
     H_zero = markov_from_data(u, y, 200, transient="zero")
-    assert np.abs(H_zero[:20] - H4[:20]).max() > 1e-6 * scale   # start-up error leaks in
+    assert np.abs(H_zero[:20] - H4[:20]).max() > 1e-6 * scale  # start-up error leaks in
     # a whole number of periods in periodic steady state: u(k < 0) = u(k + N)
     up = inverse_prbs(9)
-    yp = sim(G4, np.tile(up, 3))[2 * len(up):]
+    yp = sim(G4, np.tile(up, 3))[2 * len(up) :]
     H_per = markov_from_data(up, yp, 200, transient="periodic")
     assert np.abs(H_per[:20] - H4[:20]).max() < 1e-8 * scale
 
 
 def test_mimo_recovery():
-    A = sla.block_diag(*[np.array([[r * math.cos(t), -r * math.sin(t)],
-                                   [r * math.sin(t), r * math.cos(t)]])
-                         for r, t in [(0.85, 0.5), (0.8, 1.3)]])
+    A = sla.block_diag(
+        *[
+            np.array([[r * math.cos(t), -r * math.sin(t)], [r * math.sin(t), r * math.cos(t)]])
+            for r, t in [(0.85, 0.5), (0.8, 1.3)]
+        ]
+    )
     B = np.array([[1.0, 0.0], [0.0, 0.5], [0.3, 1.0], [1.0, -0.2]])
     C = np.array([[1.0, 0.2, 0.0, 0.5], [0.0, 1.0, -0.4, 0.3]])
     sys = ct.ss(A, B, C, np.zeros((2, 2)), DT)
@@ -223,11 +234,14 @@ def test_mimo_recovery():
 #   level 10 %, every sample:  max 0.87 dB (median 0.26),   poles 2.2e-3 (median 1.1e-3)
 # (the error is linear in the noise level; order 4 was picked in all 60 runs).
 # Asserted: 2.3-2.8x the 20-seed maximum, on seeds 0..4.
-@pytest.mark.parametrize("level, step, db_bound, pole_bound", [
-    (0.01, 1, 0.25, 5e-4),
-    (0.01, 4, 0.5, 1.2e-3),
-    (0.10, 1, 2.0, 5e-3),
-])
+@pytest.mark.parametrize(
+    "level, step, db_bound, pole_bound",
+    [
+        (0.01, 1, 0.25, 5e-4),
+        (0.01, 4, 0.5, 1.2e-3),
+        (0.10, 1, 2.0, 5e-3),
+    ],
+)
 def test_noisy_identification_degrades_gracefully(level, step, db_bound, pole_bound):
     u = np.tile(inverse_prbs(10), 2)
     y0 = sim(G4, u)
@@ -235,7 +249,7 @@ def test_noisy_identification_degrades_gracefully(level, step, db_bound, pole_bo
     for seed in range(5):
         y = y0 + level * y0.std() * np.random.default_rng(seed).standard_normal(len(y0))
         res = identify(u, y[idx], DT, n_markov=100, y_index=idx)
-        assert res.order == 4                               # still found from the gap
+        assert res.order == 4  # still found from the gap
         assert max_db(res.sys, G4) < db_bound
         assert pole_error(res.sys, G4) < pole_bound
         # the FIR residual is the noise less the n_markov fitted degrees of freedom:
@@ -248,11 +262,17 @@ def test_noisy_identification_degrades_gracefully(level, step, db_bound, pole_bo
 def test_errors_name_field_value_and_rule():
     u = np.random.default_rng(0).standard_normal(500)
     y = sim(G4, u)
-    with pytest.raises(ValueError, match=r"data too short: 500 usable output rows .* "
-                                         r"need at least 600 rows"):
+    with pytest.raises(
+        ValueError,
+        match=r"data too short: 500 usable output rows .* "
+        r"need at least 600 rows",
+    ):
         markov_from_data(u, y, 600)
-    with pytest.raises(ValueError, match=r"data too short: 201 usable output rows \(after "
-                                         r"transient='skip'"):
+    with pytest.raises(
+        ValueError,
+        match=r"data too short: 201 usable output rows \(after "
+        r"transient='skip'",
+    ):
         markov_from_data(u, y, 300, transient="skip")
     # a constant input excites only the DC gain (with transient='zero' it is a step from
     # rest, which is informative, so use 'skip'; an all-zero input fails either way)
@@ -291,13 +311,14 @@ def stable_systems(draw, max_states=4, max_io=2):
     n = draw(st.integers(1, max_states))
     p = draw(st.integers(1, max_io))
     m = draw(st.integers(1, max_io))
-    seed = draw(st.integers(0, 2 ** 31 - 1))
+    seed = draw(st.integers(0, 2**31 - 1))
     rho = draw(st.floats(0.1, 0.8))
     rng = np.random.default_rng(seed)
     A = rng.standard_normal((n, n))
     A *= rho / max(np.abs(np.linalg.eigvals(A)).max(), 1e-3)
-    return ct.ss(A, rng.standard_normal((n, m)), rng.standard_normal((p, n)),
-                 rng.standard_normal((p, m)), DT)
+    return ct.ss(
+        A, rng.standard_normal((n, m)), rng.standard_normal((p, n)), rng.standard_normal((p, m)), DT
+    )
 
 
 @few
@@ -305,18 +326,19 @@ def stable_systems(draw, max_states=4, max_io=2):
 def test_covariance_parameters_match_lyapunov(sys, w):
     # spectral radius <= 0.8: 400 Markov parameters make the tail < 1e-38
     m = sys.ninputs
-    W = w * (np.eye(m) + 0.3 * (np.ones((m, m)) - np.eye(m)))   # correlated inputs
+    W = w * (np.eye(m) + 0.3 * (np.ones((m, m)) - np.eye(m)))  # correlated inputs
     H = markov_parameters(sys, 400)
     R = covariance_parameters(H, W, 6)
     A, B, C, D = sys.A, sys.B, sys.C, sys.D
     Q = B @ W @ B.T
-    X = ct.dlyap(A, 0.5 * (Q + Q.T))               # state covariance
+    X = ct.dlyap(A, 0.5 * (Q + Q.T))  # state covariance
     scale = np.abs(C @ X @ C.T + D @ W @ D.T).max()
     assert np.allclose(R[0], C @ X @ C.T + D @ W @ D.T, atol=1e-10 * scale, rtol=0)
     Ai = np.eye(A.shape[0])
-    for i in range(1, 6):                          # R_i = C A^i X C' + C A^(i-1) B W D'
-        assert np.allclose(R[i], C @ (A @ Ai) @ X @ C.T + C @ Ai @ B @ W @ D.T,
-                           atol=1e-10 * scale, rtol=0)
+    for i in range(1, 6):  # R_i = C A^i X C' + C A^(i-1) B W D'
+        assert np.allclose(
+            R[i], C @ (A @ Ai) @ X @ C.T + C @ Ai @ B @ W @ D.T, atol=1e-10 * scale, rtol=0
+        )
         Ai = A @ Ai
 
 
@@ -339,12 +361,12 @@ def test_data_covariances_make_dq_indefinite_and_fall_back_to_era():
     u = rng.standard_normal(4000)
     y = sim(G4, u)
     H = markov_from_data(u, y, 200)
-    R = output_covariance(y, 100)                   # sample covariance: not consistent
+    R = output_covariance(y, 100)  # sample covariance: not consistent
     res = qmarkov_cover(H, W=u.var(), R=R, dt=DT)
     assert res.psd_defect > 0.01 and res.method == "era"
     assert res.order == 4 and pole_error(res.sys, G4) < 1e-8
     forced = qmarkov_cover(H, W=u.var(), R=R, dt=DT, method="cover")
-    assert forced.method == "cover"                 # as asked, however poor
+    assert forced.method == "cover"  # as asked, however poor
     assert math.isnan(qmarkov_cover(H, dt=DT, method="era").psd_defect)
 
 
@@ -353,19 +375,19 @@ def test_periodic_estimate_matches_bias_corrected_formula():
     a = 2.0
     up = m_sequence(9, a)
     P = len(up)
-    ys = sim(G4, np.tile(up, 3))[P:]              # two periods in steady state
+    ys = sim(G4, np.tile(up, 3))[P:]  # two periods in steady state
     H = markov_from_periodic(up, ys, 150)
     assert np.abs(H[:, 0, 0] - H4[:150, 0, 0]).max() < 1e-12
     # algorithms.md: H_tau = N/((N+1) a^2) [Ryu(tau) + sum_tau' Ryu(tau')]
     y1 = ys[:P]
     Ryu = np.array([np.mean(np.roll(y1, -t) * up) for t in range(P)])
-    Hf = P / ((P + 1) * a ** 2) * (Ryu + Ryu.sum())
+    Hf = P / ((P + 1) * a**2) * (Ryu + Ryu.sum())
     assert np.allclose(Hf[:150], H[:, 0, 0], atol=1e-12, rtol=0)
 
 
 def test_periodic_estimate_inverse_prbs_and_errors():
     up = inverse_prbs(9)
-    ys = sim(G4, np.tile(up, 2))[len(up):]
+    ys = sim(G4, np.tile(up, 2))[len(up) :]
     H = markov_from_periodic(up, ys, 200)
     assert np.abs(H[:, 0, 0] - H4[:200, 0, 0]).max() < 1e-12
     with pytest.raises(ValueError, match=r"n_markov = 600: must be <= half the period 511"):
@@ -382,7 +404,7 @@ def test_periodic_estimate_inverse_prbs_and_errors():
 @given(stable_systems(max_states=6, max_io=2), st.integers(0, 5))
 def test_balanced_truncation_error_bound(sys, r):
     # || G - G_r ||_inf <= 2 * sum of the discarded Hankel singular values
-    full, hsv = balanced_truncation(sys)        # minimal realisation, all the HSVs
+    full, hsv = balanced_truncation(sys)  # minimal realisation, all the HSVs
     assert full.nstates == len(hsv) == sys.nstates
     r = min(r, full.nstates)
     red, _ = balanced_truncation(sys, r)
@@ -414,7 +436,7 @@ G_STABLE = tf_ss(np.real(np.poly([0.3, -0.5])), pair(0.9, 0.5) + pair(0.8, 1.2))
 G_STABLE = G_STABLE * (1.0 / G_STABLE(1).real)
 G_INTEG = tf_ss([1.0, 0.6], [1.0, 0.7] + pair(0.85, 0.9))
 LEADLAG = ct.tf([1.0, -0.9], [1.0, -0.5], DT)
-PI = ct.tf([1.0, -0.99], [1.0, -1.0], DT)          # biproper PI: pole at z = 1
+PI = ct.tf([1.0, -0.99], [1.0, -1.0], DT)  # biproper PI: pole at z = 1
 FI = np.geomspace(0.2, 90.0, 300)
 ZI = np.exp(2j * np.pi * FI * DT)
 
@@ -445,10 +467,10 @@ def test_indirect_formula_on_the_exact_closed_loop(case):
 def test_indirect_identification_noise_free(case):
     G, K = CASES[case]
     H = closed_loop(G, K)
-    assert np.abs(H.poles()).max() < 0.91          # 250 Markov parameters suffice
-    r = np.tile(inverse_prbs(10, 10.0), 2)         # amplitude 10 deg as in Sec. 7.1
+    assert np.abs(H.poles()).max() < 0.91  # 250 Markov parameters suffice
+    r = np.tile(inverse_prbs(10, 10.0), 2)  # amplitude 10 deg as in Sec. 7.1
     res = identify(r, sim(H, r), DT, n_markov=250)
-    assert res.order == H.nstates                  # 4, or 5 with the lead-lag
+    assert res.order == H.nstates  # 4, or 5 with the lead-lag
     Gr = indirect_closed_loop(res.sys, K, order=4)
     assert Gr.nstates == 4 and Gr.dt == DT
     assert np.abs(Gr(ZI) / G(ZI) - 1).max() < 1e-8
@@ -501,6 +523,6 @@ def test_table5_setting_on_the_paper_plant():
     assert max_db(Gr, G, z) < 0.15
     s_true = np.log(G.poles().astype(complex)) / DT
     s_id = np.log(Gr.poles().astype(complex)) / DT
-    assert max(np.abs(s_true - s).min() for s in s_id) < 0.05      # [rad/s]; measured 0.016
+    assert max(np.abs(s_true - s).min() for s in s_id) < 0.05  # [rad/s]; measured 0.016
     short = identify(r, y[idx], DT, n_markov=100, y_index=idx, n_states=4)
-    assert max_db(short.sys, H, z) > 3.0                            # the truncation pitfall
+    assert max_db(short.sys, H, z) > 3.0  # the truncation pitfall

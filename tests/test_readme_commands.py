@@ -2,6 +2,7 @@
 README's order in one scratch folder (a saved run feeds `animate --from`, a dumped
 parameter file `--params`); the slow ones (the studies, the identification, the
 checks, the sweeps) by `python tools/readme_commands.py`, which runs them all."""
+
 import importlib.util
 from pathlib import Path
 
@@ -15,9 +16,14 @@ spec.loader.exec_module(rc)
 
 def test_the_readme_commands_are_found():
     cmds = rc.readme_commands()
-    for c in ("evvt validate", "evvt reproduce all --out out", "evvt design-occ --plant paper",
-              "evvt design-occ --plant bench", "evvt params --dump my.toml --preset bench",
-              "evvt animate --from s.npz --out s.mp4 --slowmo 4"):
+    for c in (
+        "evvt validate",
+        "evvt reproduce all --out out",
+        "evvt design-occ --plant paper",
+        "evvt design-occ --plant bench",
+        "evvt params --dump my.toml --preset bench",
+        "evvt animate --from s.npz --out s.mp4 --slowmo 4",
+    ):
         assert c in cmds, c
     # names in prose and placeholders are not commands
     text = "`evvt animate` and `evvt sweep SPEC.toml --out DIR`; `evvt x --a 1` / `--a 2`\n"

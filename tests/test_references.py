@@ -1,4 +1,5 @@
 """References of evvt_mj.sim.references: shapes in crank angle, valid at any rpm."""
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -39,13 +40,15 @@ def test_sine_in_hz_and_cycles():
     s = R.Sine(initial_deg=20, amplitude_deg=10, frequency_hz=2.0, start_cycle=0)
     # a quarter period at 2 Hz = 0.125 s = 1125 crank deg at 1500 rpm
     assert s(1125.0, 1500.0) == pytest.approx(30.0)
-    c = R.Sine(initial_deg=20, amplitude_deg=10, frequency_hz=None, period_cycles=4.0, start_cycle=0)
+    c = R.Sine(
+        initial_deg=20, amplitude_deg=10, frequency_hz=None, period_cycles=4.0, start_cycle=0
+    )
     assert c(720.0) == pytest.approx(30.0)
 
 
 def test_square_and_step():
     q = R.Square(initial_deg=20, amplitude_deg=10, period_cycles=2.0, start_cycle=1)
-    assert q(100.0) == 20.0                        # before the start
+    assert q(100.0) == 20.0  # before the start
     assert q(720.0 + 100.0) == 30.0 and q(720.0 + 800.0) == 10.0
     s = R.Step(initial_deg=10, amplitude_deg=20, start_cycle=1)
     assert s(719.0) == 10.0 and s(721.0) == 30.0
@@ -63,11 +66,21 @@ def test_bad_reference_inputs_name_the_field():
 
 
 @settings(max_examples=200, deadline=None)
-@given(crank=st.one_of(st.floats(-100.0, 5000.0), st.sampled_from([720.0, 720.0 + 1e-7, 1440.0,
-                                                                   2160.0, 2880.0])),
-       ref=st.sampled_from([R.transition(), R.transition(initial_deg=40, change_deg=-45),
-                            R.bench_transition(), R.bench_transition(change_deg=-7.5, start_cycle=0.5),
-                            R.Step(), R.Step(initial_deg=10, amplitude_deg=20, start_cycle=0)]))
+@given(
+    crank=st.one_of(
+        st.floats(-100.0, 5000.0), st.sampled_from([720.0, 720.0 + 1e-7, 1440.0, 2160.0, 2880.0])
+    ),
+    ref=st.sampled_from(
+        [
+            R.transition(),
+            R.transition(initial_deg=40, change_deg=-45),
+            R.bench_transition(),
+            R.bench_transition(change_deg=-7.5, start_cycle=0.5),
+            R.Step(),
+            R.Step(initial_deg=10, amplitude_deg=20, start_cycle=0),
+        ]
+    ),
+)
 def test_scalar_path_is_the_array_path_bit_for_bit(crank, ref):
     """A control instant evaluates one float without numpy; it must be the array value."""
     one = ref(crank, 1500.0)

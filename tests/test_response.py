@@ -1,6 +1,7 @@
 """evvt_mj.analysis.response on signals whose answer is known: fit_ringdown, and settling_time
 pinned to the sample (hand-made signals, and a closed-loop step pinned to the cam sensor
 event at which the measured phase enters its 2 % band for good)."""
+
 import math
 
 import numpy as np
@@ -14,14 +15,20 @@ def test_fit_ringdown_recovers_a_damped_sinusoid_on_a_drift(w, zeta):
     """y = a + b t + exp(-zeta w t) (c cos wd t + d sin wd t), 20 samples per period over
     a few periods (the drift larger than the oscillation): omega and zeta back to 1e-8 and
     1e-6 relative, the level and drift too."""
-    wd = w * math.sqrt(1 - zeta ** 2)
+    wd = w * math.sqrt(1 - zeta**2)
     t = 0.3 + np.arange(0, 6 * 2 * math.pi / wd, 2 * math.pi / wd / 20)
     tt = t - t[0]
-    y = 1e-3 + 0.02 * tt + np.exp(-zeta * w * tt) * (-4e-4 * np.cos(wd * tt) + 1e-4 * np.sin(wd * tt))
+    y = (
+        1e-3
+        + 0.02 * tt
+        + np.exp(-zeta * w * tt) * (-4e-4 * np.cos(wd * tt) + 1e-4 * np.sin(wd * tt))
+    )
     f = fit_ringdown(t, y)
     assert f["omega_rad_s"] == pytest.approx(w, rel=1e-8)
     assert f["zeta"] == pytest.approx(zeta, rel=1e-6)
-    assert f["offset"] == pytest.approx(1e-3, rel=1e-6) and f["drift"] == pytest.approx(0.02, rel=1e-5)
+    assert f["offset"] == pytest.approx(1e-3, rel=1e-6) and f["drift"] == pytest.approx(
+        0.02, rel=1e-5
+    )
     assert f["residual"] < 1e-10
 
 
@@ -69,7 +76,7 @@ def test_settling_time_always_inside_is_the_first_sample_from_the_step():
     """A signal inside the band at every sample (before the step too): the first sample
     at or after the step, 0 if one is at the step itself."""
     y = np.full(12, 8.0)
-    y[::2] += 1.5                                    # ripple inside the band (+-2)
+    y[::2] += 1.5  # ripple inside the band (+-2)
     assert settling_time(T8, y, 0.0, 8.0, t_step=0.25, band=0.25) == 0.0
     assert settling_time(T8, y, 0.0, 8.0, t_step=0.3, band=0.25) == 0.375 - 0.3
     assert settling_time(T8, y, 0.0, 8.0, t_step=0.0, band=0.25) == 0.0
@@ -98,7 +105,7 @@ def test_settling_time_of_a_step_down_with_uneven_samples():
     y = np.array([30.0, 20.0, 10.2, 9.5, 10.3, 9.9, 10.1, 10.0])
     assert settling_time(t, y, 30.0, 10.0, t_step=0.1) == 0.7 - 0.1
     assert settling_time(t, y, 30.0, 10.0, t_step=0.05) == 0.7 - 0.05
-    y[3] = 9.7                                       # no undershoot out of the band: from 0.25 s
+    y[3] = 9.7  # no undershoot out of the band: from 0.25 s
     assert settling_time(t, y, 30.0, 10.0, t_step=0.1) == 0.25 - 0.1
 
 
@@ -114,9 +121,11 @@ STEP_RUN_S = 1.0
 def step_run():
     from evvt_mj.sim.closedloop import run_closed_loop
     from evvt_mj.sim.runs import setup_run
+
     s = setup_run({"controller": "occ", "reference": "step", "duration": STEP_RUN_S}, "paper")
-    run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
-                          duration_s=s.duration)
+    run = run_closed_loop(
+        s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant, duration_s=s.duration
+    )
     return s, run
 
 
@@ -127,22 +136,23 @@ def test_step_run_settling_time_is_the_sensor_event_entering_the_band(step_run):
     exactly; found here by a plain loop over the events."""
     from evvt_mj.sim.metrics import run_metrics
     from evvt_mj.sim.references import crank_rate_deg_s
+
     s, run = step_run
     ref = s.reference
     t_step = ref.start_crank_deg / crank_rate_deg_s(s.rpm)
     y0, y1 = ref.initial_deg, ref.initial_deg + ref.amplitude_deg
-    half_width = 0.02 * abs(y1 - y0)                 # 0.4 crank deg
+    half_width = 0.02 * abs(y1 - y0)  # 0.4 crank deg
     events = [(float(te), float(meas)) for te, _, meas in run.events if te >= t_step]
     last_out = None
     for j, (_, meas) in enumerate(events):
         if abs(meas - y1) > half_width:
             last_out = j
-    assert last_out is not None and last_out > 0     # the step starts outside the band
-    assert len(events) - last_out > 10               # settled well before the end
+    assert last_out is not None and last_out > 0  # the step starts outside the band
+    assert len(events) - last_out > 10  # settled well before the end
     expected = events[last_out + 1][0] - t_step
-    assert 0.3 < expected < 0.7                      # measured 0.498 s
+    assert 0.3 < expected < 0.7  # measured 0.498 s
     gap = events[last_out + 1][0] - events[last_out][0]
-    assert gap > 0.01                                # events 20 ms apart: a sample off shows
+    assert gap > 0.01  # events 20 ms apart: a sample off shows
     m = run_metrics(run, ref)
     assert m["settling_s"] == expected
     assert settling_time(run.events[:, 0], run.events[:, 2], y0, y1, t_step) == expected

@@ -1,6 +1,7 @@
 """The table of the built-in presets' sampled laws (controllers._sampled): python-control's
 coefficients bit for bit, and the same controllers with and without it (that the default
 run then loads no python-control: tests/test_cli_main.py)."""
+
 import numpy as np
 import pytest
 
@@ -36,7 +37,7 @@ def test_table_is_what_python_control_gives():
     for key, entry in fresh.items():
         stored = _sampled.TABLE[key]
         assert stored["method"] == entry["method"]
-        for f in FIELDS:                              # bit for bit, -0.0 included
+        for f in FIELDS:  # bit for bit, -0.0 included
             assert _bits(stored[f]) == _bits(entry[f]), (key, f)
             assert np.shape(stored[f]) == np.shape(entry[f]), (key, f)
 
@@ -44,7 +45,7 @@ def test_table_is_what_python_control_gives():
 def test_table_covers_the_presets_and_the_command_lines_ff_tau():
     keys = {linear.law_key(*law) for law in sampletable.preset_laws()}
     assert keys == set(_sampled.TABLE)
-    laws = {eval(k)[0] for k in keys}                 # the keys are reprs of tuples
+    laws = {eval(k)[0] for k in keys}  # the keys are reprs of tuples
     assert ("derivative", 0.0, T) in laws and ("derivative", c.PAPER_FF_TAU_S, T) in laws
     assert ("tf", c.PAPER_OCC_NUM, c.PAPER_OCC_DEN) in laws
     assert ("tf", c.BENCH_OCC_NUM, c.BENCH_OCC_DEN) in laws
@@ -62,7 +63,7 @@ def test_preset_with_table_steps_as_without(name, kw, monkeypatch):
     slow = registry.make(name, **kw)
     assert repr(fast) == repr(slow)
     for a, b in zip(_parts(fast), _parts(slow), strict=True):
-        assert a._systems is None and b._systems is not None   # table; python-control
+        assert a._systems is None and b._systems is not None  # table; python-control
         for x, y in ((a._A, b._A), (a._b, b._b), (a._c, b._c)):
             assert x.tobytes() == y.tobytes() and x.shape == y.shape and x.strides == y.strides
         assert _bits(a._d) == _bits(b._d) and a.integrating == b.integrating
@@ -104,8 +105,15 @@ def test_law_key_is_exact_and_refuses_what_is_not_a_number():
 
 def test_laws_off_the_table_are_sampled_by_python_control():
     pd = c.PD(5.0, 0.01, period_s=T)
-    assert pd.discrete_tf._systems is not None and pd.discrete_tf.law == ("pd", 5.0, 0.01, T / 2, T, "error")
-    with pytest.raises(TypeError, match="numerator and denominator"):   # python-control's word
+    assert pd.discrete_tf._systems is not None and pd.discrete_tf.law == (
+        "pd",
+        5.0,
+        0.01,
+        T / 2,
+        T,
+        "error",
+    )
+    with pytest.raises(TypeError, match="numerator and denominator"):  # python-control's word
         c.DiscreteTF.from_coefficients(["113.6"], [1.0, 1.0], T)
     with pytest.raises(ValueError, match="kind must be one of"):
         c.DiscreteTF.from_law(("pid", 1.0), T)

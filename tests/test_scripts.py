@@ -1,4 +1,5 @@
 """The example scripts run (so they cannot rot)."""
+
 import runpy
 import sys
 from pathlib import Path
@@ -27,10 +28,15 @@ def test_benchmark_speed_runs(monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
     runpy.run_path(str(SCRIPTS / "benchmark_speed.py"), run_name="__main__")
     out = capsys.readouterr().out
-    for ratio in ("closed loop / bare mj_step", "evvt --help / import numpy",
-                  "evvt simulate / import mujoco, numpy", "disabled / enabled",
-                  "numpy / C", "replay reproduces the run's phase     : True",
-                  "state bit-identical after 1000 steps: True"):
+    for ratio in (
+        "closed loop / bare mj_step",
+        "evvt --help / import numpy",
+        "evvt simulate / import mujoco, numpy",
+        "disabled / enabled",
+        "numpy / C",
+        "replay reproduces the run's phase     : True",
+        "state bit-identical after 1000 steps: True",
+    ):
         assert ratio in out, ratio
 
 
@@ -67,8 +73,22 @@ def test_animate_run(tmp_path, monkeypatch, capsys):
 
 def test_timestep_envelope(capsys):
     mod = runpy.run_path(str(SCRIPTS / "timestep_envelope.py"), run_name="envelope")
-    rc = mod["main"](["--presets", "paper", "--temps", "25", "--rpms", "1500", "--loops", "open",
-                      "--jobs", "1", "--duration", "0.05"])
+    rc = mod["main"](
+        [
+            "--presets",
+            "paper",
+            "--temps",
+            "25",
+            "--rpms",
+            "1500",
+            "--loops",
+            "open",
+            "--jobs",
+            "1",
+            "--duration",
+            "0.05",
+        ]
+    )
     out = capsys.readouterr().out
     assert "phase@dt/2" in out and "1 points:" in out
     row = [ln for ln in out.splitlines() if ln.startswith("paper  open")]
@@ -100,6 +120,7 @@ def test_belt_resonance_formulas(capsys):
 def test_benchmark_sweep_small_is_eight_one_second_runs(tmp_path):
     """`benchmark_sweep.py --small`: 8 one-second runs of `evvt simulate`'s default run."""
     from evvt_mj.sweep.spec import load_spec
+
     mod = runpy.run_path(str(SCRIPTS / "benchmark_sweep.py"), run_name="bench")
     spec = tmp_path / "small.toml"
     spec.write_text(mod["SMALL_SPEC"])

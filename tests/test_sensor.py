@@ -1,4 +1,5 @@
 """Cam position sensor: slot events in camshaft angle, quantisation, noise."""
+
 import numpy as np
 import pytest
 
@@ -25,8 +26,8 @@ def test_mujoco_events_sit_on_the_slots(slots):
         # the crank angle is 2 x ring angle; the ring runs at its servo speed (3 rpm deg/s)
         resid = (9000.0 * t + ph - (10.0 + 30.0)) / pitch
         # bar: the nominal crank angle 9000 t ignores the ring servo's few-mdeg lag
-        assert abs(resid - round(resid)) * pitch < 5e-3      # crank deg
-    assert sim.sensor_events() == []                         # consumed
+        assert abs(resid - round(resid)) * pitch < 5e-3  # crank deg
+    assert sim.sensor_events() == []  # consumed
 
 
 def test_events_are_inside_the_step_not_on_a_clock():
@@ -45,7 +46,7 @@ def test_events_are_inside_the_step_not_on_a_clock():
 def test_crossings_rule():
     assert crossings(0.0, 100.0, 10.0, 180.0) == [(0, 0.1)]
     assert crossings(170.0, 200.0, 10.0, 180.0) == [(1, 2.0 / 3.0)]
-    assert crossings(100.0, 90.0, 10.0, 180.0) == []           # backwards: none
+    assert crossings(100.0, 90.0, 10.0, 180.0) == []  # backwards: none
     assert len(crossings(0.0, 400.0, 10.0, 180.0)) == 3
 
 
@@ -58,13 +59,19 @@ def test_quantisation_and_noise():
     a = np.array([noisy.measure(0.0) for _ in range(4000)])
     assert abs(a.mean()) < 0.03 and a.std() == pytest.approx(0.5, rel=0.05)
     noisy.reset(0.0)
-    assert noisy.measure(0.0) == a[0]                         # seeded: reset repeats
+    assert noisy.measure(0.0) == a[0]  # seeded: reset repeats
 
 
 def test_measurement_seen_by_the_loop_is_the_quantised_event_phase():
     p = paper(cam__enabled=False, sensor__slots=8)
-    run = run_closed_loop(C.presets.paper_pd(), Step(initial_deg=10.0, amplitude_deg=5.0), p,
-                          rpm=1500.0, plant="analytic", duration_s=0.2)
+    run = run_closed_loop(
+        C.presets.paper_pd(),
+        Step(initial_deg=10.0, amplitude_deg=5.0),
+        p,
+        rpm=1500.0,
+        plant="analytic",
+        duration_s=0.2,
+    )
     ev = run.events
     assert np.allclose(ev[:, 2], np.round(ev[:, 1] * 64) / 64)
     # every controller sample uses the latest event at or before it

@@ -1,4 +1,5 @@
 """Simulator core: reset, hold, callbacks lifecycle, two simulators, records."""
+
 import math
 
 import mujoco
@@ -63,7 +64,7 @@ def test_two_simulators_interleaved_do_not_interfere():
         assert native.registered_count() == 2
         a.set_command(a.ring_speed_deg_s() + 20)
         b.set_command(b.ring_speed_deg_s() - 5)
-        k = a.steps_in(0.005)            # 40 x 5 ms = the reference runs' 0.2 s
+        k = a.steps_in(0.005)  # 40 x 5 ms = the reference runs' 0.2 s
         for _ in range(40):
             a.step(k)
             b.step(k)
@@ -74,6 +75,7 @@ def test_two_simulators_interleaved_do_not_interfere():
 def test_foreign_callback_is_refused(sim):
     def mine(m, d):
         pass
+
     mujoco.set_mjcb_passive(mine)
     try:
         with pytest.raises(native.CallbackConflict, match="mjcb_passive"):
@@ -93,7 +95,8 @@ def test_cam_torque_recorded_matches_profile(sim):
         sim.step(97)
         start, sweep = step_interval(sim.cam_angle_deg(), sim.data.qvel[sim.idx.sun_dof], dt)
         assert sim.cam_torque() == pytest.approx(
-            float(cam_torque_mean(start, sweep, sim.params.cam)), abs=1e-9)
+            float(cam_torque_mean(start, sweep, sim.params.cam)), abs=1e-9
+        )
 
 
 def test_trajectory_files(sim, tmp_path):
@@ -124,7 +127,7 @@ def test_governor_saturates_at_the_voltage_limit():
     K, R = p.motor.torque_constant, p.motor.resistance
     v = R * tr.motor_current_a + K * tr.carrier_speed_rad_s
     assert np.all(v <= 2.0 + 3.3e-4), v.max()
-    assert np.all(v[1:] >= 2.0 - 3.3e-4), v[1:].min()          # at the limit throughout
+    assert np.all(v[1:] >= 2.0 - 3.3e-4), v[1:].min()  # at the limit throughout
     assert tr.motor_current_a.max() < 600.0
 
 
@@ -141,7 +144,7 @@ def test_anti_windup_holds_the_integral_at_the_limit():
         tr = s.run(0.03, command_deg_s=s.ring_speed_deg_s() + 100.0, period_s=1e-3)
         K, R = p.motor.torque_constant, p.motor.resistance
         v = R * tr.motor_current_a + K * tr.carrier_speed_rad_s
-        assert np.all(v[1:] >= 1.75 - 1e-3)                    # saturated the whole run
+        assert np.all(v[1:] >= 1.75 - 1e-3)  # saturated the whole run
         grown[aw] = float(s.data.userdata[native.UD_INT]) - i0
     assert grown[True] == 0.0
     assert grown[False] > 0.04
@@ -190,6 +193,7 @@ def test_dampers_act_on_the_speed_at_the_instant():
     bound 6.5e-6.  Dampers on the half-step speed (first order) are off by D dt/2 a,
     6.8e-5 here."""
     from evvt_mj.params.presets import bench
+
     s = Simulator(bench(oil__temperature_c=-20.0, cam__enabled=False))
     s.reset(phase_deg=20.0, rpm=1500.0)
     s.set_command(s.ring_speed_deg_s() + 30.0)
@@ -210,6 +214,7 @@ def test_governor_without_integral_action_runs():
     the carrier lags the ring by V / kp and the phase runs to the retard stop, which the
     run's health records."""
     from evvt_mj.params.presets import paper
+
     sim = Simulator(paper(governor__ki=0.0))
     sim.reset(phase_deg=20.0, rpm=1500.0)
     tr = sim.run(0.2, command_deg_s=sim.ring_speed_deg_s())
@@ -228,6 +233,7 @@ def test_a_second_thread_is_refused_while_one_drives_the_simulator():
     import threading
 
     from evvt_mj.sim.threads import ConcurrentUseError
+
     sim = Simulator(paper(cam__enabled=False))
     inside, done = threading.Event(), threading.Event()
 
@@ -240,18 +246,27 @@ def test_a_second_thread_is_refused_while_one_drives_the_simulator():
     t.start()
     try:
         assert inside.wait(60)
-        calls = [lambda: sim.step(10), sim.reset, lambda: sim.run(0.01), sim.forward,
-                 lambda: sim.set_engine_speed(2000.0), lambda: sim.advance(0.001)]
+        calls = [
+            lambda: sim.step(10),
+            sim.reset,
+            lambda: sim.run(0.01),
+            sim.forward,
+            lambda: sim.set_engine_speed(2000.0),
+            lambda: sim.advance(0.001),
+        ]
         for call in calls:
-            with pytest.raises(ConcurrentUseError, match=r"^Simulator is in use by thread "
-                               r"'holder': one Simulator is driven by one thread at a time"):
+            with pytest.raises(
+                ConcurrentUseError,
+                match=r"^Simulator is in use by thread "
+                r"'holder': one Simulator is driven by one thread at a time",
+            ):
                 call()
         assert isinstance(ConcurrentUseError("x"), RuntimeError)
     finally:
         done.set()
         t.join()
     t0 = sim.time
-    sim.step(10)                                   # free again, from this thread
+    sim.step(10)  # free again, from this thread
     assert sim.time == pytest.approx(t0 + 10 * sim.model.opt.timestep)
 
 
@@ -259,6 +274,7 @@ def test_a_simulator_per_thread_runs_in_parallel_as_it_runs_alone():
     """The way out the error names: each thread its own Simulator; the runs are the same,
     bit for bit, as one after the other."""
     import threading
+
     p = paper()
     alone = Simulator(p).run(0.2, command_deg_s=lambda t, s: s.ring_speed_deg_s() + 5.0)
     out = [None, None]
@@ -277,13 +293,48 @@ def test_a_simulator_per_thread_runs_in_parallel_as_it_runs_alone():
 
 #: Every public name a Simulator had when its readings and guards were mixins; none may go.
 PUBLIC_API = {
-    "advance", "cam_angle_deg", "cam_torque", "cam_torque_profile", "carrier_speed", "check",
-    "crank_angle_deg", "damping_matrix", "data", "drive_speed", "drive_speed_deg_s",
-    "engine_rpm", "forward", "health", "idx", "installed", "model", "motor_current",
-    "motor_voltage", "params", "phase_deg", "phaser_deg", "play_deg", "reference_deg",
-    "register_arguments", "reset", "ring_speed", "ring_speed_deg_s", "run", "sensor_events",
-    "set_cam_torque_extra", "set_command", "set_engine_speed", "set_voltage", "speed_now",
-    "state", "step", "steps_in", "sun_speed", "time", "tooth_forces"}
+    "advance",
+    "cam_angle_deg",
+    "cam_torque",
+    "cam_torque_profile",
+    "carrier_speed",
+    "check",
+    "crank_angle_deg",
+    "damping_matrix",
+    "data",
+    "drive_speed",
+    "drive_speed_deg_s",
+    "engine_rpm",
+    "forward",
+    "health",
+    "idx",
+    "installed",
+    "model",
+    "motor_current",
+    "motor_voltage",
+    "params",
+    "phase_deg",
+    "phaser_deg",
+    "play_deg",
+    "reference_deg",
+    "register_arguments",
+    "reset",
+    "ring_speed",
+    "ring_speed_deg_s",
+    "run",
+    "sensor_events",
+    "set_cam_torque_extra",
+    "set_command",
+    "set_engine_speed",
+    "set_voltage",
+    "speed_now",
+    "state",
+    "step",
+    "steps_in",
+    "sun_speed",
+    "time",
+    "tooth_forces",
+}
 
 
 def test_no_public_name_of_the_simulator_is_gone(sim):
@@ -299,16 +350,23 @@ def test_readings_and_guards_take_explicit_inputs_not_the_simulator():
     from pathlib import Path
 
     from evvt_mj.sim import guards, readings
+
     assert Simulator.__bases__ == (object,)
     for mod, cls in ((readings, readings.Readings), (guards, guards.Guards)):
         path = Path(mod.__file__)
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom):
                 assert "simulator" not in (node.module or ""), (path.name, node.lineno)
-            if (isinstance(node, ast.Attribute) and node.attr.startswith("_")
-                    and not node.attr.startswith("__")):
-                assert isinstance(node.value, ast.Name) and node.value.id == "self", \
-                    (path.name, node.lineno, ast.unparse(node))
+            if (
+                isinstance(node, ast.Attribute)
+                and node.attr.startswith("_")
+                and not node.attr.startswith("__")
+            ):
+                assert isinstance(node.value, ast.Name) and node.value.id == "self", (
+                    path.name,
+                    node.lineno,
+                    ast.unparse(node),
+                )
         for p in inspect.signature(cls).parameters.values():
             assert "sim" not in p.name and "Simulator" not in str(p.annotation), (cls, p)
 
@@ -318,7 +376,8 @@ def test_the_simulator_answers_with_its_readings_and_guards():
     also after an engine-speed change (the drive command they share); the health account
     is the guards', a new one at each reset."""
     from evvt_mj.sim.readings import Readings
-    s = Simulator(paper(gears__mesh_efficiency=0.98, belt__stiffness=2e3))   # all readings differ
+
+    s = Simulator(paper(gears__mesh_efficiency=0.98, belt__stiffness=2e3))  # all readings differ
     s.reset(phase_deg=20.0)
     s.set_engine_speed(1800.0)
     s.run(0.02, command_deg_s=s.ring_speed_deg_s() + 30.0)
@@ -348,12 +407,13 @@ def test_the_voltage_limit_follows_the_engine_speed_everywhere():
     bound, the dcmotor, the health account and the readings' clamp alike."""
     from evvt_mj.params.presets import bench
     from evvt_mj.sim.simulator import rpm_to_ring_speed
+
     s = Simulator(bench())
     mo = s.params.motor
     assert mo.voltage_limit_slope > 0
     s.reset(phase_deg=10.0, rpm=2000.0)
     with s.installed():
-        s.set_command(s.ring_speed_deg_s() + 5e5)             # far beyond the limit
+        s.set_command(s.ring_speed_deg_s() + 5e5)  # far beyond the limit
         s.step(20)
         v = mo.drive_voltage_limit(rpm_to_ring_speed(2000.0))
         assert s.motor_voltage() == v

@@ -1,5 +1,7 @@
-"""The source passes the linter the project configures (ruff, [tool.ruff] in
-pyproject.toml): pyflakes, pycodestyle, import order, bugbear, pyupgrade."""
+"""The source passes the linter and the formatter the project configures (ruff,
+[tool.ruff] in pyproject.toml): pyflakes, pycodestyle, import order, bugbear, pyupgrade,
+and ruff's format at 100 columns."""
+
 import shutil
 import subprocess
 import sys
@@ -18,6 +20,20 @@ def _ruff():
 
 
 def test_ruff_check_is_clean():
-    r = subprocess.run([_ruff(), "check", "--no-cache", "--output-format", "concise", "."],
-                       cwd=ROOT, capture_output=True, text=True)
+    r = subprocess.run(
+        [_ruff(), "check", "--no-cache", "--output-format", "concise", "."],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_ruff_format_is_clean():
+    r = subprocess.run(
+        [_ruff(), "format", "--no-cache", "--check", "."],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, "run `ruff format .`:\n" + r.stdout + r.stderr

@@ -1,5 +1,6 @@
 """Every executor gives the same sweep, byte for byte: serial in this process, local
 processes, and a real dask.distributed LocalCluster of 2 worker processes."""
+
 from __future__ import annotations
 
 import json
@@ -9,10 +10,12 @@ import pytest
 from evvt_mj.sweep.driver import run_sweep
 from evvt_mj.sweep.executors import Dask, LocalProcesses, Serial, make_executor
 
-SPEC = {"base": {"preset": "bench"},
-        "run": {"controller": "occ-bench", "reference": "step", "duration": 0.3, "noise": 0.05},
-        "axes": {"rpm": [1500, 6000], "motor.voltage_limit": [1.9, -1.0]},
-        "monte_carlo": {"samples": 2, "seed": 5, "motor.resistance": {"rel": 0.05}}}
+SPEC = {
+    "base": {"preset": "bench"},
+    "run": {"controller": "occ-bench", "reference": "step", "duration": 0.3, "noise": 0.05},
+    "axes": {"rpm": [1500, 6000], "motor.voltage_limit": [1.9, -1.0]},
+    "monte_carlo": {"samples": 2, "seed": 5, "motor.resistance": {"rel": 0.05}},
+}
 
 
 def _records(folder):
@@ -45,7 +48,7 @@ def test_a_dask_local_cluster_gives_the_serial_results_bit_for_bit(serial, tmp_p
     pytest.importorskip("distributed")
     ex = Dask(local_workers=2)
     res = run_sweep(SPEC, tmp_path, executor=ex, figures=False)
-    assert res.ran == 8 and ex.workers == 2            # two worker processes of one thread
+    assert res.ran == 8 and ex.workers == 2  # two worker processes of one thread
     assert (tmp_path / "results.csv").read_bytes() == (serial / "results.csv").read_bytes()
     assert _records(tmp_path) == _records(serial)
 
@@ -57,14 +60,16 @@ def test_workers_pin_blas_to_one_thread(monkeypatch):
 
     from evvt_mj.sweep import blas
     from evvt_mj.sweep.executors import _init_worker
-    for k in blas.BLAS_ENV:                      # restored after the test
+
+    for k in blas.BLAS_ENV:  # restored after the test
         monkeypatch.setenv(k, "4")
     monkeypatch.setattr(blas, "_pinned", [False])
     monkeypatch.setattr(signal, "signal", lambda *a: None)
-    with threadpool_limits(limits=None):         # restores this process's limits on exit
+    with threadpool_limits(limits=None):  # restores this process's limits on exit
         _init_worker()
         assert all(p["num_threads"] == 1 for p in threadpool_info())
     import os
+
     assert all(os.environ[k] == "1" for k in blas.BLAS_ENV)
 
 
@@ -98,26 +103,32 @@ def test_the_workers_forkserver_imports_every_module_of_a_run():
     MuJoCo (the paper's and the bench's laws), so that no worker pays an import."""
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, "-c", PRELOADED_RUN], capture_output=True, text=True,
-                       timeout=120)
+
+    r = subprocess.run(
+        [sys.executable, "-c", PRELOADED_RUN], capture_output=True, text=True, timeout=120
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.split("\n")[-2] == "[]", r.stdout
 
 
-@pytest.mark.skipif("forkserver" not in __import__("multiprocessing").get_all_start_methods(),
-                    reason="no forkserver on this platform (the workers are spawned)")
+@pytest.mark.skipif(
+    "forkserver" not in __import__("multiprocessing").get_all_start_methods(),
+    reason="no forkserver on this platform (the workers are spawned)",
+)
 def test_local_processes_start_their_forkserver_with_one_blas_thread(monkeypatch):
     import multiprocessing.forkserver as fs
     import os
 
     from evvt_mj.sweep.blas import BLAS_ENV
     from evvt_mj.sweep.executors import WORKER_PRELOAD
+
     seen = {}
     monkeypatch.setattr(fs, "set_forkserver_preload", lambda names: seen.update(preload=names))
-    monkeypatch.setattr(fs, "ensure_running", lambda: seen.update(
-        env={k: os.environ.get(k) for k in BLAS_ENV}))
+    monkeypatch.setattr(
+        fs, "ensure_running", lambda: seen.update(env={k: os.environ.get(k) for k in BLAS_ENV})
+    )
     for k in BLAS_ENV:
         monkeypatch.delenv(k, raising=False)
     LocalProcesses(2).start()
     assert seen == {"preload": list(WORKER_PRELOAD), "env": BLAS_ENV}
-    assert not any(k in os.environ for k in BLAS_ENV)          # the driver's own left alone
+    assert not any(k in os.environ for k in BLAS_ENV)  # the driver's own left alone

@@ -1,5 +1,6 @@
 """A sweep's folder (evvt_mj.sweep.store, driver): nothing finished is lost, nothing is
 counted twice, a changed spec is refused."""
+
 from __future__ import annotations
 
 import csv
@@ -11,14 +12,29 @@ from evvt_mj.sweep.driver import run_sweep
 from evvt_mj.sweep.spec import load_spec
 from evvt_mj.sweep.store import SweepStore, sweep_files
 
-SPEC = {"base": {"preset": "paper"}, "run": {"controller": "occ", "duration": 0.05},
-        "axes": {"rpm": [1500, 3000, 6000]}}
+SPEC = {
+    "base": {"preset": "paper"},
+    "run": {"controller": "occ", "duration": 0.05},
+    "axes": {"rpm": [1500, 3000, 6000]},
+}
 
 
 def rec(r, **kw):
-    return {"run_id": r.run_id, "index": r.index, "point": r.point, "status": "ok", "error": None,
-            "metrics": {"cycle_end_errors_deg": [0.5 * r.index], "rise_s": None,
-                        "final_error_deg": float(r.index)}, "values": {}, "warnings": [], **kw}
+    return {
+        "run_id": r.run_id,
+        "index": r.index,
+        "point": r.point,
+        "status": "ok",
+        "error": None,
+        "metrics": {
+            "cycle_end_errors_deg": [0.5 * r.index],
+            "rise_s": None,
+            "final_error_deg": float(r.index),
+        },
+        "values": {},
+        "warnings": [],
+        **kw,
+    }
 
 
 def test_resume_drops_torn_foreign_and_repeated_lines(tmp_path):
@@ -29,34 +45,40 @@ def test_resume_drops_torn_foreign_and_repeated_lines(tmp_path):
     st.append(rec(runs[1]))
     st.close()
     with open(st.runs_path, "a") as f:
-        f.write(json.dumps(rec(runs[0], status="failed")) + "\n")          # repeated
-        f.write(json.dumps({"run_id": "0123456789abcdef", "status": "ok"}) + "\n")   # foreign
-        f.write(json.dumps(rec(runs[2]))[:40])                             # torn by a kill
+        f.write(json.dumps(rec(runs[0], status="failed")) + "\n")  # repeated
+        f.write(json.dumps({"run_id": "0123456789abcdef", "status": "ok"}) + "\n")  # foreign
+        f.write(json.dumps(rec(runs[2]))[:40])  # torn by a kill
     st = SweepStore(tmp_path, spec)
     done = st.load(r.run_id for r in runs)
     assert set(done) == {runs[0].run_id, runs[1].run_id} and done[runs[0].run_id]["status"] == "ok"
     assert st.dropped == 3
     lines = st.runs_path.read_text().splitlines()
-    assert len(lines) == 2 and all(json.loads(x) for x in lines)          # rewritten clean
+    assert len(lines) == 2 and all(json.loads(x) for x in lines)  # rewritten clean
     st.append(rec(runs[2]))
     st.close()
     assert len(SweepStore(tmp_path, spec).load(r.run_id for r in runs)) == 3
 
 
 def test_results_csv_one_row_per_run_in_spec_order(tmp_path):
-    spec = load_spec({**SPEC, "monte_carlo": {"samples": 2, "seed": 3,
-                                              "motor.resistance": {"rel": 0.05}}})
+    spec = load_spec(
+        {**SPEC, "monte_carlo": {"samples": 2, "seed": 3, "motor.resistance": {"rel": 0.05}}}
+    )
     runs = spec.runs()
     st = SweepStore(tmp_path, spec)
-    records = {r.run_id: rec(r, values={"motor.resistance": 1e-3 + r.index}) for r in reversed(runs)}
-    records[runs[1].run_id].update(status="invalid", error="motor.resistance = -1: bad",
-                                   metrics=None)
+    records = {
+        r.run_id: rec(r, values={"motor.resistance": 1e-3 + r.index}) for r in reversed(runs)
+    }
+    records[runs[1].run_id].update(
+        status="invalid", error="motor.resistance = -1: bad", metrics=None
+    )
     rows = list(csv.DictReader(open(st.write_results(runs, records))))
     assert [r["run_id"] for r in rows] == [r.run_id for r in runs]
     assert list(rows[0])[:4] == ["run_id", "rpm", "sample", "motor.resistance"]
     assert list(rows[0])[-3:] == ["warnings", "status", "error"]
     assert rows[0]["rpm"] == "1500.0" and rows[0]["sample"] == "0"
-    assert rows[2]["motor.resistance"] == repr(1e-3 + 2) and rows[2]["cycle_end_error_1_deg"] == "1.0"
+    assert (
+        rows[2]["motor.resistance"] == repr(1e-3 + 2) and rows[2]["cycle_end_error_1_deg"] == "1.0"
+    )
     assert rows[1]["status"] == "invalid" and rows[1]["error"] == "motor.resistance = -1: bad"
     assert rows[1]["final_error_deg"] == "" and rows[0]["rise_s"] == ""
 
@@ -91,18 +113,20 @@ def test_run_sweep_resumes_without_rerunning(tmp_path):
 
         def map(self, tasks):
             from evvt_mj.sweep.runs import run_one
+
             for t in tasks:
                 calls.append(t["run_id"])
                 yield run_one(t)
 
     seen = []
-    res = run_sweep(SPEC, tmp_path, executor=Counting(), figures=False,
-                    progress=lambda *a: seen.append(a))
+    res = run_sweep(
+        SPEC, tmp_path, executor=Counting(), figures=False, progress=lambda *a: seen.append(a)
+    )
     assert res.ran == 3 and res.resumed == 0 and res.status == {"ok": 3} and len(calls) == 3
     assert seen[0] == (0, 3, 0, None) and seen[-1][:3] == (3, 3, 0)
     first = (tmp_path / "results.csv").read_bytes()
     lines = (tmp_path / "runs.jsonl").read_text().splitlines()
-    (tmp_path / "runs.jsonl").write_text("\n".join(lines[:2]) + "\n")     # lose the last run
+    (tmp_path / "runs.jsonl").write_text("\n".join(lines[:2]) + "\n")  # lose the last run
     res = run_sweep(SPEC, tmp_path, executor=Counting(), figures=False)
     assert res.resumed == 2 and res.ran == 1 and len(calls) == 4
     assert (tmp_path / "results.csv").read_bytes() == first
@@ -112,6 +136,7 @@ def test_run_sweep_resumes_without_rerunning(tmp_path):
 
 
 # -- --fresh removes exactly a sweep's files ------------------------------------------------
+
 
 def _a_finished_sweep(out):
     """A sweep's folder as a finished sweep leaves it (figures drawn), with a temporary
@@ -133,16 +158,27 @@ def test_sweep_files_knows_a_sweeps_files_by_name(tmp_path):
     (tmp_path / "data").mkdir()
     mine, other = sweep_files(tmp_path)
     names = {str(p.relative_to(tmp_path)) for p in mine}
-    assert {"sweep.json", "runs.jsonl", "results.csv", "summary.md",
-            ".summary.md.part.abcd1234.md",
-            "figures/.lines_rise_s.png.part.abcd_123.png"} <= names
+    assert {
+        "sweep.json",
+        "runs.jsonl",
+        "results.csv",
+        "summary.md",
+        ".summary.md.part.abcd1234.md",
+        "figures/.lines_rise_s.png.part.abcd_123.png",
+    } <= names
     assert {n for n in names if n.startswith("figures/") and ".part." not in n} == {
-        f"figures/{p.name}" for p in (tmp_path / "figures").iterdir()
-        if p.name not in ("mine.png", "heatmap_not_a_metric.png") and ".part." not in p.name}
+        f"figures/{p.name}"
+        for p in (tmp_path / "figures").iterdir()
+        if p.name not in ("mine.png", "heatmap_not_a_metric.png") and ".part." not in p.name
+    }
     assert sorted(str(p.relative_to(tmp_path)) for p in other) == [
-        "data", "figures/heatmap_not_a_metric.png", "figures/mine.png", "notes.txt",
-        "results.csv.bak"]
-    assert ".evvt.lock" not in names                 # the lock is never removed
+        "data",
+        "figures/heatmap_not_a_metric.png",
+        "figures/mine.png",
+        "notes.txt",
+        "results.csv.bak",
+    ]
+    assert ".evvt.lock" not in names  # the lock is never removed
 
 
 def test_fresh_refuses_a_folder_with_a_users_files_and_names_them(tmp_path):
@@ -156,7 +192,10 @@ def test_fresh_refuses_a_folder_with_a_users_files_and_names_them(tmp_path):
     msg = str(e.value)
     assert "figures/mine.png, notes.txt" in msg and "--keep-other-files" in msg
     assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == [
-        "figures", "figures/mine.png", "notes.txt"]                 # nothing written
+        "figures",
+        "figures/mine.png",
+        "notes.txt",
+    ]  # nothing written
     SweepStore(tmp_path, load_spec(SPEC), fresh=True, keep_others=True)
     assert (tmp_path / "figures" / "mine.png").read_bytes() == b"mine"
     assert (tmp_path / "notes.txt").read_text() == "mine"
@@ -170,7 +209,7 @@ def test_fresh_removes_every_file_a_sweep_wrote_and_nothing_else(tmp_path):
     SweepStore(tmp_path, load_spec(SPEC), fresh=True, keep_others=True)
     left = sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))
     assert left == [".evvt.lock", "figures", "figures/mine.png", "notes.txt", "sweep.json"]
-    assert json.loads((tmp_path / "sweep.json").read_text())["runs"] == 3    # the new spec's
+    assert json.loads((tmp_path / "sweep.json").read_text())["runs"] == 3  # the new spec's
 
 
 @pytest.mark.slow

@@ -3,6 +3,7 @@
 The tolerances live in evvt_mj.validate, which the CLI uses
 too; these tests fail when any row fails.
 """
+
 import pytest
 
 from evvt_mj import validate as v
@@ -29,15 +30,21 @@ def assert_row_semantics(r):
 SLOW_CHECKS = (v.check_lossy_torque, v.check_lossy_power_balance, v.check_lossy_stiction)
 
 
-@pytest.mark.parametrize("check", [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_CHECKS
-                                   else c for c in v.ALL_CHECKS], ids=lambda c: c.__name__)
+@pytest.mark.parametrize(
+    "check",
+    [pytest.param(c, marks=pytest.mark.slow) if c in SLOW_CHECKS else c for c in v.ALL_CHECKS],
+    ids=lambda c: c.__name__,
+)
 def test_check_passes(check):
     rows = check()
     assert rows, "a check must produce rows"
     for r in rows:
         assert_row_semantics(r)
-    bad = [f"{r.check} {r.quantity}: error {r.error:.3g} > tol {r.tolerance:.3g}"
-           for r in rows if not r.passed]
+    bad = [
+        f"{r.check} {r.quantity}: error {r.error:.3g} > tol {r.tolerance:.3g}"
+        for r in rows
+        if not r.passed
+    ]
     assert not bad, "\n".join(bad)
 
 
@@ -45,7 +52,7 @@ def test_row_semantics_catch_an_inconsistent_row():
     """The semantics test can fail: a row whose error is not its |model - reference|."""
     with pytest.raises(AssertionError):
         assert_row_semantics(v.Row("x", "q", 1.0, 2.0, 1e-20, 1e-12, "deg"))
-    with pytest.raises(AssertionError):       # the old tooth-force rows: 8.70 vs 1e-14
+    with pytest.raises(AssertionError):  # the old tooth-force rows: 8.70 vs 1e-14
         assert_row_semantics(v.Row("x", "q", 8.70, 1.1e-14, 1.3e-15, 0.01, "N m", "rel", 8.7))
     with pytest.raises(ValueError, match="kind"):
         v.Row("x", "q", 1.0, 1.0, 0.0, 0.1, "deg", "relative")
@@ -81,6 +88,7 @@ def test_tolerances_are_about_ten_times_the_measured_error():
     is not widened quietly.  Willis (1e-4) and mesh compliance (1e-6) sit
     closer, for the reason their docstrings give."""
     import inspect
+
     sig = {c.__name__: inspect.signature(c).parameters for c in v.ALL_CHECKS}
     assert sig["check_willis"]["tol"].default == 1e-4
     assert sig["check_phase_integral"]["tol"].default == 1e-3
@@ -105,10 +113,16 @@ def test_each_check_sits_below_half_its_bar():
     """A check above half its bar needs a physics fix or a written reason.
     The checks measured on the default operating point (the same runs as
     test_check_passes would repeat, so only the cheap ones here)."""
-    rows = (v.check_open_loop_steps() + v.check_governor_loop() + v.check_reflected_inertia()
-            + v.check_reflected_damping() + v.check_tooth_forces())
-    high = [(r.check, r.quantity, r.error, r.tolerance) for r in rows
-            if r.error > 0.5 * r.tolerance]
+    rows = (
+        v.check_open_loop_steps()
+        + v.check_governor_loop()
+        + v.check_reflected_inertia()
+        + v.check_reflected_damping()
+        + v.check_tooth_forces()
+    )
+    high = [
+        (r.check, r.quantity, r.error, r.tolerance) for r in rows if r.error > 0.5 * r.tolerance
+    ]
     assert not high, high
 
 
@@ -117,6 +131,7 @@ def test_check_detects_a_wrong_model():
     the Ge comparison."""
     from evvt_mj.params.presets import paper
     from evvt_mj.physics import analytic
+
     p = paper()
     wrong = p.replace(motor__rotor_inertia=p.motor.rotor_inertia * 1.1)
     assert analytic.Ge(wrong).poles()[0] != pytest.approx(analytic.Ge(p).poles()[0], rel=1e-3)
@@ -130,9 +145,11 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     names its point, and the checks run on that point's preset, gears and rpm."""
     from evvt_mj import validate as V
     from evvt_mj.params.presets import bench
+
     p = bench(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24)
-    monkeypatch.setattr(V.envelope, "envelope_points",
-                        lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)]))
+    monkeypatch.setattr(
+        V.envelope, "envelope_points", lambda: iter([("bench 24/72/24 x3 6000 rpm", p, 6000.0)])
+    )
     rows = V.envelope_checks()
     for r in rows:
         assert_row_semantics(r)
@@ -140,11 +157,13 @@ def test_envelope_rows_carry_their_operating_point(monkeypatch):
     assert any("6000 rpm" in r.quantity for r in rows if r.check == "eq. (1) Willis")
     jg = [r for r in rows if r.check == "eq. (14) Jgears"]
     from evvt_mj.physics import analytic
+
     assert len(jg) == 1 and jg[0].reference == analytic.reflected_inertia(p)
 
 
 def test_envelope_grid_is_the_issues():
     from evvt_mj import validate as V
+
     pts = list(V.envelope_points())
     assert len(pts) == 2 * 2 * 3
     labels = [x[0] for x in pts]
@@ -159,5 +178,6 @@ def test_open_loop_steps_take_the_input_change_at_the_kicks_mean():
     whole at the next kick instead of as the mean of old and new acts half a step early
     and measured 1.25e-4."""
     from evvt_mj.validate import check_open_loop_steps
+
     for row in check_open_loop_steps():
         assert row.error < 1e-4, (row.check, row.error)

@@ -1,5 +1,6 @@
 """evvt view: the per-period stepping loop (against run_closed_loop), the real-time loop
 under a fake viewer, and the headless path."""
+
 import contextlib
 import io
 import math
@@ -40,8 +41,9 @@ class FakeViewer:
 
 
 def _loop(teeth=False, **kw):
-    return viewer.ControlLoop(controllers.make("occ", ff_tau_s=0.0), transition(), paper(), 1500.0,
-                              teeth=teeth, **kw)
+    return viewer.ControlLoop(
+        controllers.make("occ", ff_tau_s=0.0), transition(), paper(), 1500.0, teeth=teeth, **kw
+    )
 
 
 def test_control_loop_matches_run_closed_loop():
@@ -55,11 +57,16 @@ def test_control_loop_matches_run_closed_loop():
         cmd.append(loop.command_deg_s)
         phase.append(loop.phase_deg())
     assert loop.time == pytest.approx(n * 5e-3) and loop.k == n
-    ref = run_closed_loop(controllers.make("occ", ff_tau_s=0.0), transition(), paper(), rpm=1500.0,
-                          duration_s=n * 5e-3)
+    ref = run_closed_loop(
+        controllers.make("occ", ff_tau_s=0.0),
+        transition(),
+        paper(),
+        rpm=1500.0,
+        duration_s=n * 5e-3,
+    )
     tr = ref.trajectory
     np.testing.assert_allclose(cmd, tr.command_deg_s[:n], rtol=1e-9, atol=1e-9)
-    np.testing.assert_allclose(phase, tr.phase_deg[1:n + 1], rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(phase, tr.phase_deg[1 : n + 1], rtol=1e-9, atol=1e-9)
     assert math.isfinite(loop.measured_deg) and "phase" in loop.status()
 
 
@@ -80,10 +87,11 @@ def test_run_viewer_syncs_every_period_and_keeps_real_time():
     def sleep(s):
         slept.append(s)
         now[0] += s
+
     v = FakeViewer(4)
     assert viewer.run_viewer(loop, v, slowmo=2.0, clock=lambda: now[0], sleep=sleep) == 4
     assert v.syncs == 4 and loop.k == 4 and len(v.texts) == 4
-    assert sum(slept) == pytest.approx(4 * 5e-3 * 2.0)       # 2x slower than real time
+    assert sum(slept) == pytest.approx(4 * 5e-3 * 2.0)  # 2x slower than real time
     loop2 = _loop()
     v2 = FakeViewer(100)
     viewer.run_viewer(loop2, v2, duration_s=0.015, sleep=lambda s: None)
@@ -102,11 +110,13 @@ def test_view_headless_prints_one_line_and_builds_nothing():
 
 def test_view_with_display_runs_the_loop_in_the_passive_viewer(monkeypatch):
     import mujoco.viewer
+
     seen = {}
 
     def launch_passive(model, data, **kw):
         seen["model"], seen["data"] = model, data
         return FakeViewer(3)
+
     monkeypatch.setattr(mujoco.viewer, "launch_passive", launch_passive)
     loop = _loop()
     assert viewer.view(lambda: loop, environ={"DISPLAY": ":0"}) == 0

@@ -18,6 +18,7 @@ Run:  python tools/fit_bench_preset.py   (about two minutes; a maintainer tool, 
 example: the examples in scripts/ are short and run by tests)
 Copy the printed values into evvt_mj/params/groups.py and controllers/units.py.
 """
+
 from __future__ import annotations
 
 import sys
@@ -68,9 +69,12 @@ def fit_linear(base):
     for kp0 in (0.003, 0.03):
         for ki0 in (0.3, 3.0):
             for j0 in (0.03, 0.3):
-                res = least_squares(misfit, np.log([kp0, ki0, j0, 8.0]), args=(base,),
-                                    bounds=(np.log([1e-5, 1e-4, 1e-3, 1.0]),
-                                            np.log([10.0, 1e3, 10.0, 50.0])))
+                res = least_squares(
+                    misfit,
+                    np.log([kp0, ki0, j0, 8.0]),
+                    args=(base,),
+                    bounds=(np.log([1e-5, 1e-4, 1e-3, 1.0]), np.log([10.0, 1e3, 10.0, 50.0])),
+                )
             if best is None or res.cost < best.cost:
                 best = res
     return np.exp(best.x), best.cost
@@ -81,15 +85,23 @@ def main():
     p = bench()
     for it in range(int(sys.argv[1]) if len(sys.argv) > 1 else 3):
         (kp, ki, jr, scale), cost = fit_linear(p)
-        p = p.replace(governor__kp=float(kp), governor__ki=float(ki), motor__rotor_inertia=float(jr))
-        print(f"[{it}] linear: kp = {kp:.6g} V s/rad, ki = {ki:.6g} V/rad, rotor {jr:.6g} kg m^2, "
-              f"scale = {scale:.5g} deg/s per unit (misfit {cost:.2f}; "
-              f"drag {p.oil.drag_scale:.4g})", flush=True)
+        p = p.replace(
+            governor__kp=float(kp), governor__ki=float(ki), motor__rotor_inertia=float(jr)
+        )
+        print(
+            f"[{it}] linear: kp = {kp:.6g} V s/rad, ki = {ki:.6g} V/rad, rotor {jr:.6g} kg m^2, "
+            f"scale = {scale:.5g} deg/s per unit (misfit {cost:.2f}; "
+            f"drag {p.oil.drag_scale:.4g})",
+            flush=True,
+        )
         cal = calibrate(p, unit_deg_s=float(scale), progress=lambda s: print(s, flush=True))
         p = p.replace(oil__drag_scale=cal["drag_scale"], motor__voltage_limit=cal["voltage_limit"])
-        print(f"[{it}] oil: drag_scale = {cal['drag_scale']:.6g}, voltage_limit = "
-              f"{cal['voltage_limit']:.7g} V (hold {cal['hold_voltage']:.7g} V), rise "
-              f"{cal['rise_s']}", flush=True)
+        print(
+            f"[{it}] oil: drag_scale = {cal['drag_scale']:.6g}, voltage_limit = "
+            f"{cal['voltage_limit']:.7g} V (hold {cal['hold_voltage']:.7g} V), rise "
+            f"{cal['rise_s']}",
+            flush=True,
+        )
     print("\nBENCH_GOVERNOR_KP =", f"{kp:.6g}")
     print("BENCH_GOVERNOR_KI =", f"{ki:.6g}")
     print("BENCH_ROTOR_INERTIA =", f"{jr:.6g}")

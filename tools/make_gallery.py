@@ -8,6 +8,7 @@ Writes docs/gallery/frame.png (the middle frame of out/animation.mp4), fig6.png
 (sim-study, Fig. 6), table6.png and oil.png (bench study): every image is made by the
 project's own commands.
 """
+
 from __future__ import annotations
 
 import shutil

@@ -13,6 +13,7 @@ command runs with this checkout as its working folder's `examples/` (linked in),
 the 2-core development machine (`evvt reproduce all` alone about 7); ``--skip-slow``
 leaves out :data:`SLOW` (what tests/test_readme_commands.py runs: the rest).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,13 +29,25 @@ ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
 
 #: Inline spans that name an option in a sentence, not a command to run.
-PROSE = {"evvt simulate --controller", "evvt sweep --scheduler", "evvt reproduce bench",
-         "evvt sweep --out", "evvt reproduce --out", "evvt sweep --fresh"}
+PROSE = {
+    "evvt simulate --controller",
+    "evvt sweep --scheduler",
+    "evvt reproduce bench",
+    "evvt sweep --out",
+    "evvt reproduce --out",
+    "evvt sweep --fresh",
+}
 #: Commands too slow for the test suite (studies, the identification experiment, the
 #: checks, the sweeps, the OCC designs' bound searches, 15 s each and held by
 #: tests/test_cli_design_occ.py, a 300-frame animation): run by this script only.
-SLOW = ("evvt reproduce", "evvt identify", "evvt validate", "evvt sweep", "evvt design-occ",
-        "evvt animate --controller")
+SLOW = (
+    "evvt reproduce",
+    "evvt identify",
+    "evvt validate",
+    "evvt sweep",
+    "evvt design-occ",
+    "evvt animate --controller",
+)
 
 _PLACEHOLDER = re.compile(r"[\[\]<>]|\b(DIR|SPEC\.toml|FILE|PATH|DEG|N)\b| / ")
 
@@ -60,7 +73,7 @@ def readme_commands(text: str | None = None) -> list[str]:
             continue
         spans = re.findall(r"`(evvt [^`]*)`", line)
         for cmd, alt in re.findall(r"`(evvt [^`]*)`\s*/\s*`(--[^`]*)`", line):
-            spans.append(" ".join(cmd.split()[:2]) + " " + alt)     # `evvt X --a 1` / `--a 2`
+            spans.append(" ".join(cmd.split()[:2]) + " " + alt)  # `evvt X --a 1` / `--a 2`
         for span in spans:
             span = _strip(span)
             if len(span.split()) < 3 or span in PROSE or _PLACEHOLDER.search(span):
@@ -87,15 +100,22 @@ def run_commands(commands, folder: Path, evvt: str | None = None, timeout_s: flo
     exe = [evvt] if evvt else [sys.executable, "-m", "evvt_mj.cli"]
     for cmd in commands:
         t0 = time.perf_counter()
-        r = subprocess.run(exe + shlex.split(cmd)[1:], cwd=folder, capture_output=True,
-                           text=True, timeout=timeout_s)
+        r = subprocess.run(
+            exe + shlex.split(cmd)[1:],
+            cwd=folder,
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+        )
         err = r.stderr.strip().splitlines()
         yield cmd, r.returncode, time.perf_counter() - t0, (err[-1] if err else "")
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--keep", metavar="DIR", help="run in DIR and keep it (default: a temporary folder)")
+    p.add_argument(
+        "--keep", metavar="DIR", help="run in DIR and keep it (default: a temporary folder)"
+    )
     p.add_argument("--skip-slow", action="store_true", help="leave out the slow commands")
     p.add_argument("--list", action="store_true", help="only list the commands")
     a = p.parse_args(argv)
@@ -107,8 +127,11 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(a.keep) if a.keep else Path(tmp)
         for cmd, rc, s, err in run_commands(cmds, folder):
-            print(f"{'ok  ' if rc == 0 else 'FAIL'} {rc} {s:6.1f} s  {cmd}"
-                  + (f"\n       {err}" if rc else ""), flush=True)
+            print(
+                f"{'ok  ' if rc == 0 else 'FAIL'} {rc} {s:6.1f} s  {cmd}"
+                + (f"\n       {err}" if rc else ""),
+                flush=True,
+            )
             failed += rc != 0
     print(f"{len(cmds) - failed} passed, {failed} failed")
     return 1 if failed else 0

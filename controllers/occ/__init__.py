@@ -17,8 +17,19 @@ it re-derives the paper's OCC controllers (42) and (59).
 Every public name is importable from here (``from controllers.occ import occ_design``).
 Depends on numpy and python-control only, never on MuJoCo or ``evvt_mj``.
 """
+
 from .design import DEFAULT_EXPONENT, Q_MAX_FACTOR, STATUSES, OCCError, OCCResult, occ_design
 from .lqgdesign import ClosedLoopCovariance, LQGDesign, closed_loop_covariance, lqg
 
-__all__ = ["LQGDesign", "ClosedLoopCovariance", "OCCResult", "OCCError", "lqg",
-           "closed_loop_covariance", "occ_design", "DEFAULT_EXPONENT", "Q_MAX_FACTOR", "STATUSES"]
+__all__ = [
+    "LQGDesign",
+    "ClosedLoopCovariance",
+    "OCCResult",
+    "OCCError",
+    "lqg",
+    "closed_loop_covariance",
+    "occ_design",
+    "DEFAULT_EXPONENT",
+    "Q_MAX_FACTOR",
+    "STATUSES",
+]

@@ -7,6 +7,7 @@ mode on the stability boundary left unexcited by the process noise) and returns 
 :class:`_Problem`.  Every failure is a ``ValueError`` naming the field, the value and the
 rule.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -18,11 +19,12 @@ import numpy as np
 
 from ..base import check_positive
 
-_RANK_TOL = 1e-9          # relative singular-value tolerance of the PBH tests
-_BOUNDARY_TOL = 1e-9      # relative distance of an eigenvalue to the stability boundary
+_RANK_TOL = 1e-9  # relative singular-value tolerance of the PBH tests
+_BOUNDARY_TOL = 1e-9  # relative distance of an eigenvalue to the stability boundary
 
 
 # --- validation -----------------------------------------------------------------------
+
 
 @dataclasses.dataclass(frozen=True)
 class _Problem:
@@ -57,8 +59,10 @@ def _real_matrix(name: str, value, shape=None) -> np.ndarray:
     if shape is not None:
         for axis, size in enumerate(shape):
             if size is not None and arr.shape[axis] != size:
-                raise ValueError(f"{name} has shape {arr.shape}: must be "
-                                 f"{tuple('any' if s is None else s for s in shape)}")
+                raise ValueError(
+                    f"{name} has shape {arr.shape}: must be "
+                    f"{tuple('any' if s is None else s for s in shape)}"
+                )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} = {_fmt(value)}: must be finite")
     return arr
@@ -102,7 +106,9 @@ def _as_ss(plant) -> ct.StateSpace:
     if isinstance(plant, ct.TransferFunction):
         plant = ct.ss(plant)
     if not isinstance(plant, ct.StateSpace):
-        raise ValueError(f"plant = {plant!r}: must be a control.StateSpace or control.TransferFunction")
+        raise ValueError(
+            f"plant = {plant!r}: must be a control.StateSpace or control.TransferFunction"
+        )
     if plant.nstates == 0:
         raise ValueError("plant.nstates = 0: the plant must have at least one state")
     return plant
@@ -115,8 +121,10 @@ def _problem(plant, Wp, V, R, D, Cy, M, need_R: bool = True) -> _Problem:
     B = _real_matrix("plant.B", plant.B, (n, None))
     C = _real_matrix("plant.C", plant.C, (None, n))
     if (Cy is None or M is None) and np.any(np.asarray(plant.D) != 0):
-        raise ValueError(f"plant.D = {_fmt(plant.D)}: must be zero (strictly proper plant: no "
-                         "feedthrough from u to the outputs)")
+        raise ValueError(
+            f"plant.D = {_fmt(plant.D)}: must be zero (strictly proper plant: no "
+            "feedthrough from u to the outputs)"
+        )
     Dn = B if D is None else _real_matrix("D", D, (n, None))
     Cy = C if Cy is None else _real_matrix("Cy", Cy, (None, n))
     M = C if M is None else _real_matrix("M", M, (None, n))
@@ -155,22 +163,30 @@ def _check_structure(p: _Problem) -> None:
     boundary = "on the unit circle" if p.discrete else "on the imaginary axis"
     bad = _modes(p.A, p.B, p.discrete, "unstable")
     if bad:
-        raise ValueError(f"plant.B: (A, B) is not stabilisable: mode(s) {_fmt(bad)} {region} "
-                         "are uncontrollable from u")
+        raise ValueError(
+            f"plant.B: (A, B) is not stabilisable: mode(s) {_fmt(bad)} {region} "
+            "are uncontrollable from u"
+        )
     bad = _modes(p.A.T, p.M.T, p.discrete, "unstable")
     if bad:
-        raise ValueError(f"M: (M, A) is not detectable: mode(s) {_fmt(bad)} {region} "
-                         "are unobservable from the measurement z")
+        raise ValueError(
+            f"M: (M, A) is not detectable: mode(s) {_fmt(bad)} {region} "
+            "are unobservable from the measurement z"
+        )
     bad = _modes(p.A, p.D, p.discrete, "boundary")
     if bad:
-        raise ValueError(f"D: mode(s) {_fmt(bad)} {boundary} are not excited by the process "
-                         "noise (D); the estimator Riccati equation has no stabilising solution")
+        raise ValueError(
+            f"D: mode(s) {_fmt(bad)} {boundary} are not excited by the process "
+            "noise (D); the estimator Riccati equation has no stabilising solution"
+        )
 
 
 def _check_ybar(ybar, ny: int) -> np.ndarray:
     if isinstance(ybar, numbers.Real) and not isinstance(ybar, bool):
         if ny != 1:
-            raise ValueError(f"ybar = {ybar!r}: must have {ny} entries (one per performance output)")
+            raise ValueError(
+                f"ybar = {ybar!r}: must have {ny} entries (one per performance output)"
+            )
         if not math.isfinite(ybar) or ybar <= 0:
             raise ValueError(f"ybar = {ybar!r}: must be a finite number > 0")
         return np.array([float(ybar)])
@@ -179,7 +195,9 @@ def _check_ybar(ybar, ny: int) -> np.ndarray:
     except (TypeError, ValueError):
         raise ValueError(f"ybar = {ybar!r}: must be a number or a vector") from None
     if arr.size != ny:
-        raise ValueError(f"ybar has {arr.size} entries: must have {ny} (one per performance output)")
+        raise ValueError(
+            f"ybar has {arr.size} entries: must have {ny} (one per performance output)"
+        )
     for i, value in enumerate(arr.tolist()):
         if not math.isfinite(value) or value <= 0:
             raise ValueError(f"ybar[{i}] = {value!r}: must be a finite number > 0")

@@ -14,6 +14,7 @@ regulator Riccati equation and one Lyapunov equation per iteration; the plant's 
 chooses continuous or discrete time.  The returned controller maps the error e = r - z
 to u (the paper's convention, see :mod:`controllers.occ.lqgdesign`).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -43,7 +44,7 @@ Q_MAX_FACTOR = 1e8
 #: The values of :attr:`OCCResult.status`.
 STATUSES = ("converged", "infeasible", "max_iter", "numerical")
 
-_PROBE_EVERY = 10         # iterations between two infeasibility probes
+_PROBE_EVERY = 10  # iterations between two infeasibility probes
 
 
 class OCCError(RuntimeError):
@@ -122,6 +123,7 @@ class OCCResult:
 
 # --- OCC iteration ---------------------------------------------------------------------------
 
+
 def _zero_controller(p: _Problem):
     m, nz = p.B.shape[1], p.M.shape[0]
     z = np.zeros
@@ -141,14 +143,29 @@ def _evaluate(p: _Problem, q: np.ndarray, estimator):
     J = float(np.trace(p.R @ cov.U))
     scale = max(1.0, float(np.max(np.abs(cov.X))))
     if np.min(np.linalg.eigvalsh(cov.X)) < -1e-8 * scale or np.any(Y < 0) or J < 0:
-        raise ValueError(f"q = {_fmt(q)}: the closed-loop covariance is not positive semidefinite "
-                         "(numerical breakdown)")
+        raise ValueError(
+            f"q = {_fmt(q)}: the closed-loop covariance is not positive semidefinite "
+            "(numerical breakdown)"
+        )
     return des, cov, Y, J
 
 
-def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
-               exponent: float = DEFAULT_EXPONENT, tol: float = 1e-4, max_iter: int = 500,
-               q_max=None, raise_on_failure: bool = False) -> OCCResult:
+def occ_design(
+    plant,
+    ybar,
+    Wp,
+    V,
+    R,
+    D=None,
+    Cy=None,
+    M=None,
+    q0=None,
+    exponent: float = DEFAULT_EXPONENT,
+    tol: float = 1e-4,
+    max_iter: int = 500,
+    q_max=None,
+    raise_on_failure: bool = False,
+) -> OCCResult:
     """Output covariance constraint design: min trace(R U) s.t. Y_ii <= ybar_i.
 
     Iterates LQG designs with output weight Q = diag(q), updating
@@ -234,10 +251,23 @@ def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
         Y = np.array(Y, dtype=float)
         U = np.array(cov.U, dtype=float)
         _freeze(q_out, Y, U, ybar, *(a for pair in history for a in pair))
-        result = OCCResult(controller_ss=ctrl, controller_tf=ct.tf(ctrl), q=q_out, Y=Y, U=U, J=float(J),
-                           ybar=ybar, iterations=iterations, converged=status == "converged",
-                           status=status, message=message, history=tuple(history), exponent=n_exp,
-                           lqg=des, covariance=cov)
+        result = OCCResult(
+            controller_ss=ctrl,
+            controller_tf=ct.tf(ctrl),
+            q=q_out,
+            Y=Y,
+            U=U,
+            J=float(J),
+            ybar=ybar,
+            iterations=iterations,
+            converged=status == "converged",
+            status=status,
+            message=message,
+            history=tuple(history),
+            exponent=n_exp,
+            lqg=des,
+            covariance=cov,
+        )
         if raise_on_failure and status != "converged":
             raise OCCError(message, result)
         return result
@@ -245,17 +275,31 @@ def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
     # the zero controller, when the open loop is stable and already meets every bound
     if _is_stable(np.linalg.eigvals(p.A), p.discrete):
         nz = p.M.shape[0]
-        cov0 = _covariance(p, np.zeros((0, 0)), np.zeros((0, nz)), np.zeros((p.B.shape[1], 0)),
-                           np.zeros((p.B.shape[1], nz)))
+        cov0 = _covariance(
+            p,
+            np.zeros((0, 0)),
+            np.zeros((0, nz)),
+            np.zeros((p.B.shape[1], 0)),
+            np.zeros((p.B.shape[1], nz)),
+        )
         Y0 = np.diag(cov0.Y).copy()
         if np.all(Y0 <= ybar):
-            return finish("converged", "open loop already meets every bound: the zero controller "
-                          "is optimal (J = 0, q = 0)", None, cov0, Y0, 0.0, np.zeros(ny), 0,
-                          [(np.zeros(ny), Y0)])
+            return finish(
+                "converged",
+                "open loop already meets every bound: the zero controller "
+                "is optimal (J = 0, q = 0)",
+                None,
+                cov0,
+                Y0,
+                0.0,
+                np.zeros(ny),
+                0,
+                [(np.zeros(ny), Y0)],
+            )
 
     history = []
     estimator = _estimator(p)
-    des, cov, Y, J = _evaluate(p, q, estimator)     # errors at q0 are input errors: raise
+    des, cov, Y, J = _evaluate(p, q, estimator)  # errors at q0 are input errors: raise
     last_probe = -_PROBE_EVERY
     probed_ok = None
     for k in range(1, max_iter + 1):
@@ -263,9 +307,18 @@ def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
             try:
                 des_k, cov_k, Y_k, J_k = _evaluate(p, q, estimator)
             except ValueError as exc:
-                return finish("numerical", f"iteration {k}: LQG design failed at q = {_fmt(q)} ({exc}); "
-                              "returning the previous iterate", des, cov, Y, J, history[-1][0],
-                              k - 1, history)
+                return finish(
+                    "numerical",
+                    f"iteration {k}: LQG design failed at q = {_fmt(q)} ({exc}); "
+                    "returning the previous iterate",
+                    des,
+                    cov,
+                    Y,
+                    J,
+                    history[-1][0],
+                    k - 1,
+                    history,
+                )
             des, cov, Y, J = des_k, cov_k, Y_k, J_k
         history.append((q.copy(), Y.copy()))
         ratio = Y / ybar
@@ -273,14 +326,33 @@ def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
         slack_ok = (ratio <= 1.0) & (q * ybar <= tol * J)
         if np.all(ratio <= 1.0 + tol) and np.all(active_ok | slack_ok):
             n_act = int(np.sum(active_ok))
-            return finish("converged", f"converged in {k} iterations: {n_act} of {ny} constraint(s) "
-                          f"active, max Y/ybar = {np.max(ratio):.6f}", des, cov, Y, J, q, k, history)
+            return finish(
+                "converged",
+                f"converged in {k} iterations: {n_act} of {ny} constraint(s) "
+                f"active, max Y/ybar = {np.max(ratio):.6f}",
+                des,
+                cov,
+                Y,
+                J,
+                q,
+                k,
+                history,
+            )
         violated = ratio > 1.0 + tol
         at_cap = violated & (q >= q_max * (1 - 1e-12))
         if np.any(at_cap):
             i = int(np.flatnonzero(at_cap)[0])
-            return finish("infeasible", _infeasible_message(i, ny, ybar, Y, q_max), des, cov, Y, J,
-                          q, k, history)
+            return finish(
+                "infeasible",
+                _infeasible_message(i, ny, ybar, Y, q_max),
+                des,
+                cov,
+                Y,
+                J,
+                q,
+                k,
+                history,
+            )
         # early detection: extrapolate log Y_i against log q_i from the last two iterates
         if k >= 2 and np.any(violated) and k - last_probe >= _PROBE_EVERY:
             q_prev, Y_prev = history[-2]
@@ -290,30 +362,58 @@ def occ_design(plant, ybar, Wp, V, R, D=None, Cy=None, M=None, q0=None,
                 if dlq <= 0:
                     continue
                 slope = (math.log(Y[i]) - math.log(Y_prev[i])) / dlq
-                needed = math.inf if slope >= -1e-12 else math.log(q[i]) + math.log(ybar[i] / Y[i]) / slope
+                needed = (
+                    math.inf
+                    if slope >= -1e-12
+                    else math.log(q[i]) + math.log(ybar[i] / Y[i]) / slope
+                )
                 if needed > math.log(q_max[i]):
                     suspicious.append(int(i))
             for i in suspicious:
                 last_probe = k
-                q_probe = q * 1e-8          # output i (nearly) alone, at its largest weight
+                q_probe = q * 1e-8  # output i (nearly) alone, at its largest weight
                 q_probe[i] = q_max[i]
                 try:
                     _, _, Y_probe, _ = _evaluate(p, q_probe, estimator)
                 except ValueError:
-                    continue                # e.g. y_i alone does not detect a marginal mode
+                    continue  # e.g. y_i alone does not detect a marginal mode
                 if Y_probe[i] > ybar[i] * (1.0 + tol):
-                    return finish("infeasible", _infeasible_message(i, ny, ybar, Y_probe, q_max)
-                                  + f" (probe at iteration {k}, other weights x 1e-8)",
-                                  des, cov, Y, J, q, k, history)
+                    return finish(
+                        "infeasible",
+                        _infeasible_message(i, ny, ybar, Y_probe, q_max)
+                        + f" (probe at iteration {k}, other weights x 1e-8)",
+                        des,
+                        cov,
+                        Y,
+                        J,
+                        q,
+                        k,
+                        history,
+                    )
                 probed_ok = k
-        q = np.clip(q * ratio ** n_exp, q_floor, q_max)
-    extra = "" if probed_ok is None else f"; the probe at iteration {probed_ok} found the bounds reachable"
-    return finish("max_iter", f"not converged in {max_iter} iterations: max Y/ybar = "
-                  f"{np.max(Y / ybar):.6f}, q = {_fmt(history[-1][0])}{extra}", des, cov, Y, J,
-                  history[-1][0], max_iter, history)
+        q = np.clip(q * ratio**n_exp, q_floor, q_max)
+    extra = (
+        ""
+        if probed_ok is None
+        else f"; the probe at iteration {probed_ok} found the bounds reachable"
+    )
+    return finish(
+        "max_iter",
+        f"not converged in {max_iter} iterations: max Y/ybar = "
+        f"{np.max(Y / ybar):.6f}, q = {_fmt(history[-1][0])}{extra}",
+        des,
+        cov,
+        Y,
+        J,
+        history[-1][0],
+        max_iter,
+        history,
+    )
 
 
 def _infeasible_message(i: int, ny: int, ybar, Y, q_max) -> str:
     label = "ybar" if ny == 1 else f"ybar[{i}]"
-    return (f"{label} = {ybar[i]:.6g}: infeasible: Y[{i}] = {Y[i]:.6g} > ybar at q[{i}] = q_max = "
-            f"{q_max[i]:.3g} (the smallest variance reachable is above the bound, or needs q > q_max)")
+    return (
+        f"{label} = {ybar[i]:.6g}: infeasible: Y[{i}] = {Y[i]:.6g} > ybar at q[{i}] = q_max = "
+        f"{q_max[i]:.3g} (the smallest variance reachable is above the bound, or needs q > q_max)"
+    )

@@ -26,6 +26,7 @@ Units are the plant's: Y in (output unit)^2, U in (input unit)^2, Q in
 J-units per (output unit)^2; in continuous time Wp and V are spectral intensities
 ((noise unit)^2 s) and Y, U are variances of the white-noise-driven loop.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -114,6 +115,7 @@ class ClosedLoopCovariance:
 
 # --- LQG and covariance ------------------------------------------------------------------
 
+
 def _solve_are(p: _Problem, A, B, Q, R, field: str, what: str):
     try:
         with warnings.catch_warnings():
@@ -123,8 +125,9 @@ def _solve_are(p: _Problem, A, B, Q, R, field: str, what: str):
             else:
                 X, _, G = ct.care(A, B, Q, R, method="scipy")
     except (np.linalg.LinAlgError, ValueError, ArithmeticError, ct.ControlArgument) as exc:
-        raise ValueError(f"{field}: the {what} Riccati equation has no stabilising solution "
-                         f"({exc})") from None
+        raise ValueError(
+            f"{field}: the {what} Riccati equation has no stabilising solution ({exc})"
+        ) from None
     X = np.asarray(X, dtype=float)
     G = np.asarray(G, dtype=float)
     if not (np.all(np.isfinite(X)) and np.all(np.isfinite(G))):
@@ -137,8 +140,11 @@ def _is_stable(poles: np.ndarray, discrete: bool) -> bool:
 
 
 def _margin(poles: np.ndarray, discrete: bool) -> str:
-    return (f"max |pole| = {np.max(np.abs(poles)):.6g}" if discrete
-            else f"max Re(pole) = {np.max(poles.real):.6g}")
+    return (
+        f"max |pole| = {np.max(np.abs(poles)):.6g}"
+        if discrete
+        else f"max Re(pole) = {np.max(poles.real):.6g}"
+    )
 
 
 def _estimator(p: _Problem):
@@ -149,8 +155,10 @@ def _estimator(p: _Problem):
     F = Ge.T
     est = np.linalg.eigvals(A - F @ M)
     if not _is_stable(est, p.discrete):
-        raise ValueError(f"D: the estimator Riccati solution does not stabilise A - F M "
-                         f"({_margin(est, p.discrete)})")
+        raise ValueError(
+            f"D: the estimator Riccati solution does not stabilise A - F M "
+            f"({_margin(est, p.discrete)})"
+        )
     return S, F
 
 
@@ -163,9 +171,11 @@ def _lqg(p: _Problem, Q: np.ndarray, estimator=None) -> LQGDesign:
     reg = np.linalg.eigvals(A + B @ G)
     if not _is_stable(reg, p.discrete):
         shown = _fmt(np.diag(Q)) if np.allclose(Q, np.diag(np.diag(Q))) else _fmt(Q)
-        raise ValueError(f"Q = {shown}: the regulator Riccati solution does not stabilise A + B G "
-                         f"({_margin(reg, p.discrete)}); (Cy' Q Cy, A) must have no unobservable "
-                         "mode on the stability boundary")
+        raise ValueError(
+            f"Q = {shown}: the regulator Riccati solution does not stabilise A + B G "
+            f"({_margin(reg, p.discrete)}); (Cy' Q Cy, A) must have no unobservable "
+            "mode on the stability boundary"
+        )
     S, F = _estimator(p) if estimator is None else estimator
     Ac = A + B @ G - F @ M
     if p.discrete:
@@ -174,10 +184,18 @@ def _lqg(p: _Problem, Q: np.ndarray, estimator=None) -> LQGDesign:
         cost = float(np.trace(Qx @ S) + np.trace(P @ F @ p.V @ F.T))
     nz, m = M.shape[0], B.shape[1]
     zero = np.zeros((m, nz))
-    return LQGDesign(G=G, F=F, P=P, S=S, Q=Q, A_c=Ac,
-                     controller_ss=ct.ss(Ac, -F, G, zero, p.dt),
-                     measurement_ss=ct.ss(Ac, F, G, zero, p.dt),
-                     lqg_cost=cost, dt=p.dt)
+    return LQGDesign(
+        G=G,
+        F=F,
+        P=P,
+        S=S,
+        Q=Q,
+        A_c=Ac,
+        controller_ss=ct.ss(Ac, -F, G, zero, p.dt),
+        measurement_ss=ct.ss(Ac, F, G, zero, p.dt),
+        lqg_cost=cost,
+        dt=p.dt,
+    )
 
 
 def _covariance(p: _Problem, Ac, Bc, Cc, Dc) -> ClosedLoopCovariance:
@@ -248,8 +266,9 @@ def lqg(plant, Q, R, Wp, V, D=None, Cy=None, M=None) -> LQGDesign:
     return _lqg(p, _weight("Q", Q, p.Cy.shape[0], definite=False))
 
 
-def closed_loop_covariance(plant, controller, Wp, V, D=None, Cy=None, M=None,
-                           feedback: str = "error") -> ClosedLoopCovariance:
+def closed_loop_covariance(
+    plant, controller, Wp, V, D=None, Cy=None, M=None, feedback: str = "error"
+) -> ClosedLoopCovariance:
     """Stationary covariances of the plant in a loop with ``controller``.
 
     Parameters
@@ -282,15 +301,22 @@ def closed_loop_covariance(plant, controller, Wp, V, D=None, Cy=None, M=None,
     if isinstance(controller, ct.TransferFunction):
         controller = ct.ss(controller)
     if not isinstance(controller, ct.StateSpace):
-        raise ValueError(f"controller = {controller!r}: must be a control.StateSpace or "
-                         "control.TransferFunction")
+        raise ValueError(
+            f"controller = {controller!r}: must be a control.StateSpace or control.TransferFunction"
+        )
     m, nz = p.B.shape[1], p.M.shape[0]
     if controller.ninputs != nz or controller.noutputs != m:
-        raise ValueError(f"controller has {controller.ninputs} inputs x {controller.noutputs} outputs: "
-                         f"must have {nz} inputs (measurements) x {m} outputs (plant inputs)")
+        raise ValueError(
+            f"controller has {controller.ninputs} inputs x {controller.noutputs} outputs: "
+            f"must have {nz} inputs (measurements) x {m} outputs (plant inputs)"
+        )
     c_discrete = bool(ct.isdtime(controller, strict=True))
-    if c_discrete != p.discrete or (p.discrete and controller.dt is not True and p.dt is not True
-                                    and not math.isclose(controller.dt, p.dt, rel_tol=1e-9)):
+    if c_discrete != p.discrete or (
+        p.discrete
+        and controller.dt is not True
+        and p.dt is not True
+        and not math.isclose(controller.dt, p.dt, rel_tol=1e-9)
+    ):
         raise ValueError(f"controller.dt = {controller.dt!r}: must match plant.dt = {p.dt!r}")
     sign = -1.0 if feedback == "error" else 1.0
     nc = controller.nstates
@@ -299,6 +325,8 @@ def closed_loop_covariance(plant, controller, Wp, V, D=None, Cy=None, M=None,
     Cc = np.asarray(controller.C, dtype=float).reshape(m, nc)
     Dc = sign * np.asarray(controller.D, dtype=float).reshape(m, nz)
     if not p.discrete and np.any(Dc != 0):
-        raise ValueError(f"controller.D = {_fmt(controller.D)}: must be zero in continuous time "
-                         "(a feedthrough of white measurement noise has infinite variance)")
+        raise ValueError(
+            f"controller.D = {_fmt(controller.D)}: must be zero in continuous time "
+            "(a feedthrough of white measurement noise has infinite variance)"
+        )
     return _covariance(p, Ac, Bc, Cc, Dc)

@@ -7,6 +7,7 @@ models, a readable summary (poles, zeros, gains), the inverse bilinear map, and 
 removal of round-off numerator terms left by a state-space conversion.  Frequencies are
 rad/s; a model keeps whatever units its caller gave it.
 """
+
 from __future__ import annotations
 
 import math
@@ -14,8 +15,14 @@ import math
 import control as ct
 import numpy as np
 
-__all__ = ["frequency_response", "response_difference", "bode_difference", "describe_tf",
-           "d2c_tustin", "clean_tf"]
+__all__ = [
+    "frequency_response",
+    "response_difference",
+    "bode_difference",
+    "describe_tf",
+    "d2c_tustin",
+    "clean_tf",
+]
 
 
 def frequency_response(sys, omega) -> np.ndarray:
@@ -49,8 +56,7 @@ def bode_difference(sys, target, omega):
     max_phase_deg : float
         max |angle(sys / target)| [deg], wrapped to +-180.
     """
-    db, deg = response_difference(frequency_response(sys, omega),
-                                  frequency_response(target, omega))
+    db, deg = response_difference(frequency_response(sys, omega), frequency_response(target, omega))
     return float(np.max(db)), float(np.max(deg))
 
 
@@ -67,15 +73,15 @@ def d2c_tustin(sys) -> ct.TransferFunction:
     den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
     n = max(len(num), len(den)) - 1
     P = np.polynomial.polynomial
-    plus, minus = np.array([1.0, T / 2]), np.array([1.0, -T / 2])   # ascending powers of s
+    plus, minus = np.array([1.0, T / 2]), np.array([1.0, -T / 2])  # ascending powers of s
 
-    def sub(c):                    # c: descending powers of z, degree <= n
-        c = np.concatenate([np.zeros(n + 1 - len(c)), c])[::-1]     # ascending, length n+1
+    def sub(c):  # c: descending powers of z, degree <= n
+        c = np.concatenate([np.zeros(n + 1 - len(c)), c])[::-1]  # ascending, length n+1
         out = np.zeros(n + 1)
         for k, ck in enumerate(c):
             term = P.polymul(P.polypow(plus, k), P.polypow(minus, n - k))
-            out[:len(term)] += ck * term
-        return out[::-1]           # descending powers of s
+            out[: len(term)] += ck * term
+        return out[::-1]  # descending powers of s
 
     nc, dc = sub(num), sub(den)
     nc = np.trim_zeros(np.where(np.abs(nc) < 1e-14 * np.max(np.abs(nc)), 0.0, nc), "f")
@@ -96,10 +102,14 @@ def describe_tf(sys) -> dict:
     dc = num[-1] / den[-1] if den[-1] != 0 else math.inf
     vel = num[-1] / den[-2] if abs(den[-1]) < 1e-9 * np.max(np.abs(den)) else math.nan
     srt = lambda z: sorted((complex(v) for v in z), key=lambda c: (abs(c), c.imag))  # noqa: E731
-    return {"num": num.tolist(), "den": den.tolist(),
-            "poles": [[c.real, c.imag] for c in srt(poles)],
-            "zeros": [[c.real, c.imag] for c in srt(zeros)],
-            "dc_gain": float(dc), "velocity_gain": float(vel)}
+    return {
+        "num": num.tolist(),
+        "den": den.tolist(),
+        "poles": [[c.real, c.imag] for c in srt(poles)],
+        "zeros": [[c.real, c.imag] for c in srt(zeros)],
+        "dc_gain": float(dc),
+        "velocity_gain": float(vel),
+    }
 
 
 def clean_tf(sys) -> ct.TransferFunction:
@@ -110,6 +120,6 @@ def clean_tf(sys) -> ct.TransferFunction:
     den = np.atleast_1d(np.squeeze(tf.den[0][0])).astype(float)
     if np.any(num):
         small = np.abs(num) < 1e-9 * np.max(np.abs(num))
-        k = int(np.argmin(small))          # first significant coefficient
+        k = int(np.argmin(small))  # first significant coefficient
         num = num[k:]
     return ct.tf(num, den)

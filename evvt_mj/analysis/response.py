@@ -9,6 +9,7 @@ Plain functions of time [s] and signal arrays, so they serve the bench study
 metrics (:mod:`evvt_mj.sim.metrics`) alike.  Between samples the signal is taken as
 linear (crossings are interpolated).
 """
+
 from __future__ import annotations
 
 import math
@@ -25,8 +26,9 @@ def _after(t, y, t_step):
     return t[m], y[m]
 
 
-def rise_time(t, y, y0: float, y1: float, t_step: float = 0.0, low: float = 0.1,
-              high: float = 0.9) -> float:
+def rise_time(
+    t, y, y0: float, y1: float, t_step: float = 0.0, low: float = 0.1, high: float = 0.9
+) -> float:
     """10-90 % rise time [s] of a step from ``y0`` to ``y1`` applied at ``t_step`` [s].
 
     The crossings of y0 + low (y1 - y0) and y0 + high (y1 - y0) after ``t_step`` are
@@ -98,11 +100,12 @@ def fit_ringdown(t, y) -> dict:
         oscillate (fewer than 4 crossings of its mean).
     """
     from scipy.optimize import least_squares
+
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     t = t - t[0]
     n = len(y)
-    half = slice(n // 2, None)                       # the level and drift, from the late half
+    half = slice(n // 2, None)  # the level and drift, from the late half
     b0, a0 = np.polyfit(t[half], y[half], 1) if n >= 4 else (0.0, float(np.mean(y)))
     s = np.sign(y - (a0 + b0 * t))
     i = np.flatnonzero(s[:-1] * s[1:] < 0)
@@ -116,9 +119,20 @@ def fit_ringdown(t, y) -> dict:
         e = np.exp(-sig * t)
         return a + b * t + e * (c * np.cos(wd * t) + d * np.sin(wd * t)) - y
 
-    r = least_squares(f, [level, b0, 0.05 * wd0, y[0] - level, 0.0, wd0], x_scale="jac",
-                      xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    r = least_squares(
+        f,
+        [level, b0, 0.05 * wd0, y[0] - level, 0.0, wd0],
+        x_scale="jac",
+        xtol=1e-12,
+        ftol=1e-12,
+        gtol=1e-12,
+    )
     a, b, sig, _, _, wd = r.x
     w = math.hypot(sig, wd)
-    return {"omega_rad_s": w, "zeta": sig / w, "offset": float(a), "drift": float(b),
-            "residual": float(np.sqrt(np.mean(r.fun ** 2)))}
+    return {
+        "omega_rad_s": w,
+        "zeta": sig / w,
+        "offset": float(a),
+        "drift": float(b),
+        "residual": float(np.sqrt(np.mean(r.fun**2))),
+    }

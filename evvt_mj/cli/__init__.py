@@ -43,6 +43,7 @@ with ``add_parser(add)`` and ``run(args) -> exit status``: a thin adapter that p
 calls a library or study function, prints and writes.  The options shared by several
 commands are in :mod:`evvt_mj.cli._common` and :mod:`evvt_mj.cli._run`.
 """
+
 from __future__ import annotations
 
 import logging
@@ -66,24 +67,44 @@ from . import (
 from ._common import Help, Parser, TopHelp, one_line
 from ._outputs import OutputError, RunFailed
 
-__all__ = ["main", "build_parser", "COMMANDS", "one_blas_thread_env", "BLAS_THREAD_VARS",
-           "current_directory_on_path"]
+__all__ = [
+    "main",
+    "build_parser",
+    "COMMANDS",
+    "one_blas_thread_env",
+    "BLAS_THREAD_VARS",
+    "current_directory_on_path",
+]
 
 #: The command modules, in the order of ``evvt --help``.
-COMMANDS = (model, validate, simulate, identify, linearize, design_occ, reproduce, params, sweep,
-            animate, view)
+COMMANDS = (
+    model,
+    validate,
+    simulate,
+    identify,
+    linearize,
+    design_occ,
+    reproduce,
+    params,
+    sweep,
+    animate,
+    view,
+)
 
 
 def build_parser() -> Parser:
-    p = Parser(prog="evvt", formatter_class=TopHelp,
-               description="EVVT actuator on MuJoCo (Ren & Zhu, JDSMC 2014): build, validate, "
-                           "simulate, identify, control, animate and view the model.",
-               epilog="`evvt COMMAND --help` lists a command's options with their units and "
-                      "defaults.  Outputs are checked before the run and written together at its "
-                      "end.  Exit status: 0 done; 1 the run failed (a check failed, the design "
-                      "did not converge, a sweep's run failed, nothing to render or display, a "
-                      "file could not be read or written), with what to try; 2 bad arguments "
-                      "(an option value, an output path that cannot be written).")
+    p = Parser(
+        prog="evvt",
+        formatter_class=TopHelp,
+        description="EVVT actuator on MuJoCo (Ren & Zhu, JDSMC 2014): build, validate, "
+        "simulate, identify, control, animate and view the model.",
+        epilog="`evvt COMMAND --help` lists a command's options with their units and "
+        "defaults.  Outputs are checked before the run and written together at its "
+        "end.  Exit status: 0 done; 1 the run failed (a check failed, the design "
+        "did not converge, a sweep's run failed, nothing to render or display, a "
+        "file could not be read or written), with what to try; 2 bad arguments "
+        "(an option value, an output path that cannot be written).",
+    )
     sub = p.add_subparsers(dest="cmd", required=True, parser_class=Parser, metavar="COMMAND")
 
     def add(name, help, **kw):
@@ -140,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     the exit status."""
     entry = argv is None
     if entry:
-        one_blas_thread_env()      # before the parser imports numpy (controllers)
+        one_blas_thread_env()  # before the parser imports numpy (controllers)
         current_directory_on_path()
     # MuJoCo's warnings reach the user as the one-line SimulationError that they cause
     log = logging.getLogger("evvt_mj.mujoco")
@@ -148,20 +169,21 @@ def main(argv: list[str] | None = None) -> int:
         log.addHandler(logging.NullHandler())
     a = build_parser().parse_args(argv)
     if entry and not getattr(sys.modules[a.func.__module__], "RENDERS", False):
-        _gl.no_rendering()      # import mujoco without an OpenGL backend: faster start
+        _gl.no_rendering()  # import mujoco without an OpenGL backend: faster start
     try:
         return a.func(a)
-    except ValueError as e:              # bad parameter values, bad output paths: status 2
+    except ValueError as e:  # bad parameter values, bad output paths: status 2
         print(f"evvt {a.cmd}: error: {one_line(e)}", file=sys.stderr)
         return 2
-    except RunFailed as e:               # the run failed: what failed, what to try
+    except RunFailed as e:  # the run failed: what failed, what to try
         print(f"evvt {a.cmd}: {one_line(e)}", file=sys.stderr)
         return 1
-    except OSError as e:                 # a file could not be read or written: its path
+    except OSError as e:  # a file could not be read or written: its path
         print(f"evvt {a.cmd}: error: {one_line(os_error_text(e))}", file=sys.stderr)
         return 1
-    except RuntimeError as e:            # a simulation that went wrong: say so, status 1
+    except RuntimeError as e:  # a simulation that went wrong: say so, status 1
         from ..sim.health import SimulationError
+
         if not isinstance(e, SimulationError):
             raise
         print(f"evvt {a.cmd}: the run failed: {one_line(e)}", file=sys.stderr)

@@ -2,6 +2,7 @@
 """Shared pieces of the ``evvt`` commands: the argument parser that fails in one line
 (exit status 2), the help formatters, the option types, the gear/oil/solver options and
 the parameters they select (the output files: :mod:`evvt_mj.cli._outputs`)."""
+
 from __future__ import annotations
 
 import argparse
@@ -10,20 +11,34 @@ import re
 
 from ..params.groups import SolverParams
 
-__all__ = ["PARAMS_HELP", "Parser", "Help", "TopHelp", "positive_float", "int_range",
-           "positive_int", "gear_args", "PARAM_OPTIONS", "params_from_args", "one_line",
-           "fmt_root", "as_option"]
+__all__ = [
+    "PARAMS_HELP",
+    "Parser",
+    "Help",
+    "TopHelp",
+    "positive_float",
+    "int_range",
+    "positive_int",
+    "gear_args",
+    "PARAM_OPTIONS",
+    "params_from_args",
+    "one_line",
+    "fmt_root",
+    "as_option",
+]
 
 #: Help of every ``--params`` option.
-PARAMS_HELP = ("parameter file (TOML, as written by `evvt params --dump`; any subset of its "
-               "tables and fields): applied on top of --preset (default: the file's own "
-               "`preset` key), explicit options override it; values are used as written "
-               "(gear changes do not re-solve the paper preset's motor; oil acts on top of "
-               "it either way)")
+PARAMS_HELP = (
+    "parameter file (TOML, as written by `evvt params --dump`; any subset of its "
+    "tables and fields): applied on top of --preset (default: the file's own "
+    "`preset` key), explicit options override it; values are used as written "
+    "(gear changes do not re-solve the paper preset's motor; oil acts on top of "
+    "it either way)"
+)
 
 
 class Parser(argparse.ArgumentParser):
-    def error(self, message):           # one line, exit status 2, no traceback
+    def error(self, message):  # one line, exit status 2, no traceback
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
 
 
@@ -33,8 +48,11 @@ class Help(argparse.ArgumentDefaultsHelpFormatter):
 
     def _get_help_string(self, action):
         h = action.help or ""
-        if (action.default in (None, False, argparse.SUPPRESS) or "default" in h.lower()
-                or not action.option_strings):
+        if (
+            action.default in (None, False, argparse.SUPPRESS)
+            or "default" in h.lower()
+            or not action.option_strings
+        ):
             return h
         return super()._get_help_string(action)
 
@@ -44,7 +62,7 @@ class TopHelp(argparse.HelpFormatter):
 
     def __init__(self, prog):
         super().__init__(prog, max_help_position=18)
-        self._action_max_length = 16            # the longest name, "design-occ", + indent
+        self._action_max_length = 16  # the longest name, "design-occ", + indent
 
 
 def positive_float(x):
@@ -66,6 +84,7 @@ def int_range(lo: int, hi: int):
         if v is None or not lo <= v <= hi:
             raise argparse.ArgumentTypeError(f"{x!r}: must be an integer in {lo}..{hi}")
         return v
+
     parse.__name__ = f"integer {lo}..{hi}"
     return parse
 
@@ -89,19 +108,30 @@ def gear_args(p: argparse.ArgumentParser):
     g.add_argument("--module", type=float, metavar="M", help="gear module [m] (default 1.5e-3)")
     o = p.add_argument_group("oil")
     o.add_argument("--oil", metavar="GRADE", help="oil grade (default 5W-20)")
-    o.add_argument("--oil-temp", type=float, metavar="DEG_C",
-                   help="oil temperature [deg C] (default 25)")
+    o.add_argument(
+        "--oil-temp", type=float, metavar="DEG_C", help="oil temperature [deg C] (default 25)"
+    )
     s = p.add_argument_group("solver")
-    s.add_argument("--dt", type=float, metavar="S",
-                   help=f"physics timestep [s] (default {SolverParams().timestep:g})")
+    s.add_argument(
+        "--dt",
+        type=float,
+        metavar="S",
+        help=f"physics timestep [s] (default {SolverParams().timestep:g})",
+    )
     p.add_argument("--no-teeth", action="store_true", help="omit the visual teeth")
 
 
 #: Command-line option -> ``group__field`` of the parameters it overrides.
-PARAM_OPTIONS = (("sun_teeth", "gears__sun_teeth"), ("ring_teeth", "gears__ring_teeth"),
-                 ("planet_teeth", "gears__planet_teeth"), ("planets", "gears__n_planets"),
-                 ("module", "gears__module"), ("oil", "oil__grade"),
-                 ("oil_temp", "oil__temperature_c"), ("dt", "solver__timestep"))
+PARAM_OPTIONS = (
+    ("sun_teeth", "gears__sun_teeth"),
+    ("ring_teeth", "gears__ring_teeth"),
+    ("planet_teeth", "gears__planet_teeth"),
+    ("planets", "gears__n_planets"),
+    ("module", "gears__module"),
+    ("oil", "oil__grade"),
+    ("oil_temp", "oil__temperature_c"),
+    ("dt", "solver__timestep"),
+)
 
 
 def params_from_args(a, preset: str | None = None, **extra):
@@ -114,10 +144,12 @@ def params_from_args(a, preset: str | None = None, **extra):
     with one, the file is read on top of the
     preset and they replace its values as they are."""
     from ..params.presets import PRESETS
+
     file = getattr(a, "params", None)
     name = getattr(a, "preset", None)
     if file:
         from ..params.paramfile import load_toml, toml_preset
+
         name = name or toml_preset(file)
     name = name or preset or "paper"
     kw = {}

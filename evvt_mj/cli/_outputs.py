@@ -14,6 +14,7 @@
    ``wrote PATH``).  If one fails, the temporary files and the folders created are
    removed, no output is left behind, and the error names the path: exit status 1.
 """
+
 from __future__ import annotations
 
 import os
@@ -41,9 +42,9 @@ def _probe(folder: Path, target: Path | None = None, suffix: str | None = None) 
     ``target`` (:func:`evvt_mj.fileio.temp_file`), so a name the file system cannot hold
     fails here, before the run."""
     from ..fileio import temp_file
+
     try:
-        tmp = temp_file(target if target is not None else folder / ".evvt-probe",
-                        suffix=suffix)
+        tmp = temp_file(target if target is not None else folder / ".evvt-probe", suffix=suffix)
     except OSError as e:
         return e.strerror or type(e).__name__
     os.unlink(tmp)
@@ -59,6 +60,7 @@ def _existing_ancestor(path: Path) -> Path:
 
 def _check_path(flag: str, path: Path, folder: bool, suffix: str | None = None) -> None:
     from ..fileio import name_too_long
+
     long = name_too_long(os.path.abspath(path))
     if long:
         raise ValueError(f"{flag} {path}: {long}")
@@ -130,8 +132,9 @@ class Outputs:
         text = str(path)
         if not folder and text.endswith(("/", "\\")):
             # Path() drops a trailing separator: "bad/" would become a file named "bad"
-            raise ValueError(f"{flag} {text}: names a folder (ends in a separator); give a "
-                             "file name")
+            raise ValueError(
+                f"{flag} {text}: names a folder (ends in a separator); give a file name"
+            )
         (self.folders if folder else self.files)[flag] = Path(path)
         if formats:
             self.formats[flag] = tuple(formats)
@@ -149,16 +152,19 @@ class Outputs:
             seen[key] = flag
             fmts = self.formats.get(flag)
             if fmts and path.suffix.lower() not in fmts:
-                raise ValueError(f"{flag} {path}: must end in "
-                                 f"{' or '.join(f for f in fmts if f)}")
-            _check_path(flag, path, folder=flag in self.folders,
-                        suffix=self._tmp_suffix(flag) if flag in self.files else None)
+                raise ValueError(f"{flag} {path}: must end in {' or '.join(f for f in fmts if f)}")
+            _check_path(
+                flag,
+                path,
+                folder=flag in self.folders,
+                suffix=self._tmp_suffix(flag) if flag in self.files else None,
+            )
 
     def _tmp_suffix(self, flag: str) -> str:
         suffix = self.files[flag].suffix
         fmts = self.formats.get(flag)
         if not suffix and fmts and fmts[0] == "" and len(fmts) > 1:
-            return fmts[1]                  # no extension: the default format's
+            return fmts[1]  # no extension: the default format's
         return suffix
 
     def make_folders(self, say: Callable[[str], None] = print) -> list[Path]:
@@ -177,28 +183,32 @@ class Outputs:
         made: list[Path] = []
         tmps: dict[str, str] = {}
         done: list[Path] = []
-        notes: list[str] = []               # said once everything is written
+        notes: list[str] = []  # said once everything is written
         try:
             for flag, path in self.files.items():
                 if flag not in writers:
                     continue
                 made += ensure_folder(path.parent, notes.append)
                 from ..fileio import temp_file
+
                 tmp = temp_file(path, suffix=self._tmp_suffix(flag))
                 tmps[flag] = tmp
                 try:
                     writers[flag](tmp)
                 except OSError as e:
-                    raise OutputError(f"{flag} {path}: cannot write it "
-                                      f"({e.strerror or e})") from None
+                    raise OutputError(
+                        f"{flag} {path}: cannot write it ({e.strerror or e})"
+                    ) from None
             from ..fileio import publish
+
             for flag, tmp in tmps.items():
                 path = self.files[flag]
                 try:
                     publish(tmp, path)
                 except OSError as e:
-                    raise OutputError(f"{flag} {path}: cannot write it "
-                                      f"({e.strerror or e})") from None
+                    raise OutputError(
+                        f"{flag} {path}: cannot write it ({e.strerror or e})"
+                    ) from None
                 done.append(path)
         except BaseException:
             for tmp in tmps.values():

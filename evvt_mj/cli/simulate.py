@@ -3,6 +3,7 @@
 options of :mod:`evvt_mj.cli._run`: a summary on stdout (by the kind of reference) and,
 if asked, JSON, CSV, NPZ and a plot, checked before the run and written together at its
 end (:mod:`evvt_mj.cli._outputs`)."""
+
 from __future__ import annotations
 
 from ._outputs import FIGURE_FORMATS, Outputs
@@ -11,28 +12,40 @@ from ._run import health_line, run_args, simulate_run, summary_lines
 __all__ = ["add_parser", "run", "JSON_UNITS"]
 
 #: Units of the JSON's keys (the trajectory's columns carry theirs in their names).
-JSON_UNITS = {"t_s": "s", "reference_deg": "crank deg", "phase_deg": "crank deg",
-              "measured_deg": "crank deg", "command_deg_s": "deg/s (carrier speed)",
-              "crank_deg": "crank deg", "events": "t_s [s], phase_deg and measured_deg "
-              "[crank deg] at each cam sensor slot", "cycle_end_t_s": "s",
-              "cycle_end_reference_deg, cycle_end_phase_deg": "crank deg",
-              "cycle_end_error_deg": "crank deg, phase - reference"}
+JSON_UNITS = {
+    "t_s": "s",
+    "reference_deg": "crank deg",
+    "phase_deg": "crank deg",
+    "measured_deg": "crank deg",
+    "command_deg_s": "deg/s (carrier speed)",
+    "crank_deg": "crank deg",
+    "events": "t_s [s], phase_deg and measured_deg [crank deg] at each cam sensor slot",
+    "cycle_end_t_s": "s",
+    "cycle_end_reference_deg, cycle_end_phase_deg": "crank deg",
+    "cycle_end_error_deg": "crank deg, phase - reference",
+}
 
 
 def add_parser(add) -> None:
-    s = add("simulate", "one closed-loop run: a summary, and JSON, CSV, NPZ, PNG if asked",
-            description="Run one closed loop and print what it shows (by the reference: the "
-                        "cycle-end errors of a transition; rise, overshoot and settling of a "
-                        "step; amplitude ratio, lag and RMS error of a sine; RMS error of a "
-                        "square wave) and its health.  The outputs are optional, checked "
-                        "before the run and written together at its end.")
+    s = add(
+        "simulate",
+        "one closed-loop run: a summary, and JSON, CSV, NPZ, PNG if asked",
+        description="Run one closed loop and print what it shows (by the reference: the "
+        "cycle-end errors of a transition; rise, overshoot and settling of a "
+        "step; amplitude ratio, lag and RMS error of a sine; RMS error of a "
+        "square wave) and its health.  The outputs are optional, checked "
+        "before the run and written together at its end.",
+    )
     run_args(s)
     o = s.add_argument_group("output (each optional; the JSON keys are the CSV's column names)")
     o.add_argument("--json", metavar="PATH", help="write the run as JSON")
     o.add_argument("--csv", metavar="PATH", help="write every column as CSV")
-    o.add_argument("--npz", metavar="PATH",
-                   help="write the trajectory as .npz (its meta holds the parameters: "
-                        "`evvt animate --from PATH` replays it)")
+    o.add_argument(
+        "--npz",
+        metavar="PATH",
+        help="write the trajectory as .npz (its meta holds the parameters: "
+        "`evvt animate --from PATH` replays it)",
+    )
     o.add_argument("--plot", metavar="PATH", help="draw phase vs reference (PNG/SVG/PDF)")
     s.set_defaults(func=run)
 
@@ -52,6 +65,7 @@ def run(a) -> int:
     writers = {}
     if a.json:
         from ..fileio import write_json
+
         doc = result.to_dict()
         doc["units"] = JSON_UNITS
         writers["--json"] = lambda tmp: write_json(tmp, doc, indent=None)
@@ -61,9 +75,13 @@ def run(a) -> int:
         writers["--npz"] = result.trajectory.to_npz
     if a.plot:
         from ..render import figures
-        title = (f"{a.controller}, {a.reference}, {s.rpm:g} rpm, {s.params.sensor.slots} "
-                 f"samples/cycle ({s.preset} preset, {s.plant})")
-        writers["--plot"] = lambda tmp: figures.phase_tracking({a.controller: result}, title, tmp,
-                                                               show_measured=True)
+
+        title = (
+            f"{a.controller}, {a.reference}, {s.rpm:g} rpm, {s.params.sensor.slots} "
+            f"samples/cycle ({s.preset} preset, {s.plant})"
+        )
+        writers["--plot"] = lambda tmp: figures.phase_tracking(
+            {a.controller: result}, title, tmp, show_measured=True
+        )
     outs.write(writers)
     return 0

@@ -4,6 +4,7 @@
 :func:`evvt_mj.validate.envelope_points` instead, each row with its point.  Columns: the
 reference and model values in the row's unit, the error (kind ``abs``: in that unit; ``rel``:
 divided by the row's scale) and its tolerance, the verdict, and what the row compares."""
+
 from __future__ import annotations
 
 import json
@@ -15,35 +16,45 @@ __all__ = ["add_parser", "run", "format_row", "header", "ERROR_NOTE"]
 def add_parser(add) -> None:
     v = add("validate", "physics-vs-analytic checks; exit 1 if any fails")
     v.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
-    v.add_argument("--envelope", action="store_true",
-                   help="run the checks across the envelope instead: both presets x gear sets "
-                        "30/60/15 and 24/72/24 (3 planets) x 600, 1500, 6000 rpm, each row "
-                        "with its operating point (about a minute)")
+    v.add_argument(
+        "--envelope",
+        action="store_true",
+        help="run the checks across the envelope instead: both presets x gear sets "
+        "30/60/15 and 24/72/24 (3 planets) x 600, 1500, 6000 rpm, each row "
+        "with its operating point (about a minute)",
+    )
     v.set_defaults(func=run)
 
 
 #: How the table's error column is computed, printed under it.
-ERROR_NOTE = ("error: abs = |model - reference| in the row's unit, against a tolerance in that "
-              "unit;\n       rel = |model - reference| / scale, dimensionless; the scale is the "
-              "reference unless the quantity names another.")
+ERROR_NOTE = (
+    "error: abs = |model - reference| in the row's unit, against a tolerance in that "
+    "unit;\n       rel = |model - reference| / scale, dimensionless; the scale is the "
+    "reference unless the quantity names another."
+)
 
 
 def format_row(r, envelope: bool = False) -> str:
     """One table line of a :class:`evvt_mj.validate.Row`."""
     where = f"{r.point[:28]:28s} " if envelope else ""
-    return (f"{where}{r.check:28s} {r.reference:12.6g} {r.model:12.6g} {r.unit:11s} "
-            f"{r.error:10.3g} {r.tolerance:8.3g} {r.kind:4s} {r.verdict:7s} {r.quantity}")
+    return (
+        f"{where}{r.check:28s} {r.reference:12.6g} {r.model:12.6g} {r.unit:11s} "
+        f"{r.error:10.3g} {r.tolerance:8.3g} {r.kind:4s} {r.verdict:7s} {r.quantity}"
+    )
 
 
 def header(envelope: bool = False) -> str:
     point = f"{'operating point':28s} " if envelope else ""
-    return (f"{point}{'check':28s} {'reference':>12s} {'model':>12s} {'unit':11s} "
-            f"{'error':>10s} {'tol':>8s} {'kind':4s} {'verdict':7s} quantity")
+    return (
+        f"{point}{'check':28s} {'reference':>12s} {'model':>12s} {'unit':11s} "
+        f"{'error':>10s} {'tol':>8s} {'kind':4s} {'verdict':7s} quantity"
+    )
 
 
 def run(a) -> int:
     from .. import validate
     from ._outputs import Outputs
+
     outs = Outputs()
     outs.add("--json", a.json)
     outs.check()
@@ -72,7 +83,11 @@ def run(a) -> int:
         print(f"failed at {len(points)} operating point(s): {', '.join(points)}", file=sys.stderr)
     if a.json:
         from ..fileio import atomic_write
-        doc = {"rows": [r.as_dict() for r in rows], "passed": not failed,
-               "envelope": bool(a.envelope)}
+
+        doc = {
+            "rows": [r.as_dict() for r in rows],
+            "passed": not failed,
+            "envelope": bool(a.envelope),
+        }
         outs.write({"--json": lambda tmp: atomic_write(tmp, lambda f: json.dump(doc, f, indent=2))})
     return 1 if failed else 0

@@ -4,6 +4,7 @@
 
 Every check raises ``ValueError`` naming the argument, its value and the rule.
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -24,6 +24,7 @@ part is factored, and if the retained eigenvalues do not dominate the negative o
 realisation falls back to the Hankel (Ho-Kalman / ERA) realisation from the Markov
 parameters alone; :attr:`QMarkovResult.method` says which was used.
 """
+
 from __future__ import annotations
 
 import math
@@ -67,11 +68,13 @@ def select_order(singular_values, max_order=None, floor=SV_FLOOR):
     if s.size < 2:
         raise ValueError(f"singular_values: {s.size} value(s): need at least 2 to find a gap")
     if not s[0] > 0:
-        raise ValueError("singular_values: the largest is not > 0: the Markov parameters "
-                         "carry no dynamics (all zero?)")
+        raise ValueError(
+            "singular_values: the largest is not > 0: the Markov parameters "
+            "carry no dynamics (all zero?)"
+        )
     kmax = s.size - 1 if max_order is None else min(_int_ge("max_order", max_order, 1), s.size - 1)
     s = np.maximum(s, floor * s[0])
-    gaps = np.log(s[:kmax] / s[1:kmax + 1])
+    gaps = np.log(s[:kmax] / s[1 : kmax + 1])
     return int(np.argmax(gaps)) + 1
 
 
@@ -133,7 +136,7 @@ def _block_toeplitz(blocks, lower_only):
     q, r, c = blocks.shape
     i = np.arange(q)
     d = i[:, None] - i[None, :]
-    low = blocks[np.abs(d)]                           # (q, q, r, c)
+    low = blocks[np.abs(d)]  # (q, q, r, c)
     if lower_only:
         low = np.where((d >= 0)[:, :, None, None], low, 0.0)
     else:
@@ -210,8 +213,9 @@ def qmarkov_cover(H, n_states=None, W=1.0, q=None, dt=1.0, *, R=None, method="au
     if n_states is not None:
         n_states = _int_ge("n_states", n_states, 1)
         if n_states > max_order:
-            raise ValueError(f"n_states = {n_states}: must be <= (q - 1) * p = {max_order} "
-                             f"(q = {q}); raise q")
+            raise ValueError(
+                f"n_states = {n_states}: must be <= (q - 1) * p = {max_order} (q = {q}); raise q"
+            )
     if R is None:
         Rm = covariance_parameters(H, W, q)
     else:
@@ -230,8 +234,10 @@ def qmarkov_cover(H, n_states=None, W=1.0, q=None, dt=1.0, *, R=None, method="au
         lam, V = np.linalg.eigh(Dq)
         lam, V = lam[::-1], V[:, ::-1]
         if not lam[0] > 0:
-            raise ValueError("D_q has no positive eigenvalue: the parameters carry no "
-                             "dynamics (all-zero H, or R inconsistent with H)")
+            raise ValueError(
+                "D_q has no positive eigenvalue: the parameters carry no "
+                "dynamics (all-zero H, or R inconsistent with H)"
+            )
         order = n_states if n_states is not None else select_order(lam, max_order)
         neg = max(0.0, -lam[-1])
         if method == "auto" and (lam[order - 1] <= neg):
@@ -255,15 +261,15 @@ def qmarkov_cover(H, n_states=None, W=1.0, q=None, dt=1.0, *, R=None, method="au
         Hk = np.empty((q * p, cols * m))
         for a in range(q):
             for b in range(cols):
-                Hk[a * p:(a + 1) * p, b * m:(b + 1) * m] = H[a + b + 1]
+                Hk[a * p : (a + 1) * p, b * m : (b + 1) * m] = H[a + b + 1]
         Uh, sh, Vh = np.linalg.svd(Hk, full_matrices=False)
         if not sh[0] > 0:
             raise ValueError("Hankel matrix is zero: the Markov parameters carry no dynamics")
-        order = n_states if n_states is not None else select_order(
-            sh, min(max_order, sh.size - 1))
+        order = n_states if n_states is not None else select_order(sh, min(max_order, sh.size - 1))
         if order > sh.size:
-            raise ValueError(f"n_states = {order}: must be <= rank bound {sh.size} of the "
-                             "Hankel matrix")
+            raise ValueError(
+                f"n_states = {order}: must be <= rank bound {sh.size} of the Hankel matrix"
+            )
         r = np.sqrt(sh[:order])
         Ob = Uh[:, :order] * r
         Cb = (Vh[:order].T * r).T
@@ -273,13 +279,32 @@ def qmarkov_cover(H, n_states=None, W=1.0, q=None, dt=1.0, *, R=None, method="au
         sv = sh
     D = H[0]
     sysd = ct.ss(A, B, C, D, dt)
-    return QMarkovResult(sys=sysd, singular_values=np.asarray(sv), order=int(order), q=q,
-                         method=use, order_rule="n_states" if n_states is not None else "gap",
-                         psd_defect=psd_defect, W=W, markov=H)
+    return QMarkovResult(
+        sys=sysd,
+        singular_values=np.asarray(sv),
+        order=int(order),
+        q=q,
+        method=use,
+        order_rule="n_states" if n_states is not None else "gap",
+        psd_defect=psd_defect,
+        W=W,
+        markov=H,
+    )
 
 
-def identify(u, y, dt, n_markov=100, n_states=None, y_index=None, W=None, *, q=None,
-             transient="zero", method="auto"):
+def identify(
+    u,
+    y,
+    dt,
+    n_markov=100,
+    n_states=None,
+    y_index=None,
+    W=None,
+    *,
+    q=None,
+    transient="zero",
+    method="auto",
+):
     """Markov parameters by least squares, then the q-Markov COVER realisation.
 
     Parameters
@@ -318,6 +343,10 @@ def identify(u, y, dt, n_markov=100, n_states=None, y_index=None, W=None, *, q=N
             raise ValueError("W: the sample covariance of u is singular; give W")
     fit = qmarkov_cover(H, n_states=n_states, W=W, q=q, dt=dt, method=method)
     ny = float(np.linalg.norm(Y))
-    return replace(fit, residual_rms=np.sqrt(np.mean(res ** 2, axis=0)),
-                   residual_ratio=float(np.linalg.norm(res) / ny) if ny > 0 else math.inf,
-                   n_rows=int(Phi.shape[0]), regressor_condition=cond)
+    return replace(
+        fit,
+        residual_rms=np.sqrt(np.mean(res**2, axis=0)),
+        residual_ratio=float(np.linalg.norm(res) / ny) if ny > 0 else math.inf,
+        n_rows=int(Phi.shape[0]),
+        regressor_condition=cond,
+    )

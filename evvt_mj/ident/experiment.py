@@ -28,6 +28,7 @@ Signals are deviations from their means (the inverse PRBS is zero-mean; the clos
 loop integrates, so the mean output is the mean reference plus the sensor's constant
 offset from the cam ripple).
 """
+
 from __future__ import annotations
 
 import math
@@ -44,10 +45,26 @@ from .cover import identify
 from .prbs import inverse_prbs
 from .reduction import indirect_closed_loop
 
-__all__ = ["ID_KP", "ID_AMPLITUDE_DEG", "ID_CENTRE_DEG", "ID_ORDER", "SAMPLE_S", "ID_MARKOV_OUTPUT",
-           "Experiment", "Identified", "prbs_reference", "run_experiment",
-           "identify_experiment", "d2c_tustin", "design_plant", "describe_tf", "prbs_length_s",
-           "check_rpm", "markov_output_count", "identify_at"]
+__all__ = [
+    "ID_KP",
+    "ID_AMPLITUDE_DEG",
+    "ID_CENTRE_DEG",
+    "ID_ORDER",
+    "SAMPLE_S",
+    "ID_MARKOV_OUTPUT",
+    "Experiment",
+    "Identified",
+    "prbs_reference",
+    "run_experiment",
+    "identify_experiment",
+    "d2c_tustin",
+    "design_plant",
+    "describe_tf",
+    "prbs_length_s",
+    "check_rpm",
+    "markov_output_count",
+    "identify_at",
+]
 
 #: Table 5 / Sec. 7.1: proportional gain [bench unit per crank deg].
 ID_KP = 0.07
@@ -62,14 +79,22 @@ SAMPLE_S = 0.005
 ID_MARKOV_OUTPUT = 100
 
 
-def prbs_reference(order: int = ID_ORDER, amplitude_deg: float = ID_AMPLITUDE_DEG,
-                   centre_deg: float = ID_CENTRE_DEG, sample_s: float = SAMPLE_S) -> Samples:
+def prbs_reference(
+    order: int = ID_ORDER,
+    amplitude_deg: float = ID_AMPLITUDE_DEG,
+    centre_deg: float = ID_CENTRE_DEG,
+    sample_s: float = SAMPLE_S,
+) -> Samples:
     """The identification reference: one period of the inverse PRBS of ``order``,
     +-``amplitude_deg`` about ``centre_deg`` [crank deg], one level per ``sample_s`` [s],
     starting one engine cycle after the run's start."""
-    return Samples(initial_deg=centre_deg, start_cycle=1.0,
-                   values=tuple(inverse_prbs(order, amplitude_deg)), sample_s=sample_s,
-                   name=f"inverse PRBS order {order}")
+    return Samples(
+        initial_deg=centre_deg,
+        start_cycle=1.0,
+        values=tuple(inverse_prbs(order, amplitude_deg)),
+        sample_s=sample_s,
+        name=f"inverse PRBS order {order}",
+    )
 
 
 @dataclass
@@ -110,7 +135,7 @@ class Experiment:
 def prbs_length_s(order: int = ID_ORDER) -> float:
     """Length of one period of the inverse PRBS of ``order`` [s]: 2 (2^n - 1) samples of
     :data:`SAMPLE_S` (order 13: 81.91 s; Table 5 prints 81.88 s)."""
-    return 2 * (2 ** order - 1) * SAMPLE_S
+    return 2 * (2**order - 1) * SAMPLE_S
 
 
 def check_rpm(rpm: float) -> None:
@@ -119,13 +144,16 @@ def check_rpm(rpm: float) -> None:
     cycle_s = 120.0 / rpm
     cycles = cycle_s / SAMPLE_S
     if abs(cycles - round(cycles)) > 1e-9:
-        raise ValueError(f"rpm = {rpm:g}: one engine cycle ({cycle_s:.6g} s) must be a whole "
-                         f"number of {SAMPLE_S * 1e3:g} ms samples (24000 / rpm an integer, e.g. "
-                         "1000, 1500, 2000)")
+        raise ValueError(
+            f"rpm = {rpm:g}: one engine cycle ({cycle_s:.6g} s) must be a whole "
+            f"number of {SAMPLE_S * 1e3:g} ms samples (24000 / rpm an integer, e.g. "
+            "1000, 1500, 2000)"
+        )
 
 
-def markov_output_count(requested: int | None, prbs_order: int, rpm: float,
-                        slots: int) -> tuple[int, bool]:
+def markov_output_count(
+    requested: int | None, prbs_order: int, rpm: float, slots: int
+) -> tuple[int, bool]:
     """Markov parameters at the output rate for one experiment, and whether the default
     was lowered.
 
@@ -167,13 +195,21 @@ def markov_output_count(requested: int | None, prbs_order: int, rpm: float,
             f"n_markov_output = {requested}: the order-{prbs_order} PRBS at {rpm:g} rpm gives "
             f"about {rows} output samples, fewer than the {requested * ratio} Markov parameters "
             f"at 5 ms ({requested} x {ratio}); use at most {max(2, (rows - 1) // ratio)} or a "
-            "higher PRBS order")
+            "higher PRBS order"
+        )
     return int(requested), False
 
 
-def identify_at(params: EVVTParams, rpm: float, *, plant: str = "mujoco", order: int = 4,
-                n_markov_output: int | None = None, prbs_order: int = ID_ORDER,
-                preset: str | None = None):
+def identify_at(
+    params: EVVTParams,
+    rpm: float,
+    *,
+    plant: str = "mujoco",
+    order: int = 4,
+    n_markov_output: int | None = None,
+    prbs_order: int = ID_ORDER,
+    preset: str | None = None,
+):
     """Run the Table 5 experiment at ``rpm`` [rpm] on ``params`` and identify G (eq. (44)).
 
     Parameters
@@ -201,20 +237,37 @@ def identify_at(params: EVVTParams, rpm: float, *, plant: str = "mujoco", order:
     nmo, lowered = markov_output_count(n_markov_output, prbs_order, rpm, params.sensor.slots)
     exp = run_experiment(params, rpm, order=prbs_order, plant=plant)
     ident = identify_experiment(exp, order=order, n_markov_output=nmo)
-    settings = {"preset": preset, "plant": plant, "rpm": rpm, "order": order,
-                "markov_output": nmo, "markov_default_lowered": lowered,
-                "n_markov_fast": ident.n_markov, "prbs_order": prbs_order,
-                "prbs_length_s": prbs_length_s(prbs_order), "kp": exp.kp,
-                "unit_deg_s": exp.unit_deg_s, "amplitude_deg": ID_AMPLITUDE_DEG,
-                "centre_deg": ID_CENTRE_DEG, "input_sample_s": SAMPLE_S,
-                "output_sample_s": exp.output_sample_s, "n_outputs": int(len(exp.y))}
+    settings = {
+        "preset": preset,
+        "plant": plant,
+        "rpm": rpm,
+        "order": order,
+        "markov_output": nmo,
+        "markov_default_lowered": lowered,
+        "n_markov_fast": ident.n_markov,
+        "prbs_order": prbs_order,
+        "prbs_length_s": prbs_length_s(prbs_order),
+        "kp": exp.kp,
+        "unit_deg_s": exp.unit_deg_s,
+        "amplitude_deg": ID_AMPLITUDE_DEG,
+        "centre_deg": ID_CENTRE_DEG,
+        "input_sample_s": SAMPLE_S,
+        "output_sample_s": exp.output_sample_s,
+        "n_outputs": int(len(exp.y)),
+    }
     return ident, settings
 
 
-def run_experiment(params: EVVTParams, rpm: float, kp: float = ID_KP,
-                   unit_deg_s: float | None = None, order: int = ID_ORDER,
-                   amplitude_deg: float = ID_AMPLITUDE_DEG, centre_deg: float = ID_CENTRE_DEG,
-                   plant: str = "mujoco") -> Experiment:
+def run_experiment(
+    params: EVVTParams,
+    rpm: float,
+    kp: float = ID_KP,
+    unit_deg_s: float | None = None,
+    order: int = ID_ORDER,
+    amplitude_deg: float = ID_AMPLITUDE_DEG,
+    centre_deg: float = ID_CENTRE_DEG,
+    plant: str = "mujoco",
+) -> Experiment:
     """Run the Table 5 experiment on a plant.
 
     Parameters
@@ -245,16 +298,24 @@ def run_experiment(params: EVVTParams, rpm: float, kp: float = ID_KP,
     w = crank_rate_deg_s(rpm)
     offset = (0.5 * SAMPLE_S * w) % params.sensor.pitch_deg
     params = params.replace(sensor__offset_deg=offset)
-    run = run_closed_loop(bench_p(kp=kp, unit_deg_s=unit), ref, params, rpm=rpm, plant=plant,
-                          duration_s=t0 + n * SAMPLE_S, initial_phase_deg=centre_deg)
+    run = run_closed_loop(
+        bench_p(kp=kp, unit_deg_s=unit),
+        ref,
+        params,
+        rpm=rpm,
+        plant=plant,
+        duration_s=t0 + n * SAMPLE_S,
+        initial_phase_deg=centre_deg,
+    )
     u = np.asarray(ref.values, dtype=float)
     ev = run.events
     m = (ev[:, 0] > t0) & (ev[:, 0] <= t0 + n * SAMPLE_S)
     te, meas = ev[m, 0], ev[m, 2]
     idx = np.minimum(np.floor((te - t0) / SAMPLE_S + 1e-9).astype(int), n - 1)
     y = meas - np.mean(meas)
-    return Experiment(float(rpm), u - np.mean(u), y, idx, float(np.mean(np.diff(te))), kp, unit,
-                      params, run)
+    return Experiment(
+        float(rpm), u - np.mean(u), y, idx, float(np.mean(np.diff(te))), kp, unit, params, run
+    )
 
 
 def design_plant(sys, omega_max: float = math.pi / SAMPLE_S):
@@ -281,7 +342,7 @@ def design_plant(sys, omega_max: float = math.pi / SAMPLE_S):
     if k == A.shape[0]:
         return ct.ss(A, B, C, np.zeros((1, 1))), [], d
     fast = [complex(v) for v in np.linalg.eigvals(T[k:, k:])]
-    X = solve_sylvester(T[:k, :k], -T[k:, k:], -T[:k, k:])   # As X - X Af + A12 = 0
+    X = solve_sylvester(T[:k, :k], -T[k:, k:], -T[:k, k:])  # As X - X Af + A12 = 0
     Bt, Ct = Z.T @ B, C @ Z
     Bs = Bt[:k] - X @ Bt[k:]
     return ct.ss(T[:k, :k], Bs, Ct[:, :k], np.zeros((1, 1))), fast, d
@@ -319,8 +380,9 @@ class Identified:
     experiment: Experiment = field(repr=False)
 
 
-def identify_experiment(exp: Experiment, order: int = 4, n_markov_output: int | None = None
-                        ) -> Identified:
+def identify_experiment(
+    exp: Experiment, order: int = 4, n_markov_output: int | None = None
+) -> Identified:
     """Identify H and G (eq. (44)) from an :class:`Experiment`.
 
     Parameters
@@ -336,9 +398,16 @@ def identify_experiment(exp: Experiment, order: int = 4, n_markov_output: int | 
     ratio = max(1, int(round(exp.output_sample_s / SAMPLE_S)))
     n_markov = nmo * ratio
     auto = identify(exp.u, exp.y, SAMPLE_S, n_markov=n_markov, y_index=exp.y_index)
-    fit = identify(exp.u, exp.y, SAMPLE_S, n_markov=n_markov, y_index=exp.y_index,
-                   n_states=order)
+    fit = identify(exp.u, exp.y, SAMPLE_S, n_markov=n_markov, y_index=exp.y_index, n_states=order)
     G = indirect_closed_loop(fit.sys, exp.kp, order=order)
-    return Identified(fit.sys, G, d2c_tustin(G), order, auto.order, np.asarray(auto.singular_values),
-                      n_markov, float(fit.residual_ratio), exp)
-
+    return Identified(
+        fit.sys,
+        G,
+        d2c_tustin(G),
+        order,
+        auto.order,
+        np.asarray(auto.singular_values),
+        n_markov,
+        float(fit.residual_ratio),
+        exp,
+    )

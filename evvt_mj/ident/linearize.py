@@ -55,6 +55,7 @@ integrator gain is 6 (paper 6.00003, bench 6.00000).  Before the time stepping w
 consistent with MuJoCo's leapfrog scheme, a command change acted half a physics step
 early: 0.037 dB and 0.36 deg, a phase lead of dt/2 that halved with dt.
 """
+
 from __future__ import annotations
 
 import math
@@ -66,14 +67,33 @@ import numpy as np
 from ..analysis.lti import response_difference
 from .reduction import balanced_truncation
 
-__all__ = ["FD_STEPS", "Z_NEAR_ZERO", "STOP_CLEARANCE_DEG", "BAR_DB", "BAR_DEG", "LinearModel", "Comparison",
-           "linearize", "analytic_discrete", "compare_with_plant", "comparison_omega",
-           "discrete_response", "continuous_poles", "integrator_gain"]
+__all__ = [
+    "FD_STEPS",
+    "Z_NEAR_ZERO",
+    "STOP_CLEARANCE_DEG",
+    "BAR_DB",
+    "BAR_DEG",
+    "LinearModel",
+    "Comparison",
+    "linearize",
+    "analytic_discrete",
+    "compare_with_plant",
+    "comparison_omega",
+    "discrete_response",
+    "continuous_poles",
+    "integrator_gain",
+]
 
 #: Central-difference steps per kind of state component (units of that component) and
 #: for the command [deg/s].
-FD_STEPS = {"angle": 1e-4, "speed": 1e-2, "integral": 1e-4, "filter": 1e-2, "error": 1e-2,
-            "command": 1.0}
+FD_STEPS = {
+    "angle": 1e-4,
+    "speed": 1e-2,
+    "integral": 1e-4,
+    "filter": 1e-2,
+    "error": 1e-2,
+    "command": 1.0,
+}
 #: Discrete poles with |z| below this are reported in z only (they decay within a
 #: period; log(z)/T would say little): |s| > ln(1e5)/T = 2300 rad/s at T = 5 ms.
 Z_NEAR_ZERO = 1e-5
@@ -128,14 +148,14 @@ class LinearModel:
     hsv: np.ndarray
     state_names: tuple
     state_units: tuple
-    fd_steps: np.ndarray          # per state component, in its unit
-    fd_step_command: float        # [deg/s]
-    rpm: float                    # [rpm]
-    phase_deg: float              # [crank deg]
-    command_deg_s: float          # held command [deg/s] (= ring speed)
-    period_s: float               # [s]
-    physics_steps: int            # physics steps per period
-    timestep_s: float             # [s]
+    fd_steps: np.ndarray  # per state component, in its unit
+    fd_step_command: float  # [deg/s]
+    rpm: float  # [rpm]
+    phase_deg: float  # [crank deg]
+    command_deg_s: float  # held command [deg/s] (= ring speed)
+    period_s: float  # [s]
+    physics_steps: int  # physics steps per period
+    timestep_s: float  # [s]
     preset: str = ""
     notes: dict = field(default_factory=dict)
 
@@ -174,8 +194,8 @@ class Comparison:
     reduced model (``reduced_max_db``, ``reduced_max_deg``)."""
 
     omega: np.ndarray
-    identified: np.ndarray        # full model's response [crank deg per deg/s]
-    reference: np.ndarray         # (40) c2d zoh
+    identified: np.ndarray  # full model's response [crank deg per deg/s]
+    reference: np.ndarray  # (40) c2d zoh
     max_db: float
     max_deg: float
     at_db: float
@@ -198,6 +218,7 @@ def analytic_discrete(params, period_s: float = 5e-3) -> ct.StateSpace:
     """Eq. (40), :func:`evvt_mj.physics.analytic.plant`, discretised with a zero-order hold at
     ``period_s`` [s]: u [deg/s] -> phase [crank deg]."""
     from ..physics import analytic
+
     return ct.c2d(ct.ss(analytic.plant(params)), period_s, "zoh")
 
 
@@ -214,13 +235,26 @@ def compare_with_plant(lin: LinearModel, params=None, omega=None) -> Comparison:
     rdb, rdeg = response_difference(lin.response(w, reduced=True), h_ref)
     zr = np.linalg.eigvals(np.asarray(ref.A))
     zr = zr[np.argsort(-np.abs(zr))]
-    return Comparison(w, h, h_ref, float(db.max()), float(deg.max()), float(w[db.argmax()]),
-                      float(w[deg.argmax()]), float(rdb.max()), float(rdeg.max()), ref, zr,
-                      continuous_poles(zr, lin.period_s), integrator_gain(ref)[1])
+    return Comparison(
+        w,
+        h,
+        h_ref,
+        float(db.max()),
+        float(deg.max()),
+        float(w[db.argmax()]),
+        float(w[deg.argmax()]),
+        float(rdb.max()),
+        float(rdeg.max()),
+        ref,
+        zr,
+        continuous_poles(zr, lin.period_s),
+        integrator_gain(ref)[1],
+    )
 
 
 def _names(m):
     import mujoco
+
     joints = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
     names = [f"qpos[{n}]" for n in joints] + [f"qvel[{n}]" for n in joints]
     units = ["rad"] * m.nq + ["rad/s"] * m.nv
@@ -236,13 +270,21 @@ def _names(m):
 
 def _stop_active(d) -> bool:
     import mujoco
+
     limits = (mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON, mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT)
     return any(d.efc_type[i] in limits for i in range(d.nefc))
 
 
-def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
-              period_s: float = 5e-3, *, preset: str = "", tol: float = 1e-7,
-              hsv_rtol: float = 1e-6) -> LinearModel:
+def linearize(
+    params=None,
+    rpm: float = 1500.0,
+    phase_deg: float | None = None,
+    period_s: float = 5e-3,
+    *,
+    preset: str = "",
+    tol: float = 1e-7,
+    hsv_rtol: float = 1e-6,
+) -> LinearModel:
     """The MuJoCo model's linearisation u -> phase about a held state (module docstring).
 
     Parameters
@@ -283,16 +325,21 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     from ..mjmodel.native import UD_CMD, UD_ERR, UD_FILT, UD_HOLD, UD_INT, UD_UHELD, UD_VPREV
     from ..params.presets import paper
     from ..sim.simulator import Simulator
+
     p0 = paper() if params is None else params
     if not p0.governor.enabled:
-        raise ValueError("governor.enabled = False: the linearisation's input is the "
-                         "governor's speed command [deg/s]")
+        raise ValueError(
+            "governor.enabled = False: the linearisation's input is the "
+            "governor's speed command [deg/s]"
+        )
     p = p0.replace(cam__enabled=False)
     rng, gap = p.gears.phasing_range_deg, STOP_CLEARANCE_DEG
     if phase_deg is not None and not gap <= phase_deg <= rng - gap:
-        raise ValueError(f"phase_deg = {phase_deg!r}: must be at least {gap:g} crank deg inside "
-                         f"the phasing range, {gap:g} .. {rng - gap:g} crank deg (the end stops "
-                         "are not linear)")
+        raise ValueError(
+            f"phase_deg = {phase_deg!r}: must be at least {gap:g} crank deg inside "
+            f"the phasing range, {gap:g} .. {rng - gap:g} crank deg (the end stops "
+            "are not linear)"
+        )
     if not (isinstance(period_s, (int, float)) and math.isfinite(period_s) and period_s > 0):
         raise ValueError(f"period_s = {period_s!r}: must be a finite number > 0 [s]")
     sim = Simulator(p)
@@ -300,8 +347,9 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     dt = float(m.opt.timestep)
     n = sim.steps_in(period_s)
     if n < 1 or abs(n * dt - period_s) > 1e-9 * period_s + 1e-12:
-        raise ValueError(f"period_s = {period_s!r}: must be a whole number (>= 1) of physics "
-                         f"steps of {dt:g} s")
+        raise ValueError(
+            f"period_s = {period_s!r}: must be a whole number (>= 1) of physics steps of {dt:g} s"
+        )
     if m.nq != m.nv or m.na:
         raise RuntimeError("linearize: expects hinge joints only (nq = nv) and no activations")
     names, units, hx = _names(m)
@@ -311,10 +359,12 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     hu = FD_STEPS["command"]
     spec = mujoco.mjtState.mjSTATE_INTEGRATION
     with sim.installed():
-        sim.reset(phase_deg, rpm)          # ValueError for a phase / rpm out of range
+        sim.reset(phase_deg, rpm)  # ValueError for a phase / rpm out of range
         if _stop_active(d):
-            raise ValueError(f"phase_deg = {sim.phase_deg():g}: an end stop is active; the "
-                             "linearisation needs a phase inside the range")
+            raise ValueError(
+                f"phase_deg = {sim.phase_deg():g}: an end stop is active; the "
+                "linearisation needs a phase inside the range"
+            )
         phase0 = sim.phase_deg()
         u0 = math.degrees(d.userdata[UD_CMD])
         s0 = np.empty(mujoco.mj_stateSize(m, spec))
@@ -324,8 +374,8 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
         def put(x, u):
             mujoco.mj_setState(m, d, s0, spec)
             d.qpos[:] = x[:nq]
-            d.qvel[:] = x[nq:nq + nv]
-            d.userdata[ud_idx] = x[nq + nv:]
+            d.qvel[:] = x[nq : nq + nv]
+            d.userdata[ud_idx] = x[nq + nv :]
             d.userdata[UD_CMD] = math.radians(u)
 
         def step_map(x, u):
@@ -334,9 +384,11 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
             if _stop_active(d):
                 raise ValueError(f"phase_deg = {phase0:g}: a perturbation reached an end stop")
             if d.userdata[UD_HOLD] != 0.0:
-                raise ValueError(f"rpm = {rpm:g}: the drive voltage reaches its limit "
-                                 f"({sim.health.voltage_limit:.4g} V) near the held state; no linearisation "
-                                 "of the unsaturated loop")
+                raise ValueError(
+                    f"rpm = {rpm:g}: the drive voltage reaches its limit "
+                    f"({sim.health.voltage_limit:.4g} V) near the held state; no linearisation "
+                    "of the unsaturated loop"
+                )
             return np.concatenate([d.qpos, d.qvel, d.userdata[ud_idx]])
 
         def output(x, u):
@@ -365,8 +417,30 @@ def linearize(params=None, rpm: float = 1500.0, phase_deg: float | None = None,
     minimal, hsv = balanced_truncation(full, tol=tol)
     n_slow = minimal.nstates - hsv.size
     keep = int(np.count_nonzero(hsv > hsv_rtol * hsv[0])) if hsv.size else 0
-    reduced = balanced_truncation(full, order=n_slow + keep, tol=tol)[0] if keep < hsv.size else minimal
-    return LinearModel(full, reduced, hsv, names, units, hx, hu, float(rpm if rpm else 0.0),
-                       phase0, u0, float(period_s), n, dt, preset,
-                       {"params": p0, "cam_enabled": False, "tol": tol, "hsv_rtol": hsv_rtol,
-                        "slow_states": n_slow, "minimal_states": minimal.nstates})
+    reduced = (
+        balanced_truncation(full, order=n_slow + keep, tol=tol)[0] if keep < hsv.size else minimal
+    )
+    return LinearModel(
+        full,
+        reduced,
+        hsv,
+        names,
+        units,
+        hx,
+        hu,
+        float(rpm if rpm else 0.0),
+        phase0,
+        u0,
+        float(period_s),
+        n,
+        dt,
+        preset,
+        {
+            "params": p0,
+            "cam_enabled": False,
+            "tol": tol,
+            "hsv_rtol": hsv_rtol,
+            "slow_states": n_slow,
+            "minimal_states": minimal.nstates,
+        },
+    )

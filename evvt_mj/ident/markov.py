@@ -28,6 +28,7 @@ event indices).  The result is the fast-rate impulse response, and the realisati
 unchanged; it needs only that the number of output samples is at least n_markov * m and that
 the input excites the regression (a PRBS or white input does; a single pulse does not).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -35,8 +36,14 @@ import scipy.linalg as sla
 
 from ._checks import _int_ge, _markov_array, _signal, _ss_mats, _weight
 
-__all__ = ["markov_from_data", "markov_from_periodic", "markov_parameters",
-           "covariance_parameters", "output_covariance", "TRANSIENTS"]
+__all__ = [
+    "markov_from_data",
+    "markov_from_periodic",
+    "markov_parameters",
+    "covariance_parameters",
+    "output_covariance",
+    "TRANSIENTS",
+]
 
 TRANSIENTS = ("zero", "skip", "periodic")
 
@@ -52,42 +59,54 @@ def _regression(u, y, n_markov, y_index, transient):
     N, m = U.shape
     if y_index is None:
         if Y.shape[0] != N:
-            raise ValueError(f"len(y) = {Y.shape[0]}: must equal len(u) = {N} when y_index "
-                             "is not given (give y_index for multirate data)")
+            raise ValueError(
+                f"len(y) = {Y.shape[0]}: must equal len(u) = {N} when y_index "
+                "is not given (give y_index for multirate data)"
+            )
         idx = np.arange(N)
     else:
         raw = np.asarray(y_index)
-        if raw.ndim != 1 or not (np.issubdtype(raw.dtype, np.integer)
-                                 or (raw.size and np.all(raw == np.round(raw)))):
-            raise ValueError(f"y_index: shape {raw.shape}, dtype {raw.dtype}: must be a 1-D "
-                             "array of integer fast-sample indices")
+        if raw.ndim != 1 or not (
+            np.issubdtype(raw.dtype, np.integer) or (raw.size and np.all(raw == np.round(raw)))
+        ):
+            raise ValueError(
+                f"y_index: shape {raw.shape}, dtype {raw.dtype}: must be a 1-D "
+                "array of integer fast-sample indices"
+            )
         idx = raw.astype(np.int64)
         if idx.shape[0] != Y.shape[0]:
             raise ValueError(f"len(y_index) = {idx.shape[0]}: must equal len(y) = {Y.shape[0]}")
         if idx.size and (idx.min() < 0 or idx.max() >= N):
-            raise ValueError(f"y_index: values {idx.min()}..{idx.max()}: must lie in "
-                             f"0..{N - 1} (indices of the input samples)")
+            raise ValueError(
+                f"y_index: values {idx.min()}..{idx.max()}: must lie in "
+                f"0..{N - 1} (indices of the input samples)"
+            )
     if transient == "skip":
         keep = idx >= n_markov - 1
         idx, Y = idx[keep], Y[keep]
     unknowns = n_markov * m
     if idx.shape[0] < unknowns:
-        what = (" (after transient='skip' dropped the rows before fast sample "
-                f"{n_markov - 1})") if transient == "skip" else ""
+        what = (
+            (f" (after transient='skip' dropped the rows before fast sample {n_markov - 1})")
+            if transient == "skip"
+            else ""
+        )
         raise ValueError(
             f"data too short: {idx.shape[0]} usable output rows{what} for n_markov * "
             f"n_inputs = {n_markov} * {m} = {unknowns} unknowns; need at least {unknowns} "
-            "rows: record more data or lower n_markov")
+            "rows: record more data or lower n_markov"
+        )
     if transient == "periodic":
         if n_markov > N:
-            raise ValueError(f"n_markov = {n_markov}: must be <= len(u) = {N} with "
-                             "transient='periodic'")
-        pad = U[N - (n_markov - 1):] if n_markov > 1 else U[:0]
+            raise ValueError(
+                f"n_markov = {n_markov}: must be <= len(u) = {N} with transient='periodic'"
+            )
+        pad = U[N - (n_markov - 1) :] if n_markov > 1 else U[:0]
     else:
         pad = np.zeros((n_markov - 1, m))
-    Up = np.concatenate([pad, U], axis=0)          # Up[k + n - 1] = u(k)
+    Up = np.concatenate([pad, U], axis=0)  # Up[k + n - 1] = u(k)
     win = np.lib.stride_tricks.sliding_window_view(Up, n_markov, axis=0)  # (N, m, n)
-    rows = win[idx][:, :, ::-1]                    # rows[j, c, i] = u(k_j - i, c)
+    rows = win[idx][:, :, ::-1]  # rows[j, c, i] = u(k_j - i, c)
     Phi = np.ascontiguousarray(rows.transpose(0, 2, 1)).reshape(idx.shape[0], unknowns)
     return Phi, Y, idx, U
 
@@ -117,12 +136,16 @@ def _solve(Phi, Y, U, n_markov):
     rank = int(np.count_nonzero(sv > tol))
     if rank < unknowns:
         const = np.all(np.ptp(U, axis=0) == 0)
-        why = ("u is constant, which excites only the DC gain" if const else
-               "the input is not persistently exciting of that order (too narrow-band, too "
-               "short a period, or, with y_index, too few distinct regressor rows)")
+        why = (
+            "u is constant, which excites only the DC gain"
+            if const
+            else "the input is not persistently exciting of that order (too narrow-band, too "
+            "short a period, or, with y_index, too few distinct regressor rows)"
+        )
         raise ValueError(
             f"ill-posed: regressor rank = {rank} < {unknowns} unknowns (n_markov = "
-            f"{n_markov}): {why}; use a PRBS / white-noise input or lower n_markov")
+            f"{n_markov}): {why}; use a PRBS / white-noise input or lower n_markov"
+        )
     theta = Vt.T @ ((Us.T @ (Qf.T @ Y)) / sv[:, None])
     return theta, float(sv[0] / sv[-1])
 
@@ -212,8 +235,9 @@ def markov_from_periodic(u_period, y, n_markov):
     u, yy = u[:, 0], yy[:, 0]
     P = u.shape[0]
     if yy.shape[0] < P or yy.shape[0] % P:
-        raise ValueError(f"len(y) = {yy.shape[0]}: must be a whole number (>= 1) of periods "
-                         f"len(u_period) = {P}")
+        raise ValueError(
+            f"len(y) = {yy.shape[0]}: must be a whole number (>= 1) of periods len(u_period) = {P}"
+        )
     ybar = yy.reshape(-1, P).mean(axis=0)
     Uf = np.fft.fft(u)
     if np.all(np.abs(Uf) > 1e-9 * np.abs(Uf).max()):
@@ -224,15 +248,19 @@ def markov_from_periodic(u_period, y, n_markov):
     half = P // 2
     if P % 2 == 0 and np.allclose(u[half:], -u[:half], rtol=0, atol=1e-12 * np.abs(u).max()):
         if n_markov > half:
-            raise ValueError(f"n_markov = {n_markov}: must be <= half the period {half} for "
-                             "an anti-periodic (inverse PRBS) input")
+            raise ValueError(
+                f"n_markov = {n_markov}: must be <= half the period {half} for "
+                "an anti-periodic (inverse PRBS) input"
+            )
         w = np.exp(-1j * np.pi * np.arange(half) / half)
         Ut = np.fft.fft(u[:half] * w)
         if np.all(np.abs(Ut) > 1e-9 * np.abs(Ut).max()):
             g = np.fft.ifft(np.fft.fft(ybar[:half] * w) / Ut) / w
             return g.real[:n_markov, None, None]
-    raise ValueError("u_period: its DFT vanishes at some harmonics, so it does not excite "
-                     "every frequency of the period; use an m-sequence or inverse PRBS")
+    raise ValueError(
+        "u_period: its DFT vanishes at some harmonics, so it does not excite "
+        "every frequency of the period; use an m-sequence or inverse PRBS"
+    )
 
 
 def markov_parameters(sys, n):
@@ -284,10 +312,10 @@ def covariance_parameters(H, W=1.0, q=None):
     if q > n:
         raise ValueError(f"q = {q}: must be <= len(H) = {n}")
     W = _weight(W, m)
-    HW = H @ W                                       # (n, p, m)
+    HW = H @ W  # (n, p, m)
     R = np.empty((q, p, p))
     for i in range(q):
-        R[i] = np.einsum("jab,jcb->ac", HW[i:], H[:n - i])
+        R[i] = np.einsum("jab,jcb->ac", HW[i:], H[: n - i])
     return R
 
 
@@ -305,4 +333,4 @@ def output_covariance(y, q):
     if q > N:
         raise ValueError(f"q = {q}: must be <= len(y) = {N}")
     Y = Y - Y.mean(axis=0)
-    return np.stack([Y[i:].T @ Y[:N - i] / N for i in range(q)])
+    return np.stack([Y[i:].T @ Y[: N - i] / N for i in range(q)])

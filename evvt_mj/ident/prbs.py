@@ -12,6 +12,7 @@ Taps (stage numbers 1..n) are primitive ones checked by the period test; the pap
 Table 4 lists taps in its own convention, and any primitive polynomial of an order has
 the same correlation properties.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,8 +20,16 @@ import numpy as np
 __all__ = ["TAPS", "m_sequence", "inverse_prbs", "circular_autocorrelation"]
 
 #: Maximal taps by order (stage numbers 1..n of the Fibonacci register).
-TAPS = {6: (1, 6), 7: (1, 7), 8: (1, 2, 7, 8), 9: (4, 9), 10: (3, 10), 11: (9, 11),
-        12: (6, 8, 11, 12), 13: (9, 10, 12, 13)}
+TAPS = {
+    6: (1, 6),
+    7: (1, 7),
+    8: (1, 2, 7, 8),
+    9: (4, 9),
+    10: (3, 10),
+    11: (9, 11),
+    12: (6, 8, 11, 12),
+    13: (9, 10, 12, 13),
+}
 
 
 def _check(order, amplitude):
@@ -33,7 +42,7 @@ def _check(order, amplitude):
 def _bits(order: int) -> np.ndarray:
     taps = [t - 1 for t in TAPS[order]]
     reg = [1] * order
-    m = 2 ** order - 1
+    m = 2**order - 1
     out = np.empty(m, dtype=np.uint8)
     for k in range(m):
         out[k] = reg[-1]

@@ -10,6 +10,7 @@
 
 All discrete time; systems are ``control.StateSpace``.
 """
+
 from __future__ import annotations
 
 import math
@@ -67,8 +68,9 @@ def _split_slow(A, B, C, stability_margin):
     n = A.shape[0]
     if n == 0:
         return (A, B, C), (A, B, C)
-    T, Z, k = sla.schur(A, output="real",
-                        sort=lambda x, y: np.hypot(x, y) >= 1.0 - stability_margin)
+    T, Z, k = sla.schur(
+        A, output="real", sort=lambda x, y: np.hypot(x, y) >= 1.0 - stability_margin
+    )
     Bt, Ct = Z.T @ B, C @ Z
     if 0 < k < n:
         # x = S xi with S = [[I, X], [0, I]], T11 X - X T22 = -T12 (disjoint spectra)
@@ -136,12 +138,16 @@ def balanced_truncation(sys, order=None, *, tol=1e-9, stability_margin=1e-3):
     else:
         order = _int_ge("order", order, 0)
         if order < nu:
-            raise ValueError(f"order = {order}: must be >= {nu}, the number of kept slow/"
-                             f"unstable states (|z| >= 1 - stability_margin = "
-                             f"{1 - stability_margin:g})")
+            raise ValueError(
+                f"order = {order}: must be >= {nu}, the number of kept slow/"
+                f"unstable states (|z| >= 1 - stability_margin = "
+                f"{1 - stability_margin:g})"
+            )
         if order > nu + ns or (order > nu and not hsv[order - nu - 1] > 0):
-            raise ValueError(f"order = {order}: must be <= the minimal order {nu + ns} "
-                             "of the system (the other states cancel)")
+            raise ValueError(
+                f"order = {order}: must be <= the minimal order {nu + ns} "
+                "of the system (the other states cancel)"
+            )
         r = order - nu
         sr = hsv[:r] ** -0.5
         Tr = Lc @ Vbt[:r].T * sr
@@ -155,8 +161,11 @@ def _as_ss(K, dt):
     """Controller K as (A, B, C, D) matrices with the right dt."""
     if isinstance(K, (ct.StateSpace, ct.TransferFunction)):
         Ks = ct.ss(K) if isinstance(K, ct.TransferFunction) else K
-        if Ks.nstates and Ks.dt not in (dt, True) and not (
-                isinstance(Ks.dt, float) and math.isclose(Ks.dt, dt, rel_tol=1e-9)):
+        if (
+            Ks.nstates
+            and Ks.dt not in (dt, True)
+            and not (isinstance(Ks.dt, float) and math.isclose(Ks.dt, dt, rel_tol=1e-9))
+        ):
             raise ValueError(f"K.dt = {Ks.dt!r}: must equal the sample period of H, {dt!r}")
         return _ss_mats(Ks)
     Kd = np.atleast_2d(np.asarray(K, dtype=float))
@@ -210,21 +219,27 @@ def indirect_closed_loop(H_sys, K, order=None, *, tol=1e-9, stability_margin=1e-
         raise ValueError(f"H_sys.dt = {dt!r}: must be a discrete-time system (dt > 0)")
     p = Dh.shape[0]
     if Dh.shape != (p, p):
-        raise ValueError(f"H_sys: {p} outputs x {Dh.shape[1]} inputs: must be square "
-                         "(reference and output of the same size)")
+        raise ValueError(
+            f"H_sys: {p} outputs x {Dh.shape[1]} inputs: must be square "
+            "(reference and output of the same size)"
+        )
     Mi = np.eye(p) - Dh
     if np.linalg.cond(Mi) > 1e12:
-        raise ValueError("H_sys: I - D is singular (closed loop with unit feedthrough); "
-                         "(I - H)^-1 is improper")
+        raise ValueError(
+            "H_sys: I - D is singular (closed loop with unit feedthrough); (I - H)^-1 is improper"
+        )
     M = np.linalg.inv(Mi)
     Ap, Bp, Cp, Dp = Ah + Bh @ M @ Ch, Bh @ M, M @ Ch, M - np.eye(p)
     Ak, Bk, Ck, Dk = _as_ss(K, dt)
     if Dk.shape != (p, p):
-        raise ValueError(f"K: {Dk.shape[0]} x {Dk.shape[1]}: must be square {p} x {p} to be "
-                         "inverted (eq. (44))")
+        raise ValueError(
+            f"K: {Dk.shape[0]} x {Dk.shape[1]}: must be square {p} x {p} to be inverted (eq. (44))"
+        )
     if np.linalg.cond(Dk) > 1e12:
-        raise ValueError(f"K: D = {Dk.tolist()} is singular: K^-1 is improper; eq. (44) "
-                         "needs a static gain or a biproper K")
+        raise ValueError(
+            f"K: D = {Dk.tolist()} is singular: K^-1 is improper; eq. (44) "
+            "needs a static gain or a biproper K"
+        )
     Dki = np.linalg.inv(Dk)
     Aki, Bki, Cki = Ak - Bk @ Dki @ Ck, Bk @ Dki, -Dki @ Ck
     nk, npp = Aki.shape[0], Ap.shape[0]

@@ -12,6 +12,7 @@ Where is the XML?  A wheel or a regular install carries a copy at
 a source checkout uses ``<repo>/models/evvt.xml``.  :func:`model_path` tries the package
 copy first, then the checkout, and says which paths it tried when neither exists.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,19 +31,26 @@ from ..physics.oil import gear_set_damping
 from .meshloss import add_losses, stiffen_losses
 from .native import userdata_size
 
-__all__ = ["model_path", "build_spec", "build_model", "export_model", "ModelIndex",
-           "damping_matrix"]
+__all__ = [
+    "model_path",
+    "build_spec",
+    "build_model",
+    "export_model",
+    "ModelIndex",
+    "damping_matrix",
+]
 
 
 def model_path() -> Path:
     """Path of the nominal ``evvt.xml`` (package copy, else the source checkout)."""
-    package = Path(__file__).resolve().parents[1]          # evvt_mj/
+    package = Path(__file__).resolve().parents[1]  # evvt_mj/
     candidates = [package / "models" / "evvt.xml", package.parent / "models" / "evvt.xml"]
     for c in candidates:
         if c.is_file():
             return c
-    raise FileNotFoundError("models/evvt.xml not found; looked in: "
-                            + ", ".join(str(c) for c in candidates))
+    raise FileNotFoundError(
+        "models/evvt.xml not found; looked in: " + ", ".join(str(c) for c in candidates)
+    )
 
 
 def _delete_all(spec, items):
@@ -73,9 +81,10 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     spec.modelname = "evvt"
     # dofs: ring, carrier, sun, planets (and the crank drive behind a belt); the loss
     # block for 2 meshes per planet when they lose power
-    spec.nuserdata = userdata_size(3 + g.n_planets + (0 if p.belt.rigid else 1),
-                                   2 * g.n_planets if g.lossy else 0)
-    spec.delete(spec.key("home"))     # re-created for this parameter set at the end
+    spec.nuserdata = userdata_size(
+        3 + g.n_planets + (0 if p.belt.rigid else 1), 2 * g.n_planets if g.lossy else 0
+    )
+    spec.delete(spec.key("home"))  # re-created for this parameter set at the end
 
     # -- solver ---------------------------------------------------------------
     dt = so.timestep
@@ -125,17 +134,30 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     m_p, jz_p, jt_p = g.planet_mass_props
     for i in range(g.n_planets):
         ang = 2 * math.pi * i / g.n_planets
-        pl = car.add_body(name=f"planet_{i}", pos=[a * math.cos(ang), a * math.sin(ang), 0],
-                          childclass="planet")
+        pl = car.add_body(
+            name=f"planet_{i}", pos=[a * math.cos(ang), a * math.sin(ang), 0], childclass="planet"
+        )
         pl.mass, pl.inertia, pl.explicitinertial = m_p, [jt_p, jt_p, jz_p], True
-        pl.ipos, pl.iquat = [0, 0, 0], [1, 0, 0, 0]     # centre of mass on the pin
-        pl.add_joint(name=f"planet_{i}", damping=[oil["pin"], 0.0, 0.0], type=mujoco.mjtJoint.mjJNT_HINGE,
-                     axis=[0, 0, 1])
-        pl.add_geom(name=f"planet_{i}_disc", default=spec.find_default("planet"), type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                    size=[rp - 0.6 * g.module, half_w, 0])
-        pl.add_geom(name=f"planet_{i}_marker", default=spec.find_default("marker"),
-                    type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.1 * rp, 0.25 * rp, half_w + 0.0005],
-                    pos=[0, 0.7 * rp, 0])
+        pl.ipos, pl.iquat = [0, 0, 0], [1, 0, 0, 0]  # centre of mass on the pin
+        pl.add_joint(
+            name=f"planet_{i}",
+            damping=[oil["pin"], 0.0, 0.0],
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=[0, 0, 1],
+        )
+        pl.add_geom(
+            name=f"planet_{i}_disc",
+            default=spec.find_default("planet"),
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[rp - 0.6 * g.module, half_w, 0],
+        )
+        pl.add_geom(
+            name=f"planet_{i}_marker",
+            default=spec.find_default("marker"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.1 * rp, 0.25 * rp, half_w + 0.0005],
+            pos=[0, 0.7 * rp, 0],
+        )
     _add_meshes(spec, p, mesh_tc)
 
     if g.lossy:
@@ -151,11 +173,15 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
     # -- motor and governor (35) ----------------------------------------------------
     mot = spec.actuator("motor")
     ctrl = motor_controller(p)
-    mot.set_to_dcmotor(motorconst=[mo.torque_constant, mo.torque_constant],
-                       resistance=mo.resistance, inductance=[mo.inductance, 0.0],
-                       controller=ctrl.controller, ctrlspec=ctrl.ctrlspec)
-    if ctrl.ctrlspec == 8:      # raw voltage input: the limit is the ctrl range
-        vmax = mo.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)   # at engine.rpm
+    mot.set_to_dcmotor(
+        motorconst=[mo.torque_constant, mo.torque_constant],
+        resistance=mo.resistance,
+        inductance=[mo.inductance, 0.0],
+        controller=ctrl.controller,
+        ctrlspec=ctrl.ctrlspec,
+    )
+    if ctrl.ctrlspec == 8:  # raw voltage input: the limit is the ctrl range
+        vmax = mo.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)  # at engine.rpm
         mot.ctrlrange = [-vmax, vmax]
         mot.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
 
@@ -231,11 +257,12 @@ def _add_belt(spec, p):
     [cam rad] is the cam phase against the crank that the cam sensor and the controller
     see; ``phase`` (sun - ring) keeps the end stops, which are in the phaser."""
     be, eng = p.belt, p.engine
-    spec.joint("ring").armature = 0.0                 # the ring is its body alone now
+    spec.joint("ring").armature = 0.0  # the ring is its body alone now
     crank = spec.worldbody.add_body(name="crank")
     crank.mass, crank.inertia, crank.explicitinertial = 1e-3, [1e-7, 1e-7, 1e-7], True
-    crank.add_joint(name="crank", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1],
-                    armature=eng.ring_armature)
+    crank.add_joint(
+        name="crank", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1], armature=eng.ring_armature
+    )
     spec.actuator("ring_drive").target = "crank"
     t = spec.add_tendon(name="belt")
     t.wrap_joint("ring", 1.0)
@@ -246,10 +273,18 @@ def _add_belt(spec, p):
     t = spec.add_tendon(name="timing")
     t.wrap_joint("sun", 1.0)
     t.wrap_joint("crank", -1.0)
-    spec.add_sensor(name="timing", type=mujoco.mjtSensor.mjSENS_TENDONPOS,
-                    objtype=mujoco.mjtObj.mjOBJ_TENDON, objname="timing")
-    spec.add_sensor(name="crank_angle", type=mujoco.mjtSensor.mjSENS_JOINTPOS,
-                    objtype=mujoco.mjtObj.mjOBJ_JOINT, objname="crank")
+    spec.add_sensor(
+        name="timing",
+        type=mujoco.mjtSensor.mjSENS_TENDONPOS,
+        objtype=mujoco.mjtObj.mjOBJ_TENDON,
+        objname="timing",
+    )
+    spec.add_sensor(
+        name="crank_angle",
+        type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+        objtype=mujoco.mjtObj.mjOBJ_JOINT,
+        objname="crank",
+    )
     _add_pulley(spec, crank, p)
 
 
@@ -262,58 +297,87 @@ def _add_pulley(spec, crank, p):
     four white rim marks to show the pulley turn."""
     g = p.gears
     half_w = g.face_width / 2
-    r_ring = g.ring_radius + 2.5 * g.module          # the ring plate's radius
+    r_ring = g.ring_radius + 2.5 * g.module  # the ring plate's radius
     r = r_ring + 8.0 * g.module
-    z = -half_w - 0.004 - 0.001 - 0.0025              # behind the ring plate (1 mm thick)
-    top = z + 0.0017                                  # on the disc's face (half 1.5 mm)
+    z = -half_w - 0.004 - 0.001 - 0.0025  # behind the ring plate (1 mm thick)
+    top = z + 0.0017  # on the disc's face (half 1.5 mm)
     mid, half = (r + r_ring) / 2, 0.45 * (r - r_ring)
     look = {"contype": 0, "conaffinity": 0, "group": 1}
-    crank.add_geom(name="crank_pulley", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-                   size=[r, 0.0015, 0], pos=[0, 0, z], rgba=[0.12, 0.12, 0.14, 1], **look)
-    for j in range(4):                                # rim marks, 90 deg apart, off the marker
+    crank.add_geom(
+        name="crank_pulley",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[r, 0.0015, 0],
+        pos=[0, 0, z],
+        rgba=[0.12, 0.12, 0.14, 1],
+        **look,
+    )
+    for j in range(4):  # rim marks, 90 deg apart, off the marker
         ang = math.pi / 4 + j * math.pi / 2
-        crank.add_geom(name=f"crank_rim_mark_{j}", type=mujoco.mjtGeom.mjGEOM_BOX,
-                       size=[half, 0.5 * g.module, 0.0005],
-                       pos=[mid * math.cos(ang), mid * math.sin(ang), top],
-                       quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)],
-                       rgba=[0.9, 0.9, 0.9, 1], **look)
-    crank.add_geom(name="crank_marker", type=mujoco.mjtGeom.mjGEOM_BOX,
-                   size=[0.5 * g.module, half + 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), 0.0005],
-                   pos=[0, mid - 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), top],
-                   rgba=[1.0, 0.85, 0.0, 1], contype=0, conaffinity=0, group=2)
+        crank.add_geom(
+            name=f"crank_rim_mark_{j}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[half, 0.5 * g.module, 0.0005],
+            pos=[mid * math.cos(ang), mid * math.sin(ang), top],
+            quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)],
+            rgba=[0.9, 0.9, 0.9, 1],
+            **look,
+        )
+    crank.add_geom(
+        name="crank_marker",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.5 * g.module, half + 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), 0.0005],
+        pos=[0, mid - 0.5 * (r_ring - g.ring_radius - 1.5 * g.module), top],
+        rgba=[1.0, 0.85, 0.0, 1],
+        contype=0,
+        conaffinity=0,
+        group=2,
+    )
 
 
 def _add_teeth(spec, p):
     g = p.gears
     m, hw = g.module, g.face_width / 2
-    tooth = [1.1 * m, 0.38 * math.pi * m, hw]   # half sizes: radial, tangential, axial
+    tooth = [1.1 * m, 0.38 * math.pi * m, hw]  # half sizes: radial, tangential, axial
 
     def ring_of(body, n, r, cls, prefix):
         """One tooth per tooth count, centred on the pitch circle of radius r."""
         for j in range(n):
             ang = 2 * math.pi * (j + 0.5) / n
             c = r
-            body.add_geom(name=f"{prefix}tooth_{j}", default=spec.find_default(cls),
-                          type=mujoco.mjtGeom.mjGEOM_BOX, size=tooth, group=3,
-                          pos=[c * math.cos(ang), c * math.sin(ang), 0],
-                          quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)])
+            body.add_geom(
+                name=f"{prefix}tooth_{j}",
+                default=spec.find_default(cls),
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=tooth,
+                group=3,
+                pos=[c * math.cos(ang), c * math.sin(ang), 0],
+                quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)],
+            )
 
     ring_of(spec.body("sun"), g.sun_teeth, g.sun_radius, "sun", prefix="sun_")
     ring_of(spec.body("ring"), g.ring_teeth, g.ring_radius, "ring", prefix="ring_")
     for i in range(g.n_planets):
-        ring_of(spec.body(f"planet_{i}"), g.planet_teeth, g.planet_radius, "planet",
-                prefix=f"planet_{i}_")
+        ring_of(
+            spec.body(f"planet_{i}"),
+            g.planet_teeth,
+            g.planet_radius,
+            "planet",
+            prefix=f"planet_{i}_",
+        )
     # ring rim: a band of boxes outside the teeth
     nseg = max(24, g.ring_teeth)
     r_rim = g.ring_radius + 1.6 * m
     for j in range(nseg):
         ang = 2 * math.pi * j / nseg
         spec.body("ring").add_geom(
-            name=f"ring_rim_{j}", default=spec.find_default("ring"),
-            type=mujoco.mjtGeom.mjGEOM_BOX, group=3,
+            name=f"ring_rim_{j}",
+            default=spec.find_default("ring"),
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            group=3,
             size=[0.6 * m, r_rim * math.pi / nseg * 1.05, hw],
             pos=[r_rim * math.cos(ang), r_rim * math.sin(ang), 0],
-            quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)])
+            quat=[math.cos(ang / 2), 0, 0, math.sin(ang / 2)],
+        )
 
 
 def home_state(p: EVVTParams, phase_deg: float, rpm: float):
@@ -321,12 +385,12 @@ def home_state(p: EVVTParams, phase_deg: float, rpm: float):
 
     Returns (qpos by joint name [rad], qvel by joint name [rad/s])."""
     g = p.gears
-    wr = rpm * 2 * math.pi / 60 / 2          # ring at half crank speed
-    th_c = _cam_rad(phase_deg) / g.k          # sun - ring = k (carrier - ring), eq. (7)
+    wr = rpm * 2 * math.pi / 60 / 2  # ring at half crank speed
+    th_c = _cam_rad(phase_deg) / g.k  # sun - ring = k (carrier - ring), eq. (7)
     qpos = {"ring": 0.0, "carrier": th_c, "sun": g.k * th_c}
     qvel = {"ring": wr, "carrier": wr, "sun": wr}
     if not p.belt.rigid:
-        qpos["crank"], qvel["crank"] = 0.0, wr     # the belt at its rest length
+        qpos["crank"], qvel["crank"] = 0.0, wr  # the belt at its rest length
     for i in range(g.n_planets):
         qpos[f"planet_{i}"] = -(g.ring_teeth / g.planet_teeth) * th_c
         qvel[f"planet_{i}"] = 0.0
@@ -345,7 +409,7 @@ def _set_home(spec, p):
     for name, q in qpos.items():
         spec.joint(name).ref = q
         spec.body(name).quat = [math.cos(q / 2), 0.0, 0.0, math.sin(q / 2)]
-    order = [j.name for j in spec.joints]   # spec order = compiled order (tree order)
+    order = [j.name for j in spec.joints]  # spec order = compiled order (tree order)
     spec.add_key(name="home", qpos=[qpos[n] for n in order], qvel=[qvel[n] for n in order])
 
 
@@ -362,13 +426,13 @@ class ModelIndex:
     planet_qpos: tuple
     planet_dof: tuple
     ring_ctrl: int
-    motor_ctrl: int          # first control of the motor (vel, or voltage)
+    motor_ctrl: int  # first control of the motor (vel, or voltage)
     motor_id: int
     phase_tendon: int
-    mesh_eq: tuple           # equality ids: (sun_planet_i, planet_ring_i) per planet,
-                             # -1 where the mesh is not an equality (play, elastic)
-    drive_qpos: int = -1     # the driven joint (half crank speed): the crank behind a
-    drive_dof: int = -1      # belt, else the ring itself
+    mesh_eq: tuple  # equality ids: (sun_planet_i, planet_ring_i) per planet,
+    # -1 where the mesh is not an equality (play, elastic)
+    drive_qpos: int = -1  # the driven joint (half crank speed): the crank behind a
+    drive_dof: int = -1  # belt, else the ring itself
     mesh_tendon: tuple = ()  # tendon ids: (sun_planet_i, planet_ring_i) per planet
 
     @classmethod
@@ -385,8 +449,9 @@ class ModelIndex:
         def tid(n):
             return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, n)
 
-        planets = sorted(m.joint(i).name for i in range(m.njnt)
-                         if m.joint(i).name.startswith("planet_"))
+        planets = sorted(
+            m.joint(i).name for i in range(m.njnt) if m.joint(i).name.startswith("planet_")
+        )
         drive = "crank" if jid("crank") >= 0 else "ring"
         return cls(
             ring_qpos=int(m.jnt_qposadr[jid("ring")]),
@@ -401,12 +466,16 @@ class ModelIndex:
             motor_ctrl=int(m.actuator_ctrladr[aid("motor")]),
             motor_id=aid("motor"),
             phase_tendon=mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_TENDON, "phase"),
-            mesh_eq=tuple((eid(f"mesh_sun_planet_{i}"), eid(f"mesh_planet_ring_{i}"))
-                          for i in range(len(planets))),
+            mesh_eq=tuple(
+                (eid(f"mesh_sun_planet_{i}"), eid(f"mesh_planet_ring_{i}"))
+                for i in range(len(planets))
+            ),
             drive_qpos=int(m.jnt_qposadr[jid(drive)]),
             drive_dof=int(m.jnt_dofadr[jid(drive)]),
-            mesh_tendon=tuple((tid(f"mesh_sun_planet_{i}"), tid(f"mesh_planet_ring_{i}"))
-                              for i in range(len(planets))),
+            mesh_tendon=tuple(
+                (tid(f"mesh_sun_planet_{i}"), tid(f"mesh_planet_ring_{i}"))
+                for i in range(len(planets))
+            ),
         )
 
 
@@ -420,8 +489,9 @@ def build_model(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.
     return m
 
 
-def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
-                 teeth: bool = True) -> Path:
+def export_model(
+    path: str | os.PathLike, params: EVVTParams | None = None, teeth: bool = True
+) -> Path:
     """Write the parameterised MJCF to ``path`` (atomically: temp file, then rename).
 
     The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it.  It is
@@ -430,11 +500,10 @@ def export_model(path: str | os.PathLike, params: EVVTParams | None = None,
     gain (the callback applies the other half, evvt_mj/physics/governor.py) and its dampers
     carry the physical coefficients (the simulator moves them into its callback)."""
     spec = build_spec(params, teeth=teeth)
-    spec.compile()                    # fail before anything is written
+    spec.compile()  # fail before anything is written
     xml = spec.to_xml()
     # the written file must load on its own before it replaces anything
     return atomic_write(path, lambda f: f.write(xml), check=mujoco.MjModel.from_xml_path)
-
 
 
 def damping_matrix(m: mujoco.MjModel) -> np.ndarray:

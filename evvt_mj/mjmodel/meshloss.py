@@ -6,6 +6,7 @@ frame: the physics and the friction bound are in evvt_mj/mjmodel/csrc/losses.c (
 analytic expectations in :mod:`evvt_mj.physics.losses` (``lossy_carrier_torque``), the checks in
 :mod:`evvt_mj.validate.losses`.  Nothing here is used when ``mesh_efficiency`` is 1.
 """
+
 from __future__ import annotations
 
 import mujoco
@@ -14,8 +15,14 @@ import numpy as np
 from ..params.groups import EVVTParams
 from .native import MeshLosses
 
-__all__ = ["LOSS_PLACEHOLDER_N", "LOSS_TENDON", "LOSS_INVWEIGHT_SCALE", "add_losses",
-           "stiffen_losses", "mesh_losses"]
+__all__ = [
+    "LOSS_PLACEHOLDER_N",
+    "LOSS_TENDON",
+    "LOSS_INVWEIGHT_SCALE",
+    "add_losses",
+    "stiffen_losses",
+    "mesh_losses",
+]
 
 
 #: frictionloss [N] of a loss tendon in the compiled model: only so that MuJoCo makes its
@@ -36,8 +43,10 @@ def add_losses(spec, p, timeconst) -> None:
     [N] that the sensor callback fills with the tangential tooth force after each solve."""
     g, so = p.gears, p.solver
     rs, rr = g.sun_radius, g.ring_radius
-    for name, coefs in (("loss_sun", (("sun", rs), ("carrier", -rs))),
-                        ("loss_ring", (("ring", -rr), ("carrier", rr)))):
+    for name, coefs in (
+        ("loss_sun", (("sun", rs), ("carrier", -rs))),
+        ("loss_ring", (("ring", -rr), ("carrier", rr))),
+    ):
         t = spec.add_tendon(name=name)
         for joint, c in coefs:
             t.wrap_joint(joint, c)
@@ -46,10 +55,15 @@ def add_losses(spec, p, timeconst) -> None:
         t.solimp_friction = [so.mesh_impedance, so.mesh_impedance, 0.001, 0.5, 2]
     for i in range(g.n_planets):
         for kind in ("sun_planet", "planet_ring"):
-            spec.add_sensor(name=f"tooth_force_{kind}_{i}", type=mujoco.mjtSensor.mjSENS_USER,
-                            dim=1, needstage=mujoco.mjtStage.mjSTAGE_ACC,
-                            datatype=mujoco.mjtDataType.mjDATATYPE_REAL,
-                            objtype=mujoco.mjtObj.mjOBJ_TENDON, objname=f"mesh_{kind}_{i}")
+            spec.add_sensor(
+                name=f"tooth_force_{kind}_{i}",
+                type=mujoco.mjtSensor.mjSENS_USER,
+                dim=1,
+                needstage=mujoco.mjtStage.mjSTAGE_ACC,
+                datatype=mujoco.mjtDataType.mjDATATYPE_REAL,
+                objtype=mujoco.mjtObj.mjOBJ_TENDON,
+                objname=f"mesh_{kind}_{i}",
+            )
 
 
 #: The loss tendon of each mesh kind's member A (:func:`add_losses`).
@@ -87,12 +101,15 @@ def mesh_losses(m: mujoco.MjModel, p: EVVTParams):
     off = int(m.opt.disableflags)
     for flag in ("mjDSBL_SENSOR", "mjDSBL_FRICTIONLOSS", "mjDSBL_CONSTRAINT"):
         if off & int(getattr(mujoco.mjtDisableBit, flag)):
-            raise ValueError(f"gears.mesh_efficiency = {g.mesh_efficiency:g}: the model disables "
-                             f"{flag} (the mesh losses need sensors and tendon frictionloss)")
+            raise ValueError(
+                f"gears.mesh_efficiency = {g.mesh_efficiency:g}: the model disables "
+                f"{flag} (the mesh losses need sensors and tendon frictionloss)"
+            )
     kind = g.mesh_kind
 
     def oid(obj, name):
         return mujoco.mj_name2id(m, obj, name)
+
     meshes = []
     for i in range(g.n_planets):
         for mesh in ("sun_planet", "planet_ring"):
@@ -102,13 +119,21 @@ def mesh_losses(m: mujoco.MjModel, p: EVVTParams):
             for w in range(m.tendon_adr[t], m.tendon_adr[t] + m.tendon_num[t]):
                 dof = int(m.jnt_dofadr[m.wrap_objid[w]])
                 coef[dof] = coef.get(dof, 0.0) + float(m.wrap_prm[w])
-            lo, hi = (m.tendon_range[t] if kind == "play" else m.tendon_lengthspring[t])
-            meshes.append({
-                "kind": kind, "tendon": t, "coef": coef,
-                "eq": oid(mujoco.mjtObj.mjOBJ_EQUALITY, name) if kind == "rigid" else -1,
-                "loss": oid(mujoco.mjtObj.mjOBJ_TENDON, LOSS_TENDON[mesh]),
-                "sensor_adr": int(m.sensor_adr[oid(mujoco.mjtObj.mjOBJ_SENSOR,
-                                                   f"tooth_force_{mesh}_{i}")]),
-                "lo": float(lo), "hi": float(hi), "k": float(m.tendon_stiffness[t]),
-                "c": float(np.ravel(m.tendon_damping[t])[0])})
+            lo, hi = m.tendon_range[t] if kind == "play" else m.tendon_lengthspring[t]
+            meshes.append(
+                {
+                    "kind": kind,
+                    "tendon": t,
+                    "coef": coef,
+                    "eq": oid(mujoco.mjtObj.mjOBJ_EQUALITY, name) if kind == "rigid" else -1,
+                    "loss": oid(mujoco.mjtObj.mjOBJ_TENDON, LOSS_TENDON[mesh]),
+                    "sensor_adr": int(
+                        m.sensor_adr[oid(mujoco.mjtObj.mjOBJ_SENSOR, f"tooth_force_{mesh}_{i}")]
+                    ),
+                    "lo": float(lo),
+                    "hi": float(hi),
+                    "k": float(m.tendon_stiffness[t]),
+                    "c": float(np.ravel(m.tendon_damping[t])[0]),
+                }
+            )
     return MeshLosses(g.mesh_efficiency, meshes)

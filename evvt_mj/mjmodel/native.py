@@ -16,6 +16,7 @@ callbacks are set while at least one simulator is registered and cleared after t
 last one leaves.  A foreign callback already installed by other code is never
 overwritten: installing raises :class:`CallbackConflict` instead.
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -24,9 +25,20 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CallbackConflict", "Installed", "MeshLosses", "lib", "registered_count",
-           "cam_torque_c", "cam_torque_mean_c", "CamTorque", "userdata_size", "loss_base",
-           "LAYOUT", "CORE_DIR"]
+__all__ = [
+    "CallbackConflict",
+    "Installed",
+    "MeshLosses",
+    "lib",
+    "registered_count",
+    "cam_torque_c",
+    "cam_torque_mean_c",
+    "CamTorque",
+    "userdata_size",
+    "loss_base",
+    "LAYOUT",
+    "CORE_DIR",
+]
 
 
 class CallbackConflict(RuntimeError):
@@ -37,18 +49,22 @@ def _load():
     try:
         from . import _native
     except ImportError as exc:  # pragma: no cover - broken install
-        raise ImportError("evvt_mj.mjmodel._native (the C callbacks) is not built: reinstall with "
-                          "'pip install -e .' on a machine with a C compiler") from exc
+        raise ImportError(
+            "evvt_mj.mjmodel._native (the C callbacks) is not built: reinstall with "
+            "'pip install -e .' on a machine with a C compiler"
+        ) from exc
     so = ctypes.CDLL(_native.__file__)
     so.evvt_header_version.restype = ctypes.c_int
     import mujoco
+
     built, running = int(so.evvt_header_version()), int(mujoco.mj_version())
     if built != running:
         raise ImportError(
             f"evvt_mj.mjmodel._native was compiled against the headers of MuJoCo {_version(built)} but "
             f"mujoco {_version(running)} is installed (the callbacks read mjData's layout, "
             "which changes between releases): reinstall evvt-mj against the installed mujoco, "
-            "pip install --no-build-isolation --force-reinstall --no-deps -e .")
+            "pip install --no-build-isolation --force-reinstall --no-deps -e ."
+        )
     P, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double  # noqa: E741 (pointer, int, double)
     so.evvt_register.argtypes = [P] * 5 + [I] + [P] * 3 + [P, P, I, I, I, P, P, I, P, D]
     so.evvt_register.restype = I
@@ -85,8 +101,10 @@ lib = _load()
 #: with the package for builds that compile them again.
 CORE_DIR = Path(__file__).resolve().parent / "csrc"
 #: evvt_core.h's constants, as the compiled core reports them: name -> value.
-LAYOUT: dict[str, int] = {lib.evvt_layout_name(i).decode(): int(lib.evvt_layout_value(i))
-                          for i in range(int(lib.evvt_layout_count()))}
+LAYOUT: dict[str, int] = {
+    lib.evvt_layout_name(i).decode(): int(lib.evvt_layout_value(i))
+    for i in range(int(lib.evvt_layout_count()))
+}
 
 
 def _c(name: str) -> int:
@@ -94,8 +112,10 @@ def _c(name: str) -> int:
     try:
         return LAYOUT["EVVT_" + name]
     except KeyError:
-        raise ImportError(f"evvt_mj.mjmodel._native reports no EVVT_{name} (its layout "
-                          f"table: {sorted(LAYOUT)}): rebuild the extension") from None
+        raise ImportError(
+            f"evvt_mj.mjmodel._native reports no EVVT_{name} (its layout "
+            f"table: {sorted(LAYOUT)}): rebuild the extension"
+        ) from None
 
 
 #: mjData.userdata entries (EVVT_UD_* in evvt_core.h): the governor state (the command,
@@ -145,13 +165,14 @@ def _addr(fn):
 
 def _current(kind):
     import mujoco
+
     cb = getattr(mujoco, f"get_mjcb_{kind}")()
     if cb is None:
         return None
     try:
         return ctypes.cast(cb, ctypes.c_void_p).value
     except (TypeError, ctypes.ArgumentError):
-        return cb       # a Python callable
+        return cb  # a Python callable
 
 
 def registered_count() -> int:
@@ -204,13 +225,21 @@ class MeshLosses:
         for g in meshes:
             coef = list(g["coef"].items())
             if len(coef) > MESH_COEF:
-                raise ValueError(f"mesh tendon {g['tendon']}: {len(coef)} joints, at most "
-                                 f"{MESH_COEF}")
+                raise ValueError(
+                    f"mesh tendon {g['tendon']}: {len(coef)} joints, at most {MESH_COEF}"
+                )
             coef += [(0, 0.0)] * (MESH_COEF - len(coef))
-            ints += [MESH_KINDS[g["kind"]], int(g["eq"]), int(g["tendon"]), int(g["loss"]),
-                     int(g["sensor_adr"]), len(g["coef"])] + [int(j) for j, _ in coef]
-            dbl += [float(g["lo"]), float(g["hi"]), float(g["k"]), float(g["c"])] + \
-                [float(c) for _, c in coef]
+            ints += [
+                MESH_KINDS[g["kind"]],
+                int(g["eq"]),
+                int(g["tendon"]),
+                int(g["loss"]),
+                int(g["sensor_adr"]),
+                len(g["coef"]),
+            ] + [int(j) for j, _ in coef]
+            dbl += [float(g["lo"]), float(g["hi"]), float(g["k"]), float(g["c"])] + [
+                float(c) for _, c in coef
+            ]
         self.n = len(meshes)
         assert len(ints) == MESH_NINT * self.n and len(dbl) == MESH_NDBL * self.n
         self._ints = np.ascontiguousarray(ints, dtype=np.intc)
@@ -253,9 +282,22 @@ class Installed:
         (evvt_mj/mjmodel/csrc/losses.c); default none (and the sensor callback is not used).
     """
 
-    def __init__(self, data, model, clock_adr, idx, gov, gov_on, anti_windup, cam_on, cam,
-                 lobes, sensor_pitch_deg: float = 0.0, damping=None,
-                 losses: MeshLosses | None = None):
+    def __init__(
+        self,
+        data,
+        model,
+        clock_adr,
+        idx,
+        gov,
+        gov_on,
+        anti_windup,
+        cam_on,
+        cam,
+        lobes,
+        sensor_pitch_deg: float = 0.0,
+        damping=None,
+        losses: MeshLosses | None = None,
+    ):
         self._data = data
         self._model = model
         self._clock = int(clock_adr)
@@ -267,8 +309,9 @@ class Installed:
         self._flags = (int(gov_on), int(anti_windup), int(cam_on))
         nv = int(model.nv)
         if nv > MAX_NV:
-            raise ValueError(f"model.nv = {nv}: the C callbacks take at most {MAX_NV} degrees "
-                             "of freedom")
+            raise ValueError(
+                f"model.nv = {nv}: the C callbacks take at most {MAX_NV} degrees of freedom"
+            )
         dm = np.zeros((nv, nv)) if damping is None else np.asarray(damping, dtype=np.float64)
         if dm.shape != (nv, nv) or not np.all(np.isfinite(dm)):
             raise ValueError(f"damping: must be a finite ({nv}, {nv}) matrix, got shape {dm.shape}")
@@ -285,14 +328,22 @@ class Installed:
         [s], and ``losses``: None or ``eta``, ``nmesh``, ``ints``, ``doubles`` (per mesh
         :data:`MESH_NINT` and :data:`MESH_NDBL`)."""
         ls = self._losses
-        return {"clock_adr": self._clock, "idx": self._idx.copy(), "gov": self._gov.copy(),
-                "gov_on": self._flags[0], "anti_windup": self._flags[1], "cam_on": self._flags[2],
-                "cam": self._cam.copy(), "lobes": self._lobes.copy(),
-                "sensor": float(self._sensor[0]), "damping": self._damp.copy(),
-                "dt": float(self._model.opt.timestep),
-                "losses": None if ls is None else {"eta": ls.eta, "nmesh": ls.n,
-                                                   "ints": ls._ints.copy(),
-                                                   "doubles": ls._dbl.copy()}}
+        return {
+            "clock_adr": self._clock,
+            "idx": self._idx.copy(),
+            "gov": self._gov.copy(),
+            "gov_on": self._flags[0],
+            "anti_windup": self._flags[1],
+            "cam_on": self._flags[2],
+            "cam": self._cam.copy(),
+            "lobes": self._lobes.copy(),
+            "sensor": float(self._sensor[0]),
+            "damping": self._damp.copy(),
+            "dt": float(self._model.opt.timestep),
+            "losses": None
+            if ls is None
+            else {"eta": ls.eta, "nmesh": ls.n, "ints": ls._ints.copy(), "doubles": ls._dbl.copy()},
+        }
 
     def set_voltage_limit(self, volts: float) -> None:
         """The governor's voltage limit [V] (``gov[4]``, the anti-windup bound) from the next
@@ -304,32 +355,50 @@ class Installed:
 
     def __enter__(self):
         import mujoco
+
         d = self._data
         need = userdata_size(self._model.nv, self._losses.n if self._losses else 0)
         if len(d.userdata) < need:
-            raise RuntimeError(f"nuserdata = {len(d.userdata)}: the model must reserve at "
-                               f"least {need} userdata entries (evvt_mj.mjmodel.build.userdata_size)")
+            raise RuntimeError(
+                f"nuserdata = {len(d.userdata)}: the model must reserve at "
+                f"least {need} userdata entries (evvt_mj.mjmodel.build.userdata_size)"
+            )
         with _lock:
             for kind in self._kinds:
                 cur = _current(kind)
                 if cur is not None and cur != _addr(_FN[kind]):
                     raise CallbackConflict(
                         f"mjcb_{kind} is already set to {cur!r} by other code in this process; "
-                        f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))")
+                        f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))"
+                    )
             rc = lib.evvt_register(
-                ctypes.c_void_p(d._address), _ptr(d.qpos), _ptr(d.qvel), _ptr(d.qfrc_passive),
-                _ptr(self._damp), int(self._model.nv), _ptr(d.ctrl), _ptr(d.userdata),
-                _ptr(d.sensordata[self._clock:]), _ptr(self._idx),
-                _ptr(self._gov), *self._flags, _ptr(self._cam), _ptr(self._lobes),
-                len(self._lobes), _ptr(self._sensor), float(self._model.opt.timestep))
+                ctypes.c_void_p(d._address),
+                _ptr(d.qpos),
+                _ptr(d.qvel),
+                _ptr(d.qfrc_passive),
+                _ptr(self._damp),
+                int(self._model.nv),
+                _ptr(d.ctrl),
+                _ptr(d.userdata),
+                _ptr(d.sensordata[self._clock :]),
+                _ptr(self._idx),
+                _ptr(self._gov),
+                *self._flags,
+                _ptr(self._cam),
+                _ptr(self._lobes),
+                len(self._lobes),
+                _ptr(self._sensor),
+                float(self._model.opt.timestep),
+            )
             if rc == -2:
                 raise RuntimeError("this MjData is already being stepped by another simulator")
             if rc < 0:
                 raise RuntimeError(f"evvt_mj C callback registry refused the simulator (code {rc})")
             if self._losses is not None:
                 ls = self._losses
-                rc = lib.evvt_set_losses(ctypes.c_void_p(d._address), ls.eta, ls.n,
-                                         _ptr(ls._ints), _ptr(ls._dbl))
+                rc = lib.evvt_set_losses(
+                    ctypes.c_void_p(d._address), ls.eta, ls.n, _ptr(ls._ints), _ptr(ls._dbl)
+                )
                 if rc < 0:
                     lib.evvt_unregister(ctypes.c_void_p(d._address))
                     raise RuntimeError(f"evvt_mj C callbacks refused the mesh losses (code {rc})")
@@ -342,6 +411,7 @@ class Installed:
 
     def __exit__(self, *exc):
         import mujoco
+
         with _lock:
             lib.evvt_unregister(ctypes.c_void_p(self._data._address))
             if not self.active:
@@ -367,8 +437,11 @@ def cam_torque_mean_c(cam, lobes, angle_deg: float, sweep_deg: float) -> float:
     centred on the current angle, :func:`evvt_mj.physics.camtorque.step_interval`)."""
     c = np.ascontiguousarray(cam, dtype=np.float64)
     lb = np.ascontiguousarray(lobes, dtype=np.float64)
-    return float(lib.evvt_cam_torque_mean_eval(_ptr(c), _ptr(lb), len(lb), float(angle_deg),
-                                               float(sweep_deg)))
+    return float(
+        lib.evvt_cam_torque_mean_eval(
+            _ptr(c), _ptr(lb), len(lb), float(angle_deg), float(sweep_deg)
+        )
+    )
 
 
 class CamTorque:
@@ -386,8 +459,10 @@ class CamTorque:
         self._cam = np.ascontiguousarray(cam, dtype=np.float64)
         self._lobes = np.ascontiguousarray(lobes, dtype=np.float64)
         if self._cam.shape != (5,) or self._lobes.ndim != 1 or len(self._lobes) > MAX_LOBES:
-            raise ValueError(f"cam, lobes = shapes {self._cam.shape}, {self._lobes.shape}: "
-                             f"must be 5 numbers and at most {MAX_LOBES} lobe centres")
+            raise ValueError(
+                f"cam, lobes = shapes {self._cam.shape}, {self._lobes.shape}: "
+                f"must be 5 numbers and at most {MAX_LOBES} lobe centres"
+            )
         self._args = (_ptr(self._cam), _ptr(self._lobes), len(self._lobes))
         self._f = lib.evvt_cam_torque_eval
 

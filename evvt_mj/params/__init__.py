@@ -8,15 +8,26 @@ The schema (groups and fields) imports nothing of the package; the presets and t
 sit above :mod:`evvt_mj.physics` (the presets are solved with its formulas).  Names load
 on first use, so that :mod:`evvt_mj.physics` can import the schema without the presets.
 """
+
 from importlib import import_module as _import_module
 
 _EXPORTS = {
-    "EVVTParams": "groups", "GearParams": "groups", "MotorParams": "groups",
-    "GovernorParams": "groups", "EngineParams": "groups", "BeltParams": "groups",
-    "CamLoadParams": "groups", "OilParams": "groups", "SolverParams": "groups",
+    "EVVTParams": "groups",
+    "GearParams": "groups",
+    "MotorParams": "groups",
+    "GovernorParams": "groups",
+    "EngineParams": "groups",
+    "BeltParams": "groups",
+    "CamLoadParams": "groups",
+    "OilParams": "groups",
+    "SolverParams": "groups",
     "SensorParams": "groups",
-    "paper": "presets", "bench": "presets", "PRESETS": "presets", "ENVELOPES": "presets",
-    "load_toml": "paramfile", "dump_toml": "paramfile",
+    "paper": "presets",
+    "bench": "presets",
+    "PRESETS": "presets",
+    "ENVELOPES": "presets",
+    "load_toml": "paramfile",
+    "dump_toml": "paramfile",
 }
 
 __all__ = sorted(_EXPORTS)

@@ -10,14 +10,24 @@ if any, are :class:`Bounds` in the field's metadata (declared with :func:`bounde
 integer or float becomes ``int`` or ``float``; an ``int`` given for a ``float`` field
 becomes ``float``), so every parameter set holds plain Python values.
 """
+
 from __future__ import annotations
 
 import math
 import numbers
 from dataclasses import dataclass, field, fields
 
-__all__ = ["fail", "typed", "Bounds", "bounded", "positive", "nonneg", "field_bounds",
-           "check_fields", "check_number"]
+__all__ = [
+    "fail",
+    "typed",
+    "Bounds",
+    "bounded",
+    "positive",
+    "nonneg",
+    "field_bounds",
+    "check_fields",
+    "check_number",
+]
 
 
 def fail(section: str, name: str, value, rule: str):
@@ -29,9 +39,15 @@ def check_number(name: str, value, positive: bool = False) -> float:
     float, not a bool) and, with ``positive``, > 0; else ValueError ``"name = value: must
     be a finite number[ > 0]"``.  The one number check of the arguments that are not
     parameter fields (run options, references, identification settings)."""
-    if (isinstance(value, bool) or _is_numpy_bool(value) or not isinstance(value, numbers.Real)
-            or not math.isfinite(value)):
-        raise ValueError(f"{name} = {value!r}: must be a finite number" + (" > 0" if positive else ""))
+    if (
+        isinstance(value, bool)
+        or _is_numpy_bool(value)
+        or not isinstance(value, numbers.Real)
+        or not math.isfinite(value)
+    ):
+        raise ValueError(
+            f"{name} = {value!r}: must be a finite number" + (" > 0" if positive else "")
+        )
     if positive and not value > 0:
         raise ValueError(f"{name} = {value!r}: must be a finite number > 0")
     return float(value)

@@ -13,6 +13,7 @@ field, :func:`evvt_mj.params.fields.bounded`; the ``Allowed:`` lines of ``evvt p
 :func:`evvt_mj.params.presets.bench`) live in :mod:`evvt_mj.params.presets`: they are solved from
 the analytic twin, which itself reads these groups.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -24,8 +25,16 @@ from .fields import bounded, check_fields, nonneg, positive
 from .fields import fail as _fail
 
 __all__ = [
-    "GearParams", "MotorParams", "GovernorParams", "EngineParams", "BeltParams", "CamLoadParams",
-    "OilParams", "SolverParams", "SensorParams", "EVVTParams",
+    "GearParams",
+    "MotorParams",
+    "GovernorParams",
+    "EngineParams",
+    "BeltParams",
+    "CamLoadParams",
+    "OilParams",
+    "SolverParams",
+    "SensorParams",
+    "EVVTParams",
 ]
 
 STEEL_DENSITY = 7850.0  # kg/m^3
@@ -34,8 +43,7 @@ STEEL_DENSITY = 7850.0  # kg/m^3
 MIN_BODY = 1e-12
 _TEETH = "the model adds one visual geom per tooth"
 _RPM = "the simulator's engine speeds, up to 20000 rpm"
-_FILM = ("a film of engine oil thinner than 1 um is boundary lubrication, outside "
-         "Petroff's law")
+_FILM = "a film of engine oil thinner than 1 um is boundary lubrication, outside Petroff's law"
 _SIZE = "0.1 mm .. 0.5 m, a phaser's parts are millimetres to centimetres"
 
 
@@ -97,61 +105,122 @@ class GearParams:
     ring_teeth: int = bounded(60, 12, 3000, why=_TEETH)
     planet_teeth: int = bounded(15, 4, 1000, why=_TEETH)
     n_planets: int = bounded(3, 1)
-    module: float = bounded(1.5e-3, 1e-4, 0.1, unit="m", why=(
-        "fine-pitch 0.1 mm .. 100 mm, the top of ISO 54; at 0.05 mm the default gear set's "
-        "run diverges within 1 ms"))
+    module: float = bounded(
+        1.5e-3,
+        1e-4,
+        0.1,
+        unit="m",
+        why=(
+            "fine-pitch 0.1 mm .. 100 mm, the top of ISO 54; at 0.05 mm the default gear set's "
+            "run diverges within 1 ms"
+        ),
+    )
     face_width: float = bounded(8e-3, 1e-4, 0.5, unit="m", why=_SIZE)
-    density: float = bounded(STEEL_DENSITY, 100.0, 25000.0, unit="kg/m^3",
-                             why="foamed plastics .. above osmium, 22590 kg/m^3")
+    density: float = bounded(
+        STEEL_DENSITY,
+        100.0,
+        25000.0,
+        unit="kg/m^3",
+        why="foamed plastics .. above osmium, 22590 kg/m^3",
+    )
     carrier_thickness: float = bounded(4e-3, 1e-4, 0.5, unit="m", why=_SIZE)
     pressure_angle_deg: float = bounded(20.0, 0.0, 45.0, lo_open=True, hi_open=True, unit="deg")
-    phasing_range_deg: float = bounded(45.0, 0.0, 180.0, lo_open=True, hi_open=True,
-                                       unit="crank deg")
-    backlash: float = bounded(0.0, 0.0, 1e-3, unit="m", why=(
-        "automotive gears of module 1-3 mm have 0.03-0.2 mm; 1 mm is five times the "
-        "loosest"))
-    mesh_stiffness: float = bounded(0.0, 0.0, 1e10, unit="N/m", why=(
-        "steel spur gears are about 1.4e10 N/m per metre of face width; at 1e10 the "
-        "default gear set's fastest mode needs dt < 3.6e-7 s"))
-    mesh_damping: float = bounded(0.0, 0.0, 1e5, unit="N s/m", why=(
-        "critical damping of a planet on two meshes of 1e10 N/m is 2 sqrt(k m) = 2.2e4"))
-    mesh_efficiency: float = bounded(1.0, 0.5, 1.0, lo_open=True, why=(
-        "spur meshes run at 0.97-0.995; below 0.5 a reversed mesh would need more than "
-        "twice the torque"))
+    phasing_range_deg: float = bounded(
+        45.0, 0.0, 180.0, lo_open=True, hi_open=True, unit="crank deg"
+    )
+    backlash: float = bounded(
+        0.0,
+        0.0,
+        1e-3,
+        unit="m",
+        why=("automotive gears of module 1-3 mm have 0.03-0.2 mm; 1 mm is five times the loosest"),
+    )
+    mesh_stiffness: float = bounded(
+        0.0,
+        0.0,
+        1e10,
+        unit="N/m",
+        why=(
+            "steel spur gears are about 1.4e10 N/m per metre of face width; at 1e10 the "
+            "default gear set's fastest mode needs dt < 3.6e-7 s"
+        ),
+    )
+    mesh_damping: float = bounded(
+        0.0,
+        0.0,
+        1e5,
+        unit="N s/m",
+        why=("critical damping of a planet on two meshes of 1e10 N/m is 2 sqrt(k m) = 2.2e4"),
+    )
+    mesh_efficiency: float = bounded(
+        1.0,
+        0.5,
+        1.0,
+        lo_open=True,
+        why=(
+            "spur meshes run at 0.97-0.995; below 0.5 a reversed mesh would need more than "
+            "twice the torque"
+        ),
+    )
 
     def __post_init__(self):
         s = "gears"
         check_fields(s, self)
         if self.ring_teeth != self.sun_teeth + 2 * self.planet_teeth:
-            _fail(s, "ring_teeth", self.ring_teeth,
-                  "assembly condition nr = ns + 2 np requires "
-                  f"{self.sun_teeth + 2 * self.planet_teeth}")
+            _fail(
+                s,
+                "ring_teeth",
+                self.ring_teeth,
+                "assembly condition nr = ns + 2 np requires "
+                f"{self.sun_teeth + 2 * self.planet_teeth}",
+            )
         if (self.sun_teeth + self.ring_teeth) % self.n_planets:
-            _fail(s, "n_planets", self.n_planets,
-                  f"equal planet spacing needs (ns + nr) / N integer; ns + nr = "
-                  f"{self.sun_teeth + self.ring_teeth}")
+            _fail(
+                s,
+                "n_planets",
+                self.n_planets,
+                f"equal planet spacing needs (ns + nr) / N integer; ns + nr = "
+                f"{self.sun_teeth + self.ring_teeth}",
+            )
         if self.n_planets > 1:
             # neighbouring planets must not overlap: 2 a sin(pi/N) > 2 (rp + m)
             a = self.centre_distance
             if 2 * a * math.sin(math.pi / self.n_planets) <= 2 * (self.planet_radius + self.module):
-                _fail(s, "n_planets", self.n_planets,
-                      "neighbouring planets would overlap (2 a sin(pi/N) <= 2 (rp + m))")
+                _fail(
+                    s,
+                    "n_planets",
+                    self.n_planets,
+                    "neighbouring planets would overlap (2 a sin(pi/N) <= 2 (rp + m))",
+                )
         for part in ("sun", "planet", "carrier", "ring"):
             smallest = min(getattr(self, f"{part}_mass_props"))
             if smallest < MIN_BODY:
-                _fail(s, "module", self.module,
-                      f"with face_width {self.face_width:g} m, carrier_thickness "
-                      f"{self.carrier_thickness:g} m and density {self.density:g} kg/m^3 the "
-                      f"{part}'s mass or inertia is {smallest:.3g} (kg, kg m^2), below "
-                      f"{MIN_BODY:g} (MuJoCo refuses moving bodies below 1e-15): make the "
-                      "gears larger or denser")
+                _fail(
+                    s,
+                    "module",
+                    self.module,
+                    f"with face_width {self.face_width:g} m, carrier_thickness "
+                    f"{self.carrier_thickness:g} m and density {self.density:g} kg/m^3 the "
+                    f"{part}'s mass or inertia is {smallest:.3g} (kg, kg m^2), below "
+                    f"{MIN_BODY:g} (MuJoCo refuses moving bodies below 1e-15): make the "
+                    "gears larger or denser",
+                )
         pitch = math.pi * self.module
         if self.backlash >= 0.5 * pitch:
-            _fail(s, "backlash", self.backlash, f"the play must be below half the circular "
-                  f"pitch pi m / 2 = {0.5 * pitch:.4g} m (the teeth would clear each other)")
+            _fail(
+                s,
+                "backlash",
+                self.backlash,
+                f"the play must be below half the circular "
+                f"pitch pi m / 2 = {0.5 * pitch:.4g} m (the teeth would clear each other)",
+            )
         if self.mesh_damping > 0 and self.mesh_stiffness == 0:
-            _fail(s, "mesh_damping", self.mesh_damping, "a mesh damping needs a "
-                  "mesh_stiffness > 0 (stiffness 0 is the rigid mesh)")
+            _fail(
+                s,
+                "mesh_damping",
+                self.mesh_damping,
+                "a mesh damping needs a mesh_stiffness > 0 (stiffness 0 is the rigid mesh)",
+            )
 
     # -- geometry, eq. (6) --------------------------------------------------
     @property
@@ -357,19 +426,37 @@ class BeltParams:
     simulator refuses dt above 0.5 / omega (:func:`evvt_mj.physics.belt.belt_max_timestep`).
     """
 
-    stiffness: float = bounded(0.0, 0.0, 1e7, unit="N m/rad", why=(
-        "a chain drive is about 1e4-1e5; at 1e7 the default gear set's ring mode is at "
-        "1.8e5 rad/s and needs dt < 2.7e-6 s"))
-    damping: float = bounded(0.0, 0.0, 100.0, unit="N m s/rad", why=(
-        "critical damping of the default gear set's ring mode at the largest stiffness "
-        "is 2 sqrt(k J) = 110"))
+    stiffness: float = bounded(
+        0.0,
+        0.0,
+        1e7,
+        unit="N m/rad",
+        why=(
+            "a chain drive is about 1e4-1e5; at 1e7 the default gear set's ring mode is at "
+            "1.8e5 rad/s and needs dt < 2.7e-6 s"
+        ),
+    )
+    damping: float = bounded(
+        0.0,
+        0.0,
+        100.0,
+        unit="N m s/rad",
+        why=(
+            "critical damping of the default gear set's ring mode at the largest stiffness "
+            "is 2 sqrt(k J) = 110"
+        ),
+    )
 
     def __post_init__(self):
         s = "belt"
         check_fields(s, self)
         if self.damping > 0 and self.stiffness == 0:
-            _fail(s, "damping", self.damping, "a belt damping needs a belt stiffness > 0 "
-                  "(stiffness 0 is the rigid drive)")
+            _fail(
+                s,
+                "damping",
+                self.damping,
+                "a belt damping needs a belt stiffness > 0 (stiffness 0 is the rigid drive)",
+            )
 
     @property
     def rigid(self) -> bool:
@@ -418,8 +505,9 @@ class CamLoadParams:
     friction_torque: float = nonneg(1.0)
     lobe_amplitude: float = nonneg(2.5)
     preload_torque: float = nonneg(2.0)
-    lobe_duration_deg: float = bounded(240.0, 0.0, 720.0, lo_open=True, hi_open=True,
-                                       unit="crank deg", why="one engine cycle")
+    lobe_duration_deg: float = bounded(
+        240.0, 0.0, 720.0, lo_open=True, hi_open=True, unit="crank deg", why="one engine cycle"
+    )
     intake_centre_deg: float = 470.0
     exhaust_centre_deg: float = 250.0
     valves_intake: int = bounded(1, 0)
@@ -473,8 +561,9 @@ class OilParams:
 
     enabled: bool = True
     grade: str = "5W-20"
-    temperature_c: float = bounded(25.0, -40.0, 200.0, unit="deg C",
-                                   why="the range of ASTM D341 use here")
+    temperature_c: float = bounded(
+        25.0, -40.0, 200.0, unit="deg C", why="the range of ASTM D341 use here"
+    )
     pin_radius: float = bounded(4e-3, 1e-4, 0.5, unit="m", why=_SIZE)
     pin_length: float = bounded(8e-3, 1e-4, 0.5, unit="m", why=_SIZE)
     pin_clearance: float = bounded(10e-6, 1e-6, unit="m", why=_FILM)
@@ -488,6 +577,7 @@ class OilParams:
 
     def __post_init__(self):
         from ..physics.oil import GRADES
+
         s = "oil"
         check_fields(s, self)
         if self.grade not in GRADES:
@@ -495,8 +585,13 @@ class OilParams:
         for j in ("pin", "sun", "carrier"):
             c, r = getattr(self, f"{j}_clearance"), getattr(self, f"{j}_radius")
             if c > 0.1 * r:
-                _fail(s, f"{j}_clearance", c, f"must be <= 0.1 {j}_radius = {0.1 * r:g} m "
-                      "(Petroff's law is for a thin film, clearance << radius)")
+                _fail(
+                    s,
+                    f"{j}_clearance",
+                    c,
+                    f"must be <= 0.1 {j}_radius = {0.1 * r:g} m "
+                    "(Petroff's law is for a thin film, clearance << radius)",
+                )
 
 
 @dataclass(frozen=True)
@@ -530,9 +625,16 @@ class SolverParams:
         Newton iterations per step [-].
     """
 
-    timestep: float = bounded(5e-5, 1e-6, 5e-3, unit="s", why=(
-        "1e-6 s: 1e6 steps per simulated second, for no accuracy; 5e-3 s: the 5 ms "
-        "control period"))
+    timestep: float = bounded(
+        5e-5,
+        1e-6,
+        5e-3,
+        unit="s",
+        why=(
+            "1e-6 s: 1e6 steps per simulated second, for no accuracy; 5e-3 s: the 5 ms "
+            "control period"
+        ),
+    )
     mesh_timeconst: float = nonneg(0.0)
     mesh_impedance: float = bounded(0.9999, 0.0, 1.0, lo_open=True, hi_open=True)
     stop_timeconst: float = nonneg(0.0)
@@ -544,8 +646,13 @@ class SolverParams:
         for name in ("mesh_timeconst", "stop_timeconst"):
             tc = getattr(self, name)
             if 0 < tc < 2 * self.timestep:
-                _fail(s, name, tc, f"must be 0 (= 2 dt) or >= 2 timestep = "
-                      f"{2 * self.timestep:g} s (MuJoCo's refsafe would raise it to 2 dt)")
+                _fail(
+                    s,
+                    name,
+                    tc,
+                    f"must be 0 (= 2 dt) or >= 2 timestep = "
+                    f"{2 * self.timestep:g} s (MuJoCo's refsafe would raise it to 2 dt)",
+                )
 
 
 @dataclass(frozen=True)
@@ -679,10 +786,18 @@ class EVVTParams:
             for name in values:
                 if name not in known:
                     raise ValueError(f"{g}.{name}: unknown field; one of {sorted(known)}")
-            groups[g] = _GROUPS[g](**values)        # each group checks its types
+            groups[g] = _GROUPS[g](**values)  # each group checks its types
         return cls(**groups)
 
 
-_GROUPS = {"gears": GearParams, "motor": MotorParams, "governor": GovernorParams,
-           "engine": EngineParams, "cam": CamLoadParams, "oil": OilParams,
-           "solver": SolverParams, "sensor": SensorParams, "belt": BeltParams}
+_GROUPS = {
+    "gears": GearParams,
+    "motor": MotorParams,
+    "governor": GovernorParams,
+    "engine": EngineParams,
+    "cam": CamLoadParams,
+    "oil": OilParams,
+    "solver": SolverParams,
+    "sensor": SensorParams,
+    "belt": BeltParams,
+}

@@ -12,6 +12,7 @@ changed gears in a file do not re-solve the paper preset's motor.  Written by
 
 Reading uses :mod:`tomllib`; writing generates the text (no TOML writer dependency).
 """
+
 from __future__ import annotations
 
 import inspect
@@ -42,8 +43,11 @@ def field_docs(cls) -> dict[str, str]:
     lines = (inspect.getdoc(cls) or "").splitlines()
     out: dict[str, str] = {}
     try:
-        i = next(k for k in range(len(lines) - 1)
-                 if lines[k].strip() == "Parameters" and lines[k + 1].startswith("---"))
+        i = next(
+            k
+            for k in range(len(lines) - 1)
+            if lines[k].strip() == "Parameters" and lines[k + 1].startswith("---")
+        )
     except StopIteration:
         return out
     j = i + 2
@@ -53,7 +57,7 @@ def field_docs(cls) -> dict[str, str]:
             j += 1
             continue
         if j + 1 < len(lines) and lines[j + 1].startswith("---"):
-            break                                   # the next section
+            break  # the next section
         names = head.split(" : ", 1)[0]
         desc = []
         j += 1
@@ -78,8 +82,14 @@ def _summary(cls) -> str:
 
 
 def _comment(text: str, width: int = WIDTH) -> list[str]:
-    return textwrap.wrap(_plain(text), width=width, initial_indent="# ", subsequent_indent="# ",
-                         break_on_hyphens=False, break_long_words=False) or ["#"]
+    return textwrap.wrap(
+        _plain(text),
+        width=width,
+        initial_indent="# ",
+        subsequent_indent="# ",
+        break_on_hyphens=False,
+        break_long_words=False,
+    ) or ["#"]
 
 
 def _value(v) -> str:
@@ -93,9 +103,9 @@ def _value(v) -> str:
             return "nan"
         if math.isinf(v):
             return "inf" if v > 0 else "-inf"
-        return repr(v)          # shortest round-tripping form, valid TOML ("1e-05" too)
+        return repr(v)  # shortest round-tripping form, valid TOML ("1e-05" too)
     if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)   # a valid TOML basic string
+        return json.dumps(v, ensure_ascii=False)  # a valid TOML basic string
     raise TypeError(f"{v!r}: no TOML form for {type(v).__name__}")
 
 
@@ -126,14 +136,16 @@ def dump_toml(params: EVVTParams, preset_name: str | None = None) -> str:
         what = f"the {preset_name} preset (evvt_mj.params.presets.{preset_name}())"
         changed = _changes(PRESETS[preset_name](), params)
         if changed:
-            what += f" with {len(changed)} change{'s' if len(changed) > 1 else ''}: " + ", ".join(changed)
+            what += f" with {len(changed)} change{'s' if len(changed) > 1 else ''}: " + ", ".join(
+                changed
+            )
     head = [
         f"EVVT model parameters: {what}.",
         "Written by `evvt params --dump`.  Use it with `evvt simulate --params FILE` (also "
         "model, identify, design-occ --plant identified, animate, view): its values replace "
         "the preset's values, and explicit command-line options override the file.",
         "Any field or table may be deleted: missing ones come from the preset named by "
-        "`preset` below (\"paper\" or \"bench\"; default paper).  Values are used as "
+        '`preset` below ("paper" or "bench"; default paper).  Values are used as '
         "written: changing gears here does not re-solve the paper preset's motor "
         "(evvt_mj.params.presets.paper() does that for its own gear overrides; oil is applied on "
         "top in both).",

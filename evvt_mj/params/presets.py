@@ -6,6 +6,7 @@
 :mod:`evvt_mj.params` and solved with the analytic twin (:mod:`evvt_mj.physics.analytic`), so
 this module sits above both of them.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -14,10 +15,24 @@ from dataclasses import replace
 from ..physics.analytic import reflected_damping, reflected_inertia
 from .groups import EVVTParams
 
-__all__ = ["paper", "bench", "PRESETS", "PAPER_GE_GAIN", "PAPER_GE_TAU", "PAPER_GM_GAIN",
-           "BENCH_GOVERNOR_KP", "BENCH_GOVERNOR_KI", "BENCH_ROTOR_INERTIA", "BENCH_DRAG_SCALE",
-           "BENCH_VOLTAGE_LIMIT", "BENCH_VOLTAGE_RPM", "bench_voltage_slope", "ENVELOPES",
-           "ENVELOPE_GRADES", "in_envelope"]
+__all__ = [
+    "paper",
+    "bench",
+    "PRESETS",
+    "PAPER_GE_GAIN",
+    "PAPER_GE_TAU",
+    "PAPER_GM_GAIN",
+    "BENCH_GOVERNOR_KP",
+    "BENCH_GOVERNOR_KI",
+    "BENCH_ROTOR_INERTIA",
+    "BENCH_DRAG_SCALE",
+    "BENCH_VOLTAGE_LIMIT",
+    "BENCH_VOLTAGE_RPM",
+    "bench_voltage_slope",
+    "ENVELOPES",
+    "ENVELOPE_GRADES",
+    "in_envelope",
+]
 
 #: (33): Ge = 45 / (0.2 s + 1) [rad/s per V]; (34): Gm = -5 / (0.2 s + 1) [rad/s per N m].
 PAPER_GE_GAIN = 45.0
@@ -87,7 +102,7 @@ def paper(**overrides) -> EVVTParams:
     b_total = k / -PAPER_GM_GAIN
     j_total = PAPER_GE_TAU * b_total
     k_over_r = PAPER_GE_GAIN * b_total
-    if "motor__resistance" in solve_kw:          # honoured: Ks follows from (33)'s Ks / Rm
+    if "motor__resistance" in solve_kw:  # honoured: Ks follows from (33)'s Ks / Rm
         R = p.motor.resistance
         K = k_over_r * R
     else:
@@ -99,13 +114,20 @@ def paper(**overrides) -> EVVTParams:
         raise ValueError(
             f"paper preset: gears: the gears' reflected inertia and the carrier plate, "
             f"{j_fixed:.4g} kg m^2, exceed the J = {j_total:.4g} kg m^2 implied by (33)-(34); "
-            "choose smaller gears (module, face width, density)")
+            "choose smaller gears (module, face width, density)"
+        )
     if b_total <= K * K / R + b_oil:
         raise ValueError(
             f"paper preset: Ks Km / Rm = {K * K / R:.4g} plus the reference oil's damping "
-            f"{b_oil:.4g} N m s/rad exceed the B = {b_total:.4g} N m s/rad implied by (33)-(34)")
-    motor = replace(p.motor, resistance=R, torque_constant=K, rotor_inertia=j_total - j_fixed,
-                    damping=b_total - K * K / R - b_oil)
+            f"{b_oil:.4g} N m s/rad exceed the B = {b_total:.4g} N m s/rad implied by (33)-(34)"
+        )
+    motor = replace(
+        p.motor,
+        resistance=R,
+        torque_constant=K,
+        rotor_inertia=j_total - j_fixed,
+        damping=b_total - K * K / R - b_oil,
+    )
     p = dataclasses.replace(p, motor=motor)
     return p.replace(**oil_kw) if oil_kw else p
 
@@ -113,9 +135,9 @@ def paper(**overrides) -> EVVTParams:
 #: Motor fields :func:`paper` solves from (33)-(34), refused as overrides: what from.
 PAPER_SOLVED = {
     "rotor_inertia": "J = tau B (tau = 0.2 s of (33)-(34); J = 0.12 kg m^2 with the default "
-                     "gears) less the gears' reflected inertia and the carrier plate",
+    "gears) less the gears' reflected inertia and the carrier plate",
     "damping": "B = k / 5 N m s/rad (the DC gains 45 and -5 of (33)-(34); 0.6 with the "
-               "default gears) less Ks Km / Rm and the reference oil's reflected damping",
+    "default gears) less Ks Km / Rm and the reference oil's reflected damping",
 }
 
 
@@ -126,19 +148,22 @@ def _refuse_solved(kw: dict) -> None:
             "paper preset: motor = MotorParams(...): the preset solves motor.rotor_inertia, "
             "motor.damping and motor.resistance (or torque_constant); give the other motor "
             "fields as motor__field=value, or set the whole group as written with "
-            "paper().replace(motor=...) ((33)-(34) then no longer hold)")
+            "paper().replace(motor=...) ((33)-(34) then no longer hold)"
+        )
     for f, source in PAPER_SOLVED.items():
         if f"motor__{f}" in kw:
             v = kw[f"motor__{f}"]
             raise ValueError(
                 f"paper preset: motor.{f} = {v!r}: solved by the preset from {source}; to set "
                 f"it anyway use paper().replace(motor__{f}={v!r}) ((33)-(34) then no longer "
-                "hold), or override what it is solved from (gears, oil, motor constants)")
+                "hold), or override what it is solved from (gears, oil, motor constants)"
+            )
     if "motor__resistance" in kw and "motor__torque_constant" in kw:
         raise ValueError(
             f"paper preset: motor.resistance = {kw['motor__resistance']!r} and "
             f"motor.torque_constant = {kw['motor__torque_constant']!r}: (33) fixes Ks / Rm = "
-            "27 N m/V, so the preset solves one from the other; give only one")
+            "27 N m/V, so the preset solves one from the other; give only one"
+        )
 
 
 #: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).
@@ -164,7 +189,6 @@ def bench_voltage_slope(p: EVVTParams) -> float:
     is at the calibration speed."""
     m = p.motor
     return m.torque_constant + m.resistance / m.torque_constant * m.damping
-
 
 
 def bench(**overrides) -> EVVTParams:
@@ -218,18 +242,26 @@ def bench(**overrides) -> EVVTParams:
     EVVTParams
     """
     p = paper()
-    p = p.replace(governor__kp=BENCH_GOVERNOR_KP, governor__ki=BENCH_GOVERNOR_KI,
-                  governor__kd=0.0, motor__rotor_inertia=BENCH_ROTOR_INERTIA,
-                  oil__drag_scale=BENCH_DRAG_SCALE)
-    p = p.replace(motor__voltage_limit=BENCH_VOLTAGE_LIMIT,
-                  motor__voltage_limit_slope=bench_voltage_slope(p),
-                  motor__voltage_limit_rpm=BENCH_VOLTAGE_RPM)
+    p = p.replace(
+        governor__kp=BENCH_GOVERNOR_KP,
+        governor__ki=BENCH_GOVERNOR_KI,
+        governor__kd=0.0,
+        motor__rotor_inertia=BENCH_ROTOR_INERTIA,
+        oil__drag_scale=BENCH_DRAG_SCALE,
+    )
+    p = p.replace(
+        motor__voltage_limit=BENCH_VOLTAGE_LIMIT,
+        motor__voltage_limit_slope=bench_voltage_slope(p),
+        motor__voltage_limit_rpm=BENCH_VOLTAGE_RPM,
+    )
     if not overrides:
         return p
     p = p.replace(**overrides)
     keys = overrides.keys()
-    if not {"motor", "motor__voltage_limit_slope"} & keys and \
-            {"motor__resistance", "motor__torque_constant", "motor__damping"} & keys:
+    if (
+        not {"motor", "motor__voltage_limit_slope"} & keys
+        and {"motor__resistance", "motor__torque_constant", "motor__damping"} & keys
+    ):
         p = p.replace(motor__voltage_limit_slope=bench_voltage_slope(p))
     return p
 
@@ -248,8 +280,10 @@ PRESETS = {"paper": paper, "bench": bench}
 #: sampling at fixed camshaft angles, sees 0.6 and 2.9).
 ENVELOPES = {
     "paper": ({"rpm": (600.0, 6000.0), "temperature_c": (-20.0, 110.0)},),
-    "bench": ({"rpm": (2000.0, 6000.0), "temperature_c": (-20.0, 110.0)},
-              {"rpm": (1500.0, 2000.0), "temperature_c": (25.0, 110.0)}),
+    "bench": (
+        {"rpm": (2000.0, 6000.0), "temperature_c": (-20.0, 110.0)},
+        {"rpm": (1500.0, 2000.0), "temperature_c": (25.0, 110.0)},
+    ),
 }
 ENVELOPE_GRADES = ("5W-20",)
 
@@ -260,5 +294,7 @@ def in_envelope(preset: str, rpm: float, temperature_c: float, grade: str = "5W-
     if preset not in ENVELOPES:
         raise ValueError(f"preset = {preset!r}: must be one of {sorted(ENVELOPES)}")
     return grade in ENVELOPE_GRADES and any(
-        r["rpm"][0] <= rpm <= r["rpm"][1] and r["temperature_c"][0] <= temperature_c <= r["temperature_c"][1]
-        for r in ENVELOPES[preset])
+        r["rpm"][0] <= rpm <= r["rpm"][1]
+        and r["temperature_c"][0] <= temperature_c <= r["temperature_c"][1]
+        for r in ENVELOPES[preset]
+    )

@@ -5,6 +5,7 @@ Speeds are rad/s, torques N m, voltages V; the plant (40) maps a carrier speed c
 to cam phase in crank degrees, with command and speed in one angle unit per second
 (its gain 2 k = 6 is unit-free, so (40) applies as printed).
 """
+
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
@@ -14,12 +15,23 @@ import numpy as np
 from ..params.groups import EVVTParams
 from .oil import gear_set_damping
 
-if TYPE_CHECKING:                 # python-control loads where a transfer function is built
+if TYPE_CHECKING:  # python-control loads where a transfer function is built
     import control as ct
 
-__all__ = ["reflected_inertia", "reflected_damping", "total_inertia", "mechanical_damping",
-           "Ge", "Gm", "governor", "governor_loop", "disturbance_loop", "plant", "plant_ss",
-           "phase_plant_ss"]
+__all__ = [
+    "reflected_inertia",
+    "reflected_damping",
+    "total_inertia",
+    "mechanical_damping",
+    "Ge",
+    "Gm",
+    "governor",
+    "governor_loop",
+    "disturbance_loop",
+    "plant",
+    "plant_ss",
+    "phase_plant_ss",
+]
 
 
 def reflected_inertia(p: EVVTParams) -> float:
@@ -36,7 +48,7 @@ def reflected_inertia(p: EVVTParams) -> float:
     _, js, _ = g.sun_mass_props
     mp, jp, _ = g.planet_mass_props
     spin = 1.0 - g.ring_teeth / g.planet_teeth
-    return g.k ** 2 * js + g.n_planets * (spin ** 2 * jp + mp * g.centre_distance ** 2)
+    return g.k**2 * js + g.n_planets * (spin**2 * jp + mp * g.centre_distance**2)
 
 
 def reflected_damping(p: EVVTParams) -> float:
@@ -46,8 +58,11 @@ def reflected_damping(p: EVVTParams) -> float:
     speed), sun vs ring (ratio k), carrier vs ring (ratio 1)."""
     b = gear_set_damping(p.oil)
     g = p.gears
-    return (g.n_planets * b["pin"] * (g.ring_teeth / g.planet_teeth) ** 2
-            + b["sun_ring"] * g.k ** 2 + b["carrier_ring"])
+    return (
+        g.n_planets * b["pin"] * (g.ring_teeth / g.planet_teeth) ** 2
+        + b["sun_ring"] * g.k**2
+        + b["carrier_ring"]
+    )
 
 
 def total_inertia(p: EVVTParams) -> float:
@@ -62,9 +77,10 @@ def mechanical_damping(p: EVVTParams) -> float:
 
 def _den(p):
     import control as ct
+
     m = p.motor
     el = ct.tf([m.inductance, m.resistance], [1])
-    return el * ct.tf([total_inertia(p), mechanical_damping(p)], [1]) + m.torque_constant ** 2, el
+    return el * ct.tf([total_inertia(p), mechanical_damping(p)], [1]) + m.torque_constant**2, el
 
 
 def Ge(p: EVVTParams, approximate: bool | None = None) -> ct.TransferFunction:
@@ -73,6 +89,7 @@ def Ge(p: EVVTParams, approximate: bool | None = None) -> ct.TransferFunction:
     Ks / ((Lm s + Rm)(J s + B) + Ks Km); with ``approximate`` (default: when Lm = 0)
     the inductance is dropped as in (19)'s right-hand side."""
     import control as ct
+
     q = p if not approximate else p.replace(motor__inductance=0.0)
     den, _ = _den(q)
     return _normal(ct.tf([q.motor.torque_constant], [1]) / den)
@@ -89,15 +106,18 @@ def Gm(p: EVVTParams, approximate: bool | None = None) -> ct.TransferFunction:
 def governor(p: EVVTParams) -> ct.TransferFunction:
     """Speed governor, eq. (35): Kmotor(s) = kp + ki/s + kd s/(tau s + 1) [V per rad/s]."""
     import control as ct
+
     g = p.governor
-    return _normal(ct.tf([g.kp], [1]) + ct.tf([g.ki], [1, 0])
-                   + ct.tf([g.kd, 0], [g.derivative_tau, 1]))
+    return _normal(
+        ct.tf([g.kp], [1]) + ct.tf([g.ki], [1, 0]) + ct.tf([g.kd, 0], [g.derivative_tau, 1])
+    )
 
 
 def governor_loop(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> carrier speed with the governor closed, T(s) [-]
     (Sec. 3.2, from (33) and (35): (1350 s^2 + 22522.5 s + 2250) / (s^3 + 1455 s^2 + ...))."""
     import control as ct
+
     return _normal(ct.feedback(governor(p) * Ge(p), 1))
 
 
@@ -105,6 +125,7 @@ def disturbance_loop(p: EVVTParams) -> ct.TransferFunction:
     """Cam torque -> carrier speed with the governor closed [rad/s per N m]:
     Gm / (1 + Ge Kmotor), eqs. (18)-(20) with (35)."""
     import control as ct
+
     return _normal(Gm(p) * ct.feedback(ct.tf([1], [1]), governor(p) * Ge(p)))
 
 
@@ -118,6 +139,7 @@ def phase_plant_ss(p: EVVTParams) -> ct.StateSpace:
     :func:`governor_loop` and S :func:`disturbance_loop`.
     """
     import control as ct
+
     su = ct.ss(governor_loop(p))
     sd = ct.ss(disturbance_loop(p) * (180.0 / np.pi))
     n1, n2 = su.nstates, sd.nstates
@@ -125,10 +147,10 @@ def phase_plant_ss(p: EVVTParams) -> ct.StateSpace:
     A = np.zeros((n, n))
     B = np.zeros((n, 2))
     A[:n1, :n1], B[:n1, :1] = su.A, su.B
-    A[n1:n1 + n2, n1:n1 + n2], B[n1:n1 + n2, 1:] = sd.A, sd.B
+    A[n1 : n1 + n2, n1 : n1 + n2], B[n1 : n1 + n2, 1:] = sd.A, sd.B
     cw = np.hstack([su.C, sd.C, np.zeros((1, 1))])
     dw = np.hstack([su.D, sd.D])
-    A[-1, :] = 2.0 * p.gears.k * cw                 # phase' = 2 k (wc - wr)
+    A[-1, :] = 2.0 * p.gears.k * cw  # phase' = 2 k (wc - wr)
     B[-1, :] = 2.0 * p.gears.k * dw
     C = np.vstack([np.eye(n)[-1:], cw])
     D = np.vstack([np.zeros((1, 2)), dw])
@@ -139,12 +161,14 @@ def plant(p: EVVTParams) -> ct.TransferFunction:
     """Carrier speed command -> cam phase [crank deg per (deg/s)], eq. (40):
     Phi = (2 k / s) T(s) U (eq. (5) with the governor loop)."""
     import control as ct
+
     return _normal(2.0 * p.gears.k * governor_loop(p) * ct.tf([1], [1, 0]))
 
 
 def plant_ss(p: EVVTParams) -> ct.StateSpace:
     """Eq. (40) in controllable (reachable) canonical form, as printed in the paper."""
     import control as ct
+
     sys, _ = ct.canonical_form(ct.ss(plant(p)), "reachable")
     return sys
 
@@ -152,6 +176,7 @@ def plant_ss(p: EVVTParams) -> ct.StateSpace:
 def _normal(sys: ct.TransferFunction) -> ct.TransferFunction:
     """Cancel exact common factors and make the denominator monic."""
     import control as ct
+
     num = np.atleast_1d(np.squeeze(sys.num[0][0]))
     den = np.atleast_1d(np.squeeze(sys.den[0][0]))
     num = np.trim_zeros(num, "f") if np.any(num) else np.array([0.0])

@@ -10,6 +10,7 @@ ratio is zeta = c_mode / (2 J omega_n), c_mode the dampers (belt, oil films, mot
 bearing, the motor's velocity gain) projected on the mode shape, valid for light damping
 (the slow mode - the carrier's - is far below).
 """
+
 from __future__ import annotations
 
 import math
@@ -26,9 +27,14 @@ def _motor_gain(p: EVVTParams) -> float:
     """The motor's velocity feedback on th_c [N m s/rad]: the back-EMF K^2/R with the
     governor off, the governor's velocity gain kdm with it on."""
     from .governor import motor_controller
+
     mo = p.motor
-    return (motor_controller(p).explicit_gain if p.governor.enabled
-            else mo.torque_constant ** 2 / mo.resistance)
+    return (
+        motor_controller(p).explicit_gain
+        if p.governor.enabled
+        else mo.torque_constant**2 / mo.resistance
+    )
+
 
 def _mode_damping(p: EVVTParams, shape) -> float:
     """Dampers projected on a (ring, carrier) motion [N m s/rad]: the belt's on the ring
@@ -36,7 +42,10 @@ def _mode_damping(p: EVVTParams, shape) -> float:
     (:func:`~evvt_mj.physics.gearset.gear_set_damping_matrix`) and the motor's velocity feedback on th_c."""
     r, c = shape
     v = np.array([r, c])
-    return p.belt.damping * r * r + float(v @ gear_set_damping_matrix(p) @ v) + _motor_gain(p) * c * c
+    return (
+        p.belt.damping * r * r + float(v @ gear_set_damping_matrix(p) @ v) + _motor_gain(p) * c * c
+    )
+
 
 def belt_mode(p: EVVTParams) -> dict:
     """The ring's torsional mode on the belt.
@@ -54,8 +63,14 @@ def belt_mode(p: EVVTParams) -> dict:
     shape = (1.0, float(-M[0, 1] / M[1, 1]))
     J = float(M[0, 0] - M[0, 1] ** 2 / M[1, 1])
     w = math.sqrt(p.belt.stiffness / J)
-    return {"omega_rad_s": w, "frequency_hz": w / (2 * math.pi),
-            "zeta": float(_mode_damping(p, shape) / (2 * J * w)), "inertia_kg_m2": J, "shape": shape}
+    return {
+        "omega_rad_s": w,
+        "frequency_hz": w / (2 * math.pi),
+        "zeta": float(_mode_damping(p, shape) / (2 * J * w)),
+        "inertia_kg_m2": J,
+        "shape": shape,
+    }
+
 
 def belt_max_timestep(p: EVVTParams) -> float:
     """Largest physics step [s] for the belt's mode: omega_n dt <= 0.5 and, for its
@@ -67,6 +82,7 @@ def belt_max_timestep(p: EVVTParams) -> float:
     if m is None:
         return math.inf
     return 0.5 / max(m["omega_rad_s"], 2.0 * m["zeta"] * m["omega_rad_s"])
+
 
 def static_twist(p: EVVTParams, sun_torque_nm: float) -> float:
     """The belt's static twist [cam rad, ring ahead of the crank drive] under a steady

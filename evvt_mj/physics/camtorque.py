@@ -34,6 +34,7 @@ start + sweep) leads by half a step and leaves a first-order error in the mean t
 that the ripple rectifies.  The tests hold the C and Python formulas
 (point and mean) against each other.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -65,8 +66,12 @@ def cam_torque(cam_angle_deg, cam: CamLoadParams) -> np.ndarray:
         rel = np.mod(x - c + 0.5 * d, 720.0)
         f = rel / d
         inside = rel < d
-        tq += np.where(inside, cam.lobe_amplitude * np.sin(2 * np.pi * f)
-                       + np.where(f < 0.5, cam.preload_torque, -cam.preload_torque), 0.0)
+        tq += np.where(
+            inside,
+            cam.lobe_amplitude * np.sin(2 * np.pi * f)
+            + np.where(f < 0.5, cam.preload_torque, -cam.preload_torque),
+            0.0,
+        )
     return tq
 
 
@@ -75,8 +80,9 @@ def _lobe_integral(x, cam: CamLoadParams):
     (x = 0 where the event opens); 0 outside the event."""
     d = cam.lobe_duration_deg
     f = x / d
-    g = (cam.lobe_amplitude * d * (1.0 - np.cos(2 * np.pi * f)) / (2 * np.pi)
-         + cam.preload_torque * np.where(f < 0.5, x, d - x))
+    g = cam.lobe_amplitude * d * (1.0 - np.cos(2 * np.pi * f)) / (
+        2 * np.pi
+    ) + cam.preload_torque * np.where(f < 0.5, x, d - x)
     return np.where(x < d, g, 0.0)
 
 
@@ -113,5 +119,15 @@ def step_interval(cam_angle_deg, sun_speed_rad_s, dt_s):
 def c_arguments(cam: CamLoadParams, cam_offset_deg: float = 0.0):
     """(cam, lobes) arrays for the C callback: [friction, amplitude, preload, duration,
     offset] and the lobe centres."""
-    return (np.array([cam.friction_torque, cam.lobe_amplitude, cam.preload_torque,
-                      cam.lobe_duration_deg, cam_offset_deg]), lobe_centres_deg(cam))
+    return (
+        np.array(
+            [
+                cam.friction_torque,
+                cam.lobe_amplitude,
+                cam.preload_torque,
+                cam.lobe_duration_deg,
+                cam_offset_deg,
+            ]
+        ),
+        lobe_centres_deg(cam),
+    )

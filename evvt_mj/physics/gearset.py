@@ -18,6 +18,7 @@ The kinetic energy gives the 2 x 2 mass matrix in (th_r, th_c)
 about a held phase that the belt's mode (:mod:`evvt_mj.physics.belt`) and the ripple's
 load (:mod:`evvt_mj.physics.ripple`) use.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -25,7 +26,12 @@ import numpy as np
 from ..params.groups import EVVTParams
 from .oil import gear_set_damping
 
-__all__ = ["ring_carrier_mass_matrix", "gear_set_mass_matrix", "gear_set_damping_matrix", "gear_set_matrices"]
+__all__ = [
+    "ring_carrier_mass_matrix",
+    "gear_set_mass_matrix",
+    "gear_set_damping_matrix",
+    "gear_set_matrices",
+]
 
 
 def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
@@ -42,10 +48,11 @@ def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndar
     drive's inertia ``engine.ring_armature`` to the ring (the rigid drive's model)."""
     g = p.gears
     k, rho = g.k, g.ring_teeth / g.planet_teeth
-    V = np.zeros((3 + g.n_planets, 2))      # (ring, carrier, sun, planets) per (th_r, th_c)
+    V = np.zeros((3 + g.n_planets, 2))  # (ring, carrier, sun, planets) per (th_r, th_c)
     V[0, 0], V[1, 1], V[2] = 1.0, 1.0, (1.0 - k, k)
     V[3:] = (rho, -rho)
     return V.T @ gear_set_mass_matrix(p, ring_drive) @ V
+
 
 def gear_set_mass_matrix(p: EVVTParams, ring_drive: bool | None = None) -> np.ndarray:
     """Mass matrix [kg m^2] of the gear set in its joint coordinates (ring, carrier, sun,
@@ -62,12 +69,13 @@ def gear_set_mass_matrix(p: EVVTParams, ring_drive: bool | None = None) -> np.nd
     M = np.zeros((n, n))
     drive = p.belt.rigid if ring_drive is None else ring_drive
     M[0, 0] = jr + (p.engine.ring_armature if drive else 0.0)
-    M[1, 1] = p.motor.rotor_inertia + jc + g.n_planets * (jp + mp * g.centre_distance ** 2)
+    M[1, 1] = p.motor.rotor_inertia + jc + g.n_planets * (jp + mp * g.centre_distance**2)
     M[2, 2] = js
     for i in range(g.n_planets):
         M[3 + i, 3 + i] = jp
         M[1, 3 + i] = M[3 + i, 1] = jp
     return M
+
 
 def gear_set_damping_matrix(p: EVVTParams) -> np.ndarray:
     """The gear set's dampers in (ring angle, carrier angle) [N m s/rad]: each damps its
@@ -77,10 +85,15 @@ def gear_set_damping_matrix(p: EVVTParams) -> np.ndarray:
     b = gear_set_damping(p.oil)
     rho = g.ring_teeth / g.planet_teeth
     D = np.zeros((2, 2))
-    for c, v in ((b["sun_ring"], (-g.k, g.k)), (b["carrier_ring"], (-1.0, 1.0)),
-                 (g.n_planets * b["pin"], (rho, -rho)), (p.motor.damping, (0.0, 1.0))):
+    for c, v in (
+        (b["sun_ring"], (-g.k, g.k)),
+        (b["carrier_ring"], (-1.0, 1.0)),
+        (g.n_planets * b["pin"], (rho, -rho)),
+        (p.motor.damping, (0.0, 1.0)),
+    ):
         D += c * np.outer(v, v)
     return D
+
 
 def gear_set_matrices(p: EVVTParams) -> dict:
     """The gear set linearised about a held phase, without the motor's drive:
@@ -107,14 +120,28 @@ def gear_set_matrices(p: EVVTParams) -> dict:
     if be.rigid:
         M, D, S = M2, D2.copy(), np.zeros((2, 2))
         D[0, 0] += eng.ring_servo_gain
-        return {"M": M, "D": D, "S": S, "sun": np.array([1.0 - g.k, g.k]),
-                "drive": 0, "ring": 0, "carrier": 1}
+        return {
+            "M": M,
+            "D": D,
+            "S": S,
+            "sun": np.array([1.0 - g.k, g.k]),
+            "drive": 0,
+            "ring": 0,
+            "carrier": 1,
+        }
     M, D, S = np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
     M[0, 0], M[1:, 1:] = eng.ring_armature, M2
     D[1:, 1:] = D2
     D[0, 0] += eng.ring_servo_gain
-    v = np.array([-1.0, 1.0, 0.0])                  # belt = ring - crank
+    v = np.array([-1.0, 1.0, 0.0])  # belt = ring - crank
     D += be.damping * np.outer(v, v)
     S += be.stiffness * np.outer(v, v)
-    return {"M": M, "D": D, "S": S, "sun": np.array([0.0, 1.0 - g.k, g.k]),
-            "drive": 0, "ring": 1, "carrier": 2}
+    return {
+        "M": M,
+        "D": D,
+        "S": S,
+        "sun": np.array([0.0, 1.0 - g.k, g.k]),
+        "drive": 0,
+        "ring": 1,
+        "carrier": 2,
+    }

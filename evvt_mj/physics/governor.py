@@ -50,6 +50,7 @@ dt = 5e-5 s apart from one closed-loop point where the 1/64 deg sensor quantiser
 step exact for the fast pole alone) is first order with a force of position such as the
 cam torque, and makes a command change act half a step early.
 """
+
 from __future__ import annotations
 
 import math
@@ -60,7 +61,7 @@ from .analytic import mechanical_damping, total_inertia
 
 __all__ = ["MotorController", "motor_controller", "hold_voltage", "hold_integral", "max_timestep"]
 
-CTRL_VEL_FF = 2 | 4     # dcmotor input signature bits: pos 1, vel 2, ff 4, voltage 8
+CTRL_VEL_FF = 2 | 4  # dcmotor input signature bits: pos 1, vel 2, ff 4, voltage 8
 CTRL_VOLTAGE = 8
 
 
@@ -68,12 +69,12 @@ CTRL_VOLTAGE = 8
 class MotorController:
     """dcmotor settings and callback gains realising (35) for one parameter set."""
 
-    controller: tuple     # dcmotor "kp ki kd slewmax Imax Vmax" (torque space); kd = kdm_i
-    ctrlspec: int         # input signature bits
-    kpv: float            # kp + kd/tau [V per rad/s]
-    vel_frac: float       # u_vel / u
-    ff_gain: float        # K/R [N m per V]
-    explicit_gain: float = 0.0   # kdm - kdm_i [N m s/rad], applied by the callback through ff
+    controller: tuple  # dcmotor "kp ki kd slewmax Imax Vmax" (torque space); kd = kdm_i
+    ctrlspec: int  # input signature bits
+    kpv: float  # kp + kd/tau [V per rad/s]
+    vel_frac: float  # u_vel / u
+    ff_gain: float  # K/R [N m per V]
+    explicit_gain: float = 0.0  # kdm - kdm_i [N m s/rad], applied by the callback through ff
 
 
 def motor_controller(p: EVVTParams) -> MotorController:
@@ -85,10 +86,11 @@ def motor_controller(p: EVVTParams) -> MotorController:
         return MotorController((0.0,) * 6, CTRL_VOLTAGE, 0.0, 0.0, K / R)
     kpv = g.kp + g.kd / g.derivative_tau
     kdm = K / R * (kpv + K)
-    kdm_i = 0.0                # all of it applied by the C callback (explicit, extrapolated)
-    vmax = p.motor.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)   # at engine.rpm
-    return MotorController((0.0, 0.0, kdm_i, 0.0, 0.0, vmax), CTRL_VEL_FF,
-                           kpv, kpv / (kpv + K), K / R, kdm - kdm_i)
+    kdm_i = 0.0  # all of it applied by the C callback (explicit, extrapolated)
+    vmax = p.motor.drive_voltage_limit(p.engine.rpm * math.pi / 60.0)  # at engine.rpm
+    return MotorController(
+        (0.0, 0.0, kdm_i, 0.0, 0.0, vmax), CTRL_VEL_FF, kpv, kpv / (kpv + K), K / R, kdm - kdm_i
+    )
 
 
 def max_timestep(p: EVVTParams) -> float:

@@ -3,12 +3,18 @@
 
 Speeds in any one unit (rad/s in the physics); phase in crank degrees.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["sun_speed", "planet_speed", "phase_rate_deg", "phase_from_speeds_deg",
-           "willis_residual"]
+__all__ = [
+    "sun_speed",
+    "planet_speed",
+    "phase_rate_deg",
+    "phase_from_speeds_deg",
+    "willis_residual",
+]
 
 
 def sun_speed(ring, carrier, sun_teeth=30, ring_teeth=60):
@@ -32,8 +38,9 @@ def planet_speed(carrier, sun, sun_teeth=30, planet_teeth=15):
 def phase_rate_deg(ring, carrier, sun_teeth=30, ring_teeth=60):
     """d(phase)/dt [crank deg/s] from ring and carrier speeds [rad/s], eq. (5):
     2 (ns + nr)/ns (wc - wr) converted to degrees."""
-    return np.degrees(2.0 * (sun_teeth + ring_teeth) / sun_teeth
-                      * (np.asarray(carrier) - np.asarray(ring)))
+    return np.degrees(
+        2.0 * (sun_teeth + ring_teeth) / sun_teeth * (np.asarray(carrier) - np.asarray(ring))
+    )
 
 
 def phase_from_speeds_deg(t, ring, carrier, phase0_deg=0.0, sun_teeth=30, ring_teeth=60):

@@ -18,19 +18,27 @@ when Ts and the phase rate have the same sign: a cam load (Ts = -Tcam < 0) drive
 train when the phaser retards, and the motor drives it when it advances.  With eta0 = 1:
 Tc = -k Ts, the paper's k Tcam of eqs. (13)-(14).
 """
+
 from __future__ import annotations
 
 import math
 
 from ..params.groups import EVVTParams
 
-__all__ = ["train_efficiency", "sun_drives", "lossy_ring_torque", "lossy_carrier_torque", "mesh_loss_power"]
+__all__ = [
+    "train_efficiency",
+    "sun_drives",
+    "lossy_ring_torque",
+    "lossy_carrier_torque",
+    "mesh_loss_power",
+]
 
 
 def train_efficiency(p: EVVTParams) -> float:
     """eta0 = eta^2 [-]: the carrier-frame efficiency of the sun-planet-ring train (two
     meshes of ``gears.mesh_efficiency`` eta in series)."""
-    return p.gears.mesh_efficiency ** 2
+    return p.gears.mesh_efficiency**2
+
 
 def sun_drives(sun_torque_nm: float, direction: float) -> bool:
     """Whether the sun drives the train in the carrier frame: its external torque
@@ -39,6 +47,7 @@ def sun_drives(sun_torque_nm: float, direction: float) -> bool:
     if direction == 0 or not math.isfinite(direction):
         raise ValueError(f"direction = {direction!r}: must be > 0 (advancing) or < 0 (retarding)")
     return sun_torque_nm * direction > 0
+
 
 def lossy_ring_torque(p: EVVTParams, sun_torque_nm: float, direction: float) -> float:
     """The ring's external torque Tr = eta0^(+-1) (nr/ns) Ts [N m] that balances the sun's
@@ -51,6 +60,7 @@ def lossy_ring_torque(p: EVVTParams, sun_torque_nm: float, direction: float) -> 
     f = e0 if sun_drives(sun_torque_nm, direction) else 1.0 / e0
     return f * g.ring_teeth / g.sun_teeth * sun_torque_nm
 
+
 def lossy_carrier_torque(p: EVVTParams, sun_torque_nm: float, direction: float) -> float:
     """The quasi-static motor (carrier) torque Tc = -(Ts + Tr) = -Ts (1 + eta0^(+-1) nr/ns)
     [N m] that moves the phase at a constant rate of sign ``direction`` (> 0 advancing,
@@ -62,6 +72,7 @@ def lossy_carrier_torque(p: EVVTParams, sun_torque_nm: float, direction: float) 
     load, which then needs less than k Tcam), -1 when the motor drives it (advancing against
     a cam load: more than k Tcam)."""
     return -(sun_torque_nm + lossy_ring_torque(p, sun_torque_nm, direction))
+
 
 def mesh_loss_power(p: EVVTParams, sun_torque_nm: float, sun_speed_cf: float) -> float:
     """The power [W] the two meshes dissipate in the quasi-static state of

@@ -7,6 +7,7 @@ Each mesh's coordinate is x = c . q [m] of pitch arc (:func:`mesh_directions`). 
 backlash b per mesh the sun has 2 b / rs of free play against the carrier and ring, the
 two meshes in series (:func:`backlash_play`).
 """
+
 from __future__ import annotations
 
 import math
@@ -16,13 +17,20 @@ import numpy as np
 from ..params.groups import EVVTParams
 from .gearset import gear_set_mass_matrix
 
-__all__ = ["backlash_play", "mesh_offsets", "mesh_directions", "mesh_fastest_mode", "mesh_max_timestep"]
+__all__ = [
+    "backlash_play",
+    "mesh_offsets",
+    "mesh_directions",
+    "mesh_fastest_mode",
+    "mesh_max_timestep",
+]
 
 
 def backlash_play(p: EVVTParams) -> float:
     """The sun's free play against the carrier and ring [cam rad]: 2 b / rs, the two
     meshes in series each contributing b / rs (module docstring).  0 without backlash."""
     return 2.0 * p.gears.backlash / p.gears.sun_radius
+
 
 def mesh_offsets(p: EVVTParams, sun_torque_nm: float) -> tuple:
     """Static mesh coordinates (x_sp, x_pr) [m] under a steady torque ``sun_torque_nm``
@@ -37,6 +45,7 @@ def mesh_offsets(p: EVVTParams, sun_torque_nm: float) -> tuple:
     x = 0.5 * g.backlash + (f / g.mesh_stiffness if g.mesh_stiffness > 0 else 0.0)
     x = math.copysign(x, sun_torque_nm)
     return -x, x
+
 
 def mesh_directions(p: EVVTParams) -> list:
     """The meshes' directions in the gear set's joint coordinates (ring, carrier, sun,
@@ -54,6 +63,7 @@ def mesh_directions(p: EVVTParams) -> list:
         rows.append(c)
     return rows
 
+
 def mesh_fastest_mode(p: EVVTParams) -> float | None:
     """The gear set's fastest mode on elastic meshes [rad/s]: the largest generalised
     eigenvalue's root of K = k sum c c^T (:func:`mesh_directions`) against
@@ -62,9 +72,12 @@ def mesh_fastest_mode(p: EVVTParams) -> float | None:
     if g.mesh_stiffness == 0.0:
         return None
     from scipy.linalg import eigh
+
     S = sum(np.outer(c, c) for c in mesh_directions(p))
-    return math.sqrt(float(eigh(g.mesh_stiffness * S, gear_set_mass_matrix(p),
-                                eigvals_only=True)[-1]))
+    return math.sqrt(
+        float(eigh(g.mesh_stiffness * S, gear_set_mass_matrix(p), eigvals_only=True)[-1])
+    )
+
 
 def mesh_max_timestep(p: EVVTParams) -> float:
     """Largest physics step [s] for elastic meshes (``gears.mesh_stiffness`` > 0): the
@@ -79,7 +92,11 @@ def mesh_max_timestep(p: EVVTParams) -> float:
     if w is None:
         return math.inf
     from scipy.linalg import eigh
+
     S = sum(np.outer(c, c) for c in mesh_directions(p))
-    sig = (float(eigh(g.mesh_damping * S, gear_set_mass_matrix(p), eigvals_only=True)[-1])
-           if g.mesh_damping else 0.0)
+    sig = (
+        float(eigh(g.mesh_damping * S, gear_set_mass_matrix(p), eigvals_only=True)[-1])
+        if g.mesh_damping
+        else 0.0
+    )
     return 0.5 / max(w, sig)

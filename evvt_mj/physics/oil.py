@@ -8,15 +8,23 @@ Damping: Petroff's law for a lightly loaded journal bearing, T = 2 pi mu r^3 L w
 i.e. b = 2 pi mu r^3 L / c [N m s/rad].  Grade data: shared/notes/oil.md (Mobil /
 Imperial Oil product data sheets).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
 
-__all__ = ["GRADES", "OilGrade", "kinematic_viscosity", "density", "dynamic_viscosity",
-           "gear_set_damping",
-           "petroff_damping", "walther_constants"]
+__all__ = [
+    "GRADES",
+    "OilGrade",
+    "kinematic_viscosity",
+    "density",
+    "dynamic_viscosity",
+    "gear_set_damping",
+    "petroff_damping",
+    "walther_constants",
+]
 
 
 class OilGrade(tuple):
@@ -35,7 +43,7 @@ class OilGrade(tuple):
 #: Typical product data per grade (shared/notes/oil.md).
 GRADES: dict[str, OilGrade] = {
     "0W-20": OilGrade(45.8, 8.7, 841.0),
-    "5W-20": OilGrade(48.8, 8.3, 859.0),          # conventional
+    "5W-20": OilGrade(48.8, 8.3, 859.0),  # conventional
     "5W-20-synthetic": OilGrade(49.8, 8.9, 852.0),
     "5W-30": OilGrade(61.7, 11.0, 855.0),
     "10W-30": OilGrade(65.5, 10.5, 870.0),
@@ -101,7 +109,9 @@ def density(grade: str, temperature_c):
 
 def dynamic_viscosity(grade: str, temperature_c):
     """Dynamic viscosity mu [Pa s] = rho nu (1 mPa s = 1e-3 Pa s)."""
-    mu = density(grade, temperature_c) * np.asarray(kinematic_viscosity(grade, temperature_c)) * 1e-6
+    mu = (
+        density(grade, temperature_c) * np.asarray(kinematic_viscosity(grade, temperature_c)) * 1e-6
+    )
     return float(mu) if np.ndim(mu) == 0 else mu
 
 
@@ -118,7 +128,7 @@ def petroff_damping(mu: float, radius: float, length: float, clearance: float) -
     for name, v in (("mu", mu), ("radius", radius), ("length", length), ("clearance", clearance)):
         if not v > 0:
             raise ValueError(f"{name} = {v!r}: must be > 0")
-    return 2.0 * math.pi * mu * radius ** 3 * length / clearance
+    return 2.0 * math.pi * mu * radius**3 * length / clearance
 
 
 def gear_set_damping(oil) -> dict[str, float]:
@@ -133,6 +143,6 @@ def gear_set_damping(oil) -> dict[str, float]:
     return {
         "pin": s * petroff_damping(mu, oil.pin_radius, oil.pin_length, oil.pin_clearance),
         "sun_ring": s * petroff_damping(mu, oil.sun_radius, oil.sun_length, oil.sun_clearance),
-        "carrier_ring": s * petroff_damping(mu, oil.carrier_radius, oil.carrier_length,
-                                            oil.carrier_clearance),
+        "carrier_ring": s
+        * petroff_damping(mu, oil.carrier_radius, oil.carrier_length, oil.carrier_clearance),
     }

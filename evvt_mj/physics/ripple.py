@@ -17,6 +17,7 @@ motor's inertia, stands still, so the oil films see the ripple and Re Y is large
 carrier carries k times the extra load at the hold (eqs. (8)-(11)), i.e. (R/K) k <T>
 more voltage (:func:`ripple_hold`).
 """
+
 from __future__ import annotations
 
 import math
@@ -35,11 +36,13 @@ def motor_impedance(p: EVVTParams, omega_rad_s) -> np.ndarray:
     (Lm = 0), K^2/R with the governor off (a held voltage)."""
     from ..analysis.lti import frequency_response
     from .analytic import governor
+
     w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     K, R = p.motor.torque_constant, p.motor.resistance
     if p.governor.enabled:
         return K / R * (frequency_response(governor(p), w) + K)
     return np.full(w.shape, K * K / R, dtype=complex)
+
 
 def sun_mobility(p: EVVTParams, omega_rad_s) -> np.ndarray:
     """The sun's driving-point mobility Y(j w) [rad/s per N m]: sun speed per torque
@@ -58,6 +61,7 @@ def sun_mobility(p: EVVTParams, omega_rad_s) -> np.ndarray:
         out[i] = b @ np.linalg.solve(Z, b)
     return out
 
+
 def cam_harmonics(p: EVVTParams, samples: int = 4096):
     """Harmonics of Fig. 5's cam torque per camshaft turn: orders m [-] and complex
     amplitudes T_m [N m], T(x) = T_f + Re sum_m T_m exp(i m 2 pi x / 720) at camshaft
@@ -66,14 +70,16 @@ def cam_harmonics(p: EVVTParams, samples: int = 4096):
     :func:`evvt_mj.physics.camtorque.cam_torque_mean`); only the orders present (4 cylinders:
     multiples of 4)."""
     from .camtorque import cam_torque_mean
+
     if not p.cam.enabled:
         return np.zeros(0, dtype=int), np.zeros(0, dtype=complex)
-    width = 720.0 / samples                              # crank deg per bin
+    width = 720.0 / samples  # crank deg per bin
     t = cam_torque_mean(np.arange(samples) * width, width, p.cam)
-    c = 2.0 * np.fft.rfft(t)[1:samples // 2] / samples
+    c = 2.0 * np.fft.rfft(t)[1 : samples // 2] / samples
     m = np.arange(1, samples // 2)
     keep = np.abs(c) > 1e-9 * np.abs(c).max()
     return m[keep], c[keep]
+
 
 def ripple_load(p: EVVTParams, rpm: float, samples: int = 4096) -> float:
     """The cam ripple's mean load [N m on the sun] beyond the friction T_f at a held
@@ -86,6 +92,7 @@ def ripple_load(p: EVVTParams, rpm: float, samples: int = 4096) -> float:
         return 0.0
     w0 = rpm * math.pi / 60.0
     return float(np.sum(0.5 * np.abs(c) ** 2 * sun_mobility(p, m * w0).real) / w0)
+
 
 def ripple_hold(p: EVVTParams, rpm: float, samples: int = 4096) -> dict:
     """Can the motor hold the phase at ``rpm`` against the cam torque's mean *and* its
@@ -102,11 +109,16 @@ def ripple_hold(p: EVVTParams, rpm: float, samples: int = 4096) -> dict:
         retard stop.
     """
     from .governor import hold_voltage
+
     w0 = rpm * math.pi / 60.0
     tf = p.cam.friction_torque if p.cam.enabled else 0.0
     dt = ripple_load(p, rpm, samples)
     v = hold_voltage(p, w0, tf + dt)
     lim = p.motor.drive_voltage_limit(w0)
-    return {"ripple_load_nm": dt, "hold_voltage_v": v,
-            "friction_hold_voltage_v": hold_voltage(p, w0, tf), "limit_v": lim,
-            "headroom_v": lim - v}
+    return {
+        "ripple_load_nm": dt,
+        "hold_voltage_v": v,
+        "friction_hold_voltage_v": hold_voltage(p, w0, tf),
+        "limit_v": lim,
+        "headroom_v": lim - v,
+    }

@@ -18,6 +18,7 @@ integration sub-step.  Both use the same rule; the tests hold them together.
 The measurement before the first event is the initial phase, quantised (a held
 actuator's phase is known when a run starts).
 """
+
 from __future__ import annotations
 
 import math

@@ -31,6 +31,7 @@ kinematics (eqs. (1), (3), (9); :func:`evvt_mj.mjmodel.build.home_state`), so an
 The OpenGL backend is chosen when ``evvt_mj`` is imported (``evvt_mj._gl``: EGL, else
 OSMesa, on a machine without a display).
 """
+
 from __future__ import annotations
 
 import math
@@ -46,8 +47,17 @@ from ..fileio import publish, temp_file
 from ..params.groups import EVVTParams
 from ..params.presets import paper
 
-__all__ = ["FRAMES", "BACKGROUND", "CAPTION_LINES", "AnimationResult", "joint_angles",
-           "Animator", "caption", "animate", "check_trajectory"]
+__all__ = [
+    "FRAMES",
+    "BACKGROUND",
+    "CAPTION_LINES",
+    "AnimationResult",
+    "joint_angles",
+    "Animator",
+    "caption",
+    "animate",
+    "check_trajectory",
+]
 
 #: Reference frames of the view.
 FRAMES = ("ring", "world")
@@ -82,9 +92,14 @@ class AnimationResult:
     video_s: float
 
 
-def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
-                 frame: str = "ring", phaser_deg: float | None = None,
-                 play_deg: float | None = None) -> dict:
+def joint_angles(
+    params: EVVTParams,
+    crank_deg: float,
+    phase_deg: float,
+    frame: str = "ring",
+    phaser_deg: float | None = None,
+    play_deg: float | None = None,
+) -> dict:
     """Joint angles [rad] of the model at a crank angle and a phase [crank deg].
 
     The ring turns at half crank speed; with the ring held, carrier - ring =
@@ -110,18 +125,18 @@ def joint_angles(params: EVVTParams, crank_deg: float, phase_deg: float,
         raise ValueError(f"frame = {frame!r}: must be one of {FRAMES}")
     belt = not params.belt.rigid
     phaser = float(phase_deg) if phaser_deg is None or not belt else float(phaser_deg)
-    sigma = 0.0 if play_deg is None else math.radians(float(play_deg)) / 2.0   # [cam rad]
+    sigma = 0.0 if play_deg is None else math.radians(float(play_deg)) / 2.0  # [cam rad]
     g = params.gears
     q, _ = home_state(params, phaser - 2.0 * math.degrees(sigma), params.engine.rpm)
-    if sigma:                       # sun - ring = the phaser's angle, sigma of it play
+    if sigma:  # sun - ring = the phaser's angle, sigma of it play
         q["sun"] += sigma
         for i in range(g.n_planets):
             q[f"planet_{i}"] -= sigma * g.sun_radius / (2.0 * g.planet_radius)
-    twist = math.radians(float(phase_deg) - phaser) / 2.0     # ring - crank [cam rad]
+    twist = math.radians(float(phase_deg) - phaser) / 2.0  # ring - crank [cam rad]
     if belt:
         q["crank"] = -twist
     if frame == "world":
-        drive = math.radians(float(crank_deg)) / 2.0           # the crank drive's angle
+        drive = math.radians(float(crank_deg)) / 2.0  # the crank drive's angle
         ring = drive + twist if belt else drive
         for name in ("ring", "carrier", "sun", "crank"):
             if name in q:
@@ -150,9 +165,15 @@ class Animator:
             if not isinstance(v, (int, np.integer)) or v < 16 or v > 4096:
                 raise ValueError(f"{name} = {v!r}: must be an integer in 16 .. 4096 pixels")
         spec = build_spec(self.params, teeth=True)
-        spec.add_texture(name="animation_background", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
-                         builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT, rgb1=BACKGROUND,
-                         rgb2=BACKGROUND, width=8, height=8)
+        spec.add_texture(
+            name="animation_background",
+            type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
+            rgb1=BACKGROUND,
+            rgb2=BACKGROUND,
+            width=8,
+            height=8,
+        )
         m = spec.compile()
         m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), int(width))
         m.vis.global_.offheight = max(int(m.vis.global_.offheight), int(height))
@@ -161,29 +182,42 @@ class Animator:
         self._mj = mujoco
         try:
             self.renderer = mujoco.Renderer(m, int(height), int(width))
-        except Exception as e:   # no usable GL context
+        except Exception as e:  # no usable GL context
             raise RuntimeError(
                 f"offscreen rendering failed with MUJOCO_GL={os.environ.get('MUJOCO_GL')!r}: "
-                f"{str(e).splitlines()[0]}; {_gl.advice()}") from e
+                f"{str(e).splitlines()[0]}; {_gl.advice()}"
+            ) from e
         self.options = mujoco.MjvOption()
-        self.options.geomgroup[:] = 1                 # teeth (group 3) and markers (group 2)
+        self.options.geomgroup[:] = 1  # teeth (group 3) and markers (group 2)
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         g = self.params.gears
         self.camera.lookat[:] = [0.0, 0.0, 0.0]
         # the ring's outer edge (behind a belt the crank pulley's), with 8 % room, fills
         # the view's shorter side
-        edge = (g.ring_radius + 3 * g.module if self.params.belt.rigid
-                else float(m.geom("crank_pulley").size[0]))
+        edge = (
+            g.ring_radius + 3 * g.module
+            if self.params.belt.rigid
+            else float(m.geom("crank_pulley").size[0])
+        )
         half = 1.08 * edge / min(1.0, width / height)
         self.camera.distance = half / math.tan(math.radians(m.vis.global_.fovy) / 2.0)
         self.camera.azimuth, self.camera.elevation = 90.0, -90.0
-        self._adr = {j: int(m.jnt_qposadr[m.joint(j).id]) for j in
-                     ["ring", "carrier", "sun"] + [f"planet_{i}" for i in range(g.n_planets)]
-                     + ([] if self.params.belt.rigid else ["crank"])}
+        self._adr = {
+            j: int(m.jnt_qposadr[m.joint(j).id])
+            for j in ["ring", "carrier", "sun"]
+            + [f"planet_{i}" for i in range(g.n_planets)]
+            + ([] if self.params.belt.rigid else ["crank"])
+        }
 
-    def render(self, crank_deg: float, phase_deg: float, frame: str = "ring",
-               phaser_deg: float | None = None, play_deg: float | None = None) -> np.ndarray:
+    def render(
+        self,
+        crank_deg: float,
+        phase_deg: float,
+        frame: str = "ring",
+        phaser_deg: float | None = None,
+        play_deg: float | None = None,
+    ) -> np.ndarray:
         """One RGB frame (height, width, 3) uint8 (``phaser_deg``: behind a belt;
         ``play_deg``: the sun in the meshes' play; see :func:`joint_angles`)."""
         q = joint_angles(self.params, crank_deg, phase_deg, frame, phaser_deg, play_deg)
@@ -192,7 +226,7 @@ class Animator:
         self._mj.mj_kinematics(self.model, self.data)
         self.renderer.update_scene(self.data, camera=self.camera, scene_option=self.options)
         flags = self.renderer.scene.flags
-        flags[self._mj.mjtRndFlag.mjRND_SHADOW] = 0       # top-down view: shadows cost 2x
+        flags[self._mj.mjtRndFlag.mjRND_SHADOW] = 0  # top-down view: shadows cost 2x
         flags[self._mj.mjtRndFlag.mjRND_REFLECTION] = 0
         return self.renderer.render()
 
@@ -216,8 +250,14 @@ def _plot_panel(tr, width: int, height: int):
 
     dpi = 100
     fs = _font_pt(width, height)
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(width / dpi, height / dpi), dpi=dpi,
-                                 sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    fig, (ax, bx) = plt.subplots(
+        2,
+        1,
+        figsize=(width / dpi, height / dpi),
+        dpi=dpi,
+        sharex=True,
+        gridspec_kw={"height_ratios": [2, 1]},
+    )
     t = tr.t_s
     if np.any(np.isfinite(tr.reference_deg)):
         ax.plot(t, tr.reference_deg, "k--", lw=1, label="reference")
@@ -272,8 +312,9 @@ def _captioner(width: int, height: int, play: bool = False):
         half) .. 1 (leading), drawn as a dot on a bar in the row below the lines."""
         im = Image.new("RGB", (width, strip), tuple(int(255 * c) for c in BACKGROUND))
         d = ImageDraw.Draw(im)
-        d.multiline_text((6, 4), "\n".join(lines), font=font, fill=(20, 20, 20),
-                         spacing=int(0.25 * px))
+        d.multiline_text(
+            (6, 4), "\n".join(lines), font=font, fill=(20, 20, 20), spacing=int(0.25 * px)
+        )
         if play and gauge is not None:
             top = 4 + int(round(len(lines) * px * 1.25))
             label = "sun in the play"
@@ -294,8 +335,9 @@ def _captioner(width: int, height: int, play: bool = False):
     return strip, draw
 
 
-def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float,
-            phaser_deg: float | None = None) -> list[str]:
+def caption(
+    t_s: float, phase_deg: float, reference_deg: float, rpm: float, phaser_deg: float | None = None
+) -> list[str]:
     """The caption of a frame (:data:`CAPTION_LINES` lines): time [s] and engine speed
     [rpm]; phase and reference [crank deg]; the markers' angle, half the phase [cam deg].
     Behind a belt (``phaser_deg`` given, :func:`joint_angles`) the sun and ring markers
@@ -305,16 +347,24 @@ def caption(t_s: float, phase_deg: float, reference_deg: float, rpm: float,
     head = [f"t = {t_s:.3f} s, engine {rpm:.0f} rpm", f"phase {phase_deg:.1f}{ref} crank deg"]
     if phaser_deg is None:
         return head + [f"markers {phase_deg / 2:.1f} cam deg apart"]
-    return head + [f"markers {phaser_deg / 2:.1f}, belt twist "
-                   f"{(phase_deg - phaser_deg) / 2:.2f} cam deg"]
+    return head + [
+        f"markers {phaser_deg / 2:.1f}, belt twist {(phase_deg - phaser_deg) / 2:.2f} cam deg"
+    ]
 
 
 def _writer(path: Path, fps: float):
     import imageio.v2 as iio
 
     if path.suffix.lower() == ".mp4":
-        return iio.get_writer(str(path), format="FFMPEG", fps=fps, codec="libx264",
-                              quality=7, macro_block_size=8, ffmpeg_log_level="error")
+        return iio.get_writer(
+            str(path),
+            format="FFMPEG",
+            fps=fps,
+            codec="libx264",
+            quality=7,
+            macro_block_size=8,
+            ffmpeg_log_level="error",
+        )
     return iio.get_writer(str(path), format="GIF", mode="I", duration=1000.0 / fps, loop=0)
 
 
@@ -330,15 +380,27 @@ def check_trajectory(trajectory) -> None:
             raise ValueError("trajectory: no samples (zero rows)")
         bad = int(np.count_nonzero(~np.isfinite(v)))
         if bad:
-            raise ValueError(f"trajectory: column {c!r} has {bad} of {v.size} values not "
-                             "finite (NaN or inf); the animation needs every one")
+            raise ValueError(
+                f"trajectory: column {c!r} has {bad} of {v.size} values not "
+                "finite (NaN or inf); the animation needs every one"
+            )
     if np.any(np.diff(np.asarray(trajectory.data["t_s"], dtype=float)) <= 0):
         raise ValueError("trajectory: column 't_s' is not increasing")
 
 
-def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 640,
-            height: int = 480, fps: float = 30.0, slowmo: float = 1.0, frame: str = "ring",
-            plot: bool = True, progress=None) -> AnimationResult:
+def animate(
+    trajectory,
+    out,
+    params: EVVTParams | None = None,
+    *,
+    width: int = 640,
+    height: int = 480,
+    fps: float = 30.0,
+    slowmo: float = 1.0,
+    frame: str = "ring",
+    plot: bool = True,
+    progress=None,
+) -> AnimationResult:
     """Render a run's trajectory to an MP4 or GIF.
 
     Parameters
@@ -383,14 +445,23 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     times = t_all[0] + np.arange(n) / fps / slowmo
     crank = np.interp(times, t_all, trajectory.crank_deg)
     phase = np.interp(times, t_all, trajectory.phase_deg)
-    phaser = (np.interp(times, t_all, trajectory.data["phaser_deg"])
-              if "phaser_deg" in trajectory.data else [None] * n)
-    play = (np.interp(times, t_all, trajectory.data["play_deg"])
-            if "play_deg" in trajectory.data else [None] * n)
+    phaser = (
+        np.interp(times, t_all, trajectory.data["phaser_deg"])
+        if "phaser_deg" in trajectory.data
+        else [None] * n
+    )
+    play = (
+        np.interp(times, t_all, trajectory.data["play_deg"])
+        if "play_deg" in trajectory.data
+        else [None] * n
+    )
     # the play's half width [crank deg]: the gauge's ends (none without backlash)
     half_play = math.degrees(params.gears.backlash / params.gears.sun_radius) * 2.0
-    ref = (np.interp(times, t_all, trajectory.reference_deg)
-           if "reference_deg" in trajectory.data else np.full(n, np.nan))
+    ref = (
+        np.interp(times, t_all, trajectory.reference_deg)
+        if "reference_deg" in trajectory.data
+        else np.full(n, np.nan)
+    )
     if "ring_speed_rad_s" in trajectory.data and "phaser_deg" not in trajectory.data:
         # the ring turns at half crank speed (behind a belt it swings on it: the crank's)
         rpm = np.interp(times, t_all, trajectory.ring_speed_rad_s) * 60.0 / math.pi
@@ -403,8 +474,7 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
     t0 = time.perf_counter()
     strip, captions = _captioner(w3, height, play=params.gears.backlash > 0)
     if height - strip < 16:
-        raise ValueError(f"height = {height!r}: too small for the caption ({strip} px) and "
-                         "a view")
+        raise ValueError(f"height = {height!r}: too small for the caption ({strip} px) and a view")
     anim = Animator(params, w3, height - strip)
     panel = _plot_panel(trajectory, wp, height) if plot else None
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -418,14 +488,13 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
                 img = anim.render(crank[k], phase[k], frame, phaser[k], play[k])
                 b = time.perf_counter()
                 lines = caption(times[k], phase[k], ref[k], rpm[k], phaser[k])
-                gauge = (play[k] / half_play if half_play > 0 and play[k] is not None
-                         else None)
+                gauge = play[k] / half_play if half_play > 0 and play[k] is not None else None
                 img = np.concatenate([captions(lines, gauge), img], axis=0)
                 if panel is not None:
                     bg, column, (y0, y1) = panel
                     side = bg.copy()
                     x = min(max(column(times[k]), 0), side.shape[1] - 1)
-                    side[y0:y1, max(x - 1, 0):x + 1] = (220, 30, 30)
+                    side[y0:y1, max(x - 1, 0) : x + 1] = (220, 30, 30)
                     img = np.concatenate([img, side[:height, :wp]], axis=1)
                 w.append_data(img)
                 t_compose += time.perf_counter() - b
@@ -441,5 +510,6 @@ def animate(trajectory, out, params: EVVTParams | None = None, *, width: int = 6
         raise
     finally:
         anim.close()
-    return AnimationResult(out, n, 1e3 * t_render / n, 1e3 * t_compose / n,
-                           time.perf_counter() - t0, n / fps)
+    return AnimationResult(
+        out, n, 1e3 * t_render / n, 1e3 * t_compose / n, time.perf_counter() - t0, n / fps
+    )

@@ -19,6 +19,7 @@
 The figure functions take plain data (dicts and arrays as the studies already hold them)
 and a path (or a list of paths, one per format); each returns the first path written.
 """
+
 from __future__ import annotations
 
 import functools
@@ -37,10 +38,27 @@ from controllers import registry as _registry  # noqa: E402
 
 from ..fileio import atomic_write  # noqa: E402
 
-__all__ = ["FORMATS", "DPI", "SINGLE_COLUMN", "DOUBLE_COLUMN", "STYLE", "STUDY_COLORS",
-           "SERIES_COLORS", "style", "controller_colors", "controller_color", "check_formats",
-           "save", "bode_curve", "phase_tracking", "table6", "bode_comparison", "bode_models",
-           "tracking_grid", "oil_study"]
+__all__ = [
+    "FORMATS",
+    "DPI",
+    "SINGLE_COLUMN",
+    "DOUBLE_COLUMN",
+    "STYLE",
+    "STUDY_COLORS",
+    "SERIES_COLORS",
+    "style",
+    "controller_colors",
+    "controller_color",
+    "check_formats",
+    "save",
+    "bode_curve",
+    "phase_tracking",
+    "table6",
+    "bode_comparison",
+    "bode_models",
+    "tracking_grid",
+    "oil_study",
+]
 
 #: File formats :func:`save` writes (by the path's extension).
 FORMATS = ("png", "svg", "pdf")
@@ -88,10 +106,18 @@ STUDY_COLORS = {"OCC-ID": "#2ca02c"}
 #: Colours of series that are not controllers (engine speeds, oil grades).
 SERIES_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#a6761d")
 _REFERENCE = {"color": "k", "ls": "--", "lw": 0.9}
-_ROLES = {"paper": {"color": "k", "ls": "--", "lw": 1.0},
-          "preset": {"color": "0.5", "ls": "-", "lw": 5.0, "alpha": 0.35, "zorder": 1,
-                     "solid_capstyle": "butt"},
-          "ours": {}}
+_ROLES = {
+    "paper": {"color": "k", "ls": "--", "lw": 1.0},
+    "preset": {
+        "color": "0.5",
+        "ls": "-",
+        "lw": 5.0,
+        "alpha": 0.35,
+        "zorder": 1,
+        "solid_capstyle": "butt",
+    },
+    "ours": {},
+}
 _META = {"png": {}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}
 
 
@@ -105,6 +131,7 @@ def _styled(fn):
     def wrapper(*a, **k):
         with style():
             return fn(*a, **k)
+
     return wrapper
 
 
@@ -139,8 +166,10 @@ def _format(path: Path) -> str:
     if not ext:
         return "png"
     if ext not in FORMATS:
-        raise ValueError(f"figure {str(path)!r}: extension '.{ext}' is not supported; "
-                         f"use one of {', '.join('.' + f for f in FORMATS)}")
+        raise ValueError(
+            f"figure {str(path)!r}: extension '.{ext}' is not supported; "
+            f"use one of {', '.join('.' + f for f in FORMATS)}"
+        )
     return ext
 
 
@@ -152,8 +181,9 @@ def check_formats(formats) -> tuple:
     out = tuple(str(f).lstrip(".").lower() for f in formats)
     bad = [f for f in out if f not in FORMATS]
     if bad or not out:
-        raise ValueError(f"figure formats {list(formats)!r}: must be one or more of "
-                         f"{', '.join(FORMATS)}")
+        raise ValueError(
+            f"figure formats {list(formats)!r}: must be one or more of {', '.join(FORMATS)}"
+        )
     return out
 
 
@@ -168,9 +198,11 @@ def save(fig, path) -> Path:
         paths = _paths(path)
         fmts = [_format(p) for p in paths]
         for p, fmt in zip(paths, fmts):
+
             def write(f, fmt=fmt):
                 with style():
                     fig.savefig(f, format=fmt, dpi=DPI, metadata=_META[fmt])
+
             atomic_write(p, write, binary=True)
     finally:
         plt.close(fig)
@@ -181,8 +213,9 @@ def save(fig, path) -> Path:
 def _suptitle(fig, title: str, width_in: float):
     """The figure title, wrapped to the figure's width (about 14 characters per inch
     at 9 pt)."""
-    fig.suptitle(textwrap.fill(title, max(30, int(width_in * 14))),
-                 fontsize=STYLE["figure.titlesize"])
+    fig.suptitle(
+        textwrap.fill(title, max(30, int(width_in * 14))), fontsize=STYLE["figure.titlesize"]
+    )
 
 
 def _log_grid(ax):
@@ -213,14 +246,22 @@ def bode_curve(label: str, w, response, role: str = "ours", **line) -> dict:
     h = np.asarray(response, dtype=complex)
     with np.errstate(divide="ignore"):
         mag = 20.0 * np.log10(np.abs(h))
-    return {"label": label, "w": np.asarray(w, dtype=float), "mag_db": mag,
-            "phase_deg": np.degrees(np.unwrap(np.angle(h))), "role": role, **line}
+    return {
+        "label": label,
+        "w": np.asarray(w, dtype=float),
+        "mag_db": mag,
+        "phase_deg": np.degrees(np.unwrap(np.angle(h))),
+        "role": role,
+        **line,
+    }
 
 
 def _line_kw(curve: dict, index: int) -> dict:
     kw = dict(_ROLES.get(curve.get("role", "ours"), {}))
     if "controller" in curve:
-        kw["color"] = controller_color(curve["controller"], SERIES_COLORS[index % len(SERIES_COLORS)])
+        kw["color"] = controller_color(
+            curve["controller"], SERIES_COLORS[index % len(SERIES_COLORS)]
+        )
     for k in ("color", "ls", "lw", "alpha", "marker", "ms", "zorder"):
         if k in curve:
             kw[k] = curve[k]
@@ -230,8 +271,13 @@ def _line_kw(curve: dict, index: int) -> dict:
 
 # -------------------------------------------------------------------------- figures
 #: Reference type (``Reference.describe()["type"]``) -> what the x axes call its start.
-REFERENCE_KINDS = {"Ramps": "transition", "Step": "step", "Sine": "sinusoid",
-                   "Square": "square wave", "Samples": "sequence"}
+REFERENCE_KINDS = {
+    "Ramps": "transition",
+    "Step": "step",
+    "Sine": "sinusoid",
+    "Square": "square wave",
+    "Samples": "sequence",
+}
 
 
 def _reference_kind(described: dict) -> str:
@@ -246,26 +292,45 @@ def phase_tracking(runs: dict, title: str, path, show_measured: bool = False) ->
     ``runs`` maps a label (a controller name: its colour) to an
     :class:`evvt_mj.sim.closedloop.ClosedLoopRun`; ``show_measured`` adds the sensor's
     samples."""
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(DOUBLE_COLUMN, 4.2), sharex=True,
-                                 gridspec_kw={"height_ratios": [3, 1.3]})
+    fig, (ax, bx) = plt.subplots(
+        2, 1, figsize=(DOUBLE_COLUMN, 4.2), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]}
+    )
     first = next(iter(runs.values()))
     tr = first.trajectory
     t0 = first.meta["reference"]["start_cycle"] * 120.0 / first.meta["rpm"]
     for k in range(len(first.cycle_ends)):
         lab = "end of engine cycle" if k == 0 else None
         for x in (ax, bx):
-            x.axvline((first.cycle_ends[k, 0] - t0) * 1e3, color="0.75", lw=0.6, ls=":",
-                      zorder=0, label=lab if x is ax else None)
+            x.axvline(
+                (first.cycle_ends[k, 0] - t0) * 1e3,
+                color="0.75",
+                lw=0.6,
+                ls=":",
+                zorder=0,
+                label=lab if x is ax else None,
+            )
     ax.plot((tr.t_s - t0) * 1e3, tr.reference_deg, label="reference", **_REFERENCE)
     for i, (label, run) in enumerate(runs.items()):
         r = run.trajectory
         col = controller_color(label, SERIES_COLORS[i % len(SERIES_COLORS)])
         ax.plot((r.t_s - t0) * 1e3, r.phase_deg, color=col, label=label)
         if show_measured:
-            ax.step((r.t_s - t0) * 1e3, r.measured_deg, where="post", lw=0.6,
-                    color=col, alpha=0.6, label=f"{label}, measured (sensor)")
-        bx.step((r.t_s - t0) * 1e3, r.command_deg_s - np.degrees(r.ring_speed_rad_s),
-                where="post", lw=0.9, color=col)
+            ax.step(
+                (r.t_s - t0) * 1e3,
+                r.measured_deg,
+                where="post",
+                lw=0.6,
+                color=col,
+                alpha=0.6,
+                label=f"{label}, measured (sensor)",
+            )
+        bx.step(
+            (r.t_s - t0) * 1e3,
+            r.command_deg_s - np.degrees(r.ring_speed_rad_s),
+            where="post",
+            lw=0.9,
+            color=col,
+        )
     ax.set_ylabel("cam phase [crank deg]")
     _suptitle(fig, title, DOUBLE_COLUMN)
     ax.legend(loc="best")
@@ -295,8 +360,9 @@ def table6(entries: dict, path, title: str | None = None) -> Path:
     ``{"hz", "mag", "lag_deg"}`` and, where the paper has the column, ``"paper_mag"``,
     ``"paper_lag_deg"`` (OCC-ID's are the paper's OCC values and are not drawn again)."""
     rpms, ctls = _t6_panels(entries)
-    fig, axs = plt.subplots(2, len(rpms), figsize=(DOUBLE_COLUMN, 4.6), sharex=True,
-                            sharey="row", squeeze=False)
+    fig, axs = plt.subplots(
+        2, len(rpms), figsize=(DOUBLE_COLUMN, 4.6), sharex=True, sharey="row", squeeze=False
+    )
     for j, rpm in enumerate(rpms):
         a, b = axs[0, j], axs[1, j]
         for c in ctls:
@@ -307,10 +373,17 @@ def table6(entries: dict, path, title: str | None = None) -> Path:
             a.semilogx(e["hz"], e["mag"], "-o", color=col, label=f"ours, {c}")
             b.semilogx(e["hz"], e["lag_deg"], "-o", color=col)
             if c != "OCC-ID" and "paper_mag" in e:
-                a.semilogx(e["hz"], e["paper_mag"], "--s", color=col, mfc="white", ms=4,
-                           lw=0.9, label=f"paper, {c}")
-                b.semilogx(e["hz"], e["paper_lag_deg"], "--s", color=col, mfc="white", ms=4,
-                           lw=0.9)
+                a.semilogx(
+                    e["hz"],
+                    e["paper_mag"],
+                    "--s",
+                    color=col,
+                    mfc="white",
+                    ms=4,
+                    lw=0.9,
+                    label=f"paper, {c}",
+                )
+                b.semilogx(e["hz"], e["paper_lag_deg"], "--s", color=col, mfc="white", ms=4, lw=0.9)
         a.set_title(f"{rpm} rpm")
         b.set_xlabel("frequency [Hz]")
         for x in (a, b):
@@ -319,15 +392,26 @@ def table6(entries: dict, path, title: str | None = None) -> Path:
     axs[1, 0].set_ylabel("phase lag [deg]")
     h, lab = axs[0, 0].get_legend_handles_labels()
     fig.legend(h, lab, loc="outside lower center", ncol=min(len(lab), 5))
-    _suptitle(fig, title or "Table 6: closed-loop response to 10 deg sinusoids about 20 deg, "
-              "ours (bench preset, solid) vs the paper's (dashed)", DOUBLE_COLUMN)
+    _suptitle(
+        fig,
+        title
+        or "Table 6: closed-loop response to 10 deg sinusoids about 20 deg, "
+        "ours (bench preset, solid) vs the paper's (dashed)",
+        DOUBLE_COLUMN,
+    )
     return save(fig, path)
 
 
 @_styled
-def bode_comparison(panels: list, title: str, path, mag_label: str = "magnitude [dB]",
-                    phase_label: str = "phase [deg]", legend: str = "each",
-                    size=(DOUBLE_COLUMN, 4.2)) -> Path:
+def bode_comparison(
+    panels: list,
+    title: str,
+    path,
+    mag_label: str = "magnitude [dB]",
+    phase_label: str = "phase [deg]",
+    legend: str = "each",
+    size=(DOUBLE_COLUMN, 4.2),
+) -> Path:
     """Bode magnitude (top) and phase (bottom) of several curves, one column per panel
     (e.g. identified plants vs (56) and the preset; OCC designed vs printed (42), (59)).
 
@@ -368,6 +452,7 @@ def bode_models(systems: dict, omega, title: str, path, mag_unit: str) -> Path:
     phase after the first is shifted by the multiple of 360 deg closest to the first's.
     ``mag_unit`` names the model's unit in the magnitude label."""
     from ..analysis.lti import frequency_response
+
     curves, first = [], None
     for i, (label, model) in enumerate(systems.items()):
         role = "ours" if i == 0 else ("paper" if "(5" in label or "printed" in label else "preset")
@@ -375,16 +460,29 @@ def bode_models(systems: dict, omega, title: str, path, mag_unit: str) -> Path:
         if first is None:
             first = c["phase_deg"]
         else:
-            c["phase_deg"] = c["phase_deg"] - 360.0 * np.round(np.mean(c["phase_deg"] - first) / 360.0)
+            c["phase_deg"] = c["phase_deg"] - 360.0 * np.round(
+                np.mean(c["phase_deg"] - first) / 360.0
+            )
         curves.append(c)
-    return bode_comparison([{"curves": curves}], title, path,
-                           mag_label=f"magnitude [dB re 1 {mag_unit}]",
-                           phase_label="phase [deg] (mod 360)", size=(SINGLE_COLUMN * 1.6, 4.6))
+    return bode_comparison(
+        [{"curves": curves}],
+        title,
+        path,
+        mag_label=f"magnitude [dB re 1 {mag_unit}]",
+        phase_label="phase [deg] (mod 360)",
+        size=(SINGLE_COLUMN * 1.6, 4.6),
+    )
 
 
 @_styled
-def tracking_grid(panels: list, title: str, path, ncols: int = 2,
-                  relative_time: bool = False, panel_height: float = 2.2) -> Path:
+def tracking_grid(
+    panels: list,
+    title: str,
+    path,
+    ncols: int = 2,
+    relative_time: bool = False,
+    panel_height: float = 2.2,
+) -> Path:
     """Cam phase against time of several controllers and their reference, in a grid of
     panels (Figs. 11-12: one per engine speed; Fig. 13: per speed and frequency), with
     one legend of the controllers under the grid.
@@ -396,8 +494,14 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
     tenths of a degree wide, so a run with ``rpm`` is drawn faint and its mean over one
     engine cycle (120 / rpm s, centred; where the window fits the record) bold on top."""
     nrows = -(-len(panels) // ncols)
-    fig, axs = plt.subplots(nrows, ncols, figsize=(DOUBLE_COLUMN, panel_height * nrows + 0.7),
-                            sharey=True, sharex="col", squeeze=False)
+    fig, axs = plt.subplots(
+        nrows,
+        ncols,
+        figsize=(DOUBLE_COLUMN, panel_height * nrows + 0.7),
+        sharey=True,
+        sharex="col",
+        squeeze=False,
+    )
     legend = {}
     for k, panel in enumerate(panels):
         ax = axs[k // ncols, k % ncols]
@@ -405,7 +509,7 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
         if runs:
             t0 = float(runs[0]["t_s"][0]) if relative_time else 0.0
             r0 = runs[0]
-            line, = ax.plot(np.asarray(r0["t_s"]) - t0, r0["reference_deg"], **_REFERENCE)
+            (line,) = ax.plot(np.asarray(r0["t_s"]) - t0, r0["reference_deg"], **_REFERENCE)
             legend.setdefault("reference", line)
             for i, r in enumerate(runs):
                 col = controller_color(r["controller"], SERIES_COLORS[i % len(SERIES_COLORS)])
@@ -413,10 +517,10 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
                 if r.get("rpm"):
                     ax.plot(t - t0, r["phase_deg"], color=col, lw=0.5, alpha=0.3)
                     mean = _running_mean(t, r["phase_deg"], 120.0 / float(r["rpm"]))
-                    line, = ax.plot(t - t0, mean, color=col, lw=1.6)
+                    (line,) = ax.plot(t - t0, mean, color=col, lw=1.6)
                     legend.setdefault(f"{r['controller']} (engine-cycle mean; raw faint)", line)
                 else:
-                    line, = ax.plot(t - t0, r["phase_deg"], color=col)
+                    (line,) = ax.plot(t - t0, r["phase_deg"], color=col)
                     legend.setdefault(r["controller"], line)
         ax.set_title(panel.get("title", ""))
     for k in range(len(panels), nrows * ncols):
@@ -424,10 +528,12 @@ def tracking_grid(panels: list, title: str, path, ncols: int = 2,
     for i in range(nrows):
         axs[i, 0].set_ylabel("cam phase [crank deg]")
     for j in range(ncols):
-        axs[nrows - 1, j].set_xlabel("time from the first sample [s]" if relative_time
-                                     else "time [s]")
-    fig.legend(list(legend.values()), list(legend), loc="outside lower center",
-               ncol=min(len(legend), 4))
+        axs[nrows - 1, j].set_xlabel(
+            "time from the first sample [s]" if relative_time else "time [s]"
+        )
+    fig.legend(
+        list(legend.values()), list(legend), loc="outside lower center", ncol=min(len(legend), 4)
+    )
     _suptitle(fig, title, DOUBLE_COLUMN)
     return save(fig, path)
 
@@ -444,8 +550,14 @@ def _running_mean(t, y, window: float):
 
 
 @_styled
-def oil_study(steps: list, sweep: dict, path, paper_rise_s: dict | None = None,
-              title: str | None = None, mean_window_s: float = 0.08) -> Path:
+def oil_study(
+    steps: list,
+    sweep: dict,
+    path,
+    paper_rise_s: dict | None = None,
+    title: str | None = None,
+    mean_window_s: float = 0.08,
+) -> Path:
     """Sec. 7.4 / Fig. 15: (a) the 20 deg steps at 25 C per oil grade, (b) carrier minus
     ring speed during them, (c) the predicted 10-90 % rise time against oil temperature.
 
@@ -459,11 +571,17 @@ def oil_study(steps: list, sweep: dict, path, paper_rise_s: dict | None = None,
     fig, axs = plt.subplots(1, 3, figsize=(DOUBLE_COLUMN, 2.7))
     for s in steps:
         tr, col = s["trace"], cols[s["grade"]]
-        axs[0].plot(tr["t_s"], tr["phase_deg"], color=col,
-                    label=f"{s['grade']}: {s['rise_s']:.3f} s")
+        axs[0].plot(
+            tr["t_s"], tr["phase_deg"], color=col, label=f"{s['grade']}: {s['rise_s']:.3f} s"
+        )
         rpm = np.asarray(tr["speed_diff_rad_s"], dtype=float) * 30.0 / np.pi
-        axs[1].plot(tr["t_s"], _running_mean(tr["t_s"], rpm, mean_window_s), lw=1.4,
-                    color=col, label=s["grade"])
+        axs[1].plot(
+            tr["t_s"],
+            _running_mean(tr["t_s"], rpm, mean_window_s),
+            lw=1.4,
+            color=col,
+            label=s["grade"],
+        )
     axs[0].set_title("(a) 20 deg step, 25 °C")
     axs[0].set_xlabel("time [s]")
     axs[0].set_ylabel("cam phase [crank deg]")
@@ -473,11 +591,17 @@ def oil_study(steps: list, sweep: dict, path, paper_rise_s: dict | None = None,
     axs[1].set_ylabel("speed difference [rpm]")
     axs[1].legend(loc="best")
     for g, rows in sweep.items():
-        axs[2].plot([x["temperature_c"] for x in rows], [x["rise_s"] for x in rows], "-o",
-                    color=cols[g], label=g)
+        axs[2].plot(
+            [x["temperature_c"] for x in rows],
+            [x["rise_s"] for x in rows],
+            "-o",
+            color=cols[g],
+            label=g,
+        )
     for g, v in (paper_rise_s or {}).items():
-        axs[2].plot([25.0], [v], "D", mfc="none", ms=5, mew=1.0, color=cols.get(g, "k"),
-                    label=f"paper, {g}")
+        axs[2].plot(
+            [25.0], [v], "D", mfc="none", ms=5, mew=1.0, color=cols.get(g, "k"), label=f"paper, {g}"
+        )
     axs[2].set_title("(c) predicted rise time")
     axs[2].set_xlabel("oil temperature [°C]")
     axs[2].set_ylabel("10-90 % rise time [s]")
@@ -486,6 +610,11 @@ def oil_study(steps: list, sweep: dict, path, paper_rise_s: dict | None = None,
     axs[2].yaxis.set_minor_formatter(_PlainLog(labelOnlyBase=False))
     _log_grid(axs[2])
     axs[2].legend(loc="best")
-    _suptitle(fig, title or "Fig. 15 (Sec. 7.4): oil viscosity, 20 deg advance step at "
-              "1500 rpm with OCC (59) (bench preset)", DOUBLE_COLUMN)
+    _suptitle(
+        fig,
+        title
+        or "Fig. 15 (Sec. 7.4): oil viscosity, 20 deg advance step at "
+        "1500 rpm with OCC (59) (bench preset)",
+        DOUBLE_COLUMN,
+    )
     return save(fig, path)

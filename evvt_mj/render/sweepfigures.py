@@ -10,6 +10,7 @@
 
 Missing values (a failed run, a metric that does not apply) are NaN: blank cells, gaps.
 """
+
 from __future__ import annotations
 
 import math
@@ -35,8 +36,17 @@ def _fmt(v: float) -> str:
 
 
 @_styled
-def heatmap(panels: list, x_labels: list, y_labels: list, x_name: str, y_name: str,
-            metric: str, title: str, path, limit: float | None = None) -> object:
+def heatmap(
+    panels: list,
+    x_labels: list,
+    y_labels: list,
+    x_name: str,
+    y_name: str,
+    metric: str,
+    title: str,
+    path,
+    limit: float | None = None,
+) -> object:
     """``panels``: (panel title, values of shape (len(y_labels), len(x_labels))) pairs,
     drawn on one colour scale; ``metric`` labels the colour bar (with its unit);
     ``limit``: outline the cells whose value is <= it."""
@@ -55,10 +65,20 @@ def heatmap(panels: list, x_labels: list, y_labels: list, x_name: str, y_name: s
     small = len(x_labels) * len(y_labels) <= 240
     for ax, (name, vals) in zip(axs.ravel(), panels):
         v = np.asarray(vals, dtype=float)
-        im = ax.imshow(np.ma.masked_invalid(v), origin="lower", aspect="auto", cmap="viridis",
-                       vmin=vmin, vmax=vmax, interpolation="nearest")
-        ax.set_xticks(range(len(x_labels)), [_tick(x) for x in x_labels],
-                      rotation=45 if len(x_labels) > 12 else 0)
+        im = ax.imshow(
+            np.ma.masked_invalid(v),
+            origin="lower",
+            aspect="auto",
+            cmap="viridis",
+            vmin=vmin,
+            vmax=vmax,
+            interpolation="nearest",
+        )
+        ax.set_xticks(
+            range(len(x_labels)),
+            [_tick(x) for x in x_labels],
+            rotation=45 if len(x_labels) > 12 else 0,
+        )
         ax.set_yticks(range(len(y_labels)), [_tick(y) for y in y_labels])
         ax.set_xlabel(x_name)
         ax.set_ylabel(y_name)
@@ -70,11 +90,19 @@ def heatmap(panels: list, x_labels: list, y_labels: list, x_name: str, y_name: s
                 continue
             if small:
                 dark = (x - vmin) / (vmax - vmin) < 0.55
-                ax.text(ix, iy, _fmt(x), ha="center", va="center", fontsize=4.5,
-                        color="w" if dark else "k")
+                ax.text(
+                    ix,
+                    iy,
+                    _fmt(x),
+                    ha="center",
+                    va="center",
+                    fontsize=4.5,
+                    color="w" if dark else "k",
+                )
             if limit is not None and x <= limit:
-                ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, lw=1.0,
-                                           ec="#ff2a2a"))
+                ax.add_patch(
+                    plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, lw=1.0, ec="#ff2a2a")
+                )
     for ax in axs.ravel()[n:]:
         ax.set_visible(False)
     cb = fig.colorbar(im, ax=axs.ravel().tolist(), shrink=0.9)
@@ -85,18 +113,29 @@ def heatmap(panels: list, x_labels: list, y_labels: list, x_name: str, y_name: s
 
 
 @_styled
-def lines(panels: list, x_name: str, metric: str, title: str, path,
-          limit: float | None = None, series_name: str | None = None) -> object:
+def lines(
+    panels: list,
+    x_name: str,
+    metric: str,
+    title: str,
+    path,
+    limit: float | None = None,
+    series_name: str | None = None,
+) -> object:
     """``panels``: (panel title, {series label: (x, y)}) pairs; ``limit``: a dashed
     horizontal line.  Numeric x is drawn to scale, text x (e.g. oil grades) evenly."""
     n = len(panels)
     ncol = min(n, 3)
     nrow = int(math.ceil(n / ncol))
-    fig, axs = plt.subplots(nrow, ncol, figsize=(DOUBLE_COLUMN, 0.4 + 2.3 * nrow),
-                            squeeze=False, sharey=True)
+    fig, axs = plt.subplots(
+        nrow, ncol, figsize=(DOUBLE_COLUMN, 0.4 + 2.3 * nrow), squeeze=False, sharey=True
+    )
     for j, (ax, (name, series)) in enumerate(zip(axs.ravel(), panels)):
-        colors = (SERIES_COLORS if len(series) <= len(SERIES_COLORS) else
-                  [plt.cm.viridis(x) for x in np.linspace(0.0, 0.92, len(series))])
+        colors = (
+            SERIES_COLORS
+            if len(series) <= len(SERIES_COLORS)
+            else [plt.cm.viridis(x) for x in np.linspace(0.0, 0.92, len(series))]
+        )
         for k, (label, (x, y)) in enumerate(series.items()):
             xs = list(x)
             numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in xs)
@@ -109,8 +148,13 @@ def lines(panels: list, x_name: str, metric: str, title: str, path,
         ax.set_xlabel(x_name)
         ax.set_title(name)
         if (len(series) > 1 or limit is not None) and (j == n - 1 or j % ncol == ncol - 1):
-            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), title=series_name,
-                      title_fontsize=6, fontsize=6)
+            ax.legend(
+                loc="upper left",
+                bbox_to_anchor=(1.01, 1.0),
+                title=series_name,
+                title_fontsize=6,
+                fontsize=6,
+            )
     for ax in axs[:, 0]:
         ax.set_ylabel(metric)
     for ax in axs.ravel()[n:]:
@@ -120,8 +164,9 @@ def lines(panels: list, x_name: str, metric: str, title: str, path,
 
 
 @_styled
-def histograms(series: dict, metric: str, title: str, path, limit: float | None = None,
-               bins: int = 30) -> object:
+def histograms(
+    series: dict, metric: str, title: str, path, limit: float | None = None, bins: int = 30
+) -> object:
     """``series``: label -> values (NaN dropped), on common bins; ``limit``: a dashed
     vertical line.  The legend gives each series' count, median and 5-95 % range."""
     fig, ax = plt.subplots(figsize=(DOUBLE_COLUMN * 0.62, 2.6))
@@ -136,12 +181,17 @@ def histograms(series: dict, metric: str, title: str, path, limit: float | None 
         for k, (label, v) in enumerate(vals.items()):
             if not len(v):
                 continue
-            ax.hist(v, bins=edges, histtype="stepfilled" if len(vals) == 1 else "step",
-                    alpha=0.6 if len(vals) == 1 else 1.0, lw=1.1,
-                    color=SERIES_COLORS[k % len(SERIES_COLORS)],
-                    label=f"{label}: n {len(v)}, median {_fmt(float(np.median(v)))}, "
-                          f"5-95 % {_fmt(float(np.percentile(v, 5)))} .. "
-                          f"{_fmt(float(np.percentile(v, 95)))}")
+            ax.hist(
+                v,
+                bins=edges,
+                histtype="stepfilled" if len(vals) == 1 else "step",
+                alpha=0.6 if len(vals) == 1 else 1.0,
+                lw=1.1,
+                color=SERIES_COLORS[k % len(SERIES_COLORS)],
+                label=f"{label}: n {len(v)}, median {_fmt(float(np.median(v)))}, "
+                f"5-95 % {_fmt(float(np.percentile(v, 5)))} .. "
+                f"{_fmt(float(np.percentile(v, 95)))}",
+            )
     if limit is not None:
         ax.axvline(limit, **_LIMIT, label=f"limit {limit:g}")
     ax.set_xlabel(metric)

@@ -12,6 +12,7 @@ sleeping so that simulated time keeps pace with the wall clock (``slowmo`` times
 slower).  Nothing here needs a display except :func:`view`, which checks for one
 first.
 """
+
 from __future__ import annotations
 
 import math
@@ -21,8 +22,10 @@ import time
 __all__ = ["ControlLoop", "run_viewer", "view", "display_available", "NO_DISPLAY"]
 
 #: The headless message of ``evvt view`` (exit status 1).
-NO_DISPLAY = ("evvt view: no display (DISPLAY/WAYLAND_DISPLAY unset); render offline with: "
-              "evvt animate --out run.mp4 ...")
+NO_DISPLAY = (
+    "evvt view: no display (DISPLAY/WAYLAND_DISPLAY unset); render offline with: "
+    "evvt animate --out run.mp4 ..."
+)
 
 
 def display_available(environ=None) -> bool:
@@ -58,10 +61,18 @@ class ControlLoop:
         State after the last :meth:`step` [s, crank deg, deg/s].
     """
 
-    def __init__(self, controller, reference, params, rpm: float = 1500.0,
-                 teeth: bool = True, initial_phase_deg: float | None = None):
+    def __init__(
+        self,
+        controller,
+        reference,
+        params,
+        rpm: float = 1500.0,
+        teeth: bool = True,
+        initial_phase_deg: float | None = None,
+    ):
         from ..physics.sensor import CamSensor
         from ..sim.plants import MujocoPlant
+
         period = float(getattr(controller, "period_s", 0.0) or 0.0)
         if not (math.isfinite(period) and period > 0):
             raise ValueError(f"controller.period_s = {period!r}: must be a finite number > 0")
@@ -73,8 +84,9 @@ class ControlLoop:
         self.plant = MujocoPlant(params, teeth=teeth)
         self.sim = self.plant.sim
         self.sensor = CamSensor(params.sensor)
-        self.initial_phase_deg = (float(reference(0.0, rpm)) if initial_phase_deg is None
-                                  else float(initial_phase_deg))
+        self.initial_phase_deg = (
+            float(reference(0.0, rpm)) if initial_phase_deg is None else float(initial_phase_deg)
+        )
         self.reset()
 
     def reset(self) -> None:
@@ -105,20 +117,34 @@ class ControlLoop:
 
         with self.plant.running():
             self.measured_deg, self.reference_deg, self.command_deg_s = control_instant(
-                self.controller, self.reference, self.plant, self.sensor, self.measured_deg,
-                self.rpm)
+                self.controller,
+                self.reference,
+                self.plant,
+                self.sensor,
+                self.measured_deg,
+                self.rpm,
+            )
             self.k += 1
-            self.plant.advance_to(self.k * self.period_s)     # guarded by the simulator
+            self.plant.advance_to(self.k * self.period_s)  # guarded by the simulator
 
     def status(self) -> str:
         """One line: time, reference, phase, measurement and command."""
-        return (f"t {self.time:7.3f} s  reference {self.reference_deg:6.2f}  phase "
-                f"{self.phase_deg():6.2f}  measured {self.measured_deg:6.2f} crank deg  "
-                f"command {self.command_deg_s:8.1f} deg/s")
+        return (
+            f"t {self.time:7.3f} s  reference {self.reference_deg:6.2f}  phase "
+            f"{self.phase_deg():6.2f}  measured {self.measured_deg:6.2f} crank deg  "
+            f"command {self.command_deg_s:8.1f} deg/s"
+        )
 
 
-def run_viewer(loop: ControlLoop, viewer, *, slowmo: float = 1.0,
-               duration_s: float | None = None, clock=time.monotonic, sleep=time.sleep) -> int:
+def run_viewer(
+    loop: ControlLoop,
+    viewer,
+    *,
+    slowmo: float = 1.0,
+    duration_s: float | None = None,
+    clock=time.monotonic,
+    sleep=time.sleep,
+) -> int:
     """Step ``loop`` under ``viewer`` in real time until the window closes.
 
     Parameters
@@ -145,7 +171,7 @@ def run_viewer(loop: ControlLoop, viewer, *, slowmo: float = 1.0,
     periods = 0
     t_wall0, t_sim0 = clock(), loop.time
     with loop.running():
-        loop.sim.forward()        # launch_passive ran mj_forward without the C callbacks
+        loop.sim.forward()  # launch_passive ran mj_forward without the C callbacks
         while viewer.is_running():
             if duration_s is not None and loop.time >= duration_s - 1e-12:
                 break
@@ -158,23 +184,26 @@ def run_viewer(loop: ControlLoop, viewer, *, slowmo: float = 1.0,
             ahead = t_wall0 + (loop.time - t_sim0) * slowmo - clock()
             if ahead > 0:
                 sleep(ahead)
-            elif ahead < -0.25:                 # fell behind (slow machine): do not race
+            elif ahead < -0.25:  # fell behind (slow machine): do not race
                 t_wall0, t_sim0 = clock(), loop.time
     return periods
 
 
-def view(loop_factory, *, slowmo: float = 1.0, duration_s: float | None = None,
-         environ=None, out=None) -> int:
+def view(
+    loop_factory, *, slowmo: float = 1.0, duration_s: float | None = None, environ=None, out=None
+) -> int:
     """Open the passive viewer on ``loop_factory()`` and run it; 1 without a display.
 
     ``loop_factory`` builds the :class:`ControlLoop` (called only when a display is
     available, so a headless call costs nothing).  Returns the exit status.
     """
     import sys
+
     if not display_available(environ):
         print(NO_DISPLAY, file=sys.stderr if out is None else out)
         return 1
     import mujoco.viewer
+
     loop = loop_factory()
     with mujoco.viewer.launch_passive(loop.sim.model, loop.sim.data) as v:
         run_viewer(loop, v, slowmo=slowmo, duration_s=duration_s)

@@ -24,6 +24,7 @@ and a controller command that is not finite or beyond
 (:attr:`ClosedLoopRun.health`: time at the end stops and the voltage limit, peak current,
 mesh violation, the reference's extent).
 """
+
 from __future__ import annotations
 
 import math
@@ -42,8 +43,15 @@ from .trajectory import COLUMNS, Trajectory
 __all__ = ["ClosedLoopRun", "run_closed_loop", "control_instant"]
 
 
-def control_instant(controller, reference, plant, sensor, measured_deg: float, rpm: float,
-                    events: list | None = None):
+def control_instant(
+    controller,
+    reference,
+    plant,
+    sensor,
+    measured_deg: float,
+    rpm: float,
+    events: list | None = None,
+):
     """One control instant: measure the sensor events since the last one, then ask the
     controller for its command (reference at the plant's crank angle, the latest
     measurement) and hold it on the plant.
@@ -60,9 +68,12 @@ def control_instant(controller, reference, plant, sensor, measured_deg: float, r
     try:
         u = check_command("the controller's command", u)
     except ValueError as e:
-        raise SimulationError("controller fault", plant.time, {"phase_deg": plant.phase_deg(),
-                              "reference_deg": r, "measured_deg": measured_deg},
-                              detail=str(e)) from None
+        raise SimulationError(
+            "controller fault",
+            plant.time,
+            {"phase_deg": plant.phase_deg(), "reference_deg": r, "measured_deg": measured_deg},
+            detail=str(e),
+        ) from None
     plant.set_command(u)
     return measured_deg, r, u
 
@@ -106,8 +117,12 @@ class ClosedLoopRun:
         """One-line warnings (:func:`evvt_mj.sim.health.health_warnings`): time at an end stop
         or at the voltage limit, a reference outside the phasing range."""
         from .health import health_warnings
-        return health_warnings(self.meta["health"], tuple(self.meta["reference_range_deg"]),
-                               self.meta["params"]["gears"]["phasing_range_deg"])
+
+        return health_warnings(
+            self.meta["health"],
+            tuple(self.meta["reference_range_deg"]),
+            self.meta["params"]["gears"]["phasing_range_deg"],
+        )
 
     def to_dict(self) -> dict:
         """Plain-JSON form (lists), the keys of ``evvt simulate --json``: the
@@ -116,12 +131,17 @@ class ClosedLoopRun:
         ``*_deg`` [crank deg]), as in its CSV and NPZ."""
         tr = self.trajectory
         return {
-            "t_s": tr.t_s.tolist(), "reference_deg": tr.reference_deg.tolist(),
-            "phase_deg": tr.phase_deg.tolist(), "measured_deg": tr.measured_deg.tolist(),
-            "command_deg_s": tr.command_deg_s.tolist(), "crank_deg": tr.crank_deg.tolist(),
-            "events": {"t_s": self.events[:, 0].tolist(),
-                       "phase_deg": self.events[:, 1].tolist(),
-                       "measured_deg": self.events[:, 2].tolist()},
+            "t_s": tr.t_s.tolist(),
+            "reference_deg": tr.reference_deg.tolist(),
+            "phase_deg": tr.phase_deg.tolist(),
+            "measured_deg": tr.measured_deg.tolist(),
+            "command_deg_s": tr.command_deg_s.tolist(),
+            "crank_deg": tr.crank_deg.tolist(),
+            "events": {
+                "t_s": self.events[:, 0].tolist(),
+                "phase_deg": self.events[:, 1].tolist(),
+                "measured_deg": self.events[:, 2].tolist(),
+            },
             "cycle_end_t_s": self.cycle_ends[:, 0].tolist(),
             "cycle_end_reference_deg": self.cycle_ends[:, 1].tolist(),
             "cycle_end_phase_deg": self.cycle_ends[:, 2].tolist(),
@@ -130,10 +150,16 @@ class ClosedLoopRun:
         }
 
 
-def run_closed_loop(controller, reference: Reference, params: EVVTParams | None = None,
-                    rpm: float = 1500.0, plant: str = "mujoco", cycles: int = 4,
-                    duration_s: float | None = None,
-                    initial_phase_deg: float | None = None) -> ClosedLoopRun:
+def run_closed_loop(
+    controller,
+    reference: Reference,
+    params: EVVTParams | None = None,
+    rpm: float = 1500.0,
+    plant: str = "mujoco",
+    cycles: int = 4,
+    duration_s: float | None = None,
+    initial_phase_deg: float | None = None,
+) -> ClosedLoopRun:
     """Close the loop of ``controller`` around a plant and record it.
 
     Parameters
@@ -171,7 +197,9 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
     w = crank_rate_deg_s(rpm)
     ends_t = np.asarray(reference.cycle_ends(cycles)) / w
     if duration_s is None:
-        duration_s = float(ends_t[-1]) if len(ends_t) else reference.start_crank_deg / w + CYCLE_DEG / w
+        duration_s = (
+            float(ends_t[-1]) if len(ends_t) else reference.start_crank_deg / w + CYCLE_DEG / w
+        )
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration_s = {duration_s!r}: must be a finite number > 0")
     ends_t = ends_t[ends_t <= duration_s + 1e-12]
@@ -204,13 +232,25 @@ def run_closed_loop(controller, reference: Reference, params: EVVTParams | None 
     for te, ph in pl.sensor_events():
         events.append((te, ph, sensor.measure(ph)))
     refs = rows["reference_deg"][np.isfinite(rows["reference_deg"])]
-    meta = {"plant": plant, "rpm": float(rpm), "period_s": period,
-            "reference": reference.describe(), "controller": _describe(controller),
-            "initial_phase_deg": phase0, "params": p.as_dict(),
-            "health": pl.health.summary(),
-            "reference_range_deg": [float(refs.min()), float(refs.max())] if len(refs) else [phase0, phase0]}
-    return ClosedLoopRun(Trajectory(rows, meta=meta), np.array(events, dtype=float).reshape(-1, 3),
-                         np.array(ends, dtype=float).reshape(-1, 4), meta)
+    meta = {
+        "plant": plant,
+        "rpm": float(rpm),
+        "period_s": period,
+        "reference": reference.describe(),
+        "controller": _describe(controller),
+        "initial_phase_deg": phase0,
+        "params": p.as_dict(),
+        "health": pl.health.summary(),
+        "reference_range_deg": [float(refs.min()), float(refs.max())]
+        if len(refs)
+        else [phase0, phase0],
+    }
+    return ClosedLoopRun(
+        Trajectory(rows, meta=meta),
+        np.array(events, dtype=float).reshape(-1, 3),
+        np.array(ends, dtype=float).reshape(-1, 4),
+        meta,
+    )
 
 
 def _record(rows, k, pl, r, u, meas):
@@ -220,7 +260,7 @@ def _record(rows, k, pl, r, u, meas):
     rows["reference_deg"][k] = r
     rows["command_deg_s"][k] = u
     rows["measured_deg"][k] = meas
-    for c, v in pl.sample().items():       # a plant's own columns (a belt's) on first use
+    for c, v in pl.sample().items():  # a plant's own columns (a belt's) on first use
         rows.setdefault(c, np.full(len(rows["t_s"]), np.nan))[k] = v
 
 

@@ -11,6 +11,7 @@ A :class:`Guards` is built from explicit inputs (the compiled model, its data, t
 :class:`~evvt_mj.sim.readings.DriveCommand`); the simulator composes one
 (``Simulator.guards``).
 """
+
 from __future__ import annotations
 
 import mujoco
@@ -31,8 +32,11 @@ from .readings import DriveCommand, Readings
 __all__ = ["MUJOCO_WARNINGS", "Guards"]
 
 #: Every MuJoCo warning: after any of them the state is no longer trusted.
-MUJOCO_WARNINGS = tuple((int(getattr(mujoco.mjtWarning, n)), n)
-                        for n in sorted(dir(mujoco.mjtWarning)) if n.startswith("mjWARN_"))
+MUJOCO_WARNINGS = tuple(
+    (int(getattr(mujoco.mjtWarning, n)), n)
+    for n in sorted(dir(mujoco.mjtWarning))
+    if n.startswith("mjWARN_")
+)
 
 
 class Guards:
@@ -66,8 +70,15 @@ class Guards:
         this object (the simulator's ``health`` is this one).
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, index: ModelIndex,
-                 params: EVVTParams, readings: Readings, drive: DriveCommand):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        index: ModelIndex,
+        params: EVVTParams,
+        readings: Readings,
+        drive: DriveCommand,
+    ):
         p = params
         self._data, self._params, self._index = data, params, index
         self._readings, self._drive = readings, drive
@@ -80,8 +91,11 @@ class Guards:
         # (play); an elastic mesh's deflection is physics, not a violation
         tendons = np.array([t for pair in index.mesh_tendon for t in pair], dtype=int)
         length0 = model.tendon_length0[tendons].copy()
-        self._mesh_pairs = ([] if p.gears.mesh_kind == "elastic" else
-                            [(int(j), float(l0)) for j, l0 in zip(tendons, length0)])
+        self._mesh_pairs = (
+            []
+            if p.gears.mesh_kind == "elastic"
+            else [(int(j), float(l0)) for j, l0 in zip(tendons, length0)]
+        )
         self._mesh_free = 0.5 * p.gears.backlash
         # the C core's loss account (evvt_mj/mjmodel/csrc/losses.c), with lossy meshes
         self._loss_at = loss_base(model.nv) if p.gears.lossy else -1
@@ -91,8 +105,11 @@ class Guards:
         """Start a new health account (at the simulator's reset), with the drive
         command's voltage limit [V] of this instant."""
         p = self._params
-        self.health = Health(p.gears.phasing_range_deg, self._drive.voltage_limit_v,
-                             mesh_constraints=p.gears.mesh_kind != "elastic")
+        self.health = Health(
+            p.gears.phasing_range_deg,
+            self._drive.voltage_limit_v,
+            mesh_constraints=p.gears.mesh_kind != "elastic",
+        )
 
     def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
         """The guards after ``nstep`` steps from time ``t0`` [s], and the health account
@@ -111,50 +128,79 @@ class Guards:
         if warned:
             said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
             raise SimulationError(
-                f"MuJoCo warning {', '.join(warned)}", t0, r.state(),
-                when=f"in the {nstep} steps from t = {t0:.6g} s", detail=" / ".join(said) + " (the state below is after MuJoCo's "
-                "reaction: controls zeroed or mjData reset)" if said else
-                "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)")
+                f"MuJoCo warning {', '.join(warned)}",
+                t0,
+                r.state(),
+                when=f"in the {nstep} steps from t = {t0:.6g} s",
+                detail=" / ".join(said) + " (the state below is after MuJoCo's "
+                "reaction: controls zeroed or mjData reset)"
+                if said
+                else "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)",
+            )
         if self._loss_at >= 0:
             self._check_losses(t)
         expected = t0 + nstep * dt
         if not abs(t - expected) <= 0.5 * dt:
-            raise SimulationError("simulated time did not advance by the steps taken", t,
-                                  r.state(), detail=f"expected {expected:.9g} s after "
-                                  f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)")
+            raise SimulationError(
+                "simulated time did not advance by the steps taken",
+                t,
+                r.state(),
+                detail=f"expected {expected:.9g} s after "
+                f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)",
+            )
         ph, rng = r.phaser_deg(), p.gears.phasing_range_deg
         if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
-            raise SimulationError("the cam phase passed an end stop", t, r.state(),
-                                  detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
-                                  f"(+-{STOP_BREACH_DEG:g} allowed)")
+            raise SimulationError(
+                "the cam phase passed an end stop",
+                t,
+                r.state(),
+                detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
+                f"(+-{STOP_BREACH_DEG:g} allowed)",
+            )
         wr_cmd = float(self._ctrl[self._index.ring_ctrl])
         wd = r.drive_speed()
         ring_err = (wd - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
         settled = t >= self._drive.ring_settled_s
         if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
-            raise SimulationError("the ring lost its commanded speed", t, r.state(),
-                                  detail=f"{'ring' if p.belt.rigid else 'crank drive'} "
-                                  f"{wd:.6g} rad/s against "
-                                  f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)")
+            raise SimulationError(
+                "the ring lost its commanded speed",
+                t,
+                r.state(),
+                detail=f"{'ring' if p.belt.rigid else 'crank drive'} "
+                f"{wd:.6g} rad/s against "
+                f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)",
+            )
         ten, mesh, free = self._ten, 0.0, self._mesh_free
         for j, l0 in self._mesh_pairs:
             v = abs(float(ten[j]) - l0) - free
             if v > mesh:
                 mesh = v
-        self.health.add(nstep * dt, ph, r.motor_voltage(), r.motor_current(),
-                        mesh if self._mesh_pairs else None,
-                        ring_err if settled else None)
+        self.health.add(
+            nstep * dt,
+            ph,
+            r.motor_voltage(),
+            r.motor_current(),
+            mesh if self._mesh_pairs else None,
+            ring_err if settled else None,
+        )
 
     def _check_losses(self, t: float) -> None:
         """The mesh losses acted: every step found each mesh's friction row, and the tooth
         forces of the current instant were read (else the losses silently stopped)."""
         ud, b = self._ud, self._loss_at
         if ud[b + LOSS_MISSING]:
-            raise SimulationError("a mesh's friction row was missing", t, self._readings.state(),
-                                  detail=f"{int(ud[b + LOSS_MISSING])} times the control "
-                                  "callback found no frictionloss row of a loss tendon")
+            raise SimulationError(
+                "a mesh's friction row was missing",
+                t,
+                self._readings.state(),
+                detail=f"{int(ud[b + LOSS_MISSING])} times the control "
+                "callback found no frictionloss row of a loss tendon",
+            )
         if not (ud[b + LOSS_OKCUR] and ud[b + LOSS_TCUR] == t):
-            raise SimulationError("the mesh losses' tooth forces were not read", t,
-                                  self._readings.state(),
-                                  detail=f"newest at t = {ud[b + LOSS_TCUR]:.9g} s "
-                                  "(the sensor callback did not run: sensors disabled?)")
+            raise SimulationError(
+                "the mesh losses' tooth forces were not read",
+                t,
+                self._readings.state(),
+                detail=f"newest at t = {ud[b + LOSS_TCUR]:.9g} s "
+                "(the sensor callback did not run: sensors disabled?)",
+            )

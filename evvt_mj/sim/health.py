@@ -25,17 +25,29 @@ and MuJoCo writes no ``MUJOCO_LOG.TXT`` into the working folder.
 of time at each end stop and at the voltage limit, the peak motor current, the largest
 gear-mesh constraint violation and the largest ring-speed deviation.
 """
+
 from __future__ import annotations
 
 import logging
 import math
 from dataclasses import dataclass, field
 
-__all__ = ["SimulationError", "COMMAND_LIMIT_DEG_S", "STOP_BREACH_DEG", "STOP_BAND_DEG",
-           "RING_SPEED_TOLERANCE", "route_mujoco_warnings", "last_mujoco_warning", "mujoco_warnings_since",
-           "mujoco_warning_count",
-           "check_command", "Health", "health_warnings", "STOP_WARN_SHARE",
-           "LIMIT_WARN_SHARE"]
+__all__ = [
+    "SimulationError",
+    "COMMAND_LIMIT_DEG_S",
+    "STOP_BREACH_DEG",
+    "STOP_BAND_DEG",
+    "RING_SPEED_TOLERANCE",
+    "route_mujoco_warnings",
+    "last_mujoco_warning",
+    "mujoco_warnings_since",
+    "mujoco_warning_count",
+    "check_command",
+    "Health",
+    "health_warnings",
+    "STOP_WARN_SHARE",
+    "LIMIT_WARN_SHARE",
+]
 
 #: Largest carrier speed command accepted [deg/s].  The model represents far more (MuJoCo
 #: rejects a control above 1e10, and the governor passes the command to the dcmotor's
@@ -56,8 +68,8 @@ STOP_WARN_SHARE = 0.05
 LIMIT_WARN_SHARE = 0.20
 
 _log = logging.getLogger("evvt_mj.mujoco")
-_messages: list = []          # MuJoCo's warnings in this process, oldest first (the last 100)
-_total = [0]                  # how many there were
+_messages: list = []  # MuJoCo's warnings in this process, oldest first (the last 100)
+_total = [0]  # how many there were
 
 
 class SimulationError(RuntimeError):
@@ -73,11 +85,18 @@ class SimulationError(RuntimeError):
         The state then (phase [crank deg], speeds [rad/s], ...).
     """
 
-    def __init__(self, cause: str, time_s: float, state: dict | None = None,
-                 detail: str | None = None, when: str | None = None):
+    def __init__(
+        self,
+        cause: str,
+        time_s: float,
+        state: dict | None = None,
+        detail: str | None = None,
+        when: str | None = None,
+    ):
         self.cause, self.time_s, self.state, self.detail = cause, float(time_s), state or {}, detail
-        st = ", ".join(f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}"
-                       for k, v in self.state.items())
+        st = ", ".join(
+            f"{k} {v:.6g}" if isinstance(v, float) else f"{k} {v}" for k, v in self.state.items()
+        )
         msg = f"{cause} {when or f'at t = {self.time_s:.6g} s'}"
         if detail:
             msg += f": {detail}"
@@ -97,6 +116,7 @@ def route_mujoco_warnings() -> None:
     """Send MuJoCo's warnings to the ``evvt_mj.mujoco`` logger instead of stdout and
     ``MUJOCO_LOG.TXT`` (process-global: it replaces any user warning handler)."""
     import mujoco
+
     mujoco.set_mju_user_warning(_on_warning)
 
 
@@ -108,7 +128,7 @@ def last_mujoco_warning() -> str | None:
 def mujoco_warnings_since(count: int) -> list[str]:
     """MuJoCo's warning texts after the first ``count`` of this process (see
     :func:`mujoco_warning_count`)."""
-    return list(_messages[count - _total[0]:]) if count < _total[0] else []
+    return list(_messages[count - _total[0] :]) if count < _total[0] else []
 
 
 def mujoco_warning_count() -> int:
@@ -123,8 +143,10 @@ def check_command(name: str, value: float) -> float:
     if not math.isfinite(v):
         raise ValueError(f"{name} = {value!r}: must be a finite number")
     if abs(v) > COMMAND_LIMIT_DEG_S:
-        raise ValueError(f"{name} = {v:.6g} deg/s: beyond +-{COMMAND_LIMIT_DEG_S:g} deg/s, far "
-                         "above any motor's speed (a controller fault?)")
+        raise ValueError(
+            f"{name} = {v:.6g} deg/s: beyond +-{COMMAND_LIMIT_DEG_S:g} deg/s, far "
+            "above any motor's speed (a controller fault?)"
+        )
     return v
 
 
@@ -152,9 +174,15 @@ class Health:
     notes: list = field(default_factory=list)
     mesh_constraints: bool = True
 
-    def add(self, dt_s: float, phase_deg: float, voltage_v: float | None = None,
-            current_a: float | None = None, mesh_violation_m: float | None = None,
-            ring_speed_error: float | None = None) -> None:
+    def add(
+        self,
+        dt_s: float,
+        phase_deg: float,
+        voltage_v: float | None = None,
+        current_a: float | None = None,
+        mesh_violation_m: float | None = None,
+        ring_speed_error: float | None = None,
+    ) -> None:
         """Account ``dt_s`` [s] of run at this state."""
         self.time_s += dt_s
         if phase_deg <= STOP_BAND_DEG:
@@ -163,8 +191,11 @@ class Health:
             self.at_advance_s += dt_s
         self.phase_min_deg = min(self.phase_min_deg, phase_deg)
         self.phase_max_deg = max(self.phase_max_deg, phase_deg)
-        if self.voltage_limit is not None and voltage_v is not None and \
-                abs(voltage_v) >= self.voltage_limit * (1 - 1e-9):
+        if (
+            self.voltage_limit is not None
+            and voltage_v is not None
+            and abs(voltage_v) >= self.voltage_limit * (1 - 1e-9)
+        ):
             self.at_limit_s += dt_s
         if current_a is not None:
             self.peak_current_a = max(self.peak_current_a, abs(current_a))
@@ -182,19 +213,26 @@ class Health:
             "time_s": self.time_s,
             "at_retard_stop_share": self.at_retard_s / T if self.time_s else 0.0,
             "at_advance_stop_share": self.at_advance_s / T if self.time_s else 0.0,
-            "at_voltage_limit_share": (None if self.voltage_limit is None else
-                                       (self.at_limit_s / T if self.time_s else 0.0)),
+            "at_voltage_limit_share": (
+                None
+                if self.voltage_limit is None
+                else (self.at_limit_s / T if self.time_s else 0.0)
+            ),
             "peak_motor_current_a": None if self.voltage_limit is None else self.peak_current_a,
-            "max_mesh_violation_m": (None if self.voltage_limit is None or not self.mesh_constraints
-                                     else self.max_mesh_violation_m),
+            "max_mesh_violation_m": (
+                None
+                if self.voltage_limit is None or not self.mesh_constraints
+                else self.max_mesh_violation_m
+            ),
             "max_ring_speed_error": self.max_ring_speed_error,
             "phase_min_deg": self.phase_min_deg if self.time_s else None,
             "phase_max_deg": self.phase_max_deg if self.time_s else None,
         }
 
 
-def health_warnings(summary: dict, reference_range: tuple | None = None,
-                    range_deg: float | None = None) -> list[str]:
+def health_warnings(
+    summary: dict, reference_range: tuple | None = None, range_deg: float | None = None
+) -> list[str]:
     """One-line warnings for a run's health ``summary`` (:meth:`Health.summary`): more
     than :data:`STOP_WARN_SHARE` of the time at an end stop, more than
     :data:`LIMIT_WARN_SHARE` at the voltage limit, or a reference (min, max) [crank deg]
@@ -202,16 +240,22 @@ def health_warnings(summary: dict, reference_range: tuple | None = None,
     out = []
     for key, name in (("at_retard_stop_share", "retard"), ("at_advance_stop_share", "advance")):
         if summary.get(key) and summary[key] > STOP_WARN_SHARE:
-            out.append(f"{100 * summary[key]:.0f} % of the run at the {name} end stop "
-                       f"(> {100 * STOP_WARN_SHARE:.0f} %): the result says more about the stop "
-                       "than about the controller")
+            out.append(
+                f"{100 * summary[key]:.0f} % of the run at the {name} end stop "
+                f"(> {100 * STOP_WARN_SHARE:.0f} %): the result says more about the stop "
+                "than about the controller"
+            )
     lim = summary.get("at_voltage_limit_share")
     if lim is not None and lim > LIMIT_WARN_SHARE:
-        out.append(f"{100 * lim:.0f} % of the run at the motor voltage limit "
-                   f"(> {100 * LIMIT_WARN_SHARE:.0f} %): the motor is saturated")
+        out.append(
+            f"{100 * lim:.0f} % of the run at the motor voltage limit "
+            f"(> {100 * LIMIT_WARN_SHARE:.0f} %): the motor is saturated"
+        )
     if reference_range is not None and range_deg is not None:
         lo, hi = reference_range
         if lo < 0.0 or hi > range_deg:
-            out.append(f"the reference spans {lo:.4g} .. {hi:.4g} crank deg, outside the "
-                       f"phasing range 0 .. {range_deg:g}: the end stops hold the phase there")
+            out.append(
+                f"the reference spans {lo:.4g} .. {hi:.4g} crank deg, outside the "
+                f"phasing range 0 .. {range_deg:g}: the end stops hold the phase there"
+            )
     return out

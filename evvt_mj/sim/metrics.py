@@ -23,6 +23,7 @@ metric does not apply or the plant does not model it).
 * health (:meth:`evvt_mj.sim.health.Health.summary`): time shares at the end stops and the
   voltage limit, largest mesh violation [m], ring speed error [-], phase extremes.
 """
+
 from __future__ import annotations
 
 import math
@@ -32,8 +33,14 @@ import numpy as np
 from ..analysis.response import fit_sinusoid, overshoot, rise_time, settling_time
 from .references import CYCLE_DEG, Sine, Step, crank_rate_deg_s
 
-__all__ = ["METRICS", "HEALTH_KEYS", "cycle_end_columns", "run_metrics", "metric_columns",
-           "sine_periods"]
+__all__ = [
+    "METRICS",
+    "HEALTH_KEYS",
+    "cycle_end_columns",
+    "run_metrics",
+    "metric_columns",
+    "sine_periods",
+]
 
 #: Metric -> meaning and unit, in the column order of results.csv (the cycle-end errors
 #: ``cycle_end_error_<k>_deg`` come first, as many as the longest run has).
@@ -42,7 +49,7 @@ METRICS = {
     "cycle_end_error_worst_deg": "cycle-end error of largest magnitude, signed [crank deg]",
     "final_error_deg": "phase - reference at the last control instant [crank deg]",
     "tracking_error_rms_deg": "RMS of phase - reference at the control instants from the "
-                              "reference's start [crank deg]",
+    "reference's start [crank deg]",
     "rise_s": "10-90 % rise time of the measured phase after the step [s]",
     "overshoot_pct": "overshoot of the measured phase beyond the step [% of the step]",
     "settling_s": "2 % settling time of the measured phase after the step [s]",
@@ -61,8 +68,15 @@ METRICS = {
     "phase_max_deg": "largest phase over the run [crank deg]",
 }
 #: The health summary keys kept as metrics (under their own names).
-HEALTH_KEYS = ("at_retard_stop_share", "at_advance_stop_share", "at_voltage_limit_share",
-               "max_mesh_violation_m", "max_ring_speed_error", "phase_min_deg", "phase_max_deg")
+HEALTH_KEYS = (
+    "at_retard_stop_share",
+    "at_advance_stop_share",
+    "at_voltage_limit_share",
+    "max_mesh_violation_m",
+    "max_ring_speed_error",
+    "phase_min_deg",
+    "phase_max_deg",
+)
 
 
 def cycle_end_columns(n: int) -> list[str]:
@@ -87,9 +101,11 @@ def _step_metrics(run, ref: Step, rpm: float) -> dict:
     if ref.amplitude_deg == 0 or len(ev) < 2:
         return {}
     t, y = ev[:, 0], ev[:, 2]
-    return {"rise_s": _f(rise_time(t, y, y0, y1, t0)),
-            "overshoot_pct": _f(100.0 * overshoot(t, y, y0, y1, t0)),
-            "settling_s": _f(settling_time(t, y, y0, y1, t0))}
+    return {
+        "rise_s": _f(rise_time(t, y, y0, y1, t0)),
+        "overshoot_pct": _f(100.0 * overshoot(t, y, y0, y1, t0)),
+        "settling_s": _f(settling_time(t, y, y0, y1, t0)),
+    }
 
 
 def sine_periods(ref, rpm: float, t_end: float) -> tuple[float, float, int]:
@@ -97,8 +113,11 @@ def sine_periods(ref, rpm: float, t_end: float) -> tuple[float, float, int]:
     :class:`~evvt_mj.sim.references.Sine` or :class:`~evvt_mj.sim.references.Square` at
     ``rpm``."""
     w = crank_rate_deg_s(rpm)
-    period_s = (ref.period_cycles * CYCLE_DEG / w if ref.period_cycles is not None
-                else 1.0 / ref.frequency_hz)
+    period_s = (
+        ref.period_cycles * CYCLE_DEG / w
+        if ref.period_cycles is not None
+        else 1.0 / ref.frequency_hz
+    )
     t0 = ref.start_crank_deg / w
     return period_s, t0, max(0, int(math.floor((t_end - t0) / period_s + 1e-9)))
 
@@ -117,8 +136,11 @@ def _sine_metrics(run, ref: Sine, rpm: float) -> dict:
     lag = (-math.degrees(ph)) % 360.0
     if lag > 270.0:
         lag -= 360.0
-    return {"amplitude_ratio": _f(amp / abs(ref.amplitude_deg)),
-            "lag_deg": _f(lag), "lag_s": _f(lag / 360.0 * period_s)}
+    return {
+        "amplitude_ratio": _f(amp / abs(ref.amplitude_deg)),
+        "lag_deg": _f(lag),
+        "lag_s": _f(lag / 360.0 * period_s),
+    }
 
 
 def run_metrics(run, reference) -> dict:
@@ -129,7 +151,7 @@ def run_metrics(run, reference) -> dict:
     e = np.asarray(run.cycle_end_error_deg, dtype=float)
     out["cycle_end_errors_deg"] = [_f(x) for x in e]
     if len(e):
-        out["cycle_end_error_rms_deg"] = _f(np.sqrt(np.mean(e ** 2)))
+        out["cycle_end_error_rms_deg"] = _f(np.sqrt(np.mean(e**2)))
         out["cycle_end_error_worst_deg"] = _f(e[int(np.argmax(np.abs(e)))])
     tr = run.trajectory
     rpm = float(run.meta["rpm"])
@@ -138,7 +160,7 @@ def run_metrics(run, reference) -> dict:
     err = (tr.phase_deg - tr.reference_deg)[tr.t_s >= t0 - 1e-12]
     err = err[np.isfinite(err)]
     if len(err):
-        out["tracking_error_rms_deg"] = _f(np.sqrt(np.mean(err ** 2)))
+        out["tracking_error_rms_deg"] = _f(np.sqrt(np.mean(err**2)))
     if isinstance(reference, Step):
         out.update(_step_metrics(run, reference, rpm))
     elif isinstance(reference, Sine):
@@ -149,7 +171,9 @@ def run_metrics(run, reference) -> dict:
         p = v * i
         out["electrical_energy_j"] = _f(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(tr.t_s)))
     h = run.health
-    out["peak_current_a"] = None if h.get("peak_motor_current_a") is None else _f(h["peak_motor_current_a"])
+    out["peak_current_a"] = (
+        None if h.get("peak_motor_current_a") is None else _f(h["peak_motor_current_a"])
+    )
     for k in HEALTH_KEYS:
         out[k] = None if h.get(k) is None else _f(h[k])
     return out

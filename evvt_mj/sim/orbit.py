@@ -16,6 +16,7 @@ and each sub-step is integrated exactly.  The ripple of the phase itself is igno
 when the cam torque is evaluated (the cam angle is taken as crank angle + initial
 phase; the ripple is a fraction of a degree).
 """
+
 from __future__ import annotations
 
 import math
@@ -59,6 +60,7 @@ def periodic_orbit(A, b, ripple, period_s: float) -> np.ndarray:
     numpy.ndarray, shape (n,)
     """
     import scipy.linalg
+
     A = np.atleast_2d(np.asarray(A, dtype=float))
     b = np.asarray(b, dtype=float).reshape(-1)
     n, m = A.shape[0], len(ripple)
@@ -104,11 +106,13 @@ def governor_hold_state(p: EVVTParams, phase_deg: float, rpm: float, n: int = 72
     Btot = K * K / R + mechanical_damping(p)
     kf = g.kd / g.derivative_tau
     # states delta, I, F; e = -delta
-    A = np.array([
-        [(-(K / R) * (g.kp + kf) - Btot) / J, (K / R) * g.ki / J, -(K / R) * kf / J],
-        [-1.0, 0.0, 0.0],
-        [-1.0 / g.derivative_tau, 0.0, -1.0 / g.derivative_tau],
-    ])
+    A = np.array(
+        [
+            [(-(K / R) * (g.kp + kf) - Btot) / J, (K / R) * g.ki / J, -(K / R) * kf / J],
+            [-1.0, 0.0, 0.0],
+            [-1.0 / g.derivative_tau, 0.0, -1.0 / g.derivative_tau],
+        ]
+    )
     b = np.array([-p.gears.k / J, 0.0, 0.0])
     period = CYCLE_DEG / crank_rate_deg_s(rpm)
     if g.ki == 0:
@@ -120,7 +124,9 @@ def governor_hold_state(p: EVVTParams, phase_deg: float, rpm: float, n: int = 72
     else:
         x = periodic_orbit(A, b, cam_ripple(p, phase_deg, n), period)
     if not np.all(np.isfinite(x)):
-        raise SimulationError("governor_hold_state: no periodic orbit of the governor (35) loop", 0.0,
-                              detail="unstable governor?")
+        raise SimulationError(
+            "governor_hold_state: no periodic orbit of the governor (35) loop",
+            0.0,
+            detail="unstable governor?",
+        )
     return {"delta_rad_s": float(x[0]), "integral_rad": float(x[1]), "filter_rad_s": float(x[2])}
-

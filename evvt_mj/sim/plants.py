@@ -23,6 +23,7 @@ MuJoCo plant through the simulator's guards; the analytic twin, which has no end
 and no voltage limit, when its state is not finite or its phase leaves the phasing range
 by more than a whole range (the actuator cannot be there: the loop is unstable).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -49,9 +50,10 @@ class MujocoPlant:
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
         from .simulator import Simulator
+
         self.params = paper() if params is None else params
         self.sim = Simulator(self.params, teeth=teeth)
-        self._readings = self.sim.readings        # the named accessors, composed by the simulator
+        self._readings = self.sim.readings  # the named accessors, composed by the simulator
         self._dt = float(self.sim.model.opt.timestep)
         self._steps = 0
 
@@ -96,12 +98,17 @@ class MujocoPlant:
 
     def sample(self) -> dict:
         s = self._readings
-        out = {"ring_speed_rad_s": s.ring_speed(), "carrier_speed_rad_s": s.carrier_speed(),
-               "sun_speed_rad_s": s.sun_speed(), "motor_voltage_v": s.motor_voltage(),
-               "motor_current_a": s.motor_current(), "cam_torque_nm": s.cam_torque()}
-        if not self.params.belt.rigid:                # evvt_mj.sim.trajectory.BELT_COLUMNS
+        out = {
+            "ring_speed_rad_s": s.ring_speed(),
+            "carrier_speed_rad_s": s.carrier_speed(),
+            "sun_speed_rad_s": s.sun_speed(),
+            "motor_voltage_v": s.motor_voltage(),
+            "motor_current_a": s.motor_current(),
+            "cam_torque_nm": s.cam_torque(),
+        }
+        if not self.params.belt.rigid:  # evvt_mj.sim.trajectory.BELT_COLUMNS
             out["phaser_deg"] = s.phaser_deg()
-        if self.params.gears.mesh_kind != "rigid":    # evvt_mj.sim.trajectory.PLAY_COLUMNS
+        if self.params.gears.mesh_kind != "rigid":  # evvt_mj.sim.trajectory.PLAY_COLUMNS
             out["play_deg"] = s.play_deg()
         return out
 
@@ -131,6 +138,7 @@ class AnalyticPlant:
         self._disc = {}
         self._pitch = self.params.sensor.pitch_deg
         from ..mjmodel.native import CamTorque
+
         self._cam_torque = CamTorque(*c_arguments(self.params.cam))
         self.reset(self.params.gears.phasing_range_deg / 2, self.params.engine.rpm)
 
@@ -141,6 +149,7 @@ class AnalyticPlant:
             M = np.zeros((n + m, n + m))
             M[:n, :n], M[:n, n:] = self._A, self._B
             import scipy.linalg
+
             E = scipy.linalg.expm(M * h)
             self._disc[key] = (E[:n, :n], E[:n, n:])
         return self._disc[key]
@@ -153,12 +162,16 @@ class AnalyticPlant:
             # start on the cam ripple's periodic orbit (evvt_mj.sim.orbit); the phase state
             # (last) is an integrator outside the loop and starts at 0
             period = CYCLE_DEG / crank_rate_deg_s(rpm)
-            self._x[:-1] = periodic_orbit(self._A[:-1, :-1], self._B[:-1, 1],
-                                          cam_ripple(self.params, float(phase_deg)), period)
+            self._x[:-1] = periodic_orbit(
+                self._A[:-1, :-1],
+                self._B[:-1, 1],
+                cam_ripple(self.params, float(phase_deg)),
+                period,
+            )
         self._phase0 = float(phase_deg)
         self._t = 0.0
         self._rpm = float(rpm)
-        self._wr = 0.5 * crank_rate_deg_s(rpm)      # ring [deg/s] = half crank speed
+        self._wr = 0.5 * crank_rate_deg_s(rpm)  # ring [deg/s] = half crank speed
         self._u = self._wr
         self._slot0 = self._phase0 + self.params.sensor.offset_deg
         self._events = []
@@ -202,12 +215,17 @@ class AnalyticPlant:
     def _check(self, dt_s: float) -> None:
         ph, rng = self.phase_deg(), self.params.gears.phasing_range_deg
         if not np.all(np.isfinite(self._x)):
-            raise SimulationError("the analytic twin's state is not finite", self._t,
-                                  {"phase_deg": ph})
+            raise SimulationError(
+                "the analytic twin's state is not finite", self._t, {"phase_deg": ph}
+            )
         if not -rng <= ph <= 2.0 * rng:
-            raise SimulationError("the analytic twin's phase left the phasing range by more "
-                                  "than a whole range (the loop is unstable)", self._t,
-                                  {"phase_deg": ph}, detail=f"range 0 .. {rng:g} crank deg")
+            raise SimulationError(
+                "the analytic twin's phase left the phasing range by more "
+                "than a whole range (the loop is unstable)",
+                self._t,
+                {"phase_deg": ph},
+                detail=f"range 0 .. {rng:g} crank deg",
+            )
         self.health.add(dt_s, ph)
 
     def running(self):
@@ -232,9 +250,14 @@ class AnalyticPlant:
         wr = math.radians(self._wr)
         wc = wr + math.radians(w)
         tc = self._tcam + (self.params.cam.friction_torque if self.params.cam.enabled else 0.0)
-        return {"ring_speed_rad_s": wr, "carrier_speed_rad_s": wc,
-                "sun_speed_rad_s": wr + k * (wc - wr), "motor_voltage_v": math.nan,
-                "motor_current_a": math.nan, "cam_torque_nm": tc}
+        return {
+            "ring_speed_rad_s": wr,
+            "carrier_speed_rad_s": wc,
+            "sun_speed_rad_s": wr + k * (wc - wr),
+            "motor_voltage_v": math.nan,
+            "motor_current_a": math.nan,
+            "cam_torque_nm": tc,
+        }
 
 
 PLANTS = {"mujoco": MujocoPlant, "analytic": AnalyticPlant}

@@ -12,6 +12,7 @@ tooth forces in N.  :class:`evvt_mj.sim.simulator.Simulator` composes one
 it; stepping and inputs stay in :mod:`evvt_mj.sim.simulator`, the guards in
 :mod:`evvt_mj.sim.guards`.
 """
+
 from __future__ import annotations
 
 import math
@@ -81,8 +82,15 @@ class Readings:
         simulator; read at every call.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, index: ModelIndex,
-                 params: EVVTParams, controller: MotorController, drive: DriveCommand):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        index: ModelIndex,
+        params: EVVTParams,
+        controller: MotorController,
+        drive: DriveCommand,
+    ):
         m, p = model, params
 
         def adr(name):
@@ -96,22 +104,33 @@ class Readings:
         self._sd, self._ud, self._ctrl = data.sensordata, data.userdata, data.ctrl
         self._qv, self._qa = data.qvel, data.qacc
         self._a_phase, self._a_ring_angle = adr("phase"), adr("ring_angle")
-        self._a_stops = self._a_phase       # sun - ring: the phaser between its end stops
-        if not p.belt.rigid:                # phase and crank angle against the crank
+        self._a_stops = self._a_phase  # sun - ring: the phaser between its end stops
+        if not p.belt.rigid:  # phase and crank angle against the crank
             self._a_phase, self._a_ring_angle = adr("timing"), adr("crank_angle")
         self._a_carrier, self._a_sun = adr("carrier_speed"), adr("sun_speed")
         self._a_torque = adr("motor_torque")
-        self._tooth_adr = (np.array([[adr(f"tooth_force_{k}_{i}")
-                                      for k in ("sun_planet", "planet_ring")]
-                                     for i in range(p.gears.n_planets)])
-                           if p.gears.lossy else None)
+        self._tooth_adr = (
+            np.array(
+                [
+                    [adr(f"tooth_force_{k}_{i}") for k in ("sun_planet", "planet_ring")]
+                    for i in range(p.gears.n_planets)
+                ]
+            )
+            if p.gears.lossy
+            else None
+        )
 
     def state(self) -> dict:
         """The state in a few numbers (for error messages): phase [crank deg], ring,
         carrier and sun speeds [rad/s], motor voltage [V] and current [A]."""
-        return {"phase_deg": self.phase_deg(), "ring_rad_s": self.ring_speed(),
-                "carrier_rad_s": self.carrier_speed(), "sun_rad_s": self.sun_speed(),
-                "motor_v": self.motor_voltage(), "motor_a": self.motor_current()}
+        return {
+            "phase_deg": self.phase_deg(),
+            "ring_rad_s": self.ring_speed(),
+            "carrier_rad_s": self.carrier_speed(),
+            "sun_rad_s": self.sun_speed(),
+            "motor_v": self.motor_voltage(),
+            "motor_a": self.motor_current(),
+        }
 
     def cam_angle_deg(self) -> float:
         """Camshaft angle [crank deg] = crank angle + cam phase: the angle the sensor
@@ -204,7 +223,7 @@ class Readings:
         if not p.governor.enabled:
             return min(max(c, -vmax), vmax)
         w = self.carrier_speed()
-        kdm = self._ctl.controller[2]      # the dcmotor's own velocity gain (0: ff holds it)
+        kdm = self._ctl.controller[2]  # the dcmotor's own velocity gain (0: ff holds it)
         tau_c = kdm * (c - w) + float(ctrl[self._index.motor_ctrl + 1])
         return min(max(R / K * tau_c + K * w, -vmax), vmax)
 
@@ -244,8 +263,11 @@ class Readings:
             return out
         C = mujoco.mjtConstraint
         if kind == "rigid":
-            ids = {int(d.efc_id[i]): float(d.efc_force[i]) for i in range(d.nefc)
-                   if d.efc_type[i] == C.mjCNSTR_EQUALITY}
+            ids = {
+                int(d.efc_id[i]): float(d.efc_force[i])
+                for i in range(d.nefc)
+                if d.efc_type[i] == C.mjCNSTR_EQUALITY
+            }
             for i, (a, b) in enumerate(self._index.mesh_eq):
                 out[i] = ids.get(a, 0.0), ids.get(b, 0.0)
             return out

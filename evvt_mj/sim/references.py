@@ -18,6 +18,7 @@ Shapes:
 * :class:`Step`, :class:`Square`, :class:`Sine` - steps, square waves and sinusoids
   (Sec. 7.3, Figs. 11 and 13), periods in engine cycles or frequencies in Hz.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,11 +28,22 @@ import numpy as np
 
 from ..params.fields import check_number
 
-__all__ = ["Reference", "Ramps", "Step", "Square", "Sine", "Samples", "transition", "bench_transition",
-           "CYCLE_DEG", "cycle_seconds", "crank_rate_deg_s"]
+__all__ = [
+    "Reference",
+    "Ramps",
+    "Step",
+    "Square",
+    "Sine",
+    "Samples",
+    "transition",
+    "bench_transition",
+    "CYCLE_DEG",
+    "cycle_seconds",
+    "crank_rate_deg_s",
+]
 
-CYCLE_DEG = 720.0           # one four-stroke engine cycle [crank deg]
-START_TOL_DEG = 1e-6        # a reference starts this far after its start angle [crank deg]
+CYCLE_DEG = 720.0  # one four-stroke engine cycle [crank deg]
+START_TOL_DEG = 1e-6  # a reference starts this far after its start angle [crank deg]
 
 
 def crank_rate_deg_s(rpm: float) -> float:
@@ -86,7 +98,7 @@ class Reference:
         out = self.initial_deg + np.where(x > 0, self._shape(x, rpm), 0.0)
         return float(out) if out.ndim == 0 else out
 
-    def _shape(self, x, rpm):          # change from initial_deg, x >= 0 crank deg
+    def _shape(self, x, rpm):  # change from initial_deg, x >= 0 crank deg
         return np.zeros_like(x)
 
     #: ``_shape`` of one float x > 0 in plain floating point, the same operations in the
@@ -105,6 +117,7 @@ class Reference:
     def describe(self) -> dict:
         """Name and fields, for reports."""
         from dataclasses import asdict
+
         return {"type": type(self).__name__, **asdict(self)}
 
 
@@ -122,7 +135,9 @@ class Ramps(Reference):
         _finite("reference.change_deg", self.change_deg)
         fr = tuple(float(f) for f in self.fractions)
         if not fr or any(not math.isfinite(f) for f in fr) or abs(sum(fr) - 1.0) > 1e-9:
-            raise ValueError(f"reference.fractions = {self.fractions!r}: must be finite and sum to 1")
+            raise ValueError(
+                f"reference.fractions = {self.fractions!r}: must be finite and sum to 1"
+            )
         object.__setattr__(self, "fractions", fr)
 
     def _shape(self, x, rpm):
@@ -142,8 +157,9 @@ class Ramps(Reference):
         return self.initial_deg + self.change_deg
 
 
-def transition(initial_deg: float = 42.5, change_deg: float = -40.0,
-               start_cycle: float = 1.0) -> Ramps:
+def transition(
+    initial_deg: float = 42.5, change_deg: float = -40.0, start_cycle: float = 1.0
+) -> Ramps:
     """Sec. 4's SI/HCCI transition reference: a ``change_deg`` = -40 crank-deg retard
     completed in three engine cycles, 1/2, 1/3 and 1/6 of it in cycles 1, 2 and 3
     (20, 13.33 and 6.67 deg), then held.  The default starts 2.5 deg below the
@@ -151,8 +167,9 @@ def transition(initial_deg: float = 42.5, change_deg: float = -40.0,
     return Ramps(initial_deg=initial_deg, start_cycle=start_cycle, change_deg=change_deg)
 
 
-def bench_transition(initial_deg: float = 5.0, change_deg: float = 20.0,
-                     start_cycle: float = 1.0) -> Ramps:
+def bench_transition(
+    initial_deg: float = 5.0, change_deg: float = 20.0, start_cycle: float = 1.0
+) -> Ramps:
     """Sec. 7.3's trajectory: a 20 crank-deg advance (negative ``change_deg``: retard)
     in three engine cycles, 10, 6.67 and 3.33 deg."""
     return Ramps(initial_deg=initial_deg, start_cycle=start_cycle, change_deg=change_deg)
@@ -184,8 +201,10 @@ def _period_crank(self, rpm):
 
 def _check_period(self):
     if (self.period_cycles is None) == (self.frequency_hz is None):
-        raise ValueError(f"reference.period_cycles = {self.period_cycles!r}, frequency_hz = "
-                         f"{self.frequency_hz!r}: give exactly one")
+        raise ValueError(
+            f"reference.period_cycles = {self.period_cycles!r}, frequency_hz = "
+            f"{self.frequency_hz!r}: give exactly one"
+        )
     if self.period_cycles is not None:
         _positive("reference.period_cycles", self.period_cycles)
     else:
@@ -246,8 +265,10 @@ class Samples(Reference):
         super().__post_init__()
         v = np.asarray(self.values, dtype=float).reshape(-1)
         if v.size == 0 or not np.all(np.isfinite(v)):
-            raise ValueError(f"reference.values: must be a non-empty sequence of finite numbers "
-                             f"(got {v.size} values)")
+            raise ValueError(
+                f"reference.values: must be a non-empty sequence of finite numbers "
+                f"(got {v.size} values)"
+            )
         object.__setattr__(self, "values", tuple(v.tolist()))
         object.__setattr__(self, "_v", np.append(v, 0.0))
         _positive("reference.sample_s", self.sample_s)
@@ -263,6 +284,13 @@ class Samples(Reference):
 
     def describe(self) -> dict:
         v = np.asarray(self.values)
-        return {"type": "Samples", "name": self.name, "initial_deg": self.initial_deg,
-                "start_cycle": self.start_cycle, "sample_s": self.sample_s, "n": int(v.size),
-                "min_deg": float(v.min()), "max_deg": float(v.max())}
+        return {
+            "type": "Samples",
+            "name": self.name,
+            "initial_deg": self.initial_deg,
+            "start_cycle": self.start_cycle,
+            "sample_s": self.sample_s,
+            "n": int(v.size),
+            "min_deg": float(v.min()),
+            "max_deg": float(v.max()),
+        }

@@ -13,6 +13,7 @@ This module imports nothing at load time beyond the standard library (the contro
 registry loads when a controller is named, MuJoCo and the presets when a run is built),
 so a sweep's driver can validate a spec without MuJoCo.
 """
+
 from __future__ import annotations
 
 import math
@@ -20,10 +21,23 @@ from dataclasses import dataclass, field
 
 from ..params.fields import check_number
 
-__all__ = ["REFERENCES", "PRESET_NAMES", "PLANTS", "RUN_DEFAULTS",
-           "RUN_OPTIONS", "RUN_PARAMS", "OPTION_PARAMS", "option_name", "check_option",
-           "make_reference", "controller_entry", "make_controller", "default_duration_s",
-           "RunSetup", "setup_run"]
+__all__ = [
+    "REFERENCES",
+    "PRESET_NAMES",
+    "PLANTS",
+    "RUN_DEFAULTS",
+    "RUN_OPTIONS",
+    "RUN_PARAMS",
+    "OPTION_PARAMS",
+    "option_name",
+    "check_option",
+    "make_reference",
+    "controller_entry",
+    "make_controller",
+    "default_duration_s",
+    "RunSetup",
+    "setup_run",
+]
 
 #: Phase references of ``--reference``.
 REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
@@ -31,8 +45,7 @@ REFERENCES = ("transition", "bench-transition", "step", "square", "sine")
 PRESET_NAMES = ("paper", "bench")
 PLANTS = ("mujoco", "analytic")
 #: Defaults of the run options that are not parameters (filled in by :func:`setup_run`).
-RUN_DEFAULTS = {"controller": "occ", "reference": "transition", "plant": "mujoco",
-                "ff_tau": 0.0}
+RUN_DEFAULTS = {"controller": "occ", "reference": "transition", "plant": "mujoco", "ff_tau": 0.0}
 
 
 def _choice(values):
@@ -40,6 +53,7 @@ def _choice(values):
         if not isinstance(v, str) or v not in values:
             raise ValueError(f"{name} = {v!r}: must be one of {list(values)}")
         return v
+
     return check
 
 
@@ -52,6 +66,7 @@ def _controller(name, v):
     factory whose result is a controller (built once here, so that a sweep's spec fails
     in the driver, not in every run)."""
     from controllers import registry
+
     entry = registry.get(v, field=name)
     if registry.is_import_path(v):
         entry.make()
@@ -67,6 +82,7 @@ def _integer(low):
         if isinstance(v, bool) or not isinstance(v, int) or v < low:
             raise ValueError(f"{name} = {v!r}: must be an integer >= {low}")
         return v
+
     return check
 
 
@@ -104,14 +120,26 @@ RUN_OPTIONS = {
     "duration": ("duration", _positive),
 }
 #: Run option dest -> ``group__field`` of the parameters it overrides (only when given).
-RUN_PARAMS = (("rpm", "engine__rpm"), ("samples_per_cycle", "sensor__slots"),
-              ("sensor_offset", "sensor__offset_deg"), ("noise", "sensor__noise_deg"),
-              ("seed", "sensor__seed"), ("oil", "oil__grade"), ("oil_temp", "oil__temperature_c"))
+RUN_PARAMS = (
+    ("rpm", "engine__rpm"),
+    ("samples_per_cycle", "sensor__slots"),
+    ("sensor_offset", "sensor__offset_deg"),
+    ("noise", "sensor__noise_deg"),
+    ("seed", "sensor__seed"),
+    ("oil", "oil__grade"),
+    ("oil_temp", "oil__temperature_c"),
+)
 #: Run option -> the dotted parameter it sets (a spec may not set both).
-OPTION_PARAMS = {"rpm": "engine.rpm", "samples-per-cycle": "sensor.slots",
-                 "sensor-offset": "sensor.offset_deg", "noise": "sensor.noise_deg",
-                 "seed": "sensor.seed", "oil": "oil.grade", "oil-temp": "oil.temperature_c",
-                 "no-cam-load": "cam.enabled"}
+OPTION_PARAMS = {
+    "rpm": "engine.rpm",
+    "samples-per-cycle": "sensor.slots",
+    "sensor-offset": "sensor.offset_deg",
+    "noise": "sensor.noise_deg",
+    "seed": "sensor.seed",
+    "oil": "oil.grade",
+    "oil-temp": "oil.temperature_c",
+    "no-cam-load": "cam.enabled",
+}
 
 
 def option_name(key: str) -> str | None:
@@ -127,33 +155,46 @@ def check_option(name: str, value, where: str = "run"):
     return RUN_OPTIONS[name][1](f"{where}.{name}", value)
 
 
-def make_reference(reference: str = "transition", amplitude: float | None = None,
-                   centre: float | None = None, frequency: float | None = None):
+def make_reference(
+    reference: str = "transition",
+    amplitude: float | None = None,
+    centre: float | None = None,
+    frequency: float | None = None,
+):
     """The reference of ``--reference`` with its amplitude and centre [crank deg] and
     frequency [Hz] (None: the reference's default, as ``evvt simulate --help`` says)."""
     from . import references as R
+
     amp = amplitude
     if reference == "transition":
-        return R.transition(initial_deg=42.5 if centre is None else centre,
-                            change_deg=-40.0 if amp is None else amp)
+        return R.transition(
+            initial_deg=42.5 if centre is None else centre, change_deg=-40.0 if amp is None else amp
+        )
     if reference == "bench-transition":
-        return R.bench_transition(initial_deg=5.0 if centre is None else centre,
-                                  change_deg=20.0 if amp is None else amp)
+        return R.bench_transition(
+            initial_deg=5.0 if centre is None else centre, change_deg=20.0 if amp is None else amp
+        )
     if reference == "step":
-        return R.Step(initial_deg=10.0 if centre is None else centre,
-                      amplitude_deg=20.0 if amp is None else amp)
+        return R.Step(
+            initial_deg=10.0 if centre is None else centre,
+            amplitude_deg=20.0 if amp is None else amp,
+        )
     if reference not in ("square", "sine"):
         raise ValueError(f"reference = {reference!r}: must be one of {list(REFERENCES)}")
     kw = {"frequency_hz": frequency, "period_cycles": None} if frequency else {}
     cls = R.Square if reference == "square" else R.Sine
-    return cls(initial_deg=20.0 if centre is None else centre,
-               amplitude_deg=10.0 if amp is None else amp, **kw)
+    return cls(
+        initial_deg=20.0 if centre is None else centre,
+        amplitude_deg=10.0 if amp is None else amp,
+        **kw,
+    )
 
 
 def controller_entry(name: str = "occ"):
     """The :class:`controllers.registry.Entry` of ``--controller name`` (a registered
     name or ``MODULE:NAME``); ValueError ``controller = name: rule`` otherwise."""
     from controllers import registry
+
     return registry.get(name, field="controller")
 
 
@@ -189,6 +230,7 @@ def default_duration_s(reference, rpm: float) -> float:
       engine cycles (a square wave shows at least 4 edges).
     """
     from .references import CYCLE_DEG, Sine, Square, Step, crank_rate_deg_s
+
     w = crank_rate_deg_s(rpm)
     t0 = reference.start_crank_deg / w
     cycles_s = DEFAULT_CYCLES * CYCLE_DEG / w
@@ -196,6 +238,7 @@ def default_duration_s(reference, rpm: float) -> float:
         return t0 + max(cycles_s, STEP_SETTLE_S)
     if isinstance(reference, (Sine, Square)):
         from .metrics import sine_periods
+
         period_s = sine_periods(reference, rpm, t0)[0]
         n = max(DEFAULT_PERIODS, math.ceil(cycles_s / period_s - 1e-9))
         return t0 + n * period_s
@@ -220,10 +263,10 @@ class RunSetup:
     warnings: list = field(default_factory=list)
 
 
-def _params(o: dict, family, preset: str | None, params_file=None, table=None,
-            source="params"):
+def _params(o: dict, family, preset: str | None, params_file=None, table=None, source="params"):
     from ..params.paramfile import apply_table, load_toml, toml_preset
     from ..params.presets import PRESETS
+
     bench_law = family == "bench"
     if params_file:
         preset = preset or toml_preset(params_file)
@@ -240,8 +283,9 @@ def _params(o: dict, family, preset: str | None, params_file=None, table=None,
     return (p.replace(**extra) if extra else p), name
 
 
-def setup_run(options: dict, preset: str | None = None, params_file=None, table=None,
-              source: str = "params") -> RunSetup:
+def setup_run(
+    options: dict, preset: str | None = None, params_file=None, table=None, source: str = "params"
+) -> RunSetup:
     """Controller, reference, parameters, preset, rpm and plant of one run.
 
     Parameters
@@ -278,25 +322,44 @@ def setup_run(options: dict, preset: str | None = None, params_file=None, table=
     p, name = _params(o, entry.family, preset, params_file, table, source)
     warnings = []
     if entry.family == "bench" and name == "paper":
-        warnings.append("(59)/(60) were designed for the bench plant (56), not for the "
-                        "simulation plant (40) of the paper preset; they may not be stable on it "
-                        "(--preset bench is their plant)")
+        warnings.append(
+            "(59)/(60) were designed for the bench plant (56), not for the "
+            "simulation plant (40) of the paper preset; they may not be stable on it "
+            "(--preset bench is their plant)"
+        )
     elif entry.family == "paper" and name == "bench":
-        warnings.append(f"{o['controller']} ((39)/(42) with (37)) was designed for the "
-                        "simulation plant (40), not for the bench preset's slower loop; expect "
-                        "large errors (--preset paper is its plant)")
+        warnings.append(
+            f"{o['controller']} ((39)/(42) with (37)) was designed for the "
+            "simulation plant (40), not for the bench preset's slower loop; expect "
+            "large errors (--preset paper is its plant)"
+        )
     from ..params.presets import ENVELOPES, in_envelope
+
     if not in_envelope(name, p.engine.rpm, p.oil.temperature_c, p.oil.grade):
-        regions = "; ".join(f"{r['rpm'][0]:g}-{r['rpm'][1]:g} rpm at {r['temperature_c'][0]:g} to "
-                            f"{r['temperature_c'][1]:g} C" for r in ENVELOPES[name])
-        warnings.append(f"{p.engine.rpm:g} rpm with {p.oil.grade} at {p.oil.temperature_c:g} C "
-                        f"is outside the {name} preset's envelope ({regions}, 5W-20), where it "
-                        "holds a phase within 1 deg (evvt_mj.params.presets.ENVELOPES)")
-    reference = make_reference(o["reference"], o.get("amplitude"), o.get("centre"),
-                               o.get("frequency"))
+        regions = "; ".join(
+            f"{r['rpm'][0]:g}-{r['rpm'][1]:g} rpm at {r['temperature_c'][0]:g} to "
+            f"{r['temperature_c'][1]:g} C"
+            for r in ENVELOPES[name]
+        )
+        warnings.append(
+            f"{p.engine.rpm:g} rpm with {p.oil.grade} at {p.oil.temperature_c:g} C "
+            f"is outside the {name} preset's envelope ({regions}, 5W-20), where it "
+            "holds a phase within 1 deg (evvt_mj.params.presets.ENVELOPES)"
+        )
+    reference = make_reference(
+        o["reference"], o.get("amplitude"), o.get("centre"), o.get("frequency")
+    )
     duration = o.get("duration")
     if duration is None:
         duration = default_duration_s(reference, p.engine.rpm)
-    return RunSetup(controller=_build(entry, o["ff_tau"]),
-                    reference=reference, params=p, preset=name, rpm=p.engine.rpm,
-                    plant=o["plant"], duration=duration, options=o, warnings=warnings)
+    return RunSetup(
+        controller=_build(entry, o["ff_tau"]),
+        reference=reference,
+        params=p,
+        preset=name,
+        rpm=p.engine.rpm,
+        plant=o["plant"],
+        duration=duration,
+        options=o,
+        warnings=warnings,
+    )

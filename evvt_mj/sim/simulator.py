@@ -22,6 +22,7 @@ mesh violation) is accumulated (``Simulator.health``, ``Trajectory.meta["health"
 Both read the engine-speed command the simulator owns and writes
 (:class:`~evvt_mj.sim.readings.DriveCommand`).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -63,7 +64,7 @@ from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
 
-route_mujoco_warnings()     # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
+route_mujoco_warnings()  # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
 
 
 def rpm_to_ring_speed(rpm: float) -> float:
@@ -119,7 +120,8 @@ class Simulator:
                 f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dmax:.3g} s "
                 "for these parameters (the governor's velocity gain and the dampers are "
                 "applied explicitly; (kdm + B) dt / J must stay <= 0.5, evvt_mj.physics.governor."
-                "max_timestep)")
+                "max_timestep)"
+            )
         dbelt = belt_max_timestep(self.params)
         if self.params.solver.timestep > dbelt:
             mode = belt_mode(self.params)
@@ -127,7 +129,8 @@ class Simulator:
                 f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dbelt:.3g} s "
                 f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
                 f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
-                "evvt_mj.physics.belt.belt_max_timestep)")
+                "evvt_mj.physics.belt.belt_max_timestep)"
+            )
         dmesh = mesh_max_timestep(self.params)
         if self.params.solver.timestep > dmesh:
             raise ValueError(
@@ -135,7 +138,8 @@ class Simulator:
                 f"for gears.mesh_stiffness = {self.params.gears.mesh_stiffness:g} N/m and "
                 f"mesh_damping = {self.params.gears.mesh_damping:g} N s/m (the gear set's "
                 "fastest mode on the mesh springs needs omega dt <= 0.5; "
-                "evvt_mj.physics.meshes.mesh_max_timestep)")
+                "evvt_mj.physics.meshes.mesh_max_timestep)"
+            )
         self.model = build_model(self.params, teeth=teeth)
         self.data = mujoco.MjData(self.model)
         self.idx = ModelIndex.of(self.model)
@@ -148,29 +152,52 @@ class Simulator:
         # the engine-speed command, this simulator's to write; its readings and guards read it
         self._drive = DriveCommand(
             rpm=p.engine.rpm,
-            voltage_limit_v=p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm)))
+            voltage_limit_v=p.motor.drive_voltage_limit(rpm_to_ring_speed(p.engine.rpm)),
+        )
         self.readings = Readings(m, self.data, self.idx, p, self._ctl, self._drive)
         self.guards = Guards(m, self.data, self.idx, p, self.readings, self._drive)
-        self._ud = self.data.userdata       # a numpy view made once (set_command, sensor_events)
+        self._ud = self.data.userdata  # a numpy view made once (set_command, sensor_events)
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/mjmodel/csrc/dampers.c): their matrix, then none left in the model
-        self._losses = mesh_losses(m, p)                    # None when lossless
+        self._losses = mesh_losses(m, p)  # None when lossless
         self.damping_matrix = damping_matrix(m)
         m.dof_damping[:] = 0.0
         m.tendon_damping[:] = 0.0
         g = p.governor
         cam, lobes = c_arguments(p.cam)
         self._install = Installed(
-            self.data, self.model, self._clock,
-            idx=[self.idx.sun_qpos, self.idx.sun_dof, self.idx.carrier_dof, self.idx.motor_ctrl,
-                 self.idx.motor_ctrl + 1, self.idx.drive_qpos],
-            gov=[g.kp, g.ki, g.kd, g.derivative_tau, self._drive.voltage_limit_v,
-                 self._ctl.vel_frac, self._ctl.ff_gain, self._ctl.explicit_gain],
-            gov_on=g.enabled, anti_windup=g.anti_windup, cam_on=p.cam.enabled,
-            cam=cam, lobes=lobes, sensor_pitch_deg=p.sensor.pitch_deg,
-            damping=self.damping_matrix, losses=self._losses)
+            self.data,
+            self.model,
+            self._clock,
+            idx=[
+                self.idx.sun_qpos,
+                self.idx.sun_dof,
+                self.idx.carrier_dof,
+                self.idx.motor_ctrl,
+                self.idx.motor_ctrl + 1,
+                self.idx.drive_qpos,
+            ],
+            gov=[
+                g.kp,
+                g.ki,
+                g.kd,
+                g.derivative_tau,
+                self._drive.voltage_limit_v,
+                self._ctl.vel_frac,
+                self._ctl.ff_gain,
+                self._ctl.explicit_gain,
+            ],
+            gov_on=g.enabled,
+            anti_windup=g.anti_windup,
+            cam_on=p.cam.enabled,
+            cam=cam,
+            lobes=lobes,
+            sensor_pitch_deg=p.sensor.pitch_deg,
+            damping=self.damping_matrix,
+            losses=self._losses,
+        )
         self._events_read = 0
-        self._changes = {}       # inputs changed since the last step (see _set_input)
+        self._changes = {}  # inputs changed since the last step (see _set_input)
         self.reset()
 
     # -- state ------------------------------------------------------------------
@@ -192,12 +219,14 @@ class Simulator:
         phase = rng / 2 if phase_deg is None else float(phase_deg)
         rpm = p.engine.rpm if rpm is None else float(rpm)
         if not 0.0 <= phase <= rng:
-            raise ValueError(f"phase_deg = {phase!r}: must be within the phasing range 0 .. {rng} crank deg")
+            raise ValueError(
+                f"phase_deg = {phase!r}: must be within the phasing range 0 .. {rng} crank deg"
+            )
         if not 0.0 < rpm <= 20000:
             raise ValueError(f"rpm = {rpm!r}: must be in (0, 20000]")
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
-        twist = self._belt_twist()                        # [cam rad], 0 when rigid
+        twist = self._belt_twist()  # [cam rad], 0 when rigid
         # the meshes on their loaded flanks, deflected by the cam torque at the start
         # (drivetrain.mesh_offsets; their modes are fast, they follow the load): the sun
         # turns by (x_sp - x_pr) / rs on the carrier, each planet by x_pr / rp
@@ -210,10 +239,10 @@ class Simulator:
             qpos["sun"] += dsun
             for i in range(p.gears.n_planets):
                 qpos[f"planet_{i}"] += x_pr / p.gears.planet_radius
-        for name in qpos:                                 # the gear set turned by it
+        for name in qpos:  # the gear set turned by it
             if name in ("ring", "carrier", "sun"):
                 qpos[name] += twist
-        orbit = governor_hold_state(p, phase, rpm)        # on the cam ripple's orbit
+        orbit = governor_hold_state(p, phase, rpm)  # on the cam ripple's orbit
         dc = orbit["delta_rad_s"]
         qvel["carrier"] += dc
         qvel["sun"] += p.gears.k * dc
@@ -236,12 +265,14 @@ class Simulator:
             ud[UD_ERR] = -dc
         else:
             K, R = p.motor.torque_constant, p.motor.resistance
-            d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (p.motor.damping * wr + p.gears.k * mean_load)
+            d.ctrl[self.idx.motor_ctrl] = K * wr + R / K * (
+                p.motor.damping * wr + p.gears.k * mean_load
+            )
         # cam position sensor: slot 0 passes sensor.offset_deg crank deg after the start
         # at the held phase (camshaft angle = crank angle + phase, crank 0 at reset)
         ud[UD_SLOT0] = phase + p.sensor.offset_deg
         self._events_read = 0
-        self._changes = {}       # inputs changed since the last step (see _set_input)
+        self._changes = {}  # inputs changed since the last step (see _set_input)
         self.reference_deg = math.nan
         self._drive.ring_settled_s = 0.0
         self._set_voltage_limit(rpm)
@@ -262,7 +293,7 @@ class Simulator:
         d, nv = self.data, self.model.nv
         a0 = d.qacc.copy()
         d.qvel[:] -= 0.5 * self._dt * a0
-        d.userdata[UD_VPREV:UD_VPREV + nv] = d.qvel - self._dt * a0
+        d.userdata[UD_VPREV : UD_VPREV + nv] = d.qvel - self._dt * a0
         d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
         self.forward()
 
@@ -356,12 +387,12 @@ class Simulator:
         v = mo.drive_voltage_limit(rpm_to_ring_speed(rpm))
         m, mid = self.model, self.idx.motor_id
         if self.params.governor.enabled:
-            m.actuator_gainprm[mid, 7] = v            # dcmotor controller Vmax
+            m.actuator_gainprm[mid, 7] = v  # dcmotor controller Vmax
         else:
             m.actuator_ctrlrange[mid] = (-v, v)
         self._drive.voltage_limit_v = v
         self.health.voltage_limit = v
-        self._install.set_voltage_limit(v)            # the callback's anti-windup bound
+        self._install.set_voltage_limit(v)  # the callback's anti-windup bound
 
     def set_cam_torque_extra(self, torque_nm: float) -> None:
         """A constant extra torque [N m] loading the sun from this instant on (test input
@@ -392,8 +423,8 @@ class Simulator:
                 return self.step(nstep)
         m, d = self.model, self.data
         t0, mark = float(d.time), mujoco_warning_count()
-        if nstep and self._changes:                   # inputs changed at this instant
-            mujoco.mj_step(m, d)                      # their first kick: the mean
+        if nstep and self._changes:  # inputs changed at this instant
+            mujoco.mj_step(m, d)  # their first kick: the mean
             for array, i, _, value in self._changes.values():
                 array[i] = value
             self._changes.clear()
@@ -415,9 +446,14 @@ class Simulator:
             raise ValueError(f"duration_s = {duration_s!r}: must be >= 0")
         return int(round(duration_s / self.model.opt.timestep))
 
-    def run(self, duration_s: float, command_deg_s: float | Callable | None = None,
-            voltage_v: float | Callable | None = None, period_s: float = 5e-3,
-            reference_deg: Callable | None = None) -> Trajectory:
+    def run(
+        self,
+        duration_s: float,
+        command_deg_s: float | Callable | None = None,
+        voltage_v: float | Callable | None = None,
+        period_s: float = 5e-3,
+        reference_deg: Callable | None = None,
+    ) -> Trajectory:
         """Run for ``duration_s`` [s], updating the input every ``period_s`` [s] with a
         zero-order hold, and record one sample per period (plus the initial state).
 
@@ -447,14 +483,22 @@ class Simulator:
             for i in range(n):
                 t = self.data.time
                 if command_deg_s is not None:
-                    self.set_command(command_deg_s(t, self) if callable(command_deg_s) else command_deg_s)
+                    self.set_command(
+                        command_deg_s(t, self) if callable(command_deg_s) else command_deg_s
+                    )
                 if voltage_v is not None:
                     self.set_voltage(voltage_v(t, self) if callable(voltage_v) else voltage_v)
                 self.step(k)
                 self._record(cols, i + 1, reference_deg)
-        return Trajectory(cols, meta={"params": self.params.as_dict(), "period_s": period_s,
-                                      "timestep_s": self.model.opt.timestep,
-                                      "health": self.health.summary()})
+        return Trajectory(
+            cols,
+            meta={
+                "params": self.params.as_dict(),
+                "period_s": period_s,
+                "timestep_s": self.model.opt.timestep,
+                "health": self.health.summary(),
+            },
+        )
 
     def _record(self, cols, i, reference):
         r = self.readings
@@ -465,8 +509,9 @@ class Simulator:
         cols["ring_speed_rad_s"][i] = r.ring_speed()
         cols["carrier_speed_rad_s"][i] = r.carrier_speed()
         cols["sun_speed_rad_s"][i] = r.sun_speed()
-        cols["command_deg_s"][i] = (math.degrees(self.data.userdata[UD_CMD])
-                                    if self.params.governor.enabled else math.nan)
+        cols["command_deg_s"][i] = (
+            math.degrees(self.data.userdata[UD_CMD]) if self.params.governor.enabled else math.nan
+        )
         cols["motor_voltage_v"][i] = r.motor_voltage()
         cols["motor_current_a"][i] = r.motor_current()
         cols["cam_torque_nm"][i] = r.cam_torque()
@@ -489,15 +534,16 @@ class Simulator:
         n = int(ud[UD_SN])
         new = n - self._events_read
         if new > EVENT_RING:
-            raise RuntimeError(f"sensor: {new} slot events since the last read exceed the "
-                               f"ring of {EVENT_RING}; read sensor_events() more often")
+            raise RuntimeError(
+                f"sensor: {new} slot events since the last read exceed the "
+                f"ring of {EVENT_RING}; read sensor_events() more often"
+            )
         out = []
         for j in range(self._events_read, n):
             k = UD_SBUF + 2 * (j % EVENT_RING)
             out.append((float(ud[k]), float(ud[k + 1])))
         self._events_read = n
         return out
-
 
     # -- the health account and the guards: evvt_mj.sim.guards.Guards ------------------
     @property

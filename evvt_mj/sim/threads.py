@@ -8,6 +8,7 @@ thread instead of waiting for the first: it is a lock taken without blocking, re
 for the thread that holds it (``run`` calls ``step``), held once per call of the
 guarded methods (a control period or a whole run), never per physics step.
 """
+
 from __future__ import annotations
 
 import functools
@@ -43,7 +44,8 @@ class OneThread:
                 f"{self._what} is in use by thread {self._holder!r}: one {self._what} is "
                 "driven by one thread at a time (reset, step, advance, run, forward, "
                 f"installed, set_engine_speed); give each thread its own {self._what} (they "
-                "run in parallel), or serialise the calls with a lock of your own")
+                "run in parallel), or serialise the calls with a lock of your own"
+            )
         if self._depth == 0:
             self._holder = threading.current_thread().name
         self._depth += 1
@@ -57,8 +59,10 @@ class OneThread:
 
 def exclusive(method):
     """Decorator: ``method`` runs holding its object's ``_one_thread`` (:class:`OneThread`)."""
+
     @functools.wraps(method)
     def call(self, *args, **kwargs):
         with self._one_thread:
             return method(self, *args, **kwargs)
+
     return call

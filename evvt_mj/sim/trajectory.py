@@ -1,5 +1,6 @@
 # evvt_mj.sim.trajectory: a recorded simulation, to numpy, CSV and NPZ.
 """A recorded run: columns with their units in their names."""
+
 from __future__ import annotations
 
 import csv
@@ -29,15 +30,15 @@ COLUMNS = {
 #: Columns recorded only behind a belt (``belt.stiffness`` > 0), name -> unit and meaning.
 BELT_COLUMNS = {
     "phaser_deg": "the phaser's own angle 2 x (sun - ring) [crank deg], between the end "
-                  "stops; phase_deg minus twice the belt's twist",
+    "stops; phase_deg minus twice the belt's twist",
 }
 
 #: Columns recorded only with meshes that can move (``gears.backlash`` or
 #: ``gears.mesh_stiffness`` > 0), name -> unit and meaning.
 PLAY_COLUMNS = {
     "play_deg": "the sun's offset from its rigid-mesh angle on the carrier and ring, in "
-                "phase [crank deg]: within +-(360/pi) b / rs in the play, beyond it by the "
-                "meshes' deflection",
+    "phase [crank deg]: within +-(360/pi) b / rs in the play, beyond it by the "
+    "meshes' deflection",
 }
 
 
@@ -69,9 +70,12 @@ class Trajectory:
     def to_npz(self, path) -> Path:
         """Write all columns (and ``meta`` as JSON) to an .npz, atomically."""
         import json
-        return atomic_write(path, lambda f: np.savez(f, **self.data,
-                                                _meta=np.array(json.dumps(self.meta))),
-                       binary=True)
+
+        return atomic_write(
+            path,
+            lambda f: np.savez(f, **self.data, _meta=np.array(json.dumps(self.meta))),
+            binary=True,
+        )
 
     def to_csv(self, path) -> Path:
         """Write the columns as CSV with a header row, atomically."""
@@ -82,6 +86,7 @@ class Trajectory:
             w.writerow(cols)
             for row in zip(*(self.data[c] for c in cols)):
                 w.writerow([repr(float(x)) for x in row])
+
         return atomic_write(path, write, binary=False)
 
     @classmethod
@@ -92,6 +97,7 @@ class Trajectory:
         opened; ``ValueError`` naming the file and what is wrong otherwise."""
         import json
         import zipfile
+
         name = str(path)
         try:
             z = np.load(path, allow_pickle=False)
@@ -100,43 +106,55 @@ class Trajectory:
                 raise
             raise ValueError(f"{name}: not a readable .npz file ({e})") from None
         except (ValueError, EOFError, zipfile.BadZipFile):
-            raise ValueError(f"{name}: not an .npz file of numeric columns (truncated, or "
-                             "another kind of file)") from None
+            raise ValueError(
+                f"{name}: not an .npz file of numeric columns (truncated, or another kind of file)"
+            ) from None
         if not isinstance(z, np.lib.npyio.NpzFile):
-            raise ValueError(f"{name}: holds a single array, not a trajectory's columns "
-                             "(write it with Trajectory.to_npz or `evvt simulate --npz`)")
+            raise ValueError(
+                f"{name}: holds a single array, not a trajectory's columns "
+                "(write it with Trajectory.to_npz or `evvt simulate --npz`)"
+            )
         data, meta_text = {}, None
         with z:
             for k in z.files:
                 try:
                     v = z[k]
                 except ValueError as e:
-                    if "pickle" in str(e):          # never loaded: no code from a file
-                        raise ValueError(f"{name}: {k} holds Python objects, not numbers "
-                                         "(such data is never loaded)") from None
-                    raise ValueError(f"{name}: {k} cannot be read (truncated or corrupt "
-                                     "file)") from None
+                    if "pickle" in str(e):  # never loaded: no code from a file
+                        raise ValueError(
+                            f"{name}: {k} holds Python objects, not numbers "
+                            "(such data is never loaded)"
+                        ) from None
+                    raise ValueError(
+                        f"{name}: {k} cannot be read (truncated or corrupt file)"
+                    ) from None
                 except (OSError, EOFError, zipfile.BadZipFile, KeyError):
-                    raise ValueError(f"{name}: {k} cannot be read (truncated or corrupt "
-                                     "file)") from None
+                    raise ValueError(
+                        f"{name}: {k} cannot be read (truncated or corrupt file)"
+                    ) from None
                 if k == "_meta":
                     meta_text = str(v)
                 else:
                     data[k] = v
         missing = sorted(set(COLUMNS) - set(data))
         if missing:
-            raise ValueError(f"{name}: missing the columns {missing} (a trajectory has "
-                             f"{list(COLUMNS)})")
+            raise ValueError(
+                f"{name}: missing the columns {missing} (a trajectory has {list(COLUMNS)})"
+            )
         for k, v in data.items():
             if v.ndim != 1:
-                raise ValueError(f"{name}: column {k} has shape {v.shape}; every column must "
-                                 "be one-dimensional")
+                raise ValueError(
+                    f"{name}: column {k} has shape {v.shape}; every column must be one-dimensional"
+                )
             if not (np.issubdtype(v.dtype, np.number) or v.dtype == bool):
                 raise ValueError(f"{name}: column {k} is of type {v.dtype}, not numbers")
         lengths = {k: len(v) for k, v in data.items()}
         if len(set(lengths.values())) > 1:
-            raise ValueError(f"{name}: the columns differ in length ("
-                             + ", ".join(f"{k} {n}" for k, n in lengths.items()) + ")")
+            raise ValueError(
+                f"{name}: the columns differ in length ("
+                + ", ".join(f"{k} {n}" for k, n in lengths.items())
+                + ")"
+            )
         if lengths["t_s"] == 0:
             raise ValueError(f"{name}: holds no samples (zero rows)")
         try:

@@ -18,6 +18,7 @@ difference [deg], taken on the branch continuous from 0 at low frequency.
 Every run is a task ``(kind, kwargs)`` executed by :func:`run_task`, so a report can
 spread them over processes (:func:`run_tasks`).
 """
+
 from __future__ import annotations
 
 import math
@@ -33,8 +34,18 @@ from ..sim.closedloop import run_closed_loop
 from ..sim.references import CYCLE_DEG, Sine, Square, bench_transition, crank_rate_deg_s
 from .benchdata import TABLE6_HZ
 
-__all__ = ["CONTROLLERS", "AMPLITUDE_DEG", "CENTRE_DEG", "make_controller", "sine_response",
-           "fit_sinusoid", "run_task", "run_tasks", "table6_tasks", "unwrap_lags"]
+__all__ = [
+    "CONTROLLERS",
+    "AMPLITUDE_DEG",
+    "CENTRE_DEG",
+    "make_controller",
+    "sine_response",
+    "fit_sinusoid",
+    "run_task",
+    "run_tasks",
+    "table6_tasks",
+    "unwrap_lags",
+]
 
 #: Controller names of the bench study.
 CONTROLLERS = ("P", "OCC", "OCC-ID")
@@ -67,10 +78,20 @@ def _periods(freq_hz: float) -> float:
     return 1 if freq_hz <= 0.1 else (2 if freq_hz <= 0.4 else 4)
 
 
-def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "bench",
-                  num=None, den=None, settle_s: float = 3.0, periods: int | None = None,
-                  keep_trace: bool = False, plant: str = "mujoco", params=None,
-                  with_health: bool = False) -> dict:
+def sine_response(
+    controller: str,
+    rpm: float,
+    freq_hz: float,
+    preset: str = "bench",
+    num=None,
+    den=None,
+    settle_s: float = 3.0,
+    periods: int | None = None,
+    keep_trace: bool = False,
+    plant: str = "mujoco",
+    params=None,
+    with_health: bool = False,
+) -> dict:
     """Closed-loop response to a 10 deg sinusoid about 20 deg (Sec. 7.3, Table 6).
 
     Returns
@@ -85,12 +106,20 @@ def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "be
     """
     n = _periods(freq_hz) if periods is None else float(periods)
     p = PRESETS[preset]() if params is None else params
-    ref = Sine(initial_deg=CENTRE_DEG, start_cycle=1.0, amplitude_deg=AMPLITUDE_DEG,
-               frequency_hz=freq_hz)
+    ref = Sine(
+        initial_deg=CENTRE_DEG, start_cycle=1.0, amplitude_deg=AMPLITUDE_DEG, frequency_hz=freq_hz
+    )
     t0 = CYCLE_DEG / crank_rate_deg_s(rpm)
     dur = t0 + settle_s + n / freq_hz
-    run = run_closed_loop(make_controller(controller, num, den), ref, p, rpm=rpm, plant=plant,
-                          duration_s=dur, initial_phase_deg=CENTRE_DEG)
+    run = run_closed_loop(
+        make_controller(controller, num, den),
+        ref,
+        p,
+        rpm=rpm,
+        plant=plant,
+        duration_s=dur,
+        initial_phase_deg=CENTRE_DEG,
+    )
     ev = run.events
     m = ev[:, 0] >= dur - n / freq_hz - 1e-12
     te, meas = ev[m, 0], ev[m, 2]
@@ -98,18 +127,29 @@ def sine_response(controller: str, rpm: float, freq_hz: float, preset: str = "be
     lag = (-math.degrees(ph)) % 360.0
     if lag > 270.0:
         lag -= 360.0
-    out = {"controller": controller, "rpm": float(rpm), "freq_hz": float(freq_hz),
-           "preset": preset, "mag": amp / AMPLITUDE_DEG, "lag_deg": lag,
-           "offset_deg": c - CENTRE_DEG, "periods": n, "settle_s": settle_s,
-           "samples": int(m.sum())}
+    out = {
+        "controller": controller,
+        "rpm": float(rpm),
+        "freq_hz": float(freq_hz),
+        "preset": preset,
+        "mag": amp / AMPLITUDE_DEG,
+        "lag_deg": lag,
+        "offset_deg": c - CENTRE_DEG,
+        "periods": n,
+        "settle_s": settle_s,
+        "samples": int(m.sum()),
+    }
     if with_health:
         out["health"] = run.health
     if keep_trace:
         tr = run.trajectory
         k = tr.t_s >= dur - min(n, 1.0) / freq_hz - 1e-12
-        out["trace"] = {"t_s": tr.t_s[k].tolist(), "reference_deg": tr.reference_deg[k].tolist(),
-                        "phase_deg": tr.phase_deg[k].tolist(),
-                        "measured_deg": tr.measured_deg[k].tolist()}
+        out["trace"] = {
+            "t_s": tr.t_s[k].tolist(),
+            "reference_deg": tr.reference_deg[k].tolist(),
+            "phase_deg": tr.phase_deg[k].tolist(),
+            "measured_deg": tr.measured_deg[k].tolist(),
+        }
     return out
 
 
@@ -126,23 +166,35 @@ def _trajectory(controller, rpm, kind, preset="bench", num=None, den=None, plant
     (a 20 deg advance in three cycles, 10, 6.67 and 3.33 deg, then held) traces."""
     p = PRESETS[preset]()
     if kind == "square":
-        ref = Square(initial_deg=CENTRE_DEG, start_cycle=1.0, amplitude_deg=AMPLITUDE_DEG,
-                     period_cycles=None, frequency_hz=0.5)
+        ref = Square(
+            initial_deg=CENTRE_DEG,
+            start_cycle=1.0,
+            amplitude_deg=AMPLITUDE_DEG,
+            period_cycles=None,
+            frequency_hz=0.5,
+        )
         dur = CYCLE_DEG / crank_rate_deg_s(rpm) + 4.0
     elif kind == "trajectory":
         ref = bench_transition(initial_deg=10.0, change_deg=20.0)
         dur = CYCLE_DEG / crank_rate_deg_s(rpm) * 4 + 0.6
     else:
         raise ValueError(f"kind = {kind!r}: must be 'square' or 'trajectory'")
-    run = run_closed_loop(make_controller(controller, num, den), ref, p, rpm=rpm, plant=plant,
-                          duration_s=dur)
+    run = run_closed_loop(
+        make_controller(controller, num, den), ref, p, rpm=rpm, plant=plant, duration_s=dur
+    )
     tr = run.trajectory
     err = tr.phase_deg - tr.reference_deg
-    return {"controller": controller, "rpm": float(rpm), "kind": kind,
-            "t_s": tr.t_s.tolist(), "reference_deg": tr.reference_deg.tolist(),
-            "phase_deg": tr.phase_deg.tolist(), "measured_deg": tr.measured_deg.tolist(),
-            "rms_error_deg": float(np.sqrt(np.nanmean(err ** 2))),
-            "cycle_end_error_deg": run.cycle_end_error_deg.tolist()}
+    return {
+        "controller": controller,
+        "rpm": float(rpm),
+        "kind": kind,
+        "t_s": tr.t_s.tolist(),
+        "reference_deg": tr.reference_deg.tolist(),
+        "phase_deg": tr.phase_deg.tolist(),
+        "measured_deg": tr.measured_deg.tolist(),
+        "rms_error_deg": float(np.sqrt(np.nanmean(err**2))),
+        "cycle_end_error_deg": run.cycle_end_error_deg.tolist(),
+    }
 
 
 def _identify(preset, rpm, prbs_order=13, markov_output=(100,), plant="mujoco"):
@@ -150,18 +202,30 @@ def _identify(preset, rpm, prbs_order=13, markov_output=(100,), plant="mujoco"):
     from ..ident.experiment import describe_tf, identify_experiment, run_experiment
 
     exp = run_experiment(PRESETS[preset](), rpm, order=prbs_order, plant=plant)
-    out = {"preset": preset, "rpm": float(rpm), "prbs_order": prbs_order,
-           "duration_s": exp.duration_s, "output_sample_s": exp.output_sample_s,
-           "output_samples": int(len(exp.y)), "fits": []}
+    out = {
+        "preset": preset,
+        "rpm": float(rpm),
+        "prbs_order": prbs_order,
+        "duration_s": exp.duration_s,
+        "output_sample_s": exp.output_sample_s,
+        "output_samples": int(len(exp.y)),
+        "fits": [],
+    }
     for nmo in markov_output:
         r = identify_experiment(exp, order=4, n_markov_output=nmo)
-        out["fits"].append({"markov_output": nmo, "n_markov": r.n_markov,
-                            "auto_order": r.auto_order, "residual_ratio": r.residual_ratio,
-                            "singular_values": (r.singular_values[:12] /
-                                                r.singular_values[0]).tolist(),
-                            "plant": describe_tf(r.plant),
-                            "closed_loop_poles_z": [[z.real, z.imag] for z in
-                                                    np.linalg.eigvals(r.closed_loop.A)]})
+        out["fits"].append(
+            {
+                "markov_output": nmo,
+                "n_markov": r.n_markov,
+                "auto_order": r.auto_order,
+                "residual_ratio": r.residual_ratio,
+                "singular_values": (r.singular_values[:12] / r.singular_values[0]).tolist(),
+                "plant": describe_tf(r.plant),
+                "closed_loop_poles_z": [
+                    [z.real, z.imag] for z in np.linalg.eigvals(r.closed_loop.A)
+                ],
+            }
+        )
     return out
 
 
@@ -172,14 +236,16 @@ def _step(preset, grade, temperature_c, duration_s=1.5):
     r = step_test(p, duration_s=duration_s)
     out = {"grade": grade, "temperature_c": float(temperature_c), **r.to_dict()}
     tr = r.run.trajectory
-    out["trace"] = {"t_s": tr.t_s.tolist(), "phase_deg": tr.phase_deg.tolist(),
-                    "speed_diff_rad_s": (tr.carrier_speed_rad_s - tr.ring_speed_rad_s).tolist(),
-                    "voltage_v": tr.motor_voltage_v.tolist()}
+    out["trace"] = {
+        "t_s": tr.t_s.tolist(),
+        "phase_deg": tr.phase_deg.tolist(),
+        "speed_diff_rad_s": (tr.carrier_speed_rad_s - tr.ring_speed_rad_s).tolist(),
+        "voltage_v": tr.motor_voltage_v.tolist(),
+    }
     return out
 
 
-_KINDS = {"sine": sine_response, "trajectory": _trajectory, "identify": _identify,
-          "step": _step}
+_KINDS = {"sine": sine_response, "trajectory": _trajectory, "identify": _identify, "step": _step}
 
 
 def run_task(task):
@@ -206,8 +272,10 @@ def run_tasks(tasks, workers: int | None = None, log=None) -> list:
         if log:
             kind, kw = tasks[i]
             what = ", ".join(f"{k}={v}" for k, v in kw.items() if k not in ("num", "den"))
-            log(f"  [{done}/{len(tasks)}] {kind} {what}: {sec:.1f} s "
-                f"(elapsed {time.perf_counter() - t0:.0f} s)")
+            log(
+                f"  [{done}/{len(tasks)}] {kind} {what}: {sec:.1f} s "
+                f"(elapsed {time.perf_counter() - t0:.0f} s)"
+            )
 
     if workers <= 1:
         for i in order:
@@ -217,6 +285,7 @@ def run_tasks(tasks, workers: int | None = None, log=None) -> list:
     with ProcessPoolExecutor(max_workers=workers) as ex:
         futs = {ex.submit(run_task, tasks[i]): i for i in order}
         from concurrent.futures import as_completed
+
         for f in as_completed(futs):
             _, res, sec = f.result()
             note(futs[f], res, sec)

@@ -6,6 +6,7 @@ The summary's keys are short and stable for scripts (``table6_rms_mag_P``,
 ``rise_s_SAE 30``); every text a reader sees (the bench report's headline table,
 ``index.md``) shows :func:`summary_label` instead: what the number is, and its unit.
 """
+
 from __future__ import annotations
 
 from .benchdata import RISE_TIMES_S
@@ -13,9 +14,15 @@ from .benchdata import RISE_TIMES_S
 __all__ = ["FIGURE_LABELS", "summary", "summary_label", "headline"]
 
 #: What each bench figure of :func:`evvt_mj.studies.benchfigures.figures` shows, by its key.
-FIGURE_LABELS = {"table6": "Table 6", "identified": "eqs. (44), (56): identified plants",
-                 "occ": "eqs. (42), (59): OCC designs", "square": "Fig. 11",
-                 "trajectory": "Fig. 12", "sine": "Fig. 13", "oil": "Fig. 15 (Sec. 7.4)"}
+FIGURE_LABELS = {
+    "table6": "Table 6",
+    "identified": "eqs. (44), (56): identified plants",
+    "occ": "eqs. (42), (59): OCC designs",
+    "square": "Fig. 11",
+    "trajectory": "Fig. 12",
+    "sine": "Fig. 13",
+    "oil": "Fig. 15 (Sec. 7.4)",
+}
 
 _CONTROLLER_NAMES = {"P": "P (60)", "OCC": "OCC (59)", "OCC-ID": "OCC-ID (vs the paper's OCC)"}
 
@@ -52,10 +59,12 @@ def summary_label(key: str) -> str:
     KeyError
         For a key :func:`summary` does not write.
     """
-    for prefix, what in (("table6_rms_mag_", "RMS magnitude difference to the paper [-]"),
-                         ("table6_rms_lag_deg_", "RMS phase-lag difference to the paper [deg]")):
-        if key.startswith(prefix) and key[len(prefix):]:
-            c = key[len(prefix):]
+    for prefix, what in (
+        ("table6_rms_mag_", "RMS magnitude difference to the paper [-]"),
+        ("table6_rms_lag_deg_", "RMS phase-lag difference to the paper [deg]"),
+    ):
+        if key.startswith(prefix) and key[len(prefix) :]:
+            c = key[len(prefix) :]
             return f"Table 6, {_CONTROLLER_NAMES.get(c, c)}: {what}"
     for eq in ("42", "59"):
         what = f"OCC ({eq}) designed here vs printed: max Bode difference over 0.1-1000 rad/s"
@@ -65,18 +74,24 @@ def summary_label(key: str) -> str:
             return f"{what}, phase [deg]"
     for g in RISE_TIMES_S:
         if key == f"rise_s_{g}":
-            return (f"Sec. 7.4 (Fig. 15): 10-90 % rise time of the 20 deg step, {g} at 25 °C "
-                    f"[s] (paper {RISE_TIMES_S[g]:g})")
+            return (
+                f"Sec. 7.4 (Fig. 15): 10-90 % rise time of the 20 deg step, {g} at 25 °C "
+                f"[s] (paper {RISE_TIMES_S[g]:g})"
+            )
     g1, g2 = list(RISE_TIMES_S)
     if key == "rise_ratio":
-        return (f"Sec. 7.4: rise-time ratio {g2} / {g1} at 25 °C [-] "
-                f"(paper {RISE_TIMES_S[g2] / RISE_TIMES_S[g1]:.2f})")
+        return (
+            f"Sec. 7.4: rise-time ratio {g2} / {g1} at 25 °C [-] "
+            f"(paper {RISE_TIMES_S[g2] / RISE_TIMES_S[g1]:.2f})"
+        )
     if key == "warm_90c_ratio":
         return f"Sec. 7.4: predicted rise-time ratio {g2} / {g1} at 90 °C [-]"
     if key.startswith("id_") and key.endswith("_max_db_to_preset"):
-        rpm = key[3:-len("_max_db_to_preset")]
-        return (f"Table 5 identification at {rpm} rpm: max magnitude difference of the "
-                "identified plant to the preset's own model over 0.3-30 rad/s [dB]")
+        rpm = key[3 : -len("_max_db_to_preset")]
+        return (
+            f"Table 5 identification at {rpm} rpm: max magnitude difference of the "
+            "identified plant to the preset's own model over 0.3-30 rad/s [dB]"
+        )
     raise KeyError(f"bench summary key {key!r} has no label")
 
 

@@ -13,6 +13,7 @@ report).
   bench preset's oil calibration redone with lossy meshes (:func:`oil_loss_calibration`):
   do mesh losses account for part of its large oil drag multiplier?
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,15 +24,21 @@ from ..sim.health import SimulationError
 from . import simstudy
 from .benchdata import RISE_TIMES_S
 
-__all__ = ["MESH_VARIANTS", "EFFICIENCIES", "CALIBRATION_EFFICIENCY", "tables23_mesh_rows",
-           "oil_loss_rows", "oil_loss_calibration", "report_lines"]
+__all__ = [
+    "MESH_VARIANTS",
+    "EFFICIENCIES",
+    "CALIBRATION_EFFICIENCY",
+    "tables23_mesh_rows",
+    "oil_loss_rows",
+    "oil_loss_calibration",
+    "report_lines",
+]
 
 #: (label, overrides) of the Tables 2-3 runs: no play (the paper's), plays of 0.05-0.5 mm
 #: per mesh (automotive gears of module 1.5: 0.03-0.2 mm), steel-like mesh stiffness
 #: (1.1e8 N/m for 8 mm of face, ISO 6336) with and without play.  The elastic meshes
 #: need dt below their fastest mode (evvt_mj.physics.meshes.mesh_max_timestep: 3.6e-6 s).
-_ELASTIC = {"gears__mesh_stiffness": 1e8, "gears__mesh_damping": 100.0,
-            "solver__timestep": 2.5e-6}
+_ELASTIC = {"gears__mesh_stiffness": 1e8, "gears__mesh_damping": 100.0, "solver__timestep": 2.5e-6}
 MESH_VARIANTS = (
     ("rigid, no play", {}),
     ("play 0.05 mm", {"gears__backlash": 5e-5}),
@@ -58,22 +65,28 @@ def tables23_mesh_rows(variants=MESH_VARIANTS, log=print) -> list[dict]:
         head = {"variant": label, "overrides": dict(kw)}
         try:
             ours = simstudy.run_cells(base=paper(**kw))
-        except SimulationError as e:                     # recorded, and said in the report
+        except SimulationError as e:  # recorded, and said in the report
             rows.append({**head, "failed": " ".join(str(e).split())})
             log(f"Tables 2-3, {label}: FAILED ({e})")
             continue
         mode = meshes.mesh_fastest_mode(paper(**kw))
-        row = {**head, "rms_all_deg": simstudy.rms_difference(ours),
-               # the meshes' fastest mode [Hz] (None: rigid flanks)
-               "mesh_mode_hz": None if mode is None else mode / (2 * np.pi),
-               "pd_cycle4_max_deg": float(max(abs(np.asarray(ours[c + ("pd",)])[3])
-                                              for c in simstudy.CELLS)),
-               "paper_pd_cycle4_max_deg": float(paper4)}
+        row = {
+            **head,
+            "rms_all_deg": simstudy.rms_difference(ours),
+            # the meshes' fastest mode [Hz] (None: rigid flanks)
+            "mesh_mode_hz": None if mode is None else mode / (2 * np.pi),
+            "pd_cycle4_max_deg": float(
+                max(abs(np.asarray(ours[c + ("pd",)])[3]) for c in simstudy.CELLS)
+            ),
+            "paper_pd_cycle4_max_deg": float(paper4),
+        }
         for c in simstudy.CONTROLLERS:
             row[f"rms_{c}_deg"] = simstudy.rms_difference(ours, controllers=(c,))
         rows.append(row)
-        log(f"Tables 2-3, {label}: RMS difference {row['rms_all_deg']:.2f} deg "
-            f"(PD {row['rms_pd_deg']:.2f})")
+        log(
+            f"Tables 2-3, {label}: RMS difference {row['rms_all_deg']:.2f} deg "
+            f"(PD {row['rms_pd_deg']:.2f})"
+        )
     return rows
 
 
@@ -81,11 +94,13 @@ def oil_loss_rows(efficiencies=EFFICIENCIES, grades=("5W-20", "SAE 30"), log=pri
     """Sec. 7.4's step with each oil grade (25 C) at each mesh efficiency: rise time [s]
     (NaN: no 90 % within the run) against the paper's."""
     from .oilstudy import step_test
+
     rows = []
     for eta in efficiencies:
         for grade in grades:
-            p = bench().replace(oil__grade=grade, oil__temperature_c=25.0,
-                                gears__mesh_efficiency=eta)
+            p = bench().replace(
+                oil__grade=grade, oil__temperature_c=25.0, gears__mesh_efficiency=eta
+            )
             head = {"efficiency": eta, "grade": grade, "paper_rise_s": RISE_TIMES_S.get(grade)}
             try:
                 r = step_test(p)
@@ -105,17 +120,23 @@ def oil_loss_calibration(efficiency: float = CALIBRATION_EFFICIENCY, log=print) 
     is widened to 1.3 x the hold voltage (the losses need more voltage to rise)."""
     from ..params.presets import BENCH_DRAG_SCALE, BENCH_VOLTAGE_LIMIT
     from .oilstudy import calibrate, hold_voltage
+
     p = bench(gears__mesh_efficiency=efficiency)
     hold = hold_voltage(p)
-    head = {"efficiency": efficiency, "lossless_drag_scale": BENCH_DRAG_SCALE,
-            "lossless_voltage_limit": BENCH_VOLTAGE_LIMIT}
+    head = {
+        "efficiency": efficiency,
+        "lossless_drag_scale": BENCH_DRAG_SCALE,
+        "lossless_voltage_limit": BENCH_VOLTAGE_LIMIT,
+    }
     try:
         r = calibrate(base=p, voltage_bracket=(hold, 1.3 * hold))
     except (SimulationError, ValueError) as e:
         log(f"oil calibration with eta {efficiency:g}: FAILED ({e})")
         return {**head, "failed": " ".join(str(e).split())}
-    log(f"oil calibration with eta {efficiency:g}: drag {r['drag_scale']:.4g}, limit "
-        f"{r['voltage_limit']:.5g} V")
+    log(
+        f"oil calibration with eta {efficiency:g}: drag {r['drag_scale']:.4g}, limit "
+        f"{r['voltage_limit']:.5g} V"
+    )
     return {**head, **r}
 
 
@@ -126,71 +147,104 @@ def _fmt(x, spec):
 def report_lines(t23: list[dict], oil: list[dict], cal: dict | None = None) -> list[str]:
     """The report's sections on the meshes (numbers only from the rows)."""
     cols = simstudy.CONTROLLERS
-    lines = ["## Tables 2-3 with backlash and mesh stiffness (paper preset, Sec. 4 transitions)",
-             "", "| meshes | RMS all [crank deg] | " + " | ".join(f"RMS {c}" for c in cols)
-             + " | PD worst cycle-4 error [crank deg] |",
-             "|---|---|" + "---|" * len(cols) + "---|"]
+    lines = [
+        "## Tables 2-3 with backlash and mesh stiffness (paper preset, Sec. 4 transitions)",
+        "",
+        "| meshes | RMS all [crank deg] | "
+        + " | ".join(f"RMS {c}" for c in cols)
+        + " | PD worst cycle-4 error [crank deg] |",
+        "|---|---|" + "---|" * len(cols) + "---|",
+    ]
     for r in t23:
         if "failed" in r:
             lines.append(f"| {r['variant']} | FAILED: {r['failed']} |" + " |" * (len(cols) + 1))
             continue
-        lines.append(f"| {r['variant']} | {r['rms_all_deg']:.2f} | "
-                     + " | ".join(f"{r[f'rms_{c}_deg']:.2f}" for c in cols)
-                     + f" | {r['pd_cycle4_max_deg']:.2f} |")
+        lines.append(
+            f"| {r['variant']} | {r['rms_all_deg']:.2f} | "
+            + " | ".join(f"{r[f'rms_{c}_deg']:.2f}" for c in cols)
+            + f" | {r['pd_cycle4_max_deg']:.2f} |"
+        )
     ok = [r for r in t23 if "failed" not in r]
     rigid = next((r for r in ok if not r["overrides"]), None)
-    plays = [r for r in ok if "gears__backlash" in r["overrides"]
-             and "gears__mesh_stiffness" not in r["overrides"]]
+    plays = [
+        r
+        for r in ok
+        if "gears__backlash" in r["overrides"] and "gears__mesh_stiffness" not in r["overrides"]
+    ]
     if rigid and plays:
         best = min(plays, key=lambda r: r["rms_pd_deg"])
-        lines += ["", f"- The PD column's RMS difference to the paper is {rigid['rms_pd_deg']:.2f} "
-                  f"crank deg with the paper's meshes and {best['rms_pd_deg']:.2f} at best with "
-                  f"play ({best['variant']}), whose fourth cycle then stands "
-                  f"{best['pd_cycle4_max_deg']:.2f} deg off at worst (the paper's: "
-                  f"{best['paper_pd_cycle4_max_deg']:.1f}; rigid "
-                  f"{rigid['pd_cycle4_max_deg']:.2f}): a play trades the first cycles' "
-                  "difference for a standing offset the paper does not show."]
-    stiff = [r for r in ok if "gears__mesh_stiffness" in r["overrides"]
-             and "gears__backlash" not in r["overrides"]]
+        lines += [
+            "",
+            f"- The PD column's RMS difference to the paper is {rigid['rms_pd_deg']:.2f} "
+            f"crank deg with the paper's meshes and {best['rms_pd_deg']:.2f} at best with "
+            f"play ({best['variant']}), whose fourth cycle then stands "
+            f"{best['pd_cycle4_max_deg']:.2f} deg off at worst (the paper's: "
+            f"{best['paper_pd_cycle4_max_deg']:.1f}; rigid "
+            f"{rigid['pd_cycle4_max_deg']:.2f}): a play trades the first cycles' "
+            "difference for a standing offset the paper does not show.",
+        ]
+    stiff = [
+        r
+        for r in ok
+        if "gears__mesh_stiffness" in r["overrides"] and "gears__backlash" not in r["overrides"]
+    ]
     if rigid and stiff:
         s = stiff[0]
-        lines.append(f"- Steel-like mesh stiffness ({s['variant']}) changes the PD column's "
-                     f"RMS by {s['rms_pd_deg'] - rigid['rms_pd_deg']:+.3f} crank deg: the "
-                     f"meshes' fastest mode ({s['mesh_mode_hz'] / 1e3:.0f} kHz) is far above "
-                     "the loop's bandwidth (a few Hz) and its 4-16 samples per engine cycle.")
-    lines += ["", "## The oil study with mesh losses (bench preset, Sec. 7.4 step, 25 C)", "",
-              "| mesh efficiency | oil | rise [s] | paper [s] |", "|---|---|---|---|"]
+        lines.append(
+            f"- Steel-like mesh stiffness ({s['variant']}) changes the PD column's "
+            f"RMS by {s['rms_pd_deg'] - rigid['rms_pd_deg']:+.3f} crank deg: the "
+            f"meshes' fastest mode ({s['mesh_mode_hz'] / 1e3:.0f} kHz) is far above "
+            "the loop's bandwidth (a few Hz) and its 4-16 samples per engine cycle."
+        )
+    lines += [
+        "",
+        "## The oil study with mesh losses (bench preset, Sec. 7.4 step, 25 C)",
+        "",
+        "| mesh efficiency | oil | rise [s] | paper [s] |",
+        "|---|---|---|---|",
+    ]
     for r in oil:
         if "failed" in r:
             lines.append(f"| {r['efficiency']:g} | {r['grade']} | FAILED: {r['failed']} | |")
             continue
-        lines.append(f"| {r['efficiency']:g} | {r['grade']} | {r['rise_s']:.3f} | "
-                     f"{_fmt(r['paper_rise_s'], 'g')} |")
+        lines.append(
+            f"| {r['efficiency']:g} | {r['grade']} | {r['rise_s']:.3f} | "
+            f"{_fmt(r['paper_rise_s'], 'g')} |"
+        )
     ok = {(r["efficiency"], r["grade"]): r["rise_s"] for r in oil if "failed" not in r}
     grades = sorted({g for _, g in ok})
     etas = sorted({e for e, _ in ok}, reverse=True)
     if 1.0 in etas and len(etas) > 1 and len(grades) == 2:
         lossy = etas[-1]
-        g1, g2 = (("5W-20", "SAE 30") if set(grades) == {"5W-20", "SAE 30"} else grades)
+        g1, g2 = ("5W-20", "SAE 30") if set(grades) == {"5W-20", "SAE 30"} else grades
         if all((e, g) in ok for e in (1.0, lossy) for g in (g1, g2)):
-            lines += ["", f"- Mesh losses slow the step: at efficiency {lossy:g} the {g1} rise is "
-                      f"{ok[(lossy, g1)]:.3f} s ({ok[(1.0, g1)]:.3f} lossless) and the {g2} rise "
-                      f"{ok[(lossy, g2)]:.3f} s ({ok[(1.0, g2)]:.3f}); the ratio {g2} / {g1} "
-                      f"falls from {ok[(1.0, g2)] / ok[(1.0, g1)]:.2f} to "
-                      f"{ok[(lossy, g2)] / ok[(lossy, g1)]:.2f} (the loss does not depend on "
-                      "the oil).  The bench preset's drag multiplier and voltage limit were "
-                      "fitted to the two rise times with lossless meshes: whatever the bench "
-                      "loses in its meshes, the fit put into the oil films and the drive."]
+            lines += [
+                "",
+                f"- Mesh losses slow the step: at efficiency {lossy:g} the {g1} rise is "
+                f"{ok[(lossy, g1)]:.3f} s ({ok[(1.0, g1)]:.3f} lossless) and the {g2} rise "
+                f"{ok[(lossy, g2)]:.3f} s ({ok[(1.0, g2)]:.3f}); the ratio {g2} / {g1} "
+                f"falls from {ok[(1.0, g2)] / ok[(1.0, g1)]:.2f} to "
+                f"{ok[(lossy, g2)] / ok[(lossy, g1)]:.2f} (the loss does not depend on "
+                "the oil).  The bench preset's drag multiplier and voltage limit were "
+                "fitted to the two rise times with lossless meshes: whatever the bench "
+                "loses in its meshes, the fit put into the oil films and the drive.",
+            ]
     if cal is not None and "failed" in cal:
-        lines += ["", f"- The oil calibration with mesh efficiency {cal['efficiency']:g} failed: "
-                  f"{cal['failed']}"]
+        lines += [
+            "",
+            f"- The oil calibration with mesh efficiency {cal['efficiency']:g} failed: "
+            f"{cal['failed']}",
+        ]
     elif cal is not None:
         rs = cal["rise_s"]
-        lines += ["", f"- Re-fitted with mesh efficiency {cal['efficiency']:g}, the two rise times "
-                  f"({', '.join(f'{g} {t:.3f} s' for g, t in rs.items())}) need an oil drag "
-                  f"multiplier of {cal['drag_scale']:.1f} (lossless: {cal['lossless_drag_scale']:.1f}) "
-                  f"and a voltage limit of {cal['voltage_limit']:.4f} V "
-                  f"({cal['lossless_voltage_limit']:.4f}): the losses, the same for both oils, "
-                  "narrow the two rises' ratio, so the fit needs more viscous drag, not less.  "
-                  "Mesh losses do not account for the large drag multiplier."]
+        lines += [
+            "",
+            f"- Re-fitted with mesh efficiency {cal['efficiency']:g}, the two rise times "
+            f"({', '.join(f'{g} {t:.3f} s' for g, t in rs.items())}) need an oil drag "
+            f"multiplier of {cal['drag_scale']:.1f} (lossless: {cal['lossless_drag_scale']:.1f}) "
+            f"and a voltage limit of {cal['voltage_limit']:.4f} V "
+            f"({cal['lossless_voltage_limit']:.4f}): the losses, the same for both oils, "
+            "narrow the two rises' ratio, so the fit needs more viscous drag, not less.  "
+            "Mesh losses do not account for the large drag multiplier.",
+        ]
     return lines

@@ -19,6 +19,7 @@ Units: (40) from deg/s to crank deg, (42) crank deg -> deg/s, ybar in crank deg^
 inverse, ybar in crank deg^2.  The weights are continuous-time intensities as printed;
 everything stays in the paper's units (no conversion to deg/s for the bench).
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -36,10 +37,27 @@ from ..params.presets import paper
 from ..physics.analytic import plant_ss
 from .benchdata import CP_57, DEN_56, NUM_56
 
-__all__ = ["PAPER_WEIGHTS", "BENCH_WEIGHTS", "BENCH_NUM_56", "BENCH_DEN_56", "BENCH_CP_57",
-           "PLANT_40_PRINTED", "FIT_OMEGA", "OCC_EXPONENT", "OCC_TOL", "OCCFit", "paper_plant_40", "bench_plant_56",
-           "paper_target_tf", "bench_target_tf", "bode_difference", "fit_ybar", "paper_occ_fit",
-           "bench_occ_fit", "noise_input_readings"]
+__all__ = [
+    "PAPER_WEIGHTS",
+    "BENCH_WEIGHTS",
+    "BENCH_NUM_56",
+    "BENCH_DEN_56",
+    "BENCH_CP_57",
+    "PLANT_40_PRINTED",
+    "FIT_OMEGA",
+    "OCC_EXPONENT",
+    "OCC_TOL",
+    "OCCFit",
+    "paper_plant_40",
+    "bench_plant_56",
+    "paper_target_tf",
+    "bench_target_tf",
+    "bode_difference",
+    "fit_ybar",
+    "paper_occ_fit",
+    "bench_occ_fit",
+    "noise_input_readings",
+]
 
 #: Eq. (41): process noise intensity Wp [(deg/s)^2 s], measurement noise V [deg^2 s], R [-].
 PAPER_WEIGHTS = {"Wp": 2.0, "V": 0.01, "R": 1.0}
@@ -49,10 +67,16 @@ BENCH_WEIGHTS = {"Wp": 1.0, "V": 0.01, "R": 1.0}
 #: output row, from evvt_mj.studies.benchdata (one copy of the paper's numbers).
 BENCH_NUM_56, BENCH_DEN_56, BENCH_CP_57 = NUM_56, DEN_56, CP_57
 #: Eq. (40) as printed (A, B, C), controllable canonical form.
-PLANT_40_PRINTED = (((-1455.0, -23023.0, -2250.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0),
-                     (0.0, 0.0, 1.0, 0.0)),
-                    ((1.0,), (0.0,), (0.0,), (0.0,)),
-                    ((0.0, 8100.0, 135130.0, 13500.0),))
+PLANT_40_PRINTED = (
+    (
+        (-1455.0, -23023.0, -2250.0, 0.0),
+        (1.0, 0.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0, 0.0),
+        (0.0, 0.0, 1.0, 0.0),
+    ),
+    ((1.0,), (0.0,), (0.0,), (0.0,)),
+    ((0.0, 8100.0, 135130.0, 13500.0),),
+)
 #: Frequencies of the fit criterion [rad/s]: 0.1-1000, 400 log-spaced points.
 FIT_OMEGA = np.logspace(-1.0, 3.0, 400)
 #: OCC update exponent and tolerance of every design here (4-9 iterations on both studies;
@@ -142,7 +166,7 @@ def paper_plant_40(printed: bool = False) -> ct.StateSpace:
         return ct.ss(A, B, C, np.zeros((1, 1)))
     sys = plant_ss(paper())
     C = np.array(sys.C, dtype=float)
-    C[np.abs(C) < 1e-9 * np.max(np.abs(C))] = 0.0      # round-off of the canonical form
+    C[np.abs(C) < 1e-9 * np.max(np.abs(C))] = 0.0  # round-off of the canonical form
     return ct.ss(np.array(sys.A, dtype=float), np.array(sys.B, dtype=float), C, np.zeros((1, 1)))
 
 
@@ -183,8 +207,20 @@ def bode_difference(sys, target, omega=None):
     return lti.bode_difference(sys, target, FIT_OMEGA if omega is None else omega)
 
 
-def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None, n_grid: int = 9,
-             exponent: float = OCC_EXPONENT, tol: float = OCC_TOL, name: str = "") -> OCCFit:
+def fit_ybar(
+    plant,
+    target,
+    Wp,
+    V,
+    R,
+    D=None,
+    bracket=PAPER_BRACKET,
+    omega=None,
+    n_grid: int = 9,
+    exponent: float = OCC_EXPONENT,
+    tol: float = OCC_TOL,
+    name: str = "",
+) -> OCCFit:
     """Find the ybar whose OCC controller is closest to ``target`` (max Bode dB difference).
 
     A grid of ``n_grid`` log-spaced bounds over ``bracket`` locates the best one, then a
@@ -228,11 +264,11 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
     omega = FIT_OMEGA if omega is None else np.asarray(omega, dtype=float)
     ref = lti.frequency_response(target, omega)
 
-    warm = {}                          # log10 ybar -> converged q (warm start of the next design)
+    warm = {}  # log10 ybar -> converged q (warm start of the next design)
 
     def design(log_ybar):
         q0 = warm[min(warm, key=lambda x: abs(x - log_ybar))] if warm else None
-        res = occ_design(plant, 10.0 ** log_ybar, Wp, V, R, D=D, q0=q0, exponent=exponent, tol=tol)
+        res = occ_design(plant, 10.0**log_ybar, Wp, V, R, D=D, q0=q0, exponent=exponent, tol=tol)
         if res.converged:
             warm[log_ybar] = res.q.copy()
         return res
@@ -241,7 +277,13 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
         res = design(log_ybar)
         if not res.converged:
             return math.inf
-        return float(np.max(np.abs(20.0 * np.log10(np.abs(lti.frequency_response(res.controller_tf, omega) / ref)))))
+        return float(
+            np.max(
+                np.abs(
+                    20.0 * np.log10(np.abs(lti.frequency_response(res.controller_tf, omega) / ref))
+                )
+            )
+        )
 
     grid = np.linspace(math.log10(lo), math.log10(hi), n_grid)
     values = np.array([criterion(g) for g in grid])
@@ -253,20 +295,33 @@ def fit_ybar(plant, target, Wp, V, R, D=None, bracket=PAPER_BRACKET, omega=None,
     opt = minimize_scalar(criterion, bounds=(a, b), method="bounded", options={"xatol": 1e-4})
     if opt.fun < best_f:
         best_x, best_f = float(opt.x), float(opt.fun)
-    res = occ_design(plant, 10.0 ** best_x, Wp, V, R, D=D, exponent=exponent, tol=tol)   # cold start
+    res = occ_design(plant, 10.0**best_x, Wp, V, R, D=D, exponent=exponent, tol=tol)  # cold start
     h = lti.frequency_response(res.controller_tf, omega)
     max_db, max_deg = bode_difference(res.controller_tf, target, omega)
     loop = ct.feedback(ct.series(res.controller_ss, ct.ss(plant)), 1)
     poles = np.asarray(ct.poles(loop))
     edge = bool(abs(best_x - grid[0]) < 1e-3 or abs(best_x - grid[-1]) < 1e-3)
-    return OCCFit(name=name, ybar=10.0 ** best_x, q=float(res.q[0]), iterations=res.iterations,
-                  controller_tf=res.controller_tf, target_tf=target, omega=omega,
-                  mag_db=20.0 * np.log10(np.abs(h)), phase_deg=np.degrees(np.unwrap(np.angle(h))),
-                  target_mag_db=20.0 * np.log10(np.abs(ref)),
-                  target_phase_deg=np.degrees(np.unwrap(np.angle(ref))),
-                  max_mag_db=max_db, max_phase_deg=max_deg, Y=float(res.Y[0]), J=res.J,
-                  closed_loop_poles=poles, closed_loop_stable=bool(np.all(poles.real < 0)),
-                  at_bracket_edge=edge, occ=res)
+    return OCCFit(
+        name=name,
+        ybar=10.0**best_x,
+        q=float(res.q[0]),
+        iterations=res.iterations,
+        controller_tf=res.controller_tf,
+        target_tf=target,
+        omega=omega,
+        mag_db=20.0 * np.log10(np.abs(h)),
+        phase_deg=np.degrees(np.unwrap(np.angle(h))),
+        target_mag_db=20.0 * np.log10(np.abs(ref)),
+        target_phase_deg=np.degrees(np.unwrap(np.angle(ref))),
+        max_mag_db=max_db,
+        max_phase_deg=max_deg,
+        Y=float(res.Y[0]),
+        J=res.J,
+        closed_loop_poles=poles,
+        closed_loop_stable=bool(np.all(poles.real < 0)),
+        at_bracket_edge=edge,
+        occ=res,
+    )
 
 
 def paper_occ_fit(printed_plant: bool = False, **kwargs) -> OCCFit:
@@ -336,18 +391,36 @@ def noise_input_readings(study: str = "paper", log_q=(-8.0, 8.0), n_grid: int = 
         raise ValueError(f"study = {study!r}: must be 'paper' or 'bench'")
     ref = lti.frequency_response(target, FIT_OMEGA)
     out = {}
-    for reading, D in (("input", np.asarray(plant.B, dtype=float)), ("states", np.eye(plant.nstates))):
+    for reading, D in (
+        ("input", np.asarray(plant.B, dtype=float)),
+        ("states", np.eye(plant.nstates)),
+    ):
+
         def criterion(x, D=D):
-            des = lqg(plant, 10.0 ** x, w["R"], w["Wp"], w["V"], D=D)
-            return float(np.max(np.abs(20.0 * np.log10(np.abs(lti.frequency_response(des.controller_ss, FIT_OMEGA) / ref)))))
+            des = lqg(plant, 10.0**x, w["R"], w["Wp"], w["V"], D=D)
+            return float(
+                np.max(
+                    np.abs(
+                        20.0
+                        * np.log10(
+                            np.abs(lti.frequency_response(des.controller_ss, FIT_OMEGA) / ref)
+                        )
+                    )
+                )
+            )
+
         grid = np.linspace(log_q[0], log_q[1], n_grid)
         values = [criterion(x) for x in grid]
         i = int(np.argmin(values))
-        opt = minimize_scalar(criterion, bounds=(grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]),
-                              method="bounded", options={"xatol": 1e-5})
+        opt = minimize_scalar(
+            criterion,
+            bounds=(grid[max(i - 1, 0)], grid[min(i + 1, n_grid - 1)]),
+            method="bounded",
+            options={"xatol": 1e-5},
+        )
         x = float(opt.x) if opt.fun < values[i] else float(grid[i])
-        des = lqg(plant, 10.0 ** x, w["R"], w["Wp"], w["V"], D=D)
+        des = lqg(plant, 10.0**x, w["R"], w["Wp"], w["V"], D=D)
         cov = closed_loop_covariance(plant, des.controller_ss, w["Wp"], w["V"], D=D)
         db, deg = bode_difference(des.controller_ss, target)
-        out[reading] = (db, deg, 10.0 ** x, float(cov.Y[0, 0]))
+        out[reading] = (db, deg, 10.0**x, float(cov.Y[0, 0]))
     return out

@@ -14,6 +14,7 @@ and the Petroff films of the gear set; the motor's voltage limit caps its speed.
 * :func:`temperature_sweep` predicts, without re-calibrating, the rise time against
   oil temperature for several grades.
 """
+
 from __future__ import annotations
 
 import math
@@ -28,8 +29,16 @@ from ..sim.closedloop import run_closed_loop
 from ..sim.references import CYCLE_DEG, Step, crank_rate_deg_s
 from .benchdata import RISE_TIMES_S
 
-__all__ = ["StepResult", "rise_time", "step_test", "calibrate", "hold_voltage",
-           "temperature_sweep", "SWEEP_GRADES", "SWEEP_TEMPERATURES_C"]
+__all__ = [
+    "StepResult",
+    "rise_time",
+    "step_test",
+    "calibrate",
+    "hold_voltage",
+    "temperature_sweep",
+    "SWEEP_GRADES",
+    "SWEEP_TEMPERATURES_C",
+]
 
 #: Grades and temperatures [deg C] of the prediction (Sec. 7.4's oil dependence).
 SWEEP_GRADES = ("0W-20", "5W-20", "5W-30", "SAE 30")
@@ -67,14 +76,24 @@ class StepResult:
     run: object = field(repr=False)
 
     def to_dict(self) -> dict:
-        return {"rise_s": self.rise_s, "saturation_speed_rad_s": self.saturation_speed_rad_s,
-                "saturation_speed_rpm": self.saturation_speed_rpm,
-                "saturated_fraction": self.saturated_fraction, "final_deg": self.final_deg}
+        return {
+            "rise_s": self.rise_s,
+            "saturation_speed_rad_s": self.saturation_speed_rad_s,
+            "saturation_speed_rpm": self.saturation_speed_rpm,
+            "saturated_fraction": self.saturated_fraction,
+            "final_deg": self.final_deg,
+        }
 
 
-def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=None,
-              initial_deg: float = 10.0, amplitude_deg: float = 20.0,
-              duration_s: float = 1.5, plant: str = "mujoco") -> StepResult:
+def step_test(
+    params: EVVTParams | None = None,
+    rpm: float = 1500.0,
+    controller=None,
+    initial_deg: float = 10.0,
+    amplitude_deg: float = 20.0,
+    duration_s: float = 1.5,
+    plant: str = "mujoco",
+) -> StepResult:
     """A phase step on a plant and its measurements (Sec. 7.4, Fig. 15).
 
     Parameters
@@ -98,8 +117,9 @@ def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=
     p = bench() if params is None else params
     ctl = bench_occ() if controller is None else controller
     ref = Step(initial_deg=initial_deg, start_cycle=1.0, amplitude_deg=amplitude_deg)
-    run = run_closed_loop(ctl, ref, p, rpm=rpm, plant=plant, duration_s=duration_s,
-                          initial_phase_deg=initial_deg)
+    run = run_closed_loop(
+        ctl, ref, p, rpm=rpm, plant=plant, duration_s=duration_s, initial_phase_deg=initial_deg
+    )
     tr = run.trajectory
     t0 = CYCLE_DEG / crank_rate_deg_s(rpm)
     # measured as on the bench, from the cam sensor's samples: they are taken at fixed
@@ -110,12 +130,13 @@ def step_test(params: EVVTParams | None = None, rpm: float = 1500.0, controller=
     d = tr.carrier_speed_rad_s - tr.ring_speed_rad_s
     v = np.abs(tr.motor_voltage_v)
     from ..sim.simulator import rpm_to_ring_speed
+
     vmax = p.motor.drive_voltage_limit(rpm_to_ring_speed(rpm))
     at_limit = (tr.t_s >= t0) & (v >= vmax * (1 - 1e-4))
     dt = float(tr.t_s[1] - tr.t_s[0])
     win = max(1, int(round(t0 / dt)))
-    dm = np.convolve(d, np.ones(win) / win, mode="valid")        # one-cycle running mean
-    tm = tr.t_s[win - 1:]
+    dm = np.convolve(d, np.ones(win) / win, mode="valid")  # one-cycle running mean
+    tm = tr.t_s[win - 1 :]
     sat = float(np.max(dm[tm >= t0 + t0])) if np.any(tm >= 2 * t0) else math.nan
     y = (tr.phase_deg - initial_deg) / amplitude_deg
     during = (tr.t_s >= t0) & (y >= 0.1) & (y <= 0.9)
@@ -127,9 +148,16 @@ def _with_oil(p: EVVTParams, grade: str, temperature_c: float = 25.0, **kw) -> E
     return p.replace(oil__grade=grade, oil__temperature_c=temperature_c, **kw)
 
 
-def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
-              drag_bracket=(1.0, 200.0), voltage_bracket=None, tol_s: float = 0.002,
-              max_iter: int = 30, unit_deg_s: float | None = None, progress=None) -> dict:
+def calibrate(
+    base: EVVTParams | None = None,
+    targets: dict | None = None,
+    drag_bracket=(1.0, 200.0),
+    voltage_bracket=None,
+    tol_s: float = 0.002,
+    max_iter: int = 30,
+    unit_deg_s: float | None = None,
+    progress=None,
+) -> dict:
     """Fit the oil drag multiplier and the voltage limit to the Sec. 7.4 rise times.
 
     For a drag multiplier, the voltage limit is found by bisection so that the first
@@ -185,19 +213,21 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         count[0] += 1
         r = step_test(_with_oil(p, grade), controller=bench_occ(unit_deg_s=unit)).rise_s
         if progress:
-            progress(f"  drag {p.oil.drag_scale:.4g}, limit {p.motor.voltage_limit:.6g} V, "
-                     f"{grade}: rise {r:.4f} s")
+            progress(
+                f"  drag {p.oil.drag_scale:.4g}, limit {p.motor.voltage_limit:.6g} V, "
+                f"{grade}: rise {r:.4f} s"
+            )
         return r
 
     hold = hold_voltage(p0)
     vb = (hold, 1.05 * hold) if voltage_bracket is None else tuple(voltage_bracket)
 
     def voltage_for(drag):
-        lo, hi = vb                       # lo: too slow (or stalls), hi: too fast
+        lo, hi = vb  # lo: too slow (or stalls), hi: too fast
         p = p0.replace(oil__drag_scale=drag)
         r_hi = rise(p.replace(motor__voltage_limit=hi), g1)
         if not r_hi <= t1:
-            return None                   # too much drag: slower than the target unlimited
+            return None  # too much drag: slower than the target unlimited
         for _ in range(max_iter):
             mid = 0.5 * (lo + hi)
             r = rise(p.replace(motor__voltage_limit=mid), g1)
@@ -226,12 +256,19 @@ def calibrate(base: EVVTParams | None = None, targets: dict | None = None,
         else:
             lo = mid
     if result is None:
-        raise ValueError(f"calibrate: drag_bracket = {drag_bracket!r}: the {g1} step is slower "
-                         f"than {t1} s at every drag in it, even with voltage_bracket = {vb!r}")
+        raise ValueError(
+            f"calibrate: drag_bracket = {drag_bracket!r}: the {g1} step is slower "
+            f"than {t1} s at every drag in it, even with voltage_bracket = {vb!r}"
+        )
     drag, v, r2 = result
     r1 = rise(p0.replace(oil__drag_scale=drag, motor__voltage_limit=v), g1)
-    return {"drag_scale": drag, "voltage_limit": v, "hold_voltage": hold,
-            "rise_s": {g1: r1, g2: r2}, "evaluations": count[0]}
+    return {
+        "drag_scale": drag,
+        "voltage_limit": v,
+        "hold_voltage": hold,
+        "rise_s": {g1: r1, g2: r2},
+        "evaluations": count[0],
+    }
 
 
 def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
@@ -244,9 +281,14 @@ def hold_voltage(p: EVVTParams, rpm: float = 1500.0) -> float:
     return governor.hold_voltage(p, rpm_to_ring_speed(rpm), load)
 
 
-def temperature_sweep(params: EVVTParams | None = None, grades=SWEEP_GRADES,
-                      temperatures_c=SWEEP_TEMPERATURES_C, rpm: float = 1500.0,
-                      duration_s: float = 3.0, progress=None) -> dict:
+def temperature_sweep(
+    params: EVVTParams | None = None,
+    grades=SWEEP_GRADES,
+    temperatures_c=SWEEP_TEMPERATURES_C,
+    rpm: float = 1500.0,
+    duration_s: float = 3.0,
+    progress=None,
+) -> dict:
     """Rise time of the Sec. 7.4 step against oil temperature, per grade (no re-fit).
 
     Returns
@@ -263,8 +305,13 @@ def temperature_sweep(params: EVVTParams | None = None, grades=SWEEP_GRADES,
         rows = []
         for tc in temperatures_c:
             r = step_test(_with_oil(p0, g, float(tc)), rpm=rpm, duration_s=duration_s)
-            rows.append({"rise_s": r.rise_s, "saturation_speed_rpm": r.saturation_speed_rpm,
-                         "viscosity_mpa_s": float(dynamic_viscosity(g, float(tc))) * 1e3})
+            rows.append(
+                {
+                    "rise_s": r.rise_s,
+                    "saturation_speed_rpm": r.saturation_speed_rpm,
+                    "viscosity_mpa_s": float(dynamic_viscosity(g, float(tc))) * 1e3,
+                }
+            )
             if progress:
                 progress(f"  {g} at {tc:g} C: rise {r.rise_s:.3f} s")
         out["grades"][g] = rows

@@ -23,16 +23,27 @@ The layer sits above the core, ``controllers`` and :mod:`evvt_mj.render` (its fi
 and below :mod:`evvt_mj.cli` (``evvt sweep``).  Names load on first use, so importing
 the package loads neither MuJoCo nor the controllers.
 """
+
 from importlib import import_module as _import_module
 
 _EXPORTS = {
-    "SweepSpec": "spec", "RunSpec": "spec", "load_spec": "spec", "run_id": "spec",
-    "run_sweep": "driver", "SweepResult": "driver",
-    "Serial": "executors", "LocalProcesses": "executors", "Dask": "executors",
-    "make_executor": "executors", "default_workers": "executors",
-    "run_one": "runs", "setup_run": "..sim.runs", "run_metrics": "..sim.metrics",
+    "SweepSpec": "spec",
+    "RunSpec": "spec",
+    "load_spec": "spec",
+    "run_id": "spec",
+    "run_sweep": "driver",
+    "SweepResult": "driver",
+    "Serial": "executors",
+    "LocalProcesses": "executors",
+    "Dask": "executors",
+    "make_executor": "executors",
+    "default_workers": "executors",
+    "run_one": "runs",
+    "setup_run": "..sim.runs",
+    "run_metrics": "..sim.metrics",
     "METRICS": "..sim.metrics",
-    "SweepStore": "store", "write_report": "report",
+    "SweepStore": "store",
+    "write_report": "report",
 }
 
 __all__ = sorted(_EXPORTS)
@@ -42,7 +53,6 @@ def __getattr__(name):
     if name not in _EXPORTS:
         raise AttributeError(f"module 'evvt_mj.sweep' has no attribute {name!r}")
     where = _EXPORTS[name]
-    value = getattr(_import_module(where if where.startswith(".") else f".{where}", __name__),
-                    name)
+    value = getattr(_import_module(where if where.startswith(".") else f".{where}", __name__), name)
     globals()[name] = value
     return value

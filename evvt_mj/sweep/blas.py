@@ -15,6 +15,7 @@ serial, 1.79x with OpenBLAS at one thread).  Two ways, both used:
   good in the workers (:func:`pin_blas_threads`; those of a dask cluster this package
   did not start have no :data:`BLAS_ENV` otherwise).
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -23,8 +24,14 @@ import os
 __all__ = ["BLAS_ENV", "blas_env", "pin_blas_threads", "one_thread"]
 
 #: The environment variables of the usual BLAS and OpenMP runtimes, at one thread.
-BLAS_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-            "BLIS_NUM_THREADS": "1", "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+BLAS_ENV = {
+    "OPENBLAS_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "BLIS_NUM_THREADS": "1",
+    "VECLIB_MAXIMUM_THREADS": "1",
+    "NUMEXPR_NUM_THREADS": "1",
+}
 
 _pinned = [False]
 
@@ -52,6 +59,7 @@ def pin_blas_threads() -> None:
         return
     os.environ.update(BLAS_ENV)
     from threadpoolctl import threadpool_limits
+
     threadpool_limits(limits=1)
     _pinned[0] = True
 
@@ -61,5 +69,6 @@ def one_thread():
     """One BLAS/OpenMP thread inside the block, in this process (threadpoolctl, and
     :data:`BLAS_ENV` for libraries that load inside it); the previous limits after."""
     from threadpoolctl import threadpool_limits
+
     with blas_env(), threadpool_limits(limits=1):
         yield

@@ -1,6 +1,7 @@
 # evvt_mj.sweep.driver: run a sweep into a folder, resuming what is already there.
 """The sweep driver: spec -> runs -> executor -> ``runs.jsonl`` line by line ->
 ``results.csv``, ``summary.md`` and figures.  See :mod:`evvt_mj.sweep`."""
+
 from __future__ import annotations
 
 import time
@@ -37,6 +38,7 @@ def _first(spec: SweepSpec, key: str, default=None):
 
 def _default(cls_name: str, name: str) -> float:
     from ..params import groups as P
+
     return next(f.default for f in fields(getattr(P, cls_name)) if f.name == name)
 
 
@@ -52,22 +54,36 @@ def estimate(spec: SweepSpec, workers: int = 1) -> dict:
         steps x STEP_COST_S / workers); ``bytes`` of runs.jsonl.
     """
     from ..sim.runs import default_duration_s, make_reference
+
     rpm = _first(spec, "rpm") or _first(spec, "engine.rpm") or _default("EngineParams", "rpm")
     duration = _first(spec, "duration")
     if duration is None:
-        ref = make_reference(_first(spec, "reference", "transition"), _first(spec, "amplitude"),
-                             _first(spec, "centre"), _first(spec, "frequency"))
+        ref = make_reference(
+            _first(spec, "reference", "transition"),
+            _first(spec, "amplitude"),
+            _first(spec, "centre"),
+            _first(spec, "frequency"),
+        )
         duration = default_duration_s(ref, rpm)
     dt = _first(spec, "solver.timestep") or _default("SolverParams", "timestep")
     n = len(spec)
     steps = round(duration / dt)
-    return {"runs": n, "run_s": float(duration), "steps": steps,
-            "seconds": n * steps * STEP_COST_S / max(1, workers), "bytes": n * LINE_BYTES}
+    return {
+        "runs": n,
+        "run_s": float(duration),
+        "steps": steps,
+        "seconds": n * steps * STEP_COST_S / max(1, workers),
+        "bytes": n * LINE_BYTES,
+    }
 
 
 def _span(seconds: float) -> str:
-    for unit, size in (("years", 365.25 * 86400), ("days", 86400), ("hours", 3600),
-                       ("minutes", 60)):
+    for unit, size in (
+        ("years", 365.25 * 86400),
+        ("days", 86400),
+        ("hours", 3600),
+        ("minutes", 60),
+    ):
         if seconds >= 2 * size:
             return f"{seconds / size:.3g} {unit}"
     return f"{seconds:.3g} s"
@@ -80,8 +96,9 @@ def _bytes(n: float) -> str:
     return f"{n:.0f} B"
 
 
-def check_size(spec: SweepSpec, max_runs: int | None = MAX_RUNS, workers: int = 1,
-               where: str = "on 1 worker") -> None:
+def check_size(
+    spec: SweepSpec, max_runs: int | None = MAX_RUNS, workers: int = 1, where: str = "on 1 worker"
+) -> None:
     """ValueError if ``spec`` has more than ``max_runs`` runs (None: no limit), with the
     count, the estimate (:func:`estimate`) and the option that allows it.  Nothing is
     built: it takes the spec's axes' lengths and its first run."""
@@ -97,7 +114,8 @@ def check_size(spec: SweepSpec, max_runs: int | None = MAX_RUNS, workers: int = 
         f"({e['run_s']:g} s simulated) and about {STEP_COST_S * 1e6:g} us a step as measured "
         f"on a 2-core 2.0 GHz Xeon, it would take about {_span(e['seconds'])} {where} and "
         f"write about {_bytes(e['bytes'])} of runs.jsonl; check the axes and samples, or "
-        f"pass --max-runs {n} to run it")
+        f"pass --max-runs {n} to run it"
+    )
 
 
 @dataclass
@@ -137,9 +155,17 @@ class SweepResult:
         return sum(v for k, v in self.status.items() if k != "ok")
 
 
-def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
-              figures: bool = True, max_runs: int | None = MAX_RUNS,
-              keep_others: bool = False, say=None) -> SweepResult:
+def run_sweep(
+    spec,
+    out,
+    executor=None,
+    fresh: bool = False,
+    progress=None,
+    figures: bool = True,
+    max_runs: int | None = MAX_RUNS,
+    keep_others: bool = False,
+    say=None,
+) -> SweepResult:
     """Run every run of ``spec`` not yet finished in ``out``.
 
     Parameters
@@ -192,10 +218,15 @@ def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
     """
     from ..fileio import FolderLock
     from .executors import Serial
+
     spec = spec if isinstance(spec, SweepSpec) else load_spec(spec)
     ex = Serial() if executor is None else executor
-    check_size(spec, max_runs, getattr(ex, "workers", None) or 1,
-               f"on {ex.describe()}" if hasattr(ex, "describe") else "")
+    check_size(
+        spec,
+        max_runs,
+        getattr(ex, "workers", None) or 1,
+        f"on {ex.describe()}" if hasattr(ex, "describe") else "",
+    )
     start, stop = getattr(ex, "start", None), getattr(ex, "close", None)
     lock = FolderLock(out, what="a sweep", flag="--out").acquire()
     try:
@@ -204,7 +235,7 @@ def run_sweep(spec, out, executor=None, fresh: bool = False, progress=None,
                 start()
             store = SweepStore(out, spec, fresh=fresh, keep_others=keep_others)
         except BaseException:
-            lock.release(remove=True)               # refused: leave the folder as it was
+            lock.release(remove=True)  # refused: leave the folder as it was
             raise
         if say and lock.created:
             say(f"created folder {lock.created[0]}")
@@ -228,8 +259,14 @@ def _run(spec, ex, store, progress, figures) -> SweepResult:
     try:
         for k, rec in enumerate(ex.map(r.task() for r in todo)):
             r = by_id[rec["run_id"]]
-            full = {"run_id": r.run_id, "index": r.index, "point": r.point, "sample": r.sample,
-                    "sampled": r.sampled, **{k2: v for k2, v in rec.items() if k2 != "run_id"}}
+            full = {
+                "run_id": r.run_id,
+                "index": r.index,
+                "point": r.point,
+                "sample": r.sample,
+                "sampled": r.sampled,
+                **{k2: v for k2, v in rec.items() if k2 != "run_id"},
+            }
             store.append(full)
             records[r.run_id] = full
             if full["status"] != "ok":
@@ -242,8 +279,17 @@ def _run(spec, ex, store, progress, figures) -> SweepResult:
     seconds = time.perf_counter() - t0
     paths = {"runs": store.runs_path, "results": store.write_results(runs, records)}
     from .report import write_report
-    rep = write_report(store.out, spec, runs, records, executor=ex.describe(), seconds=seconds,
-                       figures=figures, ran=len(todo))
+
+    rep = write_report(
+        store.out,
+        spec,
+        runs,
+        records,
+        executor=ex.describe(),
+        seconds=seconds,
+        figures=figures,
+        ran=len(todo),
+    )
     paths.update(rep)
     status: dict = {}
     for rec in records.values():

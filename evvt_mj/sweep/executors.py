@@ -21,6 +21,7 @@ yields the records as runs finish (in any order; the driver orders them).
 Every executor runs the same pure function on the same task dicts, so they give the
 same records (bit for bit; the ``seconds`` of each run aside).
 """
+
 from __future__ import annotations
 
 import itertools
@@ -30,23 +31,30 @@ import signal
 from .blas import BLAS_ENV, blas_env, one_thread, pin_blas_threads
 from .runs import run_one
 
-__all__ = ["Serial", "LocalProcesses", "Dask", "default_workers", "make_executor",
-           "WORKER_PRELOAD"]
+__all__ = ["Serial", "LocalProcesses", "Dask", "default_workers", "make_executor", "WORKER_PRELOAD"]
 
 #: The modules a run imports (:func:`~evvt_mj.sweep.runs.run_one`: the run builder, the
 #: closed loop, MuJoCo's simulator, the presets, the controllers, SciPy's linalg of the
 #: periodic orbit): the local workers' forkserver imports them before it forks a worker
 #: (a test keeps the list whole).
-WORKER_PRELOAD = ("evvt_mj.sweep.runs", "evvt_mj.sim.runs", "evvt_mj.sim.closedloop",
-                  "evvt_mj.sim.simulator", "evvt_mj.sim.metrics", "evvt_mj.params.presets",
-                  "evvt_mj.params.paramfile", "controllers", "scipy.linalg")
+WORKER_PRELOAD = (
+    "evvt_mj.sweep.runs",
+    "evvt_mj.sim.runs",
+    "evvt_mj.sim.closedloop",
+    "evvt_mj.sim.simulator",
+    "evvt_mj.sim.metrics",
+    "evvt_mj.params.presets",
+    "evvt_mj.params.paramfile",
+    "controllers",
+    "scipy.linalg",
+)
 
 
 def default_workers() -> int:
     """The cores this process may run on."""
     try:
         return len(os.sched_getaffinity(0))
-    except AttributeError:                      # not on Linux
+    except AttributeError:  # not on Linux
         return os.cpu_count() or 1
 
 
@@ -72,7 +80,7 @@ class Serial:
 
 
 def _init_worker():
-    signal.signal(signal.SIGINT, signal.SIG_IGN)     # the driver handles Ctrl-C
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the driver handles Ctrl-C
     pin_blas_threads()
 
 
@@ -97,12 +105,14 @@ class LocalProcesses:
         imports :data:`WORKER_PRELOAD` while the driver prepares the sweep (the pool
         itself starts in :meth:`map`).  Nothing to start where there is no forkserver."""
         import multiprocessing
+
         if "forkserver" not in multiprocessing.get_all_start_methods():
             return
         import multiprocessing.forkserver
+
         ctx = multiprocessing.get_context("forkserver")
         ctx.set_forkserver_preload(list(WORKER_PRELOAD))
-        with blas_env():                    # the server and its workers inherit it
+        with blas_env():  # the server and its workers inherit it
             multiprocessing.forkserver.ensure_running()
 
     def close(self) -> None:
@@ -112,17 +122,20 @@ class LocalProcesses:
     @staticmethod
     def _context():
         import multiprocessing
+
         methods = multiprocessing.get_all_start_methods()
         return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
 
     def map(self, tasks):
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
         from concurrent.futures.process import BrokenProcessPool
+
         it = iter(tasks)
-        self.start()                        # if it was not (a no-op if it runs)
-        with blas_env():                    # the workers inherit it, before numpy loads
-            ex = ProcessPoolExecutor(max_workers=self.workers, mp_context=self._context(),
-                                     initializer=_init_worker)
+        self.start()  # if it was not (a no-op if it runs)
+        with blas_env():  # the workers inherit it, before numpy loads
+            ex = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=self._context(), initializer=_init_worker
+            )
             try:
                 pending = {ex.submit(run_one, t) for t in itertools.islice(it, 2 * self.workers)}
                 while pending:
@@ -131,8 +144,10 @@ class LocalProcesses:
                         try:
                             rec = f.result()
                         except BrokenProcessPool:
-                            raise RuntimeError("a worker process died (the runs finished so far "
-                                               "are saved: rerun to resume)") from None
+                            raise RuntimeError(
+                                "a worker process died (the runs finished so far "
+                                "are saved: rerun to resume)"
+                            ) from None
                         nxt = next(it, None)
                         if nxt is not None:
                             pending.add(ex.submit(run_one, nxt))
@@ -153,18 +168,24 @@ class Dask:
 
     name = "dask"
 
-    def __init__(self, address: str | None = None, local_workers: int | None = None,
-                 timeout_s: float = 20.0):
+    def __init__(
+        self, address: str | None = None, local_workers: int | None = None, timeout_s: float = 20.0
+    ):
         if (address is None) == (local_workers is None):
             raise ValueError("Dask: give exactly one of address and local_workers")
-        if local_workers is not None and (isinstance(local_workers, bool) or
-                                          not isinstance(local_workers, int) or local_workers < 1):
+        if local_workers is not None and (
+            isinstance(local_workers, bool)
+            or not isinstance(local_workers, int)
+            or local_workers < 1
+        ):
             raise ValueError(f"local_workers = {local_workers!r}: must be an integer >= 1")
         try:
             import distributed  # noqa: F401
         except ImportError:
-            raise ValueError("dask.distributed is not installed: pip install "
-                             "'evvt-mj[cluster]' (or dask[distributed])") from None
+            raise ValueError(
+                "dask.distributed is not installed: pip install "
+                "'evvt-mj[cluster]' (or dask[distributed])"
+            ) from None
         self.address, self.local_workers = address, local_workers
         self.workers = local_workers
         self.timeout_s = float(timeout_s)
@@ -172,8 +193,11 @@ class Dask:
 
     def describe(self) -> str:
         if self.address:
-            return (f"dask scheduler {self.address}" if self.workers is None else
-                    f"dask scheduler {self.address} ({self.workers} worker threads)")
+            return (
+                f"dask scheduler {self.address}"
+                if self.workers is None
+                else f"dask scheduler {self.address} ({self.workers} worker threads)"
+            )
         return f"dask LocalCluster of {self.local_workers} worker processes"
 
     def start(self) -> None:
@@ -184,14 +208,19 @@ class Dask:
             return
         import dask
         from distributed import Client, LocalCluster
+
         self._cluster = None
         if self.address is None:
             # no dashboard, so no use for the workers' statistical profiler (a stack sample
             # every 10 ms, taken under the GIL from the thread that runs the closed loop)
             with dask.config.set({"distributed.worker.profile.enabled": False}):
-                self._cluster = LocalCluster(n_workers=self.local_workers,
-                                             threads_per_worker=1, processes=True,
-                                             dashboard_address=None, env=dict(BLAS_ENV))
+                self._cluster = LocalCluster(
+                    n_workers=self.local_workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    env=dict(BLAS_ENV),
+                )
             self._client = Client(self._cluster)
         else:
             try:
@@ -211,6 +240,7 @@ class Dask:
 
     def map(self, tasks):
         from distributed import as_completed
+
         self.start()
         client = self._client
         try:
@@ -233,8 +263,9 @@ class Dask:
             self.close()
 
 
-def make_executor(workers: int | None = None, scheduler: str | None = None,
-                  dask_local: int | None = None):
+def make_executor(
+    workers: int | None = None, scheduler: str | None = None, dask_local: int | None = None
+):
     """The executor of the command line's choice: ``scheduler`` (a dask scheduler's
     address), ``dask_local`` (a dask LocalCluster of that many processes), else
     ``workers`` local processes (default: the cores; 1 runs serially in this process)."""

@@ -12,6 +12,7 @@ spread, the grid as a table for a metric with a limit, where it holds, the failu
 
 The metrics shown are ``[report] metrics`` of the spec, else those of its reference(s).
 """
+
 from __future__ import annotations
 
 import math
@@ -25,10 +26,18 @@ __all__ = ["default_metrics", "write_report", "metric_label"]
 #: The metrics shown by default for each reference of `evvt simulate`.
 _DEFAULTS = {
     "step": ("rise_s", "overshoot_pct", "settling_s", "peak_voltage_v", "electrical_energy_j"),
-    "transition": ("cycle_end_error_worst_deg", "cycle_end_error_rms_deg", "peak_current_a",
-                   "electrical_energy_j"),
-    "bench-transition": ("cycle_end_error_worst_deg", "cycle_end_error_rms_deg",
-                         "peak_voltage_v", "electrical_energy_j"),
+    "transition": (
+        "cycle_end_error_worst_deg",
+        "cycle_end_error_rms_deg",
+        "peak_current_a",
+        "electrical_energy_j",
+    ),
+    "bench-transition": (
+        "cycle_end_error_worst_deg",
+        "cycle_end_error_rms_deg",
+        "peak_voltage_v",
+        "electrical_energy_j",
+    ),
     "sine": ("amplitude_ratio", "lag_deg", "peak_voltage_v"),
     "square": ("cycle_end_error_rms_deg", "final_error_deg", "peak_voltage_v"),
 }
@@ -61,7 +70,7 @@ def _value(rec, m):
         return math.nan
     met = rec.get("metrics") or {}
     if m.startswith("cycle_end_error_") and m not in METRICS:
-        k = int(m[len("cycle_end_error_"):-len("_deg")]) - 1
+        k = int(m[len("cycle_end_error_") : -len("_deg")]) - 1
         e = met.get("cycle_end_errors_deg") or []
         return _num(e[k]) if 0 <= k < len(e) else math.nan
     return _num(met.get(m))
@@ -69,6 +78,7 @@ def _value(rec, m):
 
 def _quantile(xs, q):
     import numpy as np
+
     return float(np.percentile(xs, q)) if xs else math.nan
 
 
@@ -95,8 +105,9 @@ def _grid_panels(spec, runs, records, m):
     panels = []
     for key, c in list(cells.items())[:_MAX_PANELS]:
         title = ", ".join(_label(k, v) for k, v in zip(rest, key)) or m
-        panels.append((title, [[c.get((x, y), math.nan) for x in spec.axes[xk]]
-                               for y in spec.axes[yk]]))
+        panels.append(
+            (title, [[c.get((x, y), math.nan) for x in spec.axes[xk]] for y in spec.axes[yk]])
+        )
     return xk, yk, panels
 
 
@@ -104,6 +115,7 @@ def _sensitivity(spec, runs, records, m, names):
     """(slopes per unit relative deviation, correlations, R^2) of metric ``m`` on the
     sampled parameters ``names``; None with too few finite values."""
     import numpy as np
+
     X, y = [], []
     for r in runs:
         v = _value(records.get(r.run_id), m)
@@ -123,13 +135,16 @@ def _sensitivity(spec, runs, records, m, names):
     coef, *_ = np.linalg.lstsq(A, y, rcond=None)
     res = y - A @ coef
     r2 = 1.0 - float(res @ res) / float(((y - y.mean()) ** 2).sum())
-    corr = [float(np.corrcoef(X[:, j], y)[0, 1]) if np.ptp(X[:, j]) else math.nan
-            for j in range(len(names))]
+    corr = [
+        float(np.corrcoef(X[:, j], y)[0, 1]) if np.ptp(X[:, j]) else math.nan
+        for j in range(len(names))
+    ]
     return coef[1:], corr, r2
 
 
 def _figures(fig_dir: Path, spec, runs, records, metrics, title) -> list[Path]:
     from ..render import sweepfigures as F
+
     limits = spec.report.get("limits", {})
     keys = list(spec.axes)
     out = []
@@ -147,8 +162,19 @@ def _figures(fig_dir: Path, spec, runs, records, metrics, title) -> list[Path]:
             continue
         if len(keys) >= 2:
             xk, yk, panels = _grid_panels(spec, runs, records, m)
-            out.append(F.heatmap(panels, spec.axes[xk], spec.axes[yk], xk, yk, label,
-                                 f"{title}: {m}", fig_dir / f"heatmap_{m}.png", lim))
+            out.append(
+                F.heatmap(
+                    panels,
+                    spec.axes[xk],
+                    spec.axes[yk],
+                    xk,
+                    yk,
+                    label,
+                    f"{title}: {m}",
+                    fig_dir / f"heatmap_{m}.png",
+                    lim,
+                )
+            )
         if keys:
             xk = keys[0]
             sk = keys[1] if len(keys) > 1 else None
@@ -160,13 +186,30 @@ def _figures(fig_dir: Path, spec, runs, records, metrics, title) -> list[Path]:
                 xs, ys = panels.setdefault(pk, {}).setdefault(s, ([], []))
                 xs.append(r.point[xk])
                 ys.append(_value(records.get(r.run_id), m))
-            out.append(F.lines(list(panels.items())[:_MAX_PANELS], xk, label, f"{title}: {m}",
-                               fig_dir / f"lines_{m}.png", lim, series_name=sk))
+            out.append(
+                F.lines(
+                    list(panels.items())[:_MAX_PANELS],
+                    xk,
+                    label,
+                    f"{title}: {m}",
+                    fig_dir / f"lines_{m}.png",
+                    lim,
+                    series_name=sk,
+                )
+            )
     return out
 
 
-def write_report(out, spec, runs, records: dict, executor: str = "", seconds: float | None = None,
-                 figures: bool = True, ran: int | None = None) -> dict:
+def write_report(
+    out,
+    spec,
+    runs,
+    records: dict,
+    executor: str = "",
+    seconds: float | None = None,
+    figures: bool = True,
+    ran: int | None = None,
+) -> dict:
     """Write ``summary.md`` (and ``figures/*.png``) of a sweep into ``out``; ``executor``,
     ``ran`` and ``seconds`` describe this session's runs (None: not said).
 
@@ -180,64 +223,117 @@ def write_report(out, spec, runs, records: dict, executor: str = "", seconds: fl
     for r in runs:
         s = (records.get(r.run_id) or {}).get("status", "missing")
         status[s] = status.get(s, 0) + 1
-    L = [f"# {title}", "",
-         f"Spec `{spec.source}` (fingerprint `{spec.fingerprint()[:12]}`): {len(runs)} runs = "
-         f"{spec.n_points} grid point{'s' if spec.n_points != 1 else ''}"
-         + (f" x {spec.samples} Monte Carlo samples (seed {spec.seed})" if spec.samples else "")
-         + "; " + ", ".join(f"{v} {k}" for k, v in sorted(status.items())) + "."]
+    L = [
+        f"# {title}",
+        "",
+        f"Spec `{spec.source}` (fingerprint `{spec.fingerprint()[:12]}`): {len(runs)} runs = "
+        f"{spec.n_points} grid point{'s' if spec.n_points != 1 else ''}"
+        + (f" x {spec.samples} Monte Carlo samples (seed {spec.seed})" if spec.samples else "")
+        + "; "
+        + ", ".join(f"{v} {k}" for k, v in sorted(status.items()))
+        + ".",
+    ]
     if ran:
-        L.append(f"This session ran {ran} of them on {executor or '?'}"
-                 + (f" in {seconds:.1f} s." if seconds is not None else "."))
+        L.append(
+            f"This session ran {ran} of them on {executor or '?'}"
+            + (f" in {seconds:.1f} s." if seconds is not None else ".")
+        )
     elif ran == 0:
         L.append("This session ran none: every run was already in runs.jsonl.")
-    L += ["", "Base: preset `" + str(spec.preset or "default") + "`"
-          + "".join(f", `{k}` = {v!r}" for k, v in spec.base.items())
-          + "; run: " + ", ".join(f"`{k}` = {v!r}" for k, v in spec.run.items()) + "."]
+    L += [
+        "",
+        "Base: preset `"
+        + str(spec.preset or "default")
+        + "`"
+        + "".join(f", `{k}` = {v!r}" for k, v in spec.base.items())
+        + "; run: "
+        + ", ".join(f"`{k}` = {v!r}" for k, v in spec.run.items())
+        + ".",
+    ]
     for k, v in spec.axes.items():
         L.append(f"- axis `{k}`: {', '.join(_tick(x) for x in v)}")
     for k, d in spec.distributions.items():
-        L.append(f"- sampled `{k}`: uniform " + (f"within +-{100 * d['rel']:g} % of its value"
-                                                 if "rel" in d else f"on [{d['low']:g}, {d['high']:g}]"))
-    L += ["", "## Metrics", "", "| metric | runs | min | 5 % | median | 95 % | max |",
-          "|---|---|---|---|---|---|---|"]
+        L.append(
+            f"- sampled `{k}`: uniform "
+            + (
+                f"within +-{100 * d['rel']:g} % of its value"
+                if "rel" in d
+                else f"on [{d['low']:g}, {d['high']:g}]"
+            )
+        )
+    L += [
+        "",
+        "## Metrics",
+        "",
+        "| metric | runs | min | 5 % | median | 95 % | max |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for m in metrics:
         xs = sorted(x for x in (_value(records.get(r.run_id), m) for r in runs) if math.isfinite(x))
-        L.append(f"| {metric_label(m)} | {len(xs)} | {_g(xs[0] if xs else None)} | "
-                 f"{_g(_quantile(xs, 5))} | {_g(_quantile(xs, 50))} | {_g(_quantile(xs, 95))} | "
-                 f"{_g(xs[-1] if xs else None)} |")
+        L.append(
+            f"| {metric_label(m)} | {len(xs)} | {_g(xs[0] if xs else None)} | "
+            f"{_g(_quantile(xs, 5))} | {_g(_quantile(xs, 50))} | {_g(_quantile(xs, 95))} | "
+            f"{_g(xs[-1] if xs else None)} |"
+        )
     for m, lim in spec.report.get("limits", {}).items():
         vals = [(r, _value(records.get(r.run_id), m)) for r in runs]
         ok = [r for r, x in vals if math.isfinite(x) and x <= lim]
-        L += ["", f"## Where {m} <= {lim:g}", "",
-              f"{len(ok)} of {len(runs)} runs (a run without the metric does not hold it)."]
+        L += [
+            "",
+            f"## Where {m} <= {lim:g}",
+            "",
+            f"{len(ok)} of {len(runs)} runs (a run without the metric does not hold it).",
+        ]
         if len(spec.axes) >= 2 and not spec.samples:
             xk, yk, panels = _grid_panels(spec, runs, records, m)
             for name, grid in panels:
-                L += ["", f"{name} ({m}; rows {yk}, columns {xk}; `*` holds):", "",
-                      f"| {yk} \\ {xk} | " + " | ".join(_tick(x) for x in spec.axes[xk]) + " |",
-                      "|---" * (len(spec.axes[xk]) + 1) + "|"]
+                L += [
+                    "",
+                    f"{name} ({m}; rows {yk}, columns {xk}; `*` holds):",
+                    "",
+                    f"| {yk} \\ {xk} | " + " | ".join(_tick(x) for x in spec.axes[xk]) + " |",
+                    "|---" * (len(spec.axes[xk]) + 1) + "|",
+                ]
                 for y, row in zip(spec.axes[yk], grid):
-                    L.append(f"| {_tick(y)} | " + " | ".join(
-                        (_g(x) + ("*" if math.isfinite(x) and x <= lim else "")) if math.isfinite(x)
-                        else "-" for x in row) + " |")
+                    L.append(
+                        f"| {_tick(y)} | "
+                        + " | ".join(
+                            (_g(x) + ("*" if math.isfinite(x) and x <= lim else ""))
+                            if math.isfinite(x)
+                            else "-"
+                            for x in row
+                        )
+                        + " |"
+                    )
     if spec.samples and len(spec.distributions):
         names = sorted(spec.distributions)
-        L += ["", "## Sensitivity to the sampled parameters", "",
-              "Least-squares fit of each metric on the parameters' relative deviations from "
-              "their nominal (the value for `rel`, the middle of `low`/`high`), all grid "
-              "points pooled: the metric's change per +1 % of each parameter, and in brackets "
-              "the correlation coefficient.", "",
-              "| metric | " + " | ".join(f"`{n}`" for n in names) + " | R^2 |",
-              "|---" * (len(names) + 2) + "|"]
+        L += [
+            "",
+            "## Sensitivity to the sampled parameters",
+            "",
+            "Least-squares fit of each metric on the parameters' relative deviations from "
+            "their nominal (the value for `rel`, the middle of `low`/`high`), all grid "
+            "points pooled: the metric's change per +1 % of each parameter, and in brackets "
+            "the correlation coefficient.",
+            "",
+            "| metric | " + " | ".join(f"`{n}`" for n in names) + " | R^2 |",
+            "|---" * (len(names) + 2) + "|",
+        ]
         for m in metrics:
             fit = _sensitivity(spec, runs, records, m, names)
             if fit is None:
                 continue
             slopes, corr, r2 = fit
-            L.append(f"| {m} | " + " | ".join(f"{_g(a / 100)} ({c:+.2f})" for a, c in zip(slopes, corr))
-                     + f" | {r2:.3f} |")
-    bad = [(r, records.get(r.run_id)) for r in runs
-           if (records.get(r.run_id) or {}).get("status") not in ("ok", None)]
+            L.append(
+                f"| {m} | "
+                + " | ".join(f"{_g(a / 100)} ({c:+.2f})" for a, c in zip(slopes, corr))
+                + f" | {r2:.3f} |"
+            )
+    bad = [
+        (r, records.get(r.run_id))
+        for r in runs
+        if (records.get(r.run_id) or {}).get("status") not in ("ok", None)
+    ]
     if bad:
         L += ["", "## Failed runs", "", "| run_id | point | status | error |", "|---|---|---|---|"]
         for r, rec in bad[:20]:
@@ -246,8 +342,11 @@ def write_report(out, spec, runs, records: dict, executor: str = "", seconds: fl
             L.append(f"| ... | {len(bad) - 20} more in results.csv | | |")
     warned = sum(1 for r in runs if (records.get(r.run_id) or {}).get("warnings"))
     if warned:
-        L += ["", f"{warned} runs carry warnings (results.csv, column `warnings`): outside a "
-              "preset's envelope, time at an end stop or at the voltage limit, ..."]
+        L += [
+            "",
+            f"{warned} runs carry warnings (results.csv, column `warnings`): outside a "
+            "preset's envelope, time at an end stop or at the voltage limit, ...",
+        ]
     if figs:
         L += ["", "## Figures", ""] + [f"![{p.stem}](figures/{p.name})" for p in figs]
     path = atomic_write(out / "summary.md", lambda f: f.write("\n".join(L) + "\n"))

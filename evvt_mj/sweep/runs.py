@@ -3,6 +3,7 @@
 same options (:func:`evvt_mj.sim.runs.setup_run`), its metrics
 (:mod:`evvt_mj.sim.metrics`), and a record that says how it ended; nothing is raised for
 a bad run.  Executors (:mod:`evvt_mj.sweep.executors`) map it over a sweep's tasks."""
+
 from __future__ import annotations
 
 import time
@@ -47,16 +48,25 @@ def run_one(spec: dict) -> dict:
         (wall time, not part of the result).  Nothing is raised for a bad run.
     """
     from ..fileio import json_safe
+
     t0 = time.perf_counter()
-    out = {"run_id": spec["run_id"], "status": "ok", "error": None, "metrics": None,
-           "values": {}, "warnings": []}
+    out = {
+        "run_id": spec["run_id"],
+        "status": "ok",
+        "error": None,
+        "metrics": None,
+        "values": {},
+        "warnings": [],
+    }
     try:
         from ..sim.closedloop import run_closed_loop
         from ..sim.health import SimulationError
         from ..sim.metrics import run_metrics
+
         options = {RUN_OPTIONS[k][0]: v for k, v in spec.get("run", {}).items()}
-        s = setup_run(options, spec.get("preset"), table=_table(spec.get("params", {})),
-                      source="sweep")
+        s = setup_run(
+            options, spec.get("preset"), table=_table(spec.get("params", {})), source="sweep"
+        )
         scale = spec.get("scale") or {}
         if scale:
             kw = {}
@@ -70,8 +80,9 @@ def run_one(spec: dict) -> dict:
         out.update(status="invalid", error=_one_line(e))
     else:
         try:
-            run = run_closed_loop(s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant,
-                                  duration_s=s.duration)
+            run = run_closed_loop(
+                s.controller, s.reference, s.params, rpm=s.rpm, plant=s.plant, duration_s=s.duration
+            )
         except (SimulationError, FloatingPointError) as e:
             out.update(status="failed", error=_one_line(e))
         except ValueError as e:

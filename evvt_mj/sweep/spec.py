@@ -40,6 +40,7 @@ sampled parameter in name order, the same rows at every grid point.
 
 Every error is a ValueError ``SOURCE: table.key = value: rule``.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -75,10 +76,10 @@ class RunSpec:
 
     index: int
     run_id: str
-    point: dict            # axis key -> value
-    sample: int | None     # Monte Carlo sample number (None without sampling)
-    sampled: dict          # dotted parameter -> value (low/high) or factor (rel)
-    resolved: dict         # preset, params, scale, run: what the run is a function of
+    point: dict  # axis key -> value
+    sample: int | None  # Monte Carlo sample number (None without sampling)
+    sampled: dict  # dotted parameter -> value (low/high) or factor (rel)
+    resolved: dict  # preset, params, scale, run: what the run is a function of
 
     def task(self) -> dict:
         """What :func:`evvt_mj.sim.runs.run_one` takes."""
@@ -99,6 +100,7 @@ def _flat(table: dict, prefix: str = "") -> dict:
 
 def _groups():
     from ..params.groups import _GROUPS
+
     return _GROUPS
 
 
@@ -107,8 +109,10 @@ def _param_field(where: str, key: str):
     groups = _groups()
     g, _, f = key.partition(".")
     if g not in groups:
-        raise ValueError(f"{where}.{key}: unknown parameter; a run option (one of "
-                         f"{list(RUN_OPTIONS)}) or group.field with a group of {list(groups)}")
+        raise ValueError(
+            f"{where}.{key}: unknown parameter; a run option (one of "
+            f"{list(RUN_OPTIONS)}) or group.field with a group of {list(groups)}"
+        )
     names = {x.name: x for x in fields(groups[g])}
     if f not in names:
         raise ValueError(f"{where}.{key}: unknown parameter; {g} has the fields {sorted(names)}")
@@ -117,10 +121,12 @@ def _param_field(where: str, key: str):
 
 def _param_value(where: str, key: str, v):
     from ..params.fields import typed
+
     f = _param_field(where, key)
     if isinstance(v, (dict, list)):
-        raise ValueError(f"{where}.{key} = {v!r}: must be a single value (a number, string "
-                         "or boolean)")
+        raise ValueError(
+            f"{where}.{key} = {v!r}: must be a single value (a number, string or boolean)"
+        )
     try:
         return typed(key.split(".")[0], f, v)
     except ValueError as e:
@@ -137,9 +143,11 @@ def _value(where: str, key: str, v):
         return _param_value(where, key, v)
     name = option_name(key)
     if name is None:
-        raise ValueError(f"{where}.{key}: unknown run option; one of {list(RUN_OPTIONS)} "
-                         "(`evvt simulate`'s flags without dashes), or a parameter "
-                         "group.field")
+        raise ValueError(
+            f"{where}.{key}: unknown run option; one of {list(RUN_OPTIONS)} "
+            "(`evvt simulate`'s flags without dashes), or a parameter "
+            "group.field"
+        )
     return check_option(name, v, where)
 
 
@@ -149,7 +157,7 @@ def _key(where: str, key: str) -> str:
         return key
     name = option_name(key)
     if name is None:
-        _value(where, key, None)            # raises the unknown-option error
+        _value(where, key, None)  # raises the unknown-option error
     return name
 
 
@@ -189,10 +197,16 @@ class SweepSpec:
 
     def document(self) -> dict:
         """The spec's content, normalised (what the fingerprint hashes; no report)."""
-        return {"base": {"preset": self.preset, "params": self.base}, "run": self.run,
-                "axes": [[k, v] for k, v in self.axes.items()],
-                "monte_carlo": {"samples": self.samples, "seed": self.seed,
-                                "distributions": self.distributions}}
+        return {
+            "base": {"preset": self.preset, "params": self.base},
+            "run": self.run,
+            "axes": [[k, v] for k, v in self.axes.items()],
+            "monte_carlo": {
+                "samples": self.samples,
+                "seed": self.seed,
+                "distributions": self.distributions,
+            },
+        }
 
     def fingerprint(self) -> str:
         """SHA-256 (hex) of :meth:`document`: equal specs give the same runs."""
@@ -211,6 +225,7 @@ class SweepSpec:
         if not self.samples:
             return [{}]
         import numpy as np
+
         names = sorted(self.distributions)
         u = np.random.default_rng(self.seed).random((self.samples, len(names)))
         out = []
@@ -241,8 +256,16 @@ class SweepSpec:
                 scale = {k: v for k, v in draw.items() if "rel" in self.distributions[k]}
                 params.update({k: v for k, v in draw.items() if k not in scale})
                 resolved = {"preset": self.preset, "params": params, "scale": scale, "run": run}
-                out.append(RunSpec(len(out), run_id(resolved), point,
-                                   s if self.samples else None, draw, resolved))
+                out.append(
+                    RunSpec(
+                        len(out),
+                        run_id(resolved),
+                        point,
+                        s if self.samples else None,
+                        draw,
+                        resolved,
+                    )
+                )
         return out
 
 
@@ -256,16 +279,19 @@ def _table(src, doc, name) -> dict:
 def _distribution(where: str, key: str, d) -> dict:
     f = _param_field(where, key)
     if f.type != "float":
-        raise ValueError(f"{where}.{key}: only a float parameter can be sampled ({key} is "
-                         f"{f.type})")
+        raise ValueError(
+            f"{where}.{key}: only a float parameter can be sampled ({key} is {f.type})"
+        )
     if not isinstance(d, dict) or not d:
         raise ValueError(f"{where}.{key} = {d!r}: must be {{ rel = r }} or {{ low = a, high = b }}")
     keys = set(d)
     if keys == {"rel"}:
         r = d["rel"]
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not 0 < r < 1:
-            raise ValueError(f"{where}.{key}.rel = {r!r}: must be a number in (0, 1) (the "
-                             "relative half-width of a uniform distribution)")
+            raise ValueError(
+                f"{where}.{key}.rel = {r!r}: must be a number in (0, 1) (the "
+                "relative half-width of a uniform distribution)"
+            )
         return {"rel": float(r)}
     if keys == {"low", "high"}:
         lo, hi = d["low"], d["high"]
@@ -275,13 +301,16 @@ def _distribution(where: str, key: str, d) -> dict:
         if not lo < hi:
             raise ValueError(f"{where}.{key} = {d!r}: low must be < high")
         return {"low": float(lo), "high": float(hi)}
-    raise ValueError(f"{where}.{key} = {d!r}: unknown distribution keys {sorted(keys)}; a "
-                     "uniform distribution is { rel = r } (within +-r of the value) or "
-                     "{ low = a, high = b }")
+    raise ValueError(
+        f"{where}.{key} = {d!r}: unknown distribution keys {sorted(keys)}; a "
+        "uniform distribution is { rel = r } (within +-r of the value) or "
+        "{ low = a, high = b }"
+    )
 
 
 def _report(src, t: dict) -> dict:
     from ..sim.metrics import METRICS
+
     for k in t:
         if k not in _REPORT_KEYS:
             raise ValueError(f"{src}: report.{k}: unknown key; one of {list(_REPORT_KEYS)}")
@@ -292,11 +321,16 @@ def _report(src, t: dict) -> dict:
         out["title"] = t["title"]
 
     def metric(where, m):
-        if not (isinstance(m, str) and (m in METRICS or (m.startswith("cycle_end_error_")
-                                                         and m.endswith("_deg")))):
-            raise ValueError(f"{src}: {where} = {m!r}: unknown metric; one of {list(METRICS)} "
-                             "or cycle_end_error_<k>_deg")
+        if not (
+            isinstance(m, str)
+            and (m in METRICS or (m.startswith("cycle_end_error_") and m.endswith("_deg")))
+        ):
+            raise ValueError(
+                f"{src}: {where} = {m!r}: unknown metric; one of {list(METRICS)} "
+                "or cycle_end_error_<k>_deg"
+            )
         return m
+
     if "metrics" in t:
         ms = t["metrics"]
         if not isinstance(ms, list) or not ms:
@@ -310,8 +344,10 @@ def _report(src, t: dict) -> dict:
         for m, v in lim.items():
             metric(f"report.limits.{m}", m)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ValueError(f"{src}: report.limits.{m} = {v!r}: must be a finite number "
-                                 "(the metric holds where it is <= the limit)")
+                raise ValueError(
+                    f"{src}: report.limits.{m} = {v!r}: must be a finite number "
+                    "(the metric holds where it is <= the limit)"
+                )
             out["limits"][m] = float(v)
     return out
 
@@ -354,14 +390,15 @@ def _load(doc: dict, src: str) -> SweepSpec:
             raise ValueError(f"{k}: unknown table; one of {list(TABLES)}")
     base_t, run_t, axes_t = (_table(src, doc, n) for n in ("base", "run", "axes"))
     mc_t, report_t = _table(src, doc, "monte_carlo"), _table(src, doc, "report")
-    where: dict[str, str] = {}                       # quantity -> the table that sets it
+    where: dict[str, str] = {}  # quantity -> the table that sets it
 
     def claim(table, key):
         qty = OPTION_PARAMS.get(key, key)
         for q in {key, qty}:
             if q in where:
-                raise ValueError(f"{table}.{key}: also given as {where[q]}; give each quantity "
-                                 "in one place")
+                raise ValueError(
+                    f"{table}.{key}: also given as {where[q]}; give each quantity in one place"
+                )
         where[key] = where[qty] = f"{table}.{key}"
 
     preset = base_t.get("preset")
@@ -370,15 +407,19 @@ def _load(doc: dict, src: str) -> SweepSpec:
     base = {}
     for key, v in _flat({k: v for k, v in base_t.items() if k != "preset"}).items():
         if not _is_param(key):
-            raise ValueError(f"base.{key}: unknown key; [base] holds preset and parameters "
-                             "group.field (run options go in [run])")
+            raise ValueError(
+                f"base.{key}: unknown key; [base] holds preset and parameters "
+                "group.field (run options go in [run])"
+            )
         claim("base", key)
         base[key] = _param_value("base", key, v)
     run = {}
     for key, v in run_t.items():
         if key.lstrip("-") in ("preset", "params"):
-            raise ValueError(f"run.{key}: not a run option of a sweep; the preset and the "
-                             "parameters go in [base]")
+            raise ValueError(
+                f"run.{key}: not a run option of a sweep; the preset and the "
+                "parameters go in [base]"
+            )
         if _is_param(key) or isinstance(v, dict):
             raise ValueError(f"run.{key}: unknown run option; parameters go in [base]")
         name = _key("run", key)
@@ -409,18 +450,33 @@ def _load(doc: dict, src: str) -> SweepSpec:
         seed = mc_t.get("seed", 0)
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ValueError(f"monte_carlo.seed = {seed!r}: must be an integer >= 0")
-        for key, d in _flat({k: v for k, v in mc_t.items() if k not in ("samples", "seed")}).items():
+        for key, d in _flat(
+            {k: v for k, v in mc_t.items() if k not in ("samples", "seed")}
+        ).items():
             if not _is_param(key):
-                raise ValueError(f"monte_carlo.{key}: unknown key; samples, seed or a parameter "
-                                 "group.field = { rel = r } / { low = a, high = b }")
+                raise ValueError(
+                    f"monte_carlo.{key}: unknown key; samples, seed or a parameter "
+                    "group.field = { rel = r } / { low = a, high = b }"
+                )
             dist = _distribution("monte_carlo", key, d)
             if key in where and not ("rel" in dist and where[key].startswith("base.")):
-                raise ValueError(f"monte_carlo.{key}: also given as {where[key]}; a sampled "
-                                 "parameter may only have a [base] value (the nominal of rel)")
+                raise ValueError(
+                    f"monte_carlo.{key}: also given as {where[key]}; a sampled "
+                    "parameter may only have a [base] value (the nominal of rel)"
+                )
             dists[key] = dist
         if not dists:
-            raise ValueError("monte_carlo: no parameter to sample; add e.g. "
-                             "\"motor.resistance\" = { rel = 0.05 }")
-    return SweepSpec(source=src, preset=preset, base=base, run=run, axes=axes,
-                     samples=samples, seed=seed, distributions=dists,
-                     report=_report(src, report_t))
+            raise ValueError(
+                'monte_carlo: no parameter to sample; add e.g. "motor.resistance" = { rel = 0.05 }'
+            )
+    return SweepSpec(
+        source=src,
+        preset=preset,
+        base=base,
+        run=run,
+        axes=axes,
+        samples=samples,
+        seed=seed,
+        distributions=dists,
+        report=_report(src, report_t),
+    )

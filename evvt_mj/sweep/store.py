@@ -24,6 +24,7 @@
 kill left behind), never a file it does not know: a folder that holds others is refused
 with their names (:func:`sweep_files`), unless ``keep_others`` says to leave them.
 """
+
 from __future__ import annotations
 
 import csv
@@ -35,8 +36,16 @@ from pathlib import Path
 from ..fileio import FolderLock, atomic_write, temp_target, write_json
 from ..sim.metrics import METRICS, cycle_end_columns
 
-__all__ = ["SweepStore", "FILES", "FIGURES", "FIGURE_KINDS", "sweep_files", "result_columns",
-           "result_row", "csv_value"]
+__all__ = [
+    "SweepStore",
+    "FILES",
+    "FIGURES",
+    "FIGURE_KINDS",
+    "sweep_files",
+    "result_columns",
+    "result_row",
+    "csv_value",
+]
 
 #: The files a sweep writes at the top of its folder.
 FILES = ("sweep.json", "runs.jsonl", "results.csv", "summary.md")
@@ -50,8 +59,12 @@ _CYCLE_END = re.compile(r"cycle_end_error_[0-9]+_deg")
 def _is_figure(name: str) -> bool:
     stem, dot, ext = name.rpartition(".")
     kind, _, metric = stem.partition("_")
-    return (dot == "." and ext == "png" and kind in FIGURE_KINDS
-            and (metric in METRICS or _CYCLE_END.fullmatch(metric) is not None))
+    return (
+        dot == "."
+        and ext == "png"
+        and kind in FIGURE_KINDS
+        and (metric in METRICS or _CYCLE_END.fullmatch(metric) is not None)
+    )
 
 
 def _is_own(name: str, own) -> bool:
@@ -138,7 +151,8 @@ class SweepStore:
                     f"--out {self.out}: --fresh removes a sweep's files, and this folder also "
                     f"holds {len(other)} that no sweep writes ({_names(other, self.out)}); move "
                     "them, choose another --out, or add --keep-other-files to remove only the "
-                    "sweep's files and leave them")
+                    "sweep's files and leave them"
+                )
             for p in mine:
                 p.unlink()
             fig = self.out / FIGURES
@@ -151,22 +165,34 @@ class SweepStore:
                 old = json.loads(meta.read_text())
                 fp = old["fingerprint"]
             except (OSError, ValueError, KeyError, TypeError):
-                raise ValueError(f"--out {self.out}: {meta} is not a sweep's record; use "
-                                 "--fresh to start over there, or another folder") from None
+                raise ValueError(
+                    f"--out {self.out}: {meta} is not a sweep's record; use "
+                    "--fresh to start over there, or another folder"
+                ) from None
             if fp != spec.fingerprint():
                 raise ValueError(
                     f"--out {self.out}: holds a sweep of another spec ({old.get('source')!r}, "
                     f"fingerprint {fp[:12]}; this spec {spec.fingerprint()[:12]}, "
                     f"{_difference(old.get('spec'), spec.document())}); rerun with --fresh to "
-                    "start over there, or choose another --out")
+                    "start over there, or choose another --out"
+                )
         else:
             found = [p for p in mine if temp_target(p.name) is None]
             if found:
-                raise ValueError(f"--out {self.out}: has {_names(found, self.out)} but no "
-                                 "sweep.json saying which spec they belong to; use --fresh to "
-                                 "start over there, or another folder")
-            write_json(meta, {"fingerprint": spec.fingerprint(), "source": spec.source,
-                              "runs": len(spec), "spec": spec.document()})
+                raise ValueError(
+                    f"--out {self.out}: has {_names(found, self.out)} but no "
+                    "sweep.json saying which spec they belong to; use --fresh to "
+                    "start over there, or another folder"
+                )
+            write_json(
+                meta,
+                {
+                    "fingerprint": spec.fingerprint(),
+                    "source": spec.source,
+                    "runs": len(spec),
+                    "spec": spec.document(),
+                },
+            )
         self._f = None
 
     @property
@@ -197,8 +223,11 @@ class SweepStore:
                 done[rid] = rec
                 kept.append(line)
             if dropped or (data and not data.endswith(b"\n")):
-                atomic_write(self.runs_path, lambda f: f.write(b"".join(x + b"\n" for x in kept)),
-                             binary=True)
+                atomic_write(
+                    self.runs_path,
+                    lambda f: f.write(b"".join(x + b"\n" for x in kept)),
+                    binary=True,
+                )
         self.dropped = dropped
         return done
 
@@ -229,12 +258,15 @@ class SweepStore:
                 if rec is not None:
                     row = result_row(self.spec, r, rec)
                     w.writerow([csv_value(row.get(c)) for c in cols])
+
         return atomic_write(self.out / "results.csv", write)
 
 
 def _n_cycle_ends(records) -> int:
-    return max((len((rec.get("metrics") or {}).get("cycle_end_errors_deg") or [])
-                for rec in records), default=0)
+    return max(
+        (len((rec.get("metrics") or {}).get("cycle_end_errors_deg") or []) for rec in records),
+        default=0,
+    )
 
 
 def result_columns(spec, records) -> list[str]:
@@ -242,8 +274,12 @@ def result_columns(spec, records) -> list[str]:
     cols = ["run_id", *spec.axes]
     if spec.samples:
         cols += ["sample", *sorted(spec.distributions)]
-    return cols + cycle_end_columns(_n_cycle_ends(records)) + list(METRICS) + [
-        "warnings", "status", "error"]
+    return (
+        cols
+        + cycle_end_columns(_n_cycle_ends(records))
+        + list(METRICS)
+        + ["warnings", "status", "error"]
+    )
 
 
 def result_row(spec, run, rec: dict) -> dict:
@@ -252,16 +288,22 @@ def result_row(spec, run, rec: dict) -> dict:
     if spec.samples:
         row["sample"] = run.sample
         for name in spec.distributions:
-            row[name] = (rec.get("values") or {}).get(name) if name in run.resolved["scale"] \
+            row[name] = (
+                (rec.get("values") or {}).get(name)
+                if name in run.resolved["scale"]
                 else run.sampled.get(name)
+            )
     m = rec.get("metrics") or {}
-    for c, v in zip(cycle_end_columns(len(m.get("cycle_end_errors_deg") or [])),
-                    m.get("cycle_end_errors_deg") or []):
+    for c, v in zip(
+        cycle_end_columns(len(m.get("cycle_end_errors_deg") or [])),
+        m.get("cycle_end_errors_deg") or [],
+    ):
         row[c] = v
     for c in METRICS:
         row[c] = m.get(c)
-    row.update(warnings=rec.get("warnings") or None, status=rec.get("status"),
-               error=rec.get("error"))
+    row.update(
+        warnings=rec.get("warnings") or None, status=rec.get("status"), error=rec.get("error")
+    )
     return row
 
 

@@ -20,45 +20,76 @@ responses), :mod:`~evvt_mj.validate.gearset` (kinematics, inertia, dampers, toot
 mesh stiffness), :mod:`~evvt_mj.validate.losses` (the meshes' losses) and
 :mod:`~evvt_mj.validate.envelope`; the row type in :mod:`~evvt_mj.validate.rows`.
 """
+
 from __future__ import annotations
 
 from .belt import belt_ringdown, check_belt_mode
 from .dynamics import (
-                       check_governor_loop,
-                       check_open_loop_steps,
-                       check_paper_transfer_functions,
-                       check_timestep_convergence,
+    check_governor_loop,
+    check_open_loop_steps,
+    check_paper_transfer_functions,
+    check_timestep_convergence,
 )
 from .envelope import ENVELOPE_GEARS, ENVELOPE_RPMS, envelope_checks, envelope_points
 from .gearset import (
-                       JGEARS_TOL,
-                       check_mesh_violation,
-                       check_phase_integral,
-                       check_reflected_damping,
-                       check_reflected_inertia,
-                       check_tooth_forces,
-                       check_willis,
-                       reflected_damping_from_model,
-                       reflected_inertia_from_model,
+    JGEARS_TOL,
+    check_mesh_violation,
+    check_phase_integral,
+    check_reflected_damping,
+    check_reflected_inertia,
+    check_tooth_forces,
+    check_willis,
+    reflected_damping_from_model,
+    reflected_inertia_from_model,
 )
 from .losses import check_lossy_power_balance, check_lossy_stiction, check_lossy_torque
 from .meshes import check_backlash, check_mesh_stiffness
 from .rows import Row
 
-__all__ = ["Row", "ALL_CHECKS", "check_paper_transfer_functions", "check_willis",
-           "check_phase_integral", "check_open_loop_steps", "check_governor_loop",
-           "check_reflected_inertia", "check_reflected_damping", "check_tooth_forces",
-           "check_timestep_convergence", "check_mesh_violation", "check_belt_mode",
-           "check_backlash", "check_mesh_stiffness", "check_lossy_torque",
-           "check_lossy_power_balance", "check_lossy_stiction",
-           "belt_ringdown", "reflected_inertia_from_model", "reflected_damping_from_model",
-           "JGEARS_TOL", "ENVELOPE_GEARS",
-           "ENVELOPE_RPMS", "envelope_points", "envelope_checks"]
+__all__ = [
+    "Row",
+    "ALL_CHECKS",
+    "check_paper_transfer_functions",
+    "check_willis",
+    "check_phase_integral",
+    "check_open_loop_steps",
+    "check_governor_loop",
+    "check_reflected_inertia",
+    "check_reflected_damping",
+    "check_tooth_forces",
+    "check_timestep_convergence",
+    "check_mesh_violation",
+    "check_belt_mode",
+    "check_backlash",
+    "check_mesh_stiffness",
+    "check_lossy_torque",
+    "check_lossy_power_balance",
+    "check_lossy_stiction",
+    "belt_ringdown",
+    "reflected_inertia_from_model",
+    "reflected_damping_from_model",
+    "JGEARS_TOL",
+    "ENVELOPE_GEARS",
+    "ENVELOPE_RPMS",
+    "envelope_points",
+    "envelope_checks",
+]
 
-ALL_CHECKS = (check_paper_transfer_functions, check_willis, check_phase_integral,
-              check_open_loop_steps, check_governor_loop, check_reflected_inertia,
-              check_reflected_damping, check_tooth_forces, check_timestep_convergence,
-              check_mesh_violation, check_belt_mode, check_backlash, check_mesh_stiffness,
-              check_lossy_torque, check_lossy_power_balance, check_lossy_stiction)
-
-
+ALL_CHECKS = (
+    check_paper_transfer_functions,
+    check_willis,
+    check_phase_integral,
+    check_open_loop_steps,
+    check_governor_loop,
+    check_reflected_inertia,
+    check_reflected_damping,
+    check_tooth_forces,
+    check_timestep_convergence,
+    check_mesh_violation,
+    check_belt_mode,
+    check_backlash,
+    check_mesh_stiffness,
+    check_lossy_torque,
+    check_lossy_power_balance,
+    check_lossy_stiction,
+)

@@ -1,5 +1,6 @@
 # evvt_mj.validate.belt: the belt drive (beyond the paper).
 """The ring's torsional mode on a compliant belt against :mod:`evvt_mj.physics.belt`."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -19,6 +20,7 @@ def belt_ringdown(p: EVVTParams, torque_nm: float = 1.0, duration=0.1, rpm=1500.
     loading the sun, governor on, cam profile off: its fitted natural frequency, damping
     ratio and level (:func:`evvt_mj.analysis.response.fit_ringdown`) over ``duration`` [s]."""
     from ..analysis.response import fit_ringdown
+
     p = p.replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
@@ -34,8 +36,9 @@ def belt_ringdown(p: EVVTParams, torque_nm: float = 1.0, duration=0.1, rpm=1500.
     return fit_ringdown(t, x)
 
 
-def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, tol_zeta=0.05,
-                    tol_twist=3e-3) -> list[Row]:
+def check_belt_mode(
+    stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, tol_zeta=0.05, tol_twist=3e-3
+) -> list[Row]:
     """A compliant belt (``belt.stiffness`` > 0, beyond the paper): the ring's torsional
     mode on the belt after a 1 N m load step on the sun, fitted from the model's twist,
     against :func:`evvt_mj.physics.belt.belt_mode` (the two-inertia formula from the gear
@@ -53,12 +56,33 @@ def check_belt_mode(stiffnesses=(500.0, 2000.0), damping=0.05, tol_freq=5e-3, to
         fit = belt_ringdown(p)
         static = belt.static_twist(p, 1.0)
         kk = f"belt {k:g} N m/rad, {damping:g} N m s/rad"
-        rows += [_rel("belt mode", f"natural frequency, {kk}", mode["omega_rad_s"],
-                      fit["omega_rad_s"], mode["omega_rad_s"], tol_freq, "rad/s"),
-                 _rel("belt mode", f"damping ratio, {kk}", mode["zeta"], fit["zeta"],
-                      mode["zeta"], tol_zeta, "-"),
-                 _rel("belt twist", f"static twist under 1 N m on the sun, {kk}", static,
-                      fit["offset"], static, tol_twist, "rad")]
+        rows += [
+            _rel(
+                "belt mode",
+                f"natural frequency, {kk}",
+                mode["omega_rad_s"],
+                fit["omega_rad_s"],
+                mode["omega_rad_s"],
+                tol_freq,
+                "rad/s",
+            ),
+            _rel(
+                "belt mode",
+                f"damping ratio, {kk}",
+                mode["zeta"],
+                fit["zeta"],
+                mode["zeta"],
+                tol_zeta,
+                "-",
+            ),
+            _rel(
+                "belt twist",
+                f"static twist under 1 N m on the sun, {kk}",
+                static,
+                fit["offset"],
+                static,
+                tol_twist,
+                "rad",
+            ),
+        ]
     return rows
-
-

@@ -1,6 +1,7 @@
 # evvt_mj.validate.dynamics: the transfer functions and the time responses.
 """Eqs. (33), (34), (40) as printed; the open-loop steps (19), (20); the governor loop
 T(s) and the plant (40) in time; timestep convergence."""
+
 from __future__ import annotations
 
 import control as ct
@@ -12,8 +13,12 @@ from ..physics import analytic
 from ..sim.simulator import Simulator
 from .rows import SIG_TOL, Row, _abs, _per_s, _phasing, _rel, _sig
 
-__all__ = ["check_paper_transfer_functions", "check_open_loop_steps",
-           "check_governor_loop", "check_timestep_convergence"]
+__all__ = [
+    "check_paper_transfer_functions",
+    "check_open_loop_steps",
+    "check_governor_loop",
+    "check_timestep_convergence",
+]
 
 
 # -- eqs. (33), (34), (40): the preset reproduces the paper's printed numbers -------------
@@ -37,11 +42,13 @@ def check_paper_transfer_functions(p: EVVTParams | None = None) -> list[Row]:
         a, b = _sig(printed), _sig(ours)
         rows.append(_rel(check, f"{what}, 4 sig. digits", a, b, a, SIG_TOL, unit))
 
-    for check, sys, gain, tau, unit in (("eq. (33) Ge", analytic.Ge(p), 45.0, 0.2, "rad/s/V"),
-                                        ("eq. (34) Gm", analytic.Gm(p), -5.0, 0.2, "rad/s/(N m)")):
+    for check, sys, gain, tau, unit in (
+        ("eq. (33) Ge", analytic.Ge(p), 45.0, 0.2, "rad/s/V"),
+        ("eq. (34) Gm", analytic.Gm(p), -5.0, 0.2, "rad/s/(N m)"),
+    ):
         n = np.atleast_1d(np.squeeze(sys.num[0][0]))
         d = np.atleast_1d(np.squeeze(sys.den[0][0]))
-        n, d = n / d[-1], d / d[-1]          # gain/(tau s + 1): divide by the constant term
+        n, d = n / d[-1], d / d[-1]  # gain/(tau s + 1): divide by the constant term
         sig_row(check, "gain", gain, n[0], unit)
         sig_row(check, "time constant tau", tau, d[0], "s")
     ss = analytic.plant_ss(p)
@@ -49,14 +56,32 @@ def check_paper_transfer_functions(p: EVVTParams | None = None) -> list[Row]:
     for j, printed in enumerate([-1455, -23023, -2250]):
         sig_row(check, f"A[0,{j}]", printed, ss.A[0][j], _per_s(j + 1))
     rows.append(_abs(check, "A[0,3] (printed 0)", 0.0, ss.A[0][3], SIG_TOL, "1/s^4"))
-    rows.append(_rel(check, "C[0,0] (printed 0), relative to the printed C[0,1] = 8100",
-                     0.0, ss.C[0][0], 8100.0, SIG_TOL, "-"))
+    rows.append(
+        _rel(
+            check,
+            "C[0,0] (printed 0), relative to the printed C[0,1] = 8100",
+            0.0,
+            ss.C[0][0],
+            8100.0,
+            SIG_TOL,
+            "-",
+        )
+    )
     for j, printed in ((1, 8100), (2, 135130), (3, 13500)):
         sig_row(check, f"C[0,{j}]", printed, ss.C[0][j], _per_s(j))
-    shape = np.concatenate([(ss.A[1:] - np.eye(4)[:3]).ravel(),
-                            (ss.B.ravel() - [1, 0, 0, 0]), np.ravel(ss.D)])
-    rows.append(_abs(check, "companion form: A rows 2-4, B, D, max |deviation|", 0.0,
-                     float(np.max(np.abs(shape))), SHAPE_TOL, "-"))
+    shape = np.concatenate(
+        [(ss.A[1:] - np.eye(4)[:3]).ravel(), (ss.B.ravel() - [1, 0, 0, 0]), np.ravel(ss.D)]
+    )
+    rows.append(
+        _abs(
+            check,
+            "companion form: A rows 2-4, B, D, max |deviation|",
+            0.0,
+            float(np.max(np.abs(shape))),
+            SHAPE_TOL,
+            "-",
+        )
+    )
     return rows
 
 
@@ -70,8 +95,9 @@ def _step_dev(t, y, sys, amp):
 
 
 # -- eqs. (19), (20): open-loop steps with the governor off ---------------------------------
-def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=5e-4,
-                          base: EVVTParams | None = None) -> list[Row]:
+def check_open_loop_steps(
+    duration=1.0, rpm=1500.0, tol=5e-4, base: EVVTParams | None = None
+) -> list[Row]:
     """Governor off, cam profile off: a voltage step against Ge (19) and a load-torque step
     against Gm (20).  Reference: the analytic carrier speed deviation, model: the MuJoCo
     one, both at the time of their largest difference over the run; error: relative to
@@ -104,14 +130,29 @@ def check_open_loop_steps(duration=1.0, rpm=1500.0, tol=5e-4,
         y = tr.carrier_speed_rad_s - w0
         (ti, ya, ym), final = _step_dev(tr.t_s, y, sys, amp)
         step = f"{amp:g} {'V' if 'Ge' in name else 'N m'}"
-        rows.append(_rel(name, f"{step} step: speed change at worst t={ti:.3g} s, rel. to final {final:.3g}",
-                         ya, ym, final, tol, "rad/s"))
+        rows.append(
+            _rel(
+                name,
+                f"{step} step: speed change at worst t={ti:.3g} s, rel. to final {final:.3g}",
+                ya,
+                ym,
+                final,
+                tol,
+                "rad/s",
+            )
+        )
     return rows
 
 
 # -- governor loop T(s) and plant (40) --------------------------------------------------------
-def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=4e-3,
-                        tol_phase=1e-4, base: EVVTParams | None = None) -> list[Row]:
+def check_governor_loop(
+    duration=1.0,
+    rpm=1500.0,
+    amp_deg_s=2.0,
+    tol_speed=4e-3,
+    tol_phase=1e-4,
+    base: EVVTParams | None = None,
+) -> list[Row]:
     """Governor (35) closed, cam off: a speed-command step of ``amp_deg_s`` against T(s)
     and the phase against (40).  Each row: analytic (reference) and MuJoCo (model) at the
     time of their largest difference over the run; error: the speed relative to the
@@ -128,16 +169,31 @@ def check_governor_loop(duration=1.0, rpm=1500.0, amp_deg_s=2.0, tol_speed=4e-3,
     (ts, sa, sm), final = _step_dev(tr.t_s, y, analytic.governor_loop(p), amp_deg_s)
     (tp, pa, pm), _ = _step_dev(tr.t_s, tr.phase_deg - ph0, analytic.plant_ss(p), amp_deg_s)
     step = f"{amp_deg_s:g} deg/s step"
-    return [_rel("T(s) governor loop",
-                 f"{step}: speed at worst t={ts:.3g} s, rel. to final {final:.3g}", sa, sm,
-                 final, tol_speed, "deg/s"),
-            _abs("eq. (40) plant", f"{step}: phase change at worst t={tp:.3g} s", pa, pm,
-                 tol_phase, "crank deg")]
+    return [
+        _rel(
+            "T(s) governor loop",
+            f"{step}: speed at worst t={ts:.3g} s, rel. to final {final:.3g}",
+            sa,
+            sm,
+            final,
+            tol_speed,
+            "deg/s",
+        ),
+        _abs(
+            "eq. (40) plant",
+            f"{step}: phase change at worst t={tp:.3g} s",
+            pa,
+            pm,
+            tol_phase,
+            "crank deg",
+        ),
+    ]
 
 
 # -- timestep convergence -------------------------------------------------------------------------
-def check_timestep_convergence(dt=None, duration=1.0, tol=5e-3, rpm: float | None = None,
-                               base: EVVTParams | None = None) -> list[Row]:
+def check_timestep_convergence(
+    dt=None, duration=1.0, tol=5e-3, rpm: float | None = None, base: EVVTParams | None = None
+) -> list[Row]:
     """Phase after a 1 s phasing run (cam load on, command ring + 4 deg/s, from 10 to about
     33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
     preset's SolverParams.timestep (the default step, chosen by
@@ -153,7 +209,13 @@ def check_timestep_convergence(dt=None, duration=1.0, tol=5e-3, rpm: float | Non
         sim.reset(phase_deg=10.0, rpm=rpm)
         tr = sim.run(duration, command_deg_s=sim.ring_speed_deg_s() + _phasing(p, 4.0))
         out.append(tr.phase_deg[-1])
-    return [_abs("timestep convergence", f"phase after {duration:g} s, dt={dt:g} s vs dt/2",
-                 out[1], out[0], tol, "crank deg")]
-
-
+    return [
+        _abs(
+            "timestep convergence",
+            f"phase after {duration:g} s, dt={dt:g} s vs dt/2",
+            out[1],
+            out[0],
+            tol,
+            "crank deg",
+        )
+    ]

@@ -1,6 +1,7 @@
 # evvt_mj.validate.envelope: the checks across the operating envelope.
 """``evvt validate --envelope``: the checks that hold at any operating point, at both
 presets x two gear sets x three engine speeds."""
+
 from __future__ import annotations
 
 from ..physics import analytic
@@ -20,9 +21,12 @@ __all__ = ["ENVELOPE_GEARS", "ENVELOPE_RPMS", "envelope_points", "envelope_check
 
 
 #: Gear sets of ``evvt validate --envelope``: Table 1's and one with k = 4.
-ENVELOPE_GEARS = {"30/60/15 x3": {}, "24/72/24 x3": dict(gears__sun_teeth=24, gears__ring_teeth=72,
-                                                           gears__planet_teeth=24,
-                                                           gears__n_planets=3)}
+ENVELOPE_GEARS = {
+    "30/60/15 x3": {},
+    "24/72/24 x3": dict(
+        gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24, gears__n_planets=3
+    ),
+}
 #: Engine speeds [rpm] of ``evvt validate --envelope``.
 ENVELOPE_RPMS = (600.0, 1500.0, 6000.0)
 
@@ -31,6 +35,7 @@ def envelope_points():
     """The operating points of ``evvt validate --envelope``: (label, parameters, rpm) for
     both presets x :data:`ENVELOPE_GEARS` x :data:`ENVELOPE_RPMS`."""
     from ..params.presets import PRESETS
+
     for preset in ("paper", "bench"):
         for glabel, gkw in ENVELOPE_GEARS.items():
             p = PRESETS[preset](**gkw)
@@ -51,20 +56,23 @@ def envelope_checks(progress=None) -> list[Row]:
     for label, p, rpm in envelope_points():
         if progress:
             progress(label)
-        out = (check_willis(rpms=(rpm,), cam=(True,), base=p)
-               + check_phase_integral(duration=2.0, rpm=rpm, base=p)
-               + check_open_loop_steps(rpm=rpm, base=p)
-               + check_governor_loop(rpm=rpm, base=p)
-               + check_tooth_forces(rpm=rpm, base=p)
-               + check_timestep_convergence(rpm=rpm, base=p)
-               + check_mesh_violation(rpm=rpm, base=p))
+        out = (
+            check_willis(rpms=(rpm,), cam=(True,), base=p)
+            + check_phase_integral(duration=2.0, rpm=rpm, base=p)
+            + check_open_loop_steps(rpm=rpm, base=p)
+            + check_governor_loop(rpm=rpm, base=p)
+            + check_tooth_forces(rpm=rpm, base=p)
+            + check_timestep_convergence(rpm=rpm, base=p)
+            + check_mesh_violation(rpm=rpm, base=p)
+        )
         gears = label.rsplit(" ", 2)[0]
         if gears not in seen:
             seen.add(gears)
             sim = Simulator(p)
             jm, ja = reflected_inertia_from_model(sim), analytic.reflected_inertia(p)
-            out.append(_rel("eq. (14) Jgears", "mass matrix vs formula", ja, jm, ja, JGEARS_TOL,
-                            "kg m^2"))
+            out.append(
+                _rel("eq. (14) Jgears", "mass matrix vs formula", ja, jm, ja, JGEARS_TOL, "kg m^2")
+            )
         for r in out:
             r.point = label
         rows += out

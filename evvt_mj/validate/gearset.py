@@ -1,6 +1,7 @@
 # evvt_mj.validate.gearset: the gear set's kinematics, inertia, dampers and tooth forces.
 """Eqs. (1), (9) (Willis, planet), (3)-(5) (phase integral), (14) (Jgears), (16) (B),
 (8), (10), (13)-(14) (tooth forces) and the meshes' compliance."""
+
 from __future__ import annotations
 
 import math
@@ -14,9 +15,17 @@ from ..physics import analytic, kinematics
 from ..sim.simulator import Simulator
 from .rows import Row, _abs, _phasing, _rel
 
-__all__ = ["check_willis", "check_phase_integral", "check_reflected_inertia",
-           "check_reflected_damping", "check_tooth_forces", "check_mesh_violation",
-           "reflected_inertia_from_model", "reflected_damping_from_model", "JGEARS_TOL"]
+__all__ = [
+    "check_willis",
+    "check_phase_integral",
+    "check_reflected_inertia",
+    "check_reflected_damping",
+    "check_tooth_forces",
+    "check_mesh_violation",
+    "reflected_inertia_from_model",
+    "reflected_damping_from_model",
+    "JGEARS_TOL",
+]
 
 
 # -- eqs. (1) and (9): Willis and planet speeds from body angular velocities ---------------
@@ -25,8 +34,13 @@ def _body_wz(sim, name):
     return float(d.cvel[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)][2])
 
 
-def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
-                 tol=1e-4, base: EVVTParams | None = None) -> list[Row]:
+def check_willis(
+    rpms=(600.0, 3000.0, 6000.0),
+    cam=(False, True),
+    duration=0.2,
+    tol=1e-4,
+    base: EVVTParams | None = None,
+) -> list[Row]:
     """Eq. (1) Willis and eq. (9) planet relations evaluated on the bodies' angular
     velocities (mjData.cvel, world z) while phasing (command = ring speed + 20 deg/s).
     Reference 0, model the residual [rad/s] at the sample where |residual| / ring speed is
@@ -48,30 +62,40 @@ def check_willis(rpms=(600.0, 3000.0, 6000.0), cam=(False, True), duration=0.2,
         for rpm in rpms:
             sim.reset(phase_deg=10.0, rpm=rpm)
             sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
-            w1 = w9 = (0.0, 0.0, 1.0)           # (|residual| / ring, residual, ring)
+            w1 = w9 = (0.0, 0.0, 1.0)  # (|residual| / ring, residual, ring)
             n = sim.steps_in(duration)
             with sim.installed():
                 for _ in range(n // 10):
                     sim.step(10)
                     wr, wc, ws = (_body_wz(sim, b) for b in ("ring", "carrier", "sun"))
-                    res = float(kinematics.willis_residual(wr, wc, ws, g.sun_teeth,
-                                                           g.ring_teeth))
+                    res = float(kinematics.willis_residual(wr, wc, ws, g.sun_teeth, g.ring_teeth))
                     w1 = max(w1, (abs(res) / abs(wr), res, wr))
                     for i in range(g.n_planets):
                         wp = _body_wz(sim, f"planet_{i}")
-                        res = float(wp - kinematics.planet_speed(wc, ws, g.sun_teeth,
-                                                                 g.planet_teeth))
+                        res = float(
+                            wp - kinematics.planet_speed(wc, ws, g.sun_teeth, g.planet_teeth)
+                        )
                         w9 = max(w9, (abs(res) / abs(wr), res, wr))
             tag = f"{rpm:.0f} rpm, cam {'on' if c else 'off'}"
             for check, (_, res, wr) in (("eq. (1) Willis", w1), ("eq. (9) planet", w9)):
-                rows.append(_rel(check, f"speed residual, rel. to ring speed, {tag}", 0.0, res,
-                                 wr, tol, "rad/s"))
+                rows.append(
+                    _rel(
+                        check,
+                        f"speed residual, rel. to ring speed, {tag}",
+                        0.0,
+                        res,
+                        wr,
+                        tol,
+                        "rad/s",
+                    )
+                )
     return rows
 
 
 # -- eqs. (3), (5): phase from the bodies vs phase integrated from shaft speeds ------------
-def check_phase_integral(duration=10.0, rpm=1500.0, tol=1e-3,
-                         base: EVVTParams | None = None) -> list[Row]:
+def check_phase_integral(
+    duration=10.0, rpm=1500.0, tol=1e-3, base: EVVTParams | None = None
+) -> list[Row]:
     """Cam phase of the model (sun - ring, eq. (3)) against eq. (5) integrated from the
     carrier and ring speeds, with the cam load on, command = ring speed + 2 sin(pi t)
     deg/s.  The speeds are summed as MuJoCo integrates positions (semi-implicit Euler:
@@ -99,8 +123,16 @@ def check_phase_integral(duration=10.0, rpm=1500.0, tol=1e-3,
         mujoco.mj_forward(sim.model, d)
     integ = phase0 + gain * dt * rate
     model = sim.phase_deg()
-    return [_abs("eq. (5) phase integral", f"phase after {duration:g} s, cam load on", integ,
-                 model, tol, "crank deg")]
+    return [
+        _abs(
+            "eq. (5) phase integral",
+            f"phase after {duration:g} s, cam load on",
+            integ,
+            model,
+            tol,
+            "crank deg",
+        )
+    ]
 
 
 # -- eq. (14): reflected inertia ----------------------------------------------------------------
@@ -121,10 +153,14 @@ def reflected_inertia_from_model(sim: Simulator) -> float:
 #: constrained motion against the formula), measured 1.2e-14 .. 1.1e-13, float round-off.
 JGEARS_TOL = 1e-9
 
-_GEAR_CASES = (("paper 30/60/15, 3 planets", {}),
-               ("24/72/24, 3 planets", dict(gears__sun_teeth=24, gears__ring_teeth=72,
-                                            gears__planet_teeth=24, gears__n_planets=3)),
-               ("paper 30/60/15, 1 planet", dict(gears__n_planets=1)))
+_GEAR_CASES = (
+    ("paper 30/60/15, 3 planets", {}),
+    (
+        "24/72/24, 3 planets",
+        dict(gears__sun_teeth=24, gears__ring_teeth=72, gears__planet_teeth=24, gears__n_planets=3),
+    ),
+    ("paper 30/60/15, 1 planet", dict(gears__n_planets=1)),
+)
 
 
 def check_reflected_inertia(tol=JGEARS_TOL) -> list[Row]:
@@ -138,8 +174,9 @@ def check_reflected_inertia(tol=JGEARS_TOL) -> list[Row]:
         sim = Simulator(p)
         jm = reflected_inertia_from_model(sim)
         ja = analytic.reflected_inertia(p)
-        rows.append(_rel("eq. (14) Jgears", f"mass matrix vs formula, {label}", ja, jm, ja, tol,
-                         "kg m^2"))
+        rows.append(
+            _rel("eq. (14) Jgears", f"mass matrix vs formula, {label}", ja, jm, ja, tol, "kg m^2")
+        )
     return rows
 
 
@@ -181,6 +218,7 @@ def check_reflected_damping(tol=1e-9) -> list[Row]:
     dropped film (the carrier bearing, 3.5e-4 of the carrier's B + K^2/R) moved the
     open-loop steps by less than their bar."""
     from ..params.presets import bench
+
     rows = []
     cases = [(label, paper(**kw)) for label, kw in _GEAR_CASES]
     cases.append(("bench, 5W-20 at -20 C", bench(oil__temperature_c=-20.0)))
@@ -188,14 +226,28 @@ def check_reflected_damping(tol=1e-9) -> list[Row]:
         sim = Simulator(p)
         bm = reflected_damping_from_model(sim)
         ba = analytic.mechanical_damping(p)
-        rows.append(_rel("eq. (16) B", f"dampers on the constrained motion vs formula, {label}",
-                         ba, bm, ba, tol, "N m s/rad"))
+        rows.append(
+            _rel(
+                "eq. (16) B",
+                f"dampers on the constrained motion vs formula, {label}",
+                ba,
+                bm,
+                ba,
+                tol,
+                "N m s/rad",
+            )
+        )
     return rows
 
 
 # -- eqs. (8), (10), (13)-(14): tooth forces ----------------------------------------------------------------
-def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
-                       base: EVVTParams | None = None, tol_exact=1e-13) -> list[Row]:
+def check_tooth_forces(
+    duration=0.3,
+    tol=0.01,
+    rpm: float | None = None,
+    base: EVVTParams | None = None,
+    tol_exact=1e-13,
+) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and
     the reduced carrier load (13)-(14).  Each row, at the sample with the largest
@@ -222,36 +274,56 @@ def check_tooth_forces(duration=0.3, tol=0.01, rpm: float | None = None,
 
     def seen(k, lhs, rhs, scale):
         res[k] = [max(res[k][0], (abs(lhs - rhs), rhs, lhs)), max(res[k][1], abs(scale))]
+
     with sim.installed():
         for _ in range(sim.steps_in(duration) // 20):
             sim.step(20)
-            f = sim.tooth_forces()                        # tangential [N], (sp, pr)
+            f = sim.tooth_forces()  # tangential [N], (sp, pr)
             tcam = sim.cam_torque()
             acc = d.qacc
             # (8): sum F_t rs - Tcam = Js dws/dt
             seen("8", rs * f[:, 0].sum() - tcam, js * acc[ix.sun_dof], tcam)
             # (10): (F_sp + F_pr) rp = Jp dwp/dt (absolute planet acceleration)
             for i, dof in enumerate(ix.planet_dof):
-                seen("10", rp * (f[i, 0] + f[i, 1]), jp * (acc[ix.carrier_dof] + acc[dof]),
-                     rp * f[i, 0])
+                seen(
+                    "10",
+                    rp * (f[i, 0] + f[i, 1]),
+                    jp * (acc[ix.carrier_dof] + acc[dof]),
+                    rp * f[i, 0],
+                )
             # (13)-(14): carrier load from the teeth = Jgears dwc/dt + k Tcam
             tload = -(-rs * f[:, 0].sum() + rr * f[:, 1].sum())
             ref = jgears * acc[ix.carrier_dof] + g.k * tcam
             seen("14", tload, ref, ref)
-    names = {"8": ("eq. (8) sun", "torque: teeth - Tcam vs Js dws/dt", "max |Tcam|"),
-             "10": ("eq. (10) planet", "torque: teeth vs Jp dwp/dt", "max |rp F_sp|"),
-             "14": ("eqs. (13)-(14) carrier load", "teeth vs Jgears dwc/dt + k Tcam",
-                    "max |Jgears dwc/dt + k Tcam|")}
+    names = {
+        "8": ("eq. (8) sun", "torque: teeth - Tcam vs Js dws/dt", "max |Tcam|"),
+        "10": ("eq. (10) planet", "torque: teeth vs Jp dwp/dt", "max |rp F_sp|"),
+        "14": (
+            "eqs. (13)-(14) carrier load",
+            "teeth vs Jgears dwc/dt + k Tcam",
+            "max |Jgears dwc/dt + k Tcam|",
+        ),
+    }
     rows = []
     for k, ((_, rhs, lhs), scale) in res.items():
         check, what, of = names[k]
-        rows.append(_rel(check, f"{what} at worst sample, rel. to {of} = {scale:.3g}", rhs, lhs,
-                         scale, tol if k == "14" else tol_exact, "N m"))
+        rows.append(
+            _rel(
+                check,
+                f"{what} at worst sample, rel. to {of} = {scale:.3g}",
+                rhs,
+                lhs,
+                scale,
+                tol if k == "14" else tol_exact,
+                "N m",
+            )
+        )
     return rows
 
 
-def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
-                         base: EVVTParams | None = None) -> list[Row]:
+def check_mesh_violation(
+    duration=0.5, tol=1e-6, rpm: float | None = None, base: EVVTParams | None = None
+) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
     phasing: the measured bound behind the mesh solref/solimp choice.  Reference 0,
     model the violation; error: absolute [m].  Measured 5.4e-8 m (paper, 1500 rpm); over
@@ -266,9 +338,8 @@ def check_mesh_violation(duration=0.5, tol=1e-6, rpm: float | None = None,
     with sim.installed():
         for _ in range(sim.steps_in(duration) // 5):
             sim.step(5)
-            eq = d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
-            worst = max(worst, float(np.max(np.abs(d.efc_pos[:d.nefc][eq]))))
-    return [_abs("mesh compliance", "gear-mesh equality violation, max over run", 0.0, worst,
-                 tol, "m")]
-
-
+            eq = d.efc_type[: d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+            worst = max(worst, float(np.max(np.abs(d.efc_pos[: d.nefc][eq]))))
+    return [
+        _abs("mesh compliance", "gear-mesh equality violation, max over run", 0.0, worst, tol, "m")
+    ]

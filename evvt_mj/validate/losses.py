@@ -10,6 +10,7 @@ constant voltage is a torque source with its back-EMF damping, so the speeds set
 steady state (time constant J / (K^2 / R) = 0.22 s) and nothing in the loop is still
 moving when the run is measured.
 """
+
 from __future__ import annotations
 
 import math
@@ -24,9 +25,16 @@ from ..physics import losses
 from ..sim.simulator import Simulator
 from .rows import Row, _abs, _rel
 
-__all__ = ["lossy_params", "steady_phasing", "breakaway_formula", "breakaway_load",
-           "hold_creep", "check_lossy_torque", "check_lossy_power_balance",
-           "check_lossy_stiction"]
+__all__ = [
+    "lossy_params",
+    "steady_phasing",
+    "breakaway_formula",
+    "breakaway_load",
+    "hold_creep",
+    "check_lossy_torque",
+    "check_lossy_power_balance",
+    "check_lossy_stiction",
+]
 
 #: The constant load on the sun in these runs [N m] (the paper preset's mean cam friction).
 LOAD_NM = 1.0
@@ -60,9 +68,14 @@ def _voltage(sim: Simulator, carrier_speed: float, torque: float) -> float:
     return K * carrier_speed + R / K * (torque + mo.damping * carrier_speed)
 
 
-def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
-                   load_nm: float = LOAD_NM, settle_s: float = 2.5,
-                   window_s: float = 0.3) -> dict:
+def steady_phasing(
+    p: EVVTParams,
+    phase_rate_deg_s: float,
+    rpm: float = 1500.0,
+    load_nm: float = LOAD_NM,
+    settle_s: float = 2.5,
+    window_s: float = 0.3,
+) -> dict:
     """Phase at a constant rate against a constant sun load, and measure the steady state.
 
     The motor's voltage is set for :func:`evvt_mj.physics.losses.lossy_carrier_torque` at the
@@ -95,11 +108,13 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     span = phase_rate_deg_s * (settle_s + window_s)
     start = 0.5 * (g.phasing_range_deg - span)
     if not 0.0 < start < g.phasing_range_deg or not 0 < start + span < g.phasing_range_deg:
-        raise ValueError(f"phase_rate_deg_s = {phase_rate_deg_s!r}: the run would sweep "
-                         f"{span:.3g} crank deg, more than the phasing range")
+        raise ValueError(
+            f"phase_rate_deg_s = {phase_rate_deg_s!r}: the run would sweep "
+            f"{span:.3g} crank deg, more than the phasing range"
+        )
     sim.reset(phase_deg=start, rpm=rpm)
     sim.set_cam_torque_extra(load_nm)
-    wc = sim.ring_speed() + math.radians(phase_rate_deg_s / (2 * g.k))   # (5): 2 k crank deg
+    wc = sim.ring_speed() + math.radians(phase_rate_deg_s / (2 * g.k))  # (5): 2 k crank deg
     tc = losses.lossy_carrier_torque(p, -load_nm, phase_rate_deg_s)
     sim.set_voltage(_voltage(sim, wc, tc))
     m, d, ix = sim.model, sim.data, sim.idx
@@ -107,9 +122,9 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
     M = np.zeros((m.nv, m.nv))
     mujoco.mj_fullM(m, d, M)
     mo = p.motor
-    dtau = np.zeros(m.nv)             # d tau / d v of the actuators MuJoCo integrates implicitly
-    dtau[ix.ring_dof] = float(m.actuator_biasprm[m.actuator("ring_drive").id, 2])   # -kv
-    dtau[ix.carrier_dof] = -mo.torque_constant ** 2 / mo.resistance                  # back-EMF
+    dtau = np.zeros(m.nv)  # d tau / d v of the actuators MuJoCo integrates implicitly
+    dtau[ix.ring_dof] = float(m.actuator_biasprm[m.actuator("ring_drive").id, 2])  # -kv
+    dtau[ix.carrier_dof] = -(mo.torque_constant**2) / mo.resistance  # back-EMF
     jac = {int(m.tendon(t).id): _fixed_tendon_row(m, t) for t in LOSS_TENDON.values()}
     e = dict.fromkeys(("input", "output", "dampers", "dpe"), 0.0)
     n = sim.steps_in(window_s)
@@ -118,13 +133,18 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
         ke0 = 0.5 * d.qvel @ M @ d.qvel
         ph0, t0 = sim.phase_deg(), sim.time
         # qfrc_passive: the C dampers (and MuJoCo's springs: elastic meshes), qfrc_spring
-        qv, qa, qp, qs, qx = (d.qvel, d.qfrc_actuator, d.qfrc_passive, d.qfrc_spring,
-                              d.qfrc_applied)
+        qv, qa, qp, qs, qx = (
+            d.qvel,
+            d.qfrc_actuator,
+            d.qfrc_passive,
+            d.qfrc_spring,
+            d.qfrc_applied,
+        )
         rows, jrows = None, None
-        w = np.zeros((n, 4))         # per step: motor torque, sun torque, w_s - w_c, friction power
+        w = np.zeros((n, 4))  # per step: motor torque, sun torque, w_s - w_c, friction power
         for i in range(n):
             v0 = qv.copy()
-            mujoco.mj_step(m, d)              # the forces below are this step's
+            mujoco.mj_step(m, d)  # the forces below are this step's
             v = 0.5 * (v0 + qv)
             e["input"] += dt * ((qa + dtau * (qv - v0)) @ v)
             e["output"] -= dt * (qx @ v)
@@ -135,8 +155,12 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
                 sel = [r for r in range(len(typ)) if typ[r] == _FRICTION and int(oid[r]) in jac]
                 rows = (typ, np.array(sel))
                 jrows = np.array([jac[int(oid[r])] for r in sel])
-            w[i] = (d.actuator_force[ix.motor_id], qx[ix.sun_dof] + qp[ix.sun_dof] - qs[ix.sun_dof],
-                    v[ix.sun_dof] - v[ix.carrier_dof], d.efc_force[rows[1]] @ (jrows @ v))
+            w[i] = (
+                d.actuator_force[ix.motor_id],
+                qx[ix.sun_dof] + qp[ix.sun_dof] - qs[ix.sun_dof],
+                v[ix.sun_dof] - v[ix.carrier_dof],
+                d.efc_force[rows[1]] @ (jrows @ v),
+            )
         e["friction"] = -dt * float(w[:, 3].sum())
         e["expected"] = dt * sum(losses.mesh_loss_power(p, a, b) for a, b in w[:, 1:3])
         tm, ts, wsc = w[:, 0], w[:, 1], w[:, 2]
@@ -146,8 +170,13 @@ def steady_phasing(p: EVVTParams, phase_rate_deg_s: float, rpm: float = 1500.0,
         rate = (sim.phase_deg() - ph0) / (sim.time - t0)
     e["dke"] = ke1 - ke0
     e["loss"] = e["input"] - e["output"] - e["dampers"] - e["dke"] - e["dpe"]
-    return {"motor_torque_nm": float(np.mean(tm)), "sun_torque_nm": float(np.mean(ts)),
-            "sun_speed_cf": float(np.mean(wsc)), "phase_rate_deg_s": rate, **e}
+    return {
+        "motor_torque_nm": float(np.mean(tm)),
+        "sun_torque_nm": float(np.mean(ts)),
+        "sun_speed_cf": float(np.mean(wsc)),
+        "phase_rate_deg_s": rate,
+        **e,
+    }
 
 
 def _held(p: EVVTParams, load_nm: float, rpm: float, motor_torque_nm: float) -> Simulator:
@@ -168,9 +197,15 @@ def breakaway_formula(p: EVVTParams, motor_torque_nm: float, direction: float) -
     return motor_torque_nm / losses.lossy_carrier_torque(p, -1.0, direction)
 
 
-def breakaway_load(p: EVVTParams, direction: float, rpm: float = 1500.0,
-                   motor_torque_nm: float | None = None, hold_s: float = 0.1,
-                   moving_deg_s: float = 0.05, iterations: int = 14) -> float:
+def breakaway_load(
+    p: EVVTParams,
+    direction: float,
+    rpm: float = 1500.0,
+    motor_torque_nm: float | None = None,
+    hold_s: float = 0.1,
+    moving_deg_s: float = 0.05,
+    iterations: int = 14,
+) -> float:
     """The sun load [N m] at which the held phase breaks away in ``direction`` (> 0
     advancing), found by bisection: a load moves the phase when, ``hold_s`` [s] after it
     is applied, the phase goes that way faster than ``moving_deg_s`` [crank deg/s] over the
@@ -193,9 +228,11 @@ def breakaway_load(p: EVVTParams, direction: float, rpm: float = 1500.0,
         ph0 = sim.phase_deg()
         sim.advance(hold_s)
         return (sim.phase_deg() - ph0) / hold_s * math.copysign(1.0, direction) > moving_deg_s
+
     if moves(stick) or not moves(move):
-        raise RuntimeError(f"breakaway_load: the bracket {stick:g} .. {move:g} N m does not "
-                           "bracket the breakaway")
+        raise RuntimeError(
+            f"breakaway_load: the bracket {stick:g} .. {move:g} N m does not bracket the breakaway"
+        )
     for _ in range(iterations):
         mid = 0.5 * (stick + move)
         if moves(mid):
@@ -205,8 +242,14 @@ def breakaway_load(p: EVVTParams, direction: float, rpm: float = 1500.0,
     return 0.5 * (stick + move)
 
 
-def hold_creep(p: EVVTParams, direction: float, fraction: float = 0.9, rpm: float = 1500.0,
-               settle_s: float = 0.1, window_s: float = 0.4) -> float:
+def hold_creep(
+    p: EVVTParams,
+    direction: float,
+    fraction: float = 0.9,
+    rpm: float = 1500.0,
+    settle_s: float = 0.1,
+    window_s: float = 0.4,
+) -> float:
     """The held phase's creep [crank deg/s] under a steady sun load ``fraction`` of the way
     from the lossless hold to the breakaway load in ``direction``: its mean rate over
     ``window_s`` after ``settle_s``.  MuJoCo's dry friction is soft (the friction row's
@@ -223,8 +266,10 @@ def hold_creep(p: EVVTParams, direction: float, fraction: float = 0.9, rpm: floa
     return (sim.phase_deg() - ph0) / (sim.time - t0)
 
 
-_DIRS = ((1.0, "advancing (the motor drives the train)"),
-         (-1.0, "retarding (the sun load drives the train)"))
+_DIRS = (
+    (1.0, "advancing (the motor drives the train)"),
+    (-1.0, "retarding (the sun load drives the train)"),
+)
 
 
 def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]:
@@ -241,15 +286,23 @@ def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]
         for d, what in _DIRS:
             r = steady_phasing(p, d * rate_deg_s, rpm=1500.0)
             ref = losses.lossy_carrier_torque(p, r["sun_torque_nm"], d)
-            rows.append(_rel("mesh losses: torque", f"motor torque, eta {eta:g}, {what}, "
-                             f"{r['phase_rate_deg_s']:.3g} crank deg/s, sun load "
-                             f"{-r['sun_torque_nm']:.3g} N m", ref, r["motor_torque_nm"], ref,
-                             tol, "N m"))
+            rows.append(
+                _rel(
+                    "mesh losses: torque",
+                    f"motor torque, eta {eta:g}, {what}, "
+                    f"{r['phase_rate_deg_s']:.3g} crank deg/s, sun load "
+                    f"{-r['sun_torque_nm']:.3g} N m",
+                    ref,
+                    r["motor_torque_nm"],
+                    ref,
+                    tol,
+                    "N m",
+                )
+            )
     return rows
 
 
-def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
-                              tol=1e-3) -> list[Row]:
+def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0, tol=1e-3) -> list[Row]:
     """The power balance of the lossy meshes, with the oil films and bearings on: over 0.3 s of
     steady phasing against a 1 N m sun load, input (motor and ring drive) - output (into
     the sun load) - the dampers' dissipation - the kinetic energy gained (the mesh loss
@@ -269,10 +322,18 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0,
         p = lossy_params(eta, dampers=True)
         for d, what in _DIRS:
             r = steady_phasing(p, d * rate_deg_s, rpm=rpm)
-            rows.append(_rel("mesh losses: power balance",
-                             f"input - output - dampers - dKE vs (1 - eta0) x driving "
-                             f"carrier-frame power, eta {eta:g}, {what}, {rpm:g} rpm",
-                             r["expected"], r["loss"], r["expected"], tol, "J"))
+            rows.append(
+                _rel(
+                    "mesh losses: power balance",
+                    f"input - output - dampers - dKE vs (1 - eta0) x driving "
+                    f"carrier-frame power, eta {eta:g}, {what}, {rpm:g} rpm",
+                    r["expected"],
+                    r["loss"],
+                    r["expected"],
+                    tol,
+                    "J",
+                )
+            )
     return rows
 
 
@@ -293,10 +354,27 @@ def check_lossy_stiction(etas=(0.97, 0.8), tol=1e-3, tol_creep=1e-3) -> list[Row
         tc = p.gears.k * LOAD_NM
         for d, what in _DIRS:
             ref = breakaway_formula(p, tc, d)
-            rows.append(_rel("mesh losses: stiction", f"breakaway sun load, eta {eta:g}, "
-                             f"{what.split(' (')[0]}, motor holding {tc:g} N m", ref,
-                             breakaway_load(p, d, motor_torque_nm=tc), ref, tol, "N m"))
-            rows.append(_abs("mesh losses: stiction", f"creep of the held phase, eta {eta:g}, "
-                             f"load 90 % of the way to the {what.split(' (')[0]} edge", 0.0,
-                             abs(hold_creep(p, d)), tol_creep, "crank deg/s"))
+            rows.append(
+                _rel(
+                    "mesh losses: stiction",
+                    f"breakaway sun load, eta {eta:g}, "
+                    f"{what.split(' (')[0]}, motor holding {tc:g} N m",
+                    ref,
+                    breakaway_load(p, d, motor_torque_nm=tc),
+                    ref,
+                    tol,
+                    "N m",
+                )
+            )
+            rows.append(
+                _abs(
+                    "mesh losses: stiction",
+                    f"creep of the held phase, eta {eta:g}, "
+                    f"load 90 % of the way to the {what.split(' (')[0]} edge",
+                    0.0,
+                    abs(hold_creep(p, d)),
+                    tol_creep,
+                    "crank deg/s",
+                )
+            )
     return rows

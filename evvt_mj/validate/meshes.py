@@ -8,6 +8,7 @@ kinematic position, sigma = (th_s - th_r) - k (th_c - th_r) [cam rad]: 0 on rigi
 meshes, (x_sp - x_pr) / rs with play or compliance (drivetrain module docstring), free of
 the carrier's own motion.
 """
+
 from __future__ import annotations
 
 import math
@@ -20,8 +21,14 @@ from ..physics import meshes
 from ..sim.simulator import Simulator
 from .rows import Row, _rel
 
-__all__ = ["sun_offset", "torque_reversal", "phase_reversal", "static_deflection",
-           "check_backlash", "check_mesh_stiffness"]
+__all__ = [
+    "sun_offset",
+    "torque_reversal",
+    "phase_reversal",
+    "static_deflection",
+    "check_backlash",
+    "check_mesh_stiffness",
+]
 
 
 def sun_offset(sim: Simulator) -> float:
@@ -72,8 +79,13 @@ def phase_reversal(p: EVVTParams, rate_deg_s: float = 5.0, hold=0.3, rpm=1500.0)
     ph1 = sim.phase_deg()
     sim.set_command(wr - rate_deg_s)
     after = _hold_mean(sim, hold)
-    return {"before": before, "after": after, "span": after - before,
-            "phase_before_deg": ph1, "phase_after_deg": sim.phase_deg()}
+    return {
+        "before": before,
+        "after": after,
+        "span": after - before,
+        "phase_before_deg": ph1,
+        "phase_after_deg": sim.phase_deg(),
+    }
 
 
 def static_deflection(p: EVVTParams, torque_nm: float = 1.0, hold=0.05, rpm=1500.0) -> dict:
@@ -81,8 +93,7 @@ def static_deflection(p: EVVTParams, torque_nm: float = 1.0, hold=0.05, rpm=1500
     ``torque_nm`` [N m] loading the sun: the cam load reduced to its friction (no lobes),
     so that the reset's held state (governor preloaded, meshes deflected) is static from
     the start; means over the last quarter of ``hold`` [s]."""
-    p = p.replace(cam__friction_torque=torque_nm, cam__lobe_amplitude=0.0,
-                  cam__preload_torque=0.0)
+    p = p.replace(cam__friction_torque=torque_nm, cam__lobe_amplitude=0.0, cam__preload_torque=0.0)
     sim = Simulator(p)
     sim.reset(rpm=rpm)
     sim.set_command(sim.ring_speed_deg_s())
@@ -120,19 +131,42 @@ def check_backlash(backlash=1e-4, tol_dead=3e-4, tol_jump=2e-7, tol_lost=5e-3) -
     pr0 = phase_reversal(p0)
     # the retarding half moves the phase less by the play: crank deg the play ate
     lost = (pr["phase_after_deg"] - pr["phase_before_deg"]) - (
-        pr0["phase_after_deg"] - pr0["phase_before_deg"])
+        pr0["phase_after_deg"] - pr0["phase_before_deg"]
+    )
     return [
-        _rel("backlash", f"dead zone at a 1 N m torque reversal, {bb}", play, tr["span"], play,
-             tol_dead, "rad"),
-        _rel("backlash", f"sun offset jump at a phase reversal, {bb}", play, pr["span"], play,
-             tol_jump, "rad"),
-        _rel("backlash", f"phase lost at a phase reversal against no play, {bb}",
-             2.0 * math.degrees(play), lost, 2.0 * math.degrees(play), tol_lost, "crank deg"),
+        _rel(
+            "backlash",
+            f"dead zone at a 1 N m torque reversal, {bb}",
+            play,
+            tr["span"],
+            play,
+            tol_dead,
+            "rad",
+        ),
+        _rel(
+            "backlash",
+            f"sun offset jump at a phase reversal, {bb}",
+            play,
+            pr["span"],
+            play,
+            tol_jump,
+            "rad",
+        ),
+        _rel(
+            "backlash",
+            f"phase lost at a phase reversal against no play, {bb}",
+            2.0 * math.degrees(play),
+            lost,
+            2.0 * math.degrees(play),
+            tol_lost,
+            "crank deg",
+        ),
     ]
 
 
-def check_mesh_stiffness(stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6,
-                         tol=1e-8) -> list[Row]:
+def check_mesh_stiffness(
+    stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6, tol=1e-8
+) -> list[Row]:
     """Mesh stiffness (``gears.mesh_stiffness`` k; beyond the paper): the static
     deflection of each mesh under a steady 1 N m on the sun, x_sp = -x_pr = -(b/2 + F/k)
     with F = T / (N rs) (:func:`evvt_mj.physics.meshes.mesh_offsets`), without and with play,
@@ -142,16 +176,43 @@ def check_mesh_stiffness(stiffness=1e8, damping=100.0, backlash=5e-5, dt=2.5e-6,
     5.9e-12 with 0.05 mm (the offset's play part is exact); bar 1e-8."""
     rows = []
     for b in (0.0, backlash):
-        p = paper(gears__mesh_stiffness=stiffness, gears__mesh_damping=damping,
-                  gears__backlash=b, solver__timestep=dt)
+        p = paper(
+            gears__mesh_stiffness=stiffness,
+            gears__mesh_damping=damping,
+            gears__backlash=b,
+            solver__timestep=dt,
+        )
         x_sp, x_pr = meshes.mesh_offsets(p, 1.0)
         sigma = (x_sp - x_pr) / p.gears.sun_radius
         got = static_deflection(p)
         kk = f"k = {stiffness:g} N/m, b = {1e3 * b:g} mm"
-        rows += [_rel("mesh stiffness", f"sun-planet deflection under 1 N m, {kk}", x_sp,
-                      got["x_sp"], x_sp, tol, "m"),
-                 _rel("mesh stiffness", f"planet-ring deflection under 1 N m, {kk}", x_pr,
-                      got["x_pr"], x_pr, tol, "m"),
-                 _rel("mesh stiffness", f"sun offset under 1 N m, {kk}", sigma, got["sigma"],
-                      sigma, tol, "rad")]
+        rows += [
+            _rel(
+                "mesh stiffness",
+                f"sun-planet deflection under 1 N m, {kk}",
+                x_sp,
+                got["x_sp"],
+                x_sp,
+                tol,
+                "m",
+            ),
+            _rel(
+                "mesh stiffness",
+                f"planet-ring deflection under 1 N m, {kk}",
+                x_pr,
+                got["x_pr"],
+                x_pr,
+                tol,
+                "m",
+            ),
+            _rel(
+                "mesh stiffness",
+                f"sun offset under 1 N m, {kk}",
+                sigma,
+                got["sigma"],
+                sigma,
+                tol,
+                "rad",
+            ),
+        ]
     return rows

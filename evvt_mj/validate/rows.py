@@ -1,6 +1,7 @@
 # evvt_mj.validate.rows: one check result, and the helpers that make rows.
 """A check result (:class:`Row`): reference against model in one unit, and its error
 (the kinds: see :mod:`evvt_mj.validate`)."""
+
 from __future__ import annotations
 
 import math
@@ -31,8 +32,8 @@ class Row:
     tolerance: float
     unit: str
     kind: str = "abs"
-    scale: float = 1.0       # what a "rel" error is divided by [unit]; 1.0 for "abs"
-    point: str = ""          # the operating point (preset, gears, rpm) of an envelope row
+    scale: float = 1.0  # what a "rel" error is divided by [unit]; 1.0 for "abs"
+    point: str = ""  # the operating point (preset, gears, rpm) of an envelope row
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -61,14 +62,20 @@ def _rel(check, quantity, reference, model, scale, tol, unit, point="") -> Row:
     """A "rel" row: error = |model - reference| / |scale|."""
     scale = abs(float(scale))
     err = abs(float(model) - float(reference)) / scale if scale else math.inf
-    return Row(check, quantity, float(reference), float(model), err, tol, unit, "rel", scale,
-               point)
+    return Row(check, quantity, float(reference), float(model), err, tol, unit, "rel", scale, point)
 
 
 def _abs(check, quantity, reference, model, tol, unit) -> Row:
     """An "abs" row: error = |model - reference| [unit]."""
-    return Row(check, quantity, float(reference), float(model),
-               abs(float(model) - float(reference)), tol, unit)
+    return Row(
+        check,
+        quantity,
+        float(reference),
+        float(model),
+        abs(float(model) - float(reference)),
+        tol,
+        unit,
+    )
 
 
 #: Tolerance of the 4-significant-digit comparisons: after rounding, two numbers are either
@@ -89,5 +96,3 @@ def _per_s(n: int) -> str:
 
 def _sig(x: float, n: int = 4) -> float:
     return float(f"{x:.{n - 1}e}")
-
-

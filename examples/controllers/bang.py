@@ -6,6 +6,7 @@
 (from the repository's root: ``evvt`` finds the module in the current directory).  A
 class with no ``__init__`` is built with no arguments and samples at the default 5 ms.
 """
+
 import numpy as np
 
 from controllers import Controller
