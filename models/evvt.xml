@@ -14,8 +14,8 @@
     carrier  EVVT motor shaft (motor shaft = carrier, Sec. 2.1); the rotor inertia is
              the carrier joint's armature.
     planet_* on pins on the carrier; their hinges measure spin RELATIVE to the carrier.
-    sun      bolted to the camshaft; carries the cam torque (applied by evvt_mj's
-             passive callback, eq. 8).
+    sun      bolted to the camshaft, whose inertia it carries (the camshaft turns with
+             it); carries the cam torque (applied by evvt_mj's passive callback, eq. 8).
 
   The initial configuration (qpos0) is the "home" keyframe: mid-range phase, 22.5 crank
   deg, every mesh at zero offset.
@@ -99,7 +99,7 @@
     <!-- Carrier = EVVT motor shaft; armature = motor rotor inertia (Sec. 3.2:
          (33)-(34) imply J = Jc + Jgears = 0.12 kg m^2, far above a real EVVT's). -->
     <body name="carrier" childclass="carrier" quat="0.999464587 0 0 0.0327190828">
-      <joint name="carrier" ref="0.0654498469" armature="0.119442" damping="0.04602"/>
+      <joint name="carrier" ref="0.0654498469" armature="0.115212" damping="0.04602"/>
       <inertial pos="0 0 0" mass="0.1998" diaginertia="1.01e-4 1.01e-4 2.02e-4"/>
       <geom name="carrier_plate" size="0.045 0.002" pos="0 0 -0.006"/>
       <!-- Planets at the pitch-circle distance a = rs + rp = 33.75 mm, 120 deg apart:
@@ -125,10 +125,12 @@
       </body>
     </body>
 
-    <!-- Sun gear, 30 teeth, pitch radius rs = 22.5 mm, on the camshaft. -->
+    <!-- Sun gear, 30 teeth, pitch radius rs = 22.5 mm, on the camshaft: the inertial is
+         the gear's (axial 2.53e-5) with the camshaft's axial inertia (4.7e-4) added on
+         every axis; the camshaft's mass, on the axis, is left out. -->
     <body name="sun" childclass="sun" quat="0.995184727 0 0 0.0980171403">
       <joint name="sun" ref="0.196349541"/>
-      <inertial pos="0 0 0" mass="0.09988" diaginertia="1.32e-5 1.32e-5 2.528e-5"/>
+      <inertial pos="0 0 0" mass="0.09988" diaginertia="4.832e-4 4.832e-4 4.953e-4"/>
       <geom name="sun_disc" size="0.0225 0.004"/>
       <geom name="sun_marker" class="marker" size="0.0015 0.003 0.0045" pos="0 0.019 0"/>
     </body>

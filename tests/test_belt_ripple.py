@@ -86,15 +86,15 @@ def test_ripple_load_is_mujocos_mean_cam_torque(k, rpm, limit, tol):
 
 
 def test_ripple_hold_says_which_belt_loses_the_phase_at_1500_rpm():
-    """ripple.ripple_hold: behind 300 N m/rad the hold needs 61 mV more than the bench
-    drive's limit at 1500 rpm, behind 3000 it keeps 8.7 mV; MuJoCo, the governor alone
+    """ripple.ripple_hold: behind 300 N m/rad the hold needs 106 mV more than the bench
+    drive's limit at 1500 rpm, behind 3000 it keeps 7.5 mV; MuJoCo, the governor alone
     for 1 s: the first reaches the voltage limit and slides to the retard stop, the
     second never touches the limit and holds within 4 crank deg."""
     lost, held = belt_params(bench(), 300.0), belt_params(bench(), 3000.0)
     h_lost, h_held = ripple.ripple_hold(lost, 1500), ripple.ripple_hold(held, 1500)
-    assert h_lost["headroom_v"] == pytest.approx(-0.0610, abs=5e-4)
-    assert h_held["headroom_v"] == pytest.approx(0.0087, abs=5e-4)
-    assert ripple.ripple_hold(lost, 1000)["headroom_v"] > 0.5  # 0.52 V at 1000 rpm
+    assert h_lost["headroom_v"] == pytest.approx(-0.1060, abs=5e-4)
+    assert h_held["headroom_v"] == pytest.approx(0.0075, abs=5e-4)
+    assert ripple.ripple_hold(lost, 1000)["headroom_v"] > 0.45  # 0.50 V at 1000 rpm
     for p, lost_it in ((lost, True), (held, False)):
         sim = Simulator(p)
         sim.reset(phase_deg=20.0, rpm=1500)

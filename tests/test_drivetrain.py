@@ -73,8 +73,8 @@ def test_belt_damping_needs_a_stiffness():
 
 def test_belt_mode_rows_pass_and_name_their_belt():
     """The belt rows of `evvt validate`: the ring's mode on the belt fitted from the
-    model against the two-inertia formula (measured 1.5e-4 / 5.8e-4 in frequency, 1.7e-3
-    / 6.5e-3 in damping ratio), and the static twist (3.5e-4)."""
+    model against the eigenvalues of the linear gear set on the belt with the governor
+    (35), and the static twist."""
     from evvt_mj.validate import check_belt_mode
 
     rows = check_belt_mode()
@@ -128,30 +128,35 @@ def test_belt_refuses_a_timestep_its_mode_cannot_take():
 
 
 def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
-    """OCC (42) + ff on the Sec. 4 transition, cam profile off: behind a belt of 2000 or
-    1e4 N m/rad the cycle-end errors are the rigid drive's within 5e-3 crank deg
-    (measured 1.3e-3 and 3e-4: the belt carries only the steady friction, preloaded at
-    the start).  With the cam profile on they are not (the twist under the cam torque's
-    peaks, 2 (nr/ns) 8.7 N m / k = 1 crank deg at 2000 N m/rad, is in the timing the
-    sensor sees): the drivetrain study's subject."""
+    """OCC (42) + ff on the Sec. 4 transition, cam profile off.  On a bare sun gear
+    (no camshaft) the belt carries only the steady friction, preloaded at the start:
+    behind 1e4 N m/rad the cycle-end errors are the rigid drive's within 5e-3 crank deg.
+    The camshaft on the sun adds its inertial reaction on the ring while phasing
+    (M_rc dwc/dt, :func:`evvt_mj.physics.gearset.ring_carrier_mass_matrix`: 3.0e-3 kg m^2
+    times up to 70 rad/s^2 of carrier acceleration), which twists the belt by about
+    0.012 crank deg at 2000 N m/rad, 0.0024 at 1e4, in the timing the sensor sees: the
+    errors differ by at most 0.03 and 0.015 crank deg, less on the stiffer belt.  With
+    the cam profile on the twist under the cam torque's peaks, 2 (nr/ns) 8.7 N m / k =
+    1 crank deg at 2000 N m/rad, dominates: the drivetrain study's subject."""
     import controllers
     from evvt_mj import transition
     from evvt_mj.sim.closedloop import run_closed_loop
 
-    runs = [
-        run_closed_loop(
+    def ends(**kw):
+        r = run_closed_loop(
             controllers.make("occ", ff_tau_s=0.0),
             transition(),
             paper(cam__enabled=False, **kw),
             rpm=1500.0,
         )
-        for kw in (
-            {},
-            {"belt__stiffness": 2e3, "belt__damping": 0.1},
-            {"belt__stiffness": 1e4, "belt__damping": 0.1},
-        )
-    ]
-    rigid = runs[0].cycle_end_error_deg
-    assert len(rigid) == 4
-    for r in runs[1:]:
-        assert np.max(np.abs(r.cycle_end_error_deg - rigid)) < 5e-3
+        assert len(r.cycle_end_error_deg) == 4
+        return r.cycle_end_error_deg
+
+    def belt(k):
+        return {"belt__stiffness": k, "belt__damping": 0.1}
+
+    bare = {"cam__camshaft_inertia": 0.0}
+    assert np.max(np.abs(ends(**bare, **belt(1e4)) - ends(**bare))) < 5e-3
+    rigid = ends()
+    d2, d10 = (np.max(np.abs(ends(**belt(k)) - rigid)) for k in (2e3, 1e4))
+    assert d2 < 0.03 and d10 < 0.015 and d10 < d2, (d2, d10)

@@ -47,14 +47,17 @@ def test_governor_loop_converges_at_second_order(monkeypatch):
 def test_command_set_between_bare_steps_acts_from_its_instant():
     """A command set between bare mj_step calls (no mj_forward between, as a viewer loop
     does) gives the same run as through Simulator.step (which ends with mj_forward): the
-    C callback takes the command held over each step from its own record."""
+    C callback takes the command held over each step from its own record.  The commands
+    are the same numbers in both runs (the ring speed read once, after the reset: read
+    between bare steps, :meth:`speed_now` would use a stale acceleration)."""
     out = []
     for bare in (False, True):
         sim = Simulator(paper(cam__enabled=False))
         sim.reset(phase_deg=10.0, rpm=1500.0)
+        w0 = sim.ring_speed_deg_s()
         with sim.installed():
             for k in range(40):
-                sim.set_command(sim.ring_speed_deg_s() + (5.0 if k % 2 else -5.0))
+                sim.set_command(w0 + (5.0 if k % 2 else -5.0))
                 if bare:
                     mujoco.mj_step(sim.model, sim.data, nstep=5)
                 else:

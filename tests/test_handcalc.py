@@ -36,16 +36,42 @@ def _disc(r, w):
 M_SUN, J_SUN = _disc(RS, FACE)  # 0.09988 kg, 2.528e-5 kg m^2
 M_PL, J_PL = _disc(RP, FACE)  # 0.02497 kg, 1.580e-6 kg m^2
 _, J_PLATE = _disc(RS + 2 * RP, 4e-3)  # carrier plate r 45 mm, 4 mm: 2.023e-4
-# Ring held, carrier at 1 rad/s: the sun turns at k = (60 + 30)/30 = 3 rad/s (eq. (7)),
-# each planet spins at 1 - 60/15 = -3 rad/s absolute (eq. (9)) while its centre moves at
-# A x 1 m/s.  Kinetic energy x 2 at unit speed:
-J_GEARS = 3.0**2 * J_SUN + 3 * ((-3.0) ** 2 * J_PL + M_PL * A**2)  # 3.5553e-4
+J_CAM = 4.7e-4  # the camshaft on the sun, cam.camshaft_inertia (estimated below)
+# Ring held, carrier at 1 rad/s: the sun and the camshaft turn at k = (60 + 30)/30 = 3 rad/s
+# (eq. (7)), each planet spins at 1 - 60/15 = -3 rad/s absolute (eq. (9)) while its
+# centre moves at A x 1 m/s.  Kinetic energy x 2 at unit speed:
+J_GEARS = 3.0**2 * (J_SUN + J_CAM) + 3 * ((-3.0) ** 2 * J_PL + M_PL * A**2)  # 4.5855e-3
+
+
+def _annulus(ri, ro, w):
+    """Steel annulus: (mass [kg], axial inertia [kg m^2])."""
+    m = RHO * math.pi * (ro * ro - ri * ri) * w
+    return m, 0.5 * m * (ro * ro + ri * ri)
+
+
+def test_camshaft_inertia_is_its_estimate_from_the_dimensions():
+    """cam.camshaft_inertia's default from the dimensions its docstring gives: a solid
+    steel shaft of 26 mm and 0.60 m (2.50 kg, 2.11e-4 kg m^2), 12 lobes as annuli of
+    13-19 mm by 14 mm (2.11e-4), 5 journals of 13-16 mm by 20 mm (4.6e-5): 4.68e-4 kg m^2
+    and 3.5 kg, rounded to 4.7e-4."""
+    shaft, lobe, journal = (
+        _disc(0.013, 0.60),
+        _annulus(0.013, 0.019, 0.014),
+        _annulus(0.013, 0.016, 0.020),
+    )
+    mass = shaft[0] + 12 * lobe[0] + 5 * journal[0]
+    inertia = shaft[1] + 12 * lobe[1] + 5 * journal[1]
+    assert mass == pytest.approx(3.5, abs=0.05)
+    assert inertia == pytest.approx(4.68e-4, rel=2e-3)
+    assert CamLoadParams().camshaft_inertia == J_CAM == pytest.approx(inertia, rel=0.01)
 
 
 def test_reflected_inertia_by_hand():
-    """Jgears of eq. (14) for Table 1's gears: 9 Js + 3 (9 Jp + mp a^2) = 3.5553e-4 kg m^2,
-    against the formula and against the compiled model's mass matrix."""
-    assert J_GEARS == pytest.approx(3.5553e-4, rel=1e-4)
+    """Jgears of eq. (14) for Table 1's gears and the camshaft on the sun:
+    9 (Js + Jcam) + 3 (9 Jp + mp a^2) = 4.5855e-3 kg m^2 (the gears alone 3.5553e-4),
+    against the formula."""
+    assert J_GEARS == pytest.approx(4.5855e-3, rel=1e-4)
+    assert J_GEARS - 9 * J_CAM == pytest.approx(3.5553e-4, rel=1e-4)
     p = paper()
     assert analytic.reflected_inertia(p) == pytest.approx(J_GEARS, rel=1e-12)
 

@@ -133,8 +133,9 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
     advancing (the ring drives, carrier frame) the planet-ring mesh carries L / (N rs eta^2)
     and the sun-planet mesh L / (N rs eta) (each mesh passes eta of its driver's force on);
     retarding (the sun drives) the sun-planet mesh carries L / (N rs) and the planet-ring
-    mesh eta L / (N rs).  Measured 8.4e-7 / 9.7e-7 relative after 0.6 s (the carrier still
-    settling); bar 1e-5."""
+    mesh eta L / (N rs).  After 1 s the carrier is still settling (the voltage-driven
+    carrier's pole, J / (K^2/R) = 0.22 s), and the sun's inertial torque Js dws/dt, the
+    camshaft's included, is in its teeth: about 2e-6 relative; bar 1e-5."""
     eta = 0.8
     p = losses.lossy_params(eta, dampers=False)
     g = p.gears
@@ -145,7 +146,7 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
     sim.set_voltage(
         losses._voltage(sim, wc, loss_formulas.lossy_carrier_torque(p, -1.0, direction))
     )
-    sim.advance(0.6)
+    sim.advance(1.0)
     f = np.abs(sim.tooth_forces())
     sun = 1.0 / (g.n_planets * g.sun_radius)
     want = (sun / eta, sun / eta**2) if direction > 0 else (sun, eta * sun)
@@ -157,9 +158,10 @@ def test_each_mesh_passes_eta_of_its_drivers_force(direction):
 def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
     """Meshes with play (the limit row's force) and elastic ones (the spring and damper,
     with play too) lose as rigid ones: the steady motor torque is the basic-ratio formula's
-    and the friction dissipates the LossyGear loss (eta 0.8, both power flows, after 1.5 s:
-    measured torque 3.6e-6 / 5.4e-6 (play) and 2.3e-6 / 4.9e-6 (elastic), friction 1.0e-8
-    and 6.7e-9; bars 5e-5 and 1e-7).  The elastic case retarding has the sun, a member A,
+    and the friction dissipates the LossyGear loss (eta 0.8, both power flows, after 2 s,
+    when what is left of the voltage-driven carrier's settling (its pole J / (K^2/R) =
+    0.22 s) and of the sun's and camshaft's inertial torque is well inside the bars 5e-5
+    and 1e-7).  The elastic case retarding has the sun, a member A,
     drive its mesh: with the spring force of the previous solve its friction fed the
     mesh's mode a step late (a stick-slip cycle); the current one keeps it steady."""
     kw = (
@@ -170,7 +172,7 @@ def test_compliant_meshes_lose_as_the_formula_says(kind, direction):
     p = losses.lossy_params(0.8, dampers=False).replace(**kw)
     assert p.gears.mesh_kind == kind
     p = p.replace(solver__timestep=min(p.solver.timestep, meshes.mesh_max_timestep(p)))
-    r = losses.steady_phasing(p, 10.0 * direction, settle_s=1.5, window_s=0.05)
+    r = losses.steady_phasing(p, 10.0 * direction, settle_s=2.0, window_s=0.05)
     tc = loss_formulas.lossy_carrier_torque(p, r["sun_torque_nm"], direction)
     assert r["motor_torque_nm"] == pytest.approx(tc, rel=5e-5)
     assert r["friction"] == pytest.approx(r["expected"], rel=1e-7)
@@ -314,9 +316,10 @@ def test_setup_finds_the_headers_without_importing_mujoco():
 
 def test_loss_rows_are_stiffened():
     """The compiled lossy model's loss tendons have their invweight0 scaled (a stiffer
-    friction impedance than MJCF allows: the held phase creeps 100x less); the exported
-    XML stays MuJoCo's own."""
-    from evvt_mj.mjmodel.build import build_spec
+    friction impedance than MJCF allows: the held phase creeps 100x less), and so have the
+    mesh tendons (every model's: a stiffer mesh row, build.MESH_INVWEIGHT_SCALE); the
+    exported XML stays MuJoCo's own."""
+    from evvt_mj.mjmodel.build import MESH_INVWEIGHT_SCALE, build_spec
 
     p = paper(gears__mesh_efficiency=0.97)
     plain = build_spec(p, teeth=False).compile()
@@ -324,5 +327,10 @@ def test_loss_rows_are_stiffened():
     for name in ("loss_sun", "loss_ring"):
         t = m.tendon(name).id
         assert m.tendon_invweight0[t] == plain.tendon_invweight0[t] * LOSS_INVWEIGHT_SCALE
-    other = [i for i in range(m.ntendon) if not m.tendon(i).name.startswith("loss_")]
-    assert np.array_equal(m.tendon_invweight0[other], plain.tendon_invweight0[other])
+    mesh = [i for i in range(m.ntendon) if m.tendon(i).name.startswith("mesh_")]
+    assert len(mesh) == 2 * p.gears.n_planets
+    assert np.array_equal(
+        m.tendon_invweight0[mesh], plain.tendon_invweight0[mesh] * MESH_INVWEIGHT_SCALE
+    )
+    other = [i for i in range(m.ntendon) if not m.tendon(i).name.startswith(("loss_", "mesh_"))]
+    assert other and np.array_equal(m.tendon_invweight0[other], plain.tendon_invweight0[other])

@@ -96,21 +96,25 @@ def test_each_mesh_kind_builds_its_own_constraint():
 
 
 def test_mesh_timestep_is_refused_above_the_fastest_mode():
-    """The fastest mode of the paper gear set on 1e8 N/m meshes is 1.4e5 rad/s (a planet
-    between its two meshes); omega dt <= 0.5 gives 3.57e-6 s."""
+    """The fastest mode of the paper gear set on 1e8 N/m meshes is 1.27e5 rad/s: a planet
+    between its two meshes, the sun (with the camshaft) and the ring nearly ground to it;
+    omega dt <= 0.5 gives 3.93e-6 s (a bare sun gear, without the camshaft, joins the
+    mode: 1.4e5 rad/s, 3.57e-6 s)."""
     p = paper(gears__mesh_stiffness=1e8)
     dmax = mesh_formulas.mesh_max_timestep(p)
-    assert 3.5e-6 < dmax < 3.6e-6
+    assert 3.9e-6 < dmax < 4.0e-6
+    bare = mesh_formulas.mesh_max_timestep(p.replace(cam__camshaft_inertia=0.0))
+    assert 3.5e-6 < bare < 3.6e-6
     g = p.gears
     planet = math.sqrt(2 * 1e8 * g.planet_radius**2 / g.planet_mass_props[1])
     assert planet < 0.5 / dmax < 1.2 * planet  # the planet's mode bounds it from below
     with pytest.raises(
         ValueError,
-        match=r"solver\.timestep = 5e-05: must be <= 3\.57e-06 s "
+        match=r"solver\.timestep = 5e-05: must be <= 3\.93e-06 s "
         r"for gears\.mesh_stiffness = 1e\+08",
     ):
         Simulator(p)
-    Simulator(p.replace(solver__timestep=3.5e-6))
+    Simulator(p.replace(solver__timestep=3.9e-6))
     assert mesh_formulas.mesh_max_timestep(paper(gears__backlash=1e-4)) == math.inf
 
 

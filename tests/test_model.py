@@ -35,6 +35,7 @@ def test_builder_matches_the_xml_for_the_paper_preset():
         assert getattr(a, attr) == getattr(b, attr), attr
     for attr in (
         "body_mass",
+        "body_inertia",
         "dof_armature",
         "dof_damping",
         "tendon_damping",

@@ -14,8 +14,9 @@ from evvt_mj.params.groups import (
     OilParams,
     SolverParams,
 )
-from evvt_mj.params.presets import paper
+from evvt_mj.params.presets import BENCH_INERTIA, bench, paper
 from evvt_mj.physics import analytic
+from evvt_mj.physics.analytic import total_inertia
 
 
 @pytest.mark.parametrize(
@@ -101,8 +102,24 @@ def test_paper_preset_applies_oil_on_top_as_a_file_does(grade, temp):
 
 
 def test_paper_preset_error_names_what_exceeds():
-    with pytest.raises(ValueError, match=r"^paper preset: gears: .* exceed the J = 0.12"):
+    with pytest.raises(ValueError, match=r"^paper preset: gears, cam: .* exceed the J = 0.12"):
         paper(gears__module=0.01)  # 10 mm gears: 1.1 kg m^2 of their own
+    # a camshaft of 0.014 kg m^2 is 0.126 kg m^2 at the carrier (k^2 = 9)
+    with pytest.raises(ValueError, match=r"cam.camshaft_inertia.* 0.1266 kg m\^2, exceed"):
+        paper(cam__camshaft_inertia=0.014)
+
+
+def test_the_camshaft_takes_its_share_of_j_and_the_rotor_the_rest():
+    """J = 0.12 kg m^2 of (33)-(34) holds with any camshaft; the camshaft's share is
+    k^2 Jcam (eq. (7)), the rotor's what is left; the bench's J of (16) is held too."""
+    base, bare = paper(), paper(cam__camshaft_inertia=0.0)
+    assert total_inertia(base) == pytest.approx(0.12, rel=1e-12)
+    assert total_inertia(bare) == pytest.approx(0.12, rel=1e-12)
+    share = bare.motor.rotor_inertia - base.motor.rotor_inertia
+    assert share == pytest.approx(9 * base.cam.camshaft_inertia, rel=1e-12)
+    assert total_inertia(bench()) == pytest.approx(BENCH_INERTIA, rel=1e-12)
+    assert total_inertia(paper(cam__enabled=False)) == pytest.approx(0.12, rel=1e-12)
+    assert paper(cam__enabled=False).motor.rotor_inertia == base.motor.rotor_inertia
 
 
 # -- types and bounds, checked when a group is made -------------------------------
@@ -112,7 +129,7 @@ import numpy as np  # noqa: E402
 
 from evvt_mj.params.fields import field_bounds  # noqa: E402
 from evvt_mj.params.groups import _GROUPS  # noqa: E402
-from evvt_mj.params.presets import PAPER_SOLVED, bench, bench_voltage_slope  # noqa: E402
+from evvt_mj.params.presets import PAPER_SOLVED, bench_voltage_slope  # noqa: E402
 
 ALL_FIELDS = [(g, cls, f) for g, cls in _GROUPS.items() for f in fields(cls)]
 BOUNDED = [(g, cls, f) for g, cls, f in ALL_FIELDS if field_bounds(f) is not None]

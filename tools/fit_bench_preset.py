@@ -16,7 +16,7 @@ Two stages, repeated until the values settle:
 
 Run:  python tools/fit_bench_preset.py   (about two minutes; a maintainer tool, not an
 example: the examples in scripts/ are short and run by tests)
-Copy the printed values into evvt_mj/params/groups.py and controllers/units.py.
+Copy the printed values into evvt_mj/params/presets.py and controllers/units.py.
 """
 
 from __future__ import annotations
@@ -104,7 +104,7 @@ def main():
         )
     print("\nBENCH_GOVERNOR_KP =", f"{kp:.6g}")
     print("BENCH_GOVERNOR_KI =", f"{ki:.6g}")
-    print("BENCH_ROTOR_INERTIA =", f"{jr:.6g}")
+    print("BENCH_INERTIA =", f"{analytic.total_inertia(p):.6g}")
     print("BENCH_DRAG_SCALE =", f"{cal['drag_scale']:.6g}")
     print("BENCH_VOLTAGE_LIMIT =", f"{cal['voltage_limit']:.7g}")
     print("DEG_S_PER_BENCH_UNIT =", f"{scale:.5g}")

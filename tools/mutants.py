@@ -314,8 +314,8 @@ MUTANTS = (
     _m(
         "preset-carrier-plate-dropped",
         "evvt_mj/params/presets.py",
-        "j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]",
-        "j_fixed = reflected_inertia(p)",
+        "return reflected_inertia(p) + p.gears.carrier_mass_props[1]",
+        "return reflected_inertia(p)",
         "tests/test_handcalc.py",
         "the motor solve without the carrier plate's inertia (shared: 1.7e-3 of J)",
     ),

@@ -26,6 +26,7 @@ import numpy as np
 from ..fileio import atomic_write
 from ..params.groups import EVVTParams
 from ..params.presets import paper
+from ..physics.gearset import sun_inertia
 from ..physics.governor import motor_controller
 from ..physics.oil import gear_set_damping
 from .meshloss import add_losses, stiffen_losses
@@ -35,6 +36,8 @@ __all__ = [
     "model_path",
     "build_spec",
     "build_model",
+    "stiffen_meshes",
+    "MESH_INVWEIGHT_SCALE",
     "export_model",
     "ModelIndex",
     "damping_matrix",
@@ -122,8 +125,12 @@ def build_spec(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.M
 
     # -- sun ----------------------------------------------------------------------
     sun = spec.body("sun")
-    m_s, jz_s, jt_s = g.sun_mass_props
-    sun.mass, sun.inertia = m_s, [jt_s, jt_s, jz_s]
+    # the camshaft turns with the sun: its axial inertia on the sun's (its mass on the
+    # axis loads no hinge); the transverse inertia grows by as much, which keeps the
+    # triangle inequality MuJoCo's compiler asks of a body
+    m_s, _, jt_s = g.sun_mass_props
+    jz_s, jcam = sun_inertia(p), p.cam.camshaft_inertia
+    sun.mass, sun.inertia = m_s, [jt_s + jcam, jt_s + jcam, jz_s]
     spec.geom("sun_disc").size = [rs - 0.6 * g.module, half_w, 0]
     spec.geom("sun_marker").pos = [0, rs - 2.5 * g.module, 0]
 
@@ -479,11 +486,36 @@ class ModelIndex:
         )
 
 
+#: Scale on the gear meshes' ``tendon_invweight0`` in the compiled model.  Each mesh is a
+#: soft constraint row (an equality, or with play a tendon limit) whose regulariser is
+#: R = (1 - d) / d x tendon_invweight0, d the impedance (at most 0.9999 in MuJoCo): when
+#: the tooth force f changes, the row slips by about R f at the time constant 2 dt, so a
+#: step of the cam load (the valve springs' preload, Fig. 5) shows as a brief breach of
+#: Willis (1) proportional to dt and to the planets' inverse inertia, which dominates
+#: invweight0; the sun's own inertia hardly enters.  invweight0 enters nothing else of
+#: these rows (mj_makeImpedance's diagApprox), so scaling it is a stiffer impedance than
+#: the XML can ask for, as :data:`evvt_mj.mjmodel.meshloss.LOSS_INVWEIGHT_SCALE` is for the
+#: loss rows: 0.01 makes the slip 100 times smaller at the same cost per step (a smaller
+#: scale makes the Newton solve take more iterations).
+MESH_INVWEIGHT_SCALE = 0.01
+
+
+def stiffen_meshes(m: mujoco.MjModel) -> None:
+    """Scale the compiled model's mesh tendons' ``tendon_invweight0`` by
+    :data:`MESH_INVWEIGHT_SCALE` (in place)."""
+    for t in range(m.ntendon):
+        if m.tendon(t).name.startswith("mesh_"):
+            m.tendon_invweight0[t] *= MESH_INVWEIGHT_SCALE
+
+
 def build_model(params: EVVTParams | None = None, teeth: bool = True) -> mujoco.MjModel:
-    """Compile the model for ``params`` (default: the paper preset).  With mesh losses
-    the loss rows are stiffened (:func:`evvt_mj.mjmodel.meshloss.stiffen_losses`)."""
+    """Compile the model for ``params`` (default: the paper preset).  The mesh rows are
+    stiffened (:func:`stiffen_meshes`), and with mesh losses the loss rows
+    (:func:`evvt_mj.mjmodel.meshloss.stiffen_losses`): the compiled model carries both
+    (and so does an ``.mjb`` saved from it), an MJCF export cannot."""
     p = paper() if params is None else params
     m = build_spec(p, teeth=teeth).compile()
+    stiffen_meshes(m)
     if isinstance(p, EVVTParams) and p.gears.lossy:
         stiffen_losses(m)
     return m
@@ -496,9 +528,12 @@ def export_model(
 
     The file is self-contained: ``mujoco.MjModel.from_xml_path(path)`` loads it.  It is
     the model :class:`evvt_mj.sim.simulator.Simulator` steps, whose C callbacks add the cam
-    torque and the governor (35); its dcmotor ``kd`` is half the governor's velocity
-    gain (the callback applies the other half, evvt_mj/physics/governor.py) and its dampers
-    carry the physical coefficients (the simulator moves them into its callback)."""
+    torque and the governor (35); its dcmotor ``kd`` is 0 (the callback applies the
+    governor's whole velocity gain, evvt_mj/physics/governor.py) and its dampers
+    carry the physical coefficients (the simulator moves them into its callback).  The
+    stiffer mesh and loss rows of :func:`build_model` (a compiled model's
+    ``tendon_invweight0``) are not in MJCF: save the compiled model as ``.mjb``
+    (``mujoco.mj_saveModel``) to keep them."""
     spec = build_spec(params, teeth=teeth)
     spec.compile()  # fail before anything is written
     xml = spec.to_xml()

@@ -466,8 +466,9 @@ class BeltParams:
 
 @dataclass(frozen=True)
 class CamLoadParams:
-    """Cam torque load on the sun (Fig. 5): friction + cam-profile sinusoid + valve-spring
-    preload steps per valve event, N cylinders 720/N crank deg apart, intake and exhaust.
+    """The camshaft on the sun: its inertia, and its torque load (Fig. 5): friction +
+    cam-profile sinusoid + valve-spring preload steps per valve event, N cylinders 720/N
+    crank deg apart, intake and exhaust.
 
     Defaults are engineering estimates for a passenger-car camshaft, derived in
     ``evvt_mj/physics/camtorque.py`` (valve-spring preload about 250 N, lift about 10 mm over a
@@ -498,6 +499,14 @@ class CamLoadParams:
         Intake valves per cylinder actuated by this camshaft's intake events [-].
     valves_exhaust : int
         Exhaust valves per cylinder actuated by this camshaft's exhaust events [-].
+    camshaft_inertia : float
+        Axial inertia of the camshaft [kg m^2], carried by the sun (the sun gear is bolted
+        to it), also with the cam load disabled; 0 is a bare sun gear.  The default is an
+        estimate for one camshaft of the bench's head (Sec. 5: Ford 5.4 L V8, one camshaft
+        per bank, 4 cylinders of 3 valves), from its dimensions in solid steel
+        (7850 kg/m^3): a shaft of 26 mm diameter and 0.60 m, 12 lobes as annuli of 13-19 mm
+        radius and 14 mm width, 5 journals of 13-16 mm and 20 mm; 3.5 kg.  Its mass is not
+        modelled: it sits on the axis and does not load the hinge.
     """
 
     enabled: bool = True
@@ -512,6 +521,7 @@ class CamLoadParams:
     exhaust_centre_deg: float = 250.0
     valves_intake: int = bounded(1, 0)
     valves_exhaust: int = bounded(1, 0)
+    camshaft_inertia: float = nonneg(4.7e-4)
 
     def __post_init__(self):
         s = "cam"

@@ -24,7 +24,7 @@ __all__ = [
     "PAPER_GM_GAIN",
     "BENCH_GOVERNOR_KP",
     "BENCH_GOVERNOR_KI",
-    "BENCH_ROTOR_INERTIA",
+    "BENCH_INERTIA",
     "BENCH_DRAG_SCALE",
     "BENCH_VOLTAGE_LIMIT",
     "BENCH_VOLTAGE_RPM",
@@ -43,15 +43,17 @@ PAPER_GM_GAIN = -5.0
 def paper(**overrides) -> EVVTParams:
     """The paper's simulation-study preset (Sec. 3.2, Table 1, eqs. (33)-(35)).
 
-    Gears, motor constants, oil and solver take their defaults; the motor rotor inertia
-    and bearing damping are then solved so that, with the gears' reflected inertia and
-    the reflected damping of the reference oil (the default, 5W-20 at 25 C), the carrier
-    sees
+    Gears, camshaft, motor constants, oil and solver take their defaults; the motor rotor
+    inertia and bearing damping are then solved so that, with the reflected inertia of
+    the gears and the camshaft on the sun (Jgears of (14)) and the reflected damping of
+    the reference oil (the default, 5W-20 at 25 C), the carrier sees
 
     * J = Jc + Jgears = 0.12 kg m^2  (from tau = 0.2 s in (33)-(34)), and
     * B + Ks Km / Rm = 0.6 N m s/rad (from the DC gains 45 and -5 with k = 3),
 
-    with Ks / Rm = 27 N m/V (45 x 0.6).  These are the values the paper's transfer
+    with Ks / Rm = 27 N m/V (45 x 0.6).  Of the 0.12 kg m^2 the camshaft takes
+    k^2 Jcam = 4.2e-3 (3.5 %, ``cam.camshaft_inertia`` 4.7e-4 kg m^2), the gears 3.6e-4,
+    the carrier plate 2.0e-4, the rotor the rest.  These are the values the paper's transfer
     functions imply when speed is in rad/s and torque in N m; they are implausible for
     a real EVVT (rotor inertia about 1000 times, motor resistance about 1/1000 of a
     production unit's) but reproduce (33) and (34) exactly, as required.
@@ -89,8 +91,8 @@ def paper(**overrides) -> EVVTParams:
     Raises
     ------
     ValueError
-        The overrides leave nothing for the motor: the gears' reflected inertia alone
-        exceeds J = 0.12 kg m^2, or the oil's damping and Ks Km / Rm exceed B = 0.6; or
+        The overrides leave nothing for the motor: the reflected inertia of the gears and
+        the camshaft alone exceeds J = 0.12 kg m^2, or the oil's damping and Ks Km / Rm exceed B = 0.6; or
         an override of a solved field (above).
     """
     oil_kw = {k: v for k, v in overrides.items() if k == "oil" or k.startswith("oil__")}
@@ -108,13 +110,14 @@ def paper(**overrides) -> EVVTParams:
     else:
         K = p.motor.torque_constant
         R = K / k_over_r
-    j_fixed = reflected_inertia(p) + p.gears.carrier_mass_props[1]
+    j_fixed = _fixed_inertia(p)
     b_oil = reflected_damping(p)
     if j_total <= j_fixed:
         raise ValueError(
-            f"paper preset: gears: the gears' reflected inertia and the carrier plate, "
-            f"{j_fixed:.4g} kg m^2, exceed the J = {j_total:.4g} kg m^2 implied by (33)-(34); "
-            "choose smaller gears (module, face width, density)"
+            f"paper preset: gears, cam: the reflected inertia of the gears and the camshaft "
+            f"(cam.camshaft_inertia) and the carrier plate, {j_fixed:.4g} kg m^2, exceed the "
+            f"J = {j_total:.4g} kg m^2 implied by (33)-(34); choose smaller gears (module, "
+            "face width, density) or a lighter camshaft"
         )
     if b_total <= K * K / R + b_oil:
         raise ValueError(
@@ -132,10 +135,16 @@ def paper(**overrides) -> EVVTParams:
     return p.replace(**oil_kw) if oil_kw else p
 
 
+def _fixed_inertia(p: EVVTParams) -> float:
+    """The part of J of (16) that is not the rotor [kg m^2]: Jgears of (14) (with the
+    camshaft on the sun) and the carrier plate."""
+    return reflected_inertia(p) + p.gears.carrier_mass_props[1]
+
+
 #: Motor fields :func:`paper` solves from (33)-(34), refused as overrides: what from.
 PAPER_SOLVED = {
     "rotor_inertia": "J = tau B (tau = 0.2 s of (33)-(34); J = 0.12 kg m^2 with the default "
-    "gears) less the gears' reflected inertia and the carrier plate",
+    "gears) less the reflected inertia of the gears and the camshaft, and the carrier plate",
     "damping": "B = k / 5 N m s/rad (the DC gains 45 and -5 of (33)-(34); 0.6 with the "
     "default gears) less Ks Km / Rm and the reference oil's reflected damping",
 }
@@ -167,12 +176,13 @@ def _refuse_solved(kw: dict) -> None:
 
 
 #: Fitted values of the bench preset (tools/fit_bench_preset.py prints them again).
-#: Governor: PI on the carrier speed [V per rad/s, V per rad] and the motor rotor inertia
-#: [kg m^2], fitted to Table 6 and (56) (kp ends at the fit's lower bound 1e-5: the fit
-#: wants an integral-only governor).
+#: Governor: PI on the carrier speed [V per rad/s, V per rad] and the inertia at the
+#: carrier J = Jc + Jgears of (16) [kg m^2], fitted to Table 6 and (56) (kp ends at the
+#: fit's lower bound 1e-5: the fit wants an integral-only governor); the rotor inertia is
+#: what is left of J once the gears, the camshaft and the carrier plate are counted.
 BENCH_GOVERNOR_KP = 1e-05
 BENCH_GOVERNOR_KI = 0.690061
-BENCH_ROTOR_INERTIA = 0.119278
+BENCH_INERTIA = 0.119836
 #: Oil drag calibration (Sec. 7.4): Petroff multiplier [-] and drive voltage limit [V],
 #: fitted so that the 20 deg advance step at 1500 rpm, 25 C, OCC (59) rises (10-90 %)
 #: in 0.30 s with SAE 5W-20 and 0.48 s with SAE 30.
@@ -203,9 +213,10 @@ def bench(**overrides) -> EVVTParams:
       :data:`BENCH_GOVERNOR_KI`, fitted with the command scale
       ``controllers.units.DEG_S_PER_BENCH_UNIT`` so that the closed loops of (60) and (59)
       resemble Table 6 at 1000 and 1500 rpm and the u -> phase response resembles (56)
-      over 1-10 rad/s; with them the rotor inertia :data:`BENCH_ROTOR_INERTIA` (the
-      linear fit fixes only the ratios of gain, damping and inertia; the oil
-      calibration below fixes the scale).  The soft speed loop (poles near
+      over 1-10 rad/s; with them the inertia at the carrier :data:`BENCH_INERTIA`, the
+      J of (16), from which the rotor inertia is solved as in :func:`paper` (the linear
+      fit fixes only the ratios of gain, damping and inertia; the oil calibration below
+      fixes the scale).  The soft speed loop (poles near
       -5.8 +- 11.0j rad/s) stands in for (56)'s lightly damped pair (12.8 rad/s,
       zeta 0.49).
     * Oil: Petroff drag multiplied by :data:`BENCH_DRAG_SCALE`, and the voltage limit
@@ -246,7 +257,7 @@ def bench(**overrides) -> EVVTParams:
         governor__kp=BENCH_GOVERNOR_KP,
         governor__ki=BENCH_GOVERNOR_KI,
         governor__kd=0.0,
-        motor__rotor_inertia=BENCH_ROTOR_INERTIA,
+        motor__rotor_inertia=BENCH_INERTIA - _fixed_inertia(p),
         oil__drag_scale=BENCH_DRAG_SCALE,
     )
     p = p.replace(

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..params.groups import EVVTParams
+from .gearset import sun_inertia
 from .oil import gear_set_damping
 
 if TYPE_CHECKING:  # python-control loads where a transfer function is built
@@ -41,11 +42,12 @@ def reflected_inertia(p: EVVTParams) -> float:
     With the ring fixed, a carrier rotation of 1 turns the sun by k (eq. (7)), each
     planet by 1 - nr/np about its own axis (eq. (9)), and carries each planet's mass
     round the sun at a = rs + rp (eq. (12)):
-    Jgears = k^2 Js + N [(1 - nr/np)^2 Jp + mp a^2].  The carrier's own inertia and the
-    motor rotor are Jc (eq. (15)), not part of Jgears.
+    Jgears = k^2 Js + N [(1 - nr/np)^2 Jp + mp a^2], Js the sun's with the camshaft it
+    is bolted to (:func:`evvt_mj.physics.gearset.sun_inertia`).  The carrier's own
+    inertia and the motor rotor are Jc (eq. (15)), not part of Jgears.
     """
     g = p.gears
-    _, js, _ = g.sun_mass_props
+    js = sun_inertia(p)
     mp, jp, _ = g.planet_mass_props
     spin = 1.0 - g.ring_teeth / g.planet_teeth
     return g.k**2 * js + g.n_planets * (spin**2 * jp + mp * g.centre_distance**2)

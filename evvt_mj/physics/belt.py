@@ -2,13 +2,17 @@
 """The ring's torsional mode on a compliant belt (beyond the paper).
 
 The belt acts on th_r alone (:mod:`evvt_mj.physics.gearset` for the gear set's
-coordinates and mass matrix), so with the carrier free (its own inertia, the motor
-rotor's, is 400 times the ring side's) the mode is a single inertia on the spring:
-omega_n^2 = k / J, J = M_rr - M_rc^2 / M_cc (the two-inertia formula with the crank side
-infinitely stiff: the drive is a speed servo), mode shape (1, -M_rc / M_cc).  Its damping
-ratio is zeta = c_mode / (2 J omega_n), c_mode the dampers (belt, oil films, motor
-bearing, the motor's velocity gain) projected on the mode shape, valid for light damping
-(the slow mode - the carrier's - is far below).
+coordinates and mass matrix); the crank side is a speed servo, which stands still on
+the mode.  In (ring, carrier) the gear set is M q'' + C q' + K q = Q_motor with M the
+rigid meshes' mass matrix, K the belt's spring on the ring, C the belt's damper on the
+ring and the gear set's dampers (oil films, motor bearing), and Q_motor the motor's
+torque on the carrier under the speed governor (35), whose integral and derivative
+filter are two more states.  The governor's velocity gain is not light: the carrier's
+own pole, (kdm + B) / J, lies within a factor of a few of the ring's mode once the
+camshaft is on the sun, so the carrier is neither free nor held on the mode, and the
+mode is found from the eigenvalues of the whole linear system, not by projecting the
+dampers on an undamped shape.  The mode is the oscillatory pair
+lam = -zeta omega_n +- j omega_n sqrt(1 - zeta^2).
 """
 
 from __future__ import annotations
@@ -23,52 +27,71 @@ from .gearset import gear_set_damping_matrix, ring_carrier_mass_matrix
 __all__ = ["belt_mode", "belt_max_timestep", "static_twist"]
 
 
-def _motor_gain(p: EVVTParams) -> float:
-    """The motor's velocity feedback on th_c [N m s/rad]: the back-EMF K^2/R with the
-    governor off, the governor's velocity gain kdm with it on."""
-    from .governor import motor_controller
+def _state_matrix(p: EVVTParams) -> np.ndarray:
+    """State matrix of the gear set on the belt about a held phase: states (th_r, th_c,
+    w_r, w_c) and, with the governor on, its integral I and derivative filter F (35).
 
-    mo = p.motor
-    return (
-        motor_controller(p).explicit_gain
-        if p.governor.enabled
-        else mo.torque_constant**2 / mo.resistance
-    )
-
-
-def _mode_damping(p: EVVTParams, shape) -> float:
-    """Dampers projected on a (ring, carrier) motion [N m s/rad]: the belt's on the ring
-    (against the crank drive, which stands still on the mode), the gear set's
-    (:func:`~evvt_mj.physics.gearset.gear_set_damping_matrix`) and the motor's velocity feedback on th_c."""
-    r, c = shape
-    v = np.array([r, c])
-    return (
-        p.belt.damping * r * r + float(v @ gear_set_damping_matrix(p) @ v) + _motor_gain(p) * c * c
-    )
+    The motor's torque on the carrier is (K/R)(V - K w_c) (eqs. (15)-(19), Lm = 0); the
+    governor's voltage V = (kp + kd/tau) e + ki I - (kd/tau) F on the speed error
+    e = -w_c (the command held), I' = e, F' = (e - F) / tau; without the governor the
+    voltage is held and only the back-EMF damps the carrier."""
+    M = ring_carrier_mass_matrix(p)
+    Minv = np.linalg.inv(M)
+    mo, g = p.motor, p.governor
+    kr = mo.torque_constant / mo.resistance
+    n = 6 if g.enabled else 4
+    Q = np.zeros((2, n))  # generalised forces on (ring, carrier) per state
+    Q[0, 0] = -p.belt.stiffness
+    Q[:, 2:4] = -gear_set_damping_matrix(p)
+    Q[0, 2] -= p.belt.damping
+    Q[1, 3] -= kr * mo.torque_constant
+    A = np.zeros((n, n))
+    A[0, 2] = A[1, 3] = 1.0
+    if g.enabled:
+        tau = g.derivative_tau
+        Q[1, 3] -= kr * (g.kp + g.kd / tau)
+        Q[1, 4] = kr * g.ki
+        Q[1, 5] = -kr * g.kd / tau
+        A[4, 3] = -1.0
+        A[5, 3], A[5, 5] = -1.0 / tau, -1.0 / tau
+    A[2:4] = Minv @ Q
+    return A
 
 
 def belt_mode(p: EVVTParams) -> dict:
-    """The ring's torsional mode on the belt.
+    """The ring's torsional mode on the belt, from the eigenvalues of the damped
+    (ring, carrier) system (module docstring).
 
     Returns
     -------
     dict
-        ``omega_rad_s`` undamped natural frequency omega_n [rad/s], ``frequency_hz``,
-        ``zeta`` damping ratio [-], ``inertia_kg_m2`` the modal inertia J [kg m^2],
-        ``shape`` (ring, carrier) [-]; None for a rigid drive.
+        ``omega_rad_s`` natural frequency omega_n = |lam| [rad/s], ``frequency_hz``,
+        ``zeta`` damping ratio -Re(lam) / |lam| [-], ``inertia_kg_m2`` the inertia the
+        belt's spring sees on the mode, k / omega_n^2 [kg m^2], ``shape`` (ring, carrier)
+        [-], the carrier's motion per unit ring motion in phase with it (the real part
+        of the eigenvector's ratio); None for a rigid drive.
+
+    Raises
+    ------
+    ValueError
+        The belt's damping is so high that the ring has no oscillatory mode.
     """
     if p.belt.rigid:
         return None
-    M = ring_carrier_mass_matrix(p)
-    shape = (1.0, float(-M[0, 1] / M[1, 1]))
-    J = float(M[0, 0] - M[0, 1] ** 2 / M[1, 1])
-    w = math.sqrt(p.belt.stiffness / J)
+    lam, vec = np.linalg.eig(_state_matrix(p))
+    i = int(np.argmax(lam.imag))
+    if lam[i].imag <= 0.0:
+        raise ValueError(
+            f"belt.damping = {p.belt.damping!r}: the ring has no oscillatory mode on the "
+            f"belt of {p.belt.stiffness:g} N m/rad (overdamped)"
+        )
+    w = float(abs(lam[i]))
     return {
         "omega_rad_s": w,
         "frequency_hz": w / (2 * math.pi),
-        "zeta": float(_mode_damping(p, shape) / (2 * J * w)),
-        "inertia_kg_m2": J,
-        "shape": shape,
+        "zeta": float(-lam[i].real / w),
+        "inertia_kg_m2": p.belt.stiffness / w**2,
+        "shape": (1.0, float((vec[1, i] / vec[0, i]).real)),
     }
 
 

@@ -27,11 +27,19 @@ from ..params.groups import EVVTParams
 from .oil import gear_set_damping
 
 __all__ = [
+    "sun_inertia",
     "ring_carrier_mass_matrix",
     "gear_set_mass_matrix",
     "gear_set_damping_matrix",
     "gear_set_matrices",
 ]
+
+
+def sun_inertia(p: EVVTParams) -> float:
+    """Axial inertia of the sun's body [kg m^2]: the sun gear (a solid disc,
+    ``gears.sun_mass_props``) and the camshaft it is bolted to (``cam.camshaft_inertia``),
+    which turn as one."""
+    return p.gears.sun_mass_props[1] + p.cam.camshaft_inertia
 
 
 def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndarray:
@@ -44,7 +52,7 @@ def ring_carrier_mass_matrix(p: EVVTParams, ring_drive: bool = False) -> np.ndar
     M_rc = k (1 - k) Js + N rho (1 - rho) Jp,
     M_cc = Jrotor + Jc + k^2 Js + N [(1 - rho)^2 Jp + mp a^2]  (= J of eq. (16)),
 
-    Jr, Jc, Js, Jp the bodies' polar inertias, mp a planet's mass.  ``ring_drive``: add the
+    Jr, Jc, Jp the bodies' polar inertias, Js the sun's with the camshaft, mp a planet's mass.  ``ring_drive``: add the
     drive's inertia ``engine.ring_armature`` to the ring (the rigid drive's model)."""
     g = p.gears
     k, rho = g.k, g.ring_teeth / g.planet_teeth
@@ -63,7 +71,7 @@ def gear_set_mass_matrix(p: EVVTParams, ring_drive: bool | None = None) -> np.nd
     g = p.gears
     _, jr, _ = g.ring_mass_props
     _, jc, _ = g.carrier_mass_props
-    _, js, _ = g.sun_mass_props
+    js = sun_inertia(p)
     mp, jp, _ = g.planet_mass_props
     n = 3 + g.n_planets
     M = np.zeros((n, n))

@@ -34,7 +34,7 @@ from ..params.presets import (
     BENCH_DRAG_SCALE,
     BENCH_GOVERNOR_KI,
     BENCH_GOVERNOR_KP,
-    BENCH_ROTOR_INERTIA,
+    BENCH_INERTIA,
     BENCH_VOLTAGE_LIMIT,
     bench,
     paper,
@@ -226,7 +226,8 @@ def reproduce(
         "preset": {
             "governor_kp": BENCH_GOVERNOR_KP,
             "governor_ki": BENCH_GOVERNOR_KI,
-            "rotor_inertia": BENCH_ROTOR_INERTIA,
+            "inertia": BENCH_INERTIA,
+            "rotor_inertia": bench().motor.rotor_inertia,
             "drag_scale": BENCH_DRAG_SCALE,
             "voltage_limit": BENCH_VOLTAGE_LIMIT,
             "unit_deg_s": unit,
@@ -458,7 +459,7 @@ def _report(r) -> str:
     L.append("| value | fitted to |\n|---|---|")
     L.append(
         f"| governor PI: kp = {P['governor_kp']:.3g} V s/rad (at the fit's lower bound), "
-        f"ki = {P['governor_ki']:.6g} V/rad; rotor inertia {P['rotor_inertia']:.6g} kg m^2; "
+        f"ki = {P['governor_ki']:.6g} V/rad; J {P['inertia']:.6g} kg m^2 (rotor {P['rotor_inertia']:.6g}); "
         f"command unit {P['unit_deg_s']:.5g} deg/s (carrier speed) | Table 6 (closed loops of (60) "
         "and (59), 1000 and 1500 rpm) and (56) over 1-10 rad/s "
         "(`tools/fit_bench_preset.py`) |"

@@ -61,10 +61,15 @@ def belt_params(base, stiffness: float | None, zeta: float = BELT_ZETA):
     :func:`evvt_mj.physics.belt.belt_mode`); ``base`` itself for None (rigid)."""
     if stiffness is None:
         return base
-    J = belt_mode(base.replace(belt__stiffness=stiffness))["inertia_kg_m2"]
-    return base.replace(
-        belt__stiffness=stiffness, belt__damping=2.0 * zeta * math.sqrt(stiffness * J)
-    )
+    # J depends a little on the damping (the damped mode's frequency): to a fixed point
+    p = base.replace(belt__stiffness=stiffness)
+    for _ in range(50):
+        c = 2.0 * zeta * math.sqrt(stiffness * belt_mode(p)["inertia_kg_m2"])
+        done = abs(c - p.belt.damping) <= 1e-14 * c
+        p = p.replace(belt__damping=c)
+        if done:
+            return p
+    raise RuntimeError(f"belt_params: the belt damping for zeta = {zeta!r} did not converge")
 
 
 def _mode_hz(p):

@@ -41,8 +41,8 @@ def check_belt_mode(
 ) -> list[Row]:
     """A compliant belt (``belt.stiffness`` > 0, beyond the paper): the ring's torsional
     mode on the belt after a 1 N m load step on the sun, fitted from the model's twist,
-    against :func:`evvt_mj.physics.belt.belt_mode` (the two-inertia formula from the gear
-    set's hand kinematics, the dampers projected on the mode), and the twist's level
+    against :func:`evvt_mj.physics.belt.belt_mode` (the eigenvalues of the linear gear set
+    from its hand kinematics, with its dampers and the governor (35)), and the twist's level
     against the static (nr/ns) T / k.  Paper preset, 1500 rpm, governor on.
 
     Measured (dt 5e-5 s): frequency 1.5e-4 (500 N m/rad) and 5.8e-4 (2000; the leapfrog's

@@ -12,6 +12,7 @@ import numpy as np
 from ..params.groups import EVVTParams
 from ..params.presets import paper
 from ..physics import analytic, kinematics
+from ..physics.gearset import sun_inertia
 from ..sim.simulator import Simulator
 from .rows import Row, _abs, _phasing, _rel
 
@@ -246,7 +247,7 @@ def check_tooth_forces(
     tol=0.01,
     rpm: float | None = None,
     base: EVVTParams | None = None,
-    tol_exact=1e-13,
+    tol_exact=1e-11,
 ) -> list[Row]:
     """Tooth (constraint) forces against the free-body equations, oil off (the paper
     ignores friction), cam load on, while phasing: (8) on the sun, (10) on each planet and
@@ -254,8 +255,10 @@ def check_tooth_forces(
     |residual|: reference the equation's right-hand side (inertia torque, plus k Tcam for
     (13)-(14)), model its left-hand side from the tooth forces [N m]; error: relative to
     that equation's scale over the run (max |Tcam| for (8), max |rp F_sp| for (10), max
-    |right-hand side| for (13)-(14)).  (8) and (10) hold to round-off (measured 5.9e-16
-    and 1.0e-15; envelope at most 6.5e-15): bar ``tol_exact`` 1e-13.
+    |right-hand side| for (13)-(14)).  (8) and (10) hold to round-off: bar ``tol_exact``
+    1e-11, round-off of a constraint solve whose mesh rows are stiffened
+    (:data:`evvt_mj.mjmodel.build.MESH_INVWEIGHT_SCALE`: their regulariser 100 times
+    smaller, the solve's round-off larger by as much).
     (13)-(14) leaves out the ring's tiny acceleration and the planets' own spin inertia
     terms the formula folds into Jgears: measured 2.7e-4 (paper, 1500 rpm), envelope at
     most 8.7e-4 (paper 24/72/24, 6000 rpm); bar ``tol`` 0.01."""
@@ -265,7 +268,7 @@ def check_tooth_forces(
     sim.set_command(sim.ring_speed_deg_s() + _phasing(p, 20.0))
     g = p.gears
     rs, rp, rr = g.sun_radius, g.planet_radius, g.ring_radius
-    js = g.sun_mass_props[1]
+    js = sun_inertia(p)
     jp = g.planet_mass_props[1]
     jgears = analytic.reflected_inertia(p)
     d, ix = sim.data, sim.idx

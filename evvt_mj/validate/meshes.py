@@ -65,10 +65,14 @@ def torque_reversal(p: EVVTParams, torque_nm: float = 1.0, hold=0.1, rpm=1500.0)
     return {"before": before, "after": after, "span": after - before}
 
 
-def phase_reversal(p: EVVTParams, rate_deg_s: float = 5.0, hold=0.3, rpm=1500.0) -> dict:
+def phase_reversal(p: EVVTParams, rate_deg_s: float = 5.0, hold=0.5, rpm=1500.0) -> dict:
     """The lost motion of a phase reversal: the carrier driven ``rate_deg_s`` [deg/s]
     ahead of the ring, then as far behind, each for ``hold`` [s], with no load on the sun
-    but its oil films (which oppose the phase rate, so the flanks change with it).
+    but its oil films (which oppose the phase rate, so the flanks change with it).  The
+    films alone bring the sun, which carries the camshaft, across the play slowly (its
+    inertia over the film's damping, J_s / b about 0.36 s): ``hold`` leaves time for the
+    crossing to settle, and is short enough that the phase stays clear of the stops
+    (about 28 crank deg/s at 5 deg/s of carrier speed).
     Returns sigma's settled means [cam rad] and the phase [crank deg] reached at the end
     of each half, to compare with the same run on meshes without play."""
     sim = Simulator(p.replace(cam__enabled=False))
