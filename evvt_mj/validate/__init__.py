@@ -14,6 +14,12 @@ Where a check takes the worst of a run or of several numbers, the row reports th
 that worst point, so the identity above holds for every row.  A row passes when
 error <= tolerance.
 
+A bar (the tolerance) sits about ten times above the worst error its check gives at the
+default time step, far above it where the error is round-off, and closer only where a
+check's docstring says why.  The errors themselves are reported, not written here:
+``evvt validate`` prints every row's error beside its bar, ``evvt validate --envelope``
+the envelope's.
+
 The checks live in :mod:`~evvt_mj.validate.dynamics` (transfer functions, time
 responses), :mod:`~evvt_mj.validate.gearset` (kinematics, inertia, dampers, tooth forces),
 :mod:`~evvt_mj.validate.belt` (the belt drive), :mod:`~evvt_mj.validate.meshes` (backlash,

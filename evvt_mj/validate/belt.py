@@ -45,10 +45,9 @@ def check_belt_mode(
     set's hand kinematics, the dampers projected on the mode), and the twist's level
     against the static (nr/ns) T / k.  Paper preset, 1500 rpm, governor on.
 
-    Measured (dt 5e-5 s): frequency 1.5e-4 (500 N m/rad) and 5.8e-4 (2000; the leapfrog's
-    own (omega dt)^2 / 24 = 7e-4 at 2600 rad/s), damping ratio 1.7e-3 and 6.5e-3, twist
-    3.4e-4 and 3.6e-4 (the governor's transient in the fit's level); bars 5e-3, 0.05 and
-    3e-3."""
+    The frequency's error includes the leapfrog's own (omega dt)^2 / 24, larger on the
+    stiffer belt; the twist's includes the governor's transient in the fit's level.  Bars
+    (relative): 5e-3 on the frequency, 0.05 on the damping ratio, 3e-3 on the twist."""
     rows = []
     for k in stiffnesses:
         p = paper(belt__stiffness=k, belt__damping=damping)

@@ -103,16 +103,13 @@ def check_open_loop_steps(
     one, both at the time of their largest difference over the run; error: relative to
     the analytic final value.
 
-    Measured (paper preset, dt 5e-5 s): 4.2e-5 for both.  That is the first-order error of
-    MuJoCo's implicit back-EMF in voltage mode (the dcmotor's -K^2/R wc, integrated as
-    implicit Euler on the carrier speed): a time constant longer by dt/2, a relative
-    error of dt / (2 tau) / e = 4.5e-5 at the response's knee (tau = 0.205 s).  The
-    steps themselves enter the first kick as the mean of the old and new input
-    (:meth:`evvt_mj.sim.simulator.Simulator.set_voltage`); applied whole, they would add a
-    first-order error.  Measured at most 5.1e-5 over the envelope's points and the bench
-    and paper presets at -20 and 110 C (bench, -20 C, Gm).  Bar 5e-4, 10x that.  The bar
-    cannot see an error in B
-    below about 0.05 %: :func:`check_reflected_damping` checks the dampers themselves."""
+    The error is the first-order error of MuJoCo's implicit back-EMF in voltage mode (the
+    dcmotor's -K^2/R wc, integrated as implicit Euler on the carrier speed): a time
+    constant longer by dt/2, a relative error of dt / (2 tau) / e at the response's knee
+    (tau = 0.205 s).  The steps themselves enter the first kick as the mean of the old and
+    new input (:meth:`evvt_mj.sim.simulator.Simulator.set_voltage`); applied whole, they
+    would add a first-order error.  Bar 5e-4.  The bar cannot see an error in B below
+    about 0.05 %: :func:`check_reflected_damping` checks the dampers themselves."""
     p = (paper() if base is None else base).replace(governor__enabled=False, cam__enabled=False)
     rows = []
     for name, amp, start in (("eq. (19) Ge", 1e-3, 5.0), ("eq. (20) Gm", 1e-2, 40.0)):
@@ -156,9 +153,8 @@ def check_governor_loop(
     """Governor (35) closed, cam off: a speed-command step of ``amp_deg_s`` against T(s)
     and the phase against (40).  Each row: analytic (reference) and MuJoCo (model) at the
     time of their largest difference over the run; error: the speed relative to the
-    analytic final value, the phase absolute [crank deg].  Measured: T(s) 3.4e-4 (paper,
-    1500 rpm; the envelope's largest too), (40) 6.1e-6 crank deg (envelope: 8.1e-6, paper
-    24/72/24 at 6000 rpm); bars 4e-3 and 1e-4 crank deg."""
+    analytic final value, the phase absolute [crank deg].  Bars 4e-3 (speed) and 1e-4
+    crank deg (phase)."""
     p = (paper() if base is None else base).replace(cam__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -198,9 +194,8 @@ def check_timestep_convergence(
     33 crank deg, clear of the end stops) at dt and dt/2; dt defaults to the paper
     preset's SolverParams.timestep (the default step, chosen by
     scripts/timestep_envelope.py over the whole operating envelope).
-    Reference: the dt/2 run; model: the dt run; error: absolute [crank deg].  Measured
-    3.7e-4 crank deg (paper, 1500 rpm); over the envelope at most 5.5e-4 (paper 24/72/24,
-    1500 rpm); bar 5e-3."""
+    Reference: the dt/2 run; model: the dt run; error: absolute [crank deg].  Bar 5e-3
+    crank deg."""
     p = paper() if base is None else base
     dt = p.solver.timestep if dt is None else dt
     out = []

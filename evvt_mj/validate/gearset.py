@@ -47,12 +47,10 @@ def check_willis(
     largest; error: relative to the ring speed at that sample.  ``base``: the parameters
     (default the paper preset).
 
-    Measured (dt 5e-5 s): cam off 6.9e-8 (600 rpm) and less; cam on 4.0e-5 / 4.4e-5
-    (Willis / planet) at 600 rpm, 1.5e-5 at 3000, 8.8e-6 at 6000; over the envelope the
-    bench preset at 600 rpm, 5.4e-5 / 6.0e-5.  The bar 1e-4 sits 1.7x above
-    that worst point, not 10x: the residual is the gear meshes' soft-constraint slip
-    under the cam load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt
-    and largest at low rpm; it is what keeps dt at 5e-5 s (README, Validation)."""
+    The bar 1e-4 sits closer than ten times above the envelope's worst point: with the
+    cam load on, the residual is the gear meshes' soft-constraint slip under the cam
+    load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt and largest at
+    low rpm, so this is the row that bounds the default time step (README, Validation)."""
     rows = []
     base = paper() if base is None else base
     for c in cam:
@@ -100,9 +98,8 @@ def check_phase_integral(
     carrier and ring speeds, with the cam load on, command = ring speed + 2 sin(pi t)
     deg/s.  The speeds are summed as MuJoCo integrates positions (semi-implicit Euler:
     q += dt v_new), so the difference is the gear meshes' compliance.  Reference: the
-    integral; model: the bodies' phase; error: absolute [crank deg].  Measured: 6.8e-5
-    crank deg (paper, 1500 rpm, 10 s); over the envelope (2 s) at most 7.4e-5 (bench,
-    600 rpm); bar 1e-3."""
+    integral; model: the bodies' phase; error: absolute [crank deg].  Bar 1e-3 crank
+    deg."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=20.0, rpm=rpm)
@@ -150,7 +147,7 @@ def reflected_inertia_from_model(sim: Simulator) -> float:
 
 
 #: Bar of the eq. (14) rows [relative]: both sides are exact (the mass matrix of the
-#: constrained motion against the formula), measured 1.2e-14 .. 1.1e-13, float round-off.
+#: constrained motion against the formula), so the error is float round-off, far below.
 JGEARS_TOL = 1e-9
 
 _GEAR_CASES = (
@@ -166,8 +163,8 @@ _GEAR_CASES = (
 def check_reflected_inertia(tol=JGEARS_TOL) -> list[Row]:
     """Jgears of eq. (14) from the model's mass matrix vs the analytic formula, for the
     paper gears and for sun 24 / ring 72 / planet 24 with 3 planets.  Reference: the
-    formula; model: the mass matrix; error: relative to the formula.  Measured 1.2e-14 ..
-    1.1e-13 (round-off; bar 1e-9)."""
+    formula; model: the mass matrix; error: relative to the formula, round-off; bar
+    :data:`JGEARS_TOL`."""
     rows = []
     for label, kw in _GEAR_CASES:
         p = paper(**kw)
@@ -214,9 +211,9 @@ def check_reflected_damping(tol=1e-9) -> list[Row]:
     coefficients of each film are shared (:func:`evvt_mj.physics.oil.gear_set_damping`; a hand
     Petroff calculation in tests/test_oil.py checks them), the ratios they are reflected
     by are not.  Reference: the formula; model: the damping matrix; error: relative to the
-    formula.  Measured at most 4e-16 (round-off); bar 1e-9.  A
-    dropped film (the carrier bearing, 3.5e-4 of the carrier's B + K^2/R) moved the
-    open-loop steps by less than their bar."""
+    formula, round-off; bar 1e-9.  This check sees a single film: one left out (the
+    carrier bearing's is 3.5e-4 of the carrier's B + K^2/R) moves the open-loop steps by
+    less than their bar."""
     from ..params.presets import bench
 
     rows = []
@@ -254,11 +251,9 @@ def check_tooth_forces(
     |residual|: reference the equation's right-hand side (inertia torque, plus k Tcam for
     (13)-(14)), model its left-hand side from the tooth forces [N m]; error: relative to
     that equation's scale over the run (max |Tcam| for (8), max |rp F_sp| for (10), max
-    |right-hand side| for (13)-(14)).  (8) and (10) hold to round-off (measured 5.9e-16
-    and 1.0e-15; envelope at most 6.5e-15): bar ``tol_exact`` 1e-13.
-    (13)-(14) leaves out the ring's tiny acceleration and the planets' own spin inertia
-    terms the formula folds into Jgears: measured 2.7e-4 (paper, 1500 rpm), envelope at
-    most 8.7e-4 (paper 24/72/24, 6000 rpm); bar ``tol`` 0.01."""
+    |right-hand side| for (13)-(14)).  (8) and (10) hold to round-off: bar ``tol_exact``
+    1e-13.  (13)-(14) leaves out the ring's tiny acceleration and the planets' own spin
+    inertia terms the formula folds into Jgears: bar ``tol`` 0.01."""
     p = (paper() if base is None else base).replace(oil__enabled=False)
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
@@ -325,10 +320,10 @@ def check_mesh_violation(
     duration=0.5, tol=1e-6, rpm: float | None = None, base: EVVTParams | None = None
 ) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
-    phasing: the measured bound behind the mesh solref/solimp choice.  Reference 0,
-    model the violation; error: absolute [m].  Measured 5.4e-8 m (paper, 1500 rpm); over
-    the envelope at most 2.7e-7 (bench, 600 rpm); bar 1e-6 (3.8x that worst point: the
-    violation is the mesh constraint's softness, the same slip as the Willis rows')."""
+    phasing: the bound behind the mesh solref/solimp choice.  Reference 0, model the
+    violation; error: absolute [m].  Bar 1e-6 m, closer than ten times above the
+    envelope's worst point: the violation is the mesh constraint's softness, the same
+    slip as the Willis rows'."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)

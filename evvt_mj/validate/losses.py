@@ -210,8 +210,8 @@ def breakaway_load(
     advancing), found by bisection: a load moves the phase when, ``hold_s`` [s] after it
     is applied, the phase goes that way faster than ``moving_deg_s`` [crank deg/s] over the
     next ``hold_s``.  (A rate, not a distance: near the edge a stuck phase first gives a
-    little when the load steps on, up to 2e-3 crank deg at eta = 0.8 (the friction bounds
-    follow the tooth forces a step late), then creeps at most 1e-4 crank deg/s, while past
+    little when the load steps on (the friction bounds follow the tooth forces a step
+    late), then creeps, far slower than ``moving_deg_s`` (:func:`hold_creep`), while past
     it the phase slides at the speed where the back-EMF takes up the excess torque:
     0.05 crank deg/s is 2.6e-5 N m past the edge.)  The motor holds ``motor_torque_nm``
     (default the lossless hold k x LOAD_NM); the bracket is the lossless hold (sticks) and
@@ -277,9 +277,8 @@ def check_lossy_torque(etas=(0.97, 0.8), rate_deg_s=10.0, tol=5e-7) -> list[Row]
     oil films and motor bearing damping off, against the basic-ratio formula
     :func:`evvt_mj.physics.losses.lossy_carrier_torque` (Tc = -Ts (1 + eta0^(+-1) nr/ns)), for
     each mesh efficiency, advancing and retarding at ``rate_deg_s`` crank deg/s
-    (1500 rpm).  Error: relative to the formula.  Measured (dt 5e-5 s) 3.6e-8 / 3.9e-8
-    (eta 0.97, advancing / retarding) and 2.7e-8 / 4.8e-8 (0.8): what is left of the
-    speed transient after 2.5 s; bar 5e-7."""
+    (1500 rpm).  Error: relative to the formula, what is left of the speed transient
+    after 2.5 s (:func:`steady_phasing`'s ``settle_s``); bar 5e-7."""
     rows = []
     for eta in etas:
         p = lossy_params(eta, dampers=False)
@@ -312,11 +311,10 @@ def check_lossy_power_balance(etas=(0.97, 0.8), rate_deg_s=10.0, rpm=300.0, tol=
     the carrier-frame power flow).  Error: relative to the expected loss.  At 300 rpm: the
     ring drive's kinetic energy (1000 kg m^2 at half crank speed, 1.2e5 J here, 3e6 J at
     1500 rpm) enters the balance to round-off, its velocity's last bit worth J w ulp(w)
-    per step, which grows as w^2 (at 1500 rpm the balance is off by 4e-3).  The friction
-    rows' own dissipation (not used here) meets the expected loss to 1e-5 (the planet pins'
-    oil films take a little power between the two meshes).  Measured (dt 5e-5 s)
-    4.6e-5 / 8.3e-5 (eta 0.97, advancing / retarding), 1.3e-5 / 2.4e-5 (0.8); bar 1e-3
-    (12x, and 1 % with a factor 10 to spare)."""
+    per step, which grows as w^2 (at 1500 rpm it would exceed the bar).  The friction
+    rows' own dissipation (not used here) misses the expected loss by the little power
+    the planet pins' oil films take between the two meshes.  Bar 1e-3: a balance off by
+    1 % fails it ten times over."""
     rows = []
     for eta in etas:
         p = lossy_params(eta, dampers=True)
@@ -345,9 +343,8 @@ def check_lossy_stiction(etas=(0.97, 0.8), tol=1e-3, tol_creep=1e-3) -> list[Row
     (:func:`hold_creep`, 90 % of the way to each edge).  Errors: the breakaway load
     relative to the formula; the creep rate [crank deg/s] against 0 (past the edge the
     phase slides at tenths to tens of crank deg/s, and a lossless model under the same
-    imbalance runs away).  Measured (dt 5e-5 s) breakaway 2.5e-5 / 3.8e-5 (eta 0.97,
-    advancing / retarding), 7.8e-5 / 5.0e-5 (0.8), the bisection's resolution; creep
-    8.1e-6 / 8.5e-6 and 4.9e-5 / 7.2e-5 crank deg/s; bars 1e-3 and 1e-3 crank deg/s."""
+    imbalance runs away).  The breakaway's error is the bisection's resolution.  Bars
+    1e-3 (breakaway) and 1e-3 crank deg/s (creep)."""
     rows = []
     for eta in etas:
         p = lossy_params(eta, dampers=False)

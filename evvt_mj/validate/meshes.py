@@ -117,11 +117,11 @@ def check_backlash(backlash=1e-4, tol_dead=3e-4, tol_jump=2e-7, tol_lost=5e-3) -
     lost motion: sigma's jump when the carrier's phase rate reverses, and the phase lost
     against the same run without play.
 
-    Measured (dt 5e-5 s, b = 0.1 mm), relative to the play: (a) 2.7e-5 (the flanks'
-    near-rigid contact gives under 1 N m, as the rigid meshes' compliance), bar 3e-4;
-    (b) sigma's jump 1.0e-8 (the films' load is tiny), bar 2e-7; the phase lost 4.8e-4,
-    bar 5e-3: the twins' carriers do not move alike (the governor sees the sun's load
-    vanish while the play is crossed), so this one also holds the governor's response."""
+    Bars relative to the play: (a) 3e-4 (the flanks' near-rigid contact gives a little
+    under 1 N m, as the rigid meshes' compliance); (b) sigma's jump 2e-7 (the films' load
+    is tiny); the phase lost 5e-3, wider: the twins' carriers do not move alike (the
+    governor sees the sun's load vanish while the play is crossed), so this one also
+    holds the governor's response."""
     p0 = paper()
     p = paper(gears__backlash=backlash)
     play = meshes.backlash_play(p)
@@ -172,8 +172,9 @@ def check_mesh_stiffness(
     with F = T / (N rs) (:func:`evvt_mj.physics.meshes.mesh_offsets`), without and with play,
     and the sun's offset (x_sp - x_pr) / rs.
 
-    Measured (k = 1e8 N/m, c = 100 N s/m, dt 2.5e-6 s): 1.0e-9 relative without play,
-    5.9e-12 with 0.05 mm (the offset's play part is exact); bar 1e-8."""
+    The runs step at ``dt``, within the elastic meshes' limit
+    (:func:`evvt_mj.physics.meshes.mesh_max_timestep`).  With play the offset's play part
+    is exact.  Bar 1e-8 relative."""
     rows = []
     for b in (0.0, backlash):
         p = paper(
