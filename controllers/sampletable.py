@@ -3,13 +3,14 @@
 python-control samples and realises them, written as Python source.
 
 A run with a built-in controller then steps the table's coefficients without importing
-python-control (about 2 s of SciPy and matplotlib at start-up, in every process of a
-sweep).  The table holds the laws of every preset of :data:`controllers.registry.REGISTRY` at its
-defaults and, for a preset with a feedforward filter, with ``ff_tau_s = 0`` (the
-backward difference: the command line's ``--ff-tau`` default).  Each entry is computed
-here by :class:`controllers.DiscreteTF` of :func:`controllers.linear.build_law`, the path
-of any other law, so its coefficients are python-control's bit for bit (a float's
-``repr`` is exact); a test recomputes the table and compares it with the file.
+python-control (whose SciPy and matplotlib imports dominate the start-up of every process
+of a sweep; scripts/benchmark_speed.py times the start-up).  The table holds the laws of
+every preset of :data:`controllers.registry.REGISTRY` at its defaults and, for a preset
+with a feedforward filter, with ``ff_tau_s = 0`` (the backward difference: the command
+line's ``--ff-tau`` default).  Each entry is computed here by
+:class:`controllers.DiscreteTF` of :func:`controllers.linear.build_law`, the path of any
+other law, so its coefficients are python-control's bit for bit (a float's ``repr`` is
+exact); a test recomputes the table and compares it with the file.
 
 ``python -m controllers.sampletable`` rewrites ``controllers/_sampled.py`` (after a
 preset's parameters change, or python-control, SciPy or NumPy give other bits).

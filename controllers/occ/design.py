@@ -31,11 +31,11 @@ __all__ = ["OCCResult", "OCCError", "occ_design", "DEFAULT_EXPONENT", "Q_MAX_FAC
 
 #: Default exponent n of the update q_i <- q_i (Y_ii / ybar_i)^n.  Near the fixed point
 #: log q moves by a factor 1 + n s per iteration, s = d log Y / d log q (about -0.4 on
-#: plant (40) at the (42) design), so n must satisfy n |s| < 2.  Iterations to tol = 1e-4
-#: from the default q0, measured (n = 0.5 / 1 / 2 / 3 / 4; none = no convergence in 500):
-#: plant (40), ybar 5.03: 40 / 18 / 6 / 8 / 26, n = 6, 8, 16 none; bench (56), ybar 306:
-#: 46 / 22 / 9 / 4 / 10, n = 6, 8 none; (40) sampled at 5 ms: 41 / 18 / 4 / 16 / none;
-#: double integrator with two outputs: 26 / 12 / 7 / 9 / none.  n = 1 is the safe default.
+#: plant (40) at the (42) design), so n must satisfy n |s| < 2: a larger n takes fewer
+#: iterations until it nears that limit, and past it the update does not converge.  The
+#: slope differs between problems (plant (40), the bench's (56), (40) sampled, several
+#: outputs), so n = 1 is the safe default (:attr:`OCCResult.iterations` counts a
+#: design's iterations).
 DEFAULT_EXPONENT = 1.0
 #: Default q_max_i = Q_MAX_FACTOR * trace(R) / ybar_i: a weight at which the output term
 #: outweighs the control term by ~1e8 in the problem's own scale; a constraint still
@@ -187,7 +187,7 @@ def occ_design(
     q0 : float or sequence of float, optional
         Initial weights, each > 0.  Default trace(R) / ybar_i.
     exponent : float, optional
-        n > 0 of the update.  See :data:`DEFAULT_EXPONENT` for measured behaviour.
+        n > 0 of the update.  See :data:`DEFAULT_EXPONENT` for its convergence.
     tol : float, optional
         Relative tolerance, 0 < tol < 1: on Y_ii / ybar_i for active constraints and on
         q_i ybar_i / J for inactive ones.

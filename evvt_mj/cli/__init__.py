@@ -125,8 +125,8 @@ def one_blas_thread_env(environ=os.environ, modules=sys.modules) -> bool:
     already loaded (then it would come too late, and the process is not ours to change).
 
     Every matrix here is a few rows: a second BLAS thread does no useful work, but once
-    woken it spins on the other core, so that a serial run burns 1.5 cores and runs
-    slower when the machine is busy (scripts/benchmark_speed.py measures it), and each
+    woken it spins on the other core, so that a serial run burns more than one core and
+    runs slower when the machine is busy (scripts/benchmark_speed.py measures it), and each
     worker process of a parallel study would add its own.  Returns True if it set it."""
     if "numpy" in modules or any(v in environ for v in BLAS_THREAD_VARS):
         return False

@@ -314,8 +314,8 @@ def identify(
         parameters and must span the impulse response: Table 5's 100 cover 0.5 s at 5 ms,
         but the EVVT closed loop with K_P = 0.07 on plant (56) decays in about 4 s
         (slow pair s = -1.08 +- 1.30j), which needs about 900 (tests/test_qmarkov.py:
-        100 give 5 dB errors in H; the paper's 100 are presumably at the 20-30 ms output
-        rate, 2-3 s).
+        100 leave more than 3 dB of error in H; the paper's 100 are presumably at the
+        20-30 ms output rate, 2-3 s).
     dt : float
         Fast (input) sample period [s], e.g. 0.005.
     n_states : int, optional

@@ -35,10 +35,9 @@ Method (:func:`linearize`).
   the integral, 1e-2 rad/s for the filter and the error, 1 deg/s for the command.  The
   map is linear over these amplitudes as long as the drive voltage stays inside its
   limit (checked: the anti-windup flag must stay clear) and the phase clear of the end
-  stops, so large steps only reduce round-off.  Measured: steps 10 times larger give the
-  same model; 100 times smaller the same responses to 4 digits but round-off of about
-  2e-7 in A (a spurious second z = 1 pole, 1.00000018, that the staircase at tol 1e-7
-  then keeps); 1e4 times smaller miss (40) by 1.1 deg.
+  stops, so large steps only reduce round-off: much smaller steps leave round-off in A
+  that the staircase (tolerance ``tol``) can keep as a spurious second z = 1 pole, and
+  smaller still miss (40).
 
 The full model keeps the gear-mesh constraint modes (they decay within a physics step:
 poles at z ~ 0) and the absolute-angle mode (a rotation of all shafts: z = 1,
@@ -47,13 +46,11 @@ removes them (staircase, relative tolerance ``tol``; the integrator and the slow
 pole are kept exactly) and truncates Hankel singular values below ``hsv_rtol`` of the
 largest.  ``control.minreal`` would need slycot, which the project does not require.
 
-Agreement with (40) (measured at the default dt 5e-5 s, 600-3000 rpm, phases 10-40 crank
-deg): paper preset 1.35e-4 dB and 1.7e-3 deg, bench preset against its own analytic plant
-3.9e-4 dB and 4e-5 deg; the slow poles agree to 4 digits, the fast governor pole is
--1436 against -1439 rad/s (stepped at second order, :mod:`evvt_mj.physics.governor`), and the
-integrator gain is 6 (paper 6.00003, bench 6.00000).  Before the time stepping was made
-consistent with MuJoCo's leapfrog scheme, a command change acted half a physics step
-early: 0.037 dB and 0.36 deg, a phase lead of dt/2 that halved with dt.
+``evvt linearize`` prints the agreement with (40) (the bench preset against its own
+analytic plant): the largest magnitude and phase differences over 0.1-300 rad/s against
+the bar (:data:`BAR_DB`, :data:`BAR_DEG`), the poles beside those of (40) and the
+integrator gain beside 2 k.  The fast governor pole differs a little from that of (40):
+the time stepping is second order (:mod:`evvt_mj.physics.governor`), not exact.
 """
 
 from __future__ import annotations

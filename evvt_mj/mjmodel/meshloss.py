@@ -72,12 +72,13 @@ LOSS_TENDON = {"sun_planet": "loss_sun", "planet_ring": "loss_ring"}
 #: Scale on the loss tendons' ``tendon_invweight0`` in the compiled model.  MuJoCo's dry
 #: friction is soft: a stuck friction row under force f slips at R f / b, its regulariser
 #: R = (1 - d) / d x tendon_invweight0 (d the impedance, at most 0.9999) and b = 1 / dt
-#: (timeconst 2 dt), so a held phase creeps (eta 0.97: 8e-4 crank deg/s with the compiled
-#: value, one row per member carrying all its meshes' friction).  invweight0 enters nothing
-#: else of these rows (mj_makeImpedance's diagApprox), so scaling it is a stiffer impedance
-#: than the XML can ask for: the measured creep falls with the scale down to 0.003 (x 1/300),
-#: the breakaway loads and the motor torques unchanged; at 0.001 the stuck solve drifts
-#: (1e-4 crank deg/s one way).  0.01: creep 8e-6 (eta 0.97) to 7e-5 (0.8) crank deg/s.
+#: (timeconst 2 dt), so a held phase creeps (with the compiled value, one row per member
+#: carrying all its meshes' friction).  invweight0 enters nothing else of these rows
+#: (mj_makeImpedance's diagApprox), so scaling it is a stiffer impedance than the XML can
+#: ask for: the creep falls with the scale, the breakaway loads and the motor torques
+#: unchanged, down to a scale a few times below this one; smaller still, the stuck solve
+#: drifts one way.  `evvt validate` reports the creep and the breakaway loads at this scale
+#: (the "mesh losses: stiction" rows).
 LOSS_INVWEIGHT_SCALE = 0.01
 
 

@@ -389,11 +389,11 @@ class EngineParams:
 
     The paper's ring follows the crank exactly.  The defaults (1e7 N m s/rad on
     1000 kg m^2: time constant 1e-4 s) make the ring that rigid: the cam torque's reaction
-    moves its speed by about 3e-7 rad/s.  The former 1e4 on 1 kg m^2 (the same time
-    constant) let the ring give way by 3e-4 rad/s, which moved the phase after 1 s at
-    600 rpm by 0.045 crank deg, and its step-to-step jitter under the gear constraints
-    was a first-order error in dt (MuJoCo applies the servo's implicit damping after the
-    constraint solve).  A compliant belt drive is a separate model (not the ring servo).
+    moves its speed by about 3e-7 rad/s.  A lighter drive of the same time constant gives
+    way under that reaction, which moves the phase, and its step-to-step jitter under the
+    gear constraints is a first-order error in dt (MuJoCo applies the servo's implicit
+    damping after the constraint solve).  A compliant belt drive is a separate model (not
+    the ring servo).
     """
 
     rpm: float = bounded(1500.0, 0.0, 20000.0, lo_open=True, unit="rpm", why=_RPM)
@@ -601,19 +601,16 @@ class SolverParams:
     Parameters
     ----------
     timestep : float
-        Physics step dt [s]; 5e-5 from the convergence study
-        (scripts/timestep_envelope.py: halving dt moves the phase after 1 s by at most
-        1.3e-3 crank deg at every point of both presets' grid, 600-6000 rpm, oil
-        -20/25/110 C, open and closed loop, and 4.2e-3 where the bench's sensor quantiser
-        flips; at 1e-4 by at most 4.8e-3).  What keeps it at 5e-5: at 1e-4 the
-        `evvt validate` row eq. (1) Willis with the cam load at 600 rpm fails (1.23e-4 of
-        1e-4: the soft meshes, solref 2 dt, let the preload steps through as a brief
-        slip).  Bounds 1e-6 .. 5e-3 s: below 1e-6 a simulated second takes more than 1e6
-        steps (about 15 s of computing at the 70,000 steps/s of README "Speed", for no
-        accuracy: 5e-5 is converged), above 5e-3 the step exceeds the 5 ms control
-        period.  The upper bound for a given parameter set is
-        :func:`evvt_mj.physics.governor.max_timestep` (3.7e-4 s on the paper preset), checked
-        when a simulator is made.
+        Physics step dt [s]; the default from the convergence study
+        (scripts/timestep_envelope.py: halving dt must move the phase after 1 s by less
+        than its bar at every point of both presets' grid, 600-6000 rpm, oil
+        -20/25/110 C, open and closed loop) and from `evvt validate`, whose row eq. (1)
+        Willis with the cam load at 600 rpm is the one that bounds it (the soft meshes,
+        solref 2 dt, let the preload steps through as a brief slip, in proportion to dt).
+        Bounds 1e-6 .. 5e-3 s: below 1e-6 a simulated second takes more than 1e6 steps,
+        for no accuracy; above 5e-3 the step exceeds the 5 ms control period.  The upper
+        bound for a given parameter set is :func:`evvt_mj.physics.governor.max_timestep`
+        (3.7e-4 s on the paper preset), checked when a simulator is made.
     mesh_timeconst : float
         solref time constant of the gear-mesh equalities [s]; 0 means 2 dt (the
         refsafe floor; a value between 0 and 2 dt is refused, MuJoCo would raise it).

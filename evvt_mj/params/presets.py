@@ -215,16 +215,16 @@ def bench(**overrides) -> EVVTParams:
       the cap) needs a motor running that close to its limit.
     * Drive limit across engine speeds: the motor turns with the camshaft, so the voltage
       that holds the phase rises with engine speed (back-EMF and bearing drag; oil films
-      see no relative motion at hold).  A fixed 1.827 V supply held nothing above
-      1500 rpm: at 2000 rpm and above the motor sat at its limit from t = 0 and the phase
-      slid to the retard stop.  Above 1500 rpm the limit here rises with the ring speed on
-      the hold voltage's own slope (:func:`bench_voltage_slope`,
+      see no relative motion at hold).  A fixed 1.827 V supply would hold nothing above
+      1500 rpm: at 2000 rpm and above the motor would sit at its limit from t = 0 and the
+      phase slide to the retard stop.  Above 1500 rpm the limit here rises with the ring
+      speed on the hold voltage's own slope (:func:`bench_voltage_slope`,
       ``motor.voltage_limit_slope`` from ``motor.voltage_limit_rpm``), keeping the 11 mV of
-      headroom of the calibration point.  Up to 1500 rpm it stays the fitted 1.827 V: a limit
-      tracking the hold voltage there too would leave 11 mV at 1000 rpm (instead of 0.57 V)
-      and cap Table 6's 1.5-2 Hz sinusoids (P at 1.5 Hz: 0.58 instead of 0.88, the paper
-      1.05; RMS magnitude difference at 1000 rpm 0.28 instead of 0.21).  This is a fitted
-      drive, not a model of one: the paper gives no drive data.
+      headroom of the calibration point.  Up to 1500 rpm it stays the fitted 1.827 V: a
+      limit tracking the hold voltage there too would leave 11 mV at 1000 rpm (instead of
+      0.57 V) and cap Table 6's 1.5-2 Hz sinusoids, taking their amplitude ratios further
+      below the paper's.  This is a fitted drive, not a model of one: the paper gives no
+      drive data.
 
     Parameters
     ----------
@@ -272,12 +272,11 @@ PRESETS = {"paper": paper, "bench": bench}
 #: Where each preset holds a phase: regions of engine speed [rpm] and oil temperature
 #: [deg C] (oil 5W-20) in which a phase held at 20 crank deg with the preset's own
 #: controller (``occ`` on paper, ``occ-bench`` on bench), cam load on, stays within 1 crank
-#: deg for 2 s (tests/test_envelope.py checks every point of the grid inside).
-#: Measured worst deviations: paper 0.98 deg at 600 rpm, 0.02 at 6000; bench 0.99 at 1500
-#: rpm and 25 C, 0.74 at 2000 rpm and -20 C.  Outside, the bench preset's integral-only
-#: governor (the Table 6 / (56) fit) lets the cam torque ripple move the true phase by
-#: 1.4 deg at 1500 rpm and -20 C, 2.7 at 1000 rpm and 8.6 at 600 rpm (the 4-slot sensor,
-#: sampling at fixed camshaft angles, sees 0.6 and 2.9).
+#: deg for 2 s (tests/test_envelope.py checks every point of the grid inside).  Outside,
+#: the bench preset's integral-only governor (the Table 6 / (56) fit) lets the cam torque
+#: ripple move the true phase by more than that, the more the lower the engine speed and
+#: the colder the oil (the 4-slot sensor, sampling at fixed camshaft angles, sees less of
+#: it).
 ENVELOPES = {
     "paper": ({"rpm": (600.0, 6000.0), "temperature_c": (-20.0, 110.0)},),
     "bench": (

@@ -43,12 +43,11 @@ positions - the phase - when every force is the force at t_k:
   (:mod:`evvt_mj.physics.camtorque`), and a run starts from the speeds of t = -dt/2
   (:meth:`evvt_mj.sim.simulator.Simulator.reset`).
 
-Measured (scripts/timestep_envelope.py, both presets, 600-6000 rpm, oil -20/25/110 C,
-open and closed loop, phase after 1 s at dt against dt/2): at most 1.3e-3 crank deg at
-dt = 5e-5 s apart from one closed-loop point where the 1/64 deg sensor quantiser flips
-(4.2e-3).  Reading the speeds as values at the step instants instead (a zero-order-hold
-step exact for the fast pole alone) is first order with a force of position such as the
-cam torque, and makes a command change act half a step early.
+scripts/timestep_envelope.py measures the convergence this gives (both presets, 600-6000
+rpm, oil -20/25/110 C, open and closed loop: the phase after 1 s at dt against dt/2).
+Reading the speeds as values at the step instants instead (a zero-order-hold step exact for
+the fast pole alone) is first order with a force of position such as the cam torque, and
+makes a command change act half a step early.
 """
 
 from __future__ import annotations

@@ -226,7 +226,7 @@ class Animator:
         self._mj.mj_kinematics(self.model, self.data)
         self.renderer.update_scene(self.data, camera=self.camera, scene_option=self.options)
         flags = self.renderer.scene.flags
-        flags[self._mj.mjtRndFlag.mjRND_SHADOW] = 0  # top-down view: shadows cost 2x
+        flags[self._mj.mjtRndFlag.mjRND_SHADOW] = 0  # top-down view: shadows only cost time
         flags[self._mj.mjtRndFlag.mjRND_REFLECTION] = 0
         return self.renderer.render()
 

@@ -9,9 +9,9 @@ cause, the simulated time and the state, when
   behind our back (zeroed every control for a step, or reset mjData to time 0);
 * simulated time does not advance by exactly the steps taken;
 * the cam phase leaves the phasing range by more than :data:`STOP_BREACH_DEG` (the end
-  stops are stiff constraints: a phase past one means the stop has failed; measured
-  overtravel when a 1e5 deg/s command slams the phase into a stop at 600-6000 rpm is at
-  most 0.02 crank deg);
+  stops are stiff constraints: a phase past one means the stop has failed; slammed by a
+  1e5 deg/s command, the default stops hold the phase within a tenth of that bar,
+  tests/test_health.py);
 * the ring speed leaves its command by more than :data:`RING_SPEED_TOLERANCE` (the
   paper's ring follows the crank exactly; a ring that cannot means the crank drive or
   the model has broken);

@@ -211,7 +211,7 @@ def _build(entry, ff_tau: float):
 #: Engine cycles after its start that a transition runs by default (Tables 2-3 read 4).
 DEFAULT_CYCLES = 4
 #: Least time after a step that a step runs by default [s] (the bench's rise is 0.3 s,
-#: p-bench (60) settles within 2 % in 0.94 s).
+#: Sec. 7.4; p-bench (60) settles within 2 % inside it).
 STEP_SETTLE_S = 1.5
 #: Whole periods that a square wave or sinusoid runs by default (the amplitude ratio and
 #: lag are fitted over the second half of them: evvt_mj.sim.metrics).

@@ -284,9 +284,7 @@ class Simulator:
         # the integration from v(-dt/2) = v(0) - (dt/2) a(0), a(0) the acceleration at the
         # start (the cam torque's, mainly).  Otherwise the first kick adds an impulse
         # (dt/2) T(0) that the soft governor loops carry for a second: a first-order
-        # error in every later phase (bench preset, 1500 rpm, 110 C, open loop with the
-        # governor off: 0.022 crank deg between dt = 1e-4 and 5e-5 after 50 ms, 0.0007
-        # with it).
+        # error in every later phase.
         # The C callbacks extrapolate the speed at each step's instant from the last two
         # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
         # gives v(0).

@@ -93,7 +93,7 @@ def reproduce(
     log : callable
         Progress lines (``print``; a no-op for quiet).
     workers : int, optional
-        Processes for the simulations (default 2 on this machine).
+        Processes for the simulations (default: the CPU count, at most 2).
     prbs_order : int
         Identification PRBS order (Table 5: 13; smaller only for quick checks).
     sweep_temperatures, sweep_grades

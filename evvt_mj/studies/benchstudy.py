@@ -257,7 +257,7 @@ def run_task(task):
 
 
 def run_tasks(tasks, workers: int | None = None, log=None) -> list:
-    """Run tasks, in ``workers`` processes (default: the CPU count, at most 2 here),
+    """Run tasks, in ``workers`` processes (default: the CPU count, at most 2),
     longest first; returns the results in the order of ``tasks``."""
     workers = min(2, os.cpu_count() or 1) if workers is None else int(workers)
     order = sorted(range(len(tasks)), key=lambda i: -_cost(tasks[i]))

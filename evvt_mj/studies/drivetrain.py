@@ -272,8 +272,7 @@ def reproduce(
     """Run every part into ``out_dir``: ``results.json`` and ``report.md``.
 
     ``quick``: Table 6 at 1 Hz only, behind :data:`QUICK_STIFFNESSES` (and rigid), the
-    rest whole (1.5 minutes alone instead of 3.8 loaded, measured on 2 cores).  ``meshes``: run the mesh
-    parts (:mod:`evvt_mj.studies.meshstudy`)."""
+    rest whole.  ``meshes``: run the mesh parts (:mod:`evvt_mj.studies.meshstudy`)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()

@@ -10,9 +10,9 @@ is closest to the printed one by the largest Bode magnitude difference over
 0.1-1000 rad/s (400 log-spaced points, :data:`FIT_OMEGA`).
 
 Noise reading: the process noise enters at the plant input (D = B: the carrier speed
-command of (40), the bench input of (56)).  Measured with :func:`noise_input_readings`: D = B
-reproduces (42) to 0.13 dB / 0.9 deg and (59) to 0.29 dB / 2.7 deg at the best bound, noise
-on every state of the canonical realisation (D = I) at best to 10.4 dB (42) and 8.8 dB (59).
+command of (40), the bench input of (56)): of the two readings :func:`noise_input_readings`
+compares, it is the one that reproduces (42) and (59) at the best bound; noise on every
+state of the canonical realisation (D = I) misses both by several dB.
 
 Units: (40) from deg/s to crank deg, (42) crank deg -> deg/s, ybar in crank deg^2;
 (56) from the paper's bench input unit (printed "1000 rpm") to crank deg, (59) the
@@ -79,8 +79,9 @@ PLANT_40_PRINTED = (
 )
 #: Frequencies of the fit criterion [rad/s]: 0.1-1000, 400 log-spaced points.
 FIT_OMEGA = np.logspace(-1.0, 3.0, 400)
-#: OCC update exponent and tolerance of every design here (4-9 iterations on both studies;
-#: see controllers.occ.DEFAULT_EXPONENT for the measured iteration counts).
+#: OCC update exponent and tolerance of every design here (faster than the default on
+#: both studies; see controllers.occ.DEFAULT_EXPONENT; ``evvt design-occ`` prints the
+#: iterations).
 OCC_EXPONENT = 2.0
 OCC_TOL = 1e-6
 #: Search brackets on ybar [crank deg^2] used by the two studies.
@@ -243,7 +244,7 @@ def fit_ybar(
     n_grid : int
         Grid points, >= 3.
     exponent, tol
-        Passed to ``occ_design`` (2 converges in 4-9 iterations on both studies).
+        Passed to ``occ_design`` (:data:`OCC_EXPONENT`, :data:`OCC_TOL`).
     name : str
         Label.
 
@@ -327,8 +328,8 @@ def fit_ybar(
 def paper_occ_fit(printed_plant: bool = False, **kwargs) -> OCCFit:
     """Plant (40) + weights (41), D = B, against (42).
 
-    Measured (default plant from the parameter set): best ybar = 5.03 crank deg^2,
-    q = 1.89, max difference 0.127 dB and 0.89 deg over 0.1-1000 rad/s.
+    ``evvt design-occ --plant paper`` prints the best ybar, its weight q and the largest
+    differences to (42) over 0.1-1000 rad/s.
 
     Parameters
     ----------
@@ -345,8 +346,8 @@ def paper_occ_fit(printed_plant: bool = False, **kwargs) -> OCCFit:
 def bench_occ_fit(output_row: str = "56", **kwargs) -> OCCFit:
     """Plant (56) + weights (58), D = B, against (59).
 
-    Measured: best ybar = 306 crank deg^2, q = 0.0133, max difference 0.29 dB and
-    2.7 deg over 0.1-1000 rad/s.
+    ``evvt design-occ --plant bench`` prints the best ybar, its weight q and the largest
+    differences to (59) over 0.1-1000 rad/s.
 
     Parameters
     ----------

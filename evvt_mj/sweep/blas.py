@@ -4,8 +4,9 @@ runs.
 
 A closed-loop run is one thread of MuJoCo and small numpy arithmetic: a BLAS pool of
 more threads only spins (OpenBLAS's idle workers busy-wait on the other cores), which
-costs a process pool its speed-up (measured on 2 cores: 8 runs on 2 processes 1.48x
-serial, 1.79x with OpenBLAS at one thread).  Two ways, both used:
+costs a process pool much of its speed-up (scripts/benchmark_speed.py times serial closed
+loops with OpenBLAS's default threads and at one, scripts/benchmark_sweep.py a pool's
+speed-up).  Two ways, both used:
 
 * :data:`BLAS_ENV` in the environment of a worker before it loads numpy (the local
   process pool starts its workers with it, the dask ``LocalCluster`` passes it to its

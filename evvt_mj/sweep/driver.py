@@ -14,17 +14,18 @@ from .store import SweepStore
 __all__ = ["SweepResult", "run_sweep", "MAX_RUNS", "STEP_COST_S", "estimate", "check_size"]
 
 #: Most runs a sweep runs unless it is allowed more (``max_runs``, ``--max-runs``).  At the
-#: calibration map's 2 s runs (0.3 s each here on a quiet machine, 0.6 s on a busy one)
-#: 100,000 runs are 8-17 core-hours, a night on a 2-core laptop, and about 120 MB of
-#: runs.jsonl: the most that is still one command's work on one machine.  More is a job
-#: for a cluster, and a spec that asks for it is more often a typo in an axis.
+#: calibration map's 2 s runs, 100,000 runs are hours of computing, a night on a 2-core
+#: laptop (:func:`estimate`), and about 120 MB of runs.jsonl: the most that is still one
+#: command's work on one machine.  More is a job for a cluster, and a spec that asks for it
+#: is more often a typo in an axis.
 MAX_RUNS = 100_000
 #: Wall time of one physics step of a closed-loop run [s], the 5 ms control loop and its
-#: guards included: 7.5-8.4 us measured on the 2-core development machine (a 2.0 GHz
-#: Xeon), quiet, with the calibration map's runs (0.30-0.34 s for 40,000 steps); about
-#: twice that when the other core is busy.  For the size guard's estimate only.
+#: guards included, as on a quiet 2-core machine with the calibration map's runs (a busy
+#: machine takes longer).  For the size guard's estimate only; scripts/benchmark_sweep.py
+#: measures it on the machine at hand (its "cost model" line).
 STEP_COST_S = 8e-6
-#: Bytes of runs.jsonl per run (1.1-1.3 kB measured on the example sweeps).
+#: Bytes of runs.jsonl per run, for the size guard's estimate: about a line of the example
+#: sweeps' runs.jsonl (its size over its runs).
 LINE_BYTES = 1200
 
 
