@@ -28,14 +28,14 @@
 -->
 <mujoco model="evvt">
   <compiler angle="radian" autolimits="true"/>
-  <!-- dt = 5e-5 s: from the timestep convergence study (scripts/timestep_envelope.py,
-       evvt validate); see SolverParams.timestep in evvt_mj/params.py. -->
+  <!-- dt = 1e-4 s: from the timestep convergence study (scripts/timestep_envelope.py,
+       evvt validate); see SolverParams.timestep in evvt_mj/params/groups.py. -->
   <!-- No geom collides (every geom is contype="0" conaffinity="0", visual only): the
        collision stage and the constraint-island discovery only cost time.  Disabling
        them leaves every result bit-identical (with islands on, one island holds every
        dof: the gear meshes couple all shafts) and makes stepping faster
        (scripts/benchmark_speed.py measures both). -->
-  <option timestep="5e-5" integrator="implicitfast" solver="Newton" iterations="50"
+  <option timestep="1e-4" integrator="implicitfast" solver="Newton" iterations="50"
           tolerance="1e-12" gravity="0 0 0">
     <flag contact="disable" island="disable"/>
   </option>
@@ -76,11 +76,11 @@
       <geom type="box" rgba="0.95 0.1 0.1 1" group="2"/>
     </default>
     <!-- Gear meshes: near-rigid tooth contact.  solref timeconst = 2 dt (the refsafe
-         floor) and solimp 0.9999 (MuJoCo's maximum) keep the measured violation below 1e-7 m
-         of pitch arc under the
-         cam load (evvt validate, "mesh compliance"). -->
+         floor) and solimp 0.9999 (MuJoCo's maximum); evvt_mj's compiled model stiffens
+         these rows further (mjmodel.build.MESH_INVWEIGHT_SCALE), which MJCF cannot say
+         (evvt validate, "mesh compliance", bounds the violation under the cam load). -->
     <default class="mesh">
-      <equality solref="1e-4 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
+      <equality solref="2e-4 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
     </default>
   </default>
 
@@ -141,7 +141,7 @@
          is the 45 crank-deg mechanical phasing range (end stops); 0 = most retarded.
          Damping: oil film between the camshaft nose and the ring hub. -->
     <fixed name="phase" range="0 0.392699" damping="1.39e-3"
-           solreflimit="1e-4 1" solimplimit="0.99 0.9999 0.001 0.5 2">
+           solreflimit="2e-4 1" solimplimit="0.99 0.9999 0.001 0.5 2">
       <joint joint="sun" coef="1"/>
       <joint joint="ring" coef="-1"/>
     </fixed>

@@ -494,8 +494,9 @@ def belt_damping(ks, zetas, sim_cases):
     for k in ks:
         cells = []
         for z in zetas:
-            p = _params(k, zeta=z)
-            if p.belt.damping > 100.0:
+            try:
+                p = _params(k, zeta=z)
+            except ValueError:  # a damping beyond belt.damping's bound
                 cells.append("-")
                 continue
             cells.append(f"{1e3 * ripple_hold(p, 1500)['headroom_v']:+.1f}")

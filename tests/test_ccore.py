@@ -280,9 +280,19 @@ def test_c_program_steps_the_simulators_model_bit_identically(program, tmp_path,
 
 def test_c_program_runs_the_exported_mjcf(program, tmp_path):
     """The MJCF `evvt model --export` writes, loaded by the C program with the same start:
-    the phase follows the simulator's to within the XML's rounding of the model's numbers."""
+    the phase follows the simulator's to within the XML's rounding of the model's numbers
+    when the simulator's mesh rows are as MJCF has them (MJCF cannot carry the compiled
+    model's stiffened rows, build.MESH_INVWEIGHT_SCALE: an .mjb does)."""
+    from evvt_mj.mjmodel.build import MESH_INVWEIGHT_SCALE
+
     p = paper()
-    sim = _started(p)
+    sim = Simulator(p)
+    m = sim.model
+    for i in range(m.ntendon):
+        if m.tendon(i).name.startswith("mesh_"):
+            m.tendon_invweight0[i] /= MESH_INVWEIGHT_SCALE
+    sim.reset(phase_deg=20.0, rpm=3000.0)
+    sim.set_command(sim.ring_speed_deg_s() + STEP_DEG_S)
     xml, args = tmp_path / "evvt.xml", tmp_path / "args.txt"
     export_model(xml, p, teeth=False)
     _args(sim, args)

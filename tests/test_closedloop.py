@@ -66,16 +66,17 @@ def test_loop_rejects_bad_inputs():
 # physics step, the governor's fast pole integrated exactly, the time stepping consistent
 # with MuJoCo's leapfrog (centred cam-torque interval, speeds extrapolated to the step
 # instant for the governor and the dampers, command changes split over their kick, start
-# from v(-dt/2)) and the ring drive stiff (1e7 on 1000 kg m^2).
+# from v(-dt/2)), the ring drive stiff (1e7 on 1000 kg m^2), the camshaft on the sun, the
+# mesh rows stiffened and dt 1e-4 s.
 PINNED = {
-    (1500, 4, "pd"): (3.5, 2.71, 1.49, 0.02),
-    (1500, 4, "pdff"): (0.63, -0.35, -0.83, -1.0),
+    (1500, 4, "pd"): (3.5, 2.71, 1.48, 0.02),
+    (1500, 4, "pdff"): (0.63, -0.34, -0.83, -1.0),
     (1500, 4, "occ"): (0.55, -0.75, -1.13, -1.1),
     (2000, 4, "pd"): (5.21, 3.84, 2.05, 0.02),
     (2000, 4, "pdff"): (1.35, 0.21, -0.6, -1.11),
     (2000, 4, "occ"): (1.42, -0.19, -1.02, -1.38),
     (2000, 8, "pd"): (6.73, 5.16, 2.32, 0.1),
-    (2000, 8, "pdff"): (1.8, 0.84, -0.04, -0.69),
+    (2000, 8, "pdff"): (1.8, 0.84, -0.04, -0.68),
     (2000, 8, "occ"): (1.8, 0.64, -0.32, -0.9),
     (2000, 16, "pd"): (7.2, 5.37, 2.68, 0.21),
     (2000, 16, "pdff"): (2.01, 1.1, 0.25, -0.47),

@@ -122,7 +122,7 @@ def test_belt_refuses_a_timestep_its_mode_cannot_take():
     from evvt_mj import Simulator
 
     with pytest.raises(
-        ValueError, match=r"solver\.timestep = 5e-05: must be <= .* belt\.stiffness = 1e\+06"
+        ValueError, match=r"solver\.timestep = 0\.0001: must be <= .* belt\.stiffness = 1e\+06"
     ):
         Simulator(paper(belt__stiffness=1e6))
 
@@ -130,7 +130,8 @@ def test_belt_refuses_a_timestep_its_mode_cannot_take():
 def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
     """OCC (42) + ff on the Sec. 4 transition, cam profile off.  On a bare sun gear
     (no camshaft) the belt carries only the steady friction, preloaded at the start:
-    behind 1e4 N m/rad the cycle-end errors are the rigid drive's within 5e-3 crank deg.
+    behind 1e4 N m/rad the cycle-end errors are the rigid drive's within 5e-3 crank deg
+    (at dt 5e-5 s: the light ring side's mode on that belt, 5800 rad/s, needs dt <= 8.6e-5).
     The camshaft on the sun adds its inertial reaction on the ring while phasing
     (M_rc dwc/dt, :func:`evvt_mj.physics.gearset.ring_carrier_mass_matrix`: 3.0e-3 kg m^2
     times up to 70 rad/s^2 of carrier acceleration), which twists the belt by about
@@ -155,7 +156,7 @@ def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
     def belt(k):
         return {"belt__stiffness": k, "belt__damping": 0.1}
 
-    bare = {"cam__camshaft_inertia": 0.0}
+    bare = {"cam__camshaft_inertia": 0.0, "solver__timestep": 5e-5}  # mode 5800 rad/s
     assert np.max(np.abs(ends(**bare, **belt(1e4)) - ends(**bare))) < 5e-3
     rigid = ends()
     d2, d10 = (np.max(np.abs(ends(**belt(k)) - rigid)) for k in (2e3, 1e4))

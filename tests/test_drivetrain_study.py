@@ -8,12 +8,13 @@ from evvt_mj.studies import drivetrain as study
 
 
 def test_belt_params_give_the_belt_its_damping_ratio():
-    """c = 2 zeta sqrt(k J): the belt alone gives the ring's mode the ratio asked for (the
-    mode's ratio is that plus the oil films' share)."""
+    """c = 2 zeta sqrt(k J): the belt alone gives the ring's mode (as it is without the
+    belt's damper) the ratio asked for; the mode's ratio is that plus the share of the oil
+    films and the governor."""
     p = study.belt_params(bench(), 3000.0, zeta=0.05)
-    m = belt_mode(p)
-    own = p.belt.damping / (2 * m["inertia_kg_m2"] * m["omega_rad_s"])
-    assert own == pytest.approx(0.05, rel=1e-12) and m["zeta"] > 0.05
+    m0 = belt_mode(p.replace(belt__damping=0.0))
+    own = p.belt.damping / (2 * m0["inertia_kg_m2"] * m0["omega_rad_s"])
+    assert own == pytest.approx(0.05, rel=1e-12) and belt_mode(p)["zeta"] > 0.05
     assert study.belt_params(bench(), None) == bench()
 
 

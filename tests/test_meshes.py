@@ -110,7 +110,7 @@ def test_mesh_timestep_is_refused_above_the_fastest_mode():
     assert planet < 0.5 / dmax < 1.2 * planet  # the planet's mode bounds it from below
     with pytest.raises(
         ValueError,
-        match=r"solver\.timestep = 5e-05: must be <= 3\.93e-06 s "
+        match=r"solver\.timestep = 0\.0001: must be <= 3\.93e-06 s "
         r"for gears\.mesh_stiffness = 1e\+08",
     ):
         Simulator(p)

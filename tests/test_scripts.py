@@ -1,5 +1,6 @@
 """The example scripts run (so they cannot rot)."""
 
+import re
 import runpy
 import sys
 from pathlib import Path
@@ -35,9 +36,9 @@ def test_benchmark_speed_runs(monkeypatch, capsys):
         "disabled / enabled",
         "numpy / C",
         "replay reproduces the run's phase     : True",
-        "state bit-identical after 1000 steps: True",
     ):
         assert ratio in out, ratio
+    assert re.search(r"state bit-identical after \d+ steps: True", out), out
 
 
 def _run(monkeypatch, name, *args):

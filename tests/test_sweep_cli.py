@@ -345,8 +345,8 @@ def test_a_sweep_too_large_is_refused_at_once_with_its_estimate(tmp_path, capsys
     assert (
         "1000000000 runs (1000 x 1000 x 1000 grid points) is more than --max-runs 100000" in err[0]
     )
-    # 0.05 s simulated = 1000 steps of 5e-5 s at 8 us: 8 ms a run, 1e9 runs on 2 workers
-    assert "1000 physics steps a run" in err[0] and "46.3 days on 2 local worker" in err[0]
+    # 0.05 s simulated = 500 steps of 1e-4 s at 8 us: 4 ms a run, 1e9 runs on 2 workers
+    assert "500 physics steps a run" in err[0] and "23.1 days on 2 local worker" in err[0]
     assert "1.2 TB of runs.jsonl" in err[0] and "--max-runs 1000000000" in err[0]
     assert took < 1.0 and not out.exists()
 

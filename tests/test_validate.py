@@ -83,14 +83,13 @@ def test_tooth_force_rows_compare_like_with_like():
 
 
 def test_tolerances_are_about_ten_times_the_measured_error():
-    """The bars sit about 10x above what each check measures today (each
-    check's docstring gives its measured value): spot-check the defaults, so that a bar
-    is not widened quietly.  Willis (1e-4) and mesh compliance (1e-6) sit
-    closer, for the reason their docstrings give."""
+    """The bars sit about 10x above what each check measures today (`evvt validate`
+    prints the measured errors beside them): spot-check the defaults, so that a bar
+    is not widened quietly."""
     import inspect
 
     sig = {c.__name__: inspect.signature(c).parameters for c in v.ALL_CHECKS}
-    assert sig["check_willis"]["tol"].default == 1e-4
+    assert sig["check_willis"]["tol"].default == 1e-5
     assert sig["check_phase_integral"]["tol"].default == 1e-3
     assert sig["check_phase_integral"]["duration"].default == 10.0
     assert sig["check_open_loop_steps"]["tol"].default == 5e-4

@@ -433,17 +433,17 @@ class BeltParams:
         unit="N m/rad",
         why=(
             "a chain drive is about 1e4-1e5; at 1e7 the default gear set's ring mode is at "
-            "1.8e5 rad/s and needs dt < 2.7e-6 s"
+            "6.9e4 rad/s and needs dt < 7.2e-6 s"
         ),
     )
     damping: float = bounded(
         0.0,
         0.0,
-        100.0,
+        300.0,
         unit="N m s/rad",
         why=(
             "critical damping of the default gear set's ring mode at the largest stiffness "
-            "is 2 sqrt(k J) = 110"
+            "is 2 sqrt(k J) = 290"
         ),
     )
 
@@ -614,9 +614,11 @@ class SolverParams:
         Physics step dt [s]; the default from the convergence study
         (scripts/timestep_envelope.py: halving dt must move the phase after 1 s by less
         than its bar at every point of both presets' grid, 600-6000 rpm, oil
-        -20/25/110 C, open and closed loop) and from `evvt validate`, whose row eq. (1)
-        Willis with the cam load at 600 rpm is the one that bounds it (the soft meshes,
-        solref 2 dt, let the preload steps through as a brief slip, in proportion to dt).
+        -20/25/110 C, open and closed loop) and from `evvt validate`, every row of which
+        must pass at it.  The errors that grow fastest with dt are the governor loop's
+        (T(s), second order) and the soft meshes' brief slip under the cam load's
+        preload steps (eq. (1) Willis at 600 rpm, first order; small since the compiled
+        model stiffens the mesh rows, :data:`evvt_mj.mjmodel.build.MESH_INVWEIGHT_SCALE`).
         Bounds 1e-6 .. 5e-3 s: below 1e-6 a simulated second takes more than 1e6 steps,
         for no accuracy; above 5e-3 the step exceeds the 5 ms control period.  The upper
         bound for a given parameter set is :func:`evvt_mj.physics.governor.max_timestep`
@@ -633,7 +635,7 @@ class SolverParams:
     """
 
     timestep: float = bounded(
-        5e-5,
+        1e-4,
         1e-6,
         5e-3,
         unit="s",

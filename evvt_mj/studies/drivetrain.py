@@ -57,19 +57,15 @@ FREQS_HZ = (0.8, 1.0, 1.5)
 
 def belt_params(base, stiffness: float | None, zeta: float = BELT_ZETA):
     """``base`` behind a belt of ``stiffness`` [N m/rad] whose damping gives the ring's
-    mode the damping ratio ``zeta`` by itself, c = 2 zeta sqrt(k J) (J the mode's inertia,
-    :func:`evvt_mj.physics.belt.belt_mode`); ``base`` itself for None (rigid)."""
+    mode the damping ratio ``zeta`` by itself, c = 2 zeta sqrt(k J), J and omega_n the
+    mode's inertia and frequency without the belt's damper
+    (:func:`evvt_mj.physics.belt.belt_mode`); ``base`` itself for None (rigid)."""
     if stiffness is None:
         return base
-    # J depends a little on the damping (the damped mode's frequency): to a fixed point
-    p = base.replace(belt__stiffness=stiffness)
-    for _ in range(50):
-        c = 2.0 * zeta * math.sqrt(stiffness * belt_mode(p)["inertia_kg_m2"])
-        done = abs(c - p.belt.damping) <= 1e-14 * c
-        p = p.replace(belt__damping=c)
-        if done:
-            return p
-    raise RuntimeError(f"belt_params: the belt damping for zeta = {zeta!r} did not converge")
+    J = belt_mode(base.replace(belt__stiffness=stiffness, belt__damping=0.0))["inertia_kg_m2"]
+    return base.replace(
+        belt__stiffness=stiffness, belt__damping=2.0 * zeta * math.sqrt(stiffness * J)
+    )
 
 
 def _mode_hz(p):

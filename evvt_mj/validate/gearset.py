@@ -39,7 +39,7 @@ def check_willis(
     rpms=(600.0, 3000.0, 6000.0),
     cam=(False, True),
     duration=0.2,
-    tol=1e-4,
+    tol=1e-5,
     base: EVVTParams | None = None,
 ) -> list[Row]:
     """Eq. (1) Willis and eq. (9) planet relations evaluated on the bodies' angular
@@ -48,10 +48,11 @@ def check_willis(
     largest; error: relative to the ring speed at that sample.  ``base``: the parameters
     (default the paper preset).
 
-    The bar 1e-4 sits closer than ten times above the envelope's worst point: with the
-    cam load on, the residual is the gear meshes' soft-constraint slip under the cam
-    load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt and largest at
-    low rpm, so this is the row that bounds the default time step (README, Validation)."""
+    With the cam load on, the residual is the gear meshes' soft-constraint slip under the
+    cam load's preload steps (solref 2 dt, MuJoCo's floor), proportional to dt and
+    largest at low rpm, and to the mesh rows' regulariser, which the compiled model makes
+    100 times smaller than MJCF can (:data:`evvt_mj.mjmodel.build.MESH_INVWEIGHT_SCALE`).
+    A wrong gear ratio shows as a residual of the order of the ratio's error itself."""
     rows = []
     base = paper() if base is None else base
     for c in cam:
