@@ -20,7 +20,16 @@ def add_parser(add) -> None:
         "file's preset, else paper)",
     )
     m.add_argument("--params", metavar="FILE", help=PARAMS_HELP)
-    m.add_argument("--export", required=True, metavar="PATH", help="output .xml path")
+    m.add_argument(
+        "--export",
+        required=True,
+        metavar="PATH",
+        help=(
+            "output .xml path (MJCF; it cannot carry the compiled model's stiffened mesh "
+            "rows, evvt_mj.mjmodel.build.MESH_INVWEIGHT_SCALE, so a run of it slips a "
+            "little more at the meshes than `evvt simulate`'s)"
+        ),
+    )
     m.set_defaults(func=run)
 
 
