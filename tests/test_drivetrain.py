@@ -127,6 +127,32 @@ def test_belt_refuses_a_timestep_its_mode_cannot_take():
         Simulator(paper(belt__stiffness=1e6))
 
 
+def test_an_overdamped_belt_mode_is_the_rings_two_real_poles():
+    """A belt damper far beyond critical (30 N m s/rad on 1000 N m/rad, zeta ~ 10) leaves
+    the ring two real poles, about -c / J and -k / c (J = M_rr - M_rc^2 / M_cc): the mode
+    is that pair (omega_n^2 their product, 2 zeta omega_n their sum), not the governor's
+    oscillatory pair, and the simulator refuses a step its fast pole cannot take."""
+    from evvt_mj import Simulator
+
+    p = paper(belt__stiffness=1e3, belt__damping=30.0)
+    m = belt.belt_mode(p)
+    M = gearset.ring_carrier_mass_matrix(p)
+    J = M[0, 0] - M[0, 1] ** 2 / M[1, 1]
+    assert m["zeta"] > 5.0
+    assert 2 * m["zeta"] * m["omega_rad_s"] == pytest.approx(30.0 / J + 1e3 / 30.0, rel=0.01)
+    assert m["omega_rad_s"] == pytest.approx(math.sqrt(1e3 / J), rel=0.02)
+    assert belt.belt_max_timestep(p) == pytest.approx(0.25 / (m["zeta"] * m["omega_rad_s"]))
+    with pytest.raises(ValueError, match=r"belt\.damping = 30 N m s/rad .* zeta 10\.4"):
+        Simulator(p)
+    # underdamped, the same pair is the oscillatory one: |lam| and -Re(lam) / |lam|
+    q = paper(belt__stiffness=2e3, belt__damping=0.05)
+    lam = np.linalg.eigvals(belt._state_matrix(q))
+    top = lam[np.argmax(lam.imag)]
+    mq = belt.belt_mode(q)
+    assert mq["omega_rad_s"] == pytest.approx(abs(top), rel=1e-12)
+    assert mq["zeta"] == pytest.approx(-top.real / abs(top), rel=1e-9)
+
+
 def test_closed_loop_on_a_belt_drive_without_cam_ripple_is_the_rigid_one():
     """OCC (42) + ff on the Sec. 4 transition, cam profile off.  On a bare sun gear
     (no camshaft) the belt carries only the steady friction, preloaded at the start:

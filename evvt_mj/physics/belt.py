@@ -11,8 +11,12 @@ filter are two more states.  The governor's velocity gain is not light: the carr
 own pole, (kdm + B) / J, lies within a factor of a few of the ring's mode once the
 camshaft is on the sun, so the carrier is neither free nor held on the mode, and the
 mode is found from the eigenvalues of the whole linear system, not by projecting the
-dampers on an undamped shape.  The mode is the oscillatory pair
-lam = -zeta omega_n +- j omega_n sqrt(1 - zeta^2).
+dampers on an undamped shape.  The ring's mode is the pair of eigenvalues whose
+eigenvectors move the ring more than the carrier (the governor's pair, the filter's
+pole and the free rotation move the carrier), with the characteristic polynomial
+s^2 + 2 zeta omega_n s + omega_n^2 = (s - lam1)(s - lam2): lam = -zeta omega_n +- j
+omega_n sqrt(1 - zeta^2) while zeta < 1, two real poles beyond (heavy belt damping, or
+the bench's oil films on a belt below about 100 N m/rad).
 """
 
 from __future__ import annotations
@@ -65,31 +69,32 @@ def belt_mode(p: EVVTParams) -> dict:
     Returns
     -------
     dict
-        ``omega_rad_s`` natural frequency omega_n = |lam| [rad/s], ``frequency_hz``,
-        ``zeta`` damping ratio -Re(lam) / |lam| [-], ``inertia_kg_m2`` the inertia the
-        belt's spring sees on the mode, k / omega_n^2 [kg m^2], ``shape`` (ring, carrier)
-        [-], the carrier's motion per unit ring motion in phase with it (the real part
-        of the eigenvector's ratio); None for a rigid drive.
-
-    Raises
-    ------
-    ValueError
-        The belt's damping is so high that the ring has no oscillatory mode.
+        ``omega_rad_s`` natural frequency omega_n = sqrt(lam1 lam2) [rad/s] (|lam| of an
+        oscillatory pair), ``frequency_hz``, ``zeta`` damping ratio
+        -(lam1 + lam2) / (2 omega_n) [-] (above 1: overdamped, two real poles),
+        ``inertia_kg_m2`` the inertia the belt's spring sees on the mode, k / omega_n^2
+        [kg m^2], ``shape`` (ring, carrier) [-], the carrier's motion per unit ring
+        motion in phase with it (the real part of the eigenvector's ratio; of the slower
+        pole when overdamped); None for a rigid drive.
     """
     if p.belt.rigid:
         return None
     lam, vec = np.linalg.eig(_state_matrix(p))
-    i = int(np.argmax(lam.imag))
-    if lam[i].imag <= 0.0:
-        raise ValueError(
-            f"belt.damping = {p.belt.damping!r}: the ring has no oscillatory mode on the "
-            f"belt of {p.belt.stiffness:g} N m/rad (overdamped)"
+    ring, carrier = np.abs(vec[0]), np.abs(vec[1])
+    share = ring / np.maximum(ring + carrier, np.finfo(float).tiny)
+    pair = np.argsort(share)[-2:]
+    l1, l2 = lam[pair]
+    if abs(l1.imag + l2.imag) > 1e-9 * max(abs(l1), abs(l2)):
+        raise RuntimeError(
+            f"belt_mode: the two ring-dominated eigenvalues {l1:.6g}, {l2:.6g} are not a "
+            f"conjugate or a real pair (belt.stiffness = {p.belt.stiffness!r})"
         )
-    w = float(abs(lam[i]))
+    w = math.sqrt(float((l1 * l2).real))
+    i = max(pair, key=lambda j: (lam[j].imag, -abs(lam[j])))
     return {
         "omega_rad_s": w,
         "frequency_hz": w / (2 * math.pi),
-        "zeta": float(-lam[i].real / w),
+        "zeta": float(-(l1 + l2).real / (2.0 * w)),
         "inertia_kg_m2": p.belt.stiffness / w**2,
         "shape": (1.0, float((vec[1, i] / vec[0, i]).real)),
     }
@@ -97,7 +102,8 @@ def belt_mode(p: EVVTParams) -> dict:
 
 def belt_max_timestep(p: EVVTParams) -> float:
     """Largest physics step [s] for the belt's mode: omega_n dt <= 0.5 and, for its
-    damping, 2 zeta omega_n dt <= 0.5.  The belt's spring and damper are explicit in
+    damping, 2 zeta omega_n dt <= 0.5 (overdamped: the sum of the two poles' rates,
+    more than the faster one's).  The belt's spring and damper are explicit in
     MuJoCo's leapfrog (the damper on the extrapolated speed, evvt_mj.physics.governor), stable
     for omega dt < 2; at 0.5 the mode's frequency is 1 % high, (omega dt)^2 / 24.
     Infinite for a rigid drive."""

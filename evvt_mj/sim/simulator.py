@@ -127,9 +127,10 @@ class Simulator:
             mode = belt_mode(self.params)
             raise ValueError(
                 f"solver.timestep = {self.params.solver.timestep!r}: must be <= {dbelt:.3g} s "
-                f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad (the ring's mode "
-                f"on the belt, {mode['omega_rad_s']:.4g} rad/s, needs omega dt <= 0.5; "
-                "evvt_mj.physics.belt.belt_max_timestep)"
+                f"for belt.stiffness = {self.params.belt.stiffness:g} N m/rad and belt.damping "
+                f"= {self.params.belt.damping:g} N m s/rad (the ring's mode on the belt, omega_n "
+                f"{mode['omega_rad_s']:.4g} rad/s, zeta {mode['zeta']:.3g}, needs omega_n dt and "
+                "2 zeta omega_n dt <= 0.5; evvt_mj.physics.belt.belt_max_timestep)"
             )
         dmesh = mesh_max_timestep(self.params)
         if self.params.solver.timestep > dmesh:
