@@ -110,12 +110,19 @@ def test_benchmark_sweep_runs(tmp_path, capsys):
 @pytest.mark.slow
 def test_belt_resonance_formulas(capsys):
     """scripts/belt_resonance.py without MuJoCo runs: the belt mode, the loops' margins and
-    the ripple-load thresholds it prints (the full run: python scripts/belt_resonance.py)."""
+    the ripple-load thresholds it prints (the full run: python scripts/belt_resonance.py).
+
+    k* is the stiffness at which the cam ripple's mean load takes the bench drive's 11.3 mV
+    of headroom at 1500 rpm (0.10 N m at 0.111 V per N m).  The camshaft on the sun makes
+    the ring side on the belt 7 times heavier (2.1e-3 kg m^2 against the bare sun gear's
+    3.0e-4), its mode at 1000 N m/rad 110 Hz instead of 290, below which the firing order
+    (50 Hz) makes 93 % of the load: near k* the load falls as k^-2.2 (k^-1.5 on the bare
+    sun), so it meets the headroom a little lower, 1063 N m/rad (1092 on the bare sun)."""
     mod = runpy.run_path(str(SCRIPTS / "belt_resonance.py"), run_name="belt")
     assert mod["main"](["--no-sim"]) == 0
     out = capsys.readouterr().out
-    assert "at 1500 rpm below k* = 1096 N m/rad" in out
-    assert "   1000 | 0.0865, 1.2572, +570.0 | 0.1171, 1.8288, -1.7" in out
+    assert "at 1500 rpm below k* = 1063 N m/rad" in out
+    assert "   1000 | 0.0832, 1.2568, +570.3 | 0.1167, 1.8287, -1.6" in out
 
 
 def test_benchmark_sweep_small_is_eight_one_second_runs(tmp_path):
