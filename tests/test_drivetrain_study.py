@@ -142,10 +142,17 @@ def test_mesh_report_is_made_from_the_rows():
         dict(base, variant="rigid, no play", overrides={}, rms_pd_deg=2.44, pd_cycle4_max_deg=0.21),
         dict(
             base,
-            variant="play 0.3 mm",
-            overrides={"gears__backlash": 3e-4},
-            rms_pd_deg=1.78,
-            pd_cycle4_max_deg=1.7,
+            variant="play 0.2 mm",
+            overrides={"gears__backlash": 2e-4},
+            rms_pd_deg=2.74,
+            pd_cycle4_max_deg=1.9,
+        ),
+        dict(
+            base,
+            variant="play 0.05 mm",
+            overrides={"gears__backlash": 5e-5},
+            rms_pd_deg=2.37,
+            pd_cycle4_max_deg=0.57,
         ),
         dict(
             base,
@@ -170,9 +177,14 @@ def test_mesh_report_is_made_from_the_rows():
         "rise_s": {"5W-20": 0.299, "SAE 30": 0.479},
     }
     md = "\n".join(meshstudy.report_lines(t23, oil, cal))
-    assert "| play 0.3 mm | 1.50 | 1.78 | 0.90 | 0.60 | 1.70 |" in md
-    assert "2.44 crank deg with the paper's meshes and 1.78 at best with play (play 0.3 mm)" in md
-    assert "stands 1.70 deg off at worst (the paper's: 0.2; rigid 0.21)" in md
+    assert "| play 0.2 mm | 1.50 | 2.74 | 0.90 | 0.60 | 1.90 |" in md
+    assert (
+        "2.44 crank deg with the paper's meshes and 2.37 with play 0.05 mm, 2.74 with play "
+        "0.2 mm: only play 0.05 mm brings it nearer the paper (by at most 0.07)"
+    ) in md
+    # the plays in order of size; 2 b / rs = 0.51 and 2.04 crank deg
+    assert "stands 0.57, 1.90 deg off at worst, 0.93-1.12 of the play's width" in md
+    assert "(the paper's: 0.2; rigid 0.21)" in md
     assert "changes the PD column's RMS by -0.002 crank deg" in md and "(22 kHz)" in md
     assert "| play 0.5 mm | FAILED: end stop |" in md
     assert "| 0.97 | 5W-20 | 0.310 | 0.3 |" in md and "| 0.97 | SAE 30 | FAILED: stop | |" in md
@@ -184,17 +196,50 @@ def test_mesh_report_is_made_from_the_rows():
 
 @pytest.mark.slow
 def test_a_play_shows_in_the_pd_columns_fourth_cycle():
-    """Tables 2-3 with a 0.2 mm play per mesh: the phase stands in the play, so the PD
-    column's worst fourth-cycle error grows (measured 1.01 against 0.21 crank deg with
-    the paper's meshes) while its RMS difference to the paper falls (1.89 against 2.44)."""
-    from evvt_mj.studies import meshstudy
+    """Tables 2-3 with a 0.2 mm play per mesh (the sun's play 2 b / rs = 2.04 crank deg of
+    phase): the cam torque reverses eight times a camshaft turn and throws the sun across
+    the play each time, and the cycle ends, at one crank angle, fall just after a reversal
+    towards the retard flank.  The sun with the camshaft (20 times the bare sun gear's
+    inertia) has not left the advance flank by then: the PD column's cycle-end errors read
+    the phase about half the play high from the second cycle on, so its worst fourth-cycle
+    error grows (measured 1.90 against 0.21 crank deg with the paper's meshes) and its RMS
+    difference to the paper rises (2.74 against 2.44).  A bare sun gear follows the
+    reversal at once and is mid-crossing at the cycle end (RMS 1.85: a play seemed to
+    bring the PD column nearer the paper).  The gear set's own position, the cycle-end
+    error less the sun's offset in the play, is the same for both suns (measured within
+    0.07 crank deg): the loop is not changed, the instant's reading is."""
+    import math
 
-    rigid, play = meshstudy.tables23_mesh_rows(
-        variants=(("rigid", {}), ("play 0.2 mm", {"gears__backlash": 2e-4})), log=lambda s: None
+    import numpy as np
+
+    from evvt_mj.params.presets import paper
+    from evvt_mj.physics.meshes import backlash_play
+    from evvt_mj.studies import meshstudy, simstudy
+
+    play, bare = {"gears__backlash": 2e-4}, {"cam__camshaft_inertia": 0.0}
+    rigid, heavy, light = meshstudy.tables23_mesh_rows(
+        variants=(("rigid", {}), ("play 0.2 mm", play), ("bare sun", {**play, **bare})),
+        log=lambda s: None,
     )
-    assert play["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + 0.5
-    assert play["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
-    assert rigid["mesh_mode_hz"] is None and play["mesh_mode_hz"] is None
+    half = math.degrees(backlash_play(paper(**play)))  # half the play in phase [crank deg]
+    assert heavy["pd_cycle4_max_deg"] > rigid["pd_cycle4_max_deg"] + half
+    assert heavy["rms_pd_deg"] > rigid["rms_pd_deg"] + 0.2
+    assert light["rms_pd_deg"] < rigid["rms_pd_deg"] - 0.3
+    assert rigid["mesh_mode_hz"] is None and heavy["mesh_mode_hz"] is None
+
+    def at_ends(**kw):
+        _, runs = simstudy.run_cells(
+            cells=((2000, 4),), controllers=("pd",), base=paper(**kw), keep_runs=True
+        )
+        run = runs[(2000, 4, "pd")]
+        tr = run.trajectory
+        i = [int(np.argmin(np.abs(tr.t_s - t))) for t in run.cycle_ends[:, 0]]
+        return run.cycle_end_error_deg, np.asarray(tr.play_deg)[i]
+
+    (eh, ph), (el, pl) = at_ends(**play), at_ends(**play, **bare)
+    assert np.all(ph[1:] > 0.5 * half) and ph[-1] > 0.8 * half  # on the advance flank
+    assert abs(pl[-1]) < 0.25 * half  # mid-crossing
+    assert np.max(np.abs((eh - ph) - (el - pl))) < 0.1
 
 
 @pytest.mark.slow

@@ -37,7 +37,7 @@ __all__ = [
 #: (label, overrides) of the Tables 2-3 runs: no play (the paper's), plays of 0.05-0.5 mm
 #: per mesh (automotive gears of module 1.5: 0.03-0.2 mm), steel-like mesh stiffness
 #: (1.1e8 N/m for 8 mm of face, ISO 6336) with and without play.  The elastic meshes
-#: need dt below their fastest mode (evvt_mj.physics.meshes.mesh_max_timestep: 3.6e-6 s).
+#: need dt below their fastest mode (evvt_mj.physics.meshes.mesh_max_timestep: 3.9e-6 s).
 _ELASTIC = {"gears__mesh_stiffness": 1e8, "gears__mesh_damping": 100.0, "solver__timestep": 2.5e-6}
 MESH_VARIANTS = (
     ("rigid, no play", {}),
@@ -172,16 +172,38 @@ def report_lines(t23: list[dict], oil: list[dict], cal: dict | None = None) -> l
         if "gears__backlash" in r["overrides"] and "gears__mesh_stiffness" not in r["overrides"]
     ]
     if rigid and plays:
-        best = min(plays, key=lambda r: r["rms_pd_deg"])
+        plays = sorted(plays, key=lambda r: r["overrides"]["gears__backlash"])
+        r0 = rigid["rms_pd_deg"]
+        nearer = [r for r in plays if r["rms_pd_deg"] < r0]
+        # the cycle-4 offset against the sun's play 2 b / rs in phase [crank deg]
+        frac = [
+            r["pd_cycle4_max_deg"] / (2 * np.degrees(meshes.backlash_play(paper(**r["overrides"]))))
+            for r in plays
+        ]
         lines += [
             "",
-            f"- The PD column's RMS difference to the paper is {rigid['rms_pd_deg']:.2f} "
-            f"crank deg with the paper's meshes and {best['rms_pd_deg']:.2f} at best with "
-            f"play ({best['variant']}), whose fourth cycle then stands "
-            f"{best['pd_cycle4_max_deg']:.2f} deg off at worst (the paper's: "
-            f"{best['paper_pd_cycle4_max_deg']:.1f}; rigid "
-            f"{rigid['pd_cycle4_max_deg']:.2f}): a play trades the first cycles' "
-            "difference for a standing offset the paper does not show.",
+            f"- The PD column's RMS difference to the paper is {r0:.2f} crank deg with the "
+            "paper's meshes and "
+            + ", ".join(f"{r['rms_pd_deg']:.2f} with {r['variant']}" for r in plays)
+            + ": "
+            + (
+                "only "
+                + ", ".join(r["variant"] for r in nearer)
+                + (" brings" if len(nearer) == 1 else " bring")
+                + " it nearer the paper (by at most "
+                f"{r0 - min(r['rms_pd_deg'] for r in nearer):.2f})"
+                if nearer
+                else "no play brings it nearer the paper"
+            )
+            + ".  The fourth cycle then stands "
+            + ", ".join(f"{r['pd_cycle4_max_deg']:.2f}" for r in plays)
+            + " deg off at worst, "
+            + "-".join(dict.fromkeys((f"{min(frac):.2f}", f"{max(frac):.2f}")))
+            + " of the play's width (the "
+            f"paper's: {rigid['paper_pd_cycle4_max_deg']:.1f}; rigid "
+            f"{rigid['pd_cycle4_max_deg']:.2f}): the cycle-end reading catches the sun "
+            "where the cam torque's last reversal left it in the play, a standing offset "
+            "the paper does not show.",
         ]
     stiff = [
         r
