@@ -24,8 +24,8 @@ def add_parser(add) -> None:
         "identification, (56)-(60), Table 6, Sec. 7.4) on the bench preset; "
         "drivetrain: beyond the paper, Table 6 and Tables 2-3 behind timing "
         "belts of 300-10000 N m/rad, Tables 2-3 with gear backlash and mesh "
-        "stiffness, the Sec. 7.4 oil step with mesh losses (about 4 min on "
-        "2 cores; --quick: Table 6 at 1 Hz only, about 1 min); all: "
+        "stiffness, the Sec. 7.4 oil step with mesh losses (about 1 min on one "
+        "core; --quick: Table 6 at 1 Hz only, about 30 s); all: "
         "sim-study, bench and the quick drivetrain (into DIR/sim-study, "
         "DIR/bench, DIR/drivetrain), an animation (DIR/animation.mp4, skipped "
         "with a note if nothing renders) and DIR/index.md linking them",

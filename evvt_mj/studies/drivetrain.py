@@ -200,23 +200,30 @@ def report_markdown(
     lines += ["", "## What it shows", ""]
     if at1:
         best = max(healthy or at1, key=lambda r: r["mag"])
+        lo, hi = (f(r["mode_hz"] for r in at1) for f in (min, max))
         lines.append(
             f"- At 1000 rpm and 1 Hz the largest magnitude behind a belt is "
             f"{best['mag']:.3f} ({best['controller']}, {_k(best['stiffness'])} N m/rad); "
             f"the paper's is {best['paper_mag']:g}.  The belt's mode sits at "
-            f"{min(r['mode_hz'] for r in at1):.0f}-{max(r['mode_hz'] for r in at1):.0f} Hz, "
-            "two decades above the loop's 1 Hz."
+            f"{lo:.0f}-{hi:.0f} Hz, {math.log10(lo):.1f}-{math.log10(hi):.1f} decades above "
+            "the loop's 1 Hz."
         )
     lost = [r for r in ok6 if r["mag"] < 0.1]
     if lost:
         pts = sorted({(r["stiffness"] or 0.0, r["rpm"]) for r in lost})
         lim = [100 * r["limit_share"] for r in lost if r["limit_share"] is not None]
+        stops = [100 * r["stops_share"] for r in lost]
         lines.append(
             "- The loop did not follow the sinusoid (magnitude below 0.1) behind "
             + ", ".join(f"{_k(k or None)} N m/rad at {rpm} rpm" for k, rpm in pts)
             + (
                 f": the motor at its voltage limit {min(lim):.0f}-{max(lim):.0f} % of the time"
                 if lim
+                else ""
+            )
+            + (
+                f", the phaser at an end stop {min(stops):.0f}-{max(stops):.0f} %"
+                if max(stops) >= 0.5
                 else ""
             )
             + "."
