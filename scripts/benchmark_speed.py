@@ -31,7 +31,11 @@ The script runs OpenBLAS on one thread itself (as the ``evvt`` command does) unl
 environment sets a thread count, and works on older checkouts of the package too
 (``PYTHONPATH=OLD_CHECKOUT python scripts/benchmark_speed.py``) for before/after figures.
 
-Usage: python scripts/benchmark_speed.py [--repeats N] [--quick]
+``--dt S`` sets the physics timestep [s] of every MuJoCo model the script steps in-process
+and of the BLAS section's loops (``solver.timestep`` of the paper preset; default the
+package's default); the start-up figures time the ``evvt`` command at its own default.
+
+Usage: python scripts/benchmark_speed.py [--repeats N] [--quick] [--dt S]
 (``--quick``: fewer repeats and a shorter run, to check that the script works.)
 """
 
@@ -112,18 +116,25 @@ def interleaved(fns: dict, rounds: int) -> dict:
     return out
 
 
-def closed_loop(repeats, duration):
+def preset(dt):
+    """The paper preset [``solver.timestep`` = ``dt`` s; None: the package's default]."""
+    from evvt_mj import paper
+
+    return paper() if dt is None else paper(solver__timestep=float(dt))
+
+
+def closed_loop(repeats, duration, dt=None):
     import math
 
     import mujoco
 
     import controllers
     import evvt_mj.sim.closedloop as cl
-    from evvt_mj import paper, transition
+    from evvt_mj import transition
     from evvt_mj.mjmodel.native import UD_CMD
     from evvt_mj.sim.plants import make_plant
 
-    p = paper()
+    p = preset(dt)
     plant = make_plant("mujoco", p)
     real_make = cl.make_plant
 
@@ -270,13 +281,13 @@ def startup(repeats):
     }
 
 
-def contact_island(repeats, duration):
+def contact_island(repeats, duration, dt=None):
     import mujoco
     import numpy as np
 
     from evvt_mj import Simulator
 
-    sim = Simulator()
+    sim = Simulator(preset(dt))
     m = sim.model
     n = sim.steps_in(duration)
     bits = mujoco.mjtDisableBit
@@ -370,12 +381,13 @@ def analytic(repeats, duration):
     return {"cam_python_over_c": per["python"] / fastest, "analytic_run_s": t["plant"][1]}
 
 
-def blas(repeats, duration):
+def blas(repeats, duration, dt=None):
+    params = "paper()" if dt is None else f"paper(solver__timestep={float(dt)!r})"
     code = (
         "import json, time\nimport controllers\n"
         "from evvt_mj import paper, run_closed_loop, transition\n"
         "def run():\n"
-        "    run_closed_loop(controllers.make('occ', ff_tau_s=0.0), transition(), paper(), "
+        f"    run_closed_loop(controllers.make('occ', ff_tau_s=0.0), transition(), {params}, "
         f"rpm=1500.0, duration_s={duration!r})\n"
         "run()\n"
         "w, c = time.perf_counter(), time.process_time()\n"
@@ -420,6 +432,12 @@ def main(argv=None):
         "at least 3, for the figures that start a process)",
     )
     ap.add_argument("--quick", action="store_true", help="2 repeats, 0.05 s runs: a smoke run")
+    ap.add_argument(
+        "--dt",
+        type=float,
+        metavar="S",
+        help="physics timestep [s] of the MuJoCo models stepped (default the package's)",
+    )
     a = ap.parse_args(argv)
     repeats = 2 if a.quick else max(1, a.repeats)
     duration = 0.05 if a.quick else 0.4
@@ -437,11 +455,11 @@ def main(argv=None):
     )
     results = {}
     per_process = max(3, repeats // 2) if not a.quick else 2
-    results.update(closed_loop(repeats, duration))
+    results.update(closed_loop(repeats, duration, a.dt))
     results.update(startup(per_process))
-    results.update(contact_island(repeats, duration))
+    results.update(contact_island(repeats, duration, a.dt))
     results.update(analytic(repeats, duration))
-    results.update(blas(per_process, duration))
+    results.update(blas(per_process, duration, a.dt))
     section("ratios")
     for k, v in results.items():
         print(f"{k:24s}: {v:.3f}" if isinstance(v, float) else f"{k:24s}: {v}")

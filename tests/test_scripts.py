@@ -23,11 +23,19 @@ def test_benchmark_runs(monkeypatch, capsys):
 
 
 @pytest.mark.slow
-def test_benchmark_speed_runs(monkeypatch, capsys):
-    """The speed benchmark (a script, not a timed test) runs and prints every ratio."""
-    monkeypatch.setattr(sys, "argv", ["benchmark_speed.py", "--quick"])
+@pytest.mark.parametrize("dt", [None, 1e-4])
+def test_benchmark_speed_runs(monkeypatch, capsys, dt):
+    """The speed benchmark (a script, not a timed test) runs and prints every ratio, at the
+    package's dt or the one --dt gives."""
+    argv = ["benchmark_speed.py", "--quick"] + ([] if dt is None else ["--dt", str(dt)])
+    monkeypatch.setattr(sys, "argv", argv)
     runpy.run_path(str(SCRIPTS / "benchmark_speed.py"), run_name="__main__")
     out = capsys.readouterr().out
+    from evvt_mj.params.groups import SolverParams
+
+    step = dt or SolverParams().timestep
+    n = round(0.05 / step)  # the --quick runs' 0.05 s
+    assert f"({n} steps of {step:g} s" in out and f"({n} steps of the held actuator" in out
     for ratio in (
         "closed loop / bare mj_step",
         "evvt --help / import numpy",
@@ -35,7 +43,7 @@ def test_benchmark_speed_runs(monkeypatch, capsys):
         "disabled / enabled",
         "numpy / C",
         "replay reproduces the run's phase     : True",
-        "state bit-identical after 1000 steps: True",
+        f"state bit-identical after {n} steps: True",
     ):
         assert ratio in out, ratio
 
