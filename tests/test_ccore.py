@@ -294,3 +294,22 @@ def test_c_program_runs_the_exported_mjcf(program, tmp_path):
     # the MJCF writes the model's numbers to 6 significant digits (masses, radii, qpos0:
     # relative 1e-6); measured 7.2e-5 crank deg at most over the run
     assert np.max(np.abs(phase_c[:, 1] - rows[:, 1])) < 1e-3
+
+
+def test_the_cam_torque_reduces_angles_as_fmod_does(tmp_path):
+    """camtorque.c reduces each lobe's angle to [0, 720) without fmod where it can (a third
+    of fmod's time, per lobe and step): the same bits as fmod on 4 million angles of every
+    scale, either sign, at and next to every multiple of 720 up to 2.9e6 deg, and on zeros,
+    huge, infinite and NaN angles (tests/wrap720_check.c)."""
+    cc = shutil.which("gcc") or shutil.which("cc")
+    assert cc, "no C compiler (gcc or cc) on PATH"
+    inc, _ = _mujoco_library()
+    exe = tmp_path / "wrap720_check"
+    src = ROOT / "tests" / "wrap720_check.c"
+    cmd = [cc, "-O2", "-Wall", "-Werror", f"-I{native.CORE_DIR}", f"-I{inc}", str(src)]
+    r = subprocess.run([*cmd, "-o", str(exe), "-lm"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = subprocess.run([str(exe)], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    tried, bad = map(int, out.stdout.split())
+    assert tried > 4_000_000 and bad == 0

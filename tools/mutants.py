@@ -416,8 +416,8 @@ MUTANTS = (
     _m(
         "c-damper-first-order",
         "evvt_mj/mjmodel/csrc/dampers.c",
-        "f += row[j] * (1.5 * v[j] - 0.5 * ud[EVVT_UD_VPREV + j]);",
-        "f += row[j] * v[j];",
+        "w[j] = 1.5 * v[j] - 0.5 * ud[EVVT_UD_VPREV + j];",
+        "w[j] = v[j];",
         "tests/test_simulator.py::test_dampers_act_on_the_speed_at_the_instant",
         "the dampers on the half-step speed instead of the extrapolated one (first order)",
     ),

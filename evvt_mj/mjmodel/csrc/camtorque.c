@@ -4,12 +4,35 @@
 
 #include "evvt_internal.h"
 
+/* x reduced to [0, 720) [crank deg]: fmod(x, 720), plus 720 below 0.  For 0 < x < 1e12
+   without fmod (a third of its time): q = floor(x / 720) as rounded (perhaps one off) is an
+   integer and 720 q an integer below 2^40, exact; when x - 720 q lies in [0, 720) it is
+   fmod's exact result (a multiple of x's last place, below 2x), so the subtraction is
+   exact, and a difference outside [0, 720) rounds to no value inside it (else fmod). */
+static double wrap720(double x) {
+  if (x > 0.0 && x < 1e12) {
+    double q = floor(x * (1.0 / 720.0));
+    double r = x - 720.0 * q;
+    if (r >= 0.0 && r < 720.0) return r;
+  }
+  x = fmod(x, 720.0);
+  return x < 0 ? x + 720.0 : x;
+}
+
+/* wrap720 of an angle within one turn of [0, 720) (-720 < x < 1440) by one addition: there
+   fmod(x, 720) is x itself, or x - 720 (exact: x and 720 within a factor of two) */
+static double wrap720_near(double x) {
+  if (x >= 0.0 && x < 720.0) return x;
+  if (x >= 720.0 && x < 1440.0) return x - 720.0;
+  if (x < 0.0 && x > -720.0) return x + 720.0;
+  return wrap720(x);
+}
+
 /* Fig. 5 cam torque [N m] at a camshaft angle given in crank degrees. */
 double evvt_cam_torque(const evvt_cam_t* c, double cam_crank_deg) {
   double T = c->friction, half = 0.5 * c->duration_deg;
   for (int j = 0; j < c->nlobe; j++) {
-    double x = fmod(cam_crank_deg - c->lobe_centre_deg[j] + half, 720.0);
-    if (x < 0) x += 720.0;
+    double x = wrap720(cam_crank_deg - c->lobe_centre_deg[j] + half);
     if (x < c->duration_deg) {
       double f = x / c->duration_deg;           /* 0..1 across the lobe */
       double sn = sin(2.0 * M_PI * f);
@@ -32,11 +55,6 @@ static double lobe_integral(const evvt_cam_t* c, double x) {
        + c->preload * (f < 0.5 ? x : D - x);
 }
 
-static double wrap720(double x) {
-  x = fmod(x, 720.0);
-  return x < 0 ? x + 720.0 : x;
-}
-
 /* Mean [N m] of the Fig. 5 cam torque over the camshaft angles cam .. cam + sweep [crank
    deg] (sweep of either sign): the exact impulse over a physics step divided by the step,
    when the camshaft turns at constant speed over it.  A sweep below 1e-9 crank deg (shaft
@@ -46,7 +64,7 @@ double evvt_cam_torque_mean(const evvt_cam_t* c, double cam_crank_deg, double sw
   double T = 0.0, half = 0.5 * c->duration_deg;
   for (int j = 0; j < c->nlobe; j++) {
     double x0 = wrap720(cam_crank_deg - c->lobe_centre_deg[j] + half);
-    T += lobe_integral(c, wrap720(x0 + sweep_deg)) - lobe_integral(c, x0);
+    T += lobe_integral(c, wrap720_near(x0 + sweep_deg)) - lobe_integral(c, x0);
   }
   return c->friction + T / sweep_deg;
 }

@@ -35,10 +35,12 @@ void evvt_dampers(evvt_slot_t* s) {
   const double* ud = s->udata;
   const double* v = s->qvel;
   int nv = s->nv;
+  double w[EVVT_MAX_NV];                               /* the speeds at the step's instant */
+  for (int j = 0; j < nv; j++) w[j] = 1.5 * v[j] - 0.5 * ud[EVVT_UD_VPREV + j];
   for (int i = 0; i < nv; i++) {
     double f = 0.0;
     const double* row = s->damp + i * nv;
-    for (int j = 0; j < nv; j++) f += row[j] * (1.5 * v[j] - 0.5 * ud[EVVT_UD_VPREV + j]);
+    for (int j = 0; j < nv; j++) f += row[j] * w[j];
     s->qfrc[i] -= f;
   }
 }
