@@ -343,3 +343,19 @@ def test_bench_resolves_its_voltage_slope_around_motor_overrides():
     q = bench(motor__damping=0.06, motor__voltage_limit_slope=0.0)  # given: as written
     assert q.motor.voltage_limit_slope == 0.0
     assert bench(motor__rotor_inertia=0.2).motor.rotor_inertia == 0.2  # fitted: as written
+
+
+def test_as_dict_is_dataclasses_asdict():
+    """EVVTParams.as_dict reads the fields of its groups one by one (a run's meta) and is
+    dataclasses.asdict of them: the same keys in the same order, the same values, new
+    dicts each time."""
+    import dataclasses
+
+    from evvt_mj.params.presets import PRESETS
+
+    for make in PRESETS.values():
+        for p in (make(), make().replace(belt__stiffness=2e3, gears__backlash=1e-5)):
+            a, b = p.as_dict(), dataclasses.asdict(p)
+            assert a == b and list(a) == list(b)
+            assert all(list(a[g]) == list(b[g]) for g in a)
+            assert p.as_dict() is not a and p.as_dict()["gears"] is not a["gears"]

@@ -60,6 +60,9 @@ def test_quantisation_and_noise():
     assert abs(a.mean()) < 0.03 and a.std() == pytest.approx(0.5, rel=0.05)
     noisy.reset(0.0)
     assert noisy.measure(0.0) == a[0]  # seeded: reset repeats
+    # the noise is the seed's normal stream from the first noisy measurement on
+    want = np.random.default_rng(3).normal(0.0, 0.5, size=4000)
+    assert a.tobytes() == want.tobytes()
 
 
 def test_measurement_seen_by_the_loop_is_the_quantised_event_phase():

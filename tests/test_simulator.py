@@ -424,3 +424,23 @@ def test_the_voltage_limit_follows_the_engine_speed_everywhere():
     assert s.motor_voltage() == v4 == s.health.voltage_limit
     assert s.register_arguments()["gov"][4] == v4
     assert s.model.actuator_gainprm[s.idx.motor_id, 7] == v4
+
+
+def test_a_reset_to_a_held_state_seen_before_puts_the_same_state():
+    """The governor's orbit is computed once per (phase, rpm) and kept: a reset there again,
+    after others, is bit for bit the first one, as a new simulator's."""
+    p = paper()
+    s = Simulator(p)
+
+    def state(sim):
+        d = sim.data
+        return np.concatenate([d.qpos, d.qvel, d.userdata, d.qacc, d.sensordata]).tobytes()
+
+    s.reset(phase_deg=12.0, rpm=2500.0)
+    first = state(s)
+    s.reset(phase_deg=30.0, rpm=1000.0)
+    s.reset(phase_deg=12.0, rpm=2500.0)
+    assert state(s) == first
+    fresh = Simulator(p)
+    fresh.reset(phase_deg=12.0, rpm=2500.0)
+    assert state(fresh) == first

@@ -318,6 +318,27 @@ class Installed:
         self._damp = np.ascontiguousarray(dm)
         self._losses = losses
         self._kinds = _CB + (("sensor",) if losses is not None else ())
+        self._need = userdata_size(nv, losses.n if losses else 0)
+        # the registration's arguments but the timestep: the addresses of the mjData's
+        # arrays (fixed for its lifetime) and of this object's own, taken once
+        self._head = (
+            ctypes.c_void_p(data._address),
+            _ptr(data.qpos),
+            _ptr(data.qvel),
+            _ptr(data.qfrc_passive),
+            _ptr(self._damp),
+            nv,
+            _ptr(data.ctrl),
+            _ptr(data.userdata),
+            _ptr(data.sensordata[self._clock :]),
+            _ptr(self._idx),
+            _ptr(self._gov),
+            *self._flags,
+            _ptr(self._cam),
+            _ptr(self._lobes),
+            len(self._lobes),
+            _ptr(self._sensor),
+        )
         self.active = False
 
     def register_arguments(self) -> dict:
@@ -356,8 +377,7 @@ class Installed:
     def __enter__(self):
         import mujoco
 
-        d = self._data
-        need = userdata_size(self._model.nv, self._losses.n if self._losses else 0)
+        d, need = self._data, self._need
         if len(d.userdata) < need:
             raise RuntimeError(
                 f"nuserdata = {len(d.userdata)}: the model must reserve at "
@@ -371,25 +391,7 @@ class Installed:
                         f"mjcb_{kind} is already set to {cur!r} by other code in this process; "
                         f"evvt_mj will not overwrite it (clear it with mujoco.set_mjcb_{kind}(None))"
                     )
-            rc = lib.evvt_register(
-                ctypes.c_void_p(d._address),
-                _ptr(d.qpos),
-                _ptr(d.qvel),
-                _ptr(d.qfrc_passive),
-                _ptr(self._damp),
-                int(self._model.nv),
-                _ptr(d.ctrl),
-                _ptr(d.userdata),
-                _ptr(d.sensordata[self._clock :]),
-                _ptr(self._idx),
-                _ptr(self._gov),
-                *self._flags,
-                _ptr(self._cam),
-                _ptr(self._lobes),
-                len(self._lobes),
-                _ptr(self._sensor),
-                float(self._model.opt.timestep),
-            )
+            rc = lib.evvt_register(*self._head, float(self._model.opt.timestep))
             if rc == -2:
                 raise RuntimeError("this MjData is already being stepped by another simulator")
             if rc < 0:
@@ -413,7 +415,7 @@ class Installed:
         import mujoco
 
         with _lock:
-            lib.evvt_unregister(ctypes.c_void_p(self._data._address))
+            lib.evvt_unregister(self._head[0])
             if not self.active:
                 return False
             self.active = False

@@ -740,8 +740,16 @@ class EVVTParams:
         return dataclasses.replace(self, **plain)
 
     def as_dict(self) -> dict:
-        """Nested plain dict of every field (for JSON reports)."""
-        return dataclasses.asdict(self)
+        """Nested plain dict of every field (for JSON reports): ``dataclasses.asdict``,
+        read field by field where every value is a plain number, bool or string."""
+        out = {}
+        for name in _field_names(type(self)):
+            group = getattr(self, name)
+            values = {f: getattr(group, f) for f in _field_names(type(group))}
+            if not all(type(v) in _PLAIN for v in values.values()):
+                return dataclasses.asdict(self)
+            out[name] = values
+        return out
 
     @classmethod
     def from_dict(cls, d) -> EVVTParams:
@@ -788,6 +796,19 @@ class EVVTParams:
                     raise ValueError(f"{g}.{name}: unknown field; one of {sorted(known)}")
             groups[g] = _GROUPS[g](**values)  # each group checks its types
         return cls(**groups)
+
+
+#: the value types :meth:`EVVTParams.as_dict` copies as they are
+_PLAIN = frozenset({float, int, bool, str, type(None)})
+_FIELDS: dict = {}  # dataclass -> its field names
+
+
+def _field_names(cls) -> tuple[str, ...]:
+    """The field names of the dataclass ``cls``, in order (read once per class)."""
+    names = _FIELDS.get(cls)
+    if names is None:
+        names = _FIELDS[cls] = tuple(f.name for f in fields(cls))
+    return names
 
 
 _GROUPS = {

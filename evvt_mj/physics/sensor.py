@@ -64,7 +64,7 @@ class CamSensor:
 
     def reset(self, initial_phase_deg: float) -> float:
         """Start a run: reseed the noise and return the initial measurement [crank deg]."""
-        self._rng = np.random.default_rng(self.params.seed)
+        self._rng = None  # the noise generator, seeded at the first noisy measurement
         self.slot0_deg = float(initial_phase_deg) + self.params.offset_deg
         return self.quantise(float(initial_phase_deg))
 
@@ -77,5 +77,7 @@ class CamSensor:
         """Measurement [crank deg] of a true phase at an event: noise, then rounding."""
         x = float(phase_deg)
         if self.params.noise_deg > 0:
+            if self._rng is None:
+                self._rng = np.random.default_rng(self.params.seed)
             x += float(self._rng.normal(0.0, self.params.noise_deg))
         return self.quantise(x)

@@ -75,6 +75,8 @@ class Reference:
         _finite("reference.initial_deg", self.initial_deg)
         if _finite("reference.start_cycle", self.start_cycle) < 0:
             raise ValueError(f"reference.start_cycle = {self.start_cycle!r}: must be >= 0")
+        # the start [crank deg], for the scalar path of __call__
+        object.__setattr__(self, "_start_deg", self.start_cycle * CYCLE_DEG)
 
     @property
     def start_crank_deg(self) -> float:
@@ -87,7 +89,7 @@ class Reference:
         if type(crank_deg) is float and self._shape_scalar is not None:
             # one control instant: the same arithmetic on a Python float, without
             # numpy's per-call cost (tests hold the two equal bit for bit)
-            x = crank_deg - self.start_crank_deg
+            x = crank_deg - self._start_deg
             x = x if x > START_TOL_DEG else 0.0
             return float(self.initial_deg + (self._shape_scalar(x, rpm) if x > 0 else 0.0))
         x = np.asarray(crank_deg, dtype=float) - self.start_crank_deg
@@ -139,6 +141,14 @@ class Ramps(Reference):
                 f"reference.fractions = {self.fractions!r}: must be finite and sum to 1"
             )
         object.__setattr__(self, "fractions", fr)
+        # the scalar shape's (_shape_scalar) factors: each cycle's change, as _shape's
+        # change_deg * fractions[i], and the sums of the whole changes before each cycle
+        steps = tuple(self.change_deg * f for f in fr)
+        whole = [0.0]
+        for step in steps:
+            whole.append(whole[-1] + step * 1.0)
+        object.__setattr__(self, "_steps", steps)
+        object.__setattr__(self, "_whole", tuple(whole))
 
     def _shape(self, x, rpm):
         out = np.zeros_like(x)
@@ -147,10 +157,15 @@ class Ramps(Reference):
         return out
 
     def _shape_scalar(self, x, rpm):
-        out = 0.0
-        for i, f in enumerate(self.fractions):
-            out += self.change_deg * f * min(max(x / CYCLE_DEG - i, 0.0), 1.0)
-        return out
+        # _shape's sum in cycle i (x > 0): the whole changes of the cycles before (each
+        # times 1.0, exact) added in order, then this cycle's part; the later ones times
+        # 0.0 change no sum that starts at +0.0, and are left out; after the last cycle,
+        # every whole change
+        cycles = x / CYCLE_DEG
+        i = int(cycles)
+        if i >= len(self._steps):
+            return self._whole[-1]
+        return self._whole[i] + self._steps[i] * (cycles - i)
 
     @property
     def final_deg(self) -> float:

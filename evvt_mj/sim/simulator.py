@@ -64,6 +64,10 @@ from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
 
+#: Held states (phase, engine speed) whose governor orbit a simulator keeps (a reset at
+#: one of them does not compute it again).
+HOLD_CACHE_SIZE = 64
+
 route_mujoco_warnings()  # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
 
 
@@ -198,6 +202,11 @@ class Simulator:
         )
         self._events_read = 0
         self._changes = {}  # inputs changed since the last step (see _set_input)
+        self._hold_cache, self._hold_params = {}, self.params  # see _hold_state
+        # each joint's qpos and dof address, by name (reset puts the held state there)
+        self._joint_adr = {
+            m.joint(j).name: (int(m.jnt_qposadr[j]), int(m.jnt_dofadr[j])) for j in range(m.njnt)
+        }
         self.reset()
 
     # -- state ------------------------------------------------------------------
@@ -242,16 +251,17 @@ class Simulator:
         for name in qpos:  # the gear set turned by it
             if name in ("ring", "carrier", "sun"):
                 qpos[name] += twist
-        orbit = governor_hold_state(p, phase, rpm)  # on the cam ripple's orbit
+        orbit = self._hold_state(phase, rpm)  # on the cam ripple's orbit
         dc = orbit["delta_rad_s"]
         qvel["carrier"] += dc
         qvel["sun"] += p.gears.k * dc
         for i in range(p.gears.n_planets):
             qvel[f"planet_{i}"] -= (p.gears.ring_teeth / p.gears.planet_teeth) * dc
+        adr = self._joint_adr
         for name, q in qpos.items():
-            j = m.joint(name)
-            d.qpos[m.jnt_qposadr[j.id]] = q
-            d.qvel[m.jnt_dofadr[j.id]] = qvel[name]
+            qa, va = adr[name]
+            d.qpos[qa] = q
+            d.qvel[va] = qvel[name]
         wr = rpm_to_ring_speed(rpm)
         d.ctrl[self.idx.ring_ctrl] = wr
         self._drive.rpm = rpm
@@ -277,7 +287,13 @@ class Simulator:
         self._drive.ring_settled_s = 0.0
         self._set_voltage_limit(rpm)
         self.guards.reset()
-        self.forward()
+        with self.installed():  # both forwards in one installation of the callbacks
+            self._forward_from_rest()
+
+    def _forward_from_rest(self) -> None:
+        """The two forwards that end :meth:`reset` (the callbacks installed)."""
+        d, nv = self.data, self.model.nv
+        mujoco.mj_forward(self.model, d)
         # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
         # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
         # and each step's kick is the force at t_k.  The held state above is v(0); start
@@ -290,12 +306,26 @@ class Simulator:
         # The C callbacks extrapolate the speed at each step's instant from the last two
         # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
         # gives v(0).
-        d, nv = self.data, self.model.nv
         a0 = d.qacc.copy()
         d.qvel[:] -= 0.5 * self._dt * a0
         d.userdata[UD_VPREV : UD_VPREV + nv] = d.qvel - self._dt * a0
         d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
-        self.forward()
+        mujoco.mj_forward(self.model, d)
+
+    def _hold_state(self, phase_deg: float, rpm: float) -> dict:
+        """:func:`evvt_mj.sim.orbit.governor_hold_state` of this simulator's parameters at
+        ``phase_deg`` [crank deg] and ``rpm`` [rpm], computed once per pair (a reset at a
+        phase and speed seen before puts the same state, without its 720-sub-step orbit)."""
+        key = (phase_deg, rpm)
+        if self._hold_params is not self.params:  # parameters replaced: a new cache
+            self._hold_cache, self._hold_params = {}, self.params
+        orbit = self._hold_cache.get(key)
+        if orbit is None:
+            orbit = governor_hold_state(self.params, phase_deg, rpm)
+            if len(self._hold_cache) >= HOLD_CACHE_SIZE:
+                self._hold_cache.clear()
+            self._hold_cache[key] = orbit
+        return dict(orbit)
 
     def _belt_twist(self) -> float:
         """The belt's static twist under the mean cam torque [cam rad]
