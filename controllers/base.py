@@ -42,6 +42,8 @@ def error(reference, measured):
 
 
 def _is_number(value) -> bool:
+    if type(value) is float:  # the common case, without the abstract class's check
+        return True
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 

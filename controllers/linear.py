@@ -167,6 +167,12 @@ def build_law(law: tuple):
 def _canonical(value):
     """``value`` with every real number as a float, sequences as tuples; None if it holds
     anything other than real numbers, strings and sequences of them."""
+    kind = type(value)
+    if kind is float or kind is str:  # the common cases first
+        return value
+    if kind is tuple:
+        items = tuple(_canonical(v) for v in value)
+        return None if any(v is None for v in items) else items
     if isinstance(value, str):
         return value
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
@@ -197,6 +203,83 @@ def _table_entry(law: tuple, method: str, period_s: float) -> dict | None:
     if key is None or key not in _sampled.TABLE or _slycot_present():
         return None
     return _sampled.TABLE[key]
+
+
+_TABLE_ARRAYS: dict = {}  # id of a table entry -> (the entry, its arrays, ...)
+
+
+def _table_arrays(entry: dict) -> tuple:
+    """The realisation ``A, B, C, D`` of a table entry as float arrays, made once and
+    read-only (every law stepped with that entry shares them), whether it integrates (a
+    pole at z = 1, :data:`INTEGRATOR_TOL`), whether its products are numpy's in plain
+    floats (:func:`_plain_sums_hold`) and its steady states solved so far (input ->
+    state, :meth:`DiscreteTF.settle`)."""
+    out = _TABLE_ARRAYS.get(id(entry))
+    if out is None or out[0] is not entry:  # (the entry is kept: its id stays its own)
+        arrays = [np.array(entry[m], dtype=float) for m in "ABCD"]
+        for a in arrays:
+            a.flags.writeable = False
+        A, C = arrays[0], arrays[2]
+        out = _TABLE_ARRAYS[id(entry)] = (
+            entry,
+            *arrays,
+            _integrating(A),
+            A.shape == (4, 4) and _plain_sums_hold(A, C[0, :]),
+            {},
+        )
+    return out[1:]
+
+
+#: Steady states a table law keeps (:meth:`DiscreteTF.settle`; more clear them).
+SETTLED_CACHE_SIZE = 64
+
+
+def _four_state_sums(A: tuple, c: tuple, x) -> tuple:
+    """``(C x, A x)`` of a four-state realisation in plain floats (``A`` four rows of
+    four, ``c`` and ``x`` four numbers), summed as numpy sums them through OpenBLAS's
+    x86-64 kernels: C x the products added in order to 0.0 (its dot); each row of A x
+    the products of columns 0 and 2 added to 0.0 in turn, those of columns 1 and 3 alike,
+    then the two (its matrix-vector product's four lanes, each multiplied and added to 0
+    in one rounding, which 0.0 + a x is, then summed in pairs)."""
+    x0, x1, x2, x3 = x
+    c0, c1, c2, c3 = c
+    cx = (((0.0 + c0 * x0) + c1 * x1) + c2 * x2) + c3 * x3
+    r0, r1, r2, r3 = A
+    a0, a1, a2, a3 = r0
+    y0 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
+    a0, a1, a2, a3 = r1
+    y1 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
+    a0, a1, a2, a3 = r2
+    y2 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
+    a0, a1, a2, a3 = r3
+    y3 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
+    return cx, (y0, y1, y2, y3)
+
+
+def _plain_sums_hold(A: np.ndarray, c: np.ndarray, trials: int = 64) -> bool:
+    """True if numpy gives ``c @ x`` and ``A @ x`` of this four-state realisation, in this
+    process, as :func:`_four_state_sums` does, bit for bit, on ``trials`` fixed random
+    states (every scale from 1e-3 to 1e6, either sign, some entries +0.0 or -0.0): then
+    :meth:`DiscreteTF.step` sums them in plain floats, without numpy's per-call cost
+    (another BLAS, another order: numpy steps them)."""
+    rng = np.random.default_rng(0)
+    rows, cl = tuple(map(tuple, A.tolist())), tuple(c.tolist())
+    with np.errstate(all="ignore"):
+        for _ in range(trials):
+            x = rng.standard_normal(4) * 10.0 ** rng.uniform(-3.0, 6.0)
+            zero = rng.random(4) < 0.25
+            x[zero] = rng.choice([0.0, -0.0], int(zero.sum()))
+            cx, ax = _four_state_sums(rows, cl, x.tolist())
+            if np.float64(cx).tobytes() != c.dot(x).tobytes():
+                return False
+            if np.array(ax).tobytes() != A.dot(x).tobytes():
+                return False
+    return True
+
+
+def _integrating(A: np.ndarray) -> bool:
+    """True if the state matrix ``A`` has a pole at z = 1 (|z - 1| < INTEGRATOR_TOL)."""
+    return bool(A.shape[0] and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
 
 
 class DiscreteTF(Controller):
@@ -301,15 +384,29 @@ class DiscreteTF(Controller):
             continuous, discrete = sys, self._sample(sys)
         return continuous, discrete, ct.ss(discrete)
 
-    def _realise(self, A, B, C, D) -> None:
-        """Step the realisation x_{k+1} = A x_k + B u_k, y_k = C x_k + D u_k (float arrays)."""
+    def _realise(
+        self, A, B, C, D, integrating: bool | None = None, plain=None, settled=None
+    ) -> None:
+        """Step the realisation x_{k+1} = A x_k + B u_k, y_k = C x_k + D u_k (float arrays);
+        ``integrating``: whether A has a pole at z = 1, ``plain``: whether its products
+        are numpy's in plain floats (:func:`_plain_sums_hold`), if known; ``settled``: the
+        steady states solved for these (shared, read-only) arrays, a dict to keep them."""
         self._A, self._b, self._c, self._d = A, B[:, 0], C[0, :], float(D[0, 0])
+        self._settled = settled
         n = A.shape[0]
-        self.integrating = bool(n and np.any(np.abs(np.linalg.eigvals(A) - 1.0) < INTEGRATOR_TOL))
+        self.integrating = _integrating(A) if integrating is None else integrating
         self._x = np.zeros(n)
         # one state (the feedforward filter, PD): the same products and sums in floats,
         # without numpy's per-call cost
         self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
+        # four states (the OCC laws of the presets): numpy's sums in floats, where they are
+        # numpy's (the state then a list)
+        if n == 4 and (_plain_sums_hold(A, self._c) if plain is None else plain):
+            self._four = (tuple(map(tuple, A.tolist())), tuple(self._b.tolist()))
+            self._cl = tuple(self._c.tolist())
+            self._x = [0.0] * 4
+        else:
+            self._four = None
         self._ax, self._bu = np.empty(n), np.empty(n)  # buffers of step()
 
     @classmethod
@@ -345,7 +442,7 @@ class DiscreteTF(Controller):
             self._setup(period_s, method, gain, name)
             self._systems = None  # python-control's systems on first use
             self._table_tf = (entry["num"], entry["den"])
-            self._realise(*(np.array(entry[m], dtype=float) for m in "ABCD"))
+            self._realise(*_table_arrays(entry))
         self.law = tuple(law)
         return self
 
@@ -409,7 +506,7 @@ class DiscreteTF(Controller):
     @property
     def state(self) -> np.ndarray:
         """Copy of the current state vector x_k [-]."""
-        return self._x.copy()
+        return np.array(self._x, dtype=float)
 
     def settle(self, u0: float) -> None:
         """Set x to the steady state for an input held at ``u0`` for ever.
@@ -421,9 +518,28 @@ class DiscreteTF(Controller):
         u0 = float(u0)
         n = self._A.shape[0]
         if self.integrating or n == 0:
-            self._x = np.zeros(n)
+            x = np.zeros(n)
+        elif n == 1 and 1.0 - self._one[0] == 1.0:
+            # a pole at z = 0 (the backward difference, a Tustin filter at tau = T/2): the
+            # solve divides B u0 by 1 - A = 1, so x = B u0 exactly
+            x = np.array([self._one[1] * u0])
         else:
-            self._x = np.linalg.solve(np.eye(n) - self._A, self._b * u0)
+            x = self._solve(u0)
+        self._x = x.tolist() if self._four is not None else x
+
+    def _solve(self, u0: float) -> np.ndarray:
+        """(I - A) x = B u0 solved by numpy, once per input [crank deg] for a table law's
+        shared arrays (the same solve, the same state: kept with them)."""
+        kept = self._settled
+        key = (u0, math.copysign(1.0, u0))  # +0.0 and -0.0 apart
+        if kept is not None and key in kept:
+            return kept[key].copy()
+        x = np.linalg.solve(np.eye(len(self._b)) - self._A, self._b * u0)
+        if kept is not None and math.isfinite(u0):
+            if len(kept) >= SETTLED_CACHE_SIZE:
+                kept.clear()
+            kept[key] = x.copy()
+        return x
 
     def step(self, u: float) -> float:
         """Output for input ``u`` at this sample, then advance the state; returns gain * y."""
@@ -434,6 +550,11 @@ class DiscreteTF(Controller):
             y = c * x + self._d * u
             self._x[0] = a * x + b * u
             return self.gain * y
+        if self._four is not None:  # numpy's sums in floats
+            A, (b0, b1, b2, b3) = self._four
+            cx, (y0, y1, y2, y3) = _four_state_sums(A, self._cl, self._x)
+            self._x = [y0 + b0 * u, y1 + b1 * u, y2 + b2 * u, y3 + b3 * u]
+            return self.gain * (cx + self._d * u)
         # y = C x + D u, x <- A x + B u: numpy's products and sums, into buffers
         y = float(self._c.dot(self._x)) + self._d * u
         self._A.dot(self._x, out=self._ax)

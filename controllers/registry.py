@@ -87,6 +87,20 @@ _INTERFACE = (
 )
 
 
+_OPTIONS: dict = {}  # factory -> its keyword options (see _options)
+
+
+def _options(factory) -> tuple[str, ...]:
+    """The parameter names of ``factory``'s signature, read once per factory."""
+    try:
+        return _OPTIONS[factory]
+    except KeyError:
+        names = _OPTIONS[factory] = tuple(inspect.signature(factory).parameters)
+        return names
+    except TypeError:  # an unhashable callable: read every time
+        return tuple(inspect.signature(factory).parameters)
+
+
 @dataclass(frozen=True)
 class Entry:
     """One named controller.
@@ -122,7 +136,7 @@ class Entry:
     @property
     def options(self) -> tuple[str, ...]:
         """The keyword options of the factory (``period_s``, ``ff_tau_s``, ...)."""
-        return tuple(inspect.signature(self.factory).parameters)
+        return _options(self.factory)
 
     def make(self, **overrides) -> Controller:
         """A new controller, built with keyword ``overrides`` of the factory.

@@ -461,6 +461,73 @@ def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
         assert d.state.tobytes() == x.tobytes()
 
 
+def test_four_state_laws_step_numpys_sums_in_floats_where_they_are_numpys():
+    """A four-state law (the OCC presets) steps in plain floats where this machine's numpy
+    sums C x and A x in the order the floats do (checked once per law's arrays), with
+    the state and output of numpy's recursion bit for bit also through zero states and
+    inputs of either sign; a law whose floats would not be numpy's sums is left to numpy
+    (the check can fail)."""
+    from controllers import linear
+
+    for num, den in ((c.PAPER_OCC_NUM, c.PAPER_OCC_DEN), (c.BENCH_OCC_NUM, c.BENCH_OCC_DEN)):
+        d = c.DiscreteTF.from_coefficients(num, den, period_s=T)
+        assert (d._four is not None) == linear._plain_sums_hold(d._A, d._c)
+        A, b, cc, dd = d._A, d._b, d._c, d._d
+        for u0 in (0.0, -0.0, 3.0):
+            d.settle(u0)
+            x = d.state
+            for u in [0.0, -0.0, 0.0, 1.5, -0.0, *np.random.default_rng(1).normal(0, 5, 50)]:
+                y = float(cc @ x) + dd * u
+                x = A @ x + b * u
+                assert np.float64(d.step(u)).tobytes() == np.float64(d.gain * y).tobytes()
+                assert d.state.tobytes() == x.tobytes()
+
+    def in_order(A, c, x):  # each row summed left to right: not the kernels' pairs
+        return sum(ci * xi for ci, xi in zip(c, x)), tuple(
+            sum(a * xi for a, xi in zip(row, x)) for row in A
+        )
+
+    d = c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T)
+    real = linear._four_state_sums
+    try:
+        linear._four_state_sums = in_order
+        assert not linear._plain_sums_hold(d._A, d._c)
+    finally:
+        linear._four_state_sums = real
+
+
+@pytest.mark.parametrize("a", [0.0, -0.0])
+def test_a_one_state_law_with_its_pole_at_zero_settles_as_the_solve(a):
+    """settle() of a one-state law with A = 0 (the backward difference, a Tustin filter at
+    tau = T/2) is numpy's solve of (1 - A) x = B u0, bit for bit, without it."""
+    d = c.DiscreteTF.from_law(("derivative", 0.0, T), T)
+    assert d._one[0] == 0.0
+    d._one = (a, *d._one[1:])
+    for u0 in (1.7, -2.5e-300, 0.0, -0.0, 1e300):
+        d.settle(u0)
+        want = np.linalg.solve(np.eye(1) - np.array([[a]]), d._b * u0)
+        assert d.state.tobytes() == want.tobytes()
+
+
+def test_a_table_law_keeps_its_steady_states_apart_by_sign():
+    """A table law's steady states are solved once per input and kept with its arrays:
+    the same state again (a copy: stepping one law moves no other), +0.0 and -0.0 apart."""
+    a = c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T)
+    b = c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T)
+    assert a._A is b._A and not a._A.flags.writeable
+    a.settle(2.0)
+    b.settle(2.0)
+    assert a.state.tobytes() == b.state.tobytes()
+    want = np.linalg.solve(np.eye(4) - a._A, a._b * 2.0)
+    assert a.state.tobytes() == want.tobytes()
+    a.step(1.0)
+    b.settle(2.0)
+    assert b.state.tobytes() == want.tobytes()
+    for u0 in (0.0, -0.0):
+        b.settle(u0)
+        assert b.state.tobytes() == np.linalg.solve(np.eye(4) - a._A, a._b * u0).tobytes()
+
+
 # --- independence from MuJoCo ----------------------------------------------------------
 
 
