@@ -150,3 +150,31 @@ def test_sim_study_numbers_are_pinned(study):
     for k, v in PINNED.items():
         assert np.allclose(got[k], v, atol=0.011), (k, got[k], v)
     assert set(CELLS) == {(1500, 4), (2000, 4), (2000, 8), (2000, 16)}
+
+
+@pytest.mark.parametrize("plant", ["mujoco", "analytic"])
+def test_a_plants_records_are_its_readings_as_columns(plant):
+    """The loop keeps each instant's plant.record() and makes columns of them at the end:
+    they are the plant's time, crank angle, phase and sample() of each instant, bit for
+    bit, in the trajectory's order (its own columns after COLUMNS and measured_deg)."""
+    from evvt_mj.sim.plants import make_plant
+    from evvt_mj.sim.trajectory import COLUMNS
+
+    p = paper(belt__stiffness=2e3, gears__backlash=2e-5) if plant == "mujoco" else paper()
+    pl = make_plant(plant, p)
+    records, seen = [], []
+    with pl.running():
+        pl.reset(20.0, 1500.0)
+        for k in range(6):
+            pl.set_command(pl.ring_speed_deg_s() + 40.0 * k)
+            records.append(pl.record())
+            seen.append({"t_s": pl.time, "crank_deg": pl.crank_deg(), "phase_deg": pl.phase_deg()})
+            seen[-1].update(pl.sample())
+            pl.advance_to(0.005 * (k + 1))
+    cols = pl.columns(records)
+    assert list(cols) == list(seen[0])
+    for name, col in cols.items():
+        assert col.tobytes() == np.array([s[name] for s in seen]).tobytes(), name
+    run = run_closed_loop(C.make("occ"), transition(), p, plant=plant, duration_s=0.05)
+    own = ["phaser_deg", "play_deg"] if plant == "mujoco" else []
+    assert list(run.trajectory.data) == [*COLUMNS, "measured_deg", *own]

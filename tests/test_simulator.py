@@ -426,6 +426,117 @@ def test_the_voltage_limit_follows_the_engine_speed_everywhere():
     assert s.model.actuator_gainprm[s.idx.motor_id, 7] == v4
 
 
+# -- the readout: every reading in one call of the C core ----------------------------------
+READOUT_PRESETS = {
+    "paper": {},
+    "belt, lossy meshes": {"gears__mesh_efficiency": 0.98, "belt__stiffness": 2e3},
+    "meshes with play": {"gears__backlash": 2e-5},
+    "elastic meshes": {"gears__mesh_stiffness": 5e5, "gears__mesh_damping": 5.0},
+    "governor off": {"governor__enabled": False},
+    "cam load off": {"cam__enabled": False},
+}
+
+
+@pytest.mark.parametrize("over", READOUT_PRESETS.values(), ids=READOUT_PRESETS)
+def test_the_readout_is_each_reading_of_the_state(over):
+    """Each reading is its formula of the raw mjData, bit for bit (the core's readout,
+    evvt_mj/mjmodel/csrc/readout.c, is where the accessors' formulas live): angles
+    2 x degrees of their sensors, speeds v + (dt/2) a, the motor's voltage and current,
+    the cam torque; with the ring drive's command, MuJoCo's warnings and the mesh
+    violation the guards read, and the same Instant from instant() and the guards."""
+    p = paper(**over)
+    s = Simulator(p)
+    s.reset(phase_deg=20.0, rpm=1800.0)
+    if p.governor.enabled:
+        checked = s.run(0.03, command_deg_s=s.ring_speed_deg_s() + 3000.0)  # to the limit
+    else:
+        checked = s.run(0.03, voltage_v=40.0)
+    m, d, ix, r = s.model, s.data, s.idx, s.readings
+
+    def sensor(name):
+        return float(d.sensordata[m.sensor_adr[m.sensor(name).id]])
+
+    def deg2(x):
+        return math.degrees(x) * 2.0
+
+    rigid = p.belt.rigid
+    speeds = [float(d.qvel[i]) + (0.5 * m.opt.timestep) * float(d.qacc[i]) for i in range(m.nv)]
+    K, R, vmax = p.motor.torque_constant, p.motor.resistance, s.guards.health.voltage_limit
+    c = float(d.ctrl[ix.motor_ctrl])
+    if p.governor.enabled:
+        w = speeds[ix.carrier_dof]
+        kdm = motor_controller_gain(p)
+        tau = kdm * (c - w) + float(d.ctrl[ix.motor_ctrl + 1])
+        volts = min(max(R / K * tau + K * w, -vmax), vmax)
+    else:
+        volts = min(max(c, -vmax), vmax)
+    assert abs(volts) == vmax  # at the limit: the clamp is read
+    want = (
+        float(d.time),
+        deg2(sensor("ring_angle" if rigid else "crank_angle")),
+        deg2(sensor("phase" if rigid else "timing")),
+        deg2(sensor("phase")),
+        speeds[ix.drive_dof],
+        speeds[ix.ring_dof],
+        speeds[ix.carrier_dof],
+        speeds[ix.sun_dof],
+        volts,
+        sensor("motor_torque") / K,
+        float(d.userdata[native.UD_CAM]) if p.cam.enabled else 0.0,
+    )
+    now = s.instant()
+    assert np.array(now).tobytes() == np.array(want).tobytes()
+    assert now == r.instant() == s.step(0)
+    assert (
+        [s.speed_now(i) for i in range(m.nv)]
+        == speeds
+        == [s.speed_now(i - m.nv) for i in range(m.nv)]
+    )
+    with pytest.raises(IndexError, match=f"dof = {m.nv}: must be in -{m.nv} .. {m.nv - 1}"):
+        s.speed_now(m.nv)
+    out = r.readout(vmax)
+    assert out[native.RO_RINGCMD] == float(d.ctrl[ix.ring_ctrl])
+    assert out[native.RO_WARNINGS] == 0
+    # the mesh violation: a mesh tendon's largest distance from its rest length beyond the
+    # play, NaN lengths left out (the guards' for rigid meshes and meshes with play)
+    free, big = 0.5 * p.gears.backlash, 0.0
+    for pair in ix.mesh_tendon:
+        for t in pair:
+            big = max(big, abs(float(d.ten_length[t]) - float(m.tendon_length0[t])) - free)
+    assert out[native.RO_MESH] == big
+    if p.gears.mesh_kind != "elastic":
+        assert checked.meta["health"]["max_mesh_violation_m"] > 0.0
+    d.warning[mujoco.mjtWarning.mjWARN_BADCTRL].number = 2
+    assert r.readout(vmax)[native.RO_WARNINGS] == 1
+    d.warning[mujoco.mjtWarning.mjWARN_BADCTRL].number = 0
+
+
+def motor_controller_gain(p) -> float:
+    """The dcmotor's own velocity gain [N m s/rad] (evvt_mj.physics.governor)."""
+    from evvt_mj.physics.governor import motor_controller
+
+    return motor_controller(p).controller[2]
+
+
+def test_steps_in_a_block_are_the_steps_outside_it():
+    """step() inside installed() (a closed loop's periods, the steps at once) and outside
+    it (the callbacks installed for the call) give the same state and readings, bit for
+    bit, and the same guards (time, health)."""
+    p = paper()
+    a, b = Simulator(p), Simulator(p)
+    for s in (a, b):
+        s.reset(phase_deg=30.0)
+        s.set_command(s.ring_speed_deg_s() - 200.0)
+    with a.installed():
+        got = [a.step(n) for n in (1, 7, 50, 13)]
+    want = [b.step(n) for n in (1, 7, 50, 13)]
+    assert got == want
+    for x, y in ((a.data.qpos, b.data.qpos), (a.data.qvel, b.data.qvel)):
+        assert x.tobytes() == y.tobytes()
+    assert a.data.userdata.tobytes() == b.data.userdata.tobytes()
+    assert a.health.summary() == b.health.summary()
+
+
 def test_a_reset_to_a_held_state_seen_before_puts_the_same_state():
     """The governor's orbit is computed once per (phase, rpm) and kept: a reset there again,
     after others, is bit for bit the first one, as a new simulator's."""
@@ -444,3 +555,22 @@ def test_a_reset_to_a_held_state_seen_before_puts_the_same_state():
     fresh = Simulator(p)
     fresh.reset(phase_deg=12.0, rpm=2500.0)
     assert state(fresh) == first
+
+
+def test_the_readout_refuses_addresses_outside_its_data():
+    """The C readout reads where it is told: an address outside the mjData's arrays is
+    refused when it is bound, naming the entry, its value and the range."""
+    s = Simulator(paper())
+    ro = s.readings.readout
+    ints, dbls = ro._ints.tolist(), ro._dbl.tolist()
+    for k, v, rule in (
+        (native.RI_SUN, s.model.nv, "a dof"),
+        (native.RI_TORQUE, -1, "a sensor"),
+        (native.RI_N, s.model.ntendon, "a tendon"),
+    ):
+        bad = list(ints)
+        bad[k] = v
+        with pytest.raises(ValueError, match=rf"\({rule}\) = {v}: must be in 0 \.\. "):
+            native.Readout(s.data, bad, dbls)
+    with pytest.raises(ValueError, match=rf"must be {native.RI_N} and {native.RD_N} numbers"):
+        native.Readout(s.data, ints + [0], dbls)  # one tendon id too many

@@ -34,6 +34,7 @@ __all__ = [
     "cam_torque_c",
     "cam_torque_mean_c",
     "CamTorque",
+    "Readout",
     "userdata_size",
     "loss_base",
     "LAYOUT",
@@ -88,6 +89,8 @@ def _load():
     so.evvt_layout_name.restype = ctypes.c_char_p
     so.evvt_layout_value.argtypes = [I]
     so.evvt_layout_value.restype = I
+    so.evvt_readout.argtypes = [P] * 4
+    so.evvt_readout.restype = None
     return so
 
 
@@ -151,6 +154,25 @@ MESH_KINDS = {"rigid": MESH_RIGID, "play": MESH_PLAY, "elastic": MESH_ELASTIC}
 LOSS_TCUR, LOSS_OKCUR, LOSS_TPREV = _c("LOSS_TCUR"), _c("LOSS_OKCUR"), _c("LOSS_TPREV")
 LOSS_OKPREV, LOSS_MISSING, LOSS_HEAD = _c("LOSS_OKPREV"), _c("LOSS_MISSING"), _c("LOSS_HEAD")
 LOSS_PER_MESH = _c("LOSS_PER_MESH")
+#: The readout's inputs (:class:`Readout`): ints (sensordata addresses, dofs, controls,
+#: flags, counts) and doubles (constants); its outputs (an Instant's fields, the ring drive's
+#: command, the count of MuJoCo's warnings that fired, the mesh violation, then every
+#: dof's speed), by name as in evvt_core.h.
+RI_CRANK, RI_PHASE, RI_STOPS, RI_TORQUE = (
+    _c(f"RI_{n}") for n in ("CRANK", "PHASE", "STOPS", "TORQUE")
+)
+RI_DRIVE, RI_RING, RI_CARRIER, RI_SUN = (_c(f"RI_{n}") for n in ("DRIVE", "RING", "CARRIER", "SUN"))
+RI_MOTOR, RI_RINGCTRL, RI_GOV, RI_CAM = (_c(f"RI_{n}") for n in ("MOTOR", "RINGCTRL", "GOV", "CAM"))
+RI_NV, RI_NMESH, RI_N = (_c(f"RI_{n}") for n in ("NV", "NMESH", "N"))
+RD_HALFDT, RD_K, RD_RK, RD_KDM = (_c(f"RD_{n}") for n in ("HALFDT", "K", "RK", "KDM"))
+RD_VMAX, RD_FREE, RD_N = (_c(f"RD_{n}") for n in ("VMAX", "FREE", "N"))
+RO_TIME, RO_CRANK, RO_PHASE, RO_PHASER = (
+    _c(f"RO_{n}") for n in ("TIME", "CRANK", "PHASE", "PHASER")
+)
+RO_DRIVE, RO_RING, RO_CARRIER, RO_SUN = (_c(f"RO_{n}") for n in ("DRIVE", "RING", "CARRIER", "SUN"))
+RO_VOLTAGE, RO_CURRENT, RO_CAM = (_c(f"RO_{n}") for n in ("VOLTAGE", "CURRENT", "CAM"))
+RO_RINGCMD, RO_WARNINGS, RO_MESH = (_c(f"RO_{n}") for n in ("RINGCMD", "WARNINGS", "MESH"))
+RO_SPEED = _c("RO_SPEED")
 
 _lock = threading.Lock()
 _CB = ("control", "passive")
@@ -424,6 +446,70 @@ class Installed:
                 if _users[kind] == 0:
                     getattr(mujoco, f"set_mjcb_{kind}")(None)
         return False
+
+
+class Readout:
+    """The core's readout (``evvt_readout``, evvt_mj/mjmodel/csrc/readout.c) bound to one
+    mjData: every reading of its current instant, the ring drive's command, MuJoCo's
+    warnings, the mesh violation and every dof's speed, in one call
+    (:meth:`evvt_mj.sim.readings.Readings.instant` and the guards read it).
+
+    Parameters
+    ----------
+    data : mujoco.MjData
+    ints : sequence of int
+        :data:`RI_N` entries, as the ``RI_*`` constants name them (``ints[RI_NV]``: the
+        model's nv), then the ``ints[RI_NMESH]`` mesh tendons' ids.
+    doubles : sequence of float
+        :data:`RD_N` entries, as the ``RD_*`` constants name them (the voltage limit is
+        given at each call), then the mesh tendons' rest lengths [m].
+    """
+
+    def __init__(self, data, ints, doubles):
+        self._ints = np.ascontiguousarray(ints, dtype=np.intc)
+        self._dbl = np.ascontiguousarray(doubles, dtype=np.float64)
+        n = int(self._ints[RI_NMESH]) if len(self._ints) > RI_NMESH else -1
+        if n < 0 or self._ints.shape != (RI_N + n,) or self._dbl.shape != (RD_N + n,):
+            raise ValueError(
+                f"ints, doubles = shapes {self._ints.shape}, {self._dbl.shape}: must be "
+                f"{RI_N} and {RD_N} numbers (evvt_core.h EVVT_RI_*, EVVT_RD_*), each then "
+                "one per mesh tendon"
+            )
+        ints, nv = self._ints.tolist(), int(self._ints[RI_NV])
+        bounds = [
+            ("nv", ints[RI_NV], len(data.qvel) + 1),
+            *(
+                (f"ints[{k}] (a sensor)", ints[k], len(data.sensordata))
+                for k in (RI_CRANK, RI_PHASE, RI_STOPS, RI_TORQUE)
+            ),
+            *((f"ints[{k}] (a dof)", ints[k], nv) for k in (RI_DRIVE, RI_RING, RI_CARRIER, RI_SUN)),
+            ("ints[RI_RINGCTRL] (a control)", ints[RI_RINGCTRL], len(data.ctrl)),
+            ("ints[RI_MOTOR] (its controls)", ints[RI_MOTOR], len(data.ctrl) - bool(ints[RI_GOV])),
+            *(
+                (f"ints[{RI_N + j}] (a tendon)", t, len(data.ten_length))
+                for j, t in enumerate(ints[RI_N:])
+            ),
+        ]
+        for name, value, end in bounds:
+            if not 0 <= value < end:
+                raise ValueError(f"{name} = {value}: must be in 0 .. {end - 1} for this mjData")
+        self._out = np.zeros(RO_SPEED + nv)
+        self._data = data  # kept alive with the addresses taken of it
+        self._args = (
+            ctypes.c_void_p(data._address),
+            _ptr(self._ints),
+            _ptr(self._dbl),
+            _ptr(self._out),
+        )
+        self._f = lib.evvt_readout
+
+    def __call__(self, voltage_limit_v: float) -> list:
+        """The outputs [public units, see evvt_core.h EVVT_RO_*; the speeds of the dofs
+        from :data:`RO_SPEED` on] of the current instant, with the drive's voltage limit
+        ``voltage_limit_v`` [V]."""
+        self._dbl[RD_VMAX] = voltage_limit_v
+        self._f(*self._args)
+        return self._out.tolist()
 
 
 def cam_torque_c(cam, lobes, angle_deg: float) -> float:

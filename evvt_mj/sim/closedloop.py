@@ -202,28 +202,32 @@ def run_closed_loop(
         )
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration_s = {duration_s!r}: must be a finite number > 0")
-    ends_t = ends_t[ends_t <= duration_s + 1e-12]
+    ends_t = ends_t[ends_t <= duration_s + 1e-12].tolist()
     phase0 = float(reference(0.0, rpm)) if initial_phase_deg is None else float(initial_phase_deg)
 
     pl = make_plant(plant, p)
-    pl.reset(phase0, rpm)
     sensor = CamSensor(p.sensor)
     meas = sensor.reset(phase0)
     n = int(math.floor(duration_s / period + 1e-9))
-    rows = {c: np.full(n + 1, np.nan) for c in list(COLUMNS) + ["measured_deg"]}
+    # per instant: the plant's record (its time, crank angle, phase and own columns) and
+    # the reference, command and measurement; columns at the end
+    records, instants = [], []
     events, ends = [], []
+    ends_t.append(math.inf)  # a sentinel: no end after the last
     je = 0
     with pl.running():
+        pl.reset(phase0, rpm)  # (in the block: the MuJoCo plant's callbacks installed once)
         controller.reset(float(reference(pl.crank_deg(), rpm)), meas, pl.ring_speed_deg_s())
         for k in range(n + 1):
             meas, r, u = control_instant(controller, reference, pl, sensor, meas, rpm, events)
-            _record(rows, k, pl, r, u, meas)
+            records.append(pl.record())
+            instants.append((r, u, meas))
             if k == n:
                 break
             t_next = (k + 1) * period
-            while je < len(ends_t) and ends_t[je] <= t_next + 1e-12:
-                pl.advance_to(ends_t[je])
-                te = float(ends_t[je])
+            while ends_t[je] <= t_next + 1e-12:
+                te = ends_t[je]
+                pl.advance_to(te)
                 ref_e = float(reference(te * w, rpm))
                 ends.append((te, ref_e, pl.phase_deg(), pl.phase_deg() - ref_e))
                 je += 1
@@ -231,6 +235,7 @@ def run_closed_loop(
     # events after the last controller instant (up to the end) are still recorded
     for te, ph in pl.sensor_events():
         events.append((te, ph, sensor.measure(ph)))
+    rows = _columns(pl.columns(records), instants)
     refs = rows["reference_deg"][np.isfinite(rows["reference_deg"])]
     meta = {
         "plant": plant,
@@ -253,15 +258,17 @@ def run_closed_loop(
     )
 
 
-def _record(rows, k, pl, r, u, meas):
-    rows["t_s"][k] = pl.time
-    rows["crank_deg"][k] = pl.crank_deg()
-    rows["phase_deg"][k] = pl.phase_deg()
-    rows["reference_deg"][k] = r
-    rows["command_deg_s"][k] = u
-    rows["measured_deg"][k] = meas
-    for c, v in pl.sample().items():  # a plant's own columns (a belt's) on first use
-        rows.setdefault(c, np.full(len(rows["t_s"]), np.nan))[k] = v
+def _columns(plant_columns: dict, instants: list) -> dict:
+    """The trajectory's columns (:data:`evvt_mj.sim.trajectory.COLUMNS`, then
+    ``measured_deg``, then the plant's own, a belt's or the play's) from the plant's
+    columns of the run and each instant's (reference, command, measurement)."""
+    ref, cmd, meas = np.array(instants, dtype=float).reshape(-1, 3).T.copy()
+    own = {"reference_deg": ref, "command_deg_s": cmd, "measured_deg": meas}
+    rows = {c: own[c] if c in own else plant_columns[c] for c in COLUMNS}
+    rows["measured_deg"] = meas
+    for c, v in plant_columns.items():
+        rows.setdefault(c, v)
+    return rows
 
 
 def _describe(controller) -> str:

@@ -15,10 +15,17 @@ A :class:`Guards` is built from explicit inputs (the compiled model, its data, t
 from __future__ import annotations
 
 import mujoco
-import numpy as np
 
 from ..mjmodel.build import ModelIndex
-from ..mjmodel.native import LOSS_MISSING, LOSS_OKCUR, LOSS_TCUR, loss_base
+from ..mjmodel.native import (
+    LOSS_MISSING,
+    LOSS_OKCUR,
+    LOSS_TCUR,
+    RO_MESH,
+    RO_RINGCMD,
+    RO_WARNINGS,
+    loss_base,
+)
 from ..params.groups import EVVTParams
 from .health import (
     RING_SPEED_TOLERANCE,
@@ -27,7 +34,9 @@ from .health import (
     SimulationError,
     mujoco_warnings_since,
 )
-from .readings import DriveCommand, Readings
+from .readings import INSTANT_N, DriveCommand, Instant, Readings
+
+_new_tuple = tuple.__new__  # an Instant from a list of its values
 
 __all__ = ["MUJOCO_WARNINGS", "Guards"]
 
@@ -49,16 +58,19 @@ class Guards:
         [m], its number of degrees of freedom (where the C core's loss account starts in
         the userdata).
     data : mujoco.MjData
-        Its data, read after each batch of steps (MuJoCo's warning counters, time [s],
-        the ring's speed command [rad/s], tendon lengths [m], the loss account).
+        Its data, read after each batch of steps (the loss account; MuJoCo's warnings,
+        time, the ring's speed command and the mesh violation through the readings'
+        readout).
     index : ModelIndex
         The model's joint, actuator and tendon addresses.
     params : EVVTParams
         The parameters the model was built from: the phasing range [crank deg], the mesh
         kind and backlash [m], whether the meshes lose power, whether the belt is rigid.
     readings : Readings
-        The readings of the same data: phase, drive speed, motor voltage and current, and
-        the state quoted in an error.
+        The readings of the same data: its readout (:attr:`Readings.readout`: time [s],
+        phaser angle [crank deg], drive speed and the ring's speed command [rad/s], motor
+        voltage [V] and current [A], MuJoCo's warnings, the mesh violation [m] beyond the
+        play, in one call), and the state quoted in an error.
     drive : DriveCommand
         The simulator's engine-speed command: the voltage limit [V] a new health account
         starts with, and the time [s] from which the ring servo has settled.
@@ -86,17 +98,15 @@ class Guards:
         # views into mjData (stable for the mjData's lifetime; the warning stats are live
         # views, each data.warning access would build them anew)
         self._warning_views = [(data.warning[i], name) for i, name in MUJOCO_WARNINGS]
-        self._ud, self._ctrl, self._ten = data.userdata, data.ctrl, data.ten_length
-        # the mesh violation: the tendon's distance from 0 (rigid) or beyond the play
-        # (play); an elastic mesh's deflection is physics, not a violation
-        tendons = np.array([t for pair in index.mesh_tendon for t in pair], dtype=int)
-        length0 = model.tendon_length0[tendons].copy()
-        self._mesh_pairs = (
-            []
-            if p.gears.mesh_kind == "elastic"
-            else [(int(j), float(l0)) for j, l0 in zip(tendons, length0)]
-        )
-        self._mesh_free = 0.5 * p.gears.backlash
+        self._ud = data.userdata
+        # the readings after each batch, with the ring drive's command, MuJoCo's warnings
+        # that fired and the mesh violation, in one call (Readings.readout)
+        self._readout = readings.readout
+        # the phases the end stops allow [crank deg]
+        self._stops = (-STOP_BREACH_DEG, p.gears.phasing_range_deg + STOP_BREACH_DEG)
+        # the mesh violation (the readout's: a mesh tendon's distance from its rest length,
+        # rigid, or beyond the play); an elastic mesh's deflection is physics, not one
+        self._meshes = p.gears.mesh_kind != "elastic" and bool(index.mesh_tendon)
         # the C core's loss account (evvt_mj/mjmodel/csrc/losses.c), with lossy meshes
         self._loss_at = loss_base(model.nv) if p.gears.lossy else -1
         self.reset()
@@ -111,7 +121,7 @@ class Guards:
             mesh_constraints=p.gears.mesh_kind != "elastic",
         )
 
-    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
+    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> Instant:
         """The guards after ``nstep`` steps from time ``t0`` [s], and the health account
         (``warnings_before``: :func:`evvt_mj.sim.health.mujoco_warning_count` before the
         steps, to quote MuJoCo's messages).
@@ -121,22 +131,15 @@ class Guards:
         when the phase is more than :data:`evvt_mj.sim.health.STOP_BREACH_DEG` past an end
         stop, or when the ring speed is off its command by more than
         :data:`evvt_mj.sim.health.RING_SPEED_TOLERANCE` (once the ring servo has settled
-        after a speed change, :attr:`DriveCommand.ring_settled_s`)."""
-        d, dt, r, p = self._data, self._dt, self._readings, self._params
-        warned = [name for w, name in self._warning_views if w.number]
-        t = d.time
-        if warned:
-            said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
-            raise SimulationError(
-                f"MuJoCo warning {', '.join(warned)}",
-                t0,
-                r.state(),
-                when=f"in the {nstep} steps from t = {t0:.6g} s",
-                detail=" / ".join(said) + " (the state below is after MuJoCo's "
-                "reaction: controls zeroed or mjData reset)"
-                if said
-                else "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)",
-            )
+        after a speed change, :attr:`DriveCommand.ring_settled_s`).
+
+        Returns the readings the guards checked (:meth:`Readings.instant`)."""
+        out = self._readout(self._drive.voltage_limit_v)
+        if out[RO_WARNINGS]:
+            self._warned(t0, nstep, warnings_before)
+        dt, r = self._dt, self._readings
+        now = _new_tuple(Instant, out[:INSTANT_N])
+        t = now.time_s
         if self._loss_at >= 0:
             self._check_losses(t)
         expected = t0 + nstep * dt
@@ -148,17 +151,17 @@ class Guards:
                 detail=f"expected {expected:.9g} s after "
                 f"{nstep} steps from {t0:.9g} s (MuJoCo reset the state?)",
             )
-        ph, rng = r.phaser_deg(), p.gears.phasing_range_deg
-        if not -STOP_BREACH_DEG <= ph <= rng + STOP_BREACH_DEG:
+        ph, (lo, hi) = now.phaser_deg, self._stops
+        if not lo <= ph <= hi:
             raise SimulationError(
                 "the cam phase passed an end stop",
                 t,
                 r.state(),
-                detail=f"phase {ph:.6g} crank deg, range 0 .. {rng:g} "
-                f"(+-{STOP_BREACH_DEG:g} allowed)",
+                detail=f"phase {ph:.6g} crank deg, range 0 .. "
+                f"{self._params.gears.phasing_range_deg:g} (+-{STOP_BREACH_DEG:g} allowed)",
             )
-        wr_cmd = float(self._ctrl[self._index.ring_ctrl])
-        wd = r.drive_speed()
+        wr_cmd = out[RO_RINGCMD]
+        wd = now.drive_speed_rad_s
         ring_err = (wd - wr_cmd) / abs(wr_cmd) if wr_cmd else 0.0
         settled = t >= self._drive.ring_settled_s
         if settled and abs(ring_err) > RING_SPEED_TOLERANCE:
@@ -166,22 +169,34 @@ class Guards:
                 "the ring lost its commanded speed",
                 t,
                 r.state(),
-                detail=f"{'ring' if p.belt.rigid else 'crank drive'} "
+                detail=f"{'ring' if self._params.belt.rigid else 'crank drive'} "
                 f"{wd:.6g} rad/s against "
                 f"{wr_cmd:.6g} (more than {100 * RING_SPEED_TOLERANCE:g} % off)",
             )
-        ten, mesh, free = self._ten, 0.0, self._mesh_free
-        for j, l0 in self._mesh_pairs:
-            v = abs(float(ten[j]) - l0) - free
-            if v > mesh:
-                mesh = v
         self.health.add(
             nstep * dt,
             ph,
-            r.motor_voltage(),
-            r.motor_current(),
-            mesh if self._mesh_pairs else None,
+            now.motor_voltage_v,
+            now.motor_current_a,
+            out[RO_MESH] if self._meshes else None,
             ring_err if settled else None,
+        )
+        return now
+
+    def _warned(self, t0: float, nstep: int, warnings_before: int | None) -> None:
+        """Raise the SimulationError of MuJoCo's warnings (any counter > 0), quoting the
+        messages since ``warnings_before``."""
+        warned = [name for w, name in self._warning_views if w.number]
+        said = mujoco_warnings_since(warnings_before) if warnings_before is not None else []
+        raise SimulationError(
+            f"MuJoCo warning {', '.join(warned)}",
+            t0,
+            self._readings.state(),
+            when=f"in the {nstep} steps from t = {t0:.6g} s",
+            detail=" / ".join(said) + " (the state below is after MuJoCo's "
+            "reaction: controls zeroed or mjData reset)"
+            if said
+            else "the state below is after MuJoCo's reaction (controls zeroed or mjData reset)",
         )
 
     def _check_losses(self, t: float) -> None:

@@ -183,26 +183,26 @@ class Health:
         mesh_violation_m: float | None = None,
         ring_speed_error: float | None = None,
     ) -> None:
-        """Account ``dt_s`` [s] of run at this state."""
+        """Account ``dt_s`` [s] of run at this state (the extremes kept as ``min`` and
+        ``max`` keep them: a NaN never replaces a number)."""
         self.time_s += dt_s
         if phase_deg <= STOP_BAND_DEG:
             self.at_retard_s += dt_s
         if phase_deg >= self.range_deg - STOP_BAND_DEG:
             self.at_advance_s += dt_s
-        self.phase_min_deg = min(self.phase_min_deg, phase_deg)
-        self.phase_max_deg = max(self.phase_max_deg, phase_deg)
-        if (
-            self.voltage_limit is not None
-            and voltage_v is not None
-            and abs(voltage_v) >= self.voltage_limit * (1 - 1e-9)
-        ):
+        if phase_deg < self.phase_min_deg:
+            self.phase_min_deg = phase_deg
+        if phase_deg > self.phase_max_deg:
+            self.phase_max_deg = phase_deg
+        vmax = self.voltage_limit
+        if vmax is not None and voltage_v is not None and abs(voltage_v) >= vmax * (1 - 1e-9):
             self.at_limit_s += dt_s
-        if current_a is not None:
-            self.peak_current_a = max(self.peak_current_a, abs(current_a))
-        if mesh_violation_m is not None:
-            self.max_mesh_violation_m = max(self.max_mesh_violation_m, mesh_violation_m)
-        if ring_speed_error is not None:
-            self.max_ring_speed_error = max(self.max_ring_speed_error, abs(ring_speed_error))
+        if current_a is not None and abs(current_a) > self.peak_current_a:
+            self.peak_current_a = abs(current_a)
+        if mesh_violation_m is not None and mesh_violation_m > self.max_mesh_violation_m:
+            self.max_mesh_violation_m = mesh_violation_m
+        if ring_speed_error is not None and abs(ring_speed_error) > self.max_ring_speed_error:
+            self.max_ring_speed_error = abs(ring_speed_error)
 
     def summary(self) -> dict:
         """Plain numbers (JSON): shares of time [-], peak current [A], mesh violation

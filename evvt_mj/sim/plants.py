@@ -3,7 +3,9 @@
 
 ``reset(phase_deg, rpm)``, ``set_command(deg_s)``, ``advance_to(t_s)``, ``time``,
 ``phase_deg()``, ``crank_deg()``, ``ring_speed_deg_s()``, ``sensor_events()`` (new
-``(t_s, true phase deg)`` slot events), ``sample()`` (the other recorded columns) and
+``(t_s, true phase deg)`` slot events), ``sample()`` (the other recorded columns),
+``record()`` (the time, crank angle, phase and ``sample()`` of the current instant, in
+the plant's own form) with ``columns(records)`` (a run's records as named columns) and
 ``running()`` (a context for a block of advances).
 
 * :class:`MujocoPlant` - the multibody model (:class:`evvt_mj.sim.simulator.Simulator`),
@@ -49,17 +51,26 @@ class MujocoPlant:
     name = "mujoco"
 
     def __init__(self, params: EVVTParams | None = None, teeth: bool = False):
+        from .readings import Instant
         from .simulator import Simulator
 
+        # a record's fields (see record()): the time, then an Instant's
+        self._fields = {"t_s": 0, **{name: 1 + i for i, name in enumerate(Instant._fields)}}
         self.params = paper() if params is None else params
         self.sim = Simulator(self.params, teeth=teeth)
         self._readings = self.sim.readings  # the named accessors, composed by the simulator
         self._dt = float(self.sim.model.opt.timestep)
         self._steps = 0
+        self._belt = not self.params.belt.rigid  # evvt_mj.sim.trajectory.BELT_COLUMNS
+        self._play = self.params.gears.mesh_kind != "rigid"  # ... PLAY_COLUMNS
+        # the readings of the current state (evvt_mj.sim.readings.Instant): of the reset,
+        # then those the simulator's guards checked after each advance
+        self._now = self._readings.instant()
 
     def reset(self, phase_deg: float, rpm: float) -> None:
         self.sim.reset(phase_deg=phase_deg, rpm=rpm)
         self._steps = 0
+        self._now = self._readings.instant()
 
     @property
     def time(self) -> float:
@@ -72,7 +83,7 @@ class MujocoPlant:
         """Advance to the physics step nearest ``t_s`` [s]."""
         n = int(round(t_s / self._dt)) - self._steps
         if n > 0:
-            self.sim.step(n)
+            self._now = self.sim.step(n)
             self._steps += n
 
     def running(self):
@@ -83,33 +94,56 @@ class MujocoPlant:
         return self.sim.health
 
     def phase_deg(self) -> float:
-        return self._readings.phase_deg()
+        return self._now.phase_deg
 
     def crank_deg(self) -> float:
-        return self._readings.crank_angle_deg()
+        return self._now.crank_deg
 
     def ring_speed_deg_s(self) -> float:
         """Half the crank speed [deg/s] (the ring's own with a rigid drive; behind a belt
         the crank drive's, as an engine controller measures it)."""
-        return self._readings.drive_speed_deg_s()
+        return math.degrees(self._now.drive_speed_rad_s)
 
     def sensor_events(self):
         return self.sim.sensor_events()
 
     def sample(self) -> dict:
-        s = self._readings
+        """The plant's own columns at the current state: ring, carrier and sun speed
+        [rad/s], motor voltage [V] and current [A], cam torque [N m]; behind a belt the
+        phaser's angle, with meshes that move the play [crank deg]."""
+        now = self._now
         out = {
-            "ring_speed_rad_s": s.ring_speed(),
-            "carrier_speed_rad_s": s.carrier_speed(),
-            "sun_speed_rad_s": s.sun_speed(),
-            "motor_voltage_v": s.motor_voltage(),
-            "motor_current_a": s.motor_current(),
-            "cam_torque_nm": s.cam_torque(),
+            "ring_speed_rad_s": now.ring_speed_rad_s,
+            "carrier_speed_rad_s": now.carrier_speed_rad_s,
+            "sun_speed_rad_s": now.sun_speed_rad_s,
+            "motor_voltage_v": now.motor_voltage_v,
+            "motor_current_a": now.motor_current_a,
+            "cam_torque_nm": now.cam_torque_nm,
         }
-        if not self.params.belt.rigid:  # evvt_mj.sim.trajectory.BELT_COLUMNS
-            out["phaser_deg"] = s.phaser_deg()
-        if self.params.gears.mesh_kind != "rigid":  # evvt_mj.sim.trajectory.PLAY_COLUMNS
-            out["play_deg"] = s.play_deg()
+        if self._belt:
+            out["phaser_deg"] = now.phaser_deg
+        if self._play:
+            out["play_deg"] = self._readings.play_deg()
+        return out
+
+    def record(self) -> tuple:
+        """(:attr:`time` [s], the current instant's readings
+        (:class:`evvt_mj.sim.readings.Instant`), with meshes that move the play [crank
+        deg]), for :meth:`columns`."""
+        if self._play:
+            return self.time, *self._now, self._readings.play_deg()
+        return self.time, *self._now
+
+    def columns(self, records: list) -> dict:
+        """``t_s``, ``crank_deg``, ``phase_deg`` and :meth:`sample`'s columns of a run's
+        :meth:`record` values, in that order."""
+        at = self._fields  # Instant field -> its index in a record
+        a = np.array(records, dtype=float).reshape(-1, len(at) + self._play).T.copy()
+        out = {name: a[at[field]] for name, field in _INSTANT_COLUMNS}
+        if self._belt:
+            out["phaser_deg"] = a[at["phaser_deg"]]
+        if self._play:
+            out["play_deg"] = a[-1]
         return out
 
 
@@ -244,6 +278,22 @@ class AnalyticPlant:
         ev, self._events = self._events, []
         return ev
 
+    def record(self) -> tuple:
+        """(time [s], crank angle, phase [crank deg], :meth:`sample`) now, for
+        :meth:`columns`."""
+        return self.time, self.crank_deg(), self.phase_deg(), self.sample()
+
+    def columns(self, records: list) -> dict:
+        """``t_s``, ``crank_deg``, ``phase_deg`` and :meth:`sample`'s columns of a run's
+        :meth:`record` values, in that order."""
+        out = {
+            name: np.array([r[i] for r in records], dtype=float)
+            for i, name in enumerate(("t_s", "crank_deg", "phase_deg"))
+        }
+        for name in records[0][3] if records else ():
+            out[name] = np.array([r[3][name] for r in records], dtype=float)
+        return out
+
     def sample(self) -> dict:
         w = float(self._Cw @ self._x + self._Dw @ np.array([self._u - self._wr, self._tcam]))
         k = self.params.gears.k
@@ -259,6 +309,20 @@ class AnalyticPlant:
             "cam_torque_nm": tc,
         }
 
+
+#: trajectory column -> the field of the MuJoCo plant's records that holds it (the plant's
+#: time, then those of :class:`evvt_mj.sim.readings.Instant`)
+_INSTANT_COLUMNS = (
+    ("t_s", "t_s"),
+    ("crank_deg", "crank_deg"),
+    ("phase_deg", "phase_deg"),
+    ("ring_speed_rad_s", "ring_speed_rad_s"),
+    ("carrier_speed_rad_s", "carrier_speed_rad_s"),
+    ("sun_speed_rad_s", "sun_speed_rad_s"),
+    ("motor_voltage_v", "motor_voltage_v"),
+    ("motor_current_a", "motor_current_a"),
+    ("cam_torque_nm", "cam_torque_nm"),
+)
 
 PLANTS = {"mujoco": MujocoPlant, "analytic": AnalyticPlant}
 

@@ -7,7 +7,10 @@ A :class:`Readings` is built from explicit inputs (the compiled model, its data,
 drive command) and only reads the current ``mjData`` (sensor data, speeds, controls,
 constraint forces, the C core's userdata), converting it to the public units: phase and
 crank angle in crank degrees, speeds in rad/s, voltage in V, current in A, torque in N m,
-tooth forces in N.  :class:`evvt_mj.sim.simulator.Simulator` composes one
+tooth forces in N.  The readings of an :class:`Instant` (angles, speeds, the motor's voltage
+and current, the cam torque) are the C core's readout (``evvt_mj/mjmodel/csrc/readout.c``:
+their formulas, all in one call, :attr:`Readings.readout`), which the guards read after
+each batch of steps too.  :class:`evvt_mj.sim.simulator.Simulator` composes one
 (``Simulator.readings``) and answers its named accessors (``sim.phase_deg()``, ...) with
 it; stepping and inputs stay in :mod:`evvt_mj.sim.simulator`, the guards in
 :mod:`evvt_mj.sim.guards`.
@@ -16,17 +19,19 @@ it; stepping and inputs stay in :mod:`evvt_mj.sim.simulator`, the guards in
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
+from ..mjmodel import native
 from ..mjmodel.build import ModelIndex
-from ..mjmodel.native import UD_CAM
 from ..params.groups import EVVTParams
 from ..physics.governor import MotorController
 
-__all__ = ["DriveCommand", "Readings"]
+__all__ = ["DriveCommand", "Instant", "Readings"]
 
 
 @dataclass(slots=True)
@@ -56,6 +61,28 @@ class DriveCommand:
     ring_settled_s: float = 0.0
 
 
+class Instant(NamedTuple):
+    """The readings of one instant (:meth:`Readings.instant`), each the named accessor's
+    value, in its unit."""
+
+    time_s: float  #: :attr:`Readings.time` [s]
+    crank_deg: float  #: :meth:`Readings.crank_angle_deg` [crank deg]
+    phase_deg: float  #: :meth:`Readings.phase_deg` [crank deg]
+    phaser_deg: float  #: :meth:`Readings.phaser_deg` [crank deg]
+    drive_speed_rad_s: float  #: :meth:`Readings.drive_speed` [rad/s]
+    ring_speed_rad_s: float  #: :meth:`Readings.ring_speed` [rad/s]
+    carrier_speed_rad_s: float  #: :meth:`Readings.carrier_speed` [rad/s]
+    sun_speed_rad_s: float  #: :meth:`Readings.sun_speed` [rad/s]
+    motor_voltage_v: float  #: :meth:`Readings.motor_voltage` [V]
+    motor_current_a: float  #: :meth:`Readings.motor_current` [A]
+    cam_torque_nm: float  #: :meth:`Readings.cam_torque` [N m]
+
+
+_new_tuple = tuple.__new__  # an Instant from a list of its values, without NamedTuple's call
+#: an Instant's fields, the readout's first outputs in the same order
+INSTANT_N = len(Instant.__annotations__)
+
+
 class Readings:
     """State -> named quantities, read from one model's ``mjData``.
 
@@ -65,7 +92,7 @@ class Readings:
         The compiled EVVT model (:func:`evvt_mj.mjmodel.build.build_model`): its sensor
         addresses and its timestep dt [s].
     data : mujoco.MjData
-        Its data, read at every call (numpy views of its arrays are made once).
+        Its data, read at every call (through the core's readout, :attr:`readout`).
     index : ModelIndex
         The model's joint, actuator and tendon addresses.
     params : EVVTParams
@@ -97,18 +124,43 @@ class Readings:
             return int(m.sensor_adr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name)])
 
         self._data, self._params, self._index = data, params, index
-        self._ctl, self._drive = controller, drive
+        self._drive = drive
         self._dt = float(m.opt.timestep)
-        # numpy views of mjData's arrays, made once: each ``data.sensordata`` access builds
-        # a new array object, a cost paid on every accessor call otherwise
-        self._sd, self._ud, self._ctrl = data.sensordata, data.userdata, data.ctrl
-        self._qv, self._qa = data.qvel, data.qacc
-        self._a_phase, self._a_ring_angle = adr("phase"), adr("ring_angle")
-        self._a_stops = self._a_phase  # sun - ring: the phaser between its end stops
+        # a numpy view of the sensors, made once (each ``data.sensordata`` access builds a
+        # new array object)
+        self._sd = data.sensordata
+        self._nv = int(m.nv)
+        a_phase, a_crank = adr("phase"), adr("ring_angle")
+        a_stops = a_phase  # sun - ring: the phaser between its end stops
         if not p.belt.rigid:  # phase and crank angle against the crank
-            self._a_phase, self._a_ring_angle = adr("timing"), adr("crank_angle")
-        self._a_carrier, self._a_sun = adr("carrier_speed"), adr("sun_speed")
-        self._a_torque = adr("motor_torque")
+            a_phase, a_crank = adr("timing"), adr("crank_angle")
+        # the readings: the core's readout of this data (evvt_mj/mjmodel/csrc/readout.c),
+        # from the sensors' and the dofs' addresses and the motor's constants: K [N m/A],
+        # R/K, the dcmotor's own velocity gain controller[2] [N m s/rad]; with the mesh
+        # tendons and their rest lengths [m] for the guards' mesh violation
+        i = [0] * native.RI_N
+        i[native.RI_CRANK], i[native.RI_PHASE] = a_crank, a_phase
+        i[native.RI_STOPS], i[native.RI_TORQUE] = a_stops, adr("motor_torque")
+        i[native.RI_DRIVE], i[native.RI_RING] = index.drive_dof, index.ring_dof
+        i[native.RI_CARRIER], i[native.RI_SUN] = index.carrier_dof, index.sun_dof
+        i[native.RI_MOTOR], i[native.RI_RINGCTRL] = index.motor_ctrl, index.ring_ctrl
+        i[native.RI_GOV], i[native.RI_CAM] = int(p.governor.enabled), int(p.cam.enabled)
+        tendons = [int(t) for pair in index.mesh_tendon for t in pair]
+        i[native.RI_NV], i[native.RI_NMESH] = self._nv, len(tendons)
+        K = p.motor.torque_constant
+        f = [0.0] * native.RD_N
+        f[native.RD_HALFDT], f[native.RD_K] = 0.5 * self._dt, K
+        f[native.RD_RK], f[native.RD_KDM] = p.motor.resistance / K, controller.controller[2]
+        f[native.RD_FREE] = 0.5 * p.gears.backlash
+        #: :class:`evvt_mj.mjmodel.native.Readout` of this data: called with the drive's
+        #: voltage limit [V], the readings of the current instant (an Instant's fields,
+        #: from :data:`~evvt_mj.mjmodel.native.RO_SPEED` every dof's speed [rad/s]), the
+        #: ring drive's command [rad/s], the count of MuJoCo's warnings that fired and the
+        #: meshes' violation [m] (a mesh tendon's largest distance from its rest length
+        #: beyond the play)
+        self.readout = native.Readout(
+            data, i + tendons, f + [float(m.tendon_length0[t]) for t in tendons]
+        )
         self._tooth_adr = (
             np.array(
                 [
@@ -132,6 +184,18 @@ class Readings:
             "motor_a": self.motor_current(),
         }
 
+    def instant(self) -> Instant:
+        """Every reading of the current instant at once (:class:`Instant`: time, crank
+        angle, phase, phaser, the drive, ring, carrier and sun speeds, motor voltage and
+        current, cam torque): what a closed loop, the guards and a trajectory record, in
+        one call of the core's readout (:attr:`readout`)."""
+        return _new_tuple(Instant, self._read()[:INSTANT_N])
+
+    def _read(self) -> list:
+        """The readout of the current instant (:attr:`readout`, with the voltage limit in
+        force): what the accessors below answer with."""
+        return self.readout(self._drive.voltage_limit_v)
+
     def cam_angle_deg(self) -> float:
         """Camshaft angle [crank deg] = crank angle + cam phase: the angle the sensor
         slots and the cam lobes are placed in."""
@@ -147,12 +211,12 @@ class Readings:
         with a belt drive (``belt.stiffness`` > 0) the camshaft against the crank,
         2 x (sun - crank drive), what the cam sensor measures: the phaser's own angle
         (:meth:`phaser_deg`) plus twice the belt's twist."""
-        return math.degrees(float(self._sd[self._a_phase])) * 2.0
+        return self._read()[native.RO_PHASE]
 
     def phaser_deg(self) -> float:
         """The phaser's angle [crank deg], 2 x (sun - ring), between its end stops (0 and
         ``gears.phasing_range_deg``); :meth:`phase_deg` with a rigid drive."""
-        return math.degrees(float(self._sd[self._a_stops])) * 2.0
+        return self._read()[native.RO_PHASER]
 
     def play_deg(self) -> float:
         """The sun's offset from its rigid-mesh angle [crank deg of phase]: 2 sigma,
@@ -168,13 +232,13 @@ class Readings:
     def crank_angle_deg(self) -> float:
         """Crank angle [crank deg] = 2 x the drive's angle (the ring, or behind a belt
         the crank drive, turns at half crank speed)."""
-        return math.degrees(float(self._sd[self._a_ring_angle])) * 2.0
+        return self._read()[native.RO_CRANK]
 
     def drive_speed(self) -> float:
         """Speed of the crank drive [rad/s], half the crank speed, at the current
         instant: the ring's with a rigid drive, else the crank body's behind the belt
         (what an engine controller knows from its crank sensor)."""
-        return self.speed_now(self._index.drive_dof)
+        return self._read()[native.RO_DRIVE]
 
     def drive_speed_deg_s(self) -> float:
         """:meth:`drive_speed` [deg/s], the unit of the carrier speed command."""
@@ -186,20 +250,24 @@ class Readings:
         MuJoCo's ``qvel`` after a step is that step's mean speed (semi-implicit Euler is
         the leapfrog scheme: velocities at the half steps); the speed at the step's
         instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
-        ``qacc`` of the last mj_forward, which every :meth:`step` ends with)."""
-        return float(self._qv[dof]) + 0.5 * self._dt * float(self._qa[dof])
+        ``qacc`` of the last mj_forward, which every :meth:`step` ends with).  ``dof`` as
+        an index of ``qvel`` (negative from the end)."""
+        i = operator.index(dof)
+        if not -self._nv <= i < self._nv:
+            raise IndexError(f"dof = {dof!r}: must be in -{self._nv} .. {self._nv - 1}")
+        return self._read()[native.RO_SPEED + i % self._nv]
 
     def ring_speed(self) -> float:
         """Ring speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self._index.ring_dof)
+        return self._read()[native.RO_RING]
 
     def carrier_speed(self) -> float:
         """Carrier (motor shaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self._index.carrier_dof)
+        return self._read()[native.RO_CARRIER]
 
     def sun_speed(self) -> float:
         """Sun (camshaft) speed [rad/s] at the current instant (:meth:`speed_now`)."""
-        return self.speed_now(self._index.sun_dof)
+        return self._read()[native.RO_SUN]
 
     def ring_speed_deg_s(self) -> float:
         """Ring speed [deg/s], the unit of the carrier speed command."""
@@ -211,21 +279,14 @@ class Readings:
 
     def motor_current(self) -> float:
         """Motor current [A] = motor torque / K."""
-        return float(self._sd[self._a_torque]) / self._params.motor.torque_constant
+        return self._read()[native.RO_CURRENT]
 
     def motor_voltage(self) -> float:
         """Motor terminal voltage [V] applied at the current state: the dcmotor's drive
         voltage (R/K) tau_c + K w clamped to the limit (governor on), or the commanded
-        voltage clamped (governor off)."""
-        p, ctrl, vmax = self._params, self._ctrl, self._drive.voltage_limit_v
-        K, R = p.motor.torque_constant, p.motor.resistance
-        c = float(ctrl[self._index.motor_ctrl])
-        if not p.governor.enabled:
-            return min(max(c, -vmax), vmax)
-        w = self.carrier_speed()
-        kdm = self._ctl.controller[2]  # the dcmotor's own velocity gain (0: ff holds it)
-        tau_c = kdm * (c - w) + float(ctrl[self._index.motor_ctrl + 1])
-        return min(max(R / K * tau_c + K * w, -vmax), vmax)
+        voltage clamped (governor off); tau_c = kdm (c - w) + the ff input, c the dcmotor's
+        speed input, w the carrier speed, kdm its own velocity gain."""
+        return self._read()[native.RO_VOLTAGE]
 
     def cam_torque(self) -> float:
         """Cam torque load on the sun [N m] applied from the current state: the mean of
@@ -233,9 +294,7 @@ class Readings:
         angle (width: the current sun speed x dt,
         :func:`evvt_mj.physics.camtorque.step_interval`), i.e. the force MuJoCo applies over the
         coming step (the C core's userdata slot :data:`~evvt_mj.mjmodel.native.UD_CAM`)."""
-        if not self._params.cam.enabled:
-            return 0.0
-        return float(self._ud[UD_CAM])
+        return self._read()[native.RO_CAM]
 
     def tooth_forces(self) -> np.ndarray:
         """Tangential tooth forces [N] of every mesh, shape (n_planets, 2):

@@ -58,7 +58,7 @@ from ..physics.meshes import mesh_max_timestep, mesh_offsets
 from .guards import Guards
 from .health import Health, check_command, mujoco_warning_count, route_mujoco_warnings
 from .orbit import governor_hold_state
-from .readings import DriveCommand, Readings
+from .readings import DriveCommand, Instant, Readings
 from .threads import OneThread, exclusive
 from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
@@ -161,6 +161,7 @@ class Simulator:
         self.readings = Readings(m, self.data, self.idx, p, self._ctl, self._drive)
         self.guards = Guards(m, self.data, self.idx, p, self.readings, self._drive)
         self._ud = self.data.userdata  # a numpy view made once (set_command, sensor_events)
+        self._governed = self.params.governor.enabled
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/mjmodel/csrc/dampers.c): their matrix, then none left in the model
         self._losses = mesh_losses(m, p)  # None when lossless
@@ -364,10 +365,9 @@ class Simulator:
 
         Raises ValueError if it is not finite or beyond
         :data:`evvt_mj.sim.health.COMMAND_LIMIT_DEG_S` (1e6 deg/s)."""
-        if not self.params.governor.enabled:
+        if not self._governed:
             raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
-        u = check_command("command_deg_s", command_deg_s)
-        self._ud[UD_CMD] = math.radians(u)
+        self._ud[UD_CMD] = math.radians(check_command("command_deg_s", command_deg_s))
 
     def set_voltage(self, volts: float) -> None:
         """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
@@ -435,22 +435,36 @@ class Simulator:
         self._set_input("cam_extra", self.data.qfrc_applied, self.idx.sun_dof, -t)
 
     # -- stepping ---------------------------------------------------------------
-    @exclusive
-    def step(self, nstep: int = 1) -> None:
+    def step(self, nstep: int = 1) -> Instant:
         """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
         quantities (one mj_forward) and run the guards (:meth:`check`,
         :meth:`evvt_mj.sim.guards.Guards.check`).
+
+        Returns the readings after the steps (:meth:`instant`, the ones the guards
+        checked).
 
         Raises
         ------
         SimulationError
             The run can no longer be trusted (see :mod:`evvt_mj.sim.health`).
         """
+        if nstep > 0 and not self._changes and self._install.active and self._one_thread.held():
+            # inside installed() (a closed loop's block of periods): the steps at once
+            m, d = self.model, self.data
+            t0, mark = d.time, mujoco_warning_count()
+            mujoco.mj_step(m, d, nstep=int(nstep))
+            mujoco.mj_forward(m, d)
+            return self.guards.check(t0, int(nstep), mark)
+        return self._step(nstep)
+
+    @exclusive
+    def _step(self, nstep: int) -> Instant:
+        """:meth:`step` holding the thread rule, the callbacks installed for it."""
         if nstep < 0:
             raise ValueError(f"nstep = {nstep!r}: must be >= 0")
         if not self._install.active:
             with self._install:
-                return self.step(nstep)
+                return self._step(nstep)
         m, d = self.model, self.data
         t0, mark = float(d.time), mujoco_warning_count()
         if nstep and self._changes:  # inputs changed at this instant
@@ -464,11 +478,13 @@ class Simulator:
             mujoco.mj_step(m, d, nstep=int(nstep))
         mujoco.mj_forward(m, d)
         if nstep:
-            self.guards.check(t0, int(nstep), mark)
+            return self.guards.check(t0, int(nstep), mark)
+        return self.readings.instant()
 
-    def advance(self, duration_s: float) -> None:
-        """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
-        self.step(self.steps_in(duration_s))
+    def advance(self, duration_s: float) -> Instant:
+        """Advance by ``duration_s`` [s] (rounded to whole physics steps); returns the
+        readings after the steps (:meth:`step`)."""
+        return self.step(self.steps_in(duration_s))
 
     def steps_in(self, duration_s: float) -> int:
         """Whole physics steps in ``duration_s`` [s]."""
@@ -531,24 +547,24 @@ class Simulator:
         )
 
     def _record(self, cols, i, reference):
-        r = self.readings
+        now = self.readings.instant()
         cols["t_s"][i] = self.data.time
-        cols["crank_deg"][i] = r.crank_angle_deg()
-        cols["phase_deg"][i] = r.phase_deg()
+        cols["crank_deg"][i] = now.crank_deg
+        cols["phase_deg"][i] = now.phase_deg
         cols["reference_deg"][i] = reference(self.data.time) if reference else math.nan
-        cols["ring_speed_rad_s"][i] = r.ring_speed()
-        cols["carrier_speed_rad_s"][i] = r.carrier_speed()
-        cols["sun_speed_rad_s"][i] = r.sun_speed()
+        cols["ring_speed_rad_s"][i] = now.ring_speed_rad_s
+        cols["carrier_speed_rad_s"][i] = now.carrier_speed_rad_s
+        cols["sun_speed_rad_s"][i] = now.sun_speed_rad_s
         cols["command_deg_s"][i] = (
             math.degrees(self.data.userdata[UD_CMD]) if self.params.governor.enabled else math.nan
         )
-        cols["motor_voltage_v"][i] = r.motor_voltage()
-        cols["motor_current_a"][i] = r.motor_current()
-        cols["cam_torque_nm"][i] = r.cam_torque()
+        cols["motor_voltage_v"][i] = now.motor_voltage_v
+        cols["motor_current_a"][i] = now.motor_current_a
+        cols["cam_torque_nm"][i] = now.cam_torque_nm
         if "phaser_deg" in cols:
-            cols["phaser_deg"][i] = r.phaser_deg()
+            cols["phaser_deg"][i] = now.phaser_deg
         if "play_deg" in cols:
-            cols["play_deg"][i] = r.play_deg()
+            cols["play_deg"][i] = self.readings.play_deg()
 
     def sensor_events(self) -> list[tuple[float, float]]:
         """Cam-sensor slot events since the last call (or the reset), oldest first.
@@ -562,6 +578,8 @@ class Simulator:
         """
         ud = self._ud
         n = int(ud[UD_SN])
+        if n == self._events_read:  # none since the last call (most control periods)
+            return []
         new = n - self._events_read
         if new > EVENT_RING:
             raise RuntimeError(
@@ -582,10 +600,11 @@ class Simulator:
         (:attr:`evvt_mj.sim.guards.Guards.health`, kept by :attr:`guards`)."""
         return self.guards.health
 
-    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
+    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> Instant:
         """The guards after ``nstep`` steps from time ``t0`` [s]
-        (:meth:`evvt_mj.sim.guards.Guards.check`; :meth:`step` runs them)."""
-        self.guards.check(t0, nstep, warnings_before)
+        (:meth:`evvt_mj.sim.guards.Guards.check`; :meth:`step` runs them); returns the
+        readings they checked."""
+        return self.guards.check(t0, nstep, warnings_before)
 
     # -- named accessors: evvt_mj.sim.readings.Readings ---------------------------------
     @property
@@ -596,6 +615,11 @@ class Simulator:
     def state(self) -> dict:
         """The state in a few numbers (:meth:`evvt_mj.sim.readings.Readings.state`)."""
         return self.readings.state()
+
+    def instant(self) -> Instant:
+        """Every reading of the current instant at once
+        (:meth:`evvt_mj.sim.readings.Readings.instant`)."""
+        return self.readings.instant()
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg] (:meth:`evvt_mj.sim.readings.Readings.phase_deg`)."""

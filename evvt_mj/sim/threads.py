@@ -30,13 +30,19 @@ class OneThread:
         The object guarded, named in the error (e.g. ``"Simulator"``).
     """
 
-    __slots__ = ("_lock", "_what", "_holder", "_depth")
+    __slots__ = ("_lock", "_what", "_holder", "_ident", "_depth")
 
     def __init__(self, what: str):
         self._lock = threading.RLock()
         self._what = what
         self._holder = ""
+        self._ident = None  # the holding thread's identifier while _depth > 0
         self._depth = 0
+
+    def held(self) -> bool:
+        """True if the calling thread is inside this context (it holds the lock): a call
+        made there is let in without taking it again."""
+        return self._depth > 0 and self._ident == threading.get_ident()
 
     def __enter__(self):
         if not self._lock.acquire(blocking=False):
@@ -48,6 +54,7 @@ class OneThread:
             )
         if self._depth == 0:
             self._holder = threading.current_thread().name
+            self._ident = threading.get_ident()
         self._depth += 1
         return self
 

@@ -18,6 +18,9 @@
  *   evvt_sensor   (mjcb_sensor, acceleration stage; mesh losses only): each mesh's tooth
  *                  force out of the constraint solve just done (losses.c).
  *
+ * and, called by the caller after a batch of steps, evvt_readout (readout.c): the readings
+ * of the current instant in the public units, with what the guards check besides.
+ *
  * The callbacks read mjData's layout (the mesh losses read the constraint solve's efc_*
  * arrays, which live in the arena and move every step), hence the MuJoCo headers; the
  * core calls no mj_ function and so needs no libmujoco to link.  Only
@@ -98,6 +101,58 @@ enum {
    (the play), a tendon spring and damper (with a dead band of the play) */
 enum { EVVT_MESH_RIGID = 0, EVVT_MESH_PLAY = 1, EVVT_MESH_ELASTIC = 2 };
 
+/* ---- the readout (readout.c) ---------------------------------------------------------
+   What evvt_readout() takes, EVVT_RI_* ints (then the mesh tendons' ids) and EVVT_RD_*
+   doubles (then their rest lengths [m]), and what it writes, EVVT_RO_* doubles:
+   evvt_mj.sim.readings.Instant's fields in its order, what the guards read besides, then
+   the speed of every dof. */
+enum {
+  EVVT_RI_CRANK = 0,  /* sensordata address of the crank angle (the drive's, rad) */
+  EVVT_RI_PHASE,      /* ... of the phase (rad of cam) */
+  EVVT_RI_STOPS,      /* ... of the phaser's angle between its stops (rad of cam) */
+  EVVT_RI_TORQUE,     /* ... of the motor torque [N m] */
+  EVVT_RI_DRIVE,      /* the drive's dof (half crank speed) */
+  EVVT_RI_RING,       /* the ring's dof */
+  EVVT_RI_CARRIER,    /* the carrier's dof */
+  EVVT_RI_SUN,        /* the sun's dof */
+  EVVT_RI_MOTOR,      /* the motor's first control (speed; then the ff input) */
+  EVVT_RI_RINGCTRL,   /* the ring drive's control (its speed command [rad/s]) */
+  EVVT_RI_GOV,        /* 1: the governor drives the motor (else the motor control is volts) */
+  EVVT_RI_CAM,        /* 1: the cam load is on */
+  EVVT_RI_NV,         /* degrees of freedom */
+  EVVT_RI_NMESH,      /* mesh tendons (their ids follow) */
+  EVVT_RI_N           /* entries before the ids */
+};
+enum {
+  EVVT_RD_HALFDT = 0, /* half the physics step [s] */
+  EVVT_RD_K,          /* motor torque constant [N m/A] */
+  EVVT_RD_RK,         /* motor resistance / torque constant [ohm A / (N m)] */
+  EVVT_RD_KDM,        /* the dcmotor's own velocity gain [N m s/rad] */
+  EVVT_RD_VMAX,       /* the voltage limit [V] */
+  EVVT_RD_FREE,       /* half the mesh play [m] */
+  EVVT_RD_N           /* entries before the rest lengths */
+};
+enum {
+  EVVT_RO_TIME = 0,   /* time [s] */
+  EVVT_RO_CRANK,      /* crank angle [crank deg] */
+  EVVT_RO_PHASE,      /* phase [crank deg] */
+  EVVT_RO_PHASER,     /* phaser angle [crank deg] */
+  EVVT_RO_DRIVE,      /* drive, ring, carrier, sun speed at the instant [rad/s] */
+  EVVT_RO_RING,
+  EVVT_RO_CARRIER,
+  EVVT_RO_SUN,
+  EVVT_RO_VOLTAGE,    /* motor voltage [V] */
+  EVVT_RO_CURRENT,    /* motor current [A] */
+  EVVT_RO_CAM,        /* cam torque [N m] */
+  EVVT_RO_RINGCMD,    /* the ring drive's speed command [rad/s] */
+  EVVT_RO_WARNINGS,   /* how many of MuJoCo's warning counters are not 0 */
+  EVVT_RO_MESH,       /* the mesh violation [m]: the largest |length - rest length| of the
+                         mesh tendons less the half play, at least 0 (a NaN length never
+                         the largest); 0 without mesh tendons */
+  EVVT_RO_SPEED       /* the speed of dof i at the instant [rad/s] at EVVT_RO_SPEED + i:
+                         EVVT_RO_SPEED + nv entries written in all */
+};
+
 /* ---- sizes (layout.c) -------------------------------------------------------------- */
 /* userdata entries the callbacks need for nv degrees of freedom and nmesh lossy meshes */
 int evvt_userdata_size(int nv, int nmesh);
@@ -160,6 +215,12 @@ static inline void evvt_remove_callbacks(void) {
   mjcb_passive = 0;
   mjcb_sensor = 0;
 }
+
+/* ---- the readout (readout.c) -------------------------------------------------------- */
+/* The readings of mjData d's current instant (evvt_mj.sim.readings.Readings' accessors
+   answer with them), the ring drive's command, MuJoCo's warnings and the mesh violation,
+   into out (EVVT_RO_SPEED + nv doubles; ints, dbls as EVVT_RI_*, EVVT_RD_* lay them out). */
+void evvt_readout(const mjData* d, const int* ints, const double* dbls, double* out);
 
 /* ---- the cam torque for tests (camtorque.c): the callback's code path -------------- */
 /* Fig. 5 at `angle` [crank deg of camshaft angle] (cam, lobes as evvt_register takes them,
