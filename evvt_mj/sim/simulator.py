@@ -58,11 +58,15 @@ from ..physics.meshes import mesh_max_timestep, mesh_offsets
 from .guards import Guards
 from .health import Health, check_command, mujoco_warning_count, route_mujoco_warnings
 from .orbit import governor_hold_state
-from .readings import DriveCommand, Readings
+from .readings import DriveCommand, Instant, Readings
 from .threads import OneThread, exclusive
 from .trajectory import BELT_COLUMNS, COLUMNS, PLAY_COLUMNS, Trajectory
 
 __all__ = ["Simulator", "rpm_to_ring_speed"]
+
+#: Held states (phase, engine speed) whose governor orbit a simulator keeps (a reset at
+#: one of them does not compute it again).
+HOLD_CACHE_SIZE = 64
 
 route_mujoco_warnings()  # MuJoCo's warnings to the logger, no MUJOCO_LOG.TXT
 
@@ -158,6 +162,7 @@ class Simulator:
         self.readings = Readings(m, self.data, self.idx, p, self._ctl, self._drive)
         self.guards = Guards(m, self.data, self.idx, p, self.readings, self._drive)
         self._ud = self.data.userdata  # a numpy view made once (set_command, sensor_events)
+        self._governed = self.params.governor.enabled
         # the model's dampers move into the C passive callback (second-order explicit
         # damping, evvt_mj/mjmodel/csrc/dampers.c): their matrix, then none left in the model
         self._losses = mesh_losses(m, p)  # None when lossless
@@ -199,6 +204,11 @@ class Simulator:
         )
         self._events_read = 0
         self._changes = {}  # inputs changed since the last step (see _set_input)
+        self._hold_cache, self._hold_params = {}, self.params  # see _hold_state
+        # each joint's qpos and dof address, by name (reset puts the held state there)
+        self._joint_adr = {
+            m.joint(j).name: (int(m.jnt_qposadr[j]), int(m.jnt_dofadr[j])) for j in range(m.njnt)
+        }
         self.reset()
 
     # -- state ------------------------------------------------------------------
@@ -243,16 +253,17 @@ class Simulator:
         for name in qpos:  # the gear set turned by it
             if name in ("ring", "carrier", "sun"):
                 qpos[name] += twist
-        orbit = governor_hold_state(p, phase, rpm)  # on the cam ripple's orbit
+        orbit = self._hold_state(phase, rpm)  # on the cam ripple's orbit
         dc = orbit["delta_rad_s"]
         qvel["carrier"] += dc
         qvel["sun"] += p.gears.k * dc
         for i in range(p.gears.n_planets):
             qvel[f"planet_{i}"] -= (p.gears.ring_teeth / p.gears.planet_teeth) * dc
+        adr = self._joint_adr
         for name, q in qpos.items():
-            j = m.joint(name)
-            d.qpos[m.jnt_qposadr[j.id]] = q
-            d.qvel[m.jnt_dofadr[j.id]] = qvel[name]
+            qa, va = adr[name]
+            d.qpos[qa] = q
+            d.qvel[va] = qvel[name]
         wr = rpm_to_ring_speed(rpm)
         d.ctrl[self.idx.ring_ctrl] = wr
         self._drive.rpm = rpm
@@ -278,7 +289,13 @@ class Simulator:
         self._drive.ring_settled_s = 0.0
         self._set_voltage_limit(rpm)
         self.guards.reset()
-        self.forward()
+        with self.installed():  # both forwards in one installation of the callbacks
+            self._forward_from_rest()
+
+    def _forward_from_rest(self) -> None:
+        """The two forwards that end :meth:`reset` (the callbacks installed)."""
+        d, nv = self.data, self.model.nv
+        mujoco.mj_forward(self.model, d)
         # MuJoCo's semi-implicit Euler is the leapfrog scheme: the velocities it carries
         # belong to the half step before the positions' instant (v_k ~ v(t_k - dt/2)),
         # and each step's kick is the force at t_k.  The held state above is v(0); start
@@ -289,12 +306,26 @@ class Simulator:
         # The C callbacks extrapolate the speed at each step's instant from the last two
         # half-step speeds: seed that history with v(-3 dt/2), so the first extrapolation
         # gives v(0).
-        d, nv = self.data, self.model.nv
         a0 = d.qacc.copy()
         d.qvel[:] -= 0.5 * self._dt * a0
         d.userdata[UD_VPREV : UD_VPREV + nv] = d.qvel - self._dt * a0
         d.userdata[UD_VT], d.userdata[UD_VOK] = d.time, 1.0
-        self.forward()
+        mujoco.mj_forward(self.model, d)
+
+    def _hold_state(self, phase_deg: float, rpm: float) -> dict:
+        """:func:`evvt_mj.sim.orbit.governor_hold_state` of this simulator's parameters at
+        ``phase_deg`` [crank deg] and ``rpm`` [rpm], computed once per pair (a reset at a
+        phase and speed seen before puts the same state, without its 720-sub-step orbit)."""
+        key = (phase_deg, rpm)
+        if self._hold_params is not self.params:  # parameters replaced: a new cache
+            self._hold_cache, self._hold_params = {}, self.params
+        orbit = self._hold_cache.get(key)
+        if orbit is None:
+            orbit = governor_hold_state(self.params, phase_deg, rpm)
+            if len(self._hold_cache) >= HOLD_CACHE_SIZE:
+                self._hold_cache.clear()
+            self._hold_cache[key] = orbit
+        return dict(orbit)
 
     def _belt_twist(self) -> float:
         """The belt's static twist under the mean cam torque [cam rad]
@@ -333,10 +364,9 @@ class Simulator:
 
         Raises ValueError if it is not finite or beyond
         :data:`evvt_mj.sim.health.COMMAND_LIMIT_DEG_S` (1e6 deg/s)."""
-        if not self.params.governor.enabled:
+        if not self._governed:
             raise RuntimeError("governor.enabled is False: command the motor with set_voltage()")
-        u = check_command("command_deg_s", command_deg_s)
-        self._ud[UD_CMD] = math.radians(u)
+        self._ud[UD_CMD] = math.radians(check_command("command_deg_s", command_deg_s))
 
     def set_voltage(self, volts: float) -> None:
         """Motor terminal voltage [V] (only with the governor off; clamped to the limit).
@@ -404,22 +434,36 @@ class Simulator:
         self._set_input("cam_extra", self.data.qfrc_applied, self.idx.sun_dof, -t)
 
     # -- stepping ---------------------------------------------------------------
-    @exclusive
-    def step(self, nstep: int = 1) -> None:
+    def step(self, nstep: int = 1) -> Instant:
         """Advance ``nstep`` physics steps in MuJoCo's C loop, then refresh derived
         quantities (one mj_forward) and run the guards (:meth:`check`,
         :meth:`evvt_mj.sim.guards.Guards.check`).
+
+        Returns the readings after the steps (:meth:`instant`, the ones the guards
+        checked).
 
         Raises
         ------
         SimulationError
             The run can no longer be trusted (see :mod:`evvt_mj.sim.health`).
         """
+        if nstep > 0 and not self._changes and self._install.active and self._one_thread.held():
+            # inside installed() (a closed loop's block of periods): the steps at once
+            m, d = self.model, self.data
+            t0, mark = d.time, mujoco_warning_count()
+            mujoco.mj_step(m, d, nstep=int(nstep))
+            mujoco.mj_forward(m, d)
+            return self.guards.check(t0, int(nstep), mark)
+        return self._step(nstep)
+
+    @exclusive
+    def _step(self, nstep: int) -> Instant:
+        """:meth:`step` holding the thread rule, the callbacks installed for it."""
         if nstep < 0:
             raise ValueError(f"nstep = {nstep!r}: must be >= 0")
         if not self._install.active:
             with self._install:
-                return self.step(nstep)
+                return self._step(nstep)
         m, d = self.model, self.data
         t0, mark = float(d.time), mujoco_warning_count()
         if nstep and self._changes:  # inputs changed at this instant
@@ -433,11 +477,13 @@ class Simulator:
             mujoco.mj_step(m, d, nstep=int(nstep))
         mujoco.mj_forward(m, d)
         if nstep:
-            self.guards.check(t0, int(nstep), mark)
+            return self.guards.check(t0, int(nstep), mark)
+        return self.readings.instant()
 
-    def advance(self, duration_s: float) -> None:
-        """Advance by ``duration_s`` [s] (rounded to whole physics steps)."""
-        self.step(self.steps_in(duration_s))
+    def advance(self, duration_s: float) -> Instant:
+        """Advance by ``duration_s`` [s] (rounded to whole physics steps); returns the
+        readings after the steps (:meth:`step`)."""
+        return self.step(self.steps_in(duration_s))
 
     def steps_in(self, duration_s: float) -> int:
         """Whole physics steps in ``duration_s`` [s]."""
@@ -500,24 +546,24 @@ class Simulator:
         )
 
     def _record(self, cols, i, reference):
-        r = self.readings
+        now = self.readings.instant()
         cols["t_s"][i] = self.data.time
-        cols["crank_deg"][i] = r.crank_angle_deg()
-        cols["phase_deg"][i] = r.phase_deg()
+        cols["crank_deg"][i] = now.crank_deg
+        cols["phase_deg"][i] = now.phase_deg
         cols["reference_deg"][i] = reference(self.data.time) if reference else math.nan
-        cols["ring_speed_rad_s"][i] = r.ring_speed()
-        cols["carrier_speed_rad_s"][i] = r.carrier_speed()
-        cols["sun_speed_rad_s"][i] = r.sun_speed()
+        cols["ring_speed_rad_s"][i] = now.ring_speed_rad_s
+        cols["carrier_speed_rad_s"][i] = now.carrier_speed_rad_s
+        cols["sun_speed_rad_s"][i] = now.sun_speed_rad_s
         cols["command_deg_s"][i] = (
             math.degrees(self.data.userdata[UD_CMD]) if self.params.governor.enabled else math.nan
         )
-        cols["motor_voltage_v"][i] = r.motor_voltage()
-        cols["motor_current_a"][i] = r.motor_current()
-        cols["cam_torque_nm"][i] = r.cam_torque()
+        cols["motor_voltage_v"][i] = now.motor_voltage_v
+        cols["motor_current_a"][i] = now.motor_current_a
+        cols["cam_torque_nm"][i] = now.cam_torque_nm
         if "phaser_deg" in cols:
-            cols["phaser_deg"][i] = r.phaser_deg()
+            cols["phaser_deg"][i] = now.phaser_deg
         if "play_deg" in cols:
-            cols["play_deg"][i] = r.play_deg()
+            cols["play_deg"][i] = self.readings.play_deg()
 
     def sensor_events(self) -> list[tuple[float, float]]:
         """Cam-sensor slot events since the last call (or the reset), oldest first.
@@ -531,6 +577,8 @@ class Simulator:
         """
         ud = self._ud
         n = int(ud[UD_SN])
+        if n == self._events_read:  # none since the last call (most control periods)
+            return []
         new = n - self._events_read
         if new > EVENT_RING:
             raise RuntimeError(
@@ -551,10 +599,11 @@ class Simulator:
         (:attr:`evvt_mj.sim.guards.Guards.health`, kept by :attr:`guards`)."""
         return self.guards.health
 
-    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> None:
+    def check(self, t0: float, nstep: int, warnings_before: int | None = None) -> Instant:
         """The guards after ``nstep`` steps from time ``t0`` [s]
-        (:meth:`evvt_mj.sim.guards.Guards.check`; :meth:`step` runs them)."""
-        self.guards.check(t0, nstep, warnings_before)
+        (:meth:`evvt_mj.sim.guards.Guards.check`; :meth:`step` runs them); returns the
+        readings they checked."""
+        return self.guards.check(t0, nstep, warnings_before)
 
     # -- named accessors: evvt_mj.sim.readings.Readings ---------------------------------
     @property
@@ -565,6 +614,11 @@ class Simulator:
     def state(self) -> dict:
         """The state in a few numbers (:meth:`evvt_mj.sim.readings.Readings.state`)."""
         return self.readings.state()
+
+    def instant(self) -> Instant:
+        """Every reading of the current instant at once
+        (:meth:`evvt_mj.sim.readings.Readings.instant`)."""
+        return self.readings.instant()
 
     def phase_deg(self) -> float:
         """Cam phase [crank deg] (:meth:`evvt_mj.sim.readings.Readings.phase_deg`)."""
