@@ -211,20 +211,18 @@ _TABLE_ARRAYS: dict = {}  # id of a table entry -> (the entry, its arrays, ...)
 def _table_arrays(entry: dict) -> tuple:
     """The realisation ``A, B, C, D`` of a table entry as float arrays, made once and
     read-only (every law stepped with that entry shares them), whether it integrates (a
-    pole at z = 1, :data:`INTEGRATOR_TOL`), whether its products are numpy's in plain
-    floats (:func:`_plain_sums_hold`) and its steady states solved so far (input ->
+    pole at z = 1, :data:`INTEGRATOR_TOL`) and its steady states solved so far (input ->
     state, :meth:`DiscreteTF.settle`)."""
     out = _TABLE_ARRAYS.get(id(entry))
     if out is None or out[0] is not entry:  # (the entry is kept: its id stays its own)
         arrays = [np.array(entry[m], dtype=float) for m in "ABCD"]
         for a in arrays:
             a.flags.writeable = False
-        A, C = arrays[0], arrays[2]
+        A = arrays[0]
         out = _TABLE_ARRAYS[id(entry)] = (
             entry,
             *arrays,
             _integrating(A),
-            A.shape == (4, 4) and _plain_sums_hold(A, C[0, :]),
             {},
         )
     return out[1:]
@@ -236,45 +234,19 @@ SETTLED_CACHE_SIZE = 64
 
 def _four_state_sums(A: tuple, c: tuple, x) -> tuple:
     """``(C x, A x)`` of a four-state realisation in plain floats (``A`` four rows of
-    four, ``c`` and ``x`` four numbers), summed as numpy sums them through OpenBLAS's
-    x86-64 kernels: C x the products added in order to 0.0 (its dot); each row of A x
-    the products of columns 0 and 2 added to 0.0 in turn, those of columns 1 and 3 alike,
-    then the two (its matrix-vector product's four lanes, each multiplied and added to 0
-    in one rounding, which 0.0 + a x is, then summed in pairs)."""
+    four, ``c`` and ``x`` four numbers), each sum taken left to right: the same numbers on
+    every machine (numpy's sums follow its BLAS kernel's order, which can differ), without
+    numpy's per-call cost."""
     x0, x1, x2, x3 = x
     c0, c1, c2, c3 = c
-    cx = (((0.0 + c0 * x0) + c1 * x1) + c2 * x2) + c3 * x3
+    cx = c0 * x0 + c1 * x1 + c2 * x2 + c3 * x3
     r0, r1, r2, r3 = A
-    a0, a1, a2, a3 = r0
-    y0 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
-    a0, a1, a2, a3 = r1
-    y1 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
-    a0, a1, a2, a3 = r2
-    y2 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
-    a0, a1, a2, a3 = r3
-    y3 = ((0.0 + a0 * x0) + a2 * x2) + ((0.0 + a1 * x1) + a3 * x3)
-    return cx, (y0, y1, y2, y3)
-
-
-def _plain_sums_hold(A: np.ndarray, c: np.ndarray, trials: int = 64) -> bool:
-    """True if numpy gives ``c @ x`` and ``A @ x`` of this four-state realisation, in this
-    process, as :func:`_four_state_sums` does, bit for bit, on ``trials`` fixed random
-    states (every scale from 1e-3 to 1e6, either sign, some entries +0.0 or -0.0): then
-    :meth:`DiscreteTF.step` sums them in plain floats, without numpy's per-call cost
-    (another BLAS, another order: numpy steps them)."""
-    rng = np.random.default_rng(0)
-    rows, cl = tuple(map(tuple, A.tolist())), tuple(c.tolist())
-    with np.errstate(all="ignore"):
-        for _ in range(trials):
-            x = rng.standard_normal(4) * 10.0 ** rng.uniform(-3.0, 6.0)
-            zero = rng.random(4) < 0.25
-            x[zero] = rng.choice([0.0, -0.0], int(zero.sum()))
-            cx, ax = _four_state_sums(rows, cl, x.tolist())
-            if np.float64(cx).tobytes() != c.dot(x).tobytes():
-                return False
-            if np.array(ax).tobytes() != A.dot(x).tobytes():
-                return False
-    return True
+    return cx, (
+        r0[0] * x0 + r0[1] * x1 + r0[2] * x2 + r0[3] * x3,
+        r1[0] * x0 + r1[1] * x1 + r1[2] * x2 + r1[3] * x3,
+        r2[0] * x0 + r2[1] * x1 + r2[2] * x2 + r2[3] * x3,
+        r3[0] * x0 + r3[1] * x1 + r3[2] * x2 + r3[3] * x3,
+    )
 
 
 def _integrating(A: np.ndarray) -> bool:
@@ -384,12 +356,9 @@ class DiscreteTF(Controller):
             continuous, discrete = sys, self._sample(sys)
         return continuous, discrete, ct.ss(discrete)
 
-    def _realise(
-        self, A, B, C, D, integrating: bool | None = None, plain=None, settled=None
-    ) -> None:
+    def _realise(self, A, B, C, D, integrating: bool | None = None, settled=None) -> None:
         """Step the realisation x_{k+1} = A x_k + B u_k, y_k = C x_k + D u_k (float arrays);
-        ``integrating``: whether A has a pole at z = 1, ``plain``: whether its products
-        are numpy's in plain floats (:func:`_plain_sums_hold`), if known; ``settled``: the
+        ``integrating``: whether A has a pole at z = 1, if known; ``settled``: the
         steady states solved for these (shared, read-only) arrays, a dict to keep them."""
         self._A, self._b, self._c, self._d = A, B[:, 0], C[0, :], float(D[0, 0])
         self._settled = settled
@@ -399,9 +368,9 @@ class DiscreteTF(Controller):
         # one state (the feedforward filter, PD): the same products and sums in floats,
         # without numpy's per-call cost
         self._one = (float(A[0, 0]), float(B[0, 0]), float(C[0, 0])) if n == 1 else None
-        # four states (the OCC laws of the presets): numpy's sums in floats, where they are
-        # numpy's (the state then a list)
-        if n == 4 and (_plain_sums_hold(A, self._c) if plain is None else plain):
+        # four states (the OCC laws of the presets): plain floats too, each sum left to
+        # right (the state then a list)
+        if n == 4:
             self._four = (tuple(map(tuple, A.tolist())), tuple(self._b.tolist()))
             self._cl = tuple(self._c.tolist())
             self._x = [0.0] * 4
@@ -550,7 +519,7 @@ class DiscreteTF(Controller):
             y = c * x + self._d * u
             self._x[0] = a * x + b * u
             return self.gain * y
-        if self._four is not None:  # numpy's sums in floats
+        if self._four is not None:  # plain floats, each sum left to right
             A, (b0, b1, b2, b3) = self._four
             cx, (y0, y1, y2, y3) = _four_state_sums(A, self._cl, self._x)
             self._x = [y0 + b0 * u, y1 + b1 * u, y2 + b2 * u, y3 + b3 * u]

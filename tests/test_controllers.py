@@ -444,11 +444,12 @@ def test_bad_inputs_name_the_field(build, field):
         lambda: c.PD(7.0, 0.03, period_s=T).discrete_tf,  # one state
         lambda: c.PD(1.0, 0.005, period_s=T, tau_s=0.0).discrete_tf,
         lambda: c.ReferenceSlope(tau_s=0.05, period_s=T).discrete_tf,
-        lambda: c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T),
+        lambda: c.DiscreteTF.from_coefficients([1.0, 2.0], [1.0, 30.0, 200.0], period_s=T),
     ],
 )
 def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
-    """y = C x + D u, x <- A x + B u, as numpy evaluates it, for any state count."""
+    """y = C x + D u, x <- A x + B u, as numpy evaluates it, for one state and for state
+    counts other than four (four: the next test)."""
     d = make_tf()
     A, b, cc, dd = d._A, d._b, d._c, d._d
     rng = np.random.default_rng(3)
@@ -461,39 +462,34 @@ def test_step_is_the_state_space_recursion_bit_for_bit(make_tf):
         assert d.state.tobytes() == x.tobytes()
 
 
-def test_four_state_laws_step_numpys_sums_in_floats_where_they_are_numpys():
-    """A four-state law (the OCC presets) steps in plain floats where this machine's numpy
-    sums C x and A x in the order the floats do (checked once per law's arrays), with
-    the state and output of numpy's recursion bit for bit also through zero states and
-    inputs of either sign; a law whose floats would not be numpy's sums is left to numpy
-    (the check can fail)."""
-    from controllers import linear
-
+def test_four_state_laws_step_in_plain_floats_summed_left_to_right():
+    """A four-state law (the OCC presets) steps in plain floats, each sum left to right:
+    its state and output are that recursion's bit for bit (the same on every machine),
+    also through zero states and inputs of either sign, and numpy's (whose sums follow
+    its BLAS kernel) to round-off."""
     for num, den in ((c.PAPER_OCC_NUM, c.PAPER_OCC_DEN), (c.BENCH_OCC_NUM, c.BENCH_OCC_DEN)):
         d = c.DiscreteTF.from_coefficients(num, den, period_s=T)
-        assert (d._four is not None) == linear._plain_sums_hold(d._A, d._c)
-        A, b, cc, dd = d._A, d._b, d._c, d._d
+        assert d._four is not None
+        A, b, cc, dd = d._A.tolist(), d._b.tolist(), d._c.tolist(), d._d
+        An, bn, cn = d._A, d._b, d._c
         for u0 in (0.0, -0.0, 3.0):
             d.settle(u0)
-            x = d.state
+            x = list(d.state)
+            xn = np.array(d.state)
             for u in [0.0, -0.0, 0.0, 1.5, -0.0, *np.random.default_rng(1).normal(0, 5, 50)]:
-                y = float(cc @ x) + dd * u
-                x = A @ x + b * u
-                assert np.float64(d.step(u)).tobytes() == np.float64(d.gain * y).tobytes()
-                assert d.state.tobytes() == x.tobytes()
-
-    def in_order(A, c, x):  # each row summed left to right: not the kernels' pairs
-        return sum(ci * xi for ci, xi in zip(c, x)), tuple(
-            sum(a * xi for a, xi in zip(row, x)) for row in A
-        )
-
-    d = c.DiscreteTF.from_coefficients(c.PAPER_OCC_NUM, c.PAPER_OCC_DEN, period_s=T)
-    real = linear._four_state_sums
-    try:
-        linear._four_state_sums = in_order
-        assert not linear._plain_sums_hold(d._A, d._c)
-    finally:
-        linear._four_state_sums = real
+                y = cc[0] * x[0] + cc[1] * x[1] + cc[2] * x[2] + cc[3] * x[3] + dd * u
+                x = [
+                    r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + r[3] * x[3] + bi * u
+                    for r, bi in zip(A, b)
+                ]
+                yn = float(cn @ xn) + dd * u
+                xn = An @ xn + bn * u
+                got = d.step(u)
+                assert np.float64(got).tobytes() == np.float64(d.gain * y).tobytes()
+                assert np.array(d.state).tobytes() == np.array(x).tobytes()
+                # round-off apart, which the law's poles near z = 1 let grow over the steps
+                assert got == pytest.approx(d.gain * yn, rel=1e-9, abs=1e-9)
+                np.testing.assert_allclose(d.state, xn, rtol=1e-9, atol=1e-9)
 
 
 @pytest.mark.parametrize("a", [0.0, -0.0])

@@ -431,7 +431,11 @@ READOUT_PRESETS = {
     "paper": {},
     "belt, lossy meshes": {"gears__mesh_efficiency": 0.98, "belt__stiffness": 2e3},
     "meshes with play": {"gears__backlash": 2e-5},
-    "elastic meshes": {"gears__mesh_stiffness": 5e5, "gears__mesh_damping": 5.0},
+    "elastic meshes": {
+        "gears__mesh_stiffness": 5e5,
+        "gears__mesh_damping": 5.0,
+        "solver__timestep": 5e-5,
+    },
     "governor off": {"governor__enabled": False},
     "cam load off": {"cam__enabled": False},
 }
