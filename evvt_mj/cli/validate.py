@@ -17,6 +17,11 @@ def add_parser(add) -> None:
     v = add("validate", "physics-vs-analytic checks; exit 1 if any fails")
     v.add_argument("--json", metavar="PATH", help="also write the rows as JSON")
     v.add_argument(
+        "--markdown",
+        metavar="PATH",
+        help="also write the rows as a Markdown table (for the docs and reports)",
+    )
+    v.add_argument(
         "--envelope",
         action="store_true",
         help="run the checks across the envelope instead: both presets x gear sets "
@@ -57,6 +62,7 @@ def run(a) -> int:
 
     outs = Outputs()
     outs.add("--json", a.json)
+    outs.add("--markdown", a.markdown)
     outs.check()
     rows = []
     head = header(a.envelope)
@@ -81,13 +87,29 @@ def run(a) -> int:
     if failed and a.envelope:
         points = sorted({r.point for r in failed})
         print(f"failed at {len(points)} operating point(s): {', '.join(points)}", file=sys.stderr)
-    if a.json:
-        from ..fileio import atomic_write
+    from ..fileio import atomic_write
 
+    writers = {}
+    if a.json:
         doc = {
             "rows": [r.as_dict() for r in rows],
             "passed": not failed,
             "envelope": bool(a.envelope),
         }
-        outs.write({"--json": lambda tmp: atomic_write(tmp, lambda f: json.dump(doc, f, indent=2))})
+        writers["--json"] = lambda tmp: atomic_write(tmp, lambda f: json.dump(doc, f, indent=2))
+    if a.markdown:
+        from ..params.groups import SolverParams
+
+        what = "the envelope" if a.envelope else "the default operating point"
+        text = (
+            validate.rows_markdown(rows)
+            + "\n"
+            + (
+                f"`evvt validate{' --envelope' if a.envelope else ''}`, {what}, default physics "
+                f"step {SolverParams().timestep:g} s.  " + " ".join(ERROR_NOTE.split()) + "\n"
+            )
+        )
+        writers["--markdown"] = lambda tmp: atomic_write(tmp, lambda f: f.write(text))
+    if writers:
+        outs.write(writers)
     return 1 if failed else 0

@@ -50,10 +50,11 @@ from .gearset import (
 )
 from .losses import check_lossy_power_balance, check_lossy_stiction, check_lossy_torque
 from .meshes import check_backlash, check_mesh_stiffness
-from .rows import Row
+from .rows import Row, rows_markdown
 
 __all__ = [
     "Row",
+    "rows_markdown",
     "ALL_CHECKS",
     "check_paper_transfer_functions",
     "check_willis",

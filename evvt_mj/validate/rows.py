@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass
 
 from ..params.groups import EVVTParams
 
-__all__ = ["Row", "KINDS", "SIG_TOL"]
+__all__ = ["Row", "KINDS", "SIG_TOL", "rows_markdown"]
 
 #: The error kinds of a :class:`Row`.
 KINDS = ("abs", "rel")
@@ -56,6 +56,44 @@ class Row:
         d = asdict(self)
         d["verdict"] = self.verdict
         return d
+
+
+def _cell(text: str) -> str:
+    """``text`` as one Markdown table cell: its pipes escaped, on one line."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def rows_markdown(rows, title: str = "") -> str:
+    """The rows as one Markdown table (GitHub's pipe tables), one line per row, with an
+    operating-point column when any row has a point, and a last line counting the passed
+    and failed rows; ``title`` above it as a heading when given.  The numbers are those
+    `evvt validate` prints (6 significant digits for the values, 3 for the error and its
+    bar); an error's unit is the row's for ``abs``, none for ``rel``."""
+    rows = list(rows)
+    envelope = any(r.point for r in rows)
+    head = ["check", "quantity", "reference", "model", "unit", "error", "bar", "kind", "verdict"]
+    if envelope:
+        head.insert(0, "operating point")
+    lines = [f"## {title}", ""] if title else []
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        cells = [
+            r.check,
+            r.quantity,
+            f"{r.reference:.6g}",
+            f"{r.model:.6g}",
+            r.unit,
+            f"{r.error:.3g}",
+            f"{r.tolerance:.3g}",
+            r.kind,
+            r.verdict,
+        ]
+        if envelope:
+            cells.insert(0, r.point)
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    failed = sum(not r.passed for r in rows)
+    lines += ["", f"{len(rows) - failed} passed, {failed} failed."]
+    return "\n".join(lines) + "\n"
 
 
 def _rel(check, quantity, reference, model, scale, tol, unit, point="") -> Row:
