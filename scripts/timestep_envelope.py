@@ -2,8 +2,9 @@
 
 For every point (preset x oil temperature x engine speed x loop) the phase after
 ``--duration`` seconds (default 1 s) is simulated at dt and dt/2; a point passes when
-the two differ by at most ``--tol`` crank deg (default 0.01, the bar of `evvt validate`'s
-timestep-convergence row).  Cam load on, oil SAE 5W-20.
+the two differ by at most ``--tol`` crank deg (default 0.01, the envelope's bar; the
+timestep-convergence row of `evvt validate` holds its one point to 5e-3).  Cam load on,
+oil SAE 5W-20.
 
 * open loop: carrier command = ring speed (a constant), phase held from 20 crank deg
   (mid-range, clear of the end stops); the governor (35) alone carries the cam torque.
