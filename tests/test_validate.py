@@ -100,7 +100,7 @@ def test_tolerances_are_about_ten_times_the_measured_error():
     assert sig["check_tooth_forces"]["tol"].default == 0.01
     assert sig["check_tooth_forces"]["tol_exact"].default == 1e-11  # stiffened mesh rows
     assert sig["check_timestep_convergence"]["tol"].default == 5e-3
-    assert sig["check_mesh_violation"]["tol"].default == 1e-6
+    assert sig["check_mesh_violation"]["tol"].default == 1e-7
     assert sig["check_lossy_torque"]["tol"].default == 5e-7
     assert sig["check_lossy_power_balance"]["tol"].default == 1e-3
     assert sig["check_lossy_stiction"]["tol"].default == 1e-3

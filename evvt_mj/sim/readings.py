@@ -250,7 +250,9 @@ class Readings:
         MuJoCo's ``qvel`` after a step is that step's mean speed (semi-implicit Euler is
         the leapfrog scheme: velocities at the half steps); the speed at the step's
         instant is v_k + (dt/2) a_k, with a_k the acceleration of the current state (the
-        ``qacc`` of the last mj_forward, which every :meth:`step` ends with).  ``dof`` as
+        ``qacc`` of the last mj_forward, which every :meth:`step` ends with).  After bare
+        ``mujoco.mj_step`` calls (a viewer's loop) that ``qacc`` is the last step's start's:
+        call :meth:`~evvt_mj.sim.simulator.Simulator.forward` before reading.  ``dof`` as
         an index of ``qvel`` (negative from the end)."""
         i = operator.index(dof)
         if not -self._nv <= i < self._nv:

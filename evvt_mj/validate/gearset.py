@@ -322,13 +322,14 @@ def check_tooth_forces(
 
 
 def check_mesh_violation(
-    duration=0.5, tol=1e-6, rpm: float | None = None, base: EVVTParams | None = None
+    duration=0.5, tol=1e-7, rpm: float | None = None, base: EVVTParams | None = None
 ) -> list[Row]:
     """Largest gear-mesh equality violation [m of pitch arc] under the cam load while
     phasing: the bound behind the mesh solref/solimp choice.  Reference 0, model the
-    violation; error: absolute [m].  Bar 1e-6 m, closer than ten times above the
-    envelope's worst point: the violation is the mesh constraint's softness, the same
-    slip as the Willis rows'."""
+    violation; error: absolute [m].  Bar 1e-7 m, about ten times the envelope's worst
+    point at the default step: the violation is the mesh constraint's softness (its rows
+    stiffened, :data:`evvt_mj.mjmodel.build.MESH_INVWEIGHT_SCALE`), the same slip as the
+    Willis rows'."""
     p = paper() if base is None else base
     sim = Simulator(p)
     sim.reset(phase_deg=10.0, rpm=rpm)
