@@ -637,7 +637,7 @@ class PD(Controller):
         self.discrete_tf.settle(self._v(reference_deg, measured_deg))
 
     def update(self, reference_deg, measured_deg, ring_speed_deg_s):
-        """Return kp e + kd D[v] [deg/s]."""
+        """Return kp e + kd D[v], the command [deg/s]."""
         out = self.discrete_tf.step(self._v(reference_deg, measured_deg))
         if self.on == "measurement":
             out += self.kp * float(error(reference_deg, measured_deg))

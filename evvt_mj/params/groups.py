@@ -387,6 +387,8 @@ class EngineParams:
     ring_armature : float
         Inertia of the ring's drive [kg m^2] (the crank train seen at the cam pulley).
 
+    Notes
+    -----
     The paper's ring follows the crank exactly.  The defaults (1e7 N m s/rad on
     1000 kg m^2: time constant 1e-4 s) make the ring that rigid: the cam torque's reaction
     moves its speed by about 3e-7 rad/s.  A lighter drive of the same time constant gives
@@ -420,6 +422,8 @@ class BeltParams:
     damping : float
         Viscous damping of the belt [N m s/rad]; needs a stiffness.
 
+    Notes
+    -----
     A timing belt of EA 1e5-3e5 N with a 0.3 m span on a 60 mm cam pulley radius gives
     k = EA r^2 / L, about 1200-3600 N m/rad per span.  The ring's torsional mode on the belt (see
     :func:`evvt_mj.physics.belt.belt_mode`) must be resolved by the physics step: the
