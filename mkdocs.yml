@@ -1,0 +1,90 @@
+# mkdocs.yml: the documentation site, built from docs/ (`pip install -e ".[docs]"`, then
+# `mkdocs serve`, or `mkdocs build --strict`; tests/test_docs.py builds it strictly)
+site_name: evvt-mj
+site_description: >-
+  Electric variable valve timing (EVVT) actuator as a MuJoCo multibody model, after
+  Ren & Zhu (ASME JDSMC 2014)
+docs_dir: docs
+strict: true
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
+exclude_docs: |
+  _ext/
+  validation-table.md
+
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - navigation.top
+    - content.code.copy
+    - search.suggest
+
+nav:
+  - Home: index.md
+  - Getting started: getting-started.md
+  - Concepts and units: concepts.md
+  - The model:
+      - The model: model.md
+      - Where each equation lives: equations.md
+  - Controllers: controllers.md
+  - Simulation and the closed loop: simulation.md
+  - Identification and OCC: identification.md
+  - Sweeps and dask: sweeps.md
+  - Beyond the paper: beyond.md
+  - Validation: validation.md
+  - Performance: performance.md
+  - When a run goes wrong: troubleshooting.md
+  - API reference:
+      - api/index.md
+      - evvt_mj: api/evvt_mj.md
+      - evvt_mj.params: api/params.md
+      - evvt_mj.physics: api/physics.md
+      - evvt_mj.mjmodel: api/mjmodel.md
+      - evvt_mj.sim: api/sim.md
+      - evvt_mj.analysis: api/analysis.md
+      - evvt_mj.validate: api/validate.md
+      - evvt_mj.ident: api/ident.md
+      - evvt_mj.render: api/render.md
+      - evvt_mj.studies: api/studies.md
+      - evvt_mj.sweep: api/sweep.md
+      - controllers: api/controllers.md
+  - Changelog: changelog.md
+  - Contributing: contributing.md
+
+markdown_extensions:
+  - admonition
+  - attr_list
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.superfences
+  - pymdownx.highlight
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+
+plugins:
+  - search
+  - autorefs
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: ["."]
+          options:
+            docstring_style: numpy
+            extensions:
+              - docs/_ext/tuple_names.py:TupleNames
+              - docs/_ext/sphinx_roles.py:SphinxRoles
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: true
+            show_symbol_type_heading: true
+            members_order: source
+            filters: ["!^_"]
+            show_if_no_docstring: true
+            heading_level: 2
