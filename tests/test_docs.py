@@ -1,0 +1,134 @@
+"""The documentation site (mkdocs.yml, docs/) builds strictly, and its API pages cover every
+public name.
+
+``mkdocs build --strict`` fails on any warning: a broken relative link or anchor, a
+missing snippet (CHANGELOG.md, CONTRIBUTING.md, docs/validation-table.md), a docstring
+that the numpy parser cannot read, a cross-reference that does not resolve.  Then every
+name of every public ``__all__`` must be on its package's API page: documented there (an
+element whose id is its full path), or, for the packages that import their names on first
+use (``evvt_mj``, ``evvt_mj.params``, ``evvt_mj.sweep``), linked from there to where it is
+documented.  The packages without an ``__all__`` (the core's stages, render, studies) are
+documented module by module, so there every name of each public module's ``__all__``
+must be documented on the package's page.
+"""
+
+import importlib
+import importlib.util
+import os
+import pkgutil
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: API page (docs/api/NAME.md) -> the package it documents
+PAGES = {
+    "evvt_mj": "evvt_mj",
+    "params": "evvt_mj.params",
+    "physics": "evvt_mj.physics",
+    "mjmodel": "evvt_mj.mjmodel",
+    "sim": "evvt_mj.sim",
+    "analysis": "evvt_mj.analysis",
+    "validate": "evvt_mj.validate",
+    "ident": "evvt_mj.ident",
+    "render": "evvt_mj.render",
+    "studies": "evvt_mj.studies",
+    "sweep": "evvt_mj.sweep",
+    "controllers": "controllers",
+}
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    if (
+        importlib.util.find_spec("mkdocs") is None
+        or importlib.util.find_spec("mkdocstrings") is None
+    ):
+        pytest.skip('mkdocs and mkdocstrings are not installed (pip install -e ".[docs]")')
+    out = tmp_path_factory.mktemp("site")
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict", "-f", "mkdocs.yml", "-d", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env={**os.environ, "NO_MKDOCS_2_WARNING": "1"},
+    )
+    assert proc.returncode == 0, proc.stderr[-5000:]
+    warnings = [line for line in proc.stderr.splitlines() if line.startswith("WARNING")]
+    assert warnings == [], "\n".join(warnings)
+    return out
+
+
+def _ids(html):
+    return set(re.findall(r'id="([^"]+)"', html))
+
+
+def _lazy_target(pkg, module, name):
+    """The full path under which a name imported on first use is documented."""
+    exports, modules = getattr(module, "_EXPORTS", {}), getattr(module, "_MODULES", {})
+    if name in exports:
+        where = exports[name]
+        where = importlib.util.resolve_name(where if where.startswith(".") else "." + where, pkg)
+        return f"{where}.{name}"
+    if name in modules:
+        return importlib.util.resolve_name("." + modules[name], pkg)
+    return None
+
+
+def _public_modules(pkg):
+    path = importlib.import_module(pkg).__path__
+    return [f"{pkg}.{m.name}" for m in pkgutil.iter_modules(path) if not m.name.startswith("_")]
+
+
+def _expected(pkg):
+    """(name, ids that document it, ids that may link to it) for each public name of pkg."""
+    module = importlib.import_module(pkg)
+    if hasattr(module, "__all__"):
+        # a subpackage without a page of its own (controllers.occ) is on its parent's page
+        subpackages = [
+            m
+            for m in _public_modules(pkg)
+            if m not in PAGES.values()
+            and m != "evvt_mj.cli"
+            and importlib.util.find_spec(m).submodule_search_locations
+            and hasattr(importlib.import_module(m), "__all__")
+        ]
+        for name in module.__all__:
+            obj = getattr(module, name)
+            # a name that is also a submodule's (evvt_mj.ident.linearize) is documented
+            # under its full path
+            if f"{pkg}.{name}" in _public_modules(pkg) and hasattr(obj, "__module__"):
+                yield name, f"{obj.__module__}.{name}", None
+                continue
+            yield name, f"{pkg}.{name}", _lazy_target(pkg, module, name)
+        for sub in subpackages:
+            for name in importlib.import_module(sub).__all__:
+                yield name, f"{sub}.{name}", None
+    else:
+        for sub in _public_modules(pkg):
+            for name in getattr(importlib.import_module(sub), "__all__", ()):
+                yield name, f"{sub}.{name}", None
+
+
+@pytest.mark.slow
+def test_site_builds_and_covers_every_public_name(site):
+    pages = {page: (site / "api" / page / "index.html").read_text() for page in PAGES}
+    documented = set().union(*(_ids(html) for html in pages.values()))
+    missing = []
+    for page, pkg in PAGES.items():
+        html, ids = pages[page], _ids(pages[page])
+        for name, own_id, target in _expected(pkg):
+            if own_id in ids:
+                continue
+            if name == "__version__" and "<code>__version__</code>" in html:
+                continue
+            linked = target is not None and f'#{target}">' in html
+            if linked and target in documented:
+                continue
+            missing.append(f"{pkg}: {name} (docs/api/{page}.md)")
+    assert missing == []
+    assert len(documented) > 1000  # the pages document the modules, not only their titles
