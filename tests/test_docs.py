@@ -25,21 +25,17 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: API page (docs/api/NAME.md) -> the package it documents
-PAGES = {
-    "evvt_mj": "evvt_mj",
-    "params": "evvt_mj.params",
-    "physics": "evvt_mj.physics",
-    "mjmodel": "evvt_mj.mjmodel",
-    "sim": "evvt_mj.sim",
-    "analysis": "evvt_mj.analysis",
-    "validate": "evvt_mj.validate",
-    "ident": "evvt_mj.ident",
-    "render": "evvt_mj.render",
-    "studies": "evvt_mj.studies",
-    "sweep": "evvt_mj.sweep",
-    "controllers": "controllers",
-}
+
+def _api_pages():
+    """tools/api_pages.py, which writes the API pages (its page -> package map)."""
+    spec = importlib.util.spec_from_file_location("evvt_api_pages", ROOT / "tools" / "api_pages.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+#: API page (docs/api/NAME.md) -> the package it documents: the root's and the tool's
+PAGES = {"evvt_mj": "evvt_mj", **_api_pages().PACKAGES}
 
 
 @pytest.fixture(scope="module")
